@@ -1,0 +1,1 @@
+"""The simulator: world state, actions, predicates, dynamics, sampler, observations, rendering."""

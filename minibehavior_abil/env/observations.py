@@ -1,0 +1,72 @@
+"""Object-centric, fully observed observations (one row per object) and their gymnasium space.
+
+What the agent cannot see is not in the observation: an item inside a closed container has ``mask`` 0 and
+all-zero features apart from its category (its identity is known from the task, its whereabouts are not).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from gymnasium import spaces
+
+from minibehavior_abil.env.world import World
+from minibehavior_abil.spec.vocabulary import ABILITIES
+
+OBJECT_FEATURES: tuple[str, ...] = ("category", "x", "y", "level", "width", "height", "carried", *ABILITIES)
+COLUMN = {name: i for i, name in enumerate(OBJECT_FEATURES)}
+NUM_FEATURES = len(OBJECT_FEATURES)
+
+
+def observation_space(num_objects: int, width: int, height: int, num_categories: int) -> spaces.Dict:
+    """The ``Dict`` space of :func:`observe` for a task with ``num_objects`` rows."""
+    high = np.full((num_objects, NUM_FEATURES), 1, dtype=np.int16)
+    high[:, COLUMN["category"]] = num_categories
+    high[:, COLUMN["x"]] = width - 1
+    high[:, COLUMN["y"]] = height - 1
+    high[:, COLUMN["level"]] = 2
+    high[:, COLUMN["width"]] = 5
+    high[:, COLUMN["height"]] = 5
+    low = np.zeros_like(high)
+    low[:, [COLUMN["x"], COLUMN["y"], COLUMN["level"]]] = -1
+    return spaces.Dict(
+        {
+            "objects": spaces.Box(low=low, high=high, dtype=np.int16),
+            "mask": spaces.Box(0, 1, shape=(num_objects,), dtype=np.int8),
+            "agent": spaces.Box(
+                low=np.zeros(3, dtype=np.int16),
+                high=np.array([width - 1, height - 1, 3], dtype=np.int16),
+                dtype=np.int16,
+            ),
+            "carrying": spaces.Box(-1, num_objects - 1, shape=(1,), dtype=np.int16),
+        }
+    )
+
+
+def observe(world: World) -> dict[str, np.ndarray]:
+    """The observation dict of the current state (fresh arrays)."""
+    rows = []
+    mask = []
+    for obj in world.objects:
+        category = obj.category
+        if obj.pos is None:
+            row = [category.index, -1, -1, -1, 1, 1, 1]
+            visible = True
+        elif world.closed_container(obj):
+            rows.append([category.index] + [0] * (NUM_FEATURES - 1))
+            mask.append(0)
+            continue
+        else:
+            level = -1 if obj.furniture else obj.level
+            row = [category.index, obj.pos[0], obj.pos[1], level, *category.footprint, 0]
+            visible = True
+        states = obj.states
+        row.extend([1 if states.get(name) else 0 for name in ABILITIES])
+        rows.append(row)
+        mask.append(1 if visible else 0)
+    carrying = -1 if world.carrying is None else world.carrying.index
+    return {
+        "objects": np.array(rows, dtype=np.int16),
+        "mask": np.array(mask, dtype=np.int8),
+        "agent": np.array((world.agent_pos[0], world.agent_pos[1], world.agent_dir), dtype=np.int16),
+        "carrying": np.array((carrying,), dtype=np.int16),
+    }

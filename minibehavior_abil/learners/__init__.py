@@ -1,0 +1,1 @@
+"""Learners: behaviour cloning, Decision Transformer and ABIL (torch)."""

@@ -1,0 +1,1 @@
+"""ABIL: perception, exact abduction over the knowledge-base FSM, operator policies."""

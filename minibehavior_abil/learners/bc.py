@@ -1,0 +1,172 @@
+"""Behaviour cloning: object-set encoder -> logits over the 15 primitive actions, trained by cross-entropy.
+
+Reads top to bottom: :class:`BCConfig`, the network :class:`BCNet`, data (:func:`transitions`), training
+(:func:`train_bc`), the greedy :class:`BCPolicy`, the :class:`BCLearner` entry point and checkpoints. ABIL-BC
+reuses :class:`BCNet` as a per-operator head (``num_roles`` marks the operator's argument rows and
+``action_mask`` restricts it to the operator's primitives).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+from torch import Tensor, nn
+
+from .base import EpisodeLike, ProgressFn, init_parameters, load_checkpoint, resolve_device, save_checkpoint, train_loop
+from .modules import NUM_ACTIONS, ObjectSetEncoder, index_obs, mask_logits, mlp, obs_to_tensors
+
+
+@dataclass(frozen=True)
+class BCConfig:
+    """Hyperparameters of behaviour cloning (YAML keys match the field names)."""
+
+    d_model: int = 64
+    """Width of the object-set encoder and the action head."""
+    layers: int = 1
+    """Set-attention blocks in the encoder (0: rows are pooled without interacting)."""
+    n_head: int = 2
+    """Attention heads in the encoder; must divide ``d_model``."""
+    num_categories: int = 128
+    """Size of the category embedding table; must exceed every catalog category index."""
+    lr: float = 1e-3
+    """AdamW learning rate."""
+    weight_decay: float = 5e-4
+    """AdamW weight decay on weight matrices."""
+    batch_size: int = 64
+    """Transitions per minibatch (sampled uniformly with replacement)."""
+    steps: int = 2000
+    """Optimisation steps (used instead of epochs so that cost does not grow with the dataset)."""
+    seed: int = 0
+    """Seeds the weight initialisation, minibatch sampling and dropout."""
+    device: str = "auto"
+    """``auto`` (CUDA if available, else CPU), ``cpu`` or ``cuda[:i]``."""
+
+
+class BCNet(nn.Module):
+    """``ObjectSetEncoder`` -> MLP -> action logits (B, num_actions).
+
+    Args:
+        config: the hyperparameters (``d_model``, ``layers``, ``n_head``, ``num_categories``, ``seed``).
+        num_actions: size of the action space (15 primitives).
+        num_roles: per-row role flags read from ``obs["roles"]`` (ABIL operator arguments; 0 for plain BC).
+    """
+
+    def __init__(self, config: BCConfig, num_actions: int = NUM_ACTIONS, num_roles: int = 0) -> None:
+        super().__init__()
+        self.config, self.num_actions, self.num_roles = config, num_actions, num_roles
+        self.encoder = ObjectSetEncoder(
+            config.num_categories, config.d_model, num_roles=num_roles, layers=config.layers, n_head=config.n_head
+        )
+        self.head = mlp([config.d_model, config.d_model, num_actions])
+        init_parameters(self, config.seed)
+
+    def forward(self, obs: Mapping[str, Tensor], action_mask: Tensor | None = None) -> Tensor:
+        """Logits (B, num_actions); entries outside ``action_mask`` ((A,) or (B, A) bool) are -inf."""
+        return mask_logits(self.head(self.encoder(obs)), action_mask)
+
+
+def transitions(
+    episodes: Sequence[EpisodeLike], device: torch.device | str | None = None
+) -> tuple[dict[str, Tensor], Tensor]:
+    """Stack the (observation, action) pairs of every episode: obs tensors (M, ...) and actions long (M,).
+
+    The observation of step t is row t of ``episode.observations`` (the final observation, if stored, is
+    dropped). Episodes may have different numbers of object rows; they are padded.
+    """
+    obs, actions = [], []
+    for ep in episodes:
+        t = len(ep.actions)
+        obs.append({k: np.asarray(v)[:t] for k, v in ep.observations.items()})
+        actions.append(np.asarray(ep.actions, dtype=np.int64))
+    if not obs:
+        raise ValueError("no episodes to learn from")
+    return obs_to_tensors(obs, device), torch.from_numpy(np.concatenate(actions)).to(device)
+
+
+def train_bc(
+    net: BCNet,
+    obs: Mapping[str, Tensor],
+    actions: Tensor,
+    action_mask: Tensor | None = None,
+    progress: ProgressFn | None = None,
+) -> list[float]:
+    """Fit ``net`` to the transitions by cross-entropy with ``net.config``; returns the per-step losses.
+
+    Args:
+        net: the network (its config gives steps, batch size, optimiser and seed).
+        obs: observation tensors (M, ...) from :func:`transitions` / :func:`~.modules.obs_to_tensors`.
+        actions: long (M,) demonstrated actions.
+        action_mask: optional (A,) bool subset the net chooses from; every action must lie in it.
+        progress: optional ``progress(step, loss)`` callback.
+    """
+    cfg = net.config
+    device = next(net.parameters()).device
+    obs = {k: v.to(device) for k, v in obs.items()}
+    actions = actions.to(device)
+    if len(actions) == 0:
+        raise ValueError("no transitions to learn from")
+    if action_mask is not None and not bool(action_mask.to(device)[actions].all()):
+        raise ValueError("some demonstrated actions lie outside action_mask")
+
+    def batches(gen: torch.Generator) -> tuple[dict[str, Tensor], Tensor]:
+        idx = torch.randint(len(actions), (cfg.batch_size,), generator=gen).to(device)
+        return index_obs(obs, idx), actions[idx]
+
+    def loss_fn(model: nn.Module, batch: tuple[dict[str, Tensor], Tensor]) -> Tensor:
+        return F.cross_entropy(model(batch[0], action_mask), batch[1])
+
+    return train_loop(net, batches, loss_fn, cfg.steps, cfg.lr, cfg.weight_decay, cfg.seed, progress)
+
+
+class BCPolicy:
+    """Greedy policy: the arg-max action of :class:`BCNet` (within ``action_mask`` if given)."""
+
+    def __init__(self, net: BCNet, action_mask: Tensor | None = None) -> None:
+        self.net, self.action_mask = net.eval(), action_mask
+        self.device = next(net.parameters()).device
+
+    def reset(self) -> None:
+        """BC is memoryless: nothing to forget."""
+
+    @torch.no_grad()
+    def act(self, obs: dict, legal_action_mask: Tensor | None = None) -> int:
+        """Arg-max action for one observation dict; ``legal_action_mask`` further restricts the choice."""
+        mask = self.action_mask
+        if legal_action_mask is not None:
+            legal = torch.as_tensor(legal_action_mask, dtype=torch.bool, device=self.device)
+            mask = legal if mask is None else mask.to(self.device) & legal
+        logits = self.net(obs_to_tensors(obs, self.device), mask)
+        return int(logits[0].argmax())
+
+
+class BCLearner:
+    """The ``bc`` learner: :meth:`fit` trains a :class:`BCNet` on every transition of the demonstrations."""
+
+    name = "bc"
+
+    def fit(self, episodes: Sequence[EpisodeLike], config: BCConfig, progress: ProgressFn | None = None) -> BCPolicy:
+        """Train on ``episodes`` and return the greedy policy."""
+        device = resolve_device(config.device)
+        obs, actions = transitions(episodes, device)
+        net = BCNet(config, num_roles=obs["roles"].shape[-1] if "roles" in obs else 0).to(device)
+        train_bc(net, obs, actions, progress=progress)
+        return BCPolicy(net)
+
+
+def save_bc(path: str | Path, net: BCNet, meta: Mapping[str, object] | None = None) -> None:
+    """Write ``net`` (weights, config, action/role counts and ``meta``) atomically to ``path``."""
+    info = {"kind": "bc", "num_actions": net.num_actions, "num_roles": net.num_roles, **(meta or {})}
+    save_checkpoint(path, net.state_dict(), net.config, info)
+
+
+def load_bc(path: str | Path, device: str = "cpu") -> BCNet:
+    """Rebuild the :class:`BCNet` saved by :func:`save_bc`."""
+    ckpt = load_checkpoint(path)
+    net = BCNet(BCConfig(**ckpt.config), ckpt.meta["num_actions"], ckpt.meta["num_roles"])
+    net.load_state_dict(ckpt.state_dict)
+    return net.to(resolve_device(device)).eval()

@@ -1,0 +1,328 @@
+"""Decision Transformer (Chen et al. 2021, arXiv 2106.01345), nanoGPT-sized and written in this repo.
+
+Each timestep contributes three tokens, (return-to-go, state, action), each plus a timestep embedding; a causal
+GPT over the 3K tokens of a K-step context predicts a_t from the hidden state of the s_t token. States are
+encoded by the shared :class:`~.modules.ObjectSetEncoder`. The token layout follows kzl's
+``models/decision_transformer.py``; attention, MLP and Block follow nanoGPT's ``model.py``
+(https://github.com/karpathy/nanoGPT/blob/master/model.py). Windows shorter than K are padded on the
+*right*, so a causal mask alone keeps padding out of every real token's view and no attention mask is needed.
+ABIL-DT reuses :class:`DecisionTransformer` as a per-operator head (``num_roles``, ``action_mask``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+from torch import Tensor, nn
+
+from .base import EpisodeLike, ProgressFn, init_parameters, load_checkpoint, resolve_device, save_checkpoint, train_loop
+from .modules import NUM_ACTIONS, ObjectSetEncoder, index_obs, mask_logits, obs_to_tensors
+
+
+@dataclass(frozen=True)
+class DTConfig:
+    """Hyperparameters of the Decision Transformer (defaults train on a 2-core CPU in about a minute)."""
+
+    d_model: int = 64
+    """Token width (also the state encoder's width)."""
+    n_layer: int = 2
+    """Transformer blocks."""
+    n_head: int = 2
+    """Attention heads; must divide ``d_model``."""
+    context: int = 10
+    """K, timesteps per context window (3K tokens)."""
+    dropout: float = 0.1
+    """Dropout on embeddings, attention and MLP outputs."""
+    max_timestep: int = 256
+    """Size of the timestep embedding table; later timesteps share the last entry."""
+    encoder_layers: int = 1
+    """Set-attention blocks in the state encoder."""
+    num_categories: int = 128
+    """Size of the category embedding table; must exceed every catalog category index."""
+    target_return: float = 1.0
+    """Return-to-go given at inference (1.0 = ask for success)."""
+    lr: float = 1e-3
+    """AdamW learning rate."""
+    weight_decay: float = 1e-4
+    """AdamW weight decay on weight matrices."""
+    batch_size: int = 32
+    """Context windows per minibatch (sampled uniformly with replacement)."""
+    steps: int = 1000
+    """Optimisation steps."""
+    seed: int = 0
+    """Seeds the weight initialisation, minibatch sampling and dropout."""
+    device: str = "auto"
+    """``auto`` (CUDA if available, else CPU), ``cpu`` or ``cuda[:i]``."""
+
+
+class CausalSelfAttention(nn.Module):
+    """Multi-head causal self-attention (flash path of ``F.scaled_dot_product_attention``)."""
+
+    def __init__(self, config: DTConfig) -> None:
+        super().__init__()
+        if config.d_model % config.n_head:
+            raise ValueError(f"d_model={config.d_model} is not divisible by n_head={config.n_head}")
+        self.n_head, self.dropout = config.n_head, config.dropout
+        self.c_attn = nn.Linear(config.d_model, 3 * config.d_model)
+        self.c_proj = nn.Linear(config.d_model, config.d_model)
+        self.resid_dropout = nn.Dropout(config.dropout)
+
+    def forward(self, x: Tensor) -> Tensor:
+        b, t, c = x.shape  # batch, tokens (3K), d_model
+        q, k, v = self.c_attn(x).split(c, dim=2)
+        q, k, v = (z.view(b, t, self.n_head, c // self.n_head).transpose(1, 2) for z in (q, k, v))  # (B, nh, T, hs)
+        p = self.dropout if self.training else 0.0
+        y = F.scaled_dot_product_attention(q, k, v, dropout_p=p, is_causal=True)  # (B, nh, T, hs)
+        y = y.transpose(1, 2).contiguous().view(b, t, c)  # (B, T, C)
+        return self.resid_dropout(self.c_proj(y))
+
+
+class MLP(nn.Module):
+    """Position-wise feed-forward: Linear(C, 4C) -> GELU -> Linear(4C, C) -> dropout."""
+
+    def __init__(self, config: DTConfig) -> None:
+        super().__init__()
+        self.c_fc = nn.Linear(config.d_model, 4 * config.d_model)
+        self.c_proj = nn.Linear(4 * config.d_model, config.d_model)
+        self.dropout = nn.Dropout(config.dropout)
+
+    def forward(self, x: Tensor) -> Tensor:
+        return self.dropout(self.c_proj(F.gelu(self.c_fc(x))))
+
+
+class Block(nn.Module):
+    """Pre-LN transformer block: x + attn(ln(x)), then x + mlp(ln(x))."""
+
+    def __init__(self, config: DTConfig) -> None:
+        super().__init__()
+        self.ln_1, self.attn = nn.LayerNorm(config.d_model), CausalSelfAttention(config)
+        self.ln_2, self.mlp = nn.LayerNorm(config.d_model), MLP(config)
+
+    def forward(self, x: Tensor) -> Tensor:
+        x = x + self.attn(self.ln_1(x))
+        return x + self.mlp(self.ln_2(x))
+
+
+class DecisionTransformer(nn.Module):
+    """(R, s, a) tokens -> causal GPT -> action logits read at the state tokens.
+
+    Args:
+        config: the hyperparameters.
+        num_actions: size of the action space (15 primitives).
+        num_roles: per-row role flags in ``obs["roles"]`` (ABIL operator arguments; 0 for plain DT).
+    """
+
+    def __init__(self, config: DTConfig, num_actions: int = NUM_ACTIONS, num_roles: int = 0) -> None:
+        super().__init__()
+        self.config, self.num_actions, self.num_roles = config, num_actions, num_roles
+        d = config.d_model
+        self.state_emb = ObjectSetEncoder(
+            config.num_categories, d, num_roles=num_roles, layers=config.encoder_layers, n_head=config.n_head
+        )
+        self.return_emb = nn.Linear(1, d)
+        self.action_emb = nn.Embedding(num_actions, d)
+        self.timestep_emb = nn.Embedding(config.max_timestep, d)
+        self.ln_in, self.drop = nn.LayerNorm(d), nn.Dropout(config.dropout)
+        self.blocks = nn.ModuleList(Block(config) for _ in range(config.n_layer))
+        self.ln_f = nn.LayerNorm(d)
+        self.action_head = nn.Linear(d, num_actions)
+        init_parameters(self, config.seed)
+
+    def forward(
+        self,
+        obs: Mapping[str, Tensor],
+        rtg: Tensor,
+        actions: Tensor,
+        timesteps: Tensor,
+        action_mask: Tensor | None = None,
+    ) -> Tensor:
+        """Action logits (B, K, num_actions) for a batch of K-step windows.
+
+        Args:
+            obs: observation tensors whose leading axes are (B, K), e.g. ``objects`` (B, K, N, F).
+            rtg: float (B, K) returns-to-go; actions: long (B, K) (the last one may be any placeholder:
+                the state token at t never sees a_t); timesteps: long (B, K) episode step numbers.
+            action_mask: optional bool (A,) or (B, K, A) subset; logits outside it are -inf.
+        """
+        b, k = actions.shape
+        flat = {key: v.flatten(0, 1) for key, v in obs.items()}  # (B*K, ...)
+        time = self.timestep_emb(timesteps.clamp(0, self.config.max_timestep - 1))  # (B, K, C)
+        s = self.state_emb(flat).view(b, k, -1) + time  # (B, K, C)
+        r = self.return_emb(rtg[..., None].float()) + time  # (B, K, C)
+        a = self.action_emb(actions) + time  # (B, K, C)
+        x = torch.stack([r, s, a], dim=2).view(b, 3 * k, -1)  # (B, 3K, C): R_0, s_0, a_0, R_1, ...
+        x = self.drop(self.ln_in(x))
+        for block in self.blocks:
+            x = block(x)
+        x = self.ln_f(x).view(b, k, 3, -1)  # (B, K, 3, C)
+        return mask_logits(self.action_head(x[:, :, 1]), action_mask)  # (B, K, A) from the state tokens
+
+
+@dataclass(frozen=True)
+class DTWindows:
+    """Training windows: a flat state table and (W, K) indices into it; padding sits at the right end."""
+
+    obs: dict[str, Tensor]
+    """Observation tensors of every state of every episode, (M, ...)."""
+    state_index: Tensor
+    """long (W, K): row of ``obs`` per window step (0 on padding)."""
+    actions: Tensor
+    """long (W, K) demonstrated actions (0 on padding)."""
+    rtg: Tensor
+    """float (W, K) return-to-go: the episode's remaining (success) return from that step."""
+    timesteps: Tensor
+    """long (W, K) step number within the episode."""
+    mask: Tensor
+    """bool (W, K): True on real steps."""
+
+    def __len__(self) -> int:
+        return len(self.state_index)
+
+    def batch(self, index: Tensor) -> tuple[dict[str, Tensor], Tensor, Tensor, Tensor, Tensor]:
+        """``(obs (B, K, ...), rtg, actions, timesteps, mask)`` for windows ``index`` (B,)."""
+        pick = (self.rtg[index], self.actions[index], self.timesteps[index], self.mask[index])
+        return (index_obs(self.obs, self.state_index[index]), *pick)
+
+
+def build_windows(
+    episodes: Sequence[EpisodeLike], context: int, device: torch.device | str | None = None
+) -> DTWindows:
+    """Cut every episode into K-step windows starting at each step 0 .. max(0, T - K).
+
+    Each episode provides ``observations`` (T or T + 1 rows; the final observation is dropped), ``actions``
+    (T,) and ``rewards`` (T,); an optional ``timesteps`` attribute (T,) overrides ``arange(T)`` (ABIL
+    segments that start mid-episode). RTG at step t is ``rewards[t:].sum()``. Windows of episodes shorter
+    than K are right-padded with ``mask`` False.
+    """
+    obs, index, actions, rtg, steps, mask = [], [], [], [], [], []
+    offset, ramp = 0, np.arange(context)
+    for ep in episodes:
+        t = len(ep.actions)
+        if t == 0:
+            continue
+        obs.append({key: np.asarray(v)[:t] for key, v in ep.observations.items()})
+        ep_rtg = np.cumsum(np.asarray(ep.rewards, dtype=np.float32)[::-1])[::-1]
+        ep_steps = np.asarray(ep.timesteps) if hasattr(ep, "timesteps") else np.arange(t)
+        pos = np.arange(max(1, t - context + 1))[:, None] + ramp  # (W_ep, K) step within the episode
+        real = pos < t
+        pos = np.where(real, pos, 0)
+        index.append(np.where(real, offset + pos, 0))
+        actions.append(np.where(real, np.asarray(ep.actions, dtype=np.int64)[pos], 0))
+        rtg.append(np.where(real, ep_rtg[pos], 0.0).astype(np.float32))
+        steps.append(np.where(real, ep_steps[pos], 0).astype(np.int64))
+        mask.append(real)
+        offset += t
+    if not obs:
+        raise ValueError("no non-empty episodes to build windows from")
+
+    def cat(parts: list[np.ndarray]) -> Tensor:
+        return torch.from_numpy(np.concatenate(parts)).to(device)
+
+    return DTWindows(obs_to_tensors(obs, device), cat(index), cat(actions), cat(rtg), cat(steps), cat(mask))
+
+
+def train_dt(
+    model: DecisionTransformer,
+    windows: DTWindows,
+    action_mask: Tensor | None = None,
+    progress: ProgressFn | None = None,
+) -> list[float]:
+    """Fit ``model`` by cross-entropy on every real window step, with ``model.config``; returns the losses."""
+    cfg = model.config
+    device = next(model.parameters()).device
+    if action_mask is not None:
+        action_mask = action_mask.to(device)
+        if not bool(action_mask[windows.actions[windows.mask].to(device)].all()):
+            raise ValueError("some demonstrated actions lie outside action_mask")
+
+    def batches(gen: torch.Generator) -> tuple[Tensor, ...]:
+        idx = torch.randint(len(windows), (cfg.batch_size,), generator=gen).to(windows.mask.device)
+        obs, *rest = windows.batch(idx)
+        return {k: v.to(device) for k, v in obs.items()}, *(v.to(device) for v in rest)
+
+    def loss_fn(net: nn.Module, batch: tuple) -> Tensor:
+        obs, rtg, actions, steps, mask = batch
+        logits = net(obs, rtg, actions, steps, action_mask)  # (B, K, A)
+        return F.cross_entropy(logits[mask], actions[mask])
+
+    return train_loop(model, batches, loss_fn, cfg.steps, cfg.lr, cfg.weight_decay, cfg.seed, progress)
+
+
+class DTContext:
+    """Greedy inference for one episode with a rolling K-step context (a :class:`~.base.Policy`).
+
+    The return-to-go stays at ``target_return``: rewards are 0 until the episode succeeds and ends.
+
+    Args:
+        model: a trained :class:`DecisionTransformer`.
+        target_return: the RTG to condition on (default ``model.config.target_return``).
+        action_mask: optional bool (A,) subset always applied (ABIL operator heads).
+    """
+
+    def __init__(
+        self, model: DecisionTransformer, target_return: float | None = None, action_mask: Tensor | None = None
+    ) -> None:
+        self.model, self.action_mask = model.eval(), action_mask
+        self.device = next(model.parameters()).device
+        self.target_return = model.config.target_return if target_return is None else target_return
+        self.reset()
+
+    def reset(self) -> None:
+        """Start a new episode: clear the context and the step counter."""
+        self._obs: list[dict] = []
+        self._actions: list[int] = []
+        self._t = 0
+
+    @torch.no_grad()
+    def act(self, obs: dict, legal_action_mask: Tensor | np.ndarray | None = None) -> int:
+        """Append ``obs`` to the context and return the arg-max action (within the masks)."""
+        k = self.model.config.context
+        self._obs = [*self._obs, dict(obs)][-k:]
+        past = self._actions[-(len(self._obs) - 1) :] if len(self._obs) > 1 else []
+        steps = torch.arange(self._t - len(self._obs) + 1, self._t + 1, device=self.device)[None]  # (1, L)
+        actions = torch.tensor([[*past, 0]], device=self.device)  # (1, L); the last is a placeholder
+        rtg = torch.full(actions.shape, self.target_return, device=self.device)
+        states = {key: v[None] for key, v in obs_to_tensors(self._obs, self.device).items()}  # (1, L, ...)
+        mask = self.action_mask
+        if legal_action_mask is not None:
+            legal = torch.as_tensor(legal_action_mask, dtype=torch.bool, device=self.device)
+            mask = legal if mask is None else mask.to(self.device) & legal
+        logits = self.model(states, rtg, actions, steps, mask)[0, -1]
+        action = int(logits.argmax())
+        self._actions = [*self._actions, action][-k:]
+        self._t += 1
+        return action
+
+
+class DTLearner:
+    """The ``dt`` learner: :meth:`fit` trains a :class:`DecisionTransformer` on K-step windows."""
+
+    name = "dt"
+
+    def fit(self, episodes: Sequence[EpisodeLike], config: DTConfig, progress: ProgressFn | None = None) -> DTContext:
+        """Train on ``episodes`` and return the rolling-context policy."""
+        device = resolve_device(config.device)
+        windows = build_windows(episodes, config.context, device)
+        num_roles = windows.obs["roles"].shape[-1] if "roles" in windows.obs else 0
+        model = DecisionTransformer(config, num_roles=num_roles).to(device)
+        train_dt(model, windows, progress=progress)
+        return DTContext(model)
+
+
+def save_dt(path: str | Path, model: DecisionTransformer, meta: Mapping[str, object] | None = None) -> None:
+    """Write ``model`` (weights, config, action/role counts and ``meta``) atomically to ``path``."""
+    info = {"kind": "dt", "num_actions": model.num_actions, "num_roles": model.num_roles, **(meta or {})}
+    save_checkpoint(path, model.state_dict(), model.config, info)
+
+
+def load_dt(path: str | Path, device: str = "cpu") -> DecisionTransformer:
+    """Rebuild the :class:`DecisionTransformer` saved by :func:`save_dt`."""
+    ckpt = load_checkpoint(path)
+    model = DecisionTransformer(DTConfig(**ckpt.config), ckpt.meta["num_actions"], ckpt.meta["num_roles"])
+    model.load_state_dict(ckpt.state_dict)
+    return model.to(resolve_device(device)).eval()

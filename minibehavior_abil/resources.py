@@ -1,0 +1,34 @@
+"""The one place that knows where ``tasks/`` and ``knowledge/`` live."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+ENV_VAR = "ABIL_BENCH_ROOT"
+
+
+def data_root() -> Path:
+    """The folder holding ``tasks/`` and ``knowledge/``.
+
+    Order: the ``ABIL_BENCH_ROOT`` environment variable, the repository checkout this package sits in
+    (an editable install), then the copy packaged inside the wheel (``minibehavior_abil/_data``).
+    """
+    override = os.environ.get(ENV_VAR)
+    if override:
+        return Path(override)
+    package = Path(__file__).resolve().parent
+    checkout = package.parent
+    if (checkout / "tasks").is_dir() and (checkout / "pyproject.toml").is_file():
+        return checkout
+    return package / "_data"
+
+
+def tasks_dir() -> Path:
+    """``<root>/tasks``."""
+    return data_root() / "tasks"
+
+
+def knowledge_dir() -> Path:
+    """``<root>/knowledge``."""
+    return data_root() / "knowledge"

@@ -1,0 +1,140 @@
+"""The object catalog (``tasks/_objects.yaml``): what every category is, occupies and affords."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from minibehavior_abil.resources import tasks_dir
+from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.validation import validate_model
+from minibehavior_abil.spec.vocabulary import ABILITIES, COLORS, OBJECT_ACTIONS, ROLES
+from minibehavior_abil.spec.yamlio import load_yaml
+
+Ability = Literal["dusty", "stained", "soaked", "open", "toggled_on", "sliced", "cooked", "frozen"]
+ObjectAction = Literal["pickup", "drop", "drop_in", "toggle", "open", "close", "slice", "cook"]
+Role = Literal["cleaner", "scrubber", "water_source", "slicer", "heat_source", "cold_source", "cookware"]
+Color = Literal[
+    "red", "green", "blue", "purple", "yellow", "grey", "orange", "white", "brown", "pink", "tan", "l_blue",
+    "l_green", "black",
+]  # fmt: skip
+Level = Literal[0, 1, 2]
+
+assert set(Ability.__args__) == set(ABILITIES)  # type: ignore[attr-defined]
+assert set(ObjectAction.__args__) == set(OBJECT_ACTIONS)  # type: ignore[attr-defined]
+assert set(Role.__args__) == set(ROLES)  # type: ignore[attr-defined]
+assert set(Color.__args__) == set(COLORS)  # type: ignore[attr-defined]
+
+
+class _CategoryModel(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    furniture: bool = False
+    footprint: tuple[int, int] = (1, 1)
+    levels: tuple[Level, ...] = ()
+    contain_levels: tuple[Level, ...] = ()
+    walkable: bool = False
+    color: Color = "white"
+    abilities: tuple[Ability, ...] = ()
+    actions: tuple[ObjectAction, ...] = ()
+    roles: tuple[Role, ...] = ()
+    description: str = ""
+
+    @model_validator(mode="after")
+    def _consistent(self) -> _CategoryModel:
+        if self.furniture:
+            if not self.levels:
+                raise ValueError("furniture must occupy at least one level (levels: [0] ...)")
+            if not set(self.contain_levels) <= set(self.levels):
+                raise ValueError("contain_levels must be a subset of levels")
+            if min(self.footprint) < 1 or max(self.footprint) > 5:
+                raise ValueError("footprint sides must be between 1 and 5 cells")
+            if {"pickup", "drop", "drop_in"} & set(self.actions):
+                raise ValueError("furniture cannot be picked up or dropped")
+        else:
+            if self.footprint != (1, 1) or self.levels or self.contain_levels or self.walkable:
+                raise ValueError("items are 1x1 and have no levels, contain_levels or walkable")
+        return self
+
+
+class _CatalogModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    categories: dict[str, _CategoryModel] = Field(min_length=1)
+
+
+@dataclass(frozen=True)
+class ObjectCategory:
+    """One kind of object. Items are 1x1; furniture has a footprint and occupies ``levels``."""
+
+    name: str
+    index: int
+    furniture: bool
+    footprint: tuple[int, int]
+    levels: tuple[int, ...]
+    contain_levels: tuple[int, ...]
+    walkable: bool
+    color: str
+    abilities: tuple[str, ...]
+    actions: tuple[str, ...]
+    roles: tuple[str, ...]
+    description: str = ""
+
+    @property
+    def pickable(self) -> bool:
+        """Whether the agent can pick it up."""
+        return "pickup" in self.actions
+
+    @property
+    def top_level(self) -> int:
+        """Highest level the furniture occupies (items: -1)."""
+        return max(self.levels) if self.levels else -1
+
+    @property
+    def bottom_level(self) -> int:
+        """Lowest level the furniture occupies (items: 3)."""
+        return min(self.levels) if self.levels else 3
+
+
+@dataclass(frozen=True)
+class Catalog:
+    """Category name -> :class:`ObjectCategory`; indices are stable (file order, starting at 1)."""
+
+    path: str
+    categories: dict[str, ObjectCategory]
+
+    def __getitem__(self, name: str) -> ObjectCategory:
+        return self.categories[name]
+
+    def __contains__(self, name: object) -> bool:
+        return name in self.categories
+
+    def names(self) -> list[str]:
+        """Category names in index order."""
+        return list(self.categories)
+
+    def by_index(self, index: int) -> ObjectCategory:
+        """The category with observation index ``index``."""
+        return list(self.categories.values())[index - 1]
+
+
+def parse_catalog(path: str | Path, text: str | None = None) -> Catalog:
+    """Parse and validate a catalog file (or ``text`` standing for it)."""
+    data, lines = load_yaml(path, text)
+    model = validate_model(_CatalogModel, data, path, lines)
+    categories = {}
+    for index, (name, entry) in enumerate(model.categories.items(), start=1):
+        if not name.isidentifier() or name != name.lower():
+            raise SpecError(path, "category names are lower_snake_case", key=f"categories.{name}")
+        categories[name] = ObjectCategory(name=name, index=index, **entry.model_dump())
+    return Catalog(str(path), categories)
+
+
+@lru_cache(maxsize=8)
+def load_catalog(path: str | None = None) -> Catalog:
+    """Load ``tasks/_objects.yaml`` (cached)."""
+    return parse_catalog(Path(path) if path else tasks_dir() / "_objects.yaml")

@@ -1,0 +1,61 @@
+"""The canonical names shared by the catalog, tasks, knowledge bases, the engine and the learners.
+
+The engine implements exactly these names; ``tests/test_vocabulary.py`` checks both directions.
+"""
+
+from __future__ import annotations
+
+#: Ability states, in observation column order.
+ABILITIES: tuple[str, ...] = ("dusty", "stained", "soaked", "open", "toggled_on", "sliced", "cooked", "frozen")
+
+#: What a category allows the agent to do with it.
+OBJECT_ACTIONS: tuple[str, ...] = ("pickup", "drop", "drop_in", "toggle", "open", "close", "slice", "cook")
+
+#: Roles that drive the generic dynamics (see docs/architecture.md, section 2.1).
+ROLES: tuple[str, ...] = (
+    "cleaner",
+    "scrubber",
+    "water_source",
+    "slicer",
+    "heat_source",
+    "cold_source",
+    "cookware",
+)
+
+#: Predicate name -> arity. Ability states are unary predicates too.
+PREDICATE_ARITY: dict[str, int] = {
+    **{name: 1 for name in ABILITIES},
+    "inhand": 1,
+    "inreach": 1,
+    "onfloor": 1,
+    "handsfree": 0,
+    "ontop": 2,
+    "inside": 2,
+    "under": 2,
+    "nextto": 2,
+    "atsamelocation": 2,
+}
+
+#: Predicates an initial-state atom may use (``inroom`` is sampler-only: ``(inroom x room_index)``).
+INIT_PREDICATES: tuple[str, ...] = ("onfloor", "ontop", "inside", "under", "inroom", *ABILITIES)
+
+#: Level names, bottom to top.
+LEVELS: tuple[int, ...] = (0, 1, 2)
+
+#: Colours the renderer knows (minigrid's six plus extra household ones).
+COLORS: tuple[str, ...] = (
+    "red",
+    "green",
+    "blue",
+    "purple",
+    "yellow",
+    "grey",
+    "orange",
+    "white",
+    "brown",
+    "pink",
+    "tan",
+    "l_blue",
+    "l_green",
+    "black",
+)

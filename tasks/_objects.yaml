@@ -1,0 +1,342 @@
+# Object catalog: every category used by the fifteen Mini-BEHAVIOR tasks (the ABIL paper's copy) and by their
+# Gen distractors. Contract: docs/architecture.md section 2.1. Sources: minibehavior_original.md section 1.5
+# (StanfordVL mini_behavior/objects.py, utils/object_properties.json, utils/object_actions.json).
+#
+# Fields of a category:
+#   furniture       true for furniture (multi-cell, fixed in place), false for items (1x1, can be carried).
+#   footprint       [width (x extent), height (y extent)] in cells; furniture only. Items are always [1, 1], so
+#                   the field is omitted for them.
+#   levels          furniture only: the vertical levels (0 = floor, 1 = middle, 2 = top) the piece occupies in every
+#                   cell it covers. An item can rest in a cell at a level the furniture does not occupy; an item
+#                   `ontop` the furniture sits at the level just above max(levels); an item `under` it at a level
+#                   below min(levels) (only the table has one).
+#   contain_levels  furniture only: the levels that hold items *inside* it (drop_in target levels, filled bottom-up);
+#                   always a subset of `levels`. Empty: not a container.
+#   walkable        furniture only: the agent may stand on an empty cell of it (only the bed).
+#   color           render colour: a minigrid colour (red, green, blue, purple, yellow, grey) or one of the extra
+#                   colours the renderer defines (orange, white, brown, pink, tan, l_blue, l_green, black).
+#                   Colours are not part of the observation.
+#   abilities       the ability states (booleans, all false unless the task's init sets them) the category has,
+#                   a subset of: dusty, stained, soaked, open, toggled_on, sliced, cooked, frozen. Mapped from the
+#                   original property names: dustyable->dusty, stainable->stained, soakable->soaked,
+#                   openable->open, toggleable->toggled_on, sliceable->sliced, cookable->cooked, freezable->frozen.
+#   actions         the primitive actions that may target this category, a subset of: pickup, drop, drop_in (it can
+#                   be picked up / dropped / dropped into a container), toggle, open, close, slice, cook (it can be
+#                   switched, opened, closed, sliced, cooked). Empty: a static object (e.g. the Gen basket).
+#   roles           what the category does in the generic dynamics (omitted for items without a role):
+#                     cleaner       at the same location as a dusty object, makes it not dusty (broom, rag,
+#                                   scrub_brush, towel; the broom is used by no task and is not listed);
+#                     scrubber      while soaked, at the same location as a stained object, makes it not stained;
+#                     water_source  while toggled on, soaks every object at its location;
+#                     slicer        carried, enables `slice` on a sliceable object in front;
+#                     heat_source   toggled on, with `cookware` carried, enables `cook`;
+#                     cold_source   items inside it are frozen;
+#                     cookware      carried, enables `cook` next to a toggled-on heat_source.
+#   The original's non-boolean "properties" cleaningTool, slicer, heatSource, coldSource, waterSource are roles here,
+#   not abilities.
+
+categories:
+  # ------------------------------------------------------------------------------------------------ furniture
+  ashcan:
+    furniture: true
+    footprint: [1, 1]
+    levels: [0, 1, 2]
+    contain_levels: [0, 1, 2]
+    walkable: false
+    color: blue
+    abilities: [dusty, stained]
+    actions: []
+    roles: []
+  bed:
+    furniture: true
+    footprint: [3, 2]
+    levels: [0]
+    contain_levels: []
+    walkable: true
+    color: purple
+    abilities: [dusty, stained]
+    actions: []
+    roles: []
+  box:
+    furniture: true
+    footprint: [3, 3]          # 2x2 in the original class; BoxingBooks (its only user) resizes it to 3x3
+    levels: [0]
+    contain_levels: [0]
+    walkable: false
+    color: tan
+    abilities: [dusty]
+    actions: []
+    roles: []
+  bucket:
+    furniture: true
+    footprint: [1, 2]
+    levels: [0]
+    contain_levels: [0]
+    walkable: false
+    color: l_blue
+    abilities: [dusty, stained]
+    actions: []
+    roles: []
+  cabinet:
+    furniture: true
+    footprint: [2, 3]
+    levels: [0, 1, 2]
+    contain_levels: [0, 1, 2]
+    walkable: false
+    color: brown
+    abilities: [dusty, stained, open]
+    actions: [open, close]
+    roles: []
+  car:
+    furniture: true
+    footprint: [3, 2]
+    levels: [0, 1]
+    contain_levels: [0]
+    walkable: false
+    color: blue
+    abilities: [dusty, stained, open]
+    actions: [open, close]
+    roles: []
+  chair:
+    furniture: true
+    footprint: [1, 1]
+    levels: [0, 1]
+    contain_levels: []
+    walkable: false
+    color: brown
+    abilities: [dusty, stained]
+    actions: []
+    roles: []
+  countertop:
+    furniture: true
+    footprint: [3, 2]
+    levels: [0]
+    contain_levels: []
+    walkable: false
+    color: tan
+    abilities: [dusty, stained]
+    actions: []
+    roles: []
+  electric_refrigerator:
+    furniture: true
+    footprint: [2, 3]
+    levels: [0, 1, 2]
+    contain_levels: [0, 1, 2]
+    walkable: false
+    color: l_blue
+    abilities: [dusty, stained, open]
+    actions: [open, close]
+    roles: [cold_source]
+  shelf:
+    furniture: true
+    footprint: [2, 3]
+    levels: [0, 1]
+    contain_levels: [0, 1]
+    walkable: false
+    color: brown
+    abilities: [dusty, stained]
+    actions: []
+    roles: []
+  sink:
+    furniture: true
+    footprint: [2, 2]
+    levels: [0]
+    contain_levels: [0]
+    walkable: false
+    color: blue
+    abilities: [dusty, stained, toggled_on]
+    actions: [toggle]
+    roles: [water_source]
+  sofa:
+    furniture: true
+    footprint: [3, 2]
+    levels: [0]
+    contain_levels: []
+    walkable: false
+    color: red
+    abilities: [dusty, stained]
+    actions: []
+    roles: []
+  stove:
+    furniture: true
+    footprint: [3, 2]
+    levels: [0, 1]
+    contain_levels: [0]
+    walkable: false
+    color: grey
+    abilities: [dusty, stained, open, toggled_on]
+    actions: [toggle, open, close]
+    roles: [heat_source]
+  table:
+    furniture: true
+    footprint: [3, 2]
+    levels: [1]                # level 0 under the table is free (an item can lie under it)
+    contain_levels: []
+    walkable: false
+    color: tan
+    abilities: [dusty, stained]
+    actions: []
+    roles: []
+
+  # ------------------------------------------------------------------------------------------------ items
+  # Colours are a rendering choice (the original draws every item as a white icon); none is black, the floor colour.
+  apple:
+    furniture: false
+    abilities: [cooked, frozen, sliced]
+    actions: [pickup, drop, drop_in, slice, cook]
+    color: red
+  basket:
+    furniture: false
+    abilities: [dusty, stained]
+    actions: []                # absent from object_actions.json: it cannot be picked up (a static obstacle)
+    color: orange
+  book:
+    furniture: false
+    abilities: [dusty]
+    actions: [pickup, drop, drop_in]
+    color: white
+  carton:
+    furniture: false
+    abilities: [dusty]
+    actions: [pickup, drop, drop_in]
+    color: brown
+  document:
+    furniture: false
+    abilities: [dusty]
+    actions: [pickup, drop, drop_in]
+    color: white
+  folder:
+    furniture: false
+    abilities: [dusty]
+    actions: [pickup, drop, drop_in]
+    color: yellow
+  gym_shoe:
+    furniture: false
+    abilities: [dusty, stained]
+    actions: [pickup, drop, drop_in]
+    color: l_blue
+  hammer:
+    furniture: false
+    abilities: [dusty, stained]
+    actions: [pickup, drop, drop_in]
+    color: red
+  hamburger:
+    furniture: false
+    abilities: [cooked, frozen]
+    actions: [pickup, drop, drop_in, cook]
+    color: brown
+  hardback:
+    furniture: false
+    abilities: [dusty]
+    actions: [pickup, drop, drop_in]
+    color: red
+  kettle:
+    furniture: false
+    abilities: [dusty, stained]
+    actions: [pickup, drop, drop_in]
+    color: grey
+  knife:
+    furniture: false
+    abilities: [dusty, stained]
+    actions: [pickup, drop, drop_in]
+    color: grey
+    roles: [slicer]
+  lemon:
+    furniture: false
+    abilities: [cooked, frozen, sliced]
+    actions: [pickup, drop, drop_in, slice, cook]
+    color: yellow
+  marker:
+    furniture: false
+    abilities: [dusty, stained]
+    actions: [pickup, drop, drop_in]
+    color: purple
+  necklace:
+    furniture: false
+    abilities: [dusty, stained]
+    actions: [pickup, drop, drop_in]
+    color: yellow
+  notebook:
+    furniture: false
+    abilities: [dusty]
+    actions: [pickup, drop, drop_in]
+    color: l_green
+  package:
+    furniture: false
+    abilities: [dusty, open]
+    actions: [pickup, drop, drop_in, open, close]
+    color: brown
+  pan:
+    furniture: false
+    abilities: [dusty, stained]
+    actions: [pickup, drop, drop_in]
+    color: purple
+    roles: [cookware]
+  plate:
+    furniture: false
+    abilities: [dusty, stained]
+    actions: [pickup, drop, drop_in]
+    color: white
+  plywood:
+    furniture: false
+    abilities: [dusty, stained]
+    actions: [pickup, drop, drop_in]
+    color: tan
+  pot_plant:
+    furniture: false
+    abilities: [soaked]
+    actions: [pickup, drop, drop_in]
+    color: green
+  printer:
+    furniture: false
+    abilities: [dusty, toggled_on]
+    actions: [pickup, drop, drop_in, toggle]
+    color: grey
+  rag:
+    furniture: false
+    abilities: [stained, soaked]
+    actions: [pickup, drop, drop_in]
+    color: pink
+    roles: [cleaner, scrubber]
+  saw:
+    furniture: false
+    abilities: [dusty, stained]
+    actions: [pickup, drop, drop_in]
+    color: grey
+  scrub_brush:
+    furniture: false
+    abilities: [dusty, stained, soaked]
+    actions: [pickup, drop, drop_in]
+    color: orange
+    roles: [cleaner, scrubber]
+  shoe:
+    furniture: false
+    abilities: [dusty, stained]
+    actions: [pickup, drop, drop_in]
+    color: brown
+  soap:
+    furniture: false
+    abilities: []
+    actions: [pickup, drop, drop_in]
+    color: l_green
+  sock:
+    furniture: false
+    abilities: [dusty, stained]
+    actions: [pickup, drop, drop_in]
+    color: pink
+  tea_bag:
+    furniture: false
+    abilities: [dusty, stained, soaked]
+    actions: [pickup, drop, drop_in]
+    color: l_green
+  teapot:
+    furniture: false
+    abilities: [dusty, stained]
+    actions: [pickup, drop, drop_in]
+    color: orange
+  towel:
+    furniture: false
+    abilities: [stained, soaked]
+    actions: [pickup, drop, drop_in]
+    color: white
+    roles: [cleaner, scrubber]

@@ -1,0 +1,28 @@
+key: boxing_books_up_for_storage
+version: 0
+description: >-
+  Put all five books into the 3x3 box: three lie on the floor and two on top of the shelf. Each box cell holds one
+  book, so the agent makes five pick-and-drop_in trips and must pick the shelf books from the shelf top (level 2).
+bddl: boxing_books_up_for_storage/problem0
+room: {size: 10, rows: 1, cols: 1}
+max_steps: 110
+objects: {book: 5, shelf: 1, box: 1}
+init:
+  - (onfloor book_0)
+  - (onfloor book_1)
+  - (onfloor book_2)
+  - (ontop book_3 shelf_0)
+  - (ontop book_4 shelf_0)
+goal: (forall (?b - book) (inside ?b box_0))
+changes: >-
+  max_steps is 110, the ABIL-BC/DT-with-abduction scripts' horizon (trainval-put-abil-bc.py); the paper's BC and DT
+  scripts used 100 for this task. The box is 3x3 as in the paper's copy (the original class declares 2x2 and
+  the task resizes it after construction).
+variants:
+  gen:
+    description: >-
+      adds a hardback on a third shelf cell (top): a book-like object never seen in training that does not have to
+      be boxed.
+    objects: {hardback: 1}
+    init_add:
+      - (ontop hardback_0 shelf_0)

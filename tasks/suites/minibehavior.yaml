@@ -1,0 +1,30 @@
+suite: minibehavior
+version: 0
+description: >-
+  The fifteen Mini-BEHAVIOR household tasks with the ABIL paper's parameters (KDD 2025, arXiv 2411.18201).
+  basic: train and evaluate on the Basic layouts; gen: train on Basic, evaluate with one distractor object never
+  seen in training; compositional: train with one object, evaluate with more (Open 1 -> 2, 3 packages;
+  Throw 1 -> 2, 3 hamburgers).
+tasks:
+  - boxing_books_up_for_storage
+  - cleaning_a_car
+  - cleaning_shoes
+  - collect_misplaced_items
+  - installing_a_printer
+  - laying_wood_floors
+  - making_tea
+  - moving_boxes_to_storage
+  - opening_packages
+  - organizing_file_cabinet
+  - putting_away_dishes_after_cleaning
+  - sorting_books
+  - throwing_away_leftovers
+  - washing_pots_and_pans
+  - watering_houseplants
+splits:
+  basic: {train: base, eval: [base]}
+  gen: {train: base, eval: [gen]}
+  compositional:
+    tasks: [opening_packages, throwing_away_leftovers]
+    train: {opening_packages: n1, throwing_away_leftovers: n1}
+    eval: {opening_packages: [base, n3], throwing_away_leftovers: [n2, base]}

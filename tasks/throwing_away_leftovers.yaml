@@ -1,0 +1,31 @@
+key: throwing_away_leftovers
+version: 0
+description: >-
+  Throw every hamburger into the ashcan. Four plates stand on the countertop and the hamburgers sit on top of
+  them; the 1x1 ashcan holds three. The count variants (1, 2, 3 hamburgers) form the compositional split.
+bddl: throwing_away_leftovers/problem0
+room: {size: 10, rows: 1, cols: 1}
+max_steps: 80
+objects: {countertop: 1, plate: 4, hamburger: 3, ashcan: 1}
+init:
+  - (forall (?p - plate) (ontop ?p countertop_0))
+  - (forall (?h - hamburger) (ontop ?h plate))
+goal: (forall (?h - hamburger) (inside ?h ashcan_0))
+changes: >-
+  Reward is 1 on success only; the original paid the fraction of hamburgers in the ashcan on every step (that
+  fraction is our goal_fraction). The paper's Throw 1 mission used atsamelocation instead of inside; every count
+  variant here uses the env goal (inside).
+variants:
+  n1:
+    description: one hamburger (the paper's Throw 1, the compositional training task).
+    objects: {hamburger: 1}
+    max_steps: 30
+  n2:
+    description: two hamburgers (the paper's Throw 2, a compositional evaluation task).
+    objects: {hamburger: 2}
+    max_steps: 60
+  gen:
+    description: adds a basket on the floor, an unpickable obstacle never seen in training.
+    objects: {basket: 1}
+    init_add:
+      - (onfloor basket_0)

@@ -1,0 +1,21 @@
+key: watering_houseplants
+version: 0
+description: >-
+  Two rooms joined by one open door; two potted plants stand in the first room, one plant and the sink in the
+  second. Water every plant: bring it to the switched-on sink (e.g. drop it into the sink), which soaks it.
+bddl: watering_houseplants/problem0
+room: {size: 10, rows: 1, cols: 2}
+max_steps: 100
+objects: {pot_plant: 3, sink: 1}
+init:
+  - (inroom pot_plant_0 0)
+  - (inroom pot_plant_1 0)
+  - (inroom pot_plant_2 1)
+  - (inroom sink_0 1)
+goal: (forall (?p - pot_plant) (soaked ?p))
+variants:
+  gen:
+    description: adds a teapot in the first room, a kitchen object never seen in training that needs no water.
+    objects: {teapot: 1}
+    init_add:
+      - (inroom teapot_0 0)
