@@ -15,9 +15,9 @@ init:
   - (ontop book_4 shelf_0)
 goal: (forall (?b - book) (inside ?b box_0))
 changes: >-
-  max_steps is 110, the ABIL-BC/DT-with-abduction scripts' horizon (trainval-put-abil-bc.py); the paper's BC and DT
-  scripts used 100 for this task. The box is 3x3 as in the paper's copy (the original class declares 2x2 and
-  the task resizes it after construction).
+  max_steps is 110, the horizon of the ABIL scripts (trainval-put-abil-bc.py); the paper's BC and DT scripts used
+  100 for this task. The box is 3x3 as in the paper's copy (the original class declares 2x2 and the task resizes
+  it after construction); its centre cell can never be faced, so at most 8 of its 9 cells are usable.
 variants:
   gen:
     description: >-

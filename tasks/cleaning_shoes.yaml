@@ -22,7 +22,7 @@ changes: >-
   onfloor now means really on the floor (level 0 of a cell without furniture there); in the original it meant
   only "not carried", so the ABIL expert's solution (towel dropped into the sink) satisfied it. Here a towel in
   the sink or on the bed fails the goal: the towel starts on the floor and must end there (it may be used as a
-  tool and dropped back on the floor). The scripted ABIL expert also exceeded the 100-step horizon on some layouts.
+  tool and dropped back on the floor).
 variants:
   gen:
     description: adds a sock on the floor, a shoe-like object never seen in training that needs no cleaning.

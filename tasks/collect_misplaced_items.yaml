@@ -17,9 +17,9 @@ init:
 goal: (forall (?o - gym_shoe necklace notebook sock) (ontop ?o table_0))
 changes: >-
   The paper's copy writes the gym shoe into a cabinet cell at dim 2 without flagging it inside, so it is visible
-  and reachable while the cabinet is closed. In our engine an item in a container's cell is inside it: the gym shoe
-  lies inside the closed cabinet (bottom-up, so usually at level 0) and the agent must open the cabinet to reach it
-  (one more sub-task than in the paper). The same holds for the Gen rag.
+  and reachable while the cabinet is closed. In our engine an item in a container's cell is inside it: the gym
+  shoe lies inside the closed cabinet (at the lowest free level of a cabinet cell) and the agent must open the
+  cabinet to reach it (one more sub-task than in the paper). The same holds for the Gen rag.
 variants:
   gen:
     description: >-

@@ -12,9 +12,6 @@ init:
   - (inroom carton_1 1)
   - (inroom shelf_0 1)
 goal: (or (ontop carton_0 carton_1) (ontop carton_1 carton_0))
-changes: >-
-  The original goal ("one carton on the floor and the other on top") raises a TypeError on the first step; the
-  paper's copy rewrote it as the disjunction used here.
 variants:
   gen:
     description: adds a basket (an unpickable obstacle never seen in training) in the first room.

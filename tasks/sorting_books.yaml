@@ -13,8 +13,6 @@ init:
   - (ontop book_1 table_0)
   - (ontop hardback_1 table_0)
 goal: (forall (?b - book hardback) (ontop ?b shelf_0))
-changes: >-
-  max_steps 80 is the paper's horizon, although the ABIL scripted expert needed more on some layouts.
 variants:
   gen:
     description: adds a marker on the floor, a small object never seen in training that stays off the shelf.

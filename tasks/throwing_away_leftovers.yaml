@@ -12,9 +12,8 @@ init:
   - (forall (?h - hamburger) (ontop ?h plate))
 goal: (forall (?h - hamburger) (inside ?h ashcan_0))
 changes: >-
-  Reward is 1 on success only; the original paid the fraction of hamburgers in the ashcan on every step (that
-  fraction is our goal_fraction). The paper's Throw 1 mission used atsamelocation instead of inside; every count
-  variant here uses the env goal (inside).
+  None in the environment. ABIL's symbolic mission for Throw 1 used atsamelocation instead of inside, but success
+  (in the paper's evaluation and here) is the env goal, inside, for every count.
 variants:
   n1:
     description: one hamburger (the paper's Throw 1, the compositional training task).

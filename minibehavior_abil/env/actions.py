@@ -50,12 +50,21 @@ def _first_front(world: World, allowed: Callable[[Obj], bool]) -> Obj | None:
 
 
 def drop_levels(world: World, x: int, y: int) -> list[int]:
-    """Levels where ``drop_k`` may put an item: both slots empty and something directly below."""
+    """Levels where ``drop_k`` may put an item: both slots empty and something directly below.
+
+    Nothing can be dropped on a wall or in a doorway (the original's doors filled every level).
+    """
+    if world.wall[x][y] or world.door[x][y]:
+        return []
     levels = []
     for level in range(NUM_LEVELS):
         if world.items[x][y][level] is not None or world.has_furniture_slot(x, y, level):
             continue
-        below = level == 0 or world.items[x][y][level - 1] is not None or world.has_furniture_slot(x, y, level - 1)
+        below = (
+            level == 0
+            or world.items[x][y][level - 1] is not None
+            or world.has_furniture_slot(x, y, level - 1)
+        )
         if below:
             levels.append(level)
     return levels
@@ -178,7 +187,9 @@ def apply(world: World, action: int, rng: np.random.Generator) -> bool:
             return _pickup(world, action - Action.pickup_0)
         case Action.drop_0 | Action.drop_1 | Action.drop_2:
             return _drop(world, action - Action.drop_0)
-    raise ValueError(f"unknown action {action!r}; valid: 0..{len(Action) - 1} ({', '.join(a.name for a in Action)})")
+    raise ValueError(
+        f"unknown action {action!r}; valid: 0..{len(Action) - 1} ({', '.join(a.name for a in Action)})"
+    )
 
 
 def front_vector(direction: int) -> tuple[int, int]:

@@ -89,4 +89,3 @@ def update(world: World, index: DynamicsIndex) -> None:
             obj.states["stained"] = False
     for obj in index.freezable:
         obj.states["frozen"] = any(inside(world, obj, cold) for cold in index.cold_sources)
-

@@ -45,12 +45,14 @@ class HouseholdEnv(gym.Env):
     ) -> None:
         self.task = task if isinstance(task, TaskSpec) else load_task(task, variant)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}, got {render_mode!r}")
+            raise ValueError(
+                f"render_mode must be one of {self.metadata['render_modes']}, got {render_mode!r}"
+            )
         self.render_mode = render_mode
         self.tile_size = tile_size
         self.max_steps = max_steps or self.task.max_steps
         self.catalog = load_catalog()
-        self._plan = plan_init(self.task)
+        self._plan = plan_init(self.task, self.catalog)
         self.goal = self.task.grounded_goal()
         self._goal_check = logic.compile_formula(self.goal)
         self._goal_parts = [logic.compile_formula(c) for c in logic.conjuncts(self.goal)]
@@ -69,6 +71,7 @@ class HouseholdEnv(gym.Env):
         super().reset(seed=seed)
         self.world = sample_world(self.task, self.catalog, self.np_random, self._plan)
         self._dynamics = dynamics.build_index(self.world)
+        self._static_facts = predicates.furniture_facts(self.world)
         dynamics.update(self.world, self._dynamics)
         self.step_count = 0
         if self.render_mode == "human":
@@ -80,7 +83,9 @@ class HouseholdEnv(gym.Env):
         if self.world is None:
             raise RuntimeError("call reset() before step()")
         if not self.action_space.contains(action):
-            raise ValueError(f"invalid action {action!r}: expected an integer in 0..{self.action_space.n - 1}")
+            raise ValueError(
+                f"invalid action {action!r}: expected an integer in 0..{self.action_space.n - 1}"
+            )
         done = actions.apply(self.world, int(action), self.np_random)
         dynamics.update(self.world, self._dynamics)
         self.step_count += 1
@@ -102,7 +107,7 @@ class HouseholdEnv(gym.Env):
             "success": satisfied == len(parts),
             "goal_fraction": satisfied / len(parts) if parts else 1.0,
             "action_done": action_done,
-            "facts": predicates.all_facts(self.world),
+            "facts": predicates.all_facts(self.world, self._static_facts),
         }
 
     def goal_satisfied(self) -> bool:

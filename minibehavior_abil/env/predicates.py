@@ -111,7 +111,7 @@ UNARY: dict[str, Callable[[World, Obj], bool]] = {"onfloor": onfloor, "inhand": 
 NULLARY: dict[str, Callable[[World], bool]] = {"handsfree": handsfree}
 
 IMPLEMENTED = set(BINARY) | set(UNARY) | set(NULLARY) | set(ABILITIES)
-assert IMPLEMENTED == set(PREDICATE_ARITY), "every declared predicate must be implemented and vice versa"
+assert set(PREDICATE_ARITY) == IMPLEMENTED, "every declared predicate must be implemented and vice versa"
 
 
 def holds(world: World, fact: Fact) -> bool:
@@ -126,34 +126,71 @@ def holds(world: World, fact: Fact) -> bool:
     return world.by_name[fact[1]].states.get(pred, False)
 
 
-def all_facts(world: World) -> frozenset[Fact]:
-    """Every true ground atom of the world (privileged information)."""
+def furniture_facts(world: World) -> frozenset[Fact]:
+    """Facts between pieces of furniture (``nextto``); furniture never moves, so these hold all episode."""
     facts: set[Fact] = set()
-    if world.carrying is None:
+    pieces = [o for o in world.objects if o.furniture and o.pos is not None]
+    for i, a in enumerate(pieces):
+        for b in pieces[i + 1 :]:
+            if nextto(world, a, b):
+                facts.update((("nextto", a.name, b.name), ("nextto", b.name, a.name)))
+    return frozenset(facts)
+
+
+def all_facts(world: World, static: frozenset[Fact] | None = None) -> frozenset[Fact]:
+    """Every true ground atom of the world (privileged information).
+
+    Equivalent to asking :func:`holds` for every grounded atom (a test checks this), but linear in the
+    number of items: relations are only possible between objects that share or touch a cell. ``static`` is
+    :func:`furniture_facts` of the same episode, computed once by the caller.
+    """
+    facts: set[Fact] = set(furniture_facts(world) if static is None else static)
+    carrying = world.carrying
+    if carrying is None:
         facts.add(("handsfree",))
-    by_cell: dict[tuple[int, int], list[Obj]] = {}
+    else:
+        facts.update((("inhand", carrying.name), ("inreach", carrying.name)))
+    front = world.front_pos()
+    if world.in_bounds(*front) and world.furn[front[0]][front[1]] is not None:
+        facts.add(("inreach", world.furn[front[0]][front[1]].name))
+    furn, items = world.furn, world.items
     for obj in world.objects:
         for state, value in obj.states.items():
             if value:
                 facts.add((state, obj.name))
-        for name, fn in UNARY.items():
-            if fn(world, obj):
-                facts.add((name, obj.name))
-        for cell in obj.cells:
-            by_cell.setdefault(cell, []).append(obj)
-    for group in by_cell.values():
-        for a in group:
-            for b in group:
-                if a is b:
-                    continue
-                facts.add(("atsamelocation", a.name, b.name))
-                for name in ("ontop", "inside", "under"):
-                    if BINARY[name](world, a, b):
-                        facts.add((name, a.name, b.name))
-    placed = [o for o in world.objects if o.pos is not None]
-    for i, a in enumerate(placed):
-        for b in placed[i + 1 :]:
-            if nextto(world, a, b):
-                facts.add(("nextto", a.name, b.name))
-                facts.add(("nextto", b.name, a.name))
+        if obj.pos is None or obj.furniture:
+            continue
+        x, y = obj.pos
+        name, level, cell = obj.name, obj.level, items[x][y]
+        piece = furn[x][y]
+        if piece is not None:
+            _item_and_furniture(name, level, piece, facts)
+        if level == 0 and (piece is None or 0 not in piece.category.levels):
+            facts.add(("onfloor", name))
+        if obj.pos == front and not world.closed_container(obj):
+            facts.add(("inreach", name))
+        for other in cell:
+            if other is not None and other is not obj:
+                facts.add(("atsamelocation", name, other.name))
+                if level > other.level:
+                    facts.add(("ontop", name, other.name))
+        for dx, dy in ((1, 0), (0, 1), (-1, 0), (0, -1)):
+            nx, ny = x + dx, y + dy
+            neighbour = furn[nx][ny]
+            if neighbour is not None and neighbour is not piece:
+                facts.update((("nextto", name, neighbour.name), ("nextto", neighbour.name, name)))
+            for other in items[nx][ny]:
+                if other is not None:
+                    facts.add(("nextto", name, other.name))
     return frozenset(facts)
+
+
+def _item_and_furniture(name: str, level: int, piece: Obj, facts: set[Fact]) -> None:
+    category = piece.category
+    facts.update((("atsamelocation", name, piece.name), ("atsamelocation", piece.name, name)))
+    if level in category.contain_levels:
+        facts.add(("inside", name, piece.name))
+    elif level > category.top_level:
+        facts.add(("ontop", name, piece.name))
+    elif level < category.bottom_level:
+        facts.add(("under", name, piece.name))

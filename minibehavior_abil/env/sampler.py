@@ -32,9 +32,10 @@ class InitPlan:
     placement: dict[str, tuple[str, str | None]]  # object -> (predicate, target instance/category or None)
     rooms: dict[str, int]
     states: tuple[tuple[str, str, bool], ...]  # (state, object, value)
+    demands: tuple[tuple[str, str, int], ...] = ()  # (relation, furniture, items the goal puts there)
 
 
-def plan_init(spec: TaskSpec) -> InitPlan:
+def plan_init(spec: TaskSpec, catalog: Catalog) -> InitPlan:
     """Ground the init atoms (forall over instances) and group them per object."""
     placement: dict[str, tuple[str, str | None]] = {}
     rooms: dict[str, int] = {}
@@ -51,7 +52,17 @@ def plan_init(spec: TaskSpec) -> InitPlan:
                 placement[fact[1]] = (fact[0], fact[2] if len(fact) > 2 else None)
             else:
                 states.append((fact[0], fact[1], value))
-    return InitPlan(placement, rooms, tuple(states))
+    return InitPlan(placement, rooms, tuple(states), goal_demands(spec, catalog))
+
+
+def goal_demands(spec: TaskSpec, catalog: Catalog) -> tuple[tuple[str, str, int], ...]:
+    """How many items the goal's top-level conjuncts put on top of / inside each piece of furniture."""
+    counts: dict[tuple[str, str], set[str]] = {}
+    furniture = {name for name, cat in spec.instances() if catalog[cat].furniture}
+    for part in logic.conjuncts(spec.grounded_goal()):
+        if isinstance(part, logic.Atom) and part.pred in ("ontop", "inside") and part.args[1] in furniture:
+            counts.setdefault((part.pred, part.args[1]), set()).add(part.args[0])
+    return tuple((rel, name, len(items)) for (rel, name), items in sorted(counts.items()))
 
 
 def room_rects(spec: TaskSpec) -> list[tuple[int, int, int, int]]:
@@ -87,7 +98,9 @@ def _build_walls(world: World, spec: TaskSpec, rng: np.random.Generator) -> set[
 class _Placer:
     """Places the objects of one draw; raises :class:`SamplingError` when a placement cannot be made."""
 
-    def __init__(self, world: World, spec: TaskSpec, plan: InitPlan, rng: np.random.Generator, keep_free: set) -> None:
+    def __init__(
+        self, world: World, spec: TaskSpec, plan: InitPlan, rng: np.random.Generator, keep_free: set
+    ) -> None:
         self.world, self.spec, self.plan, self.rng, self.keep_free = world, spec, plan, rng, keep_free
         self.rects = room_rects(spec)
 
@@ -222,13 +235,26 @@ def reachable_cells(world: World) -> set[tuple[int, int]]:
     return seen
 
 
-def all_faceable(world: World) -> bool:
-    """Every object has a cell that the agent can face from a reachable cell."""
+def _faceable(cell: tuple[int, int], reach: set[tuple[int, int]]) -> bool:
+    return any((cell[0] + dx, cell[1] + dy) in reach for dx, dy in DIR_TO_VEC)
+
+
+def solvable(world: World, demands: tuple[tuple[str, str, int], ...] = ()) -> bool:
+    """Every object can be faced from a reachable cell, and the furniture the goal fills has room enough.
+
+    Room is counted over the furniture's faceable cells only: a cell holds ``len(contain_levels)`` items
+    inside it, and ``2 - top_level`` items stacked on top of it.
+    """
     reach = reachable_cells(world)
     for obj in world.objects:
-        if obj.pos is None:
-            continue
-        if not any((x + dx, y + dy) in reach for x, y in obj.cells for dx, dy in DIR_TO_VEC):
+        if obj.pos is not None and not any(_faceable(cell, reach) for cell in obj.cells):
+            return False
+    for relation, name, needed in demands:
+        piece = world.by_name[name]
+        per_cell = (
+            len(piece.category.contain_levels) if relation == "inside" else 2 - piece.category.top_level
+        )
+        if per_cell * sum(1 for cell in piece.cells if _faceable(cell, reach)) < needed:
             return False
     return True
 
@@ -253,9 +279,11 @@ def _draw(spec: TaskSpec, catalog: Catalog, plan: InitPlan, rng: np.random.Gener
     return world
 
 
-def sample_world(spec: TaskSpec, catalog: Catalog, rng: np.random.Generator, plan: InitPlan | None = None) -> World:
+def sample_world(
+    spec: TaskSpec, catalog: Catalog, rng: np.random.Generator, plan: InitPlan | None = None
+) -> World:
     """Draw layouts from ``rng`` until one is valid; the result depends only on the generator's state."""
-    plan = plan or plan_init(spec)
+    plan = plan or plan_init(spec, catalog)
     last = ""
     for _ in range(MAX_ATTEMPTS):
         try:
@@ -263,7 +291,9 @@ def sample_world(spec: TaskSpec, catalog: Catalog, rng: np.random.Generator, pla
         except SamplingError as exc:
             last = str(exc)
             continue
-        if all_faceable(world):
+        if solvable(world, plan.demands):
             return world
         last = "some object cannot be reached"
-    raise SamplingError(f"{spec.path}: no valid layout for {spec.key}/{spec.variant} in {MAX_ATTEMPTS} draws ({last})")
+    raise SamplingError(
+        f"{spec.path}: no valid layout for {spec.key}/{spec.variant} in {MAX_ATTEMPTS} draws ({last})"
+    )

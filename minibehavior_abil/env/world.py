@@ -49,7 +49,9 @@ class World:
         self.wall = [[False] * height for _ in range(width)]
         self.door = [[False] * height for _ in range(width)]
         self.furn: list[list[Obj | None]] = [[None] * height for _ in range(width)]
-        self.items: list[list[list[Obj | None]]] = [[[None] * NUM_LEVELS for _ in range(height)] for _ in range(width)]
+        self.items: list[list[list[Obj | None]]] = [
+            [[None] * NUM_LEVELS for _ in range(height)] for _ in range(width)
+        ]
         self.objects = objects
         self.by_name = {obj.name: obj for obj in objects}
         self.agent_pos = (1, 1)
@@ -172,7 +174,9 @@ class World:
                 continue
             target = level
             while target > 0 and cell[target - 1] is None and not self.supported(x, y, target):
-                if self.has_furniture_slot(x, y, target - 1) and not self.is_container_level(x, y, target - 1):
+                if self.has_furniture_slot(x, y, target - 1) and not self.is_container_level(
+                    x, y, target - 1
+                ):
                     break
                 target -= 1
             if target != level:

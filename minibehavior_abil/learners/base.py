@@ -147,7 +147,9 @@ class Checkpoint:
     meta: dict[str, Any]
 
 
-def save_checkpoint(path: str | Path, state_dict: Mapping[str, Any], config: Any, meta: Mapping[str, Any]) -> None:
+def save_checkpoint(
+    path: str | Path, state_dict: Mapping[str, Any], config: Any, meta: Mapping[str, Any]
+) -> None:
     """Write a checkpoint atomically (temporary file in the same directory, then ``os.replace``).
 
     Args:

@@ -17,7 +17,15 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor, nn
 
-from .base import EpisodeLike, ProgressFn, init_parameters, load_checkpoint, resolve_device, save_checkpoint, train_loop
+from .base import (
+    EpisodeLike,
+    ProgressFn,
+    init_parameters,
+    load_checkpoint,
+    resolve_device,
+    save_checkpoint,
+    train_loop,
+)
 from .modules import NUM_ACTIONS, ObjectSetEncoder, index_obs, mask_logits, mlp, obs_to_tensors
 
 
@@ -60,7 +68,11 @@ class BCNet(nn.Module):
         super().__init__()
         self.config, self.num_actions, self.num_roles = config, num_actions, num_roles
         self.encoder = ObjectSetEncoder(
-            config.num_categories, config.d_model, num_roles=num_roles, layers=config.layers, n_head=config.n_head
+            config.num_categories,
+            config.d_model,
+            num_roles=num_roles,
+            layers=config.layers,
+            n_head=config.n_head,
         )
         self.head = mlp([config.d_model, config.d_model, num_actions])
         init_parameters(self, config.seed)
@@ -149,7 +161,9 @@ class BCLearner:
 
     name = "bc"
 
-    def fit(self, episodes: Sequence[EpisodeLike], config: BCConfig, progress: ProgressFn | None = None) -> BCPolicy:
+    def fit(
+        self, episodes: Sequence[EpisodeLike], config: BCConfig, progress: ProgressFn | None = None
+    ) -> BCPolicy:
         """Train on ``episodes`` and return the greedy policy."""
         device = resolve_device(config.device)
         obs, actions = transitions(episodes, device)

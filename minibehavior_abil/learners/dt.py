@@ -20,7 +20,15 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor, nn
 
-from .base import EpisodeLike, ProgressFn, init_parameters, load_checkpoint, resolve_device, save_checkpoint, train_loop
+from .base import (
+    EpisodeLike,
+    ProgressFn,
+    init_parameters,
+    load_checkpoint,
+    resolve_device,
+    save_checkpoint,
+    train_loop,
+)
 from .modules import NUM_ACTIONS, ObjectSetEncoder, index_obs, mask_logits, obs_to_tensors
 
 
@@ -75,7 +83,9 @@ class CausalSelfAttention(nn.Module):
     def forward(self, x: Tensor) -> Tensor:
         b, t, c = x.shape  # batch, tokens (3K), d_model
         q, k, v = self.c_attn(x).split(c, dim=2)
-        q, k, v = (z.view(b, t, self.n_head, c // self.n_head).transpose(1, 2) for z in (q, k, v))  # (B, nh, T, hs)
+        q, k, v = (
+            z.view(b, t, self.n_head, c // self.n_head).transpose(1, 2) for z in (q, k, v)
+        )  # (B, nh, T, hs)
         p = self.dropout if self.training else 0.0
         y = F.scaled_dot_product_attention(q, k, v, dropout_p=p, is_causal=True)  # (B, nh, T, hs)
         y = y.transpose(1, 2).contiguous().view(b, t, c)  # (B, T, C)
@@ -265,7 +275,10 @@ class DTContext:
     """
 
     def __init__(
-        self, model: DecisionTransformer, target_return: float | None = None, action_mask: Tensor | None = None
+        self,
+        model: DecisionTransformer,
+        target_return: float | None = None,
+        action_mask: Tensor | None = None,
     ) -> None:
         self.model, self.action_mask = model.eval(), action_mask
         self.device = next(model.parameters()).device
@@ -304,7 +317,9 @@ class DTLearner:
 
     name = "dt"
 
-    def fit(self, episodes: Sequence[EpisodeLike], config: DTConfig, progress: ProgressFn | None = None) -> DTContext:
+    def fit(
+        self, episodes: Sequence[EpisodeLike], config: DTConfig, progress: ProgressFn | None = None
+    ) -> DTContext:
         """Train on ``episodes`` and return the rolling-context policy."""
         device = resolve_device(config.device)
         windows = build_windows(episodes, config.context, device)

@@ -24,11 +24,13 @@ CAT, X, Y, LEVEL, WIDTH, HEIGHT, CARRIED = range(7)
 STATES = slice(7, 15)
 DIRECTION_VECTORS = ((1, 0), (0, 1), (-1, 0), (0, -1))
 """Unit step of each direction index: 0 = +x, 1 = +y, 2 = -x, 3 = -y."""
-ROW_GEOMETRY_FEATURES = 23
+ROW_GEOMETRY_FEATURES = 24
 """Numeric features per row before roles (see :func:`row_features`)."""
 
 
-def mlp(sizes: Sequence[int], activation: type[nn.Module] = nn.ReLU, final_activation: bool = False) -> nn.Sequential:
+def mlp(
+    sizes: Sequence[int], activation: type[nn.Module] = nn.ReLU, final_activation: bool = False
+) -> nn.Sequential:
     """Linear layers between consecutive ``sizes`` with ``activation`` in between (and optionally at the end).
 
     >>> mlp([4, 8, 2])
@@ -119,9 +121,9 @@ def row_features(obs: Mapping[str, Tensor], coord_scale: float = 8.0) -> Tensor:
     """Numeric per-row features relative to the agent, float (B, N, ROW_GEOMETRY_FEATURES).
 
     Columns: dx, dy to the top-left cell; dx, dy to the nearest covered cell; that offset in the agent's frame
-    (forward, right); faces-it and stands-on-it flags; level one-hot (3); width, height; carried; 8 state
-    bits; observed (the ``mask``). Carried and unobservable rows have zero geometry and level. Distances are
-    divided by ``coord_scale``.
+    (forward, right); faces-it and stands-on-it flags; level one-hot over -1 (furniture), 0, 1, 2; width,
+    height; carried; 8 state bits; observed (the ``mask``). Carried and unobservable rows have zero geometry
+    and level. Distances are divided by ``coord_scale``.
     """
     o = obs["objects"]
     ax, ay, adir = (obs["agent"][:, i, None] for i in range(3))  # (B, 1) each
@@ -141,7 +143,7 @@ def row_features(obs: Mapping[str, Tensor], coord_scale: float = 8.0) -> Tensor:
     geometry = torch.stack([x - ax, y - ay, nx, ny, ego_f, ego_r], -1).float() / coord_scale
     flags = torch.stack([covers(fx, fy), covers(ax, ay)], -1).float()
     geometry = torch.cat([geometry, flags], -1) * placed[..., None]
-    level = F.one_hot(o[..., LEVEL].clamp(0, 2), 3).float() * placed[..., None]
+    level = F.one_hot((o[..., LEVEL] + 1).clamp(0, 3), 4).float() * placed[..., None]
     size = torch.stack([w, h], -1).float() / 4.0
     bits = torch.cat([o[..., CARRIED : CARRIED + 1], o[..., STATES]], -1).float()
     return torch.cat([geometry, level, size, bits, obs["mask"][..., None].float()], -1)
@@ -163,7 +165,9 @@ class SetAttentionBlock(nn.Module):
     def forward(self, h: Tensor, key_mask: Tensor) -> Tensor:
         b, n, c = h.shape  # batch, set size, d_model
         q, k, v = self.qkv(self.ln_1(h)).split(c, dim=2)
-        q, k, v = (t.view(b, n, self.n_head, c // self.n_head).transpose(1, 2) for t in (q, k, v))  # (B, nh, L, hs)
+        q, k, v = (
+            t.view(b, n, self.n_head, c // self.n_head).transpose(1, 2) for t in (q, k, v)
+        )  # (B, nh, L, hs)
         p = self.dropout if self.training else 0.0
         att = F.scaled_dot_product_attention(q, k, v, attn_mask=key_mask[:, None, None, :], dropout_p=p)
         h = h + self.proj(att.transpose(1, 2).reshape(b, n, c))
@@ -230,7 +234,9 @@ class ObjectSetEncoder(nn.Module):
         feats = [row_features(obs, self.coord_scale)]
         if self.num_roles:
             roles = obs.get("roles")
-            feats.append(o.new_zeros(b, n, self.num_roles, dtype=torch.float) if roles is None else roles.float())
+            feats.append(
+                o.new_zeros(b, n, self.num_roles, dtype=torch.float) if roles is None else roles.float()
+            )
         rows = self.category_emb(category) + self.row_mlp(torch.cat(feats, -1))  # (B, N, D)
         handsfree = (obs["carrying"][:, :1] < 0).float()
         agent = self.direction_emb(obs["agent"][:, 2] % 4) + self.agent_in(handsfree)  # (B, D)

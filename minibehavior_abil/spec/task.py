@@ -121,7 +121,9 @@ def _parse(text: str, file: str, key: str, lines: LineMap, path: tuple) -> logic
     try:
         return logic.parse(text)
     except logic.LogicError as exc:
-        raise SpecError(file, f"malformed s-expression {text!r}: {exc}", key=key, line=lines.line(path)) from None
+        raise SpecError(
+            file, f"malformed s-expression {text!r}: {exc}", key=key, line=lines.line(path)
+        ) from None
 
 
 def _check_formula(
@@ -198,9 +200,13 @@ def _check_init_atom(expr: logic.Expr, file: str, key: str, line: int | None) ->
     negated = isinstance(body, logic.Not)
     inner = body.item if negated else body
     if not isinstance(inner, logic.Atom):
-        raise SpecError(file, "an init entry is one atom, (not atom) or (forall (?x - c) atom)", key=key, line=line)
+        raise SpecError(
+            file, "an init entry is one atom, (not atom) or (forall (?x - c) atom)", key=key, line=line
+        )
     if negated and inner.pred not in ABILITIES:
-        raise SpecError(file, f"only ability states can be negated in init, not {inner.pred!r}", key=key, line=line)
+        raise SpecError(
+            file, f"only ability states can be negated in init, not {inner.pred!r}", key=key, line=line
+        )
 
 
 def resolve_variant(model: _TaskModel, variant: str, catalog: Catalog, file: str, lines: LineMap) -> TaskSpec:
@@ -236,14 +242,18 @@ def resolve_variant(model: _TaskModel, variant: str, catalog: Catalog, file: str
     )  # fmt: skip
 
 
-def parse_task_file(path: str | Path, text: str | None = None, catalog: Catalog | None = None) -> list[TaskSpec]:
+def parse_task_file(
+    path: str | Path, text: str | None = None, catalog: Catalog | None = None
+) -> list[TaskSpec]:
     """Parse a task file and resolve every variant (validation of the whole file)."""
     catalog = catalog or load_catalog()
     data, lines = load_yaml(path, text)
     model = validate_model(_TaskModel, data, path, lines)
     stem = Path(path).stem
     if text is None and model.key != stem:
-        raise SpecError(path, f"key {model.key!r} must equal the file name {stem!r}", key="key", line=lines.line(("key",)))
+        raise SpecError(
+            path, f"key {model.key!r} must equal the file name {stem!r}", key="key", line=lines.line(("key",))
+        )
     if BASE in model.variants:
         raise SpecError(path, "'base' is implied; do not declare it", key="variants.base")
     return [resolve_variant(model, v, catalog, str(path), lines) for v in (BASE, *model.variants)]

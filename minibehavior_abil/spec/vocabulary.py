@@ -6,7 +6,16 @@ The engine implements exactly these names; ``tests/test_vocabulary.py`` checks b
 from __future__ import annotations
 
 #: Ability states, in observation column order.
-ABILITIES: tuple[str, ...] = ("dusty", "stained", "soaked", "open", "toggled_on", "sliced", "cooked", "frozen")
+ABILITIES: tuple[str, ...] = (
+    "dusty",
+    "stained",
+    "soaked",
+    "open",
+    "toggled_on",
+    "sliced",
+    "cooked",
+    "frozen",
+)
 
 #: What a category allows the agent to do with it.
 OBJECT_ACTIONS: tuple[str, ...] = ("pickup", "drop", "drop_in", "toggle", "open", "close", "slice", "cook")

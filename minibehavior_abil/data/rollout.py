@@ -1,0 +1,103 @@
+"""Record one episode of an environment driven by an actor.
+
+An *actor* is any callable ``actor(env) -> int`` that chooses the next primitive action by looking at the
+environment (the knowledge-driven expert reads ``env.unwrapped.world``; a test actor may ignore it). A
+*label function* ``label_fn(env) -> dict`` returns the privileged labels of the current state (FSM node,
+operator, arguments, ...); it is called once after ``reset`` and once after every step, so every label has
+``T + 1`` entries, like the observations. The true atoms are always recorded, from ``info["facts"]``, under
+``privileged["facts"]``.
+
+>>> import gymnasium as gym, minibehavior_abil
+>>> env = gym.make("MiniBehavior/InstallingAPrinter-v0")
+>>> ep = record_episode(env, lambda env: 0, seed=3)   # turn left until the horizon
+>>> len(ep), ep.success, ep.observations["objects"].shape[0]
+(30, False, 31)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from minibehavior_abil.data.episode import Episode, facts_to_strs, labels_from_steps
+
+Actor = Callable[[gym.Env], int]
+LabelFn = Callable[[gym.Env], Mapping[str, Any]]
+
+
+def _task_of(env: gym.Env) -> tuple[str, str]:
+    """``(task key, variant)`` of a ``HouseholdEnv``, possibly wrapped."""
+    spec = env.unwrapped.task
+    return spec.key, spec.variant
+
+
+def _state_labels(env: gym.Env, info: Mapping[str, Any], label_fn: LabelFn | None) -> dict[str, Any]:
+    labels: dict[str, Any] = {"facts": facts_to_strs(info["facts"])}
+    if label_fn is not None:
+        extra = dict(label_fn(env))
+        if "facts" in extra:
+            raise ValueError("label_fn must not return 'facts': they are recorded from info['facts']")
+        labels.update(extra)
+    return labels
+
+
+def record_episode(env: gym.Env, actor: Actor, seed: int, label_fn: LabelFn | None = None) -> Episode:
+    """Reset ``env`` with ``seed`` and step it with ``actor`` until it terminates or truncates.
+
+    Args:
+        env: a ``HouseholdEnv`` (wrapped or not), e.g. from ``gymnasium.make("MiniBehavior/...")``.
+        actor: ``actor(env) -> int``, called before every step.
+        seed: passed to ``env.reset(seed=seed)``; the episode is a pure function of (env, actor, seed) for a
+            deterministic actor.
+        label_fn: optional ``label_fn(env) -> dict`` of privileged labels for the current state.
+
+    Returns:
+        The :class:`Episode`; ``observations`` and ``goal_fraction`` have ``T + 1`` rows.
+    """
+    task, variant = _task_of(env)
+    obs, info = env.reset(seed=seed)
+    observations = [obs]
+    goal_fraction = [info["goal_fraction"]]
+    labels = [_state_labels(env, info, label_fn)]
+    actions: list[int] = []
+    rewards: list[float] = []
+    terminations: list[bool] = []
+    truncations: list[bool] = []
+    done = False
+    while not done:
+        action = int(actor(env))
+        obs, reward, terminated, truncated, info = env.step(action)
+        actions.append(action)
+        rewards.append(float(reward))
+        terminations.append(bool(terminated))
+        truncations.append(bool(truncated))
+        observations.append(obs)
+        goal_fraction.append(info["goal_fraction"])
+        labels.append(_state_labels(env, info, label_fn))
+        done = terminated or truncated
+    return Episode(
+        task=task,
+        variant=variant,
+        seed=seed,
+        observations={k: np.stack([o[k] for o in observations]) for k in observations[0]},
+        actions=np.array(actions, dtype=np.int64),
+        rewards=np.array(rewards, dtype=np.float32),
+        terminations=np.array(terminations, dtype=bool),
+        truncations=np.array(truncations, dtype=bool),
+        success=bool(info["success"]),
+        goal_fraction=np.array(goal_fraction, dtype=np.float32),
+        privileged=labels_from_steps(labels),
+    )
+
+
+def random_actor(seed: int, num_actions: int = 15) -> Actor:
+    """A reproducible actor choosing uniformly random actions from its own generator (tests, baselines)."""
+    rng = np.random.default_rng(seed)
+
+    def act(env: gym.Env) -> int:
+        return int(rng.integers(num_actions))
+
+    return act

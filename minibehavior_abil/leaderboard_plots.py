@@ -1,0 +1,114 @@
+"""Leaderboard figures as PNG bytes: per-task success (Basic and Gen) and success against demonstrations.
+
+Drawn on a bare ``matplotlib.figure.Figure`` with the Agg canvas (no pyplot, so no global figure state), and
+saved without the software-version metadata, so the same rows give the same bytes.
+"""
+
+from __future__ import annotations
+
+import io
+from typing import TYPE_CHECKING
+
+from minibehavior_abil.leaderboard import DATA_EFFICIENCY_SPLIT, MAIN_SPLITS
+
+if TYPE_CHECKING:
+    import pandas as pd
+    from matplotlib.figure import Figure
+
+LINESTYLES = ("-", "--", ":", "-.")
+
+
+def _png(figure: Figure) -> bytes:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    FigureCanvasAgg(figure)
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=100, metadata={"Software": None})
+    return buffer.getvalue()
+
+
+def success_by_task(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]) -> bytes:
+    """Horizontal bars of our mean success (± std over seeds) per task and method, one panel per main split.
+
+    The paper's values are drawn as diamonds on the bars of the same method.
+    """
+    import numpy as np
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    main = paper.loc[paper["table"] == "main"]
+    splits = [split for split, _ in MAIN_SPLITS]
+    tasks = sorted(set(frame.loc[frame["split"].isin(splits), "task"]) | set(main["task"]))
+    figure = Figure(figsize=(13, 1.5 + 0.55 * len(tasks)), layout="constrained")
+    axes = figure.subplots(1, len(MAIN_SPLITS), sharey=True, squeeze=False)[0]
+    height = 0.8 / len(methods)
+    for ax, (split, label) in zip(axes, MAIN_SPLITS, strict=True):
+        for index, method in enumerate(methods):
+            y = np.arange(len(tasks)) + (index - (len(methods) - 1) / 2) * height
+            ours = frame.loc[(frame["split"] == split) & (frame["method"] == method)]
+            stats = ours.groupby("task")["success_rate"].agg(["mean", "std"]).reindex(tasks)
+            shown = stats["mean"].notna().to_numpy()
+            ax.barh(
+                y[shown],
+                stats["mean"][shown],
+                height,
+                xerr=stats["std"][shown].fillna(0.0),
+                color=f"C{index}",
+                error_kw={"elinewidth": 0.8, "capsize": 1.5},
+            )
+            ref = main.loc[(main["split"] == split) & (main["method"] == method)].set_index("task")
+            ref = ref["success_mean"].reindex(tasks)
+            known = ref.notna().to_numpy()
+            ax.plot(ref[known], y[known], "D", color=f"C{index}", markeredgecolor="black", markersize=4)
+        ax.set_title(label)
+        ax.set_xlim(0.0, 1.0)
+        ax.set_xlabel("success rate")
+        ax.grid(axis="x", alpha=0.3)
+    axes[0].set_yticks(np.arange(len(tasks)), [task.replace("_", " ") for task in tasks])
+    axes[0].invert_yaxis()
+    # Handles are built by hand: a method without bars would otherwise get a default colour in the legend.
+    handles = [Patch(color=f"C{index}", label=method) for index, method in enumerate(methods)]
+    handles.append(
+        Line2D([], [], marker="D", linestyle="none", color="white", markeredgecolor="black", label="paper")
+    )
+    axes[-1].legend(handles=handles, loc="lower right", fontsize="small")
+    return _png(figure)
+
+
+def data_efficiency(frame: pd.DataFrame, task: str, methods: list[str]) -> bytes:
+    """Mean success (± std over seeds) against demonstrations per task, one line per method (and eval variant)."""
+    from matplotlib.figure import Figure
+
+    rows = frame.loc[(frame["split"] == DATA_EFFICIENCY_SPLIT) & (frame["task"] == task)]
+    variants = sorted(set(rows["eval_variant"]))
+    figure = Figure(figsize=(6.5, 4.5), layout="constrained")
+    ax = figure.subplots()
+    for index, method in enumerate(methods):
+        for style, variant in zip(LINESTYLES * len(variants), variants, strict=False):
+            ours = rows.loc[(rows["method"] == method) & (rows["eval_variant"] == variant)]
+            if ours.empty:
+                continue
+            stats = ours.groupby("demos")["success_rate"].agg(["mean", "std"]).sort_index()
+            ax.errorbar(
+                stats.index,
+                stats["mean"],
+                yerr=stats["std"].fillna(0.0),
+                color=f"C{index}",
+                linestyle=style,
+                marker="o",
+                capsize=3,
+                label=method if len(variants) == 1 else f"{method} ({variant})",
+            )
+    budgets = sorted(set(rows["demos"]))
+    if budgets and budgets[0] > 0 and budgets[-1] >= 10 * budgets[0]:
+        ax.set_xscale("log")
+        ax.minorticks_off()
+    ax.set_xticks(budgets, [str(budget) for budget in budgets])
+    ax.set_ylim(0.0, 1.05)
+    ax.set_xlabel("demonstrations per task")
+    ax.set_ylabel("success rate")
+    ax.set_title(task.replace("_", " "))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize="small")
+    return _png(figure)

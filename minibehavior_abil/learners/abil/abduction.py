@@ -1,0 +1,230 @@
+"""Exact abduction: the cheapest FSM-consistent state sequence for a demonstration, by dynamic programming.
+
+Given a per-step cost of being in each grounded FSM state (e.g. the squared distance between the perception's
+atom probabilities and the state's truth assignment, :func:`cost_from_probabilities`), find
+
+    argmin over paths  sum_t cost[t, state_t] + sum_t edge_cost[t, fired_t]
+
+among paths that start in an initial state, end in an accepting state, and at each step either stay (free) or
+fire one edge that ``edge_allowed`` permits there (the demonstrated primitive action is the evidence). This is
+Viterbi over time x states in O(T * (S + E)), vectorised over states and edges at every step.
+
+Tie-breaking (deterministic): at each step and state, staying beats firing an edge of equal cost, and among
+edges of equal cost the lowest edge index wins; among accepting end states of equal cost the lowest state
+index wins.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+
+class AbductionError(ValueError):
+    """No path from an initial to an accepting state is consistent with the evidence."""
+
+
+@dataclass(frozen=True)
+class AbductionResult:
+    """An optimal path: ``states`` (T,) state indices, ``fired`` (T-1,) edge index or -1 (stayed), its cost."""
+
+    states: np.ndarray
+    fired: np.ndarray
+    total_cost: float
+
+
+def _validate(
+    cost: np.ndarray,
+    edges: Sequence[tuple[int, int]],
+    edge_allowed: np.ndarray,
+    initial: Sequence[int],
+    accepting: Sequence[int],
+    edge_cost: np.ndarray | None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Check shapes and indices; return (cost, src, dst, step_cost, initial) as arrays."""
+    cost = np.asarray(cost, dtype=np.float64)
+    if cost.ndim != 2 or cost.shape[0] < 1 or cost.shape[1] < 1:
+        raise ValueError(f"cost must be (T, S) with T, S >= 1, got shape {cost.shape}")
+    if np.isnan(cost).any() or (cost == -np.inf).any():
+        raise ValueError("cost contains NaN or -inf")
+    t, s = cost.shape
+    edge_arr = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+    src, dst = edge_arr[:, 0], edge_arr[:, 1]
+    if ((edge_arr < 0) | (edge_arr >= s)).any():
+        raise ValueError(f"edge endpoints must be state indices in [0, {s})")
+    if (src == dst).any():
+        raise ValueError(
+            f"self-loop edges are not allowed (staying is implicit): {np.flatnonzero(src == dst)}"
+        )
+    allowed = np.asarray(edge_allowed, dtype=bool)
+    if allowed.shape != (t - 1, len(edge_arr)):
+        raise ValueError(
+            f"edge_allowed must have shape (T-1, E) = {(t - 1, len(edge_arr))}, got {allowed.shape}"
+        )
+    step_cost = np.zeros(allowed.shape) if edge_cost is None else np.asarray(edge_cost, dtype=np.float64)
+    if step_cost.shape != allowed.shape or np.isnan(step_cost).any() or (step_cost == -np.inf).any():
+        raise ValueError(
+            f"edge_cost must be finite-or-+inf with shape {allowed.shape}, got {step_cost.shape}"
+        )
+    for name, idx in (("initial", initial), ("accepting", accepting)):
+        arr = np.asarray(idx, dtype=np.int64)
+        if arr.size == 0 or ((arr < 0) | (arr >= s)).any():
+            raise ValueError(f"{name} must be a non-empty list of state indices in [0, {s}), got {list(idx)}")
+    return (
+        cost,
+        src,
+        dst,
+        np.where(allowed, step_cost, np.inf),
+        np.unique(np.asarray(initial, dtype=np.int64)),
+    )
+
+
+def abduce(
+    cost: np.ndarray,
+    edges: Sequence[tuple[int, int]],
+    edge_allowed: np.ndarray,
+    initial: Sequence[int],
+    accepting: Sequence[int],
+    edge_cost: np.ndarray | None = None,
+) -> AbductionResult:
+    """Minimum-cost FSM-consistent path (Viterbi); see the module docstring for the objective and ties.
+
+    Args:
+        cost: (T, S) cost of being in state s at step t (+inf forbids it).
+        edges: E pairs (src, dst) of state indices, src != dst; parallel edges are allowed.
+        edge_allowed: bool (T-1, E): edge e may fire between step t and t + 1.
+        initial: states the path may start in.
+        accepting: states the path may end in.
+        edge_cost: optional (T-1, E) cost added when edge e fires between t and t + 1.
+
+    Returns:
+        The optimal :class:`AbductionResult`.
+
+    Raises:
+        AbductionError: if no consistent path has finite cost.
+        ValueError: on malformed inputs.
+
+    >>> r = abduce(np.array([[0., 1.], [1., 0.], [1., 0.]]), [(0, 1)], np.array([[True], [True]]), [0], [1])
+    >>> r.states.tolist(), r.fired.tolist(), r.total_cost
+    ([0, 1, 1], [0, -1], 0.0)
+    """
+    cost, src, dst, step_cost, init = _validate(cost, edges, edge_allowed, initial, accepting, edge_cost)
+    t_len, s_len = cost.shape
+    e_len = len(src)
+    best = np.full(s_len, np.inf)
+    best[init] = cost[0, init]
+    back = np.full((t_len - 1, s_len), -1, dtype=np.int64)  # edge used to enter s at t + 1, -1 = stayed
+    for t in range(t_len - 1):
+        if not np.isfinite(best).any():
+            raise AbductionError(f"no consistent path: no state is reachable at step {t} of {t_len}")
+        cand = best[src] + step_cost[t]  # (E,) cost of arriving at dst[e] via e
+        arrive = np.full(s_len, np.inf)
+        np.minimum.at(arrive, dst, cand)
+        hit = np.isfinite(cand) & (cand == arrive[dst])
+        first = np.full(s_len, e_len, dtype=np.int64)
+        np.minimum.at(first, dst[hit], np.flatnonzero(hit))  # lowest edge index among the best
+        fire = arrive < best  # strict: staying wins ties
+        back[t] = np.where(fire, first, -1)
+        best = np.where(fire, arrive, best) + cost[t + 1]
+    acc = np.unique(np.asarray(accepting, dtype=np.int64))
+    end = int(acc[np.argmin(best[acc])])
+    if not np.isfinite(best[end]):
+        raise AbductionError(
+            f"no consistent path from initial states {init.tolist()} to accepting states {acc.tolist()} "
+            f"over {t_len} steps with the allowed edges"
+        )
+    states = np.empty(t_len, dtype=np.int64)
+    fired = np.full(t_len - 1, -1, dtype=np.int64)
+    states[-1] = end
+    for t in range(t_len - 2, -1, -1):
+        fired[t] = back[t, states[t + 1]]
+        states[t] = src[fired[t]] if fired[t] >= 0 else states[t + 1]
+    return AbductionResult(states=states, fired=fired, total_cost=float(best[end]))
+
+
+def path_cost(
+    cost: np.ndarray, states: np.ndarray, fired: np.ndarray, edge_cost: np.ndarray | None = None
+) -> float:
+    """Total cost of a given path (state costs plus the costs of the fired edges)."""
+    cost = np.asarray(cost, dtype=np.float64)
+    total = float(cost[np.arange(len(states)), states].sum())
+    if edge_cost is not None:
+        steps = np.flatnonzero(fired >= 0)
+        total += float(np.asarray(edge_cost, dtype=np.float64)[steps, fired[steps]].sum())
+    return total
+
+
+def brute_force_abduce(
+    cost: np.ndarray,
+    edges: Sequence[tuple[int, int]],
+    edge_allowed: np.ndarray,
+    initial: Sequence[int],
+    accepting: Sequence[int],
+    edge_cost: np.ndarray | None = None,
+) -> AbductionResult:
+    """Same contract as :func:`abduce` by enumerating every path (exponential: tests on tiny FSMs only)."""
+    cost, _, _, step_cost, init = _validate(cost, edges, edge_allowed, initial, accepting, edge_cost)
+    edge_list = [(int(a), int(b)) for a, b in np.asarray(edges, dtype=np.int64).reshape(-1, 2)]
+    acc = {int(a) for a in accepting}
+    best: AbductionResult | None = None
+    for start in init.tolist():
+        stack = [(start, [start], [], float(cost[0, start]))]
+        while stack:
+            state, states, fired, total = stack.pop()
+            t = len(states) - 1
+            if t == cost.shape[0] - 1:
+                if state in acc and np.isfinite(total) and (best is None or total < best.total_cost):
+                    best = AbductionResult(np.array(states), np.array(fired, dtype=np.int64), total)
+                continue
+            moves = itertools.chain(
+                [(-1, state)], ((e, b) for e, (a, b) in enumerate(edge_list) if a == state)
+            )
+            for e, nxt in moves:
+                step = 0.0 if e < 0 else float(step_cost[t, e])
+                if np.isfinite(step):
+                    stack.append((nxt, [*states, nxt], [*fired, e], total + step + float(cost[t + 1, nxt])))
+    if best is None:
+        raise AbductionError("no consistent path (brute force)")
+    return best
+
+
+def cost_from_probabilities(probs: np.ndarray, state_truth: np.ndarray, atom_mask: np.ndarray) -> np.ndarray:
+    """Squared distance between atom probabilities and each state's truth, over the atoms it constrains.
+
+    Args:
+        probs: (T, A) perception probabilities of A ground atoms.
+        state_truth: bool (S, A) truth value each state assigns to each atom.
+        atom_mask: bool (S, A) atoms each state constrains (others do not count).
+
+    Returns:
+        cost (T, S) with ``cost[t, s] = sum_a mask[s, a] * (probs[t, a] - truth[s, a]) ** 2``.
+
+    >>> c = cost_from_probabilities(np.array([[0.9, 0.2]]), np.array([[1, 0], [0, 1]], bool), np.ones((2, 2), bool))
+    >>> np.round(c, 6).tolist()
+    [[0.05, 1.45]]
+    """
+    probs = np.asarray(probs, dtype=np.float64)
+    truth = np.asarray(state_truth, dtype=np.float64)
+    mask = np.asarray(atom_mask, dtype=np.float64)
+    if probs.ndim != 2 or truth.shape != mask.shape or truth.ndim != 2 or truth.shape[1] != probs.shape[1]:
+        raise ValueError(
+            f"shapes must be probs (T, A), truth and mask (S, A); got {probs.shape}, {truth.shape}"
+        )
+    # (p - z)^2 summed under the mask, expanded: no (T, S, A) intermediate.
+    cost = (probs**2) @ mask.T - 2.0 * probs @ (mask * truth).T + (mask * truth**2).sum(1)
+    return np.maximum(cost, 0.0)
+
+
+def edge_allowed_from_actions(actions: np.ndarray, edge_actions: np.ndarray) -> np.ndarray:
+    """Edges permitted by the demonstrated actions: bool (T-1, E) from actions (T-1,) and (E, num_actions).
+
+    ``edge_actions[e, a]`` says whether primitive ``a`` can make edge ``e`` fire (e.g. the operator's
+    completing primitive: ``toggle`` for ``toggle_on``).
+
+    >>> edge_allowed_from_actions(np.array([2, 3]), np.array([[False, False, False, True]])).tolist()
+    [[False], [True]]
+    """
+    return np.asarray(edge_actions, dtype=bool)[:, np.asarray(actions, dtype=np.int64)].T

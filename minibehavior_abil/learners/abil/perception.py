@@ -1,0 +1,226 @@
+"""Perception f: observation tensors -> probabilities of a list of ground atoms.
+
+An atom is an index triple ``(predicate, arg0 row, arg1 row)`` with -1 for unused arguments, so one network
+serves any number of objects. Predicates of arity 0 are read from the pooled encoding, arity 1 from the
+argument's contextual row embedding (plus the pooled context), arity 2 from both rows plus explicit pair
+geometry (offsets, footprint gaps, overlap, adjacency, level difference). Inputs are categories, geometry and
+state bits only: no object names or ids. f is trained without symbol labels on abduced targets
+(:mod:`.abduction`), through :func:`fit_perception`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import torch
+import torch.nn.functional as F
+from torch import Tensor, nn
+
+from ..base import ProgressFn, init_parameters, train_loop
+from ..modules import CARRIED, HEIGHT, LEVEL, WIDTH, EncodedSet, ObjectSetEncoder, X, Y, index_obs, mlp
+
+PAIR_FEATURES = 10
+"""Explicit geometry per (arg0, arg1) pair, see :func:`pair_features`."""
+
+
+@dataclass(frozen=True)
+class PerceptionConfig:
+    """Hyperparameters of the perception network and of one fitting phase."""
+
+    d_model: int = 64
+    """Width of the encoder and the predicate heads."""
+    layers: int = 1
+    """Set-attention blocks in the encoder."""
+    n_head: int = 2
+    """Attention heads; must divide ``d_model``."""
+    num_categories: int = 128
+    """Size of the category embedding table; must exceed every catalog category index."""
+    lr: float = 1e-3
+    """AdamW learning rate."""
+    weight_decay: float = 5e-4
+    """AdamW weight decay on weight matrices."""
+    batch_size: int = 64
+    """States per minibatch (sampled uniformly with replacement)."""
+    steps: int = 300
+    """Optimisation steps per call of :func:`fit_perception` (one abduction round)."""
+    loss: str = "bce"
+    """``bce`` (binary cross-entropy) or ``mse`` (squared error, the abduction objective itself)."""
+    seed: int = 0
+    """Seeds the weight initialisation, minibatch sampling and dropout."""
+    device: str = "auto"
+    """``auto`` (CUDA if available, else CPU), ``cpu`` or ``cuda[:i]``."""
+
+
+def pair_features(
+    objects: Tensor, mask: Tensor, arg0: Tensor, arg1: Tensor, coord_scale: float = 8.0
+) -> Tensor:
+    """Geometry of row pairs: float (B, A, PAIR_FEATURES) for rows ``arg0``, ``arg1`` (A,) of ``objects``.
+
+    Columns: dx, dy between top-left cells; x and y gaps between the footprints (<= 0 means they overlap on
+    that axis, 1 means they touch); overlap (share a cell); edge-adjacent; level difference; both rows placed
+    (neither carried nor unobservable); arg0 carried; arg1 carried. Geometry is zero unless both are placed.
+    """
+    a, b = objects[:, arg0], objects[:, arg1]  # (B, A, F)
+    m_a, m_b = mask[:, arg0].bool(), mask[:, arg1].bool()
+
+    def extent(o: Tensor) -> tuple[Tensor, Tensor, Tensor, Tensor]:
+        return (
+            o[..., X],
+            o[..., Y],
+            o[..., X] + o[..., WIDTH].clamp(min=1) - 1,
+            o[..., Y] + o[..., HEIGHT].clamp(min=1) - 1,
+        )
+
+    ax0, ay0, ax1, ay1 = extent(a)
+    bx0, by0, bx1, by1 = extent(b)
+    gap_x = torch.maximum(bx0 - ax1, ax0 - bx1)
+    gap_y = torch.maximum(by0 - ay1, ay0 - by1)
+    overlap = (gap_x <= 0) & (gap_y <= 0)
+    adjacent = ((gap_x == 1) & (gap_y <= 0)) | ((gap_y == 1) & (gap_x <= 0))
+    placed = (a[..., CARRIED] == 0) & (b[..., CARRIED] == 0) & m_a & m_b
+    geometry = torch.stack([bx0 - ax0, by0 - ay0, gap_x, gap_y], -1).float() / coord_scale
+    flags = torch.stack([overlap, adjacent], -1).float()
+    level = (a[..., LEVEL] - b[..., LEVEL]).float()[..., None] / 2.0
+    geometry = torch.cat([geometry, flags, level], -1) * placed[..., None]
+    carried = torch.stack([placed, a[..., CARRIED] > 0, b[..., CARRIED] > 0], -1).float()
+    return torch.cat([geometry, carried], -1)
+
+
+class PerceptionNet(nn.Module):
+    """Probabilities of ground atoms from observation tensors.
+
+    Args:
+        config: the hyperparameters.
+        predicate_arity: arity (0, 1 or 2) of every predicate, indexed by predicate index.
+        num_roles: per-row role flags read from ``obs["roles"]`` (usually 0 for perception).
+    """
+
+    def __init__(self, config: PerceptionConfig, predicate_arity: Sequence[int], num_roles: int = 0) -> None:
+        super().__init__()
+        if any(a not in (0, 1, 2) for a in predicate_arity):
+            raise ValueError(f"predicate arities must be 0, 1 or 2, got {list(predicate_arity)}")
+        self.config, self.predicate_arity = config, tuple(int(a) for a in predicate_arity)
+        d = config.d_model
+        self.encoder = ObjectSetEncoder(
+            config.num_categories, d, num_roles=num_roles, layers=config.layers, n_head=config.n_head
+        )
+        counts = [self.predicate_arity.count(k) for k in range(3)]
+        # column of each predicate inside the head of its arity
+        local = [self.predicate_arity[:p].count(a) for p, a in enumerate(self.predicate_arity)]
+        self.register_buffer("arity", torch.tensor(self.predicate_arity, dtype=torch.long), persistent=False)
+        self.register_buffer("local_index", torch.tensor(local, dtype=torch.long), persistent=False)
+        self.heads = nn.ModuleList(
+            [
+                mlp([d, d, max(counts[0], 1)]),
+                mlp([2 * d, d, max(counts[1], 1)]),
+                mlp([3 * d + PAIR_FEATURES, d, max(counts[2], 1)]),
+            ]
+        )
+        init_parameters(self, config.seed)
+
+    def check_atoms(self, atoms: Tensor, num_rows: int) -> None:
+        """Raise ValueError unless ``atoms`` (A, 3) match the predicate arities and the row count."""
+        if atoms.ndim != 2 or atoms.shape[1] != 3:
+            raise ValueError(f"atoms must be (A, 3) = (predicate, arg0, arg1), got {tuple(atoms.shape)}")
+        pred, args = atoms[:, 0], atoms[:, 1:]
+        if ((pred < 0) | (pred >= len(self.predicate_arity))).any():
+            raise ValueError(f"predicate index out of range [0, {len(self.predicate_arity)})")
+        arity = self.arity[pred]
+        used = torch.arange(2, device=atoms.device)[None] < arity[:, None]  # (A, 2)
+        if (used & ((args < 0) | (args >= num_rows))).any() or (~used & (args != -1)).any():
+            raise ValueError(
+                f"atom arguments must be row indices in [0, {num_rows}) where used and -1 elsewhere"
+            )
+
+    def logits(self, obs: Mapping[str, Tensor], atoms: Tensor) -> Tensor:
+        """Logits (B, A) of the atoms (see :meth:`forward`)."""
+        atoms = atoms.to(obs["objects"].device).long()
+        self.check_atoms(atoms, obs["objects"].shape[1])
+        enc = self.encoder.encode(obs)
+        b, a = enc.pooled.shape[0], atoms.shape[0]
+        pred, arg0, arg1 = atoms[:, 0], atoms[:, 1].clamp(min=0), atoms[:, 2].clamp(min=0)
+        arity, column = self.arity[pred], self.local_index[pred]
+        out = enc.pooled.new_zeros(b, a)
+        for k, head in enumerate(self.heads):
+            sel = torch.nonzero(arity == k).squeeze(1)
+            if len(sel) == 0:
+                continue
+            x = self._head_inputs(k, enc, obs, arg0[sel], arg1[sel])  # (B, A_k, in_k)
+            out[:, sel] = head(x).gather(-1, column[sel][None, :, None].expand(b, -1, 1)).squeeze(-1)
+        return out
+
+    def _head_inputs(
+        self, k: int, enc: EncodedSet, obs: Mapping[str, Tensor], arg0: Tensor, arg1: Tensor
+    ) -> Tensor:
+        """Inputs of the arity-``k`` head for atoms with argument rows ``arg0``, ``arg1`` (A_k,)."""
+        pooled = enc.pooled[:, None].expand(-1, len(arg0), -1)  # (B, A_k, D)
+        if k == 0:
+            return pooled
+        if k == 1:
+            return torch.cat([enc.rows[:, arg0], pooled], -1)
+        pair = pair_features(obs["objects"], obs["mask"], arg0, arg1, self.encoder.coord_scale)
+        return torch.cat([enc.rows[:, arg0], enc.rows[:, arg1], pooled, pair], -1)
+
+    def forward(self, obs: Mapping[str, Tensor], atoms: Tensor) -> Tensor:
+        """Probabilities (B, A) in [0, 1] of ``atoms`` (A, 3) = (predicate, arg0 row or -1, arg1 row or -1)."""
+        return torch.sigmoid(self.logits(obs, atoms))
+
+
+def perception_loss(
+    net: PerceptionNet,
+    obs: Mapping[str, Tensor],
+    atoms: Tensor,
+    targets: Tensor,
+    weights: Tensor | None = None,
+    kind: str = "bce",
+) -> Tensor:
+    """Weighted mean loss of f on ``targets`` (B, A) in [0, 1]; ``weights`` (B, A) or (A,) >= 0 (0 = ignore)."""
+    logits = net.logits(obs, atoms)
+    targets = targets.to(logits)
+    if kind == "bce":
+        per_atom = F.binary_cross_entropy_with_logits(logits, targets, reduction="none")
+    elif kind == "mse":
+        per_atom = (torch.sigmoid(logits) - targets) ** 2
+    else:
+        raise ValueError(f"unknown perception loss {kind!r}; choose 'bce' or 'mse'")
+    w = torch.ones_like(per_atom) if weights is None else weights.to(per_atom).expand_as(per_atom)
+    return (w * per_atom).sum() / w.sum().clamp(min=1e-8)
+
+
+def fit_perception(
+    net: PerceptionNet,
+    obs: Mapping[str, Tensor],
+    atoms: Tensor,
+    targets: Tensor,
+    weights: Tensor | None = None,
+    progress: ProgressFn | None = None,
+    seed: int | None = None,
+) -> list[float]:
+    """One fitting phase of f on (M states x A atoms) targets; returns the per-step losses.
+
+    Args:
+        net: the perception network (its config gives steps, batch size, optimiser and loss).
+        obs: observation tensors (M, ...).
+        atoms: (A, 3) atom index triples.
+        targets: (M, A) labels in [0, 1] (e.g. the abduced truth values).
+        weights: optional (M, A) or (A,) per-atom weights (0 where the abduced state leaves the atom free).
+        progress: optional ``progress(step, loss)`` callback.
+        seed: overrides ``net.config.seed`` for sampling (use a different seed per abduction round).
+    """
+    cfg = net.config
+    device = next(net.parameters()).device
+    obs = {k: v.to(device) for k, v in obs.items()}
+    atoms, targets = atoms.to(device), targets.to(device)
+    weights = None if weights is None else weights.to(device).expand_as(targets)
+    net.check_atoms(atoms.long(), obs["objects"].shape[1])
+
+    def batches(gen: torch.Generator) -> tuple:
+        idx = torch.randint(len(targets), (cfg.batch_size,), generator=gen).to(device)
+        return index_obs(obs, idx), targets[idx], None if weights is None else weights[idx]
+
+    def loss_fn(model: nn.Module, batch: tuple) -> Tensor:
+        return perception_loss(model, batch[0], atoms, batch[1], batch[2], cfg.loss)
+
+    run_seed = cfg.seed if seed is None else seed
+    return train_loop(net, batches, loss_fn, cfg.steps, cfg.lr, cfg.weight_decay, run_seed, progress)

@@ -1,0 +1,179 @@
+"""Shared test helpers: the registry of ids, hand-built worlds and the simulator's state invariants.
+
+Tests that take an ``env_id``, ``task_key`` or ``spec`` argument are parameterised over the registry built from
+``tasks/*.yaml`` (see :func:`pytest_generate_tests`), so a new task YAML gets its tests with no edits.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import minibehavior_abil  # noqa: F401  (registers every id)
+from minibehavior_abil.env import actions
+from minibehavior_abil.env.actions import Action
+from minibehavior_abil.env.household import HouseholdEnv
+from minibehavior_abil.env.registration import register_envs
+from minibehavior_abil.env.world import DIR_TO_VEC, NUM_LEVELS, Obj, World
+from minibehavior_abil.spec.catalog import load_catalog
+from minibehavior_abil.spec.task import all_specs, task_keys
+
+CATALOG = load_catalog()
+ENV_IDS: list[str] = register_envs()
+SPECS = all_specs()
+SPEC_BY_ID = {spec.gym_id: spec for spec in SPECS}
+
+
+def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
+    """Parameterise ``env_id`` / ``spec`` / ``task_key`` arguments over the registry."""
+    if "env_id" in metafunc.fixturenames:
+        metafunc.parametrize("env_id", ENV_IDS)
+    if "spec" in metafunc.fixturenames:
+        metafunc.parametrize("spec", SPECS, ids=[s.gym_id for s in SPECS])
+    if "task_key" in metafunc.fixturenames:
+        metafunc.parametrize("task_key", task_keys())
+
+
+def make_env(env_id: str) -> HouseholdEnv:
+    """The unwrapped environment of a registered id."""
+    return gym.make(env_id).unwrapped  # type: ignore[return-value]
+
+
+# ----------------------------------------------------------------------------------------------- hand-built worlds
+def make_world(*categories: str, size: int | tuple[int, int] = 8) -> World:
+    """A walled single room with one instance per argument, named ``<category>_<i>`` in argument order.
+
+    Nothing is placed; use :func:`place`, :func:`face` and :func:`carry`.
+    """
+    width, height = (size, size) if isinstance(size, int) else size
+    counts: dict[str, int] = {}
+    objects = []
+    for category in categories:
+        i = counts.get(category, 0)
+        counts[category] = i + 1
+        objects.append(Obj(f"{category}_{i}", CATALOG[category], len(objects)))
+    world = World(width, height, max(width, height), objects)
+    for x in range(width):
+        for y in range(height):
+            world.wall[x][y] = x in (0, width - 1) or y in (0, height - 1)
+    world.agent_pos, world.agent_dir = (1, 1), 0
+    return world
+
+
+def place(world: World, name: str, x: int, y: int, level: int = 0) -> Obj:
+    """Put furniture (top-left at ``(x, y)``) or an item (slot ``level``) into the world."""
+    obj = world.by_name[name]
+    if obj.furniture:
+        world.put_furniture(obj, x, y)
+    else:
+        world.put_item(obj, x, y, level)
+    return obj
+
+
+def face(world: World, x: int, y: int, direction: int = 0) -> None:
+    """Stand the agent next to ``(x, y)`` looking at it in ``direction`` (0 right, 1 down, 2 left, 3 up)."""
+    dx, dy = DIR_TO_VEC[direction]
+    world.agent_pos, world.agent_dir = (x - dx, y - dy), direction
+    assert world.is_walkable(*world.agent_pos), f"the agent cannot stand at {world.agent_pos}"
+    assert world.front_pos() == (x, y)
+
+
+def carry(world: World, name: str) -> Obj:
+    """Put an unplaced item into the agent's hand."""
+    obj = world.by_name[name]
+    assert obj.pos is None and not obj.furniture
+    world.carrying = obj
+    return obj
+
+
+def act(world: World, action: Action | int, seed: int = 0) -> bool:
+    """Apply one primitive action with a fresh seeded generator; True if it succeeded."""
+    return actions.apply(world, int(action), np.random.default_rng(seed))
+
+
+def layout(world: World) -> tuple:
+    """A hashable summary of where everything is (objects, agent, doors)."""
+    objects = tuple((o.name, o.pos, o.level) for o in world.objects)
+    doors = tuple((x, y) for x in range(world.width) for y in range(world.height) if world.door[x][y])
+    return objects, world.agent_pos, world.agent_dir, doors
+
+
+def grid_copy(grid: Iterable[Iterable[bool]]) -> list[list[bool]]:
+    """A plain copy of a wall/door grid."""
+    return [list(column) for column in grid]
+
+
+# ----------------------------------------------------------------------------------------------- invariants
+def _drop_into_wall_possible() -> bool:
+    """Probe: can ``drop_0`` put an item into a wall cell? (A known engine bug; see test_actions.)"""
+    world = make_world("book", size=5)
+    world.agent_pos, world.agent_dir = (1, 1), 2
+    carry(world, "book_0")
+    return act(world, Action.drop_0)
+
+
+#: While the engine still lets items be dropped into walls, the fuzz cannot require "no item in a wall cell";
+#: the check switches itself on once the bug is fixed (test_actions has the strict xfail for the bug itself).
+CHECK_NO_ITEM_IN_WALL = not _drop_into_wall_possible()
+
+
+def assert_invariants(world: World, walls: list[list[bool]], doors: list[list[bool]]) -> None:
+    """Every structural invariant of the simulator state (raises AssertionError naming the broken one)."""
+    width, height = world.width, world.height
+    assert [list(c) for c in world.wall] == walls, "walls changed"
+    assert [list(c) for c in world.door] == doors, "doors changed"
+    assert world.by_name == {o.name: o for o in world.objects}
+    # the agent
+    ax, ay = world.agent_pos
+    assert world.in_bounds(ax, ay) and world.agent_dir in (0, 1, 2, 3)
+    assert world.is_walkable(ax, ay), f"agent on a non-walkable cell {world.agent_pos}"
+    # carried
+    carried = [o for o in world.objects if o.pos is None]
+    assert len(carried) <= 1, f"more than one object off the grid: {carried}"
+    if world.carrying is None:
+        assert not carried, f"{carried} off the grid but not carried"
+    else:
+        assert carried == [world.carrying] and world.carrying in world.objects
+        assert not world.carrying.furniture and world.carrying.level == -1 and world.carrying.cells == ()
+    # furniture: exactly its footprint, no overlap, grid agrees both ways
+    furniture_cells = 0
+    for obj in world.objects:
+        assert set(obj.states) == set(obj.category.abilities), f"{obj.name} states {obj.states}"
+        assert all(isinstance(v, bool) for v in obj.states.values())
+        if not obj.furniture:
+            continue
+        assert obj.pos is not None, f"furniture {obj.name} lost"
+        fw, fh = obj.category.footprint
+        x0, y0 = obj.pos
+        expected = {(x0 + i, y0 + j) for i in range(fw) for j in range(fh)}
+        assert set(obj.cells) == expected and len(obj.cells) == fw * fh, f"{obj.name} cells {obj.cells}"
+        for cx, cy in obj.cells:
+            assert world.in_bounds(cx, cy) and not world.wall[cx][cy], f"{obj.name} on a wall at {(cx, cy)}"
+            assert world.furn[cx][cy] is obj, f"{obj.name} missing from furniture grid at {(cx, cy)}"
+        furniture_cells += fw * fh
+    assert sum(p is not None for column in world.furn for p in column) == furniture_cells, "furniture overlap"
+    # items: each in exactly one slot, grid agrees both ways
+    placed_items = 0
+    for obj in world.objects:
+        if obj.furniture or obj.pos is None:
+            continue
+        placed_items += 1
+        x, y = obj.pos
+        assert 0 <= obj.level < NUM_LEVELS and obj.cells == ((x, y),), f"{obj.name} at {obj.pos}@{obj.level}"
+        assert world.items[x][y][obj.level] is obj, f"{obj.name} not in its slot"
+        assert world.supported(x, y, obj.level), f"{obj.name} floats at {obj.pos}@{obj.level}"
+        piece = world.furn[x][y]
+        if piece is not None and obj.level in piece.category.levels:
+            assert obj.level in piece.category.contain_levels, f"{obj.name} inside solid {piece.name}"
+        if CHECK_NO_ITEM_IN_WALL:
+            assert not world.wall[x][y], f"{obj.name} in a wall cell {obj.pos}"
+    slots = [(x, y, lvl) for x in range(width) for y in range(height) for lvl in range(NUM_LEVELS)]
+    filled = [(x, y, lvl) for x, y, lvl in slots if world.items[x][y][lvl] is not None]
+    assert len(filled) == placed_items, "an item slot holds a stray or duplicated item"
+    for x, y, lvl in filled:
+        obj = world.items[x][y][lvl]
+        assert obj.pos == (x, y) and obj.level == lvl and not obj.furniture
+    assert placed_items + len(carried) == sum(not o.furniture for o in world.objects), "an item was lost"
