@@ -243,7 +243,7 @@ def test_checkpoint_round_trip(tmp_path) -> None:
         load_dt(tmp_path / "dt.pt")(seq, torch.ones(1, 2), zero, zero), dt(seq, torch.ones(1, 2), zero, zero)
     )
     ckpt = load_checkpoint(tmp_path / "dt.pt")
-    assert DTConfig(**ckpt.config) == SMALL_DT and ckpt.meta["kind"] == "dt"
+    assert DTConfig(**ckpt.config) == SMALL_DT and ckpt.meta["class"] == "DecisionTransformer"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bc", "dt.pt"]  # no temporary files left
     with pytest.raises(ValueError, match="not a minibehavior_abil checkpoint"):
         torch.save({"x": 1}, tmp_path / "bad.pt")

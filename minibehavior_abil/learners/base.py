@@ -107,14 +107,18 @@ def train_loop(
         batches_fn: ``batches_fn(gen)`` draws one minibatch using the ``torch.Generator`` it is given.
         loss_fn: ``loss_fn(model, batch)`` returns a scalar loss tensor.
         steps: number of optimisation steps.
-        lr, weight_decay: AdamW settings (weight decay applies to matrices only, not biases/norms/embeddings).
+        lr, weight_decay: AdamW settings (weight decay applies to Linear weights only).
         seed: seeds the batch generator and, inside ``torch.random.fork_rng``, dropout; the caller's global
             RNG state is restored afterwards.
         progress: optional ``progress(step, loss)`` callback.
         grad_clip: max gradient norm, or None for no clipping.
     """
-    decay = [p for n, p in model.named_parameters() if p.requires_grad and p.dim() >= 2 and "emb" not in n]
-    no_decay = [p for n, p in model.named_parameters() if p.requires_grad and (p.dim() < 2 or "emb" in n)]
+    decay: list[nn.Parameter] = []
+    no_decay: list[nn.Parameter] = []
+    for module in model.modules():  # minGPT's rule: decay Linear weights only
+        for name, param in module.named_parameters(recurse=False):
+            if param.requires_grad:
+                (decay if isinstance(module, nn.Linear) and name == "weight" else no_decay).append(param)
     groups = [{"params": decay, "weight_decay": weight_decay}, {"params": no_decay, "weight_decay": 0.0}]
     optimizer = torch.optim.AdamW(groups, lr=lr)
     gen = torch.Generator().manual_seed(seed)
@@ -183,3 +187,21 @@ def load_checkpoint(path: str | Path, map_location: str | torch.device = "cpu") 
     if not isinstance(payload, dict) or payload.get("format") != 1:
         raise ValueError(f"{path}: not a minibehavior_abil checkpoint (format 1)")
     return Checkpoint(state_dict=payload["state_dict"], config=payload["config"], meta=payload["meta"])
+
+
+def save_model(path: str | Path, model: nn.Module, meta: Mapping[str, Any] | None = None) -> None:
+    """Checkpoint a learner network built as ``cls(config, num_actions, num_roles)`` (BC, DT heads)."""
+    info = {"class": type(model).__name__, "num_actions": model.num_actions, "num_roles": model.num_roles}
+    save_checkpoint(path, model.state_dict(), model.config, {**info, **(meta or {})})
+
+
+def load_model(
+    path: str | Path, model_cls: type[nn.Module], config_cls: type, device: str = "cpu"
+) -> nn.Module:
+    """Rebuild (in eval mode, on ``device``) a network saved by :func:`save_model`."""
+    ckpt = load_checkpoint(path)
+    if ckpt.meta.get("class") != model_cls.__name__:
+        raise ValueError(f"{path} holds a {ckpt.meta.get('class')!r}, not a {model_cls.__name__}")
+    model = model_cls(config_cls(**ckpt.config), ckpt.meta["num_actions"], ckpt.meta["num_roles"])
+    model.load_state_dict(ckpt.state_dict)
+    return model.to(resolve_device(device)).eval()

@@ -17,16 +17,8 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor, nn
 
-from .base import (
-    EpisodeLike,
-    ProgressFn,
-    init_parameters,
-    load_checkpoint,
-    resolve_device,
-    save_checkpoint,
-    train_loop,
-)
-from .modules import NUM_ACTIONS, ObjectSetEncoder, index_obs, mask_logits, mlp, obs_to_tensors
+from .base import EpisodeLike, ProgressFn, init_parameters, load_model, resolve_device, save_model, train_loop
+from .modules import NUM_ACTIONS, ObjectSetEncoder, combine_masks, index_obs, mask_logits, mlp, obs_to_tensors
 
 
 @dataclass(frozen=True)
@@ -148,10 +140,7 @@ class BCPolicy:
     @torch.no_grad()
     def act(self, obs: dict, legal_action_mask: Tensor | None = None) -> int:
         """Arg-max action for one observation dict; ``legal_action_mask`` further restricts the choice."""
-        mask = self.action_mask
-        if legal_action_mask is not None:
-            legal = torch.as_tensor(legal_action_mask, dtype=torch.bool, device=self.device)
-            mask = legal if mask is None else mask.to(self.device) & legal
+        mask = combine_masks(self.action_mask, legal_action_mask, device=self.device)
         logits = self.net(obs_to_tensors(obs, self.device), mask)
         return int(logits[0].argmax())
 
@@ -174,13 +163,9 @@ class BCLearner:
 
 def save_bc(path: str | Path, net: BCNet, meta: Mapping[str, object] | None = None) -> None:
     """Write ``net`` (weights, config, action/role counts and ``meta``) atomically to ``path``."""
-    info = {"kind": "bc", "num_actions": net.num_actions, "num_roles": net.num_roles, **(meta or {})}
-    save_checkpoint(path, net.state_dict(), net.config, info)
+    save_model(path, net, meta)
 
 
 def load_bc(path: str | Path, device: str = "cpu") -> BCNet:
     """Rebuild the :class:`BCNet` saved by :func:`save_bc`."""
-    ckpt = load_checkpoint(path)
-    net = BCNet(BCConfig(**ckpt.config), ckpt.meta["num_actions"], ckpt.meta["num_roles"])
-    net.load_state_dict(ckpt.state_dict)
-    return net.to(resolve_device(device)).eval()
+    return load_model(path, BCNet, BCConfig, device)

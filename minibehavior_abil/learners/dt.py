@@ -20,16 +20,8 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor, nn
 
-from .base import (
-    EpisodeLike,
-    ProgressFn,
-    init_parameters,
-    load_checkpoint,
-    resolve_device,
-    save_checkpoint,
-    train_loop,
-)
-from .modules import NUM_ACTIONS, ObjectSetEncoder, index_obs, mask_logits, obs_to_tensors
+from .base import EpisodeLike, ProgressFn, init_parameters, load_model, resolve_device, save_model, train_loop
+from .modules import NUM_ACTIONS, ObjectSetEncoder, combine_masks, index_obs, mask_logits, obs_to_tensors
 
 
 @dataclass(frozen=True)
@@ -301,10 +293,7 @@ class DTContext:
         actions = torch.tensor([[*past, 0]], device=self.device)  # (1, L); the last is a placeholder
         rtg = torch.full(actions.shape, self.target_return, device=self.device)
         states = {key: v[None] for key, v in obs_to_tensors(self._obs, self.device).items()}  # (1, L, ...)
-        mask = self.action_mask
-        if legal_action_mask is not None:
-            legal = torch.as_tensor(legal_action_mask, dtype=torch.bool, device=self.device)
-            mask = legal if mask is None else mask.to(self.device) & legal
+        mask = combine_masks(self.action_mask, legal_action_mask, device=self.device)
         logits = self.model(states, rtg, actions, steps, mask)[0, -1]
         action = int(logits.argmax())
         self._actions = [*self._actions, action][-k:]
@@ -331,13 +320,9 @@ class DTLearner:
 
 def save_dt(path: str | Path, model: DecisionTransformer, meta: Mapping[str, object] | None = None) -> None:
     """Write ``model`` (weights, config, action/role counts and ``meta``) atomically to ``path``."""
-    info = {"kind": "dt", "num_actions": model.num_actions, "num_roles": model.num_roles, **(meta or {})}
-    save_checkpoint(path, model.state_dict(), model.config, info)
+    save_model(path, model, meta)
 
 
 def load_dt(path: str | Path, device: str = "cpu") -> DecisionTransformer:
     """Rebuild the :class:`DecisionTransformer` saved by :func:`save_dt`."""
-    ckpt = load_checkpoint(path)
-    model = DecisionTransformer(DTConfig(**ckpt.config), ckpt.meta["num_actions"], ckpt.meta["num_roles"])
-    model.load_state_dict(ckpt.state_dict)
-    return model.to(resolve_device(device)).eval()
+    return load_model(path, DecisionTransformer, DTConfig, device)

@@ -277,3 +277,14 @@ def mask_logits(logits: Tensor, action_mask: Tensor | None) -> Tensor:
     if not bool(action_mask.any(-1).all()):
         raise ValueError("action_mask allows no action for some batch row")
     return logits.masked_fill(~action_mask, float("-inf"))
+
+
+def combine_masks(*masks: Tensor | np.ndarray | None, device: torch.device | None = None) -> Tensor | None:
+    """Logical AND of the given action masks (None entries ignored); None if all are None."""
+    present = [torch.as_tensor(m, dtype=torch.bool, device=device) for m in masks if m is not None]
+    if not present:
+        return None
+    out = present[0]
+    for m in present[1:]:
+        out = out & m
+    return out

@@ -28,3 +28,33 @@ splits:
     tasks: [opening_packages, throwing_away_leftovers]
     train: {opening_packages: n1, throwing_away_leftovers: n1}
     eval: {opening_packages: [base, n3], throwing_away_leftovers: [n2, base]}
+methods: [bc, dt, abil-bc, abil-dt]
+diagnostics: [abil-oracle, expert]
+seeds:
+  # Demonstration episode i of learner seed s uses env seed demos + s * stride + i; evaluation episode j
+  # uses eval + j for every method and seed (paired comparison). The loader checks the ranges never overlap.
+  demos: 0
+  stride: 1000000
+  eval: 1000000000
+presets:
+  default:
+    description: sized to finish in about 30 minutes on a 2-core CPU
+    demos: 100
+    eval_episodes: 30
+    seeds: [0, 1, 2]
+  paper:
+    description: the paper's protocol (1,000 demonstrations, 100 evaluation episodes, 3 seeds)
+    demos: 1000
+    eval_episodes: 100
+    seeds: [0, 1, 2]
+  smoke:
+    description: a seconds-long end-to-end check (CI)
+    demos: 4
+    eval_episodes: 3
+    seeds: [0]
+    tasks: [installing_a_printer, opening_packages]
+    learners:
+      bc: {steps: 20}
+      dt: {steps: 20}
+      abil-bc: {steps: 20, rounds: 1}
+      abil-dt: {steps: 20, rounds: 1}

@@ -1,0 +1,196 @@
+"""Suites (``tasks/suites/<name>.yaml``): tasks, splits, methods, seeds and presets as data.
+
+A split is a named selection over the registry: for each task, the variant to train on and the variants to
+evaluate on. A preset fixes the budget (demonstrations, evaluation episodes, seeds, learner overrides).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from minibehavior_abil.resources import tasks_dir
+from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.task import task_keys, variant_names
+from minibehavior_abil.spec.validation import validate_model
+from minibehavior_abil.spec.yamlio import LineMap, load_yaml
+
+
+class _SplitModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    tasks: list[str] | None = None
+    train: str | dict[str, str]
+    eval: list[str] | dict[str, list[str]]
+
+
+class _SeedsModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    demos: int = Field(ge=0)
+    stride: int = Field(ge=1)
+    eval: int = Field(ge=0)
+
+
+class _PresetModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    description: str = ""
+    demos: int = Field(ge=1)
+    eval_episodes: int = Field(ge=1)
+    seeds: list[int] = Field(min_length=1)
+    tasks: list[str] | None = None
+    methods: list[str] | None = None
+    splits: list[str] | None = None
+    learners: dict[str, dict[str, Any]] = Field(default_factory=dict)
+
+
+class _SuiteModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    suite: str
+    version: int = Field(ge=0)
+    description: str = ""
+    tasks: list[str] = Field(min_length=1)
+    splits: dict[str, _SplitModel] = Field(min_length=1)
+    methods: list[str] = Field(min_length=1)
+    diagnostics: list[str] = Field(default_factory=list)
+    seeds: _SeedsModel
+    presets: dict[str, _PresetModel] = Field(min_length=1)
+
+
+@dataclass(frozen=True)
+class SplitTask:
+    """One task of a split: train on ``train_variant``, evaluate on each of ``eval_variants``."""
+
+    split: str
+    task: str
+    train_variant: str
+    eval_variants: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Preset:
+    """A budget: demonstrations per training run, evaluation episodes, learner seeds, overrides."""
+
+    name: str
+    description: str
+    demos: int
+    eval_episodes: int
+    seeds: tuple[int, ...]
+    tasks: tuple[str, ...] | None
+    methods: tuple[str, ...] | None
+    splits: tuple[str, ...] | None
+    learners: dict[str, dict[str, Any]]
+
+
+@dataclass(frozen=True)
+class Suite:
+    """A benchmark: its tasks, splits, methods, seed scheme and presets."""
+
+    name: str
+    version: int
+    description: str
+    path: str
+    tasks: tuple[str, ...]
+    splits: dict[str, tuple[SplitTask, ...]]
+    methods: tuple[str, ...]
+    diagnostics: tuple[str, ...]
+    demo_seed: int
+    seed_stride: int
+    eval_seed: int
+    presets: dict[str, Preset]
+
+    def demo_seeds(self, learner_seed: int, count: int) -> range:
+        """Environment seeds of the demonstrations of one training run."""
+        start = self.demo_seed + learner_seed * self.seed_stride
+        return range(start, start + count)
+
+    def eval_seeds(self, count: int) -> range:
+        """Environment seeds of the evaluation episodes (the same for every method and seed)."""
+        return range(self.eval_seed, self.eval_seed + count)
+
+    def preset(self, name: str) -> Preset:
+        """The named preset; unknown names raise a :class:`SpecError` listing the valid ones."""
+        if name not in self.presets:
+            raise SpecError(self.path, f"unknown preset {name!r}", key="presets", choices=self.presets)
+        return self.presets[name]
+
+
+def _split_tasks(name: str, model: _SplitModel, suite_tasks: list[str], file: str, lines: LineMap) -> tuple:
+    tasks = model.tasks or suite_tasks
+    out = []
+    for task in tasks:
+        if task not in task_keys():
+            raise SpecError(file, f"unknown task {task!r}", key=f"splits.{name}.tasks",
+                            line=lines.line(("splits", name)), choices=task_keys())  # fmt: skip
+        train = model.train if isinstance(model.train, str) else model.train.get(task)
+        evals = model.eval if isinstance(model.eval, list) else model.eval.get(task)
+        if train is None or not evals:
+            raise SpecError(file, f"split {name!r} names no train/eval variant for {task!r}",
+                            key=f"splits.{name}", line=lines.line(("splits", name)))  # fmt: skip
+        known = variant_names(task)
+        for variant in (train, *evals):
+            if variant not in known:
+                raise SpecError(file, f"task {task!r} has no variant {variant!r}", key=f"splits.{name}",
+                                line=lines.line(("splits", name)), choices=known)  # fmt: skip
+        out.append(SplitTask(name, task, train, tuple(evals)))
+    return tuple(out)
+
+
+def _check_seed_ranges(model: _SuiteModel, file: str, lines: LineMap) -> None:
+    """Demonstration seeds of every preset and learner seed never reach the evaluation seeds."""
+    for name, preset in model.presets.items():
+        top = model.seeds.demos + max(preset.seeds) * model.seeds.stride + preset.demos
+        low = model.seeds.demos + min(preset.seeds) * model.seeds.stride
+        evals = range(model.seeds.eval, model.seeds.eval + preset.eval_episodes)
+        if preset.demos > model.seeds.stride or (low < evals.stop and evals.start < top):
+            raise SpecError(file, f"preset {name!r}: demonstration seeds overlap evaluation seeds or each other",
+                            key="seeds", line=lines.line(("seeds",)))  # fmt: skip
+
+
+def parse_suite_file(path: str | Path, text: str | None = None) -> Suite:
+    """Parse and validate a suite file."""
+    file = str(path)
+    data, lines = load_yaml(path, text)
+    model = validate_model(_SuiteModel, data, file, lines)
+    for index, task in enumerate(model.tasks):
+        if task not in task_keys():
+            raise SpecError(file, f"unknown task {task!r}", key=f"tasks[{index}]",
+                            line=lines.line(("tasks", index)), choices=task_keys())  # fmt: skip
+    _check_seed_ranges(model, file, lines)
+    splits = {
+        name: _split_tasks(name, split, model.tasks, file, lines) for name, split in model.splits.items()
+    }
+    presets = {}
+    for name, p in model.presets.items():
+        for field_name, values, valid in (("tasks", p.tasks, model.tasks), ("splits", p.splits, list(splits)),
+                                           ("methods", p.methods, model.methods + model.diagnostics)):  # fmt: skip
+            for value in values or ():
+                if value not in valid:
+                    raise SpecError(file, f"unknown {field_name[:-1]} {value!r}", key=f"presets.{name}.{field_name}",
+                                    line=lines.line(("presets", name, field_name)), choices=valid)  # fmt: skip
+        presets[name] = Preset(name, p.description, p.demos, p.eval_episodes, tuple(p.seeds),
+                               tuple(p.tasks) if p.tasks else None, tuple(p.methods) if p.methods else None,
+                               tuple(p.splits) if p.splits else None, p.learners)  # fmt: skip
+    return Suite(model.suite, model.version, model.description, file, tuple(model.tasks), splits,
+                 tuple(model.methods), tuple(model.diagnostics), model.seeds.demos, model.seeds.stride,
+                 model.seeds.eval, presets)  # fmt: skip
+
+
+def suite_names() -> list[str]:
+    """Every suite file in ``tasks/suites``."""
+    return sorted(p.stem for p in (tasks_dir() / "suites").glob("*.yaml"))
+
+
+@lru_cache(maxsize=8)
+def load_suite(name: str) -> Suite:
+    """``tasks/suites/<name>.yaml``; unknown names raise a :class:`SpecError` listing the suites."""
+    path = tasks_dir() / "suites" / f"{name}.yaml"
+    if not path.is_file():
+        raise SpecError(path, f"unknown suite {name!r}", choices=suite_names())
+    return parse_suite_file(path)
