@@ -107,19 +107,6 @@ def grid_copy(grid: Iterable[Iterable[bool]]) -> list[list[bool]]:
 
 
 # ----------------------------------------------------------------------------------------------- invariants
-def _drop_into_wall_possible() -> bool:
-    """Probe: can ``drop_0`` put an item into a wall cell? (A known engine bug; see test_actions.)"""
-    world = make_world("book", size=5)
-    world.agent_pos, world.agent_dir = (1, 1), 2
-    carry(world, "book_0")
-    return act(world, Action.drop_0)
-
-
-#: While the engine still lets items be dropped into walls, the fuzz cannot require "no item in a wall cell";
-#: the check switches itself on once the bug is fixed (test_actions has the strict xfail for the bug itself).
-CHECK_NO_ITEM_IN_WALL = not _drop_into_wall_possible()
-
-
 def assert_invariants(world: World, walls: list[list[bool]], doors: list[list[bool]]) -> None:
     """Every structural invariant of the simulator state (raises AssertionError naming the broken one)."""
     width, height = world.width, world.height
@@ -168,8 +155,7 @@ def assert_invariants(world: World, walls: list[list[bool]], doors: list[list[bo
         piece = world.furn[x][y]
         if piece is not None and obj.level in piece.category.levels:
             assert obj.level in piece.category.contain_levels, f"{obj.name} inside solid {piece.name}"
-        if CHECK_NO_ITEM_IN_WALL:
-            assert not world.wall[x][y], f"{obj.name} in a wall cell {obj.pos}"
+        assert not world.wall[x][y] and not world.door[x][y], f"{obj.name} in a wall or doorway {obj.pos}"
     slots = [(x, y, lvl) for x in range(width) for y in range(height) for lvl in range(NUM_LEVELS)]
     filled = [(x, y, lvl) for x, y, lvl in slots if world.items[x][y][lvl] is not None]
     assert len(filled) == placed_items, "an item slot holds a stray or duplicated item"

@@ -5,7 +5,7 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 import pytest
-from conftest import SPEC_BY_ID, layout, make_env
+from conftest import CATALOG, SPEC_BY_ID, layout, make_env
 from gymnasium.utils.env_checker import check_env
 
 from minibehavior_abil.env import predicates
@@ -191,7 +191,7 @@ def test_success_iff_goal_holds_on_facts(env_id):
 def test_reset_satisfies_init(env_id):
     """The sampler makes every init atom true (category targets: some instance of the category)."""
     spec = SPEC_BY_ID[env_id]
-    plan = plan_init(spec)
+    plan = plan_init(spec, CATALOG)
     by_category = spec.objects_by_category()
     env = make_env(env_id)
     for seed in range(5):

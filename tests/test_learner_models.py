@@ -189,6 +189,20 @@ def test_dt_overfits_two_episodes() -> None:
     assert np.mean(losses[-10:]) < 0.5 * np.mean(losses[:10])
 
 
+def test_dt_is_causal() -> None:
+    """Later tokens (states, actions, padding) never change earlier predictions, nor a_t its own."""
+    rng = np.random.default_rng(13)
+    dt = DecisionTransformer(SMALL_DT).eval()
+    seq = {k: v[None] for k, v in obs_to_tensors([random_obs(rng, 3) for _ in range(4)]).items()}
+    actions, steps, rtg = torch.tensor([[1, 2, 3, 4]]), torch.arange(4)[None], torch.ones(1, 4)
+    base = dt(seq, rtg, actions, steps)
+    later = {k: v.clone() for k, v in seq.items()}
+    later["objects"][0, 2:] = torch.from_numpy(random_obs(rng, 3)["objects"]).long()
+    changed = dt(later, rtg, torch.tensor([[1, 2, 9, 9]]), steps)
+    torch.testing.assert_close(base[:, :2], changed[:, :2])
+    assert not torch.allclose(base[:, 2:], changed[:, 2:])
+
+
 def test_dt_context_rolls_and_resets() -> None:
     rng = np.random.default_rng(8)
     policy = DTLearner().fit(

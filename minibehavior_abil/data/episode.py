@@ -162,7 +162,10 @@ class Episode:
         heads = (self.task, self.variant, self.seed, self.success)
         if heads != (other.task, other.variant, other.seed, other.success):
             return False
-        if self.observations.keys() != other.observations.keys() or self.privileged.keys() != other.privileged.keys():
+        if (
+            self.observations.keys() != other.observations.keys()
+            or self.privileged.keys() != other.privileged.keys()
+        ):
             return False
         arrays = ("actions", "rewards", "terminations", "truncations", "goal_fraction")
         return (
@@ -256,7 +259,9 @@ def concat_steps(episodes: Sequence[Episode]) -> tuple[dict[str, np.ndarray], np
     for key in keys:
         parts = [ep.observations[key][: len(ep)] for ep in episodes]
         width = tuple(max(p.shape[d] for p in parts) for d in range(1, parts[0].ndim))
-        padded = [np.pad(p, [(0, 0)] + [(0, w - n) for w, n in zip(width, p.shape[1:], strict=True)]) for p in parts]
+        padded = [
+            np.pad(p, [(0, 0)] + [(0, w - n) for w, n in zip(width, p.shape[1:], strict=True)]) for p in parts
+        ]
         observations[key] = np.concatenate(padded, axis=0)
     actions = np.concatenate([ep.actions for ep in episodes])
     return observations, actions

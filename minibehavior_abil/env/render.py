@@ -55,10 +55,11 @@ SUB = 3  # supersampling factor, as in minigrid
 WALL, GRID, AGENT, OUTLINE = (100, 100, 100), (70, 70, 70), (255, 0, 0), (20, 20, 20)
 YELLOW, RED_DOT, DROP, ICE = (255, 230, 0), (230, 0, 0), (30, 110, 255), (190, 235, 255)
 #: Item slot centres per level (x, y as fractions of the cell) and the item radius.
-SLOTS = ((0.3, 0.7), (0.5, 0.5), (0.7, 0.3))
-ITEM_R, CARRIED_R, RIM = 0.18, 0.12, 0.035
-SPECKS = ((0.1, 0.3), (0.3, 0.93), (0.55, 0.1), (0.62, 0.82), (0.9, 0.6), (0.42, 0.4), (0.83, 0.12), (0.08, 0.7))
+SLOTS = ((0.32, 0.68), (0.5, 0.5), (0.68, 0.32))
+ITEM_R, CARRIED_R, RIM = 0.22, 0.13, 0.04
+SPECKS = ((0.1, 0.3), (0.3, 0.93), (0.55, 0.1), (0.62, 0.82), (0.9, 0.6), (0.42, 0.4), (0.83, 0.12), (0.08, 0.7))  # fmt: skip
 Spec = tuple[Any, ...]
+ItemKey = tuple[str, str, tuple[str, ...]]  # colour, shape, true states
 
 
 # ------------------------------------------------------------------------------------------------ primitives
@@ -130,7 +131,7 @@ def _shape(shape: str, cx: float, cy: float, r: float) -> Spec:
     return ("rot", ("rect", cx - 0.8 * r, cx + 0.8 * r, cy - 0.8 * r, cy + 0.8 * r), cx, cy, math.pi / 4)
 
 
-def _draw_item(img: np.ndarray, item: tuple[str, str, tuple[str, ...]], cx: float, cy: float, r: float) -> None:
+def _draw_item(img: np.ndarray, item: ItemKey, cx: float, cy: float, r: float) -> None:
     color_name, shape, marks = item
     color = COLORS[color_name]
     rim = ICE if "frozen" in marks else ((150, 150, 150) if _luma(color) < 50 else OUTLINE)
@@ -148,11 +149,11 @@ def _draw_item(img: np.ndarray, item: tuple[str, str, tuple[str, ...]], cx: floa
         cut = (255, 255, 255) if _luma(color) < 110 else OUTLINE
         _paint(img, cut, ("line", cx - r, cy + r, cx + r, cy - r, 0.022), body)
     if "toggled_on" in marks:
-        _dot(img, cx, cy, 0.045, YELLOW)
+        _dot(img, cx, cy, 0.3 * r, YELLOW)
     if "stained" in marks:
-        _dot(img, cx + 1.25 * r, cy + 1.25 * r, 0.045, RED_DOT)
+        _dot(img, cx + 1.05 * r, cy + 1.05 * r, 0.3 * r, RED_DOT)
     if "soaked" in marks:
-        _drop(img, cx - 1.2 * r, cy - 1.1 * r, 0.04)
+        _drop(img, cx - 1.0 * r, cy - 0.75 * r, 0.34 * r)
 
 
 # ------------------------------------------------------------------------------------------------ furniture
@@ -168,7 +169,7 @@ def _draw_furniture(img: np.ndarray, furn: tuple) -> None:
     if seam:
         mid = w / 2 - col
         if 0 <= mid <= 1:
-            _paint(img, _mix(color, (0, 0, 0), 0.6), ("rect", max(mid - 0.025, 0), min(mid + 0.025, 1), 0, 1))
+            _paint(img, _mix(color, (0, 0, 0), 0.6), ("rect", max(mid - 0.035, 0), min(mid + 0.035, 1), 0, 1))
     if burners:
         _paint(img, (40, 40, 40), ("ring", 0.5, 0.5, 0.2, 0.27))
     if pillow and left:
@@ -177,7 +178,7 @@ def _draw_furniture(img: np.ndarray, furn: tuple) -> None:
         for x, y in SPECKS:
             _paint(img, _speck_color(color), ("circle", x, y, 0.03))
     dark, t = _mix(color, (0, 0, 0), 0.6), 0.05
-    for edge, rect in ((top, (0, 1, 0, t)), (bottom, (0, 1, 1 - t, 1)), (left, (0, t, 0, 1)), (right, (1 - t, 1, 0, 1))):
+    for edge, rect in ((top, (0, 1, 0, t)), (bottom, (0, 1, 1 - t, 1)), (left, (0, t, 0, 1)), (right, (1 - t, 1, 0, 1))):  # fmt: skip
         if edge:
             _paint(img, dark, ("rect", *rect))
     if legs:
@@ -189,11 +190,11 @@ def _draw_furniture(img: np.ndarray, furn: tuple) -> None:
         _paint(img, _mix(color, (255, 255, 255), 0.75), ("rect", 0, 1, 0, 0.08))
     if top and left:
         if "toggled_on" in marks:
-            _dot(img, 0.16, 0.16, 0.07, YELLOW)
+            _dot(img, 0.17, 0.17, 0.09, YELLOW)
         if "stained" in marks:
-            _dot(img, 0.38, 0.16, 0.06, RED_DOT)
+            _dot(img, 0.41, 0.17, 0.08, RED_DOT)
         if "soaked" in marks:
-            _drop(img, 0.16, 0.42, 0.05)
+            _drop(img, 0.17, 0.5, 0.07)
         if "frozen" in marks:
             _paint(img, ICE, ("tri", 0.96, 0.74, 0.96, 0.96, 0.74, 0.96))
 
@@ -212,7 +213,8 @@ def _draw_base(img: np.ndarray, base: Any, gridlines: bool) -> None:
             ("rect", 0, 0.12, 0, 1), ("rect", 0.88, 1, 0, 1))  # fmt: skip
         for jamb in jambs:
             _paint(img, WALL, jamb)
-        _paint(img, COLORS["brown"], ("rect", 0.44, 0.56, 0.12, 0.88) if vertical else ("rect", 0.12, 0.88, 0.44, 0.56))
+        sill = ("rect", 0.44, 0.56, 0.12, 0.88) if vertical else ("rect", 0.12, 0.88, 0.44, 0.56)
+        _paint(img, COLORS["brown"], sill)
 
 
 @lru_cache(maxsize=16384)
@@ -229,8 +231,9 @@ def _tile(key: tuple, tile_size: int) -> np.ndarray:
     if agent is not None:
         direction, carried = agent
         theta = 0.5 * math.pi * direction
-        tri = ("tri", 0.12, 0.19, 0.87, 0.50, 0.12, 0.81)
-        _paint(img, AGENT, ("rot", tri, 0.5, 0.5, theta))
+        halo = ("tri", 0.07, 0.11, 0.95, 0.50, 0.07, 0.89)  # a white edge tells the agent from red items
+        _paint(img, (255, 255, 255), ("rot", halo, 0.5, 0.5, theta))
+        _paint(img, AGENT, ("rot", ("tri", 0.12, 0.19, 0.87, 0.50, 0.12, 0.81), 0.5, 0.5, theta))
         if carried is not None:
             cx, cy = 0.5 - 0.17 * math.cos(theta), 0.5 - 0.17 * math.sin(theta)
             _draw_item(img, carried, round(cx, 4), round(cy, 4), CARRIED_R)
@@ -246,16 +249,17 @@ def _marks(obj: Obj) -> tuple[str, ...]:
     return tuple(name for name, value in obj.states.items() if value)
 
 
-def _item_key(obj: Obj) -> tuple[str, str, tuple[str, ...]]:
+def _item_key(obj: Obj) -> ItemKey:
     shape = SHAPES[zlib.crc32(obj.category.name.encode()) % len(SHAPES)]
     return (obj.category.color, shape, _marks(obj))
 
 
-def _furniture_style(obj: Obj) -> tuple[bool, ...]:
-    cat = obj.category
-    openable = "open" in obj.states
-    hollow = bool(cat.contain_levels) and (not openable or obj.states["open"])
-    return (hollow, openable and not obj.states["open"], cat.bottom_level > 0, cat.walkable, "heat_source" in cat.roles)
+def _furniture_key(obj: Obj, x: int, y: int) -> tuple:
+    """Colour, style (hollow, seam, legs, pillow, burners), cell offset in the footprint, footprint, states."""
+    cat, closed = obj.category, not obj.states.get("open", True)
+    style = (bool(cat.contain_levels) and not closed, closed, cat.bottom_level > 0, cat.walkable,
+             "heat_source" in cat.roles)  # fmt: skip
+    return (cat.color, style, x - obj.pos[0], y - obj.pos[1], *cat.footprint, _marks(obj))
 
 
 def view_cells(world: World, size: int = 7) -> set[tuple[int, int]]:
@@ -281,18 +285,13 @@ def render_frame(world: World, tile_size: int = 32, highlight_view: bool = False
     ts = tile_size
     frame = np.zeros((world.height * ts, world.width * ts, 3), dtype=np.uint8)
     lit = view_cells(world) if highlight_view else ()
-    styles: dict[int, tuple] = {}
-    items = {id(o): (None if world.closed_container(o) else _item_key(o)) for o in world.objects if not o.furniture}
+    items = {id(o): None if world.closed_container(o) else _item_key(o) for o in world.objects}
     carried = _item_key(world.carrying) if world.carrying is not None else None
     for x in range(world.width):
         for y in range(world.height):
             base = "wall" if world.wall[x][y] else (_door_key(world, x, y) if world.door[x][y] else "floor")
-            piece, furn = world.furn[x][y], None
-            if piece is not None:
-                if id(piece) not in styles:
-                    styles[id(piece)] = (piece.category.color, _furniture_style(piece), *piece.category.footprint)
-                color, style, w, h = styles[id(piece)]
-                furn = (color, style, x - piece.pos[0], y - piece.pos[1], w, h, _marks(piece))
+            piece = world.furn[x][y]
+            furn = None if piece is None else _furniture_key(piece, x, y)
             cell = tuple(None if o is None else items[id(o)] for o in world.items[x][y])
             agent = (world.agent_dir, carried) if (x, y) == world.agent_pos else None
             tile = _tile((base, furn, cell, agent, (x, y) in lit), ts)
@@ -321,7 +320,8 @@ class HumanWindow:
             pygame.display.set_caption(self.title)
             self._font = pygame.font.Font(None, 20)
         self._screen.fill((255, 255, 255))
-        self._screen.blit(pygame.surfarray.make_surface(np.ascontiguousarray(frame.transpose(1, 0, 2))), (0, 0))
+        surface = pygame.surfarray.make_surface(np.ascontiguousarray(frame.transpose(1, 0, 2)))
+        self._screen.blit(surface, (0, 0))
         for i, line in enumerate(self._wrap(caption, width - 12)[:3]):
             self._screen.blit(self._font.render(line, True, (0, 0, 0)), (6, height + 4 + 20 * i))
         pygame.event.pump()

@@ -1,1 +1,65 @@
-"""Learners: behaviour cloning, Decision Transformer and ABIL (torch)."""
+"""Learners by name: ``get_learner("bc")``. Imports are lazy, so listing names never imports torch.
+
+A learner is an object with ``name``, ``config_cls`` (a dataclass of documented hyperparameters),
+``fit(episodes, config, progress=None, task=None) -> Policy``, ``save(policy, path, meta)`` and
+``load(path) -> Policy``. Methods outside this package plug in as ``package.module:factory`` (a callable
+returning such an object) or through the ``minibehavior_abil.learners`` entry-point group; see
+docs/custom_method.md.
+"""
+
+from __future__ import annotations
+
+import importlib
+from importlib.metadata import entry_points
+from typing import Any
+
+LEARNERS: dict[str, str] = {
+    "bc": "minibehavior_abil.learners.bc:BCLearner",
+    "dt": "minibehavior_abil.learners.dt:DTLearner",
+    "abil-bc": "minibehavior_abil.learners.abil.agent:AbilBCLearner",
+    "abil-dt": "minibehavior_abil.learners.abil.agent:AbilDTLearner",
+    "abil-oracle": "minibehavior_abil.learners.abil.agent:AbilOracleLearner",
+    "expert": "minibehavior_abil.experts.policy:ExpertLearner",
+}
+ENTRY_POINT_GROUP = "minibehavior_abil.learners"
+
+
+class UnknownLearnerError(KeyError):
+    """The name is neither registered, an installed entry point, nor an importable ``module:factory``."""
+
+    def __str__(self) -> str:
+        return str(self.args[0])
+
+
+def learner_names() -> list[str]:
+    """Built-in names plus installed entry points."""
+    plugins = [ep.name for ep in entry_points(group=ENTRY_POINT_GROUP)]
+    return [*LEARNERS, *sorted(set(plugins) - set(LEARNERS))]
+
+
+def _load_target(target: str) -> Any:
+    module_name, _, attr = target.partition(":")
+    module = importlib.import_module(module_name)
+    return getattr(module, attr)
+
+
+def get_learner(name: str) -> Any:
+    """The learner called ``name``, or built by the factory ``package.module:attr``.
+
+    Raises:
+        UnknownLearnerError: with the valid choices.
+    """
+    if name in LEARNERS:
+        return _load_target(LEARNERS[name])()
+    for ep in entry_points(group=ENTRY_POINT_GROUP):
+        if ep.name == name:
+            return ep.load()()
+    if ":" in name:
+        try:
+            factory = _load_target(name)
+        except (ImportError, AttributeError) as exc:
+            raise UnknownLearnerError(f"cannot load method {name!r}: {exc}") from None
+        return factory()
+    raise UnknownLearnerError(
+        f"unknown method {name!r}; valid choices: {', '.join(learner_names())}, or package.module:factory"
+    )

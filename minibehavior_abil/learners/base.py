@@ -26,12 +26,15 @@ ProgressFn = Callable[[int, float], None]
 class Policy(Protocol):
     """Acts in one episode at a time; ``reset`` starts a new episode."""
 
-    def reset(self) -> None:
-        """Forget the episode history (call before the first ``act`` of an episode)."""
+    def reset(self, task: Any | None = None) -> None:
+        """Forget the episode history; ``task`` is the episode's TaskSpec (ABIL grounds its knowledge on it)."""
         ...
 
-    def act(self, obs: dict) -> int:
-        """Return the primitive action index for the observation dict of architecture.md section 3.2."""
+    def act(self, obs: dict, info: dict | None = None) -> int:
+        """The primitive action for the observation dict of architecture.md section 3.2.
+
+        ``info`` is the env's info dict; it holds privileged facts that only oracle and expert rows may read.
+        """
         ...
 
 

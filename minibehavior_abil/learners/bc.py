@@ -134,11 +134,11 @@ class BCPolicy:
         self.net, self.action_mask = net.eval(), action_mask
         self.device = next(net.parameters()).device
 
-    def reset(self) -> None:
+    def reset(self, task: object | None = None) -> None:
         """BC is memoryless: nothing to forget."""
 
     @torch.no_grad()
-    def act(self, obs: dict, legal_action_mask: Tensor | None = None) -> int:
+    def act(self, obs: dict, info: dict | None = None, legal_action_mask: Tensor | None = None) -> int:
         """Arg-max action for one observation dict; ``legal_action_mask`` further restricts the choice."""
         mask = combine_masks(self.action_mask, legal_action_mask, device=self.device)
         logits = self.net(obs_to_tensors(obs, self.device), mask)
@@ -150,8 +150,14 @@ class BCLearner:
 
     name = "bc"
 
+    config_cls = BCConfig
+
     def fit(
-        self, episodes: Sequence[EpisodeLike], config: BCConfig, progress: ProgressFn | None = None
+        self,
+        episodes: Sequence[EpisodeLike],
+        config: BCConfig,
+        progress: ProgressFn | None = None,
+        task: object | None = None,
     ) -> BCPolicy:
         """Train on ``episodes`` and return the greedy policy."""
         device = resolve_device(config.device)
@@ -159,6 +165,14 @@ class BCLearner:
         net = BCNet(config, num_roles=obs["roles"].shape[-1] if "roles" in obs else 0).to(device)
         train_bc(net, obs, actions, progress=progress)
         return BCPolicy(net)
+
+    def save(self, policy: BCPolicy, path: str | Path, meta: Mapping[str, object] | None = None) -> None:
+        """Write the policy's network and config atomically."""
+        save_bc(path, policy.net, meta)
+
+    def load(self, path: str | Path, device: str = "cpu") -> BCPolicy:
+        """The policy saved by :meth:`save`."""
+        return BCPolicy(load_bc(path, device))
 
 
 def save_bc(path: str | Path, net: BCNet, meta: Mapping[str, object] | None = None) -> None:

@@ -277,17 +277,19 @@ class DTContext:
         self.target_return = model.config.target_return if target_return is None else target_return
         self.reset()
 
-    def reset(self) -> None:
+    def reset(self, task: object | None = None) -> None:
         """Start a new episode: clear the context and the step counter."""
         self._obs: list[dict] = []
         self._actions: list[int] = []
         self._t = 0
 
     @torch.no_grad()
-    def act(self, obs: dict, legal_action_mask: Tensor | np.ndarray | None = None) -> int:
+    def act(
+        self, obs: dict, info: dict | None = None, legal_action_mask: Tensor | np.ndarray | None = None
+    ) -> int:
         """Append ``obs`` to the context and return the arg-max action (within the masks)."""
         k = self.model.config.context
-        self._obs = [*self._obs, dict(obs)][-k:]
+        self._obs = [*self._obs, {key: np.array(v) for key, v in obs.items()}][-k:]  # copies
         past = self._actions[-(len(self._obs) - 1) :] if len(self._obs) > 1 else []
         steps = torch.arange(self._t - len(self._obs) + 1, self._t + 1, device=self.device)[None]  # (1, L)
         actions = torch.tensor([[*past, 0]], device=self.device)  # (1, L); the last is a placeholder
@@ -306,8 +308,14 @@ class DTLearner:
 
     name = "dt"
 
+    config_cls = DTConfig
+
     def fit(
-        self, episodes: Sequence[EpisodeLike], config: DTConfig, progress: ProgressFn | None = None
+        self,
+        episodes: Sequence[EpisodeLike],
+        config: DTConfig,
+        progress: ProgressFn | None = None,
+        task: object | None = None,
     ) -> DTContext:
         """Train on ``episodes`` and return the rolling-context policy."""
         device = resolve_device(config.device)
@@ -316,6 +324,14 @@ class DTLearner:
         model = DecisionTransformer(config, num_roles=num_roles).to(device)
         train_dt(model, windows, progress=progress)
         return DTContext(model)
+
+    def save(self, policy: DTContext, path: str | Path, meta: Mapping[str, object] | None = None) -> None:
+        """Write the policy's transformer and config atomically."""
+        save_dt(path, policy.model, meta)
+
+    def load(self, path: str | Path, device: str = "cpu") -> DTContext:
+        """The policy saved by :meth:`save`."""
+        return DTContext(load_dt(path, device))
 
 
 def save_dt(path: str | Path, model: DecisionTransformer, meta: Mapping[str, object] | None = None) -> None:

@@ -1,0 +1,28 @@
+"""File sizes and SHA-256 digests, used to tell a complete dataset from a damaged one."""
+
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Iterable
+from pathlib import Path
+
+_CHUNK = 1 << 20
+
+
+def sha256_file(path: str | Path) -> str:
+    """The hex SHA-256 of a file's bytes."""
+    digest = hashlib.sha256()
+    with open(path, "rb") as handle:
+        while chunk := handle.read(_CHUNK):
+            digest.update(chunk)
+    return digest.hexdigest()
+
+
+def describe_files(directory: str | Path, names: Iterable[str]) -> dict[str, dict[str, int | str] | None]:
+    """``{name: {"bytes": size, "sha256": digest}}`` for files relative to ``directory``; ``None`` if missing."""
+    base = Path(directory)
+    out: dict[str, dict[str, int | str] | None] = {}
+    for name in names:
+        path = base / name
+        out[name] = {"bytes": path.stat().st_size, "sha256": sha256_file(path)} if path.is_file() else None
+    return out

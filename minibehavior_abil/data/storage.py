@@ -1,0 +1,309 @@
+"""Minari storage of episodes: atomic writes, checksummed manifests, verified reads.
+
+Layout of one dataset under a dataset root (default :func:`default_root`; never a hub, never ``~/.minari``)::
+
+    <root>/<namespace>/namespace_metadata.json                        Minari namespace record
+    <root>/<namespace>/<name>-v<version>/
+        data/main_data.hdf5, data/metadata.json                       the Minari dataset (hdf5, no JPEG)
+        privileged.jsonl.gz                                           privileged labels (not for learners)
+        manifest.json                                                 what was written, with file checksums
+
+The Minari part holds exactly what learners may read: observations (the env's ``Dict`` space), actions,
+rewards, flags, and ``infos`` with ``success`` and ``goal_fraction`` per state (``T + 1`` rows). Episode ``i``
+carries its reset seed in Minari's episode metadata.
+
+**Atomicity.** A dataset is built in ``<root>/.staging/<random>/`` (hidden, so Minari ignores it) and moved
+into place with one ``rename``: a dataset directory either is complete or does not exist (a killed writer
+leaves only a hidden staging folder, safe to delete). ``manifest.json`` records the size and SHA-256 of every
+file; :func:`verify_demos` rechecks them, so a truncated, edited or half-deleted dataset raises
+:class:`CorruptDatasetError` instead of being used.
+
+Minari 0.5.4 finds datasets through ``MINARI_DATASETS_PATH`` only; :func:`minari_root` sets it for the
+duration of one call and restores it (so these functions are not thread-safe; use processes).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import uuid
+import warnings
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager, suppress
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import minari
+import numpy as np
+from minari.data_collector import EpisodeBuffer
+from minari.dataset.minari_dataset import parse_dataset_id
+from minari.namespace import NAMESPACE_METADATA_FILENAME, create_namespace
+
+from minibehavior_abil import __version__
+from minibehavior_abil.data.digest import describe_files
+from minibehavior_abil.data.episode import OBSERVATION_KEYS, Episode
+from minibehavior_abil.data.privileged import read_privileged, write_privileged
+from minibehavior_abil.spec.task import load_task
+
+MANIFEST = "manifest.json"
+PRIVILEGED = "privileged.jsonl.gz"
+MANIFEST_FORMAT = 1
+FILES = ("data/main_data.hdf5", "data/metadata.json", PRIVILEGED)
+MANIFEST_KEYS = frozenset(
+    {
+        "format",
+        "dataset_id",
+        "task",
+        "variant",
+        "num_episodes",
+        "total_steps",
+        "episode_seeds",
+        "metadata",
+        "files",
+    }
+)
+CACHE_ENV_VAR = "ABIL_BENCH_CACHE"
+
+
+class CorruptDatasetError(RuntimeError):
+    """A dataset directory exists but is incomplete, altered or not the dataset that was asked for."""
+
+
+def default_root() -> Path:
+    """``$ABIL_BENCH_CACHE/datasets``, else ``$XDG_CACHE_HOME/minibehavior-abil/datasets`` (``~/.cache``)."""
+    cache = os.environ.get(CACHE_ENV_VAR)
+    if cache:
+        return Path(cache) / "datasets"
+    xdg = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(xdg) / "minibehavior-abil" / "datasets"
+
+
+def _root(root: str | Path | None) -> Path:
+    return Path(root) if root is not None else default_root()
+
+
+@contextmanager
+def minari_root(root: str | Path | None) -> Iterator[Path]:
+    """Point Minari at ``root`` (``MINARI_DATASETS_PATH``) inside the ``with`` block, then restore it."""
+    path = _root(root).resolve()
+    previous = os.environ.get("MINARI_DATASETS_PATH")
+    os.environ["MINARI_DATASETS_PATH"] = str(path)
+    try:
+        yield path
+    finally:
+        if previous is None:
+            os.environ.pop("MINARI_DATASETS_PATH", None)
+        else:
+            os.environ["MINARI_DATASETS_PATH"] = previous
+
+
+def dataset_dir(dataset_id: str, root: str | Path | None = None) -> Path:
+    """Where dataset ``dataset_id`` lives under ``root``."""
+    parse_dataset_id(dataset_id)
+    return _root(root) / dataset_id
+
+
+# ------------------------------------------------------------------------------------------------ writing
+def _buffer(index: int, ep: Episode) -> EpisodeBuffer:
+    success = ep.goal_fraction >= 1.0
+    success[-1] = ep.success
+    return EpisodeBuffer(
+        id=index,
+        seed=ep.seed,
+        observations=dict(ep.observations),
+        actions=ep.actions,
+        rewards=ep.rewards,
+        terminations=ep.terminations,
+        truncations=ep.truncations,
+        infos={"success": success, "goal_fraction": ep.goal_fraction},
+    )
+
+
+def _create_minari(
+    episodes: Sequence[Episode], dataset_id: str, staging: Path, meta: Mapping[str, Any]
+) -> None:
+    """Build the Minari part of the dataset under the staging root ``staging``."""
+    gym_id = load_task(episodes[0].task, episodes[0].variant).gym_id
+    env = gym.make(gym_id)
+    keys = set(env.observation_space.spaces)
+    for i, ep in enumerate(episodes):
+        if set(ep.observations) != keys:
+            raise ValueError(
+                f"episode {i} has observation keys {sorted(ep.observations)}, {gym_id} has {sorted(keys)}"
+            )
+    with minari_root(staging), warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=r".*is set to None", category=UserWarning)
+        minari.create_dataset_from_buffers(
+            dataset_id,
+            [_buffer(i, ep) for i, ep in enumerate(episodes)],
+            env=env,
+            eval_env=gym_id,
+            algorithm_name=str(meta.get("algorithm_name", "unspecified")),
+            author=str(meta.get("author", "minibehavior-abil")),
+            code_permalink=meta.get("code_permalink"),
+            description=str(meta.get("description", f"{len(episodes)} demonstrations of {gym_id}")),
+            data_format="hdf5",
+            jpeg_encoding=False,
+        )
+    env.close()
+
+
+def _ensure_namespace(root: Path, dataset_id: str) -> None:
+    namespace = parse_dataset_id(dataset_id)[0]
+    if namespace is None or (root / namespace / NAMESPACE_METADATA_FILENAME).exists():
+        return
+    with minari_root(root), suppress(ValueError):  # ValueError: created meanwhile elsewhere
+        create_namespace(namespace, description="minibehavior-abil demonstrations")
+
+
+def write_demos(
+    episodes: Sequence[Episode],
+    dataset_id: str,
+    root: str | Path | None = None,
+    metadata: Mapping[str, Any] | None = None,
+    *,
+    overwrite: bool = False,
+) -> Path:
+    """Write ``episodes`` (one task and variant) as Minari dataset ``dataset_id`` under ``root``, atomically.
+
+    Args:
+        episodes: at least one episode, all of the same (task, variant).
+        dataset_id: a Minari id (see :func:`dataset_id`).
+        root: the dataset root (default :func:`default_root`).
+        metadata: JSON-able facts kept in ``manifest.json``; ``algorithm_name``, ``author``, ``description``
+            and ``code_permalink`` are also handed to Minari.
+        overwrite: replace an existing dataset of that id (otherwise :class:`FileExistsError`).
+
+    Returns:
+        The dataset directory.
+    """
+    if not episodes:
+        raise ValueError("write_demos needs at least one episode")
+    task, variant = episodes[0].task, episodes[0].variant
+    if any((ep.task, ep.variant) != (task, variant) for ep in episodes):
+        raise ValueError("all episodes of a dataset must share one (task, variant)")
+    root_path = _root(root)
+    final = dataset_dir(dataset_id, root_path)
+    if final.exists() and not overwrite:
+        raise FileExistsError(f"dataset {dataset_id} already exists at {final}")
+    meta = dict(metadata or {})
+    staging = root_path / ".staging" / uuid.uuid4().hex
+    try:
+        _create_minari(episodes, dataset_id, staging, meta)
+        built = staging / dataset_id
+        write_privileged(built / PRIVILEGED, episodes)
+        manifest = {
+            "format": MANIFEST_FORMAT,
+            "dataset_id": dataset_id,
+            "task": task,
+            "variant": variant,
+            "num_episodes": len(episodes),
+            "total_steps": int(sum(len(ep) for ep in episodes)),
+            "episode_seeds": [ep.seed for ep in episodes],
+            "package_version": __version__,
+            "minari_version": minari.__version__,
+            "metadata": meta,
+            "files": describe_files(built, FILES),
+        }
+        (built / MANIFEST).write_text(json.dumps(manifest, indent=1, sort_keys=True))
+        _ensure_namespace(root_path, dataset_id)
+        _publish(built, final, root_path)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+    return final
+
+
+def _publish(built: Path, final: Path, root: Path) -> None:
+    """Move ``built`` to ``final`` with one rename, first moving an existing ``final`` aside."""
+    final.parent.mkdir(parents=True, exist_ok=True)
+    trash = None
+    if final.exists():
+        trash = root / ".trash" / uuid.uuid4().hex
+        trash.parent.mkdir(parents=True, exist_ok=True)
+        os.rename(final, trash)
+    os.rename(built, final)
+    if trash is not None:
+        shutil.rmtree(trash, ignore_errors=True)
+
+
+# ------------------------------------------------------------------------------------------------ reading
+def verify_demos(dataset_id: str, root: str | Path | None = None) -> dict[str, Any]:
+    """Check a dataset's files against its manifest and Minari metadata; return the manifest.
+
+    Raises:
+        FileNotFoundError: no dataset directory.
+        CorruptDatasetError: anything missing, altered or inconsistent.
+    """
+    directory = dataset_dir(dataset_id, root)
+    if not directory.is_dir():
+        raise FileNotFoundError(f"no dataset {dataset_id} under {_root(root)}")
+    try:
+        manifest = json.loads((directory / MANIFEST).read_text())
+        info = json.loads((directory / "data" / "metadata.json").read_text())
+    except (OSError, ValueError) as error:
+        raise CorruptDatasetError(f"{directory}: unreadable manifest or metadata ({error})") from error
+    missing = MANIFEST_KEYS - manifest.keys() if isinstance(manifest, dict) else MANIFEST_KEYS
+    if missing or not isinstance(manifest["metadata"], dict):
+        raise CorruptDatasetError(f"{directory}: malformed manifest (missing {sorted(missing)})")
+    problems = []
+    if manifest.get("format") != MANIFEST_FORMAT or manifest.get("dataset_id") != dataset_id:
+        problems.append("manifest format or id")
+    if describe_files(directory, FILES) != manifest.get("files"):
+        problems.append("file sizes or checksums differ from the manifest")
+    expected = {
+        "dataset_id": dataset_id,
+        "total_episodes": manifest.get("num_episodes"),
+        "total_steps": manifest.get("total_steps"),
+        "jpeg_encoding": False,
+    }
+    if any(info.get(k) != v for k, v in expected.items()):
+        problems.append("Minari metadata does not match the manifest")
+    if len(manifest.get("episode_seeds", [])) != manifest.get("num_episodes"):
+        problems.append("episode count")
+    if problems:
+        raise CorruptDatasetError(f"{directory}: " + "; ".join(problems))
+    return manifest
+
+
+def _ordered(observations: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Minari returns keys alphabetically; put the contract's keys first, in the contract's order."""
+    rest = sorted(k for k in observations if k not in OBSERVATION_KEYS)
+    return {k: observations[k] for k in (*OBSERVATION_KEYS, *rest) if k in observations}
+
+
+def read_dataset(dataset_id: str, root: str | Path | None, manifest: Mapping[str, Any]) -> list[Episode]:
+    """Read a dataset already checked by :func:`verify_demos` (whose ``manifest`` is passed in)."""
+    directory = dataset_dir(dataset_id, root)
+    try:
+        with minari_root(root):
+            dataset = minari.load_dataset(dataset_id)
+        records = list(dataset.iterate_episodes())
+        seeds = [int(m["seed"]) for m in dataset.storage.get_episode_metadata(range(dataset.total_episodes))]
+        labels = read_privileged(directory / PRIVILEGED)
+        if not (seeds == [s for s, _ in labels] == list(manifest["episode_seeds"])):
+            raise ValueError("episode seeds differ between Minari, labels and manifest")
+        return [
+            Episode(
+                task=manifest["task"],
+                variant=manifest["variant"],
+                seed=seed,
+                observations=_ordered(record.observations),
+                actions=record.actions,
+                rewards=record.rewards,
+                terminations=record.terminations,
+                truncations=record.truncations,
+                success=bool(record.infos["success"][-1]),
+                goal_fraction=record.infos["goal_fraction"],
+                privileged=privileged,
+            )
+            for record, seed, (_, privileged) in zip(records, seeds, labels, strict=True)
+        ]
+    except (OSError, KeyError, TypeError, ValueError) as error:
+        raise CorruptDatasetError(f"{directory}: cannot read ({error})") from error
+
+
+def load_demos(dataset_id: str, root: str | Path | None = None) -> list[Episode]:
+    """Load (and verify) dataset ``dataset_id`` from ``root`` as :class:`Episode` records, labels attached."""
+    return read_dataset(dataset_id, root, verify_demos(dataset_id, root))

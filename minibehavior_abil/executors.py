@@ -1,0 +1,117 @@
+"""Executors for benchmark jobs: a local process pool (default) or Ray, with rich progress bars.
+
+Both run the same importable job function; the parent process alone writes the leaderboard CSV, upserting each
+job's rows as soon as the job finishes.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import queue as queue_module
+from collections.abc import Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from pathlib import Path
+from typing import Any
+
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+from minibehavior_abil.jobs import Job
+
+
+def _upsert(csv_path: Path, rows: list[dict[str, Any]]) -> None:
+    from minibehavior_abil.leaderboard import ResultRow, upsert_rows
+
+    upsert_rows(csv_path, [ResultRow(**row) for row in rows])
+
+
+def _progress(console: Console) -> Progress:
+    return Progress(
+        TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+        console=console, transient=False,
+    )  # fmt: skip
+
+
+def _drain(events: Any, progress: Progress, bars: dict[str, int]) -> None:
+    while True:
+        try:
+            label, stage, fraction = events.get_nowait()
+        except (queue_module.Empty, EOFError, OSError):
+            return
+        if label not in bars:
+            bars[label] = progress.add_task(f"  {label}", total=100)
+        finished = stage == "done"
+        progress.update(bars[label], completed=int(fraction * 100), description=f"  {label}: {stage}",
+                        visible=not finished)  # fmt: skip
+
+
+def _run_local(jobs: Sequence[Job], options: Any, csv_path: Path, console: Console) -> list[dict[str, Any]]:
+    from minibehavior_abil.runner import _run_in_worker, _worker_init
+
+    rows: list[dict[str, Any]] = []
+    context = mp.get_context("spawn")
+    with context.Manager() as manager, _progress(console) as progress:
+        events = manager.Queue()
+        overall = progress.add_task(f"{options.suite} ({options.preset})", total=len(jobs))
+        bars: dict[str, int] = {}
+        with ProcessPoolExecutor(
+            max_workers=options.jobs, mp_context=context, initializer=_worker_init
+        ) as pool:
+            pending = {}
+            for job in jobs:
+                pending[pool.submit(_run_in_worker, job, str(options.cache), events)] = job
+            while pending:
+                done, _ = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
+                _drain(events, progress, bars)
+                for future in done:
+                    pending.pop(future)
+                    job_rows = future.result()
+                    _upsert(csv_path, job_rows)
+                    rows.extend(job_rows)
+                    progress.advance(overall)
+    return rows
+
+
+def _run_ray(jobs: Sequence[Job], options: Any, csv_path: Path, console: Console) -> list[dict[str, Any]]:
+    try:
+        import ray
+    except ImportError:
+        raise RuntimeError(
+            "--executor ray needs the optional extra: pip install 'minibehavior-abil[ray]'"
+        ) from None
+    from minibehavior_abil.runner import _run_in_worker, _worker_init
+
+    if not ray.is_initialized():
+        ray.init(num_cpus=options.jobs, include_dashboard=False, log_to_driver=False)
+
+    @ray.remote(num_cpus=1)
+    def remote_job(job: Job, cache: str) -> list[dict[str, Any]]:
+        _worker_init()
+        return _run_in_worker(job, cache, None)
+
+    rows: list[dict[str, Any]] = []
+    with _progress(console) as progress:
+        overall = progress.add_task(f"{options.suite} ({options.preset}) on ray", total=len(jobs))
+        pending = {remote_job.remote(job, str(options.cache)): job for job in jobs}
+        while pending:
+            done, _ = ray.wait(list(pending), num_returns=1)
+            for ref in done:
+                pending.pop(ref)
+                job_rows = ray.get(ref)
+                _upsert(csv_path, job_rows)
+                rows.extend(job_rows)
+                progress.advance(overall)
+    return rows
+
+
+def execute(
+    jobs: Sequence[Job], options: Any, csv_path: Path, console: Console | None = None
+) -> list[dict[str, Any]]:
+    """Run ``jobs`` with ``options.executor`` (``local`` or ``ray``) and upsert their rows into ``csv_path``."""
+    console = console or Console(stderr=True)
+    Path(csv_path).parent.mkdir(parents=True, exist_ok=True)
+    if options.executor == "ray":
+        return _run_ray(jobs, options, Path(csv_path), console)
+    if options.executor != "local":
+        raise ValueError(f"unknown executor {options.executor!r}; valid choices: local, ray")
+    return _run_local(jobs, options, Path(csv_path), console)

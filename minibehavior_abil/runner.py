@@ -1,0 +1,132 @@
+"""``run_suite``: expand a suite into jobs, run them on an executor with progress, write the leaderboard.
+
+Rows are upserted into ``<out>/<suite>.csv`` as each job finishes, so an interrupted run loses nothing; the
+markdown and figures are regenerated at the end. Executors: a local process pool (default, one torch thread
+per worker) or Ray tasks (``--executor ray``, the optional ``[ray]`` extra).
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import os
+import subprocess
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from minibehavior_abil.jobs import EvalTarget, Job
+from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.suite import Suite, load_suite
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """What ``abil-bench run`` was asked to do."""
+
+    suite: str = "minibehavior"
+    preset: str = "default"
+    tasks: tuple[str, ...] | None = None
+    methods: tuple[str, ...] | None = None
+    splits: tuple[str, ...] | None = None
+    seeds: tuple[int, ...] | None = None
+    overrides: tuple[tuple[str, str, Any], ...] = ()  # (method, field, value) from --set
+    jobs: int = 1
+    executor: str = "local"
+    out: Path = Path("leaderboard")
+    cache: Path = Path(".abil-cache")
+
+
+def git_commit() -> str:
+    """The checkout's commit (with ``-dirty`` when it has uncommitted changes), or ``unknown``."""
+    here = Path(__file__).resolve().parent
+    try:
+        commit = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], cwd=here, capture_output=True,
+                                text=True, timeout=5, check=True).stdout.strip()  # fmt: skip
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=here,
+                               capture_output=True, text=True, timeout=5, check=True).stdout.strip()  # fmt: skip
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return commit + ("-dirty" if dirty else "")
+
+
+def _choose(
+    kind: str, asked: Sequence[str] | None, preset: Sequence[str] | None, valid: Sequence[str], path: str
+):
+    chosen = tuple(asked or preset or valid)
+    for value in chosen:
+        if value not in valid:
+            raise SpecError(path, f"unknown {kind} {value!r}", key=f"--{kind}s", choices=valid)
+    return chosen
+
+
+def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
+    """Expand the suite and preset into jobs (one per distinct training), validating every choice."""
+    from minibehavior_abil.learners import learner_names
+
+    suite = suite or load_suite(options.suite)
+    preset = suite.preset(options.preset)
+    tasks = _choose("task", options.tasks, preset.tasks, suite.tasks, suite.path)
+    splits = _choose("split", options.splits, preset.splits, list(suite.splits), suite.path)
+    valid_methods = [*suite.methods, *suite.diagnostics, *learner_names()]
+    methods = tuple(options.methods or preset.methods or suite.methods)
+    for method in methods:
+        if method not in valid_methods and ":" not in method:
+            raise SpecError(
+                suite.path, f"unknown method {method!r}", key="--methods", choices=set(valid_methods)
+            )
+    seeds = tuple(options.seeds or preset.seeds)
+    commit, date = git_commit(), dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
+    grouped: dict[tuple[str, str], list[EvalTarget]] = {}
+    for split in splits:
+        for entry in suite.splits[split]:
+            if entry.task in tasks:
+                targets = grouped.setdefault((entry.task, entry.train_variant), [])
+                targets.extend(EvalTarget(split, v) for v in entry.eval_variants)
+    jobs = []
+    for (task, train_variant), targets in grouped.items():
+        for method in methods:
+            overrides = {
+                **preset.learners.get(method, {}),
+                **{f: v for m, f, v in options.overrides if m == method},
+            }
+            for seed in seeds:
+                jobs.append(Job(
+                    suite=suite.name, suite_version=suite.version, task=task, train_variant=train_variant,
+                    method=method, seed=seed, demos=preset.demos, demo_seed=suite.demo_seeds(seed, preset.demos).start,
+                    eval_episodes=preset.eval_episodes, eval_seed=suite.eval_seeds(preset.eval_episodes).start,
+                    targets=tuple(targets), overrides=tuple(sorted(overrides.items())), git_commit=commit, date=date,
+                ))  # fmt: skip
+    return jobs
+
+
+def _worker_init() -> None:
+    # One OpenMP thread per worker that sleeps when idle: oversubscription makes small models ~20x slower.
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+    import torch
+
+    torch.set_num_threads(1)
+
+
+def _run_in_worker(job: Job, cache: str, queue: Any) -> list[dict[str, Any]]:
+    from minibehavior_abil.jobs import run_job
+
+    def report(stage: str, fraction: float) -> None:
+        if queue is not None:
+            queue.put((job.label, stage, fraction))
+
+    return run_job(job, cache, report)
+
+
+def run_suite(options: RunOptions, console: Any = None) -> list[dict[str, Any]]:
+    """Run every job of the suite (cached ones cost nothing) and write ``<out>/<suite>.{csv,md,png}``."""
+    from minibehavior_abil.executors import execute
+
+    jobs = plan_jobs(options)
+    csv_path = Path(options.out) / f"{options.suite}.csv"
+    rows = execute(jobs, options, csv_path, console)
+    from minibehavior_abil.leaderboard import write_leaderboard
+
+    write_leaderboard(csv_path, Path(options.out), options.suite)
+    return rows

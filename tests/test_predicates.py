@@ -1,0 +1,399 @@
+"""Ground-truth predicates on hand-built states, all_facts against brute force, and the ability dynamics."""
+
+from __future__ import annotations
+
+import itertools
+import zlib
+
+import numpy as np
+import pytest
+from conftest import ENV_IDS, carry, face, make_env, make_world, place
+
+from minibehavior_abil.env import dynamics, predicates
+from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
+
+
+def holds(world, *fact: str) -> bool:
+    return predicates.holds(world, fact)
+
+
+def true_facts(world, pred: str) -> set[tuple[str, ...]]:
+    """Every fact of one predicate that holds, by brute force over all objects."""
+    names = [o.name for o in world.objects]
+    arity = PREDICATE_ARITY[pred]
+    return {
+        (pred, *args) for args in itertools.product(names, repeat=arity) if predicates.holds(world, (pred, *args))
+    }
+
+
+# ----------------------------------------------------------------------------------------------- ontop
+def test_ontop_is_transitive_through_stacks():
+    world = make_world("countertop", "plate", "hamburger", size=10)
+    place(world, "countertop_0", 4, 3)
+    place(world, "plate_0", 4, 3, 1)
+    place(world, "hamburger_0", 4, 3, 2)
+    assert true_facts(world, "ontop") == {
+        ("ontop", "plate_0", "countertop_0"),
+        ("ontop", "hamburger_0", "plate_0"),
+        ("ontop", "hamburger_0", "countertop_0"),
+    }
+
+
+def test_ontop_stack_on_floor():
+    world = make_world("book", "book", "book")
+    for i in range(3):
+        place(world, f"book_{i}", 3, 3, i)
+    assert true_facts(world, "ontop") == {
+        ("ontop", "book_1", "book_0"),
+        ("ontop", "book_2", "book_0"),
+        ("ontop", "book_2", "book_1"),
+    }
+    assert true_facts(world, "onfloor") == {("onfloor", "book_0")}
+
+
+def test_ontop_shelf_only_at_level_2_not_inside():
+    world = make_world("shelf", "book", "book", "book", size=10)
+    place(world, "shelf_0", 4, 3)
+    for i in range(3):
+        place(world, f"book_{i}", 4, 3, i)
+    assert true_facts(world, "inside") == {("inside", "book_0", "shelf_0"), ("inside", "book_1", "shelf_0")}
+    assert ("ontop", "book_2", "shelf_0") in true_facts(world, "ontop")
+    assert not holds(world, "ontop", "book_0", "shelf_0") and not holds(world, "ontop", "book_1", "shelf_0")
+    assert not holds(world, "inside", "book_2", "shelf_0")
+
+
+@pytest.mark.parametrize("container", ["sink", "box", "bucket"])
+def test_inside_vs_ontop_single_level_containers(container):
+    world = make_world(container, "book", "book", size=10)
+    place(world, f"{container}_0", 4, 3)
+    place(world, "book_0", 4, 3, 0)
+    place(world, "book_1", 4, 4, 1)  # another cell of the same container, on top of it
+    furniture = f"{container}_0"
+    assert holds(world, "inside", "book_0", furniture) and not holds(world, "ontop", "book_0", furniture)
+    assert holds(world, "ontop", "book_1", furniture) and not holds(world, "inside", "book_1", furniture)
+    assert not holds(world, "onfloor", "book_0") and not holds(world, "onfloor", "book_1")
+
+
+def test_inside_cabinet_at_every_level_never_ontop():
+    world = make_world("cabinet", "plate", "plate", "plate", size=10)
+    place(world, "cabinet_0", 4, 3).states["open"] = True
+    for i in range(3):
+        place(world, f"plate_{i}", 4, 5, i)
+    assert true_facts(world, "inside") == {("inside", f"plate_{i}", "cabinet_0") for i in range(3)}
+    assert not any(fact[2] == "cabinet_0" for fact in true_facts(world, "ontop"))
+    world.by_name["cabinet_0"].states["open"] = False
+    assert len(true_facts(world, "inside")) == 3  # closing does not change what is inside
+
+
+def test_ontop_chair_stove_car_at_level_2():
+    world = make_world("chair", "stove", "car", "marker", "pan", "rag", size=12)
+    place(world, "chair_0", 1, 1)
+    place(world, "stove_0", 3, 1)
+    place(world, "car_0", 3, 5)
+    place(world, "marker_0", 1, 1, 2)
+    place(world, "pan_0", 5, 2, 2)
+    place(world, "rag_0", 4, 6, 2)
+    assert true_facts(world, "ontop") == {
+        ("ontop", "marker_0", "chair_0"),
+        ("ontop", "pan_0", "stove_0"),
+        ("ontop", "rag_0", "car_0"),
+    }
+
+
+def test_under_table():
+    world = make_world("table", "notebook", "printer", size=10)
+    place(world, "table_0", 3, 3)
+    place(world, "notebook_0", 4, 4, 0)
+    place(world, "printer_0", 4, 4, 2)
+    assert true_facts(world, "under") == {("under", "notebook_0", "table_0")}
+    assert holds(world, "ontop", "printer_0", "table_0")
+    assert not holds(world, "ontop", "notebook_0", "table_0") and not holds(world, "under", "printer_0", "table_0")
+    assert holds(world, "onfloor", "notebook_0") and not holds(world, "onfloor", "printer_0")
+    assert not true_facts(world, "inside")
+
+
+def test_under_only_below_the_lowest_level():
+    world = make_world("countertop", "shelf", "book", "book", size=12)
+    place(world, "countertop_0", 1, 1)
+    place(world, "shelf_0", 6, 1)
+    place(world, "book_0", 1, 1, 1)
+    place(world, "book_1", 6, 1, 0)
+    assert not true_facts(world, "under")
+
+
+# ----------------------------------------------------------------------------------------------- nextto
+def test_nextto_items_edge_adjacent_only():
+    world = make_world("book", "book", "book", "book", "book", size=10)
+    place(world, "book_0", 3, 3)
+    place(world, "book_1", 4, 3)  # right of book_0
+    place(world, "book_2", 4, 4)  # diagonal to book_0, below book_1
+    place(world, "book_3", 3, 3, 1)  # same cell as book_0
+    place(world, "book_4", 6, 3)  # two cells away
+    facts = true_facts(world, "nextto")
+    expected = {("book_0", "book_1"), ("book_1", "book_2"), ("book_3", "book_1")}
+    assert facts == {("nextto", a, b) for a, b in expected} | {("nextto", b, a) for a, b in expected}
+
+
+def test_nextto_with_furniture_footprints():
+    world = make_world("table", "sofa", "book", "book", "book", "book", "book", size=12)
+    place(world, "table_0", 2, 2)  # covers x 2..4, y 2..3
+    place(world, "sofa_0", 5, 3)  # covers x 5..7, y 3..4: shares the edge x=5 for y=3 with the table
+    place(world, "book_0", 1, 3)  # left of the table
+    place(world, "book_1", 3, 4)  # below the table
+    place(world, "book_2", 1, 4)  # diagonal to the table's corner
+    place(world, "book_3", 3, 3, 0)  # under the table: overlaps it
+    place(world, "book_4", 5, 2)  # above the sofa, right of the table
+    facts = true_facts(world, "nextto")
+    pairs = {
+        ("table_0", "sofa_0"),
+        ("table_0", "book_0"),
+        ("table_0", "book_1"),
+        ("table_0", "book_4"),
+        ("sofa_0", "book_4"),
+        ("book_0", "book_2"),
+        ("book_1", "book_3"),
+    }
+    assert facts == {("nextto", a, b) for a, b in pairs} | {("nextto", b, a) for a, b in pairs}
+    assert not holds(world, "nextto", "book_3", "table_0")
+    assert not holds(world, "nextto", "book_2", "table_0")
+
+
+def test_nextto_false_when_carried():
+    world = make_world("book", "book")
+    place(world, "book_0", 3, 3)
+    place(world, "book_1", 4, 3)
+    assert holds(world, "nextto", "book_0", "book_1")
+    world.remove_item(world.by_name["book_1"])
+    carry(world, "book_1")
+    assert not holds(world, "nextto", "book_0", "book_1") and not holds(world, "nextto", "book_1", "book_0")
+    assert not holds(world, "nextto", "book_0", "book_0")
+
+
+# ----------------------------------------------------------------------------------------------- atsamelocation
+def test_atsamelocation_ignores_levels():
+    world = make_world("table", "notebook", "printer", "book", size=10)
+    place(world, "table_0", 3, 3)
+    place(world, "notebook_0", 5, 4, 0)
+    place(world, "printer_0", 5, 4, 2)
+    place(world, "book_0", 2, 2)
+    facts = true_facts(world, "atsamelocation")
+    pairs = {("notebook_0", "printer_0"), ("notebook_0", "table_0"), ("printer_0", "table_0")}
+    assert facts == {("atsamelocation", a, b) for a, b in pairs} | {("atsamelocation", b, a) for a, b in pairs}
+    world.remove_item(world.by_name["printer_0"])
+    carry(world, "printer_0")
+    assert not holds(world, "atsamelocation", "printer_0", "table_0")
+    assert not holds(world, "atsamelocation", "table_0", "table_0")
+
+
+# ----------------------------------------------------------------------------------------------- onfloor
+def test_onfloor_cases():
+    world = make_world("table", "sink", "bed", "book", "book", "book", "book", "book", size=14)
+    place(world, "table_0", 1, 1)
+    place(world, "sink_0", 5, 1)
+    place(world, "bed_0", 8, 1)
+    place(world, "book_0", 2, 2, 0)  # under the table: on the floor
+    place(world, "book_1", 2, 1, 2)  # on the table top
+    place(world, "book_2", 5, 1, 0)  # inside the sink
+    place(world, "book_3", 8, 1, 1)  # on the bed
+    carry(world, "book_4")
+    assert true_facts(world, "onfloor") == {("onfloor", "book_0")}
+    world.carrying = None
+    place(world, "book_4", 1, 5)
+    assert true_facts(world, "onfloor") == {("onfloor", "book_0"), ("onfloor", "book_4")}
+
+
+def test_furniture_is_never_onfloor_ontop_inside():
+    world = make_world("table", "sofa", size=10)
+    place(world, "table_0", 1, 1)
+    place(world, "sofa_0", 1, 4)
+    for pred in ("onfloor", "ontop", "inside", "under"):
+        assert not true_facts(world, pred)
+
+
+# ----------------------------------------------------------------------------------------------- agent
+def test_inhand_handsfree():
+    world = make_world("book", "book")
+    place(world, "book_0", 3, 3)
+    assert holds(world, "handsfree") and not true_facts(world, "inhand")
+    carry(world, "book_1")
+    assert not holds(world, "handsfree")
+    assert true_facts(world, "inhand") == {("inhand", "book_1")}
+
+
+def test_inreach():
+    world = make_world("cabinet", "table", "plate", "notebook", "printer", "book", size=12)
+    cabinet = place(world, "cabinet_0", 1, 1)  # covers x 1..2, y 1..3
+    place(world, "table_0", 6, 1)
+    place(world, "plate_0", 2, 3, 0)  # inside the cabinet
+    place(world, "notebook_0", 7, 2, 0)  # under the table
+    place(world, "printer_0", 7, 2, 2)  # on the table
+    carry(world, "book_0")
+    face(world, 2, 3)
+    assert true_facts(world, "inreach") == {("inreach", "cabinet_0"), ("inreach", "book_0")}
+    cabinet.states["open"] = True
+    assert true_facts(world, "inreach") == {("inreach", n) for n in ("cabinet_0", "plate_0", "book_0")}
+    face(world, 7, 2, direction=3)
+    expected = {("inreach", n) for n in ("table_0", "notebook_0", "printer_0", "book_0")}
+    assert true_facts(world, "inreach") == expected
+    face(world, 4, 4)
+    assert true_facts(world, "inreach") == {("inreach", "book_0")}
+
+
+def test_ability_predicates_read_states():
+    world = make_world("printer", "sink")
+    place(world, "printer_0", 3, 3)
+    world.by_name["printer_0"].states["toggled_on"] = True
+    assert holds(world, "toggled_on", "printer_0") and not holds(world, "dusty", "printer_0")
+    assert not holds(world, "open", "printer_0")  # an ability it does not have is false
+    assert not holds(world, "toggled_on", "sink_0")
+
+
+# ----------------------------------------------------------------------------------------------- all_facts
+def brute_force_facts(world) -> frozenset:
+    names = [o.name for o in world.objects]
+    facts = set()
+    for pred, arity in PREDICATE_ARITY.items():
+        for args in itertools.product(names, repeat=arity):
+            if predicates.holds(world, (pred, *args)):
+                facts.add((pred, *args))
+    return frozenset(facts)
+
+
+def _describe(world, got, want) -> str:
+    return f"missing {sorted(want - got)}, extra {sorted(got - want)}, objects {world.objects}"
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS[::2] + ENV_IDS[1::6])
+def test_all_facts_equals_brute_force_on_fuzzed_states(env_id):
+    from test_fuzz import Explorer
+
+    env = make_env(env_id)
+    rng = np.random.default_rng(zlib.crc32(env_id.encode()) + 1)
+    explorer = Explorer(rng)
+    checked = 0
+    for episode in range(3):
+        _, info = env.reset(seed=100 + episode)
+        explorer.plan, explorer.tries = [], 0
+        for step in range(120):
+            if step % 4 == 0:
+                want = brute_force_facts(env.world)
+                for got in (info["facts"], predicates.all_facts(env.world)):
+                    assert got == want, _describe(env.world, got, want)
+                checked += 1
+            _, _, terminated, truncated, info = env.step(explorer.act(env.world))
+            if terminated or truncated:
+                break
+    assert checked >= 10
+
+
+def test_all_facts_equals_brute_force_on_hand_built_state():
+    world = make_world("table", "cabinet", "sink", "printer", "notebook", "plate", "book", "rag", size=12)
+    place(world, "table_0", 1, 1)
+    place(world, "cabinet_0", 4, 1)
+    place(world, "sink_0", 1, 4)
+    place(world, "printer_0", 1, 2, 2)
+    place(world, "notebook_0", 1, 2, 0)
+    place(world, "plate_0", 4, 3, 0)
+    place(world, "book_0", 3, 4, 0)
+    place(world, "rag_0", 2, 4, 0)
+    world.by_name["sink_0"].states["toggled_on"] = True
+    world.agent_pos, world.agent_dir = (3, 3), 0
+    assert predicates.all_facts(world) == brute_force_facts(world)
+    world.by_name["cabinet_0"].states["open"] = True
+    assert predicates.all_facts(world) == brute_force_facts(world)
+
+
+# ----------------------------------------------------------------------------------------------- dynamics
+def _update(world) -> None:
+    dynamics.update(world, dynamics.build_index(world))
+
+
+def test_cleaner_removes_dust_and_it_stays_clean():
+    world = make_world("book", "rag", "car", size=10)
+    book = place(world, "book_0", 2, 2)
+    book.states["dusty"] = True
+    car = place(world, "car_0", 4, 4)
+    car.states["dusty"] = True
+    _update(world)
+    assert book.states["dusty"] and car.states["dusty"]
+    place(world, "rag_0", 2, 2, 1)  # the rag (a cleaner, not soaked) on the book
+    _update(world)
+    assert not book.states["dusty"] and car.states["dusty"]
+    world.remove_item(world.by_name["rag_0"])
+    place(world, "rag_0", 5, 5, 2)  # on the car roof
+    _update(world)
+    assert not car.states["dusty"] and not book.states["dusty"]  # sticky
+
+
+def test_carried_cleaner_does_not_clean():
+    world = make_world("book", "rag")
+    book = place(world, "book_0", 2, 2)
+    book.states["dusty"] = True
+    carry(world, "rag_0")
+    face(world, 2, 2)
+    _update(world)
+    assert book.states["dusty"]
+
+
+def test_soaked_scrubber_removes_stain():
+    world = make_world("shoe", "rag")
+    shoe = place(world, "shoe_0", 2, 2)
+    shoe.states["stained"] = True
+    rag = place(world, "rag_0", 2, 2, 1)
+    _update(world)
+    assert shoe.states["stained"]  # a dry rag does not remove a stain
+    rag.states["soaked"] = True
+    _update(world)
+    assert not shoe.states["stained"]
+
+
+def test_running_water_source_soaks():
+    world = make_world("sink", "pot_plant", "rag", size=10)
+    sink = place(world, "sink_0", 4, 3)
+    plant = place(world, "pot_plant_0", 4, 3, 0)
+    rag = place(world, "rag_0", 5, 4, 1)  # on top of another sink cell
+    _update(world)
+    assert not plant.states["soaked"] and not rag.states["soaked"]
+    sink.states["toggled_on"] = True
+    _update(world)
+    assert plant.states["soaked"] and rag.states["soaked"]
+    sink.states["toggled_on"] = False
+    _update(world)
+    assert plant.states["soaked"]  # sticky
+
+
+def test_soaking_then_scrubbing_in_the_same_step():
+    world = make_world("sink", "rag", "shoe", size=10)
+    place(world, "sink_0", 4, 3).states["toggled_on"] = True
+    shoe = place(world, "shoe_0", 4, 3, 0)
+    shoe.states["stained"] = True
+    place(world, "rag_0", 4, 3, 1)
+    _update(world)
+    assert world.by_name["rag_0"].states["soaked"] and not shoe.states["stained"]
+
+
+def test_frozen_inside_cold_source_and_thaws_outside():
+    world = make_world("electric_refrigerator", "lemon", "apple", size=10)
+    place(world, "electric_refrigerator_0", 4, 3)
+    lemon = place(world, "lemon_0", 4, 3, 0)
+    apple = place(world, "apple_0", 2, 2, 0)
+    _update(world)
+    assert lemon.states["frozen"] and not apple.states["frozen"]
+    world.remove_item(lemon)
+    place(world, "lemon_0", 2, 5, 0)
+    _update(world)
+    assert not lemon.states["frozen"]
+
+
+def test_object_never_cleans_itself():
+    world = make_world("scrub_brush", "rag")
+    brush = place(world, "scrub_brush_0", 2, 2)
+    brush.states.update(dusty=True, stained=True, soaked=True)
+    rag = place(world, "rag_0", 5, 5)
+    rag.states.update(stained=True, soaked=True)
+    _update(world)
+    assert brush.states["dusty"] and brush.states["stained"] and rag.states["stained"]
+    world.remove_item(rag)
+    place(world, "rag_0", 2, 2, 1)  # now they clean each other
+    _update(world)
+    assert not brush.states["dusty"] and not brush.states["stained"] and not rag.states["stained"]
