@@ -96,10 +96,10 @@ def list_command(
         base = group[0]
         grids = dict.fromkeys(f"{s.width}x{s.height}" for s in group)
         steps = dict.fromkeys(str(s.max_steps) for s in group)
-        objects = " ".join(f"{cat}x{n}" if n > 1 else cat for cat, n in base.objects)
+        objects = " ".join(f"{cat}×{n}" if n > 1 else cat for cat, n in base.objects)
         table.add_row(key, ", ".join(s.variant for s in group), "\n".join(s.gym_id for s in group),
                       " / ".join(grids), objects, " / ".join(steps))  # fmt: skip
-    Console().print(table)
+    Console(width=None if sys.stdout.isatty() else 200).print(table)
 
 
 # ------------------------------------------------------------------------------------------------ validate
@@ -130,20 +130,23 @@ def validate_command(
 
 
 # ------------------------------------------------------------------------------------------------ render
-def _demo_episode(path: Path, index: int) -> tuple[str, str, int, list[int]]:
+def _demo_episode(path: str, index: int) -> tuple[str, str, int, list[int]]:
     try:
         from minibehavior_abil.data import demos
     except ModuleNotFoundError as exc:
         raise _fail(f"--demo needs minibehavior_abil.data.demos, which is not available ({exc})") from None
     try:
         task, variant, seed, actions = demos.load_episode_actions(path, index)
-    except (OSError, KeyError, IndexError, ValueError) as exc:
-        raise _fail(f"cannot read episode {index} of {path}: {exc}") from None
+    except Exception as exc:  # any unreadable or foreign file: one line, no traceback
+        raise _fail(f"cannot read episode {index} of {path}: {type(exc).__name__}: {exc}") from None
     return task, variant, int(seed), [int(a) for a in actions]
 
 
 def render_command(
-    task: Annotated[str, typer.Argument(help="Task key (sorting_books), gym name or gym id.")],
+    task: Annotated[
+        str | None, typer.Argument(help="Task key (sorting_books), gym name or gym id; omit with --demo.")
+    ] = None,
+    *,
     out: Annotated[
         Path, typer.Option("--out", "-o", help="Output file: .png (one frame) or .gif (the sequence).")
     ],
@@ -154,8 +157,8 @@ def render_command(
     ] = None,
     random: Annotated[int | None, typer.Option("--random", help="Play N uniformly random actions.")] = None,
     demo: Annotated[
-        Path | None,
-        typer.Option(help="Replay an episode of a demonstration file (needs minibehavior_abil.data.demos)."),
+        str | None,
+        typer.Option(help="Replay an episode of a demonstration dataset (its directory or dataset id)."),
     ] = None,
     index: Annotated[int, typer.Option(help="Episode index in the --demo file.")] = 0,
     tile_size: Annotated[int, typer.Option(help="Pixels per cell.")] = 32,
@@ -170,7 +173,8 @@ def render_command(
     Examples: `abil-bench render sorting_books --seed 3 --out books.png`,
     `abil-bench render making_tea --variant gen --actions "left,forward,open" --out tea.gif`,
     `abil-bench render cleaning_shoes --random 40 --out shoes.gif`,
-    `abil-bench render x --demo demos/sorting_books.h5 --index 2 --out replay.gif` (TASK is taken from the demo).
+    `abil-bench render --demo <dataset dir or id> --index 2 --out replay.gif` (task, variant, seed and actions
+    come from the demonstration; needs minibehavior_abil.data.demos).
     """
     import imageio.v3 as iio
     import numpy as np
@@ -185,6 +189,8 @@ def render_command(
         task, variant, seed, steps = _demo_episode(demo, index)
     else:
         steps = parse_actions(actions) if actions else []
+    if task is None:
+        raise _fail("give a TASK (or --demo); `abil-bench list` shows the tasks")
     key, variant = resolve_task(task, variant)
     env = HouseholdEnv(key, variant)
     try:

@@ -100,6 +100,22 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
     return jobs
 
 
+def check_overrides(jobs: Sequence[Job]) -> None:
+    """Build every job's learner config once in the parent, so a bad ``--set`` fails before any work starts.
+
+    Raises:
+        SpecError: an unknown method or config field, naming the valid choices.
+    """
+    from minibehavior_abil.jobs import make_config
+    from minibehavior_abil.learners import UnknownLearnerError, get_learner
+
+    for method, overrides in sorted({(job.method, job.overrides) for job in jobs}):
+        try:
+            make_config(get_learner(method).config_cls, dict(overrides), 0)
+        except (UnknownLearnerError, ValueError, TypeError) as exc:
+            raise SpecError("--set", f"{method}: {exc}") from None
+
+
 def _worker_init() -> None:
     # One OpenMP thread per worker that sleeps when idle: oversubscription makes small models ~20x slower.
     os.environ.setdefault("OMP_NUM_THREADS", "1")

@@ -242,8 +242,7 @@ DROP_TABLE = [
 @pytest.mark.parametrize(("furniture", "below", "expected"), DROP_TABLE)
 def test_drop_eligibility_table(furniture, below, expected):
     """Reference 1.8: where ``drop_k`` may put the carried item."""
-    categories = [furniture] if furniture else []
-    categories += list(below.values()) + ["plate"]
+    categories = [*([furniture] if furniture else []), *below.values(), "plate"]
     world = make_world(*categories, size=10)
     if furniture:
         piece = place(world, f"{furniture}_0", 4, 3)
@@ -424,7 +423,12 @@ def test_iter_front_scan_order():
     for i in range(3):
         place(world, f"book_{i}", 6, 3, i)
     face(world, 6, 3)
-    assert [o.name for o in world.iter_front()] == ["cabinet_0", "book_0", "book_1", "book_2"]  # f0, o0, o1, o2
+    assert [o.name for o in world.iter_front()] == [
+        "cabinet_0",
+        "book_0",
+        "book_1",
+        "book_2",
+    ]  # f0, o0, o1, o2
 
 
 def test_toggle_printer_on_table():
@@ -450,7 +454,9 @@ def test_toggle_hits_furniture_before_item_inside():
     place(world, "printer_0", 4, 3, 0)
     face(world, 4, 3)
     assert act(world, Action.toggle)
-    assert world.by_name["sink_0"].states["toggled_on"] and not world.by_name["printer_0"].states["toggled_on"]
+    assert (
+        world.by_name["sink_0"].states["toggled_on"] and not world.by_name["printer_0"].states["toggled_on"]
+    )
 
 
 def test_toggle_hits_lower_item_first():
@@ -460,7 +466,10 @@ def test_toggle_hits_lower_item_first():
     place(world, "printer_1", 4, 3, 2)
     face(world, 4, 3)
     assert act(world, Action.toggle)
-    assert world.by_name["printer_0"].states["toggled_on"] and not world.by_name["printer_1"].states["toggled_on"]
+    assert (
+        world.by_name["printer_0"].states["toggled_on"]
+        and not world.by_name["printer_1"].states["toggled_on"]
+    )
 
 
 def test_open_close_hit_the_stove_before_the_package_on_it():
@@ -597,7 +606,9 @@ def test_unknown_action_raises():
         act(world, 15)
 
 
-@pytest.mark.xfail(strict=True, reason="docs/architecture.md 3.2 promises World.cells(obj); World has no such method")
+@pytest.mark.xfail(
+    strict=True, reason="docs/architecture.md 3.2 promises World.cells(obj); World has no such method"
+)
 def test_world_cells_method_from_contract():
     world = make_world("table", size=10)
     table = place(world, "table_0", 4, 3)

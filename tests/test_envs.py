@@ -201,7 +201,9 @@ def test_reset_satisfies_init(env_id):
             if target is None:
                 ok = predicates.holds(world, (relation, name))
             else:
-                ok = any(predicates.holds(world, (relation, name, t)) for t in by_category.get(target, [target]))
+                ok = any(
+                    predicates.holds(world, (relation, name, t)) for t in by_category.get(target, [target])
+                )
             assert ok, f"seed {seed}: ({relation} {name} {target}) does not hold"
         for name, room in plan.rooms.items():
             obj = world.by_name[name]

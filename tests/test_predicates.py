@@ -7,7 +7,7 @@ import zlib
 
 import numpy as np
 import pytest
-from conftest import ENV_IDS, carry, face, make_env, make_world, place
+from conftest import carry, face, make_env, make_world, place
 
 from minibehavior_abil.env import dynamics, predicates
 from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
@@ -22,7 +22,9 @@ def true_facts(world, pred: str) -> set[tuple[str, ...]]:
     names = [o.name for o in world.objects]
     arity = PREDICATE_ARITY[pred]
     return {
-        (pred, *args) for args in itertools.product(names, repeat=arity) if predicates.holds(world, (pred, *args))
+        (pred, *args)
+        for args in itertools.product(names, repeat=arity)
+        if predicates.holds(world, (pred, *args))
     }
 
 
@@ -107,7 +109,9 @@ def test_under_table():
     place(world, "printer_0", 4, 4, 2)
     assert true_facts(world, "under") == {("under", "notebook_0", "table_0")}
     assert holds(world, "ontop", "printer_0", "table_0")
-    assert not holds(world, "ontop", "notebook_0", "table_0") and not holds(world, "under", "printer_0", "table_0")
+    assert not holds(world, "ontop", "notebook_0", "table_0") and not holds(
+        world, "under", "printer_0", "table_0"
+    )
     assert holds(world, "onfloor", "notebook_0") and not holds(world, "onfloor", "printer_0")
     assert not true_facts(world, "inside")
 
@@ -178,7 +182,9 @@ def test_atsamelocation_ignores_levels():
     place(world, "book_0", 2, 2)
     facts = true_facts(world, "atsamelocation")
     pairs = {("notebook_0", "printer_0"), ("notebook_0", "table_0"), ("printer_0", "table_0")}
-    assert facts == {("atsamelocation", a, b) for a, b in pairs} | {("atsamelocation", b, a) for a, b in pairs}
+    assert facts == {("atsamelocation", a, b) for a, b in pairs} | {
+        ("atsamelocation", b, a) for a, b in pairs
+    }
     world.remove_item(world.by_name["printer_0"])
     carry(world, "printer_0")
     assert not holds(world, "atsamelocation", "printer_0", "table_0")
@@ -228,7 +234,7 @@ def test_inreach():
     place(world, "notebook_0", 7, 2, 0)  # under the table
     place(world, "printer_0", 7, 2, 2)  # on the table
     carry(world, "book_0")
-    face(world, 2, 3)
+    face(world, 2, 3, direction=2)
     assert true_facts(world, "inreach") == {("inreach", "cabinet_0"), ("inreach", "book_0")}
     cabinet.states["open"] = True
     assert true_facts(world, "inreach") == {("inreach", n) for n in ("cabinet_0", "plate_0", "book_0")}
@@ -263,7 +269,6 @@ def _describe(world, got, want) -> str:
     return f"missing {sorted(want - got)}, extra {sorted(got - want)}, objects {world.objects}"
 
 
-@pytest.mark.parametrize("env_id", ENV_IDS[::2] + ENV_IDS[1::6])
 def test_all_facts_equals_brute_force_on_fuzzed_states(env_id):
     from test_fuzz import Explorer
 

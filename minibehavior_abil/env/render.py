@@ -189,14 +189,19 @@ def _draw_furniture(img: np.ndarray, furn: tuple) -> None:
     if "open" in marks and top:
         _paint(img, _mix(color, (255, 255, 255), 0.75), ("rect", 0, 1, 0, 0.08))
     if top and left:
-        if "toggled_on" in marks:
-            _dot(img, 0.17, 0.17, 0.09, YELLOW)
-        if "stained" in marks:
-            _dot(img, 0.41, 0.17, 0.08, RED_DOT)
-        if "soaked" in marks:
-            _drop(img, 0.17, 0.5, 0.07)
-        if "frozen" in marks:
-            _paint(img, ICE, ("tri", 0.96, 0.74, 0.96, 0.96, 0.74, 0.96))
+        _draw_furniture_marks(img, marks)
+
+
+def _draw_furniture_marks(img: np.ndarray, marks: tuple[str, ...]) -> None:
+    """State dots in the top-left corner of a footprint."""
+    if "toggled_on" in marks:
+        _dot(img, 0.17, 0.17, 0.09, YELLOW)
+    if "stained" in marks:
+        _dot(img, 0.41, 0.17, 0.08, RED_DOT)
+    if "soaked" in marks:
+        _drop(img, 0.17, 0.5, 0.07)
+    if "frozen" in marks:
+        _paint(img, ICE, ("tri", 0.96, 0.74, 0.96, 0.96, 0.74, 0.96))
 
 
 # ------------------------------------------------------------------------------------------------ tiles
@@ -285,7 +290,9 @@ def render_frame(world: World, tile_size: int = 32, highlight_view: bool = False
     ts = tile_size
     frame = np.zeros((world.height * ts, world.width * ts, 3), dtype=np.uint8)
     lit = view_cells(world) if highlight_view else ()
-    items = {id(o): None if world.closed_container(o) else _item_key(o) for o in world.objects}
+    items = {
+        id(o): None if world.closed_container(o) else _item_key(o) for o in world.objects if not o.furniture
+    }
     carried = _item_key(world.carrying) if world.carrying is not None else None
     for x in range(world.width):
         for y in range(world.height):

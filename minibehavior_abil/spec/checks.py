@@ -75,7 +75,7 @@ def check_sampling(path: Path, catalog: Catalog) -> list[SpecError]:
     errors = []
     for spec in parse_task_file(path, catalog=catalog):
         try:
-            plan = plan_init(spec)
+            plan = plan_init(spec, catalog)
             for seed in SAMPLE_SEEDS:
                 sample_world(spec, catalog, np.random.default_rng(seed), plan)
         except SamplingError as exc:

@@ -1,0 +1,107 @@
+"""``abil-bench run`` (the benchmark) and ``abil-bench leaderboard`` (tables and figures from the CSV)."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from minibehavior_abil.cli_common import fail, parse_set_options, split_list
+
+
+def run(
+    suite: Annotated[str, typer.Option(help="Suite name: tasks/suites/<name>.yaml.")] = "minibehavior",
+    preset: Annotated[
+        str, typer.Option(help="Budget preset of the suite: default (~30 min), paper, smoke.")
+    ] = "default",
+    tasks: Annotated[
+        str | None, typer.Option(help="Comma-separated task keys (default: the preset's).")
+    ] = None,
+    methods: Annotated[
+        str | None, typer.Option(help="Comma-separated methods, e.g. bc,abil-bc or pkg.mod:factory.")
+    ] = None,
+    splits: Annotated[
+        str | None, typer.Option(help="Comma-separated splits: basic, gen, compositional.")
+    ] = None,
+    seeds: Annotated[
+        str | None, typer.Option(help="Comma-separated learner seeds (default: the preset's).")
+    ] = None,
+    set_: Annotated[
+        list[str] | None,
+        typer.Option("--set", help="Override a learner field: METHOD.FIELD=VALUE (repeatable)."),
+    ] = None,
+    jobs: Annotated[
+        int, typer.Option(help="Parallel worker processes (default: CPU count).", min=1)
+    ] = os.cpu_count() or 1,
+    executor: Annotated[str, typer.Option(help="local (process pool) or ray (optional extra).")] = "local",
+    out: Annotated[Path, typer.Option(help="Leaderboard directory (CSV, markdown, figures).")] = Path(
+        "leaderboard"
+    ),
+    cache: Annotated[Path, typer.Option(help="Cache for datasets, checkpoints and results.")] = Path(
+        ".abil-cache"
+    ),
+) -> None:
+    """Run a benchmark suite end to end: demonstrations, training, evaluation, leaderboard.
+
+    Every job (task x split x method x seed) is cached under the hash of its config: an interrupted run resumes
+    where it stopped, and a repeated run costs nothing. Example:
+
+        abil-bench run --suite minibehavior --preset smoke --jobs 2
+    """
+    from minibehavior_abil.runner import RunOptions, check_overrides, plan_jobs, run_suite
+    from minibehavior_abil.spec.errors import SpecError
+
+    if executor not in ("local", "ray"):
+        fail(f"--executor: unknown executor {executor!r} (valid choices: local, ray)")
+    options = RunOptions(
+        suite=suite, preset=preset, tasks=split_list(tasks), methods=split_list(methods), splits=split_list(splits),
+        seeds=tuple(int(s) for s in split_list(seeds, "--seeds", int) or ()) or None, overrides=parse_set_options(set_),
+        jobs=jobs, executor=executor, out=out, cache=cache,
+    )  # fmt: skip
+    _check_writable(out, "--out")
+    _check_writable(cache, "--cache")
+    try:
+        planned = plan_jobs(options)
+        check_overrides(planned)
+    except SpecError as exc:
+        fail(exc.format())
+    typer.echo(f"{len(planned)} jobs ({suite}, preset {preset}); results in {out}/", err=True)
+    rows = run_suite(options)
+    typer.echo(f"wrote {len(rows)} rows to {out / (suite + '.csv')} and {out / (suite + '.md')}")
+
+
+def _check_writable(path: Path, option: str) -> None:
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        probe = path / ".write-test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        fail(f"{option}: cannot write to {path}: {exc.strerror or exc}")
+
+
+def leaderboard(
+    suite: Annotated[str, typer.Option(help="Suite whose CSV to render.")] = "minibehavior",
+    out: Annotated[Path, typer.Option(help="Leaderboard directory holding <suite>.csv.")] = Path(
+        "leaderboard"
+    ),
+) -> None:
+    """Regenerate <suite>.md and the figures from <out>/<suite>.csv (with the paper's numbers beside ours)."""
+    from minibehavior_abil.leaderboard import LeaderboardError, write_leaderboard
+
+    csv_path = out / f"{suite}.csv"
+    if not csv_path.is_file():
+        fail(f"{csv_path}: no such leaderboard CSV; run `abil-bench run --suite {suite}` first")
+    try:
+        write_leaderboard(csv_path, out, suite)
+    except LeaderboardError as exc:
+        fail(str(exc))
+    typer.echo(f"wrote {out / (suite + '.md')}")
+
+
+def register(app: typer.Typer) -> None:
+    """Add the commands to the ``abil-bench`` app."""
+    app.command()(run)
+    app.command()(leaderboard)

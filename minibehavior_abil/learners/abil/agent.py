@@ -1,0 +1,226 @@
+"""The ABIL agent and its learners: ``abil-bc``, ``abil-dt`` and the diagnostic ``abil-oracle``.
+
+At run time: f -> state filter (current FSM state) -> the enabled edge of highest knowledge-base priority, its
+arguments chosen by distance -> that operator's policy (BC or DT head, restricted to the operator's actions,
+conditioned on its argument objects) -> primitive action.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from minibehavior_abil.learners.abil.operators import OperatorPolicies, train_operator_policies
+from minibehavior_abil.learners.abil.symbolic import StateFilter, SymbolicModel, build_symbolic_model
+from minibehavior_abil.learners.abil.training import (
+    NUM_ROLES,
+    abduction_rounds,
+    make_perception,
+    predict_atoms,
+    segments,
+    with_roles,
+)
+from minibehavior_abil.learners.base import load_checkpoint, resolve_device, save_checkpoint
+
+
+@dataclass(frozen=True)
+class AbilConfig:
+    """Hyperparameters of ABIL (perception, abduction rounds, operator policies)."""
+
+    head: str = "bc"
+    """Operator policy head: ``bc`` or ``dt``."""
+    oracle: bool = False
+    """Use the true atoms instead of perception (the ``abil-oracle`` diagnostic row)."""
+    rounds: int = 3
+    """Abduction rounds (abduce, then refit perception)."""
+    perception_steps: int = 300
+    """Perception optimisation steps per round."""
+    steps: int = 600
+    """Optimisation steps of each operator policy."""
+    d_model: int = 64
+    """Width of every encoder."""
+    layers: int = 1
+    """Set-attention blocks in the encoders."""
+    n_head: int = 2
+    """Attention heads."""
+    context: int = 10
+    """DT head: timesteps per context window."""
+    lr: float = 1e-3
+    """AdamW learning rate."""
+    batch_size: int = 64
+    """Minibatch size (DT head: windows)."""
+    seed: int = 0
+    """Seeds every initialisation and minibatch."""
+    device: str = "auto"
+    """``auto`` (CUDA if available, else CPU), ``cpu`` or ``cuda[:i]``."""
+
+
+@dataclass(frozen=True)
+class AbilBCConfig(AbilConfig):
+    """ABIL with behaviour-cloning operator heads (``abil-bc``)."""
+
+
+@dataclass(frozen=True)
+class AbilDTConfig(AbilConfig):
+    """ABIL with Decision-Transformer operator heads (``abil-dt``)."""
+
+    head: str = "dt"
+    batch_size: int = 32
+
+
+@dataclass(frozen=True)
+class AbilOracleConfig(AbilConfig):
+    """ABIL with the true atoms in place of perception (diagnostic upper bound)."""
+
+    oracle: bool = True
+
+
+def _distance(obs: dict, rows: Sequence[int]) -> int:
+    ax, ay = int(obs["agent"][0]), int(obs["agent"][1])
+    total = 0
+    for row in rows:
+        x, y = int(obs["objects"][row, 1]), int(obs["objects"][row, 2])
+        total += 0 if x < 0 else abs(x - ax) + abs(y - ay)
+    return total
+
+
+class AbilPolicy:
+    """Perceive -> track the FSM state -> choose an operator and arguments -> act with its policy."""
+
+    def __init__(self, kb_key: str, config: AbilConfig, perception, operators: OperatorPolicies) -> None:
+        self.kb_key, self.config, self.perception, self.operators = kb_key, config, perception, operators
+        self.device = resolve_device(config.device)
+        self.model: SymbolicModel | None = None
+        self._correct = self._total = 0
+
+    def reset(self, task: Any | None = None) -> None:
+        """Ground the knowledge base on the episode's task variant (object counts may differ from training)."""
+        from minibehavior_abil.spec.knowledge import load_knowledge
+
+        if task is not None and (
+            self.model is None or getattr(self, "_task", None) != (task.key, task.variant)
+        ):
+            self.model = build_symbolic_model(load_knowledge(task.key), task)
+            self._task = (task.key, task.variant)
+        self.filter = StateFilter(self.model)
+        self.state, self.edge, self.last_action = -1, -1, None
+        self.operators.reset()
+
+    def _state(self, obs: dict, info: dict | None) -> int:
+        model = self.model
+        if self.config.oracle and info is not None:
+            exact = model.state_from_facts(info["facts"])
+            if exact is not None:
+                return exact
+        batched = {k: np.asarray(v)[None] for k, v in obs.items()}
+        probs = predict_atoms(self.perception, batched, model.atom_index, self.device)[0]
+        if info is not None and "facts" in info:  # diagnostics only: never used to act
+            truth = np.array([atom in info["facts"] for atom in model.atoms])
+            self._correct += int(((probs > 0.5) == truth).sum())
+            self._total += truth.size
+        cost = ((probs[None, :] - model.truth) ** 2).sum(axis=1)
+        return self.filter.update(cost, self.last_action)
+
+    def _choose_edge(self, obs: dict) -> int:
+        model = self.model
+        out = model.outgoing(self.state)
+        if len(out) == 0:
+            return -1
+        best = model.edge_priority[out].min()
+        candidates = [e for e in out if model.edge_priority[e] == best]
+        return min(candidates, key=lambda e: (_distance(obs, model.edge_args[e]), e))
+
+    def act(self, obs: dict, info: dict | None = None) -> int:
+        """One primitive action."""
+        state = self._state(obs, info)
+        if state != self.state or self.edge < 0:
+            self.state, self.edge = state, self._choose_edge(obs)
+            self.operators.start_segment()
+        if self.edge < 0:  # accepting (or stuck): nothing left to do by the knowledge base
+            self.last_action = 0
+            return 0
+        operator, args = self.model.edge_operator[self.edge], self.model.edge_args[self.edge]
+        action = self.operators.act(operator, with_roles(obs, args))
+        self.last_action = action
+        return action
+
+    def grounding_accuracy(self) -> float:
+        """Share of atoms f got right against the true atoms since the last call (NaN if none)."""
+        value = self._correct / self._total if self._total else math.nan
+        self._correct = self._total = 0
+        return value
+
+
+class _AbilLearner:
+    name = "abil"
+    config_cls: type = AbilConfig
+
+    def fit(self, episodes: Sequence, config: AbilConfig, progress=None, task=None) -> AbilPolicy:
+        """Abduce, ground, segment and train the operator policies on the demonstrations of ``task``."""
+        from minibehavior_abil.spec.knowledge import load_knowledge
+
+        if task is None:
+            raise ValueError("ABIL needs the task spec to ground its knowledge base")
+        device = resolve_device(config.device)
+        model = build_symbolic_model(load_knowledge(task.key), task)
+        report = (
+            (lambda stage, frac: progress(int(frac * config.steps), math.nan))
+            if progress
+            else (lambda s, f: None)
+        )
+        perception, paths, history = abduction_rounds(episodes, model, config, device, report)
+        parts = segments(episodes, paths, model)
+        operators = train_operator_policies(parts, model.operator_actions, config, device)
+        policy = AbilPolicy(task.key, config, perception, operators)
+        policy.diagnostics = {"abduction_agreement": history, "segments": len(parts)}
+        return policy
+
+    def save(self, policy: AbilPolicy, path: str | Path, meta: dict | None = None) -> None:
+        """Write perception and operator weights with the config."""
+        state = {"perception": policy.perception.state_dict(), **policy.operators.state_dicts()}
+        extra = {**(meta or {}), "kb": policy.kb_key, "operators": policy.operators.spec()}
+        save_checkpoint(path, state, policy.config, extra)
+
+    def load(self, path: str | Path, device: str = "cpu") -> AbilPolicy:
+        """The policy saved by :meth:`save`."""
+        ckpt = load_checkpoint(path)
+        fields = {f.name for f in dataclasses.fields(self.config_cls)}
+        config = self.config_cls(**{k: v for k, v in ckpt.config.items() if k in fields})
+        config = dataclasses.replace(config, device=device)
+        perception = make_perception(config, torch.device(device))
+        perception.load_state_dict(ckpt.state_dict["perception"])
+        operators = OperatorPolicies.from_state(
+            ckpt.meta["operators"], ckpt.state_dict, config, torch.device(device)
+        )
+        return AbilPolicy(ckpt.meta["kb"], config, perception.eval(), operators)
+
+
+class AbilBCLearner(_AbilLearner):
+    """``abil-bc``."""
+
+    name = "abil-bc"
+    config_cls = AbilBCConfig
+
+
+class AbilDTLearner(_AbilLearner):
+    """``abil-dt``."""
+
+    name = "abil-dt"
+    config_cls = AbilDTConfig
+
+
+class AbilOracleLearner(_AbilLearner):
+    """``abil-oracle``: true atoms instead of perception, in training and at run time."""
+
+    name = "abil-oracle"
+    config_cls = AbilOracleConfig
+
+
+__all__ = ["NUM_ROLES", "AbilBCLearner", "AbilDTLearner", "AbilOracleLearner", "AbilPolicy"]

@@ -1,0 +1,124 @@
+"""The symbolic side of ABIL: a task's grounded FSM as arrays, and an online state filter.
+
+:class:`SymbolicModel` turns the knowledge base grounded on one task variant into what the learner needs:
+the atoms perception predicts (as ``(predicate, row, row)`` index triples), each FSM state's truth assignment,
+the edges with the primitive actions that can make them fire, and each operator's allowed actions. The
+:class:`StateFilter` tracks the most likely FSM state online from perception's probabilities and the actions
+taken, with the same costs and transitions as abduction (a forward Viterbi pass).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from minibehavior_abil.env.actions import Action
+from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
+
+PREDICATES: tuple[str, ...] = tuple(PREDICATE_ARITY)
+NUM_ACTIONS = len(Action)
+
+
+@dataclass(frozen=True)
+class SymbolicModel:
+    """A grounded FSM in array form, for one task variant (its object rows)."""
+
+    atoms: tuple[tuple[str, ...], ...]
+    atom_index: np.ndarray  # (A, 3) int64: predicate index, row of arg0 (-1), row of arg1 (-1)
+    truth: np.ndarray  # (S, A) bool
+    edges: np.ndarray  # (E, 2) int64: src, dst
+    edge_actions: np.ndarray  # (E, NUM_ACTIONS) bool: which primitive makes the edge fire
+    edge_operator: tuple[str, ...]
+    edge_args: tuple[tuple[int, ...], ...]  # row indices of the operator's arguments
+    edge_priority: np.ndarray  # (E,) int: knowledge-base edge order (lower first)
+    initial: tuple[int, ...]
+    accepting: tuple[int, ...]
+    operator_actions: dict[str, np.ndarray]  # operator -> (NUM_ACTIONS,) bool
+    state_of: dict[frozenset, int]
+
+    @property
+    def num_states(self) -> int:
+        """Number of grounded FSM states."""
+        return int(self.truth.shape[0])
+
+    def outgoing(self, state: int) -> np.ndarray:
+        """Indices of the edges leaving ``state``, in priority order."""
+        out = np.flatnonzero(self.edges[:, 0] == state)
+        return out[np.argsort(self.edge_priority[out], kind="stable")]
+
+    def state_from_facts(self, facts) -> int | None:
+        """The FSM state whose truth matches the true atoms (oracle use), if any."""
+        atoms = self.atoms
+        key = frozenset(atom for atom in atoms if atom in facts)
+        return self.state_of.get(key)
+
+
+def build_symbolic_model(kb, spec) -> SymbolicModel:
+    """Ground ``kb`` on ``spec`` (one task variant) and pack it into arrays."""
+    from minibehavior_abil.spec.knowledge import ground_fsm
+
+    ground = ground_fsm(kb, spec)
+    rows = {name: i for i, (name, _) in enumerate(spec.instances())}
+    atoms = tuple(tuple(a) for a in ground.atoms)
+    atom_index = np.array(
+        [
+            [PREDICATES.index(a[0]), rows[a[1]] if len(a) > 1 else -1, rows[a[2]] if len(a) > 2 else -1]
+            for a in atoms
+        ],
+        dtype=np.int64,
+    ).reshape(-1, 3)
+    truth = np.asarray(ground.truth, dtype=bool)
+    edges = np.array([[e.src, e.dst] for e in ground.edges], dtype=np.int64).reshape(-1, 2)
+    edge_actions = np.zeros((len(ground.edges), NUM_ACTIONS), dtype=bool)
+    for i, edge in enumerate(ground.edges):
+        edge_actions[i, list(edge.effect_actions)] = True
+    operator_actions = {}
+    for name, schema in kb.domain.operators.items():
+        mask = np.zeros(NUM_ACTIONS, dtype=bool)
+        mask[[Action[a] for a in schema.actions]] = True
+        operator_actions[name] = mask
+    return SymbolicModel(
+        atoms=atoms,
+        atom_index=atom_index,
+        truth=truth,
+        edges=edges,
+        edge_actions=edge_actions,
+        edge_operator=tuple(e.operator for e in ground.edges),
+        edge_args=tuple(tuple(rows[a] for a in e.args) for e in ground.edges),
+        edge_priority=np.array([e.priority for e in ground.edges], dtype=np.int64),
+        initial=tuple(ground.initial_states),
+        accepting=tuple(ground.accepting_states),
+        operator_actions=operator_actions,
+        state_of={frozenset(s): i for i, s in enumerate(ground.states)},
+    )
+
+
+class StateFilter:
+    """Online forward pass of the abduction DP: the cheapest FSM state given everything seen so far."""
+
+    def __init__(self, model: SymbolicModel) -> None:
+        self.model = model
+        self.cost: np.ndarray | None = None
+
+    def reset(self) -> None:
+        """Start a new episode."""
+        self.cost = None
+
+    def update(self, state_cost: np.ndarray, last_action: int | None) -> int:
+        """Add one step's per-state cost (S,) after taking ``last_action``; return the current best state."""
+        model = self.model
+        if self.cost is None or last_action is None:
+            cost = np.full(model.num_states, np.inf)
+            cost[list(model.initial)] = 0.0
+        else:
+            cost = self.cost.copy()  # staying is always allowed
+            allowed = model.edge_actions[:, last_action]
+            if allowed.any():
+                src, dst = model.edges[allowed, 0], model.edges[allowed, 1]
+                np.minimum.at(cost, dst, self.cost[src])
+        self.cost = cost + state_cost
+        # Keep costs bounded: only differences matter.
+        finite = np.isfinite(self.cost)
+        self.cost[finite] -= self.cost[finite].min()
+        return int(np.argmin(self.cost))

@@ -1,0 +1,348 @@
+"""Knowledge bases (``knowledge/<task>.yaml``): a lifted finite-state machine over tracked symbolic atoms.
+
+A knowledge base names the atoms perception must ground (``predicates``: lifted templates such as
+``(inhand ?b - book hardback)``), the FSM ``nodes`` (name -> condition over those atoms, tested in file order),
+the ``initial`` and ``accepting`` nodes, and ``edges`` (operator of ``knowledge/_domain.yaml`` with typed
+arguments, an optional ``if`` guard and optional extra ``add``/``del`` effects). Loading validates every name
+against the domain, the catalog and the task, then grounds the FSM for every variant of the task
+(:func:`minibehavior_abil.spec.fsm.ground_fsm`) to check reachability and that accepting means the goal.
+Format and semantics: docs/knowledge.md.
+
+>>> kb = load_knowledge("sorting_books")
+>>> kb.initial, kb.accepting, [e.operator for e in kb.edges]
+('free', ('done',), ['pick', 'place_on'])
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from minibehavior_abil.resources import knowledge_dir
+from minibehavior_abil.spec import logic
+from minibehavior_abil.spec.catalog import Catalog, load_catalog
+from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.knowledge_domain import ACTION_INDEX, ACTION_NAMES, Domain, Execute, load_domain
+from minibehavior_abil.spec.knowledge_domain import OperatorSchema, parse_domain_file
+from minibehavior_abil.spec.knowledge_syntax import Param, SyntaxProblem, is_wildcard, parse_atoms
+from minibehavior_abil.spec.knowledge_syntax import parse_formula, parse_params, parse_template
+from minibehavior_abil.spec.knowledge_terms import check_categories, check_condition, rename
+from minibehavior_abil.spec.task import TaskSpec, load_task, task_keys, variant_names
+from minibehavior_abil.spec.validation import validate_model
+from minibehavior_abil.spec.yamlio import LineMap, load_yaml
+
+UNTRACKABLE = ("inreach",)  # changes with every turn of the agent: no FSM edge could explain it
+
+
+class _OperatorUseModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    actions: list[str] = Field(min_length=1)
+
+
+class _EdgeModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    from_: str = Field(alias="from")
+    to: str | list[str]
+    operator: str
+    args: str
+    if_: str | None = Field(default=None, alias="if")
+    add: str | list[str] | None = None
+    del_: str | list[str] | None = Field(default=None, alias="del")
+    description: str = ""
+
+
+class _KnowledgeModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    task: str
+    description: str = ""
+    provenance: str = ""
+    predicates: list[str] = Field(min_length=1)
+    operators: dict[str, _OperatorUseModel] = Field(default_factory=dict)
+    nodes: dict[str, str] = Field(min_length=1)
+    initial: str
+    accepting: list[str] = Field(min_length=1)
+    edges: list[_EdgeModel] = Field(min_length=1)
+
+
+@dataclass(frozen=True)
+class Template:
+    """A tracked predicate template: ``(ontop ?b - book ?s - shelf)`` grounds to one atom per binding."""
+
+    pred: str
+    params: tuple[Param, ...]
+    text: str
+
+
+@dataclass(frozen=True)
+class Edge:
+    """One lifted FSM edge; ``args`` are the operator's arguments, then any auxiliary variables.
+
+    ``pre``, ``add`` and ``delete`` are the operator's, renamed to the edge's variables, plus the edge's own
+    extra effects; ``effect_actions`` are action indices (the domain's, restricted by the task's ``operators``).
+    """
+
+    index: int
+    source: str
+    targets: tuple[str, ...]
+    operator: str
+    args: tuple[Param, ...]
+    arity: int
+    guard: logic.Expr | None
+    pre: logic.Expr | None
+    add: tuple[logic.Atom, ...]
+    delete: tuple[logic.Atom, ...]
+    execute: Execute
+    actions: tuple[int, ...]
+    effect_actions: tuple[int, ...]
+    description: str = ""
+
+
+@dataclass(frozen=True)
+class KnowledgeBase:
+    """A validated knowledge base (lifted; ground it with :func:`minibehavior_abil.spec.fsm.ground_fsm`)."""
+
+    task: str
+    path: str
+    description: str
+    predicates: tuple[Template, ...]
+    nodes: tuple[tuple[str, logic.Expr], ...]
+    initial: str
+    accepting: tuple[str, ...]
+    edges: tuple[Edge, ...]
+    domain: Domain
+    lines: LineMap
+
+    @property
+    def node_names(self) -> tuple[str, ...]:
+        """Node names in file (classification) order."""
+        return tuple(name for name, _ in self.nodes)
+
+    def fail(self, message: str, path: tuple = (), choices=None) -> SpecError:
+        """A :class:`SpecError` about this file at the YAML ``path`` (e.g. ``("edges", 2, "to")``)."""
+        key = ".".join(str(p) for p in path) or None
+        return SpecError(self.path, message, key=key, line=self.lines.line(path) if path else None, choices=choices)
+
+
+class _Context:
+    """What a KB file is checked against: the domain, the catalog, the task's categories, the file's lines."""
+
+    def __init__(self, path: Path, lines: LineMap, domain: Domain, catalog: Catalog, specs: list[TaskSpec]):
+        self.path, self.lines, self.domain, self.catalog, self.specs = path, lines, domain, catalog, specs
+        self.task_categories = sorted({cat for spec in specs for cat, _ in spec.objects})
+        self.tracked: set[str] = set()
+
+    def fail(self, where: tuple, message: str, choices=None) -> SpecError:
+        return SpecError(self.path, message, key=".".join(str(p) for p in where) or None,
+                         line=self.lines.line(where), choices=choices)  # fmt: skip
+
+
+def _templates(model: _KnowledgeModel, ctx: _Context) -> tuple[Template, ...]:
+    out = []
+    for i, text in enumerate(model.predicates):
+        where = ("predicates", i)
+        try:
+            pred, params = parse_template(text)
+        except SyntaxProblem as exc:
+            raise ctx.fail(where, str(exc)) from None
+        if pred not in ctx.domain.predicates:
+            raise ctx.fail(where, f"unknown predicate {pred!r}", ctx.domain.predicates)
+        if pred in UNTRACKABLE:
+            raise ctx.fail(where, f"{pred} changes with every move of the agent and cannot be tracked")
+        slots = ctx.domain.predicates[pred]
+        if len(params) != len(slots):
+            raise ctx.fail(where, f"({pred} ...) takes {len(slots)} argument(s), got {len(params)}")
+        for (var, cats), slot in zip(params, slots, strict=True):
+            problem = check_categories(cats, slot, ctx.catalog, ctx.task_categories, pred)
+            if problem:
+                raise ctx.fail(where, f"{var}: {problem[0]}", problem[1])
+        out.append(Template(pred, params, text))
+        ctx.tracked.add(pred)
+    return tuple(out)
+
+
+def _nodes(model: _KnowledgeModel, ctx: _Context) -> tuple[tuple[str, logic.Expr], ...]:
+    out = []
+    for name, text in model.nodes.items():
+        where = ("nodes", name)
+        try:
+            expr = parse_formula(text)
+        except SyntaxProblem as exc:
+            raise ctx.fail(where, str(exc)) from None
+        if expr is None:
+            raise ctx.fail(where, "a node needs a condition")
+        problem = check_condition(expr, set(), ctx.tracked, ctx.catalog, ctx.task_categories)
+        if problem:
+            raise ctx.fail(where, problem[0], problem[1])
+        out.append((name, expr))
+    names = [n for n, _ in out]
+    if model.initial not in names:
+        raise ctx.fail(("initial",), f"unknown node {model.initial!r}", names)
+    for i, name in enumerate(model.accepting):
+        if name not in names:
+            raise ctx.fail(("accepting", i), f"unknown node {name!r}", names)
+    return tuple(out)
+
+
+def _operator_actions(model: _KnowledgeModel, ctx: _Context) -> dict[str, tuple[str, ...]]:
+    out = {}
+    for name, use in model.operators.items():
+        if name not in ctx.domain.operators:
+            raise ctx.fail(("operators", name), f"unknown operator {name!r}", ctx.domain.operators)
+        allowed = ctx.domain.operators[name].actions
+        for i, action in enumerate(use.actions):
+            if action not in ACTION_INDEX:
+                raise ctx.fail(("operators", name, "actions", i), f"unknown action {action!r}", ACTION_NAMES)
+            if action not in allowed:
+                raise ctx.fail(("operators", name, "actions", i),
+                               f"action {action!r} is not allowed for operator {name!r} by the domain", allowed)  # fmt: skip
+        out[name] = tuple(use.actions)
+    return out
+
+
+def _edge(i: int, em: _EdgeModel, names: list[str], restrict: dict, ctx: _Context) -> Edge:
+    where = ("edges", i)
+    if em.from_ not in names:
+        raise ctx.fail((*where, "from"), f"unknown node {em.from_!r}", names)
+    targets = (em.to,) if isinstance(em.to, str) else tuple(em.to)
+    for target in targets:
+        if target not in names:
+            raise ctx.fail((*where, "to"), f"unknown node {target!r}", names)
+    if em.operator not in ctx.domain.operators:
+        raise ctx.fail((*where, "operator"), f"unknown operator {em.operator!r}", ctx.domain.operators)
+    op = ctx.domain.operators[em.operator]
+    try:
+        args = parse_params(em.args)
+        guard, add, delete = parse_formula(em.if_), parse_atoms(em.add), parse_atoms(em.del_)
+    except SyntaxProblem as exc:
+        raise ctx.fail(where, str(exc)) from None
+    _check_args(args, op, ctx, where)
+    variables = {var for var, _ in args}
+    if guard is not None:
+        problem = check_condition(guard, variables, ctx.tracked, ctx.catalog, ctx.task_categories)
+        if problem:
+            raise ctx.fail((*where, "if"), problem[0], problem[1])
+    for field, atoms in (("add", add), ("del", delete)):
+        for atom in atoms:
+            problem = _effect_problem(atom, variables, ctx.tracked, field == "del")
+            if problem:
+                raise ctx.fail((*where, field), problem)
+    mapping = {p: a for (p, _), (a, _) in zip(op.parameters, args, strict=False)}
+    actions = restrict.get(em.operator, op.actions)
+    effects = tuple(ACTION_INDEX[a] for a in op.effect_actions if a in actions)
+    if not effects:
+        raise ctx.fail((*where, "operator"), f"the task's actions for {em.operator!r} leave no effect action")
+    return Edge(
+        i, em.from_, targets, em.operator, args, len(op.parameters), guard,
+        None if op.pre is None else logic.substitute(op.pre, mapping),
+        tuple(rename(a, mapping) for a in op.add) + add, tuple(rename(a, mapping) for a in op.delete) + delete,
+        Execute(op.execute.mode, mapping[op.execute.var], op.execute.then),
+        tuple(ACTION_INDEX[a] for a in actions), effects, em.description,
+    )  # fmt: skip
+
+
+def _check_args(args: tuple[Param, ...], op: OperatorSchema, ctx: _Context, where: tuple) -> None:
+    if len(args) < len(op.parameters):
+        wanted = " ".join(f"{v} - {t[0]}" for v, t in op.parameters)
+        raise ctx.fail((*where, "args"), f"operator {op.name!r} takes {len(op.parameters)} argument(s) "
+                       f"({wanted}), got {len(args)}")  # fmt: skip
+    for position, (var, cats) in enumerate(args):
+        if is_wildcard(var):
+            raise ctx.fail((*where, "args"), f"{var}: names starting with ?_ are reserved for del wildcards")
+        slot = op.parameters[position][1][0] if position < len(op.parameters) else "object"
+        problem = check_categories(cats, slot, ctx.catalog, ctx.task_categories, op.name)
+        if problem:
+            raise ctx.fail((*where, "args"), f"{var}: {problem[0]}", problem[1])
+
+
+def _effect_problem(atom: logic.Atom, variables: set[str], tracked: set[str], wildcards: bool) -> str | None:
+    if atom.pred not in tracked:
+        return f"effect on {atom.pred!r}, which this knowledge base does not track"
+    for arg in atom.args:
+        if arg.startswith("?") and arg not in variables and not (wildcards and is_wildcard(arg)):
+            return f"variable {arg} is not an argument of the edge"
+    return None
+
+
+def _check_reachable(kb_nodes: list[str], initial: str, accepting: list[str], edges: list[Edge], ctx: _Context) -> None:
+    seen, frontier = {initial}, [initial]
+    while frontier:
+        node = frontier.pop()
+        for edge in edges:
+            if edge.source == node:
+                for target in edge.targets:
+                    if target not in seen:
+                        seen.add(target)
+                        frontier.append(target)
+    for name in kb_nodes:
+        if name not in seen:
+            raise ctx.fail(("nodes", name), f"node {name!r} is unreachable from the initial node {initial!r}")
+    if not seen & set(accepting):
+        raise ctx.fail(("accepting",), f"no accepting node is reachable from the initial node {initial!r}")
+
+
+def _specs_for(task: str, path: Path, lines: LineMap) -> list[TaskSpec]:
+    if task not in task_keys():
+        raise SpecError(path, f"unknown task {task!r}", key="task", line=lines.line(("task",)), choices=task_keys())
+    return [load_task(task, variant) for variant in variant_names(task)]
+
+
+def parse_knowledge_file(path: str | Path, text: str | None = None, catalog: Catalog | None = None,
+                         ground: bool = True) -> KnowledgeBase | Domain:  # fmt: skip
+    """Parse and validate a knowledge file (or ``text`` standing for it).
+
+    A file whose name starts with ``_`` is the domain (returns a :class:`Domain`). Otherwise the KB is
+    checked against ``_domain.yaml`` (the one next to the file, else the package's), the catalog and every
+    variant of its task; with ``ground`` (default) every variant is also grounded and checked.
+    """
+    path = Path(path)
+    if path.name.startswith("_"):
+        return parse_domain_file(path, text)
+    catalog = catalog or load_catalog()
+    local = path.parent / "_domain.yaml"
+    domain = parse_domain_file(local) if text is None and local.is_file() else load_domain()
+    data, lines = load_yaml(path, text)
+    model = validate_model(_KnowledgeModel, data, path, lines)
+    if text is None and model.task != path.stem:
+        raise SpecError(path, f"task {model.task!r} must equal the file name {path.stem!r}", key="task",
+                        line=lines.line(("task",)))  # fmt: skip
+    specs = _specs_for(model.task, path, lines)
+    ctx = _Context(path, lines, domain, catalog, specs)
+    templates, nodes = _templates(model, ctx), _nodes(model, ctx)
+    restrict = _operator_actions(model, ctx)
+    names = [n for n, _ in nodes]
+    edges = [_edge(i, em, names, restrict, ctx) for i, em in enumerate(model.edges)]
+    _check_reachable(names, model.initial, model.accepting, edges, ctx)
+    kb = KnowledgeBase(model.task, str(path), model.description, templates, nodes, model.initial,
+                       tuple(model.accepting), tuple(edges), domain, lines)  # fmt: skip
+    if ground:
+        from minibehavior_abil.spec.fsm import ground_fsm  # fsm imports this module
+
+        for spec in specs:
+            ground_fsm(kb, spec, catalog)
+    return kb
+
+
+def knowledge_files() -> list[Path]:
+    """Every task knowledge file (``_domain.yaml`` excluded), sorted."""
+    return sorted(p for p in knowledge_dir().glob("*.yaml") if not p.name.startswith("_"))
+
+
+@lru_cache(maxsize=64)
+def load_knowledge(key: str) -> KnowledgeBase:
+    """The validated knowledge base of task ``key`` (cached).
+
+    Raises:
+        SpecError: the file is missing or invalid.
+    """
+    path = knowledge_dir() / f"{key}.yaml"
+    if not path.is_file():
+        raise SpecError(path, f"no knowledge base for task {key!r}", choices=[p.stem for p in knowledge_files()])
+    kb = parse_knowledge_file(path)
+    assert isinstance(kb, KnowledgeBase)
+    return kb

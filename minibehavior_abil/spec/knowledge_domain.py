@@ -1,0 +1,228 @@
+"""The shared knowledge domain (``knowledge/_domain.yaml``): predicate signatures and operator schemas.
+
+An operator is a STRIPS-like schema over typed parameters: a precondition (a formula), ``add`` and ``del``
+atom lists, the primitive ``actions`` its behaviour policy may use, the ``effect_actions`` that complete it
+(the step at which its effects appear) and an ``execute`` recipe that the generic expert interprets: face a
+cell (``face: ?x`` or ``face_free_floor_next_to: ?q``), then emit one effect primitive (``then: pickup``,
+``drop_on``, ``drop_in``, ``open``, ...; see :data:`EFFECT_KINDS`). Format: docs/knowledge.md.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from minibehavior_abil.resources import knowledge_dir
+from minibehavior_abil.spec import logic
+from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.knowledge_syntax import Param, SyntaxProblem, is_wildcard, parse_atoms
+from minibehavior_abil.spec.knowledge_syntax import parse_formula, parse_params
+from minibehavior_abil.spec.validation import validate_model
+from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
+from minibehavior_abil.spec.yamlio import LineMap, load_yaml
+
+#: The primitive actions by index (``minibehavior_abil.env.actions.Action``; a test checks they agree).
+ACTION_NAMES: tuple[str, ...] = (
+    "left", "right", "forward", "toggle", "open", "close", "slice", "cook", "drop_in",
+    "pickup_0", "pickup_1", "pickup_2", "drop_0", "drop_1", "drop_2",
+)  # fmt: skip
+ACTION_INDEX: dict[str, int] = {name: i for i, name in enumerate(ACTION_NAMES)}
+NAVIGATION: tuple[str, ...] = ("left", "right", "forward")
+
+#: Argument types of predicates and operator parameters; a category matches ``object`` and its own kind.
+ARG_TYPES: tuple[str, ...] = ("item", "furniture", "object")
+
+#: ``execute.then`` kinds and the primitives each may emit (the expert picks one from the world's state).
+EFFECT_KINDS: dict[str, tuple[str, ...]] = {
+    "pickup": ("pickup_0", "pickup_1", "pickup_2"),
+    "drop_on": ("drop_0", "drop_1", "drop_2"),
+    "drop_under": ("drop_0", "drop_1"),
+    "drop_in": ("drop_in",),
+    "drop_0": ("drop_0",),
+    "open": ("open",),
+    "close": ("close",),
+    "toggle": ("toggle",),
+    "slice": ("slice",),
+    "cook": ("cook",),
+}
+#: ``execute`` face modes: the cells of the object, or the free floor cells next to it.
+FACE_MODES: tuple[str, ...] = ("face", "face_free_floor_next_to")
+
+
+class _ExecuteModel(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    face: str | None = None
+    face_free_floor_next_to: str | None = None
+    then: str
+
+
+class _OperatorModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    description: str = ""
+    parameters: str
+    actions: list[str] = Field(min_length=1)
+    effect_actions: list[str] = Field(min_length=1)
+    execute: _ExecuteModel
+    pre: str | None = None
+    add: str | list[str] | None = None
+    del_: str | list[str] | None = Field(default=None, alias="del")
+
+
+class _DomainModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    description: str = ""
+    predicates: dict[str, list[str]]
+    operators: dict[str, _OperatorModel] = Field(min_length=1)
+
+
+@dataclass(frozen=True)
+class Execute:
+    """How the expert realises an operator: face ``var`` (in ``mode``), then emit a ``then`` primitive."""
+
+    mode: str
+    var: str
+    then: str
+
+
+@dataclass(frozen=True)
+class OperatorSchema:
+    """One operator of the domain (lifted over its typed ``parameters``)."""
+
+    name: str
+    parameters: tuple[Param, ...]
+    actions: tuple[str, ...]
+    effect_actions: tuple[str, ...]
+    execute: Execute
+    pre: logic.Expr | None
+    add: tuple[logic.Atom, ...]
+    delete: tuple[logic.Atom, ...]
+    description: str = ""
+
+
+@dataclass(frozen=True)
+class Domain:
+    """Predicate signatures (name -> argument types) and operator schemas."""
+
+    path: str
+    predicates: dict[str, tuple[str, ...]]
+    operators: dict[str, OperatorSchema]
+
+
+def _fail(file: Path, lines: LineMap, path: tuple, message: str, choices=None) -> SpecError:
+    key = ".".join(str(p) for p in path)
+    return SpecError(file, message, key=key, line=lines.line(path), choices=choices)
+
+
+def _check_predicates(model: _DomainModel, file: Path, lines: LineMap) -> dict[str, tuple[str, ...]]:
+    missing = sorted(set(PREDICATE_ARITY) - set(model.predicates))
+    if missing:
+        raise _fail(file, lines, ("predicates",), f"missing predicate(s) of the vocabulary: {', '.join(missing)}")
+    out = {}
+    for name, types in model.predicates.items():
+        where = ("predicates", name)
+        if name not in PREDICATE_ARITY:
+            raise _fail(file, lines, where, f"unknown predicate {name!r}", PREDICATE_ARITY)
+        if len(types) != PREDICATE_ARITY[name]:
+            raise _fail(file, lines, where, f"{name} takes {PREDICATE_ARITY[name]} argument(s), got {len(types)}")
+        for t in types:
+            if t not in ARG_TYPES:
+                raise _fail(file, lines, where, f"unknown argument type {t!r}", ARG_TYPES)
+        out[name] = tuple(types)
+    return out
+
+
+def type_accepts(declared: str, actual: str) -> bool:
+    """Whether an argument of type ``actual`` (item, furniture, object) fits a slot of type ``declared``."""
+    return declared == "object" or declared == actual
+
+
+def check_atom(atom: logic.Atom, signatures: dict[str, tuple[str, ...]], types: dict[str, str],
+               wildcards: bool) -> str | None:  # fmt: skip
+    """Why ``atom`` does not fit the signatures given variable types (``None`` if it does)."""
+    if atom.pred not in signatures:
+        return f"unknown predicate {atom.pred!r}"
+    expected = signatures[atom.pred]
+    if len(atom.args) != len(expected):
+        return f"({atom.pred} ...) takes {len(expected)} argument(s), got {len(atom.args)}"
+    for arg, slot in zip(atom.args, expected, strict=True):
+        if wildcards and is_wildcard(arg):
+            continue
+        if arg not in types:
+            return f"variable {arg} of ({atom.pred} ...) is not a parameter"
+        if not type_accepts(slot, types[arg]):
+            return f"{arg} is of type {types[arg]}, but ({atom.pred} ...) expects {slot} there"
+    return None
+
+
+def _build_operator(name: str, op: _OperatorModel, signatures: dict, file: Path, lines: LineMap) -> OperatorSchema:
+    where = ("operators", name)
+    try:
+        params = parse_params(op.parameters)
+        pre = parse_formula(op.pre)
+        add, delete = parse_atoms(op.add), parse_atoms(op.del_)
+    except SyntaxProblem as exc:
+        raise _fail(file, lines, where, str(exc)) from None
+    types: dict[str, str] = {}
+    for var, kinds in params:
+        if len(kinds) != 1 or kinds[0] not in ARG_TYPES:
+            raise _fail(file, lines, (*where, "parameters"), f"{var}: type must be one of item, furniture, object")
+        types[var] = kinds[0]
+    for field, atoms, wild in (("add", add, False), ("del", delete, True)):
+        for atom in atoms:
+            problem = check_atom(atom, signatures, types, wild)
+            if problem:
+                raise _fail(file, lines, (*where, field), problem, signatures if "predicate" in problem else None)
+    if pre is not None:
+        for atom in logic.iter_atoms(pre):
+            problem = check_atom(atom, signatures, types, False)
+            if problem:
+                raise _fail(file, lines, (*where, "pre"), problem)
+    for field, names in (("actions", op.actions), ("effect_actions", op.effect_actions)):
+        for action in names:
+            if action not in ACTION_INDEX:
+                raise _fail(file, lines, (*where, field), f"unknown action {action!r}", ACTION_NAMES)
+    if not set(NAVIGATION) <= set(op.actions):
+        raise _fail(file, lines, (*where, "actions"), "every operator may navigate: include left, right, forward")
+    extra = sorted(set(op.effect_actions) - set(op.actions))
+    if extra:
+        raise _fail(file, lines, (*where, "effect_actions"), f"effect action(s) {', '.join(extra)} not in actions")
+    return OperatorSchema(name, params, tuple(op.actions), tuple(op.effect_actions),
+                          _build_execute(op, types, file, lines, where), pre, add, delete, op.description)  # fmt: skip
+
+
+def _build_execute(op: _OperatorModel, types: dict[str, str], file: Path, lines: LineMap, where: tuple) -> Execute:
+    ex = op.execute
+    modes = [(m, getattr(ex, m)) for m in FACE_MODES if getattr(ex, m) is not None]
+    if len(modes) != 1:
+        raise _fail(file, lines, (*where, "execute"), "give exactly one of face, face_free_floor_next_to")
+    mode, var = modes[0]
+    if var not in types:
+        raise _fail(file, lines, (*where, "execute", mode), f"{var!r} is not a parameter", types)
+    if ex.then not in EFFECT_KINDS:
+        raise _fail(file, lines, (*where, "execute", "then"), f"unknown effect kind {ex.then!r}", EFFECT_KINDS)
+    if not set(EFFECT_KINDS[ex.then]) & set(op.effect_actions):
+        raise _fail(file, lines, (*where, "execute", "then"),
+                    f"{ex.then} emits {', '.join(EFFECT_KINDS[ex.then])}, none of which is an effect action")  # fmt: skip
+    return Execute(mode, var, ex.then)
+
+
+def parse_domain_file(path: str | Path, text: str | None = None) -> Domain:
+    """Parse and validate a domain file (or ``text`` standing for it)."""
+    path = Path(path)
+    data, lines = load_yaml(path, text)
+    model = validate_model(_DomainModel, data, path, lines)
+    signatures = _check_predicates(model, path, lines)
+    operators = {name: _build_operator(name, op, signatures, path, lines) for name, op in model.operators.items()}
+    return Domain(str(path), signatures, operators)
+
+
+@lru_cache(maxsize=8)
+def load_domain(path: str | None = None) -> Domain:
+    """Load ``knowledge/_domain.yaml`` (cached)."""
+    return parse_domain_file(Path(path) if path else knowledge_dir() / "_domain.yaml")
