@@ -1,0 +1,180 @@
+"""``abil-bench demos``, ``train`` and ``eval``: expert demonstrations, one training run, one evaluation."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from minibehavior_abil.cli_common import fail, parse_set_options
+
+SUITE = "minibehavior"
+
+
+def _spec(task: str, variant: str):
+    from minibehavior_abil.spec.errors import SpecError
+    from minibehavior_abil.spec.task import load_task
+
+    try:
+        return load_task(task, variant)
+    except SpecError as exc:
+        fail(exc.format())
+
+
+def _progress():
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    return Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+
+
+def _demos(spec, n: int, seed: int, cache: Path):
+    from minibehavior_abil.data.demos import get_or_create_demos
+    from minibehavior_abil.experts.generate import expert_episode
+
+    with _progress() as bars:
+        bar = bars.add_task(f"expert demonstrations {spec.key}/{spec.variant}", total=n)
+
+        def generate(s: int):
+            bars.advance(bar)
+            return expert_episode(spec, s)
+
+        episodes = get_or_create_demos(spec.key, spec.variant, n, seed, spec.version, root=cache / "datasets",
+                                       generate=generate)  # fmt: skip
+        bars.update(bar, completed=n)
+    return episodes
+
+
+def demos(
+    task: Annotated[str, typer.Argument(help="Task key, e.g. installing_a_printer (see `abil-bench list`).")],
+    variant: Annotated[str, typer.Option(help="Variant: base, gen, n1, ...")] = "base",
+    n: Annotated[int, typer.Option("-n", help="Number of demonstrations.", min=1)] = 100,
+    seed: Annotated[int, typer.Option(help="Seed of the first episode (episode i uses seed + i).")] = 0,
+    out: Annotated[Path, typer.Option(help="Cache root; datasets go to <out>/datasets.")] = Path(
+        ".abil-cache"
+    ),
+) -> None:
+    """Generate (or reuse) expert demonstrations as a local Minari dataset. Example:
+
+    abil-bench demos opening_packages --variant n1 -n 200 --seed 0
+    """
+    from minibehavior_abil.data.demos import dataset_id
+
+    spec = _spec(task, variant)
+    episodes = _demos(spec, n, seed, out)
+    lengths = [len(ep) for ep in episodes]
+    did = dataset_id(task, variant, n, seed, spec.version)
+    typer.echo(f"{did}: {len(episodes)} episodes, success {sum(ep.success for ep in episodes)}/{len(episodes)}, "
+               f"length mean {sum(lengths) / len(lengths):.1f} (min {min(lengths)}, max {max(lengths)}) "
+               f"in {out / 'datasets'}")  # fmt: skip
+
+
+def train(
+    method: Annotated[
+        str, typer.Argument(help="bc, dt, abil-bc, abil-dt, abil-oracle, expert, or pkg.module:factory.")
+    ],
+    task: Annotated[str, typer.Argument(help="Task key.")],
+    variant: Annotated[str, typer.Option(help="Variant to train on.")] = "base",
+    demos_: Annotated[int, typer.Option("--demos", help="Number of expert demonstrations.", min=1)] = 100,
+    seed: Annotated[
+        int, typer.Option(help="Learner seed; it also picks the demonstrations (the suite's seed scheme).")
+    ] = 0,
+    set_: Annotated[
+        list[str] | None, typer.Option("--set", help="Config override FIELD=VALUE (repeatable).")
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option(help="Checkpoint path (default runs/<method>-<task>-<variant>-s<seed>.pt).")
+    ] = None,
+    cache: Annotated[Path, typer.Option(help="Cache root for demonstrations.")] = Path(".abil-cache"),
+) -> None:
+    """Train one method on expert demonstrations of one task and save a checkpoint. Example:
+
+    abil-bench train abil-bc installing_a_printer --demos 200 --set rounds=2
+    """
+    import time
+
+    from minibehavior_abil.jobs import make_config
+    from minibehavior_abil.learners import UnknownLearnerError, get_learner
+
+    spec = _spec(task, variant)
+    try:
+        learner = get_learner(method)
+        config = make_config(
+            learner.config_cls, {f: v for _, f, v in parse_set_options(set_, methods=False)}, seed
+        )
+    except (UnknownLearnerError, ValueError, TypeError) as exc:
+        fail(str(exc))
+    from minibehavior_abil.spec.suite import load_suite
+
+    first = load_suite(SUITE).demo_seeds(seed, demos_).start  # the suite's scheme: never an evaluation seed
+    episodes = _demos(spec, demos_, first, cache) if getattr(learner, "needs_demos", True) else []
+    out = out or Path("runs") / f"{method}-{task}-{variant}-s{seed}.pt"
+    with _progress() as bars:
+        bar = bars.add_task(f"training {method}", total=max(1, int(getattr(config, "steps", 1))))
+        start = time.perf_counter()
+        policy = learner.fit(
+            episodes, config, progress=lambda step, loss: bars.update(bar, completed=step), task=spec
+        )
+        seconds = time.perf_counter() - start
+    learner.save(
+        policy, out, {"method": method, "task": task, "variant": variant, "seed": seed, "demos": demos_}
+    )
+    diagnostics = getattr(policy, "diagnostics", {})
+    typer.echo(
+        f"trained {method} on {len(episodes)} demonstrations of {task}/{variant} in {seconds:.1f} s -> {out}"
+    )
+    if diagnostics:
+        typer.echo(f"diagnostics: {json.dumps(diagnostics)}")
+
+
+def eval_(
+    checkpoint: Annotated[Path, typer.Argument(help="Checkpoint written by `abil-bench train`.")],
+    task: Annotated[str, typer.Argument(help="Task key.")],
+    variant: Annotated[
+        str, typer.Option(help="Variant to evaluate on (e.g. gen for out-of-distribution).")
+    ] = "base",
+    episodes: Annotated[int, typer.Option(help="Evaluation episodes.", min=1)] = 100,
+) -> None:
+    """Evaluate a checkpoint on the suite's evaluation seeds and print a summary table. Example:
+
+    abil-bench eval runs/abil-bc-installing_a_printer-base-s0.pt installing_a_printer --variant gen
+    """
+    from rich.console import Console
+    from rich.table import Table
+
+    from minibehavior_abil.evaluation import evaluate
+    from minibehavior_abil.learners import UnknownLearnerError, get_learner
+    from minibehavior_abil.learners.base import load_checkpoint
+    from minibehavior_abil.spec.suite import load_suite
+
+    spec = _spec(task, variant)
+    if not checkpoint.is_file():
+        fail(f"{checkpoint}: no such checkpoint")
+    try:
+        method = load_checkpoint(checkpoint).meta["method"]
+        policy = get_learner(method).load(checkpoint)
+    except (KeyError, UnknownLearnerError, RuntimeError, OSError) as exc:
+        fail(f"{checkpoint}: not a checkpoint written by abil-bench train ({exc})")
+    seeds = load_suite(SUITE).eval_seeds(episodes)
+    with _progress() as bars:
+        bar = bars.add_task(f"evaluating {method} on {task}/{variant}", total=episodes)
+        summary = evaluate(
+            lambda env: policy, spec, variant, seeds, progress=lambda k: bars.update(bar, completed=k)
+        )
+    table = Table(title=f"{method} on {task}/{variant}")
+    for column in ("episodes", "success", "goal fraction", "mean steps", "s / episode", "grounding acc."):
+        table.add_column(column, justify="right")
+    grounding = getattr(policy, "grounding_accuracy", lambda: math.nan)()
+    table.add_row(str(summary.episodes), f"{summary.success_rate:.3f}", f"{summary.goal_fraction:.3f}",
+                  f"{summary.mean_steps:.1f}", f"{summary.seconds_per_episode:.4f}",
+                  "—" if math.isnan(grounding) else f"{grounding:.3f}")  # fmt: skip
+    Console().print(table)
+
+
+def register(app: typer.Typer) -> None:
+    """Add the commands to the ``abil-bench`` app."""
+    app.command()(demos)
+    app.command()(train)
+    app.command("eval")(eval_)
