@@ -1,4 +1,4 @@
-"""Shared test helpers: the registry of ids, hand-built worlds and the simulator's state invariants.
+"""Shared test helpers: the registry of ids, hand-built worlds, a fuzzing explorer and the state invariants.
 
 Tests that take an ``env_id``, ``task_key`` or ``spec`` argument are parameterised over the registry built from
 ``tasks/*.yaml`` (see :func:`pytest_generate_tests`), so a new task YAML gets its tests with no edits.
@@ -6,6 +6,7 @@ Tests that take an ``env_id``, ``task_key`` or ``spec`` argument are parameteris
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Iterable
 
 import gymnasium as gym
@@ -104,6 +105,66 @@ def layout(world: World) -> tuple:
 def grid_copy(grid: Iterable[Iterable[bool]]) -> list[list[bool]]:
     """A plain copy of a wall/door grid."""
     return [list(column) for column in grid]
+
+
+# ----------------------------------------------------------------------------------------------- fuzzing
+OBJECT_ACTIONS = [a for a in Action if a not in (Action.left, Action.right, Action.forward)]
+
+
+def path_to_face(world: World, targets: set[tuple[int, int]]) -> list[int]:
+    """Shortest left/right/forward sequence after which the agent faces one of ``targets`` ([] if none)."""
+    start = (world.agent_pos, world.agent_dir)
+    parents: dict = {start: None}
+    queue = deque([start])
+    while queue:
+        state = queue.popleft()
+        (x, y), d = state
+        dx, dy = DIR_TO_VEC[d]
+        if (x + dx, y + dy) in targets:
+            plan = []
+            while parents[state] is not None:
+                state, action = parents[state]
+                plan.append(action)
+            return plan[::-1]
+        moves = [(((x, y), (d - 1) % 4), Action.left), (((x, y), (d + 1) % 4), Action.right)]
+        if world.in_bounds(x + dx, y + dy) and world.is_walkable(x + dx, y + dy):
+            moves.append((((x + dx, y + dy), d), Action.forward))
+        for nxt, action in moves:
+            if nxt not in parents:
+                parents[nxt] = (state, action)
+                queue.append(nxt)
+    return []
+
+
+class Explorer:
+    """Walk to a random object, try a few random actions on it, repeat; sometimes act uniformly at random."""
+
+    def __init__(self, rng: np.random.Generator) -> None:
+        self.rng = rng
+        self.plan: list[int] = []
+        self.tries = 0
+
+    def act(self, world: World) -> int:
+        rng = self.rng
+        if rng.random() < 0.15:
+            self.plan = []
+            return int(rng.integers(len(Action)))
+        if self.tries > 0:
+            self.tries -= 1
+            return int(rng.choice(OBJECT_ACTIONS))
+        if not self.plan:
+            placed = [o for o in world.objects if o.pos is not None]
+            if not placed:
+                return int(rng.integers(len(Action)))
+            target = placed[int(rng.integers(len(placed)))]
+            self.plan = path_to_face(world, set(target.cells))
+            if not self.plan:  # already facing it, or unreachable from here
+                self.tries = int(rng.integers(1, 6))
+                return int(rng.choice(OBJECT_ACTIONS))
+        action = self.plan.pop(0)
+        if not self.plan:
+            self.tries = int(rng.integers(1, 6))
+        return action
 
 
 # ----------------------------------------------------------------------------------------------- invariants

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import CATALOG, act, carry, face, make_world, place
+from conftest import CATALOG, Explorer, act, carry, face, make_env, make_world, place
 
 from minibehavior_abil.env import actions, predicates
 from minibehavior_abil.env.actions import Action, drop_in_levels, drop_levels
@@ -398,16 +398,16 @@ def test_drop_in_uses_the_env_rng_only(monkeypatch):
     assert np.array_equal(np.random.get_state()[1], before)
 
 
-def test_env_never_touches_global_rng():
-    from conftest import make_env
-
+def test_env_never_touches_global_rng(env_id):
     np.random.seed(123)
     before = np.random.get_state()[1].copy()
-    env = make_env("MiniBehavior/PuttingAwayDishesAfterCleaning-v0")
+    env = make_env(env_id)
     env.reset(seed=0)
-    rng = np.random.default_rng(0)
+    explorer = Explorer(np.random.default_rng(0))
     for _ in range(300):
-        env.step(int(rng.integers(15)))
+        _, _, terminated, truncated, _ = env.step(explorer.act(env.world))
+        if terminated or truncated:
+            env.reset()
     assert np.array_equal(np.random.get_state()[1], before)
 
 
@@ -606,9 +606,6 @@ def test_unknown_action_raises():
         act(world, 15)
 
 
-@pytest.mark.xfail(
-    strict=True, reason="docs/architecture.md 3.2 promises World.cells(obj); World has no such method"
-)
 def test_world_cells_method_from_contract():
     world = make_world("table", size=10)
     table = place(world, "table_0", 4, 3)

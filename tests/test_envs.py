@@ -135,6 +135,8 @@ def test_reset_seed_is_honoured(env_id):
     env.reset(seed=5)
     assert layout(env.world) == first
     assert layout(_reset(make_env(env_id), 5)) == first
+    # fresh environments: the first layout depends on the seed (the original re-seeded with 1337)
+    assert len({layout(_reset(make_env(env_id), seed)) for seed in range(5)}) >= 2
 
 
 def _reset(env: HouseholdEnv, seed: int):

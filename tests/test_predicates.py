@@ -7,7 +7,7 @@ import zlib
 
 import numpy as np
 import pytest
-from conftest import carry, face, make_env, make_world, place
+from conftest import Explorer, carry, face, make_env, make_world, place
 
 from minibehavior_abil.env import dynamics, predicates
 from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
@@ -270,8 +270,6 @@ def _describe(world, got, want) -> str:
 
 
 def test_all_facts_equals_brute_force_on_fuzzed_states(env_id):
-    from test_fuzz import Explorer
-
     env = make_env(env_id)
     rng = np.random.default_rng(zlib.crc32(env_id.encode()) + 1)
     explorer = Explorer(rng)

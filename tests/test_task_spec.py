@@ -236,8 +236,7 @@ def test_missing_file(tmp_path):
         parse_task_file(tmp_path / "absent.yaml")
 
 
-@pytest.mark.xfail(strict=True, reason="validation._known_keys returns None under a dict of models (variants.<v>, "
-                   "categories.<c>): 'unknown key' there lists no valid keys")  # fmt: skip
+
 def test_unknown_nested_keys_list_the_valid_keys(tmp_path):
     with pytest.raises(SpecError) as info:
         parse_task_file(tmp_path / "demo.yaml", text=TASK + GEN + "    objectz: {book: 1}\n")
@@ -247,7 +246,6 @@ def test_unknown_nested_keys_list_the_valid_keys(tmp_path):
     assert "contain_levels" in str(info.value)
 
 
-@pytest.mark.xfail(strict=True, reason="task.parse_task_file raises the 'base' variant error without line=")
 def test_base_variant_error_has_a_line(tmp_path):
     with pytest.raises(SpecError) as info:
         parse_task_file(tmp_path / "demo.yaml", text=TASK + "variants:\n  base:\n    description: x\n")

@@ -50,6 +50,8 @@ class HouseholdEnv(gym.Env):
             )
         self.render_mode = render_mode
         self.tile_size = tile_size
+        if max_steps is not None and max_steps < 1:
+            raise ValueError(f"max_steps must be a positive integer, got {max_steps}")
         self.max_steps = max_steps or self.task.max_steps
         self.catalog = load_catalog()
         self._plan = plan_init(self.task, self.catalog)

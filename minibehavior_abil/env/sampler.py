@@ -8,10 +8,12 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
 from minibehavior_abil.env.actions import drop_in_levels
+from minibehavior_abil.env.predicates import holds
 from minibehavior_abil.env.world import DIR_TO_VEC, Obj, World
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog
@@ -33,6 +35,7 @@ class InitPlan:
     rooms: dict[str, int]
     states: tuple[tuple[str, str, bool], ...]  # (state, object, value)
     demands: tuple[tuple[str, str, int], ...] = ()  # (relation, furniture, items the goal puts there)
+    goal: logic.Expr | None = None  # the grounded goal: a layout where it already holds is resampled
 
 
 def plan_init(spec: TaskSpec, catalog: Catalog) -> InitPlan:
@@ -52,7 +55,7 @@ def plan_init(spec: TaskSpec, catalog: Catalog) -> InitPlan:
                 placement[fact[1]] = (fact[0], fact[2] if len(fact) > 2 else None)
             else:
                 states.append((fact[0], fact[1], value))
-    return InitPlan(placement, rooms, tuple(states), goal_demands(spec, catalog))
+    return InitPlan(placement, rooms, tuple(states), goal_demands(spec, catalog), spec.grounded_goal())
 
 
 def goal_demands(spec: TaskSpec, catalog: Catalog) -> tuple[tuple[str, str, int], ...]:
@@ -290,6 +293,9 @@ def sample_world(
             world = _draw(spec, catalog, plan, rng)
         except SamplingError as exc:
             last = str(exc)
+            continue
+        if plan.goal is not None and logic.evaluate(plan.goal, partial(holds, world)):
+            last = "the goal already holds"  # a free success would inflate every method's score
             continue
         if solvable(world, plan.demands):
             return world

@@ -68,6 +68,10 @@ class World:
         """Whether ``(x, y)`` is on the grid."""
         return 0 <= x < self.width and 0 <= y < self.height
 
+    def cells(self, obj: Obj) -> tuple[tuple[int, int], ...]:
+        """The cells ``obj`` covers (its footprint; one cell for an item; none when carried)."""
+        return obj.cells
+
     def furniture_at(self, x: int, y: int) -> Obj | None:
         """The furniture covering the cell, if any."""
         return self.furn[x][y]

@@ -129,7 +129,8 @@ def parse_catalog(path: str | Path, text: str | None = None) -> Catalog:
     categories = {}
     for index, (name, entry) in enumerate(model.categories.items(), start=1):
         if not name.isidentifier() or name != name.lower():
-            raise SpecError(path, "category names are lower_snake_case", key=f"categories.{name}")
+            raise SpecError(path, "category names are lower_snake_case", key=f"categories.{name}",
+                            line=lines.line(("categories", name)))  # fmt: skip
         categories[name] = ObjectCategory(name=name, index=index, **entry.model_dump())
     return Catalog(str(path), categories)
 

@@ -37,6 +37,6 @@ class SpecError(ValueError):
         where = self.file if self.line is None else f"{self.file}:{self.line}"
         text = f"{where}: {self.key}: {self.message}" if self.key else f"{where}: {self.message}"
         if self.choices:
-            shown = ", ".join(self.choices[:40]) + (" ..." if len(self.choices) > 40 else "")
+            shown = ", ".join(self.choices[:80]) + (" ..." if len(self.choices) > 80 else "")
             text += f" (valid choices: {shown})"
         return text

@@ -17,6 +17,7 @@ from minibehavior_abil.spec.vocabulary import ABILITIES, INIT_PREDICATES, PREDIC
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
 
 BASE = "base"
+DERIVED_STATES = ("frozen",)
 
 
 class _RoomModel(BaseModel):
@@ -203,6 +204,9 @@ def _check_init_atom(expr: logic.Expr, file: str, key: str, line: int | None) ->
         raise SpecError(
             file, "an init entry is one atom, (not atom) or (forall (?x - c) atom)", key=key, line=line
         )
+    if inner.pred in DERIVED_STATES:
+        raise SpecError(file, f"{inner.pred!r} is derived by the simulator (inside a cold source); it cannot be set in init",
+                        key=key, line=line)  # fmt: skip
     if negated and inner.pred not in ABILITIES:
         raise SpecError(
             file, f"only ability states can be negated in init, not {inner.pred!r}", key=key, line=line
@@ -255,7 +259,8 @@ def parse_task_file(
             path, f"key {model.key!r} must equal the file name {stem!r}", key="key", line=lines.line(("key",))
         )
     if BASE in model.variants:
-        raise SpecError(path, "'base' is implied; do not declare it", key="variants.base")
+        raise SpecError(path, "'base' is implied; do not declare it", key="variants.base",
+                        line=lines.line(("variants", "base")))  # fmt: skip
     return [resolve_variant(model, v, catalog, str(path), lines) for v in (BASE, *model.variants)]
 
 

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, TypeVar
+from types import UnionType
+from typing import Any, TypeVar, Union, get_args, get_origin
 
 from pydantic import BaseModel, ValidationError
 
@@ -36,25 +37,34 @@ def validate_model(model: type[ModelT], data: Any, file: str | Path, lines: Line
         raise SpecError(file, message, key=key, line=lines.line(loc), choices=choices) from None
 
 
+def _step_into(annotation: Any) -> Any:
+    """Unwrap ``X | None`` to ``X``."""
+    args = [a for a in get_args(annotation) if a is not type(None)]
+    if get_origin(annotation) in (Union, UnionType) and len(args) == 1:
+        return args[0]
+    return annotation
+
+
 def _known_keys(model: type[BaseModel], path: tuple[Any, ...]) -> list[str] | None:
     """The field names of the (nested) model at ``path``, for 'unknown key' messages."""
     current: Any = model
-    for part in path:
-        if isinstance(part, int) or not (isinstance(current, type) and issubclass(current, BaseModel)):
-            field = None
-        else:
-            field = current.model_fields.get(str(part))
-        if field is None:
-            # dict or list: step into its value type if it is a model
-            args = getattr(current, "__args__", ())
-            current = next((a for a in args if isinstance(a, type) and issubclass(a, BaseModel)), None)
-            if current is None:
-                return None
+    parts = list(path)
+    while parts:
+        current = _step_into(current)
+        origin = get_origin(current)
+        if origin in (dict, list, tuple):
+            parts.pop(0)  # a mapping key or a list index: step into the value type
+            args = get_args(current)
+            current = args[-1] if origin is dict else (args[0] if args else None)
             continue
-        annotation = field.annotation
-        args = getattr(annotation, "__args__", ())
-        models = [a for a in (annotation, *args) if isinstance(a, type) and issubclass(a, BaseModel)]
-        current = models[0] if models else annotation
+        if isinstance(current, type) and issubclass(current, BaseModel):
+            field = current.model_fields.get(str(parts.pop(0)))
+            if field is None:
+                return None
+            current = field.annotation
+            continue
+        return None
+    current = _step_into(current)
     if isinstance(current, type) and issubclass(current, BaseModel):
         return sorted(current.model_fields)
     return None
