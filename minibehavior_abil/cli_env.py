@@ -281,10 +281,19 @@ def play_command(
     from minibehavior_abil.env.household import HouseholdEnv
     from minibehavior_abil.env.render import HumanWindow
 
+    os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
     try:
         import pygame
     except ImportError as exc:
         raise _fail(f"play needs pygame (pip install pygame-ce): {exc}", 1) from None
+    try:  # SDL silently falls back to an invisible "offscreen" driver when the display cannot be reached
+        pygame.display.init()
+        driver = pygame.display.get_driver()
+    except pygame.error as exc:
+        raise _fail(f"no display available for a window ({exc})", 1) from None
+    if driver in ("offscreen", "dummy"):
+        pygame.display.quit()
+        raise _fail(f"no display available for a window (SDL chose the {driver!r} video driver)", 1)
     env = HouseholdEnv(key, variant)
     window = HumanWindow(f"{env.task.gym_id} (seed {seed})")
     try:

@@ -307,7 +307,7 @@ categories:
     furniture: false
     abilities: [dusty, stained, soaked]
     actions: [pickup, drop, drop_in]
-    color: orange
+    color: l_green
     roles: [cleaner, scrubber]
   shoe:
     furniture: false

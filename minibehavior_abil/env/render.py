@@ -24,6 +24,7 @@ Legend of a frame (``docs/images/*.png``):
 from __future__ import annotations
 
 import math
+import os
 import zlib
 from functools import lru_cache
 from types import MappingProxyType
@@ -115,7 +116,7 @@ def _dot(img: np.ndarray, x: float, y: float, r: float, color: RGB) -> None:
 
 
 def _drop(img: np.ndarray, x: float, y: float, r: float) -> None:
-    for color, grow in ((OUTLINE, 0.02), (DROP, 0.0)):
+    for color, grow in ((ICE, 0.025), (DROP, 0.0)):  # a light rim: drops often sit on blue sinks
         _paint(img, color, ("circle", x, y + 0.01, r + grow))
         _paint(img, color, ("tri", x - r - grow, y, x, y - 2.2 * r - grow, x + r + grow, y))
 
@@ -153,7 +154,7 @@ def _draw_item(img: np.ndarray, item: ItemKey, cx: float, cy: float, r: float) -
     if "stained" in marks:
         _dot(img, cx + 1.05 * r, cy + 1.05 * r, 0.3 * r, RED_DOT)
     if "soaked" in marks:
-        _drop(img, cx - 1.0 * r, cy - 0.75 * r, 0.34 * r)
+        _drop(img, cx - 0.95 * r, cy - 0.7 * r, 0.4 * r)
 
 
 # ------------------------------------------------------------------------------------------------ furniture
@@ -195,11 +196,11 @@ def _draw_furniture(img: np.ndarray, furn: tuple) -> None:
 def _draw_furniture_marks(img: np.ndarray, marks: tuple[str, ...]) -> None:
     """State dots in the top-left corner of a footprint."""
     if "toggled_on" in marks:
-        _dot(img, 0.17, 0.17, 0.09, YELLOW)
+        _dot(img, 0.17, 0.17, 0.1, YELLOW)
     if "stained" in marks:
-        _dot(img, 0.41, 0.17, 0.08, RED_DOT)
+        _dot(img, 0.42, 0.17, 0.09, RED_DOT)
     if "soaked" in marks:
-        _drop(img, 0.17, 0.5, 0.07)
+        _drop(img, 0.17, 0.5, 0.08)
     if "frozen" in marks:
         _paint(img, ICE, ("tri", 0.96, 0.74, 0.96, 0.96, 0.74, 0.96))
 
@@ -316,6 +317,7 @@ class HumanWindow:
 
     def show(self, frame: np.ndarray, caption: str = "") -> None:
         """Display ``frame`` (H, W, 3 uint8) with up to three lines of ``caption`` below it."""
+        os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
         import pygame
 
         height, width = frame.shape[:2]
