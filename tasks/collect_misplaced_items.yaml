@@ -6,7 +6,7 @@ description: >-
   0 to the table top, and the cabinet must be opened first.
 bddl: collect_misplaced_items/problem0
 room: {size: 12, rows: 1, cols: 1}
-max_steps: 120
+max_steps: 170
 objects: {gym_shoe: 1, necklace: 1, notebook: 1, sock: 2, cabinet: 1, sofa: 1, table: 1}
 init:
   - (onfloor necklace_0)
@@ -20,6 +20,10 @@ changes: >-
   and reachable while the cabinet is closed. In our engine an item in a container's cell is inside it: the gym
   shoe lies inside the closed cabinet (at the lowest free level of a cabinet cell) and the agent must open the
   cabinet to reach it (one more sub-task than in the paper). The same holds for the Gen rag.
+  max_steps raised from 120 (the paper's MAX_STEPS) to 170: over 6000 seeds per variant the shortest-path
+  knowledge expert needs up to 152 steps (mean 79.0), and the horizon is the next multiple of 10 above 1.1 x
+  that worst case, so that every sampled layout can be solved in time (the paper's scripted expert kept only
+  the layouts it solved; here the gym shoe must also be taken out of the closed cabinet).
 variants:
   gen:
     description: >-

@@ -5,7 +5,7 @@ description: >-
   count). One of each starts on the floor, the other on the table top.
 bddl: sorting_books/problem0
 room: {size: 10, rows: 1, cols: 1}
-max_steps: 80
+max_steps: 110
 objects: {book: 2, hardback: 2, table: 1, shelf: 1}
 init:
   - (onfloor book_0)
@@ -13,6 +13,11 @@ init:
   - (ontop book_1 table_0)
   - (ontop hardback_1 table_0)
 goal: (forall (?b - book hardback) (ontop ?b shelf_0))
+changes: >-
+  max_steps raised from 80 (the paper's MAX_STEPS) to 110: over 6000 seeds per variant the shortest-path
+  knowledge expert needs up to 99 steps (mean 55.8), and the horizon is the next multiple of 10 above 1.1 x
+  that worst case, so that every sampled layout can be solved in time (the paper's scripted expert kept only
+  the layouts it solved).
 variants:
   gen:
     description: adds a marker on the floor, a small object never seen in training that stays off the shelf.

@@ -25,7 +25,7 @@ from minibehavior_abil.data.demos import (
     verify_demos,
     write_demos,
 )
-from minibehavior_abil.data.episode import Episode, concat_steps, stack_episodes, str_to_fact
+from minibehavior_abil.data.episode import OBSERVATION_KEYS, Episode, concat_steps, stack_episodes, str_to_fact
 from minibehavior_abil.data.privileged import read_privileged
 from minibehavior_abil.data.rollout import random_actor, record_episode
 
@@ -80,7 +80,7 @@ def test_write_load_round_trip_is_exact(tmp_path, gid, task, variant):
     loaded = load_demos(did, tmp_path)
     assert loaded == episodes
     for ep, back in zip(episodes, loaded, strict=True):
-        assert list(back.observations) == ["objects", "mask", "agent", "carrying"]
+        assert list(back.observations) == list(OBSERVATION_KEYS)
         for key, value in ep.observations.items():  # no JPEG or dtype change: bytes identical
             assert back.observations[key].dtype == value.dtype
             assert back.observations[key].tobytes() == value.tobytes()
@@ -127,7 +127,7 @@ def test_minari_api_reads_the_dataset(tmp_path):
         assert dataset.total_episodes == 2 and dataset.storage.metadata["jpeg_encoding"] is False
         assert dataset.spec.env_spec.id == gid
         for ep, record in zip(episodes, dataset.iterate_episodes(), strict=True):
-            assert set(record.observations) == {"objects", "mask", "agent", "carrying"}
+            assert set(record.observations) == set(OBSERVATION_KEYS)
             assert record.observations["objects"].shape == ep.observations["objects"].shape
             assert np.array_equal(record.actions, ep.actions)
             assert np.array_equal(record.infos["goal_fraction"], ep.goal_fraction)

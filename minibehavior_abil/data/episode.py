@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-OBSERVATION_KEYS: tuple[str, ...] = ("objects", "mask", "agent", "carrying")
+OBSERVATION_KEYS: tuple[str, ...] = ("objects", "mask", "agent", "carrying", "surroundings", "doors")
 """Keys every episode's observations carry (architecture.md section 3.2); more keys are allowed."""
 
 Labels = dict[str, "np.ndarray | list"]

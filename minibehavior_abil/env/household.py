@@ -59,8 +59,9 @@ class HouseholdEnv(gym.Env):
         self._goal_check = logic.compile_formula(self.goal)
         self._goal_parts = [logic.compile_formula(c) for c in logic.conjuncts(self.goal)]
         num_objects = len(self.task.instances())
+        num_doors = self.task.rows * (self.task.cols - 1) + self.task.cols * (self.task.rows - 1)
         self.observation_space = observation_space(
-            num_objects, self.task.width, self.task.height, len(self.catalog.categories)
+            num_objects, self.task.width, self.task.height, len(self.catalog.categories), num_doors
         )
         self.action_space = spaces.Discrete(len(actions.Action))
         self.world: World | None = None

@@ -1,5 +1,7 @@
 """Object-centric, fully observed observations (one row per object) and their gymnasium space.
 
+Besides the object rows, the observation gives the agent's pose, what it carries, which of the four cells around
+it it could step into (walls are not objects) and where the doorways between rooms are.
 What the agent cannot see is not in the observation: an item inside a closed container has ``mask`` 0 and
 all-zero features apart from its category (its identity is known from the task, its whereabouts are not).
 """
@@ -9,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from gymnasium import spaces
 
-from minibehavior_abil.env.world import World
+from minibehavior_abil.env.world import DIR_TO_VEC, World
 from minibehavior_abil.spec.vocabulary import ABILITIES
 
 OBJECT_FEATURES: tuple[str, ...] = ("category", "x", "y", "level", "width", "height", "carried", *ABILITIES)
@@ -17,8 +19,10 @@ COLUMN = {name: i for i, name in enumerate(OBJECT_FEATURES)}
 NUM_FEATURES = len(OBJECT_FEATURES)
 
 
-def observation_space(num_objects: int, width: int, height: int, num_categories: int) -> spaces.Dict:
-    """The ``Dict`` space of :func:`observe` for a task with ``num_objects`` rows."""
+def observation_space(
+    num_objects: int, width: int, height: int, num_categories: int, num_doors: int = 0
+) -> spaces.Dict:
+    """The ``Dict`` space of :func:`observe` for a task with ``num_objects`` rows and ``num_doors`` doorways."""
     high = np.full((num_objects, NUM_FEATURES), 1, dtype=np.int16)
     high[:, COLUMN["category"]] = num_categories
     high[:, COLUMN["x"]] = width - 1
@@ -38,8 +42,25 @@ def observation_space(num_objects: int, width: int, height: int, num_categories:
                 dtype=np.int16,
             ),
             "carrying": spaces.Box(-1, num_objects - 1, shape=(1,), dtype=np.int16),
+            "surroundings": spaces.Box(0, 1, shape=(4,), dtype=np.int8),
+            "doors": spaces.Box(-1, max(width, height) - 1, shape=(max(1, num_doors), 2), dtype=np.int16),
         }
     )
+
+
+def surroundings(world: World) -> np.ndarray:
+    """Whether the agent could step into the cell in front, to its right, behind and to its left (int8 (4,))."""
+    x, y = world.agent_pos
+    out = np.zeros(4, dtype=np.int8)
+    for i in range(4):
+        dx, dy = DIR_TO_VEC[(world.agent_dir + i) % 4]
+        out[i] = world.in_bounds(x + dx, y + dy) and world.is_walkable(x + dx, y + dy)
+    return out
+
+
+def doors(world: World) -> np.ndarray:
+    """Doorway cells (int16 (max(1, D), 2)); a task with one room has a single row of -1."""
+    return np.array(world.door_list or [(-1, -1)], dtype=np.int16).reshape(-1, 2)
 
 
 def observe(world: World) -> dict[str, np.ndarray]:
@@ -65,6 +86,8 @@ def observe(world: World) -> dict[str, np.ndarray]:
         mask.append(1 if visible else 0)
     carrying = -1 if world.carrying is None else world.carrying.index
     return {
+        "surroundings": surroundings(world),
+        "doors": doors(world),
         "objects": np.array(rows, dtype=np.int16),
         "mask": np.array(mask, dtype=np.int8),
         "agent": np.array((world.agent_pos[0], world.agent_pos[1], world.agent_dir), dtype=np.int16),

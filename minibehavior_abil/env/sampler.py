@@ -95,6 +95,7 @@ def _build_walls(world: World, spec: TaskSpec, rng: np.random.Generator) -> set[
     for x, y in doors:
         world.wall[x][y] = False
         world.door[x][y] = True
+    world.door_list = sorted(doors)
     return {(x + dx, y + dy) for x, y in doors for dx, dy in ((0, 0), *DIR_TO_VEC)}
 
 

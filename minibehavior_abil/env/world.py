@@ -48,6 +48,7 @@ class World:
         self.room_size = room_size
         self.wall = [[False] * height for _ in range(width)]
         self.door = [[False] * height for _ in range(width)]
+        self.door_list: list[tuple[int, int]] = []  # the doorway cells, sorted (static after generation)
         self.furn: list[list[Obj | None]] = [[None] * height for _ in range(width)]
         self.items: list[list[list[Obj | None]]] = [
             [[None] * NUM_LEVELS for _ in range(height)] for _ in range(width)
@@ -197,7 +198,7 @@ class World:
             objects.append(twin)
         new = World.__new__(World)
         new.width, new.height, new.room_size = self.width, self.height, self.room_size
-        new.wall, new.door = self.wall, self.door  # static after generation: shared
+        new.wall, new.door, new.door_list = self.wall, self.door, self.door_list  # static: shared
         new.objects = objects
         new.by_name = {o.name: o for o in objects}
         new.furn = [[None] * self.height for _ in range(self.width)]

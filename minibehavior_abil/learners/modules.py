@@ -26,6 +26,8 @@ DIRECTION_VECTORS = ((1, 0), (0, 1), (-1, 0), (0, -1))
 """Unit step of each direction index: 0 = +x, 1 = +y, 2 = -x, 3 = -y."""
 ROW_GEOMETRY_FEATURES = 24
 """Numeric features per row before roles (see :func:`row_features`)."""
+AGENT_FEATURES = 10
+"""Agent token inputs: hands-free, 4 walkable flags, nearest doorway (dx, dy, forward, right), has a doorway."""
 
 
 def mlp(
@@ -73,7 +75,8 @@ def obs_to_tensors(
     Returns:
         ``objects`` long (B, N, F), ``mask`` bool (B, N) (False on padding and unobservable rows), ``valid``
         bool (B, N) (True on real rows, observable or not), ``agent`` long (B, 3), ``carrying`` long (B, 1),
-        and ``roles`` float (B, N, R) when any input has roles (zeros where an input has none).
+        ``surroundings`` long (B, 4) (walkable front, right, back, left; zeros when absent), ``doors`` long
+        (B, D, 2) (doorway cells, -1 padding), and ``roles`` float (B, N, R) when any input has roles.
 
     >>> t = obs_to_tensors([{"objects": np.zeros((2, 15)), "mask": np.ones(2), "agent": np.zeros(3),
     ...                      "carrying": np.array([-1])},
@@ -87,7 +90,8 @@ def obs_to_tensors(
         raise ValueError("obs_to_tensors needs at least one observation")
     n_max = max(it["objects"].shape[1] for it in items)
     n_roles = max((it["roles"].shape[2] for it in items if "roles" in it), default=0)
-    objects, mask, valid, agent, carrying, roles = [], [], [], [], [], []
+    d_max = max((it["doors"].shape[1] for it in items if "doors" in it), default=1)
+    objects, mask, valid, agent, carrying, roles, around, doors = [], [], [], [], [], [], [], []
     for it in items:
         b, n = it["objects"].shape[:2]
         if it["objects"].shape[2] != NUM_OBJECT_FEATURES:
@@ -100,12 +104,17 @@ def obs_to_tensors(
         carrying.append(it["carrying"].astype(np.int64).reshape(b, 1))
         r = it.get("roles", np.zeros((b, n, 0), dtype=np.float32)).astype(np.float32)
         roles.append(np.pad(r, ((0, 0), (0, pad), (0, n_roles - r.shape[2]))))
+        around.append(it.get("surroundings", np.zeros((b, 4))).astype(np.int64).reshape(b, 4))
+        d = it.get("doors", np.full((b, 1, 2), -1)).astype(np.int64).reshape(b, -1, 2)
+        doors.append(np.pad(d, ((0, 0), (0, d_max - d.shape[1]), (0, 0)), constant_values=-1))
     out = {
         "objects": np.concatenate(objects),
         "mask": np.concatenate(mask),
         "valid": np.concatenate(valid),
         "agent": np.concatenate(agent),
         "carrying": np.concatenate(carrying),
+        "surroundings": np.concatenate(around),
+        "doors": np.concatenate(doors),
     }
     if n_roles:
         out["roles"] = np.concatenate(roles)
@@ -115,6 +124,26 @@ def obs_to_tensors(
 def index_obs(obs: Mapping[str, Tensor], index: Tensor) -> dict[str, Tensor]:
     """Select batch rows ``index`` (any shape) of every tensor; the index shape replaces the batch axis."""
     return {k: v[index] for k, v in obs.items()}
+
+
+def agent_features(obs: Mapping[str, Tensor], coord_scale: float = 8.0) -> Tensor:
+    """Agent token inputs, float (B, AGENT_FEATURES): hands free, walkable cells around, nearest doorway."""
+    b = obs["agent"].shape[0]
+    ax, ay, adir = (obs["agent"][:, i, None] for i in range(3))  # (B, 1) each
+    handsfree = (obs["carrying"][:, :1] < 0).float()
+    around = obs.get("surroundings", obs["agent"].new_zeros(b, 4)).float()
+    doors = obs.get("doors", obs["agent"].new_full((b, 1, 2), -1))
+    present = doors[..., 0] >= 0  # (B, D)
+    dx, dy = doors[..., 0] - ax, doors[..., 1] - ay
+    dist = (dx.abs() + dy.abs()).masked_fill(~present, 10**6)
+    nearest = dist.argmin(1, keepdim=True)  # (B, 1)
+    dx, dy = dx.gather(1, nearest), dy.gather(1, nearest)
+    dirs = torch.tensor(DIRECTION_VECTORS, device=dx.device)
+    fwd, right = dirs[adir.squeeze(1) % 4], dirs[(adir.squeeze(1) + 1) % 4]
+    ego = torch.cat([dx * fwd[:, :1] + dy * fwd[:, 1:], dx * right[:, :1] + dy * right[:, 1:]], -1)
+    has = present.any(1, keepdim=True)
+    door = torch.cat([dx, dy, ego], -1).float() / coord_scale * has
+    return torch.cat([handsfree, around, door, has.float()], -1)
 
 
 def row_features(obs: Mapping[str, Tensor], coord_scale: float = 8.0) -> Tensor:
@@ -218,11 +247,13 @@ class ObjectSetEncoder(nn.Module):
         self.category_emb = nn.Embedding(num_categories, d_model)
         self.direction_emb = nn.Embedding(4, d_model)
         self.row_mlp = mlp([ROW_GEOMETRY_FEATURES + num_roles, d_model, d_model])
-        self.agent_in = nn.Linear(1, d_model)
+        self.agent_in = nn.Linear(AGENT_FEATURES, d_model)
         self.blocks = nn.ModuleList(SetAttentionBlock(d_model, n_head, dropout) for _ in range(layers))
         self.ln = nn.LayerNorm(d_model)
         self.pool_q, self.pool_kv = nn.Linear(d_model, d_model), nn.Linear(d_model, 2 * d_model)
-        self.out = mlp([3 * d_model, d_model, d_model])
+        # The argument rows (ABIL operator roles) are read out directly as well: their contextual embedding and
+        # their raw geometry (where the target is relative to the agent), so conditioning cannot be pooled away.
+        self.out = mlp([(3 + num_roles) * d_model + num_roles * ROW_GEOMETRY_FEATURES, d_model, d_model])
 
     def encode(self, obs: Mapping[str, Tensor]) -> EncodedSet:
         """Encode a batch from :func:`obs_to_tensors`; see :class:`EncodedSet` for the shapes."""
@@ -231,24 +262,25 @@ class ObjectSetEncoder(nn.Module):
         category = o[..., CAT]
         if n and int(category.max()) >= self.num_categories:
             raise ValueError(f"category index {int(category.max())} >= num_categories={self.num_categories}")
-        feats = [row_features(obs, self.coord_scale)]
+        geometry = row_features(obs, self.coord_scale)
+        feats = [geometry]
+        roles = None
         if self.num_roles:
             roles = obs.get("roles")
-            feats.append(
-                o.new_zeros(b, n, self.num_roles, dtype=torch.float) if roles is None else roles.float()
-            )
+            roles = o.new_zeros(b, n, self.num_roles, dtype=torch.float) if roles is None else roles.float()
+            feats.append(roles)
         rows = self.category_emb(category) + self.row_mlp(torch.cat(feats, -1))  # (B, N, D)
-        handsfree = (obs["carrying"][:, :1] < 0).float()
-        agent = self.direction_emb(obs["agent"][:, 2] % 4) + self.agent_in(handsfree)  # (B, D)
+        agent = self.direction_emb(obs["agent"][:, 2] % 4) + self.agent_in(agent_features(obs, self.coord_scale))
         h = torch.cat([agent[:, None], rows], 1)  # (B, 1 + N, D); the agent token is always a valid key
         key_mask = torch.cat([mask.new_ones(b, 1), mask], 1)
         for block in self.blocks:
             h = block(h, key_mask)
         h = self.ln(h)
         agent, rows = h[:, 0], h[:, 1:]
-        return EncodedSet(rows=rows, agent=agent, pooled=self._pool(h, key_mask))
+        pooled = self._pool(h, key_mask, roles, geometry)
+        return EncodedSet(rows=rows, agent=agent, pooled=pooled)
 
-    def _pool(self, h: Tensor, key_mask: Tensor) -> Tensor:
+    def _pool(self, h: Tensor, key_mask: Tensor, roles: Tensor | None, geometry: Tensor) -> Tensor:
         b, n, c = h.shape
         q = self.pool_q(h[:, :1]).view(b, 1, self.n_head, c // self.n_head).transpose(1, 2)  # (B, nh, 1, hs)
         k, v = self.pool_kv(h).split(c, dim=2)
@@ -258,7 +290,11 @@ class ObjectSetEncoder(nn.Module):
         rows, row_mask = h[:, 1:], key_mask[:, 1:, None]
         maxed = rows.masked_fill(~row_mask, float("-inf")).amax(1) if rows.shape[1] else h.new_zeros(b, c)
         maxed = torch.where(row_mask.any(1), maxed, torch.zeros_like(maxed))
-        return self.out(torch.cat([h[:, 0], att, maxed], -1))
+        parts = [h[:, 0], att, maxed]
+        if roles is not None:
+            picked = roles.transpose(1, 2)  # (B, R, N)
+            parts += [(picked @ rows).flatten(1), (picked @ geometry).flatten(1)]  # (B, R*D), (B, R*G)
+        return self.out(torch.cat(parts, -1))
 
     def forward(self, obs: Mapping[str, Tensor]) -> Tensor:
         """Pooled encoding (B, d_model)."""

@@ -25,10 +25,24 @@ from minibehavior_abil.resources import knowledge_dir
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog, load_catalog
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.knowledge_domain import ACTION_INDEX, ACTION_NAMES, Domain, Execute, load_domain
-from minibehavior_abil.spec.knowledge_domain import OperatorSchema, parse_domain_file
-from minibehavior_abil.spec.knowledge_syntax import Param, SyntaxProblem, is_wildcard, parse_atoms
-from minibehavior_abil.spec.knowledge_syntax import parse_formula, parse_params, parse_template
+from minibehavior_abil.spec.knowledge_domain import (
+    ACTION_INDEX,
+    ACTION_NAMES,
+    Domain,
+    Execute,
+    OperatorSchema,
+    load_domain,
+    parse_domain_file,
+)
+from minibehavior_abil.spec.knowledge_syntax import (
+    Param,
+    SyntaxProblem,
+    is_wildcard,
+    parse_atoms,
+    parse_formula,
+    parse_params,
+    parse_template,
+)
 from minibehavior_abil.spec.knowledge_terms import check_categories, check_condition, rename
 from minibehavior_abil.spec.task import TaskSpec, load_task, task_keys, variant_names
 from minibehavior_abil.spec.validation import validate_model
@@ -216,6 +230,10 @@ def _edge(i: int, em: _EdgeModel, names: list[str], restrict: dict, ctx: _Contex
     if em.operator not in ctx.domain.operators:
         raise ctx.fail((*where, "operator"), f"unknown operator {em.operator!r}", ctx.domain.operators)
     op = ctx.domain.operators[em.operator]
+    for atom in () if op.pre is None else logic.iter_atoms(op.pre):
+        if atom.pred not in ctx.tracked:
+            raise ctx.fail((*where, "operator"), f"the precondition of operator {em.operator!r} uses "
+                           f"{atom.pred!r}, which this knowledge base does not track", sorted(ctx.tracked))  # fmt: skip
     try:
         args = parse_params(em.args)
         guard, add, delete = parse_formula(em.if_), parse_atoms(em.add), parse_atoms(em.del_)
@@ -279,11 +297,11 @@ def _check_reachable(kb_nodes: list[str], initial: str, accepting: list[str], ed
                     if target not in seen:
                         seen.add(target)
                         frontier.append(target)
+    if not seen & set(accepting):
+        raise ctx.fail(("accepting",), f"no accepting node is reachable from the initial node {initial!r}")
     for name in kb_nodes:
         if name not in seen:
             raise ctx.fail(("nodes", name), f"node {name!r} is unreachable from the initial node {initial!r}")
-    if not seen & set(accepting):
-        raise ctx.fail(("accepting",), f"no accepting node is reachable from the initial node {initial!r}")
 
 
 def _specs_for(task: str, path: Path, lines: LineMap) -> list[TaskSpec]:

@@ -18,8 +18,14 @@ from pydantic import BaseModel, ConfigDict, Field
 from minibehavior_abil.resources import knowledge_dir
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.knowledge_syntax import Param, SyntaxProblem, is_wildcard, parse_atoms
-from minibehavior_abil.spec.knowledge_syntax import parse_formula, parse_params
+from minibehavior_abil.spec.knowledge_syntax import (
+    Param,
+    SyntaxProblem,
+    is_wildcard,
+    parse_atoms,
+    parse_formula,
+    parse_params,
+)
 from minibehavior_abil.spec.validation import validate_model
 from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml

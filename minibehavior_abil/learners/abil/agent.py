@@ -141,7 +141,8 @@ class AbilPolicy:
         """One primitive action."""
         state = self._state(obs, info)
         if state != self.state or self.edge < 0:
-            self.state, self.edge = state, self._choose_edge(obs)
+            self.state = state
+            self.edge = self._choose_edge(obs)
             self.operators.start_segment()
         if self.edge < 0:  # accepting (or stuck): nothing left to do by the knowledge base
             self.last_action = 0

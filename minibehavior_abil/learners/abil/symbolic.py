@@ -56,7 +56,7 @@ class SymbolicModel:
 
 def build_symbolic_model(kb, spec) -> SymbolicModel:
     """Ground ``kb`` on ``spec`` (one task variant) and pack it into arrays."""
-    from minibehavior_abil.spec.knowledge import ground_fsm
+    from minibehavior_abil.spec.fsm import ground_fsm
 
     ground = ground_fsm(kb, spec)
     rows = {name: i for i, (name, _) in enumerate(spec.instances())}
@@ -73,11 +73,10 @@ def build_symbolic_model(kb, spec) -> SymbolicModel:
     edge_actions = np.zeros((len(ground.edges), NUM_ACTIONS), dtype=bool)
     for i, edge in enumerate(ground.edges):
         edge_actions[i, list(edge.effect_actions)] = True
-    operator_actions = {}
-    for name, schema in kb.domain.operators.items():
-        mask = np.zeros(NUM_ACTIONS, dtype=bool)
-        mask[[Action[a] for a in schema.actions]] = True
-        operator_actions[name] = mask
+    operator_actions: dict[str, np.ndarray] = {}
+    for edge in kb.edges:  # the task may restrict an operator's actions; an operator's head allows their union
+        mask = operator_actions.setdefault(edge.operator, np.zeros(NUM_ACTIONS, dtype=bool))
+        mask[list(edge.actions)] = True
     return SymbolicModel(
         atoms=atoms,
         atom_index=atom_index,
@@ -86,7 +85,7 @@ def build_symbolic_model(kb, spec) -> SymbolicModel:
         edge_actions=edge_actions,
         edge_operator=tuple(e.operator for e in ground.edges),
         edge_args=tuple(tuple(rows[a] for a in e.args) for e in ground.edges),
-        edge_priority=np.array([e.priority for e in ground.edges], dtype=np.int64),
+        edge_priority=np.array([e.lifted for e in ground.edges], dtype=np.int64),
         initial=tuple(ground.initial_states),
         accepting=tuple(ground.accepting_states),
         operator_actions=operator_actions,

@@ -43,12 +43,18 @@ class Segment:
 
 
 def with_roles(obs: dict[str, np.ndarray], args: Sequence[int]) -> dict[str, np.ndarray]:
-    """Add the ``roles`` rows (T, N, 2) or (N, 2) marking the operator's argument objects."""
-    objects = obs["objects"]
+    """The operator's view: ``roles`` (T, N, 2) or (N, 2) mark its argument objects, and every other object
+    keeps its geometry and state but loses its category (index 0, "some other object").
+
+    This is the operator's focus: a policy that picks up the printer needs to know where things are, not what
+    the things that are in the way are, so an unseen distractor looks like any other obstacle.
+    """
+    objects = np.array(obs["objects"], copy=True)
     roles = np.zeros((*objects.shape[:-1], NUM_ROLES), dtype=np.float32)
     for slot, row in enumerate(args[:NUM_ROLES]):
         roles[..., row, slot] = 1.0
-    return {**obs, "roles": roles}
+    objects[..., 0] = np.where(roles.any(axis=-1), objects[..., 0], 0)
+    return {**obs, "objects": objects, "roles": roles}
 
 
 def stack_states(episodes: Sequence) -> dict[str, np.ndarray]:

@@ -1,0 +1,1 @@
+"""Experts: breadth-first navigation over poses and the knowledge-driven expert that follows the task's FSM."""

@@ -1,0 +1,209 @@
+"""The knowledge-driven expert: follow the task's FSM, realise each edge's operator with shortest paths.
+
+At every step the expert reads the world's true facts (it is privileged), projects them onto the knowledge
+base's tracked atoms and finds its symbolic state. It keeps emitting its current plan while the symbolic state
+and the agent's pose are as planned; otherwise it decides again: among the edges enabled in the state (KB edge
+order is the priority), it takes the first edge that can be realised, and among that edge's bindings the one
+whose target is nearest (one breadth-first search over poses serves them all). A target counts only if
+simulating the effect primitive there yields exactly the edge's successor state. The plan is the path to face
+the target, then the effect primitive. No task-specific code: everything comes from ``knowledge/*.yaml``.
+
+>>> import numpy as np
+>>> from minibehavior_abil.env.household import HouseholdEnv
+>>> env = HouseholdEnv("installing_a_printer")
+>>> _, info = env.reset(seed=0)
+>>> expert = KnowledgeExpert.for_task("installing_a_printer")
+>>> done = False
+>>> while not done:
+...     _, _, done, truncated, info = env.step(expert.act(env.world, info["facts"]))
+>>> info["success"], expert.decision.operator
+(True, 'place_on')
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from itertools import groupby
+
+import numpy as np
+
+from minibehavior_abil.env.actions import Action
+from minibehavior_abil.env.world import DIR_TO_VEC, World
+from minibehavior_abil.experts import execute
+from minibehavior_abil.experts.navigation import FORWARD, LEFT, RIGHT, Navigator
+from minibehavior_abil.spec.fsm import GroundFsm, ground_fsm, load_fsm
+from minibehavior_abil.spec.knowledge import KnowledgeBase, load_knowledge
+from minibehavior_abil.spec.task import BASE, TaskSpec, load_task, variant_names
+
+Fact = tuple[str, ...]
+IDLE = int(Action.left)
+"""What the expert emits in an accepting state (the goal already holds at reset: one step ends the episode)."""
+
+
+UNREACHABLE = 10_000
+"""Lookahead cost of a successor state in which no edge has a reachable target."""
+
+
+class ExpertError(RuntimeError):
+    """The expert cannot continue: the world left the FSM, or no enabled edge can be realised."""
+
+
+@dataclass(frozen=True)
+class Decision:
+    """What the expert is doing: the ground edge (index into ``fsm.edges``, -1 if idle) and its plan."""
+
+    state: int
+    edge: int
+    operator: str | None
+    args: tuple[str, ...]
+    plan: tuple[int, ...] = field(default=())
+
+
+class KnowledgeExpert:
+    """Generic expert for one (task, variant); :meth:`act` returns the next primitive action."""
+
+    def __init__(self, kb: KnowledgeBase, fsm: GroundFsm) -> None:
+        self.kb, self.fsm = kb, fsm
+        self._edges = {edge.index: edge for edge in kb.edges}
+        self._accepting = frozenset(fsm.accepting_states)
+        self._rng = np.random.default_rng(0)  # drop_in has a single choice when containers fill bottom-up
+        self.decision: Decision | None = None
+        self._plan: list[int] = []
+        self._valid_for: tuple[int, tuple[tuple[int, int], int]] | None = None
+
+    @classmethod
+    def for_task(cls, key: str, variant: str = BASE) -> KnowledgeExpert:
+        """The expert of ``(key, variant)`` with its cached knowledge base and ground FSM."""
+        return cls(load_knowledge(key), load_fsm(key, variant))
+
+    @classmethod
+    def for_spec(cls, spec: TaskSpec) -> KnowledgeExpert:
+        """The expert of a resolved task spec (cached ground FSM when the spec is a registered variant)."""
+        if spec.variant in variant_names(spec.key) and load_task(spec.key, spec.variant) == spec:
+            return cls.for_task(spec.key, spec.variant)
+        kb = load_knowledge(spec.key)  # a spec built outside the registry: ground it directly
+        return cls(kb, ground_fsm(kb, spec))
+
+    def reset(self) -> None:
+        """Forget the current plan (call at the start of every episode)."""
+        self.decision, self._plan, self._valid_for = None, [], None
+
+    def state(self, world: World, facts: Iterable[Fact] | None = None) -> int:
+        """The symbolic state index of the world (from ``facts`` when given: cheaper)."""
+        symbolic = execute.project(world, self.fsm.atoms) if facts is None else self.fsm.symbolic_state(facts)
+        index = self.fsm.index_of(symbolic)
+        if index is None:
+            raise ExpertError(f"{self.fsm.task}/{self.fsm.variant}: the world left the FSM: {sorted(symbolic)}")
+        return index
+
+    def prepare(self, world: World, facts: Iterable[Fact] | None = None) -> Decision:
+        """Make sure a plan exists for ``world`` (deciding again if the world is not as planned); return it.
+
+        Idempotent: a label function may call it before :meth:`act` to read the decision of this step.
+        """
+        state = self.state(world, facts)
+        pose = (world.agent_pos, world.agent_dir)
+        if not self._plan or self._valid_for != (state, pose):
+            self._decide(world, state)
+            self._valid_for = (state, pose)
+        assert self.decision is not None
+        return self.decision
+
+    def act(self, world: World, facts: Iterable[Fact] | None = None) -> int:
+        """The next primitive action for ``world`` (``facts``: its true facts, if already computed)."""
+        self.prepare(world, facts)
+        assert self._valid_for is not None
+        state, pose = self._valid_for
+        action = self._plan.pop(0)
+        self._valid_for = (state, _after(pose, action))
+        return action
+
+    def labels(self, world: World, facts: Iterable[Fact] | None = None) -> dict[str, object]:
+        """Privileged labels of the current step: FSM state and node, operator and arguments (``None``: idle)."""
+        decision = self.prepare(world, facts)
+        return {"fsm_state": decision.state, "fsm_node": self.fsm.node_of_state[decision.state],
+                "operator": decision.operator, "args": list(decision.args)}  # fmt: skip
+
+    # ------------------------------------------------------------------------------------------ deciding
+    def _decide(self, world: World, state: int) -> None:
+        if state in self._accepting:
+            self.decision = Decision(state, -1, None, (), (IDLE,))
+            self._plan = [IDLE]
+            return
+        nav = Navigator(world)
+        start = nav.pose(world.agent_pos, world.agent_dir)
+        out = self.fsm.out_edge_indices(state)
+        for _, group in groupby(out, key=lambda e: self.fsm.edges[e].lifted):
+            found = self._realise(world, nav, start, list(group))
+            if found is not None:
+                edge_index, plan = found
+                edge = self.fsm.edges[edge_index]
+                self.decision = Decision(state, edge_index, edge.operator, edge.args, tuple(plan))
+                self._plan = plan
+                return
+        node = self.fsm.node_of_state[state]
+        raise ExpertError(f"{self.fsm.task}/{self.fsm.variant}: no enabled edge can be realised in node {node!r} "
+                          f"(state {state}, {len(out)} enabled edges)")  # fmt: skip
+
+    def _realise(self, world: World, nav: Navigator, start: int, edges: list[int]) -> tuple[int, list[int]] | None:
+        """The best realisable (edge, plan) among ``edges`` (bindings of one KB edge), or ``None``.
+
+        Targets come nearest first; a target counts only if simulating its effect primitive gives exactly the
+        edge's successor state. The nearest valid target fixes the binding (which objects). Among the target
+        cells of that binding (e.g. the six cells of a cabinet), the one minimising its own cost plus the
+        distance from there to the next edge's target wins (one step of lookahead over where, not what).
+        """
+        options: dict[int, list[tuple[int, int]]] = {}
+        for e in edges:
+            ground = self.fsm.edges[e]
+            for (x, y), action in execute.targets(world, self._edges[ground.lifted], dict(ground.binding)):
+                options.setdefault(nav.cell(x, y), []).append((e, action))
+        cells = set(options)
+        best: tuple[int, int, list[int]] | None = None
+        for pose in nav.hits(start, cells):
+            path = nav.path(pose)
+            if best is not None and len(path) + 1 >= best[0]:
+                break
+            cell = nav.front(pose)
+            for e, action in options[cell]:
+                if best is not None and e != best[1]:
+                    continue
+                twin = execute.simulate(world, nav.unpose(pose), action, self._rng)
+                dst = self.fsm.edges[e].dst
+                if twin is not None and execute.project(twin, self.fsm.atoms) == self.fsm.states[dst]:
+                    x, y = cell % nav.width, cell // nav.width
+                    after = nav.with_cell(x, y, twin.is_walkable(x, y))
+                    total = len(path) + 1 + self._next_cost(twin, after, pose, dst)
+                    if best is None or total < best[0]:
+                        best = (total, e, [*path, action])
+                    break
+            cells.discard(cell)
+        return None if best is None else (best[1], best[2])
+
+    def _next_cost(self, world: World, nav: Navigator, start: int, state: int) -> int:
+        """Steps from ``start`` to the nearest (unverified) target of the first edge group of ``state``."""
+        if state in self._accepting:
+            return 0
+        for _, group in groupby(self.fsm.out_edge_indices(state), key=lambda e: self.fsm.edges[e].lifted):
+            cells = set()
+            for e in group:
+                ground = self.fsm.edges[e]
+                cells.update(nav.cell(x, y) for (x, y), _ in
+                             execute.targets(world, self._edges[ground.lifted], dict(ground.binding)))  # fmt: skip
+            for pose in nav.hits(start, cells):
+                return len(nav.path(pose)) + 1
+        return UNREACHABLE
+
+
+def _after(pose: tuple[tuple[int, int], int], action: int) -> tuple[tuple[int, int], int]:
+    """The pose after a planned action (moves were planned on walkable cells; effects do not move)."""
+    (x, y), d = pose
+    if action == LEFT:
+        return (x, y), (d + 3) % 4
+    if action == RIGHT:
+        return (x, y), (d + 1) % 4
+    if action == FORWARD:
+        dx, dy = DIR_TO_VEC[d]
+        return (x + dx, y + dy), d
+    return pose

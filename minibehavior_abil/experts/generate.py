@@ -1,0 +1,38 @@
+"""Expert demonstrations: one recorded episode of the knowledge-driven expert, with its privileged labels.
+
+:func:`expert_episode` is the ``generate`` function of :func:`minibehavior_abil.data.demos.get_or_create_demos`.
+Besides the true facts (always recorded), every state carries the expert's labels: ``fsm_state`` (index into the
+ground FSM's ``states``), ``fsm_node``, ``operator`` and ``args`` (the operator being executed in that state,
+``None`` and ``[]`` once the goal holds).
+
+>>> from minibehavior_abil.spec.task import load_task
+>>> ep = expert_episode(load_task("installing_a_printer"), seed=0)
+>>> ep.success, ep.privileged["operator"][0], ep.privileged["fsm_node"][-1]
+(True, 'pick', 'done')
+"""
+
+from __future__ import annotations
+
+from minibehavior_abil.data.episode import Episode
+from minibehavior_abil.data.rollout import record_episode
+from minibehavior_abil.env.household import HouseholdEnv
+from minibehavior_abil.experts.expert import ExpertError, KnowledgeExpert
+from minibehavior_abil.spec.task import TaskSpec
+
+
+def expert_episode(spec: TaskSpec, seed: int) -> Episode:
+    """Reset ``spec``'s environment with ``seed`` and record the expert until the goal holds.
+
+    Raises:
+        ExpertError: the expert did not reach the goal within the task's ``max_steps`` (never expected: the
+            tests check every task and variant on hundreds of seeds).
+    """
+    env = HouseholdEnv(spec)
+    expert = KnowledgeExpert.for_spec(spec)
+    expert.reset()
+    episode = record_episode(env, lambda e: expert.act(e.unwrapped.world),
+                             seed, label_fn=lambda e: expert.labels(e.unwrapped.world))  # fmt: skip
+    if not episode.success:
+        raise ExpertError(f"{spec.key}/{spec.variant} seed {seed}: the expert did not reach the goal within "
+                          f"{spec.max_steps} steps")  # fmt: skip
+    return episode

@@ -1,0 +1,243 @@
+"""Grounding a knowledge base for one (task, variant): the finite symbolic state space and its edges.
+
+A *symbolic state* is the set of tracked ground atoms that are true (the projection of the world's facts onto
+the KB's atoms). Starting from every initial state (:mod:`minibehavior_abil.spec.fsm_init`), breadth-first
+search applies every grounded edge whose source node, ``if`` guard and operator precondition hold, giving
+``states``, ``edges`` (``src -> dst``; edges that change nothing are dropped) and the truth matrix. Grounding
+also checks the KB: every reached state belongs to a node, each edge lands in one of its ``to`` nodes, an
+accepting state is reachable, every accepting state satisfies the task goal, and no state is a dead end.
+
+Trace semantics (:func:`follow`, the ground truth abduction must recover): step ``t`` is in the symbolic state
+of ``facts[t]``; between ``t`` and ``t + 1`` the state either stays (no edge, ``-1``) or exactly one grounded
+edge ``s_t -> s_{t+1}`` fires; with ``actions``, only an edge whose ``effect_actions`` contain ``actions[t]``.
+A sequence *leaves* the FSM at the first step whose state is not in the FSM (step 0: not an initial state) or
+whose change no permitted edge explains. Among several edges explaining a change the first is reported.
+
+>>> fsm = load_fsm("installing_a_printer")
+>>> len(fsm.atoms), len(fsm.states), fsm.node_of_state[fsm.initial_states[0]]
+(4, 8, 'find')
+>>> trace = follow(load_fsm("opening_packages", "n1"), [set(), set(), {("open", "package_0")}])
+>>> trace.fired_edges, trace.bindings, trace.left_at, trace.accepted
+((-1, 0), (None, ('package_0',)), None, True)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+from minibehavior_abil.spec import fsm_ground, logic
+from minibehavior_abil.spec.catalog import Catalog, load_catalog
+from minibehavior_abil.spec.fsm_init import InitialStateError, initial_states
+from minibehavior_abil.spec.knowledge import KnowledgeBase, load_knowledge
+from minibehavior_abil.spec.knowledge_domain import ACTION_NAMES
+from minibehavior_abil.spec.task import BASE, TaskSpec, load_task
+
+Fact = tuple[str, ...]
+State = frozenset[Fact]
+
+
+@dataclass(frozen=True)
+class GroundEdge:
+    """One grounded edge ``src -> dst`` (state indices); fires on one of ``effect_actions`` (action indices).
+
+    ``args`` are the operator's arguments (object names), ``binding`` every edge variable's object and
+    ``lifted`` the index of the KB edge it grounds.
+    """
+
+    src: int
+    dst: int
+    operator: str
+    args: tuple[str, ...]
+    effect_actions: frozenset[int]
+    lifted: int = -1
+    binding: tuple[tuple[str, str], ...] = ()
+
+
+@dataclass(frozen=True, eq=False)
+class GroundFsm:
+    """The grounded FSM of one (task, variant); see the module docstring. Build with :func:`ground_fsm`."""
+
+    task: str
+    variant: str
+    atoms: tuple[Fact, ...]
+    states: tuple[State, ...]
+    node_names: tuple[str, ...]
+    node_of_state: tuple[str, ...]
+    edges: tuple[GroundEdge, ...]
+    initial_states: tuple[int, ...]
+    accepting_states: tuple[int, ...]
+    classifier: Callable[[State], str | None] | None = field(default=None, repr=False)
+    truth: np.ndarray = field(init=False, repr=False)
+    _atomset: frozenset[Fact] = field(init=False, repr=False)
+    _index: dict[State, int] = field(init=False, repr=False)
+    _out: tuple[tuple[int, ...], ...] = field(init=False, repr=False)
+    _between: dict[tuple[int, int], tuple[int, ...]] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        column = {a: i for i, a in enumerate(self.atoms)}
+        truth = np.zeros((len(self.states), len(self.atoms)), dtype=bool)
+        for s, state in enumerate(self.states):
+            truth[s, [column[a] for a in state]] = True
+        truth.setflags(write=False)
+        out: list[list[int]] = [[] for _ in self.states]
+        between: dict[tuple[int, int], list[int]] = {}
+        for e, edge in enumerate(self.edges):
+            out[edge.src].append(e)
+            between.setdefault((edge.src, edge.dst), []).append(e)
+        for name, value in (("truth", truth), ("_atomset", frozenset(self.atoms)),
+                            ("_index", {s: i for i, s in enumerate(self.states)}),
+                            ("_out", tuple(map(tuple, out))), ("_between", {k: tuple(v) for k, v in between.items()})):  # fmt: skip
+            object.__setattr__(self, name, value)
+
+    # ------------------------------------------------------------------------------------------ queries
+    def symbolic_state(self, facts: Iterable[Fact]) -> State:
+        """The true facts projected onto the tracked atoms."""
+        return self._atomset.intersection(facts)
+
+    def state_of(self, facts: Iterable[Fact]) -> int | None:
+        """Index of the symbolic state of ``facts``, or ``None`` if it is not a state of the FSM."""
+        return self._index.get(self.symbolic_state(facts))
+
+    def index_of(self, state: State) -> int | None:
+        """Index of a symbolic state (already projected), or ``None``."""
+        return self._index.get(state)
+
+    def classify(self, facts: Iterable[Fact]) -> str | None:
+        """The FSM node of ``facts`` (also for symbolic states outside the grounded space)."""
+        state = self.symbolic_state(facts)
+        index = self._index.get(state)
+        if index is not None:
+            return self.node_of_state[index]
+        return self.classifier(state) if self.classifier is not None else None
+
+    def enabled_edges(self, state: int) -> list[GroundEdge]:
+        """The edges leaving ``state``, in priority order (KB edge order, then binding order)."""
+        return [self.edges[e] for e in self._out[state]]
+
+    def out_edge_indices(self, state: int) -> tuple[int, ...]:
+        """Indices of the edges leaving ``state``, in priority order."""
+        return self._out[state]
+
+    def edges_between(self, src: int, dst: int) -> tuple[int, ...]:
+        """Indices of the edges ``src -> dst`` (priority order)."""
+        return self._between.get((src, dst), ())
+
+    def edge_pairs(self) -> list[tuple[int, int]]:
+        """``(src, dst)`` of every edge (the abduction's ``edges`` argument)."""
+        return [(e.src, e.dst) for e in self.edges]
+
+    def edge_action_matrix(self, num_actions: int = len(ACTION_NAMES)) -> np.ndarray:
+        """bool ``(E, num_actions)``: primitive ``a`` can make edge ``e`` fire."""
+        out = np.zeros((len(self.edges), num_actions), dtype=bool)
+        for e, edge in enumerate(self.edges):
+            out[e, sorted(edge.effect_actions)] = True
+        return out
+
+    def node_index(self) -> np.ndarray:
+        """int ``(S,)``: index into ``node_names`` of every state's node."""
+        position = {n: i for i, n in enumerate(self.node_names)}
+        return np.array([position[n] for n in self.node_of_state], dtype=np.int64)
+
+
+
+
+def ground_fsm(kb: KnowledgeBase, spec: TaskSpec, catalog: Catalog | None = None) -> GroundFsm:
+    """Ground ``kb`` for the variant ``spec`` and check it (raises SpecError naming the KB file and key)."""
+    if spec.key != kb.task:
+        raise kb.fail(f"this knowledge base is for {kb.task!r}, not {spec.key!r}", ("task",))
+    catalog = catalog or load_catalog()
+    atoms = fsm_ground.ground_atoms(kb, spec)
+    tracked = frozenset(atoms)
+    fsm_ground.check_goal_tracked(kb, spec, tracked)
+    try:
+        starts = initial_states(spec, catalog, atoms)
+    except InitialStateError as exc:
+        raise kb.fail(f"variant {spec.variant!r}: {exc}", ("predicates",)) from None
+    goal = logic.compile_formula(spec.grounded_goal())
+    starts = [state for state in starts if not goal(state.__contains__)]  # the sampler resamples those
+    if not starts:
+        raise kb.fail(f"variant {spec.variant!r}: the goal holds in every initial state", ("predicates",))
+    classify = fsm_ground.classifier(kb, spec)
+    found = fsm_ground.search(kb, spec, starts, fsm_ground.rules(kb, spec, tracked), classify)
+    index = {state: i for i, state in enumerate(found.states)}
+    initial = list(dict.fromkeys(index[s] for s in starts))
+    accepting = fsm_ground.check_search(kb, spec, found, initial)
+    edges = tuple(
+        GroundEdge(src, dst, rule.edge.operator, rule.objects[: rule.edge.arity],
+                   frozenset(rule.edge.effect_actions), rule.edge.index,
+                   tuple((var, obj) for (var, _), obj in zip(rule.edge.args, rule.objects, strict=True)))
+        for src, dst, rule in found.transitions
+    )  # fmt: skip
+    return GroundFsm(spec.key, spec.variant, atoms, tuple(found.states), kb.node_names, tuple(found.nodes),
+                     edges, tuple(initial), tuple(accepting), classify)  # fmt: skip
+
+
+@lru_cache(maxsize=128)
+def load_fsm(key: str, variant: str = BASE) -> GroundFsm:
+    """The grounded FSM of ``(key, variant)`` from ``knowledge/<key>.yaml`` (cached)."""
+    return ground_fsm(load_knowledge(key), load_task(key, variant))
+
+
+# ---------------------------------------------------------------------------------------------- traces
+@dataclass(frozen=True)
+class Trace:
+    """The path a fact sequence follows (up to where it leaves the FSM).
+
+    ``states`` and ``nodes`` have one entry per step followed; ``fired_edges`` and ``bindings`` one per
+    transition (edge index or -1, and the fired edge's operator arguments or ``None``); ``left_at`` is the
+    first step that no longer fits, or ``None`` if the whole sequence follows the FSM.
+    """
+
+    states: tuple[int, ...]
+    nodes: tuple[str, ...]
+    fired_edges: tuple[int, ...]
+    bindings: tuple[tuple[str, ...] | None, ...]
+    left_at: int | None
+
+    @property
+    def accepted(self) -> bool:
+        """The whole sequence follows the FSM from an initial state and ends in an accepting node."""
+        return self.left_at is None and bool(self.states) and self._accepting
+
+    _accepting: bool = False
+
+
+def follow(fsm: GroundFsm, facts_sequence: Sequence[Iterable[Fact]], actions: Sequence[int] | None = None) -> Trace:
+    """Follow ``facts_sequence`` (one fact set per step) through ``fsm``; see the module docstring."""
+    if actions is not None and len(actions) < len(facts_sequence) - 1:
+        raise ValueError(f"need {len(facts_sequence) - 1} actions for {len(facts_sequence)} steps, got {len(actions)}")
+    states: list[int] = []
+    fired: list[int] = []
+    bindings: list[tuple[str, ...] | None] = []
+    left_at: int | None = None
+    initial = set(fsm.initial_states)
+    for t, facts in enumerate(facts_sequence):
+        s = fsm.state_of(facts)
+        if s is None or (t == 0 and s not in initial):
+            left_at = t
+            break
+        if t > 0:
+            edge = _explain(fsm, states[-1], s, None if actions is None else int(actions[t - 1]))
+            if edge is None:
+                left_at = t
+                break
+            fired.append(edge)
+            bindings.append(None if edge < 0 else fsm.edges[edge].args)
+        states.append(s)
+    accepting = bool(states) and states[-1] in set(fsm.accepting_states)
+    return Trace(tuple(states), tuple(fsm.node_of_state[s] for s in states), tuple(fired), tuple(bindings),
+                 left_at, accepting)  # fmt: skip
+
+
+def _explain(fsm: GroundFsm, src: int, dst: int, action: int | None) -> int | None:
+    """The edge explaining ``src -> dst`` under ``action`` (-1: no change; ``None``: unexplained)."""
+    if src == dst:
+        return -1
+    for e in fsm.edges_between(src, dst):
+        if action is None or action in fsm.edges[e].effect_actions:
+            return e
+    return None
