@@ -100,7 +100,8 @@ def _walks(draw: st.DrawFn) -> tuple[GroundFsm, list[int], list[int], list[int]]
                           min_size=1, max_size=12, unique=True))  # fmt: skip
     edges = tuple(GroundEdge(a, b, f"op{e}", (f"o{e}",), frozenset(draw(st.sets(st.integers(3, 14), min_size=1))))
                   for e, (a, b) in enumerate(pairs))  # fmt: skip
-    fsm = GroundFsm("synthetic", "base", atoms, states, ("n",), ("n",) * size, edges, (0,), (size - 1,))
+    tracked = (*atoms, ("q", "never"))  # a tracked atom that no state contains
+    fsm = GroundFsm("synthetic", "base", tracked, states, ("n",), ("n",) * size, edges, (0,), (size - 1,))
     walk, fired, actions = [0], [], []
     for _ in range(draw(st.integers(0, 10))):
         out = fsm.out_edge_indices(walk[-1])
@@ -136,7 +137,7 @@ def test_follow_reports_where_a_sequence_leaves(case: tuple, data: st.DataObject
     fsm, walk, fired, actions = case
     facts = [set(fsm.states[s]) for s in walk]
     cut = data.draw(st.integers(0, len(walk) - 1))
-    facts[cut] = facts[cut] | {("p", "unknown")}  # not a state of the FSM
+    facts[cut] = facts[cut] | {("q", "never")}  # a symbolic state outside the FSM
     assert follow(fsm, facts, actions).left_at == cut
     changes = [t for t, e in enumerate(fired) if e >= 0]
     if changes:

@@ -15,11 +15,8 @@ Format and semantics: docs/knowledge.md.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-
-from pydantic import BaseModel, ConfigDict, Field
 
 from minibehavior_abil.resources import knowledge_dir
 from minibehavior_abil.spec import logic
@@ -34,6 +31,7 @@ from minibehavior_abil.spec.knowledge_domain import (
     load_domain,
     parse_domain_file,
 )
+from minibehavior_abil.spec.knowledge_model import Edge, EdgeModel, KnowledgeBase, KnowledgeModel, Template
 from minibehavior_abil.spec.knowledge_syntax import (
     Param,
     SyntaxProblem,
@@ -48,99 +46,9 @@ from minibehavior_abil.spec.task import TaskSpec, load_task, task_keys, variant_
 from minibehavior_abil.spec.validation import validate_model
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
 
+__all__ = ["Edge", "KnowledgeBase", "Template", "knowledge_files", "load_knowledge", "parse_knowledge_file"]
+
 UNTRACKABLE = ("inreach",)  # changes with every turn of the agent: no FSM edge could explain it
-
-
-class _OperatorUseModel(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-    actions: list[str] = Field(min_length=1)
-
-
-class _EdgeModel(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-    from_: str = Field(alias="from")
-    to: str | list[str]
-    operator: str
-    args: str
-    if_: str | None = Field(default=None, alias="if")
-    add: str | list[str] | None = None
-    del_: str | list[str] | None = Field(default=None, alias="del")
-    description: str = ""
-
-
-class _KnowledgeModel(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-    task: str
-    description: str = ""
-    provenance: str = ""
-    predicates: list[str] = Field(min_length=1)
-    operators: dict[str, _OperatorUseModel] = Field(default_factory=dict)
-    nodes: dict[str, str] = Field(min_length=1)
-    initial: str
-    accepting: list[str] = Field(min_length=1)
-    edges: list[_EdgeModel] = Field(min_length=1)
-
-
-@dataclass(frozen=True)
-class Template:
-    """A tracked predicate template: ``(ontop ?b - book ?s - shelf)`` grounds to one atom per binding."""
-
-    pred: str
-    params: tuple[Param, ...]
-    text: str
-
-
-@dataclass(frozen=True)
-class Edge:
-    """One lifted FSM edge; ``args`` are the operator's arguments, then any auxiliary variables.
-
-    ``pre``, ``add`` and ``delete`` are the operator's, renamed to the edge's variables, plus the edge's own
-    extra effects; ``effect_actions`` are action indices (the domain's, restricted by the task's ``operators``).
-    """
-
-    index: int
-    source: str
-    targets: tuple[str, ...]
-    operator: str
-    args: tuple[Param, ...]
-    arity: int
-    guard: logic.Expr | None
-    pre: logic.Expr | None
-    add: tuple[logic.Atom, ...]
-    delete: tuple[logic.Atom, ...]
-    execute: Execute
-    actions: tuple[int, ...]
-    effect_actions: tuple[int, ...]
-    description: str = ""
-
-
-@dataclass(frozen=True)
-class KnowledgeBase:
-    """A validated knowledge base (lifted; ground it with :func:`minibehavior_abil.spec.fsm.ground_fsm`)."""
-
-    task: str
-    path: str
-    description: str
-    predicates: tuple[Template, ...]
-    nodes: tuple[tuple[str, logic.Expr], ...]
-    initial: str
-    accepting: tuple[str, ...]
-    edges: tuple[Edge, ...]
-    domain: Domain
-    lines: LineMap
-
-    @property
-    def node_names(self) -> tuple[str, ...]:
-        """Node names in file (classification) order."""
-        return tuple(name for name, _ in self.nodes)
-
-    def fail(self, message: str, path: tuple = (), choices=None) -> SpecError:
-        """A :class:`SpecError` about this file at the YAML ``path`` (e.g. ``("edges", 2, "to")``)."""
-        key = ".".join(str(p) for p in path) or None
-        return SpecError(self.path, message, key=key, line=self.lines.line(path) if path else None, choices=choices)
 
 
 class _Context:
@@ -156,7 +64,7 @@ class _Context:
                          line=self.lines.line(where), choices=choices)  # fmt: skip
 
 
-def _templates(model: _KnowledgeModel, ctx: _Context) -> tuple[Template, ...]:
+def _templates(model: KnowledgeModel, ctx: _Context) -> tuple[Template, ...]:
     out = []
     for i, text in enumerate(model.predicates):
         where = ("predicates", i)
@@ -180,7 +88,7 @@ def _templates(model: _KnowledgeModel, ctx: _Context) -> tuple[Template, ...]:
     return tuple(out)
 
 
-def _nodes(model: _KnowledgeModel, ctx: _Context) -> tuple[tuple[str, logic.Expr], ...]:
+def _nodes(model: KnowledgeModel, ctx: _Context) -> tuple[tuple[str, logic.Expr], ...]:
     out = []
     for name, text in model.nodes.items():
         where = ("nodes", name)
@@ -203,7 +111,7 @@ def _nodes(model: _KnowledgeModel, ctx: _Context) -> tuple[tuple[str, logic.Expr
     return tuple(out)
 
 
-def _operator_actions(model: _KnowledgeModel, ctx: _Context) -> dict[str, tuple[str, ...]]:
+def _operator_actions(model: KnowledgeModel, ctx: _Context) -> dict[str, tuple[str, ...]]:
     out = {}
     for name, use in model.operators.items():
         if name not in ctx.domain.operators:
@@ -219,7 +127,7 @@ def _operator_actions(model: _KnowledgeModel, ctx: _Context) -> dict[str, tuple[
     return out
 
 
-def _edge(i: int, em: _EdgeModel, names: list[str], restrict: dict, ctx: _Context) -> Edge:
+def _edge(i: int, em: EdgeModel, names: list[str], restrict: dict, ctx: _Context) -> Edge:
     where = ("edges", i)
     if em.from_ not in names:
         raise ctx.fail((*where, "from"), f"unknown node {em.from_!r}", names)
@@ -325,7 +233,7 @@ def parse_knowledge_file(path: str | Path, text: str | None = None, catalog: Cat
     local = path.parent / "_domain.yaml"
     domain = parse_domain_file(local) if text is None and local.is_file() else load_domain()
     data, lines = load_yaml(path, text)
-    model = validate_model(_KnowledgeModel, data, path, lines)
+    model = validate_model(KnowledgeModel, data, path, lines)
     if text is None and model.task != path.stem:
         raise SpecError(path, f"task {model.task!r} must equal the file name {path.stem!r}", key="task",
                         line=lines.line(("task",)))  # fmt: skip

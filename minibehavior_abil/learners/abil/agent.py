@@ -111,6 +111,7 @@ class AbilPolicy:
             self._task = (task.key, task.variant)
         self.filter = StateFilter(self.model)
         self.state, self.edge, self.last_action = -1, -1, None
+        self._tried: dict[bytes, set[int]] = {}
         self.operators.reset()
 
     def _state(self, obs: dict, info: dict | None) -> int:
@@ -144,13 +145,35 @@ class AbilPolicy:
             self.state = state
             self.edge = self._choose_edge(obs)
             self.operators.start_segment()
+            self._tried = {}
         if self.edge < 0:  # accepting (or stuck): nothing left to do by the knowledge base
             self.last_action = 0
             return 0
         operator, args = self.model.edge_operator[self.edge], self.model.edge_args[self.edge]
-        action = self.operators.act(operator, with_roles(obs, args))
+        action = self.operators.act(operator, with_roles(obs, args), self._untried(operator, obs))
+        self._tried[self._last_key].add(action)
         self.last_action = action
         return action
+
+    def _untried(self, operator: str, obs: dict) -> np.ndarray | None:
+        """Within one operator segment, never repeat an action in an observation it was already taken in.
+
+        A repeated observation means the last attempt made no progress (a failed pickup, or turning back and
+        forth); a deterministic policy would repeat it forever. Returns the legal-action mask (None: all).
+        """
+        key = b"".join(np.ascontiguousarray(obs[k]).tobytes() for k in ("objects", "agent", "carrying"))
+        tried = self._tried.setdefault(key, set())
+        allowed = self.operators.masks.get(operator)
+        if allowed is None or not tried:
+            mask = None
+        else:
+            mask = allowed.copy()
+            mask[list(tried)] = False
+            if not mask.any():  # everything was tried here: start over rather than stall
+                tried.clear()
+                mask = None
+        self._last_key = key
+        return mask
 
     def grounding_accuracy(self) -> float:
         """Share of atoms f got right against the true atoms since the last call (NaN if none)."""

@@ -52,12 +52,13 @@ class OperatorPolicies:
         """A new operator (or new arguments) starts: DT heads begin a fresh context."""
         self.reset()
 
-    def act(self, operator: str, obs: dict) -> int:
-        """The operator's action; an operator never seen in the demonstrations falls back to a turn."""
+    def act(self, operator: str, obs: dict, legal: np.ndarray | None = None) -> int:
+        """The operator's action (within ``legal`` if given); an operator never seen in training turns left."""
         runner = self.runners.get(operator)
         if runner is None:
             return 0
-        return runner.act(obs)
+        mask = None if legal is None else torch.as_tensor(legal, device=self.device)
+        return runner.act(obs, legal_action_mask=mask)
 
     def state_dicts(self) -> dict[str, Any]:
         """Weights of every head, keyed ``op/<name>``."""
