@@ -33,7 +33,9 @@ def demo_seconds(key: str, demos: int) -> tuple[float, float]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--demos", type=int, default=100, help="demonstrations per task")
     parser.add_argument("--tasks", nargs="*", help="task keys (default: all fifteen)")
     args = parser.parse_args()

@@ -25,11 +25,12 @@ from minibehavior_abil.experts.report import expert_lengths, markdown
 from minibehavior_abil.spec.task import TaskSpec, load_task
 
 
-
 def _solve(spec: TaskSpec, seeds: range) -> list[int]:
     row = expert_lengths(spec, seeds)
     failed = [seed for seed, n in zip(seeds, row.lengths, strict=True) if n >= spec.max_steps]
-    assert row.successes == len(seeds), f"{spec.key}/{spec.variant}: no success within {spec.max_steps} on {failed}"
+    assert row.successes == len(seeds), (
+        f"{spec.key}/{spec.variant}: no success within {spec.max_steps} on {failed}"
+    )
     return list(row.lengths)
 
 
@@ -116,7 +117,9 @@ def test_navigation_paths_are_shortest(seed: int) -> None:
     rng = random.Random(seed)
     free = [(x, y) for x in range(world.width) for y in range(world.height) if not world.wall[x][y]]
     target = rng.choice(free)
-    facing = [p for p in reference if (p[0][0] + DIR_TO_VEC[p[1]][0], p[0][1] + DIR_TO_VEC[p[1]][1]) == target]
+    facing = [
+        p for p in reference if (p[0][0] + DIR_TO_VEC[p[1]][0], p[0][1] + DIR_TO_VEC[p[1]][1]) == target
+    ]
     hit = next(nav.hits(nav.pose(*start), {nav.cell(*target)}), None)
     if not facing:
         assert hit is None

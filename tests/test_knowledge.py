@@ -131,8 +131,11 @@ def test_dead_ends_and_unreachable_accepting_states_are_rejected() -> None:
         parse_knowledge_file("bad_kb.yaml", text=unguarded)
     dishes = (knowledge_dir() / "putting_away_dishes_after_cleaning.yaml").read_text(encoding="utf-8")
     edges = dishes.split("edges:\n")[1].split("  - from: ")
-    never_open = dishes.split("edges:\n")[0] + "edges:\n" + "".join(
-        "  - from: " + e for e in edges[1:] if "operator: open" not in e)
+    never_open = (
+        dishes.split("edges:\n")[0]
+        + "edges:\n"
+        + "".join("  - from: " + e for e in edges[1:] if "operator: open" not in e)
+    )
     with pytest.raises(SpecError, match="no accepting state is reachable from the initial states"):
         parse_knowledge_file("bad_kb.yaml", text=never_open)
 

@@ -3,10 +3,12 @@
 At every step the expert reads the world's true facts (it is privileged), projects them onto the knowledge
 base's tracked atoms and finds its symbolic state. It keeps emitting its current plan while the symbolic state
 and the agent's pose are as planned; otherwise it decides again: among the edges enabled in the state (KB edge
-order is the priority), it takes the first edge that can be realised, and among that edge's bindings the one
-whose target is nearest (one breadth-first search over poses serves them all). A target counts only if
-simulating the effect primitive there yields exactly the edge's successor state. The plan is the path to face
-the target, then the effect primitive. No task-specific code: everything comes from ``knowledge/*.yaml``.
+order is the priority), it takes the first KB edge that can be realised. One breadth-first search over poses
+serves all of that edge's bindings: the nearest target fixes the binding (what: the nearest object that still
+needs the operator), and among the binding's cells the one minimising its path plus the distance on to the next
+edge's target wins (where). A target counts only if simulating the effect primitive there yields exactly the
+edge's successor state. The plan is the path to face the target, then the effect primitive. No task-specific
+code: everything comes from ``knowledge/*.yaml``.
 
 >>> import numpy as np
 >>> from minibehavior_abil.env.household import HouseholdEnv
@@ -17,7 +19,7 @@ the target, then the effect primitive. No task-specific code: everything comes f
 >>> while not done:
 ...     _, _, done, truncated, info = env.step(expert.act(env.world, info["facts"]))
 >>> info["success"], expert.decision.operator
-(True, 'place_on')
+(True, 'toggle_on')
 """
 
 from __future__ import annotations
@@ -94,7 +96,9 @@ class KnowledgeExpert:
         symbolic = execute.project(world, self.fsm.atoms) if facts is None else self.fsm.symbolic_state(facts)
         index = self.fsm.index_of(symbolic)
         if index is None:
-            raise ExpertError(f"{self.fsm.task}/{self.fsm.variant}: the world left the FSM: {sorted(symbolic)}")
+            raise ExpertError(
+                f"{self.fsm.task}/{self.fsm.variant}: the world left the FSM: {sorted(symbolic)}"
+            )
         return index
 
     def prepare(self, world: World, facts: Iterable[Fact] | None = None) -> Decision:
@@ -146,7 +150,9 @@ class KnowledgeExpert:
         raise ExpertError(f"{self.fsm.task}/{self.fsm.variant}: no enabled edge can be realised in node {node!r} "
                           f"(state {state}, {len(out)} enabled edges)")  # fmt: skip
 
-    def _realise(self, world: World, nav: Navigator, start: int, edges: list[int]) -> tuple[int, list[int]] | None:
+    def _realise(
+        self, world: World, nav: Navigator, start: int, edges: list[int]
+    ) -> tuple[int, list[int]] | None:
         """The best realisable (edge, plan) among ``edges`` (bindings of one KB edge), or ``None``.
 
         Targets come nearest first; a target counts only if simulating its effect primitive gives exactly the

@@ -13,7 +13,7 @@ may discard target cells while iterating (e.g. a cell where the effect would not
 >>> nav = Navigator(world)
 >>> pose = next(nav.hits(nav.pose(world.agent_pos, world.agent_dir), {nav.cell(3, 3)}))
 >>> nav.unpose(pose), nav.path(pose)
-(((3, 2), 1), [2, 1, 2])
+(((3, 2), 1), [2, 2, 1, 2])
 """
 
 from __future__ import annotations

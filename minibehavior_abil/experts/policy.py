@@ -31,11 +31,10 @@ class ExpertConfig:
 class ExpertPolicy:
     """Acts with :class:`KnowledgeExpert` on the bound environment's world (privileged)."""
 
-    diagnostics: dict[str, Any] = {}
-
     def __init__(self) -> None:
         self._env: Any = None
         self._expert: KnowledgeExpert | None = None
+        self.diagnostics: dict[str, Any] = {}
 
     def bind(self, env: Any) -> None:
         """Attach the environment whose world the expert reads (called by the evaluation)."""
@@ -46,7 +45,10 @@ class ExpertPolicy:
         if self._env is None:
             raise RuntimeError("ExpertPolicy.bind(env) must be called before reset()")
         spec = task if task is not None else self._env.task
-        if self._expert is None or (self._expert.fsm.task, self._expert.fsm.variant) != (spec.key, spec.variant):
+        if self._expert is None or (self._expert.fsm.task, self._expert.fsm.variant) != (
+            spec.key,
+            spec.variant,
+        ):
             self._expert = KnowledgeExpert.for_spec(spec)
         self._expert.reset()
 
@@ -75,7 +77,9 @@ class ExpertLearner:
         """Write a small JSON marker file (there are no weights)."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps({"learner": self.name, "meta": dict(meta or {})}, sort_keys=True, default=str))
+        path.write_text(
+            json.dumps({"learner": self.name, "meta": dict(meta or {})}, sort_keys=True, default=str)
+        )
 
     def load(self, path: str | Path) -> ExpertPolicy:
         """A fresh :class:`ExpertPolicy` (the file only marks that the row was run)."""

@@ -15,7 +15,7 @@ whose change no permitted edge explains. Among several edges explaining a change
 
 >>> fsm = load_fsm("installing_a_printer")
 >>> len(fsm.atoms), len(fsm.states), fsm.node_of_state[fsm.initial_states[0]]
-(4, 8, 'find')
+(4, 6, 'find')
 >>> trace = follow(load_fsm("opening_packages", "n1"), [set(), set(), {("open", "package_0")}])
 >>> trace.fired_edges, trace.bindings, trace.left_at, trace.accepted
 ((-1, 0), (None, ('package_0',)), None, True)
@@ -143,8 +143,6 @@ class GroundFsm:
         return np.array([position[n] for n in self.node_of_state], dtype=np.int64)
 
 
-
-
 def ground_fsm(kb: KnowledgeBase, spec: TaskSpec, catalog: Catalog | None = None) -> GroundFsm:
     """Ground ``kb`` for the variant ``spec`` and check it (raises SpecError naming the KB file and key)."""
     if spec.key != kb.task:
@@ -206,10 +204,14 @@ class Trace:
     _accepting: bool = False
 
 
-def follow(fsm: GroundFsm, facts_sequence: Sequence[Iterable[Fact]], actions: Sequence[int] | None = None) -> Trace:
+def follow(
+    fsm: GroundFsm, facts_sequence: Sequence[Iterable[Fact]], actions: Sequence[int] | None = None
+) -> Trace:
     """Follow ``facts_sequence`` (one fact set per step) through ``fsm``; see the module docstring."""
     if actions is not None and len(actions) < len(facts_sequence) - 1:
-        raise ValueError(f"need {len(facts_sequence) - 1} actions for {len(facts_sequence)} steps, got {len(actions)}")
+        raise ValueError(
+            f"need {len(facts_sequence) - 1} actions for {len(facts_sequence)} steps, got {len(actions)}"
+        )
     states: list[int] = []
     fired: list[int] = []
     bindings: list[tuple[str, ...] | None] = []

@@ -81,8 +81,10 @@ def _effects(atoms: Iterable[logic.Atom], binding: dict[str, str], tracked: froz
                 out.add(fact)
             continue
         for fact in tracked:
-            if fact[0] == atom.pred and len(fact) == len(pattern) + 1 and all(
-                is_wildcard(p) or p == f for p, f in zip(pattern, fact[1:], strict=True)
+            if (
+                fact[0] == atom.pred
+                and len(fact) == len(pattern) + 1
+                and all(is_wildcard(p) or p == f for p, f in zip(pattern, fact[1:], strict=True))
             ):
                 out.add(fact)
     return frozenset(out)
@@ -102,7 +104,9 @@ def rules(kb: KnowledgeBase, spec: TaskSpec, tracked: frozenset[Fact]) -> list[R
             if len(set(combo)) != len(combo):
                 continue
             binding = {var: obj for (var, _), obj in zip(edge.args, combo, strict=True)}
-            check = _both(_compile(edge.guard, binding, by_category), _compile(edge.pre, binding, by_category))
+            check = _both(
+                _compile(edge.guard, binding, by_category), _compile(edge.pre, binding, by_category)
+            )
             out.append(Rule(edge, combo, check, _effects(edge.add, binding, tracked),
                             _effects(edge.delete, binding, tracked)))  # fmt: skip
     return out
@@ -129,36 +133,46 @@ def classifier(kb: KnowledgeBase, spec: TaskSpec) -> Callable[[State], str | Non
     return classify
 
 
+class _Space:
+    """The states found so far, their nodes, and the queue of states still to expand."""
+
+    def __init__(self, kb: KnowledgeBase, spec: TaskSpec, classify: Callable[[State], str | None]) -> None:
+        self.kb, self.spec, self.classify = kb, spec, classify
+        self.states: list[State] = []
+        self.nodes: list[str] = []
+        self.index: dict[State, int] = {}
+        self.queue: deque[int] = deque()
+
+    def visit(self, state: State, how: str) -> int:
+        """The index of ``state``, adding (and queueing) it if it is new."""
+        if state in self.index:
+            return self.index[state]
+        where = f"variant {self.spec.variant!r}"
+        node = self.classify(state)
+        if node is None:
+            raise self.kb.fail(f"{where}: state {show(state)} ({how}) matches no node", ("nodes",))
+        if len(self.states) >= MAX_STATES:
+            raise self.kb.fail(f"{where}: more than {MAX_STATES} symbolic states", ("predicates",))
+        self.index[state] = len(self.states)
+        self.states.append(state)
+        self.nodes.append(node)
+        self.queue.append(self.index[state])
+        return self.index[state]
+
+
 def search(kb: KnowledgeBase, spec: TaskSpec, starts: list[State], all_rules: list[Rule],
            classify: Callable[[State], str | None]) -> Search:  # fmt: skip
     """Breadth-first search from ``starts``; raises SpecError on a state without node or a wrong ``to``."""
-    states: list[State] = []
-    nodes: list[str] = []
-    index: dict[State, int] = {}
+    space = _Space(kb, spec, classify)
+    for state in starts:
+        space.visit(state, "an initial state")
     by_source: dict[str, list[Rule]] = {}
     for rule in all_rules:
         by_source.setdefault(rule.edge.source, []).append(rule)
-
-    def visit(state: State, how: str) -> int:
-        if state not in index:
-            node = classify(state)
-            if node is None:
-                raise kb.fail(f"variant {spec.variant!r}: state {show(state)} ({how}) matches no node", ("nodes",))
-            if len(states) >= MAX_STATES:
-                raise kb.fail(f"variant {spec.variant!r}: more than {MAX_STATES} symbolic states", ("predicates",))
-            index[state] = len(states)
-            states.append(state)
-            nodes.append(node)
-            queue.append(index[state])
-        return index[state]
-
-    queue: deque[int] = deque()
-    for state in starts:
-        visit(state, "an initial state")
     transitions = []
-    while queue:
-        s = queue.popleft()
-        state, node = states[s], nodes[s]
+    while space.queue:
+        s = space.queue.popleft()
+        state, node = space.states[s], space.nodes[s]
         holds = state.__contains__
         for rule in by_source.get(node, ()):
             if not rule.check(holds):
@@ -166,14 +180,14 @@ def search(kb: KnowledgeBase, spec: TaskSpec, starts: list[State], all_rules: li
             successor = (state - rule.delete) | rule.add
             if successor == state:
                 continue
-            d = visit(successor, f"after edge {rule.edge.index} {rule.edge.operator} {' '.join(rule.objects)}")
-            if nodes[d] not in rule.edge.targets:
-                raise kb.fail(f"variant {spec.variant!r}: edge {rule.edge.index} ({rule.edge.operator} "
-                              f"{' '.join(rule.objects)}) leads from node {node!r} to node {nodes[d]!r}, not "
-                              f"{' or '.join(map(repr, rule.edge.targets))}: {show(state)} -> {show(successor)}",
-                              ("edges", rule.edge.index, "to"))  # fmt: skip
+            edge, objects = rule.edge, " ".join(rule.objects)
+            d = space.visit(successor, f"after edge {edge.index} {edge.operator} {objects}")
+            if space.nodes[d] not in edge.targets:
+                raise kb.fail(f"variant {spec.variant!r}: edge {edge.index} ({edge.operator} {objects}) leads from "
+                              f"node {node!r} to node {space.nodes[d]!r}, not {' or '.join(map(repr, edge.targets))}: "
+                              f"{show(state)} -> {show(successor)}", ("edges", edge.index, "to"))  # fmt: skip
             transitions.append((s, d, rule))
-    return Search(states, nodes, transitions)
+    return Search(space.states, space.nodes, transitions)
 
 
 def check_search(kb: KnowledgeBase, spec: TaskSpec, found: Search, initial: list[int]) -> list[int]:

@@ -148,16 +148,7 @@ def _edge(i: int, em: EdgeModel, names: list[str], restrict: dict, ctx: _Context
     except SyntaxProblem as exc:
         raise ctx.fail(where, str(exc)) from None
     _check_args(args, op, ctx, where)
-    variables = {var for var, _ in args}
-    if guard is not None:
-        problem = check_condition(guard, variables, ctx.tracked, ctx.catalog, ctx.task_categories)
-        if problem:
-            raise ctx.fail((*where, "if"), problem[0], problem[1])
-    for field, atoms in (("add", add), ("del", delete)):
-        for atom in atoms:
-            problem = _effect_problem(atom, variables, ctx.tracked, field == "del")
-            if problem:
-                raise ctx.fail((*where, field), problem)
+    _check_guard_and_effects(guard, add, delete, {var for var, _ in args}, ctx, where)
     mapping = {p: a for (p, _), (a, _) in zip(op.parameters, args, strict=False)}
     actions = restrict.get(em.operator, op.actions)
     effects = tuple(ACTION_INDEX[a] for a in op.effect_actions if a in actions)
@@ -186,6 +177,19 @@ def _check_args(args: tuple[Param, ...], op: OperatorSchema, ctx: _Context, wher
             raise ctx.fail((*where, "args"), f"{var}: {problem[0]}", problem[1])
 
 
+def _check_guard_and_effects(guard: logic.Expr | None, add: tuple[logic.Atom, ...], delete: tuple[logic.Atom, ...],
+                             variables: set[str], ctx: _Context, where: tuple) -> None:  # fmt: skip
+    if guard is not None:
+        problem = check_condition(guard, variables, ctx.tracked, ctx.catalog, ctx.task_categories)
+        if problem:
+            raise ctx.fail((*where, "if"), problem[0], problem[1])
+    for field, atoms in (("add", add), ("del", delete)):
+        for atom in atoms:
+            problem = _effect_problem(atom, variables, ctx.tracked, field == "del")
+            if problem:
+                raise ctx.fail((*where, field), problem)
+
+
 def _effect_problem(atom: logic.Atom, variables: set[str], tracked: set[str], wildcards: bool) -> str | None:
     if atom.pred not in tracked:
         return f"effect on {atom.pred!r}, which this knowledge base does not track"
@@ -195,7 +199,9 @@ def _effect_problem(atom: logic.Atom, variables: set[str], tracked: set[str], wi
     return None
 
 
-def _check_reachable(kb_nodes: list[str], initial: str, accepting: list[str], edges: list[Edge], ctx: _Context) -> None:
+def _check_reachable(
+    kb_nodes: list[str], initial: str, accepting: list[str], edges: list[Edge], ctx: _Context
+) -> None:
     seen, frontier = {initial}, [initial]
     while frontier:
         node = frontier.pop()
@@ -214,7 +220,9 @@ def _check_reachable(kb_nodes: list[str], initial: str, accepting: list[str], ed
 
 def _specs_for(task: str, path: Path, lines: LineMap) -> list[TaskSpec]:
     if task not in task_keys():
-        raise SpecError(path, f"unknown task {task!r}", key="task", line=lines.line(("task",)), choices=task_keys())
+        raise SpecError(
+            path, f"unknown task {task!r}", key="task", line=lines.line(("task",)), choices=task_keys()
+        )
     return [load_task(task, variant) for variant in variant_names(task)]
 
 
@@ -268,7 +276,9 @@ def load_knowledge(key: str) -> KnowledgeBase:
     """
     path = knowledge_dir() / f"{key}.yaml"
     if not path.is_file():
-        raise SpecError(path, f"no knowledge base for task {key!r}", choices=[p.stem for p in knowledge_files()])
+        raise SpecError(
+            path, f"no knowledge base for task {key!r}", choices=[p.stem for p in knowledge_files()]
+        )
     kb = parse_knowledge_file(path)
     assert isinstance(kb, KnowledgeBase)
     return kb

@@ -128,14 +128,18 @@ def _fail(file: Path, lines: LineMap, path: tuple, message: str, choices=None) -
 def _check_predicates(model: _DomainModel, file: Path, lines: LineMap) -> dict[str, tuple[str, ...]]:
     missing = sorted(set(PREDICATE_ARITY) - set(model.predicates))
     if missing:
-        raise _fail(file, lines, ("predicates",), f"missing predicate(s) of the vocabulary: {', '.join(missing)}")
+        raise _fail(
+            file, lines, ("predicates",), f"missing predicate(s) of the vocabulary: {', '.join(missing)}"
+        )
     out = {}
     for name, types in model.predicates.items():
         where = ("predicates", name)
         if name not in PREDICATE_ARITY:
             raise _fail(file, lines, where, f"unknown predicate {name!r}", PREDICATE_ARITY)
         if len(types) != PREDICATE_ARITY[name]:
-            raise _fail(file, lines, where, f"{name} takes {PREDICATE_ARITY[name]} argument(s), got {len(types)}")
+            raise _fail(
+                file, lines, where, f"{name} takes {PREDICATE_ARITY[name]} argument(s), got {len(types)}"
+            )
         for t in types:
             if t not in ARG_TYPES:
                 raise _fail(file, lines, where, f"unknown argument type {t!r}", ARG_TYPES)
@@ -166,7 +170,9 @@ def check_atom(atom: logic.Atom, signatures: dict[str, tuple[str, ...]], types: 
     return None
 
 
-def _build_operator(name: str, op: _OperatorModel, signatures: dict, file: Path, lines: LineMap) -> OperatorSchema:
+def _build_operator(
+    name: str, op: _OperatorModel, signatures: dict, file: Path, lines: LineMap
+) -> OperatorSchema:
     where = ("operators", name)
     try:
         params = parse_params(op.parameters)
@@ -177,13 +183,17 @@ def _build_operator(name: str, op: _OperatorModel, signatures: dict, file: Path,
     types: dict[str, str] = {}
     for var, kinds in params:
         if len(kinds) != 1 or kinds[0] not in ARG_TYPES:
-            raise _fail(file, lines, (*where, "parameters"), f"{var}: type must be one of item, furniture, object")
+            raise _fail(
+                file, lines, (*where, "parameters"), f"{var}: type must be one of item, furniture, object"
+            )
         types[var] = kinds[0]
     for field, atoms, wild in (("add", add, False), ("del", delete, True)):
         for atom in atoms:
             problem = check_atom(atom, signatures, types, wild)
             if problem:
-                raise _fail(file, lines, (*where, field), problem, signatures if "predicate" in problem else None)
+                raise _fail(
+                    file, lines, (*where, field), problem, signatures if "predicate" in problem else None
+                )
     if pre is not None:
         for atom in logic.iter_atoms(pre):
             problem = check_atom(atom, signatures, types, False)
@@ -194,15 +204,21 @@ def _build_operator(name: str, op: _OperatorModel, signatures: dict, file: Path,
             if action not in ACTION_INDEX:
                 raise _fail(file, lines, (*where, field), f"unknown action {action!r}", ACTION_NAMES)
     if not set(NAVIGATION) <= set(op.actions):
-        raise _fail(file, lines, (*where, "actions"), "every operator may navigate: include left, right, forward")
+        raise _fail(
+            file, lines, (*where, "actions"), "every operator may navigate: include left, right, forward"
+        )
     extra = sorted(set(op.effect_actions) - set(op.actions))
     if extra:
-        raise _fail(file, lines, (*where, "effect_actions"), f"effect action(s) {', '.join(extra)} not in actions")
+        raise _fail(
+            file, lines, (*where, "effect_actions"), f"effect action(s) {', '.join(extra)} not in actions"
+        )
     return OperatorSchema(name, params, tuple(op.actions), tuple(op.effect_actions),
                           _build_execute(op, types, file, lines, where), pre, add, delete, op.description)  # fmt: skip
 
 
-def _build_execute(op: _OperatorModel, types: dict[str, str], file: Path, lines: LineMap, where: tuple) -> Execute:
+def _build_execute(
+    op: _OperatorModel, types: dict[str, str], file: Path, lines: LineMap, where: tuple
+) -> Execute:
     ex = op.execute
     modes = [(m, getattr(ex, m)) for m in FACE_MODES if getattr(ex, m) is not None]
     if len(modes) != 1:
@@ -211,7 +227,9 @@ def _build_execute(op: _OperatorModel, types: dict[str, str], file: Path, lines:
     if var not in types:
         raise _fail(file, lines, (*where, "execute", mode), f"{var!r} is not a parameter", types)
     if ex.then not in EFFECT_KINDS:
-        raise _fail(file, lines, (*where, "execute", "then"), f"unknown effect kind {ex.then!r}", EFFECT_KINDS)
+        raise _fail(
+            file, lines, (*where, "execute", "then"), f"unknown effect kind {ex.then!r}", EFFECT_KINDS
+        )
     if not set(EFFECT_KINDS[ex.then]) & set(op.effect_actions):
         raise _fail(file, lines, (*where, "execute", "then"),
                     f"{ex.then} emits {', '.join(EFFECT_KINDS[ex.then])}, none of which is an effect action")  # fmt: skip
@@ -224,7 +242,9 @@ def parse_domain_file(path: str | Path, text: str | None = None) -> Domain:
     data, lines = load_yaml(path, text)
     model = validate_model(_DomainModel, data, path, lines)
     signatures = _check_predicates(model, path, lines)
-    operators = {name: _build_operator(name, op, signatures, path, lines) for name, op in model.operators.items()}
+    operators = {
+        name: _build_operator(name, op, signatures, path, lines) for name, op in model.operators.items()
+    }
     return Domain(str(path), signatures, operators)
 
 

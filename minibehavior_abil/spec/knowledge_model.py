@@ -111,4 +111,6 @@ class KnowledgeBase:
     def fail(self, message: str, path: tuple = (), choices=None) -> SpecError:
         """A :class:`SpecError` about this file at the YAML ``path`` (e.g. ``("edges", 2, "to")``)."""
         key = ".".join(str(p) for p in path) or None
-        return SpecError(self.path, message, key=key, line=self.lines.line(path) if path else None, choices=choices)
+        return SpecError(
+            self.path, message, key=key, line=self.lines.line(path) if path else None, choices=choices
+        )

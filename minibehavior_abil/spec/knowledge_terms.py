@@ -37,7 +37,10 @@ def check_condition(expr: logic.Expr, free: set[str], tracked: set[str], catalog
     """A node condition or edge guard: bound variables, known categories, tracked predicates, arities."""
     unbound = sorted(logic.free_variables(expr) - free)
     if unbound:
-        return f"variable {unbound[0]} is not bound by a quantifier{' or the edge args' if free else ''}", None
+        return (
+            f"variable {unbound[0]} is not bound by a quantifier{' or the edge args' if free else ''}",
+            None,
+        )
     for cat in sorted(logic.quantified_types(expr)):
         if cat not in catalog:
             return f"unknown category {cat!r}", catalog.names()
@@ -47,9 +50,14 @@ def check_condition(expr: logic.Expr, free: set[str], tracked: set[str], catalog
         if atom.pred not in PREDICATE_ARITY:
             return f"unknown predicate {atom.pred!r}", PREDICATE_ARITY
         if atom.pred not in tracked:
-            return f"predicate {atom.pred!r} is not tracked: add a template for it to predicates", sorted(tracked)
+            return f"predicate {atom.pred!r} is not tracked: add a template for it to predicates", sorted(
+                tracked
+            )
         if len(atom.args) != PREDICATE_ARITY[atom.pred]:
-            return f"({atom.pred} ...) takes {PREDICATE_ARITY[atom.pred]} argument(s), got {len(atom.args)}", None
+            return (
+                f"({atom.pred} ...) takes {PREDICATE_ARITY[atom.pred]} argument(s), got {len(atom.args)}",
+                None,
+            )
     return None
 
 

@@ -40,6 +40,8 @@ class AbilConfig:
     """Use the true atoms instead of perception (the ``abil-oracle`` diagnostic row)."""
     rounds: int = 3
     """Abduction rounds (abduce, then refit perception)."""
+    facing_weight: float = 1.0
+    """Abduction evidence: cost of an edge firing while the agent does not face the operator's object."""
     perception_steps: int = 300
     """Perception optimisation steps per round."""
     steps: int = 600
@@ -109,7 +111,8 @@ class AbilPolicy:
         ):
             self.model = build_symbolic_model(load_knowledge(task.key), task)
             self._task = (task.key, task.variant)
-        self.filter = StateFilter(self.model)
+        self.filter = StateFilter(self.model, self.config.facing_weight)
+        self._previous_obs = None
         self.state, self.edge, self.last_action = -1, -1, None
         self._tried: dict[bytes, set[int]] = {}
         self.operators.reset()
@@ -127,7 +130,9 @@ class AbilPolicy:
             self._correct += int(((probs > 0.5) == truth).sum())
             self._total += truth.size
         cost = ((probs[None, :] - model.truth) ** 2).sum(axis=1)
-        return self.filter.update(cost, self.last_action)
+        state = self.filter.update(cost, self.last_action, self._previous_obs)
+        self._previous_obs = obs
+        return state
 
     def _choose_edge(self, obs: dict) -> int:
         model = self.model

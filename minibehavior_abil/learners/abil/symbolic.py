@@ -32,6 +32,7 @@ class SymbolicModel:
     edge_operator: tuple[str, ...]
     edge_args: tuple[tuple[int, ...], ...]  # row indices of the operator's arguments
     edge_priority: np.ndarray  # (E,) int: knowledge-base edge order (lower first)
+    edge_face: np.ndarray  # (E,) int: row of the object the operator must face when it fires (-1: none)
     initial: tuple[int, ...]
     accepting: tuple[int, ...]
     operator_actions: dict[str, np.ndarray]  # operator -> (NUM_ACTIONS,) bool
@@ -86,6 +87,7 @@ def build_symbolic_model(kb, spec) -> SymbolicModel:
         edge_operator=tuple(e.operator for e in ground.edges),
         edge_args=tuple(tuple(rows[a] for a in e.args) for e in ground.edges),
         edge_priority=np.array([e.lifted for e in ground.edges], dtype=np.int64),
+        edge_face=np.array([_faced_row(kb.edges[e.lifted], e, rows) for e in ground.edges], dtype=np.int64),
         initial=tuple(ground.initial_states),
         accepting=tuple(ground.accepting_states),
         operator_actions=operator_actions,
@@ -93,19 +95,48 @@ def build_symbolic_model(kb, spec) -> SymbolicModel:
     )
 
 
+def _faced_row(lifted, edge, rows: dict[str, int]) -> int:
+    """Row of the object the agent faces when this grounded edge fires (``face`` operators only)."""
+    if lifted.execute.mode != "face":
+        return -1
+    name = dict(edge.binding).get(lifted.execute.var)
+    return rows.get(name, -1) if name is not None else -1
+
+
+def facing_rows(obs: dict) -> np.ndarray:
+    """bool (..., N): which object rows cover the cell the agent faces, from the observation alone."""
+    objects, agent = np.asarray(obs["objects"]), np.asarray(obs["agent"])
+    step = np.array([(1, 0), (0, 1), (-1, 0), (0, -1)])[agent[..., 2] % 4]
+    fx, fy = (agent[..., 0] + step[..., 0])[..., None], (agent[..., 1] + step[..., 1])[..., None]
+    x, y, w, h = (objects[..., i] for i in (1, 2, 4, 5))
+    placed = (x >= 0) & (np.asarray(obs["mask"]) > 0)
+    return placed & (fx >= x) & (fx < x + np.maximum(w, 1)) & (fy >= y) & (fy < y + np.maximum(h, 1))
+
+
+def facing_cost(model: SymbolicModel, facing: np.ndarray, weight: float) -> np.ndarray:
+    """(..., E) cost of firing each edge given which rows are faced (..., N): ``weight`` if its object is not."""
+    rows = np.maximum(model.edge_face, 0)
+    faced = np.take(facing, rows, axis=-1) | (model.edge_face < 0)
+    return np.where(faced, 0.0, weight)
+
+
 class StateFilter:
     """Online forward pass of the abduction DP: the cheapest FSM state given everything seen so far."""
 
-    def __init__(self, model: SymbolicModel) -> None:
-        self.model = model
+    def __init__(self, model: SymbolicModel, facing_weight: float = 0.0) -> None:
+        self.model, self.facing_weight = model, facing_weight
         self.cost: np.ndarray | None = None
+        self.edge_cost: np.ndarray | None = None
 
     def reset(self) -> None:
         """Start a new episode."""
         self.cost = None
 
-    def update(self, state_cost: np.ndarray, last_action: int | None) -> int:
-        """Add one step's per-state cost (S,) after taking ``last_action``; return the current best state."""
+    def update(self, state_cost: np.ndarray, last_action: int | None, obs: dict | None = None) -> int:
+        """Add one step's per-state cost (S,) after taking ``last_action``; return the current best state.
+
+        ``obs`` is the observation the action was chosen in (the previous one), for the facing evidence.
+        """
         model = self.model
         if self.cost is None or last_action is None:
             cost = np.full(model.num_states, np.inf)
@@ -115,7 +146,10 @@ class StateFilter:
             allowed = model.edge_actions[:, last_action]
             if allowed.any():
                 src, dst = model.edges[allowed, 0], model.edges[allowed, 1]
-                np.minimum.at(cost, dst, self.cost[src])
+                extra = 0.0
+                if obs is not None and self.facing_weight:
+                    extra = facing_cost(model, facing_rows(obs), self.facing_weight)[allowed]
+                np.minimum.at(cost, dst, self.cost[src] + extra)
         self.cost = cost + state_cost
         # Keep costs bounded: only differences matter.
         finite = np.isfinite(self.cost)

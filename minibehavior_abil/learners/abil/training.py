@@ -23,7 +23,7 @@ from minibehavior_abil.learners.abil.abduction import (
     edge_allowed_from_actions,
 )
 from minibehavior_abil.learners.abil.perception import PerceptionConfig, PerceptionNet, fit_perception
-from minibehavior_abil.learners.abil.symbolic import PREDICATES, SymbolicModel
+from minibehavior_abil.learners.abil.symbolic import PREDICATES, SymbolicModel, facing_cost, facing_rows
 from minibehavior_abil.learners.modules import obs_to_tensors
 from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
 
@@ -96,11 +96,18 @@ def true_atoms(episode, model: SymbolicModel) -> np.ndarray:
     return np.asarray(rows, dtype=np.float32)
 
 
-def abduce_episode(probs: np.ndarray, actions: np.ndarray, model: SymbolicModel):
-    """Exact abduction for one episode: (states (T+1,), fired edge per action (T,))."""
+def abduce_episode(probs: np.ndarray, episode, model: SymbolicModel, facing_weight: float):
+    """Exact abduction for one episode: (states (T+1,), fired edge per action (T,)).
+
+    Evidence for where an edge fires: the demonstrated action must be one that completes its operator, and
+    (softly, ``facing_weight``) the agent must face the operator's object in the observation it acted in.
+    """
+    actions = np.asarray(episode.actions)
     cost = cost_from_probabilities(probs, model.truth, np.ones_like(model.truth))
     allowed = edge_allowed_from_actions(actions, model.edge_actions)
-    result = abduce(cost, [tuple(e) for e in model.edges], allowed, model.initial, model.accepting)
+    obs = {k: np.asarray(episode.observations[k])[: len(actions)] for k in ("objects", "mask", "agent")}
+    edge_cost = facing_cost(model, facing_rows(obs), facing_weight) if facing_weight else None
+    result = abduce(cost, [tuple(e) for e in model.edges], allowed, model.initial, model.accepting, edge_cost)
     return result.states, result.fired
 
 
@@ -125,7 +132,7 @@ def abduction_rounds(
         paths = []
         for i, ep in enumerate(episodes):
             p = oracle[i] if oracle else probs[bounds[i] : bounds[i + 1]]
-            paths.append(abduce_episode(p, np.asarray(ep.actions), model))
+            paths.append(abduce_episode(p, ep, model, config.facing_weight))
         targets = np.concatenate([model.truth[states] for states, _ in paths]).astype(np.float32)
         if probs is not None:
             history.append(float(((probs > 0.5) == (targets > 0.5)).mean()))
