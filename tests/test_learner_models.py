@@ -213,9 +213,27 @@ def test_dt_context_rolls_and_resets() -> None:
     legal[[0, 1, 2]] = True
     for _ in range(6):  # longer than the context
         assert policy.act(random_obs(rng, 3), legal_action_mask=legal) in (0, 1, 2)
-    assert len(policy._obs) == 3
+    assert len(policy._states) == 3
     policy.reset()
-    assert policy._obs == [] and policy._t == 0
+    assert policy._states == [] and policy._t == 0
+
+
+def test_dt_context_cached_states_match_full_forward() -> None:
+    """Inference encodes each state once; the logits equal a full forward pass over the window."""
+    rng = np.random.default_rng(11)
+    policy = DTLearner().fit(
+        [random_episode(rng, 3, 6)], DTConfig(d_model=16, context=4, steps=2, device="cpu")
+    )
+    observations = [random_obs(rng, 3) for _ in range(6)]
+    chosen = [policy.act(obs) for obs in observations]
+    window = observations[-4:]
+    states = {k: v[None] for k, v in obs_to_tensors(window).items()}
+    actions = torch.tensor([[*chosen[-4:-1], 0]])
+    steps = torch.arange(2, 6)[None]
+    rtg = torch.full(actions.shape, policy.target_return)
+    with torch.no_grad():
+        logits = policy.model(states, rtg, actions, steps)[0, -1]
+    assert int(logits.argmax()) == chosen[-1]
 
 
 def test_action_subset_mask() -> None:

@@ -153,8 +153,22 @@ class DecisionTransformer(nn.Module):
         """
         b, k = actions.shape
         flat = {key: v.flatten(0, 1) for key, v in obs.items()}  # (B*K, ...)
+        return self.forward_embedded(
+            self.state_emb(flat).view(b, k, -1), rtg, actions, timesteps, action_mask
+        )
+
+    def forward_embedded(
+        self,
+        states: Tensor,
+        rtg: Tensor,
+        actions: Tensor,
+        timesteps: Tensor,
+        action_mask: Tensor | None = None,
+    ) -> Tensor:
+        """:meth:`forward` from already encoded states (B, K, C): inference encodes each state only once."""
+        b, k = actions.shape
         time = self.timestep_emb(timesteps.clamp(0, self.config.max_timestep - 1))  # (B, K, C)
-        s = self.state_emb(flat).view(b, k, -1) + time  # (B, K, C)
+        s = states + time  # (B, K, C)
         r = self.return_emb(rtg[..., None].float()) + time  # (B, K, C)
         a = self.action_emb(actions) + time  # (B, K, C)
         x = torch.stack([r, s, a], dim=2).view(b, 3 * k, -1)  # (B, 3K, C): R_0, s_0, a_0, R_1, ...
@@ -279,7 +293,7 @@ class DTContext:
 
     def reset(self, task: object | None = None) -> None:
         """Start a new episode: clear the context and the step counter."""
-        self._obs: list[dict] = []
+        self._states: list[Tensor] = []  # encoded states of the context (each (1, C))
         self._actions: list[int] = []
         self._t = 0
 
@@ -289,14 +303,16 @@ class DTContext:
     ) -> int:
         """Append ``obs`` to the context and return the arg-max action (within the masks)."""
         k = self.model.config.context
-        self._obs = [*self._obs, {key: np.array(v) for key, v in obs.items()}][-k:]  # copies
-        past = self._actions[-(len(self._obs) - 1) :] if len(self._obs) > 1 else []
-        steps = torch.arange(self._t - len(self._obs) + 1, self._t + 1, device=self.device)[None]  # (1, L)
+        encoded = self.model.state_emb(obs_to_tensors(obs, self.device))  # (1, C): each state encoded once
+        self._states = [*self._states, encoded][-k:]
+        length = len(self._states)
+        past = self._actions[-(length - 1) :] if length > 1 else []
+        steps = torch.arange(self._t - length + 1, self._t + 1, device=self.device)[None]  # (1, L)
         actions = torch.tensor([[*past, 0]], device=self.device)  # (1, L); the last is a placeholder
         rtg = torch.full(actions.shape, self.target_return, device=self.device)
-        states = {key: v[None] for key, v in obs_to_tensors(self._obs, self.device).items()}  # (1, L, ...)
+        states = torch.cat(self._states)[None]  # (1, L, C)
         mask = combine_masks(self.action_mask, legal_action_mask, device=self.device)
-        logits = self.model(states, rtg, actions, steps, mask)[0, -1]
+        logits = self.model.forward_embedded(states, rtg, actions, steps, mask)[0, -1]
         action = int(logits.argmax())
         self._actions = [*self._actions, action][-k:]
         self._t += 1

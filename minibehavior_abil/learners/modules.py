@@ -97,28 +97,45 @@ def obs_to_tensors(
         if it["objects"].shape[2] != NUM_OBJECT_FEATURES:
             raise ValueError(f"objects must have {NUM_OBJECT_FEATURES} columns, got {it['objects'].shape}")
         pad = n_max - n
-        objects.append(np.pad(it["objects"].astype(np.int64), ((0, 0), (0, pad), (0, 0))))
-        mask.append(np.pad(it["mask"].astype(bool), ((0, 0), (0, pad))))
-        valid.append(np.pad(np.ones((b, n), dtype=bool), ((0, 0), (0, pad))))
+        objects.append(_pad_rows(it["objects"].astype(np.int64), pad))
+        mask.append(_pad_rows(it["mask"].astype(bool), pad))
+        valid.append(_pad_rows(np.ones((b, n), dtype=bool), pad))
         agent.append(it["agent"].astype(np.int64).reshape(b, 3))
         carrying.append(it["carrying"].astype(np.int64).reshape(b, 1))
         r = it.get("roles", np.zeros((b, n, 0), dtype=np.float32)).astype(np.float32)
-        roles.append(np.pad(r, ((0, 0), (0, pad), (0, n_roles - r.shape[2]))))
+        if pad or r.shape[2] != n_roles:
+            r = np.pad(r, ((0, 0), (0, pad), (0, n_roles - r.shape[2])))
+        roles.append(r)
         around.append(it.get("surroundings", np.zeros((b, 4))).astype(np.int64).reshape(b, 4))
         d = it.get("doors", np.full((b, 1, 2), -1)).astype(np.int64).reshape(b, -1, 2)
-        doors.append(np.pad(d, ((0, 0), (0, d_max - d.shape[1]), (0, 0)), constant_values=-1))
+        if d.shape[1] != d_max:
+            d = np.pad(d, ((0, 0), (0, d_max - d.shape[1]), (0, 0)), constant_values=-1)
+        doors.append(d)
+
+    def cat(parts: list[np.ndarray]) -> np.ndarray:
+        return parts[0] if len(parts) == 1 else np.concatenate(parts)
+
     out = {
-        "objects": np.concatenate(objects),
-        "mask": np.concatenate(mask),
-        "valid": np.concatenate(valid),
-        "agent": np.concatenate(agent),
-        "carrying": np.concatenate(carrying),
-        "surroundings": np.concatenate(around),
-        "doors": np.concatenate(doors),
+        "objects": cat(objects),
+        "mask": cat(mask),
+        "valid": cat(valid),
+        "agent": cat(agent),
+        "carrying": cat(carrying),
+        "surroundings": cat(around),
+        "doors": cat(doors),
     }
     if n_roles:
         out["roles"] = np.concatenate(roles)
     return {k: torch.from_numpy(v).to(device) for k, v in out.items()}
+
+
+def _pad_rows(array: np.ndarray, pad: int) -> np.ndarray:
+    """Pad axis 1 (object rows) with zeros; a no-op (no copy) when ``pad`` is 0."""
+    if not pad:
+        return array
+    widths = [(0, 0)] * array.ndim
+    widths[1] = (0, pad)
+    return np.pad(array, widths)
 
 
 def index_obs(obs: Mapping[str, Tensor], index: Tensor) -> dict[str, Tensor]:
@@ -270,7 +287,9 @@ class ObjectSetEncoder(nn.Module):
             roles = o.new_zeros(b, n, self.num_roles, dtype=torch.float) if roles is None else roles.float()
             feats.append(roles)
         rows = self.category_emb(category) + self.row_mlp(torch.cat(feats, -1))  # (B, N, D)
-        agent = self.direction_emb(obs["agent"][:, 2] % 4) + self.agent_in(agent_features(obs, self.coord_scale))
+        agent = self.direction_emb(obs["agent"][:, 2] % 4) + self.agent_in(
+            agent_features(obs, self.coord_scale)
+        )
         h = torch.cat([agent[:, None], rows], 1)  # (B, 1 + N, D); the agent token is always a valid key
         key_mask = torch.cat([mask.new_ones(b, 1), mask], 1)
         for block in self.blocks:

@@ -38,10 +38,17 @@ seeds:
   eval: 1000000000
 presets:
   default:
-    description: sized to finish in about 30 minutes on a 2-core CPU
+    description: >-
+      sized to finish in about 30 minutes on a 2-core CPU: 100 demonstrations, 20 evaluation episodes per
+      variant, 2 seeds, and shortened training (the learners' own defaults are the paper preset's)
     demos: 100
-    eval_episodes: 30
-    seeds: [0, 1, 2]
+    eval_episodes: 20
+    seeds: [0, 1]
+    learners:
+      bc: {steps: 1000}
+      dt: {steps: 300}
+      abil-bc: {steps: 600, perception_steps: 200, rounds: 2}
+      abil-dt: {steps: 300, perception_steps: 200, rounds: 2}
   paper:
     description: the paper's protocol (1,000 demonstrations, 100 evaluation episodes, 3 seeds)
     demos: 1000

@@ -75,7 +75,9 @@ def build_symbolic_model(kb, spec) -> SymbolicModel:
     for i, edge in enumerate(ground.edges):
         edge_actions[i, list(edge.effect_actions)] = True
     operator_actions: dict[str, np.ndarray] = {}
-    for edge in kb.edges:  # the task may restrict an operator's actions; an operator's head allows their union
+    for (
+        edge
+    ) in kb.edges:  # the task may restrict an operator's actions; an operator's head allows their union
         mask = operator_actions.setdefault(edge.operator, np.zeros(NUM_ACTIONS, dtype=bool))
         mask[list(edge.actions)] = True
     return SymbolicModel(
