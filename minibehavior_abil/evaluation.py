@@ -77,24 +77,67 @@ def run_episode(env: HouseholdEnv, policy, seed: int) -> EpisodeResult:
     )
 
 
+def run_lockstep(spec: TaskSpec, policy, seeds: Sequence[int], progress=None) -> list[EpisodeResult]:
+    """Roll out one episode per seed in lockstep: the policy acts for all running episodes at once.
+
+    For policies with ``reset_many(task, n)`` and ``act_many(slots, observations, infos)``, whose networks then
+    make one forward pass per step for every running episode. Each episode's ``seconds`` is the wall time of
+    the whole batch divided by its size (the cost per evaluated episode).
+    """
+    start = time.perf_counter()
+    envs = [HouseholdEnv(spec) for _ in seeds]
+    observations, infos = map(
+        list, zip(*(env.reset(seed=s) for env, s in zip(envs, seeds, strict=True)), strict=True)
+    )
+    policy.reset_many(spec, len(envs))
+    steps, done = [0] * len(envs), [False] * len(envs)
+    active = list(range(len(envs)))
+    while active:
+        actions = policy.act_many(active, [observations[i] for i in active], [infos[i] for i in active])
+        for i, action in zip(active, actions, strict=True):
+            observations[i], _, terminated, truncated, infos[i] = envs[i].step(action)
+            steps[i] += 1
+            done[i] = terminated or truncated
+        active = [i for i in active if not done[i]]
+        if progress is not None:
+            progress(sum(done))
+    seconds = (time.perf_counter() - start) / len(envs)
+    return [EpisodeResult(s, bool(infos[i]["success"]), float(infos[i]["goal_fraction"]), steps[i], seconds)
+            for i, s in enumerate(seeds)]  # fmt: skip
+
+
 def evaluate(
     make_policy: Callable[[HouseholdEnv], object],
     task: str | TaskSpec,
     variant: str,
     seeds: Iterable[int],
     progress: Callable[[int], None] | None = None,
+    batch: int = 50,
 ) -> EvaluationSummary:
-    """Evaluate on every seed. ``make_policy(env)`` builds the policy once for the env (experts need it)."""
+    """Evaluate on every seed. ``make_policy(env)`` builds the policy once for the env (experts need it).
+
+    Policies that can act for many episodes at once (``act_many``) run ``batch`` episodes in lockstep; the
+    others (and any policy that binds to one environment, like the expert) run them one after another. Both
+    give the same actions: a policy's episodes never share state.
+    """
     spec = task if isinstance(task, TaskSpec) else load_task(task, variant)
+    seeds = list(seeds)
     env = HouseholdEnv(spec)
     policy = make_policy(env)
     bind = getattr(policy, "bind", None)
     if bind is not None:  # policies that act on the simulator itself (the expert) see this env
         bind(env)
-    results = []
-    for index, seed in enumerate(seeds):
-        results.append(run_episode(env, policy, seed))
-        if progress is not None:
-            progress(index + 1)
+    results: list[EpisodeResult] = []
+    if bind is None and hasattr(policy, "act_many") and hasattr(policy, "reset_many"):
+        for first in range(0, len(seeds), batch):
+            chunk = seeds[first : first + batch]
+            done_before = len(results)
+            report = (lambda k, base=done_before: progress(base + k)) if progress is not None else None
+            results.extend(run_lockstep(spec, policy, chunk, report))
+    else:
+        for index, seed in enumerate(seeds):
+            results.append(run_episode(env, policy, seed))
+            if progress is not None:
+                progress(index + 1)
     env.close()
     return EvaluationSummary.from_results(spec.key, spec.variant, results)

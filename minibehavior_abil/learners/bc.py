@@ -137,12 +137,33 @@ class BCPolicy:
     def reset(self, task: object | None = None) -> None:
         """BC is memoryless: nothing to forget."""
 
-    @torch.no_grad()
     def act(self, obs: dict, info: dict | None = None, legal_action_mask: Tensor | None = None) -> int:
         """Arg-max action for one observation dict; ``legal_action_mask`` further restricts the choice."""
-        mask = combine_masks(self.action_mask, legal_action_mask, device=self.device)
-        logits = self.net(obs_to_tensors(obs, self.device), mask)
-        return int(logits[0].argmax())
+        legal = None if legal_action_mask is None else [legal_action_mask]
+        return self.act_many([0], [obs], None, legal)[0]
+
+    def reset_many(self, task: object | None, count: int) -> None:
+        """Batched evaluation of ``count`` episodes in lockstep (nothing to remember)."""
+
+    @torch.no_grad()
+    def act_many(
+        self,
+        slots: Sequence[int],
+        observations: Sequence[dict],
+        infos: Sequence[dict] | None = None,
+        legal: Sequence[Tensor | np.ndarray | None] | None = None,
+    ) -> list[int]:
+        """One forward pass for many episodes: the arg-max action of each observation (within its mask)."""
+        if not observations:
+            return []
+        masks = [
+            combine_masks(self.action_mask, m, device=self.device) for m in (legal or [None] * len(slots))
+        ]
+        logits = self.net(obs_to_tensors(list(observations), self.device))
+        out = []
+        for row, mask in zip(logits, masks, strict=True):
+            out.append(int((row if mask is None else row.masked_fill(~mask, float("-inf"))).argmax()))
+        return out
 
 
 class BCLearner:

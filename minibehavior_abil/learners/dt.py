@@ -12,7 +12,7 @@ ABIL-DT reuses :class:`DecisionTransformer` as a per-operator head (``num_roles`
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -293,30 +293,76 @@ class DTContext:
 
     def reset(self, task: object | None = None) -> None:
         """Start a new episode: clear the context and the step counter."""
-        self._states: list[Tensor] = []  # encoded states of the context (each (1, C))
-        self._actions: list[int] = []
-        self._t = 0
+        self.reset_many(task, 1)
 
-    @torch.no_grad()
+    def reset_many(self, task: object | None, count: int) -> None:
+        """Start ``count`` episodes evaluated in lockstep (one context each)."""
+        self._slots = [DTState() for _ in range(count)]
+
+    @property
+    def _states(self) -> list[Tensor]:
+        return self._slots[0].states
+
+    @property
+    def _t(self) -> int:
+        return self._slots[0].t
+
     def act(
         self, obs: dict, info: dict | None = None, legal_action_mask: Tensor | np.ndarray | None = None
     ) -> int:
         """Append ``obs`` to the context and return the arg-max action (within the masks)."""
+        return self.step([self._slots[0]], [obs], [legal_action_mask])[0]
+
+    def act_many(
+        self, slots: Sequence[int], observations: Sequence[dict], infos: Sequence[dict] | None = None
+    ) -> list[int]:
+        """One step of several episodes (their contexts ``slots``), batched."""
+        return self.step([self._slots[i] for i in slots], observations)
+
+    @torch.no_grad()
+    def step(
+        self,
+        contexts: Sequence[DTState],
+        observations: Sequence[dict],
+        legal: Sequence[Tensor | np.ndarray | None] | None = None,
+    ) -> list[int]:
+        """Append each observation to its context and return the arg-max actions; contexts of equal length
+        share one forward pass."""
+        if not observations:
+            return []
         k = self.model.config.context
-        encoded = self.model.state_emb(obs_to_tensors(obs, self.device))  # (1, C): each state encoded once
-        self._states = [*self._states, encoded][-k:]
-        length = len(self._states)
-        past = self._actions[-(length - 1) :] if length > 1 else []
-        steps = torch.arange(self._t - length + 1, self._t + 1, device=self.device)[None]  # (1, L)
-        actions = torch.tensor([[*past, 0]], device=self.device)  # (1, L); the last is a placeholder
+        encoded = self.model.state_emb(obs_to_tensors(list(observations), self.device))  # (B, C), once each
+        for i, ctx in enumerate(contexts):
+            ctx.states = [*ctx.states, encoded[i : i + 1]][-k:]
+        legal = legal or [None] * len(contexts)
+        actions: list[int] = [0] * len(contexts)
+        for length in sorted({len(ctx.states) for ctx in contexts}):
+            group = [i for i, ctx in enumerate(contexts) if len(ctx.states) == length]
+            logits = self._logits([contexts[i] for i in group], length)  # (G, A)
+            for row, i in zip(logits, group, strict=True):
+                mask = combine_masks(self.action_mask, legal[i], device=self.device)
+                actions[i] = int((row if mask is None else row.masked_fill(~mask, float("-inf"))).argmax())
+        for ctx, action in zip(contexts, actions, strict=True):
+            ctx.actions = [*ctx.actions, action][-k:]
+            ctx.t += 1
+        return actions
+
+    def _logits(self, contexts: Sequence[DTState], length: int) -> Tensor:
+        past = [ctx.actions[-(length - 1) :] if length > 1 else [] for ctx in contexts]
+        actions = torch.tensor([[*p, 0] for p in past], device=self.device)  # (G, L); last is a placeholder
+        steps = torch.stack([torch.arange(c.t - length + 1, c.t + 1, device=self.device) for c in contexts])
         rtg = torch.full(actions.shape, self.target_return, device=self.device)
-        states = torch.cat(self._states)[None]  # (1, L, C)
-        mask = combine_masks(self.action_mask, legal_action_mask, device=self.device)
-        logits = self.model.forward_embedded(states, rtg, actions, steps, mask)[0, -1]
-        action = int(logits.argmax())
-        self._actions = [*self._actions, action][-k:]
-        self._t += 1
-        return action
+        states = torch.stack([torch.cat(c.states) for c in contexts])  # (G, L, C)
+        return self.model.forward_embedded(states, rtg, actions, steps)[:, -1]
+
+
+@dataclass
+class DTState:
+    """The rolling context of one episode: encoded states (each (1, C)), past actions, step counter."""
+
+    states: list[Tensor] = field(default_factory=list)
+    actions: list[int] = field(default_factory=list)
+    t: int = 0
 
 
 class DTLearner:

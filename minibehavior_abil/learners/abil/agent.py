@@ -10,7 +10,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -93,91 +93,128 @@ def _distance(obs: dict, rows: Sequence[int]) -> int:
     return total
 
 
+@dataclass
+class Episode:
+    """What the agent remembers within one episode."""
+
+    filter: StateFilter
+    state: int = -1
+    edge: int = -1
+    last_action: int | None = None
+    previous_obs: dict | None = None
+    tried: dict[bytes, set[int]] = field(default_factory=dict)
+    heads: dict[str, Any] = field(default_factory=dict)  # per-operator head state (DT contexts)
+
+
 class AbilPolicy:
-    """Perceive -> track the FSM state -> choose an operator and arguments -> act with its policy."""
+    """Perceive -> track the FSM state -> choose an operator and arguments -> act with its policy.
+
+    Several episodes can run in lockstep (``reset_many`` / ``act_many``): perception and each operator head then
+    make one forward pass for all of them.
+    """
 
     def __init__(self, kb_key: str, config: AbilConfig, perception, operators: OperatorPolicies) -> None:
         self.kb_key, self.config, self.perception, self.operators = kb_key, config, perception, operators
         self.device = resolve_device(config.device)
         self.model: SymbolicModel | None = None
+        self._task: tuple[str, str] | None = None
         self._correct = self._total = 0
+        self._episodes: list[Episode] = []
 
     def reset(self, task: Any | None = None) -> None:
         """Ground the knowledge base on the episode's task variant (object counts may differ from training)."""
+        self.reset_many(task, 1)
+
+    def reset_many(self, task: Any | None, count: int) -> None:
+        """Start ``count`` episodes of ``task`` (one task variant) evaluated in lockstep."""
         from minibehavior_abil.spec.knowledge import load_knowledge
 
-        if task is not None and (
-            self.model is None or getattr(self, "_task", None) != (task.key, task.variant)
-        ):
+        if task is not None and (self.model is None or self._task != (task.key, task.variant)):
             self.model = build_symbolic_model(load_knowledge(task.key), task)
             self._task = (task.key, task.variant)
-        self.filter = StateFilter(self.model, self.config.facing_weight)
-        self._previous_obs = None
-        self.state, self.edge, self.last_action = -1, -1, None
-        self._tried: dict[bytes, set[int]] = {}
-        self.operators.reset()
+        self._episodes = [Episode(StateFilter(self.model, self.config.facing_weight)) for _ in range(count)]
 
-    def _state(self, obs: dict, info: dict | None) -> int:
+    def act(self, obs: dict, info: dict | None = None) -> int:
+        """One primitive action."""
+        return self.act_many([0], [obs], [info])[0]
+
+    def act_many(
+        self, slots: Sequence[int], observations: Sequence[dict], infos: Sequence[dict | None]
+    ) -> list[int]:
+        """One primitive action for each of the episodes ``slots``."""
+        episodes = [self._episodes[i] for i in slots]
+        infos = list(infos) if infos is not None else [None] * len(slots)
+        for episode, state, obs in zip(
+            episodes, self._states(episodes, observations, infos), observations, strict=True
+        ):
+            if state != episode.state or episode.edge < 0:
+                episode.state, episode.tried, episode.heads = state, {}, {}
+                episode.edge = self._choose_edge(state, obs)
+        actions = [0] * len(episodes)  # an episode with no edge left (accepting, or stuck) turns left
+        groups: dict[str, list[int]] = {}
+        for i, episode in enumerate(episodes):
+            if episode.edge >= 0:
+                groups.setdefault(self.model.edge_operator[episode.edge], []).append(i)
+        for operator, members in groups.items():
+            views = [with_roles(observations[i], self.model.edge_args[episodes[i].edge]) for i in members]
+            keys = [_key(observations[i]) for i in members]
+            legal = [self._untried(episodes[i], operator, key) for i, key in zip(members, keys, strict=True)]
+            heads = [
+                episodes[i].heads.setdefault(operator, self.operators.new_state(operator)) for i in members
+            ]
+            chosen = self.operators.act_many(operator, heads, views, legal)
+            for i, key, action in zip(members, keys, chosen, strict=True):
+                episodes[i].tried.setdefault(key, set()).add(action)
+                actions[i] = action
+        for episode, obs, action in zip(episodes, observations, actions, strict=True):
+            episode.last_action, episode.previous_obs = action, obs
+        return actions
+
+    def _states(
+        self, episodes: Sequence[Episode], observations: Sequence[dict], infos: Sequence
+    ) -> list[int]:
+        """The current FSM state of each episode: perception (one batched pass) then its state filter."""
         model = self.model
-        if self.config.oracle and info is not None:
-            exact = model.state_from_facts(info["facts"])
-            if exact is not None:
+        if self.config.oracle:
+            exact = [model.state_from_facts(info["facts"]) if info else None for info in infos]
+            if all(state is not None for state in exact):
                 return exact
-        batched = {k: np.asarray(v)[None] for k, v in obs.items()}
-        probs = predict_atoms(self.perception, batched, model.atom_index, self.device)[0]
-        if info is not None and "facts" in info:  # diagnostics only: never used to act
-            truth = np.array([atom in info["facts"] for atom in model.atoms])
-            self._correct += int(((probs > 0.5) == truth).sum())
-            self._total += truth.size
-        cost = ((probs[None, :] - model.truth) ** 2).sum(axis=1)
-        state = self.filter.update(cost, self.last_action, self._previous_obs)
-        self._previous_obs = obs
-        return state
+        stacked = {k: np.stack([np.asarray(o[k]) for o in observations]) for k in observations[0]}
+        probs = predict_atoms(self.perception, stacked, model.atom_index, self.device)  # (B, A)
+        states = []
+        for episode, p, info in zip(episodes, probs, infos, strict=True):
+            if info is not None and "facts" in info:  # diagnostics only: never used to act
+                truth = np.array([atom in info["facts"] for atom in model.atoms])
+                self._correct += int(((p > 0.5) == truth).sum())
+                self._total += truth.size
+            cost = ((p[None, :] - model.truth) ** 2).sum(axis=1)
+            states.append(episode.filter.update(cost, episode.last_action, episode.previous_obs))
+        return states
 
-    def _choose_edge(self, obs: dict) -> int:
+    def _choose_edge(self, state: int, obs: dict) -> int:
         model = self.model
-        out = model.outgoing(self.state)
+        out = model.outgoing(state)
         if len(out) == 0:
             return -1
         best = model.edge_priority[out].min()
         candidates = [e for e in out if model.edge_priority[e] == best]
         return min(candidates, key=lambda e: (_distance(obs, model.edge_args[e]), e))
 
-    def act(self, obs: dict, info: dict | None = None) -> int:
-        """One primitive action."""
-        state = self._state(obs, info)
-        if state != self.state or self.edge < 0:
-            self.state = state
-            self.edge = self._choose_edge(obs)
-            self.operators.start_segment()
-            self._tried = {}
-        if self.edge < 0:  # accepting (or stuck): nothing left to do by the knowledge base
-            self.last_action = 0
-            return 0
-        operator, args = self.model.edge_operator[self.edge], self.model.edge_args[self.edge]
-        action = self.operators.act(operator, with_roles(obs, args), self._untried(operator, obs))
-        self._tried[self._last_key].add(action)
-        self.last_action = action
-        return action
-
-    def _untried(self, operator: str, obs: dict) -> np.ndarray | None:
+    def _untried(self, episode: Episode, operator: str, key: bytes) -> np.ndarray | None:
         """Within one operator segment, never repeat an action in an observation it was already taken in.
 
         A repeated observation means the last attempt made no progress (a failed pickup, or turning back and
         forth); a deterministic policy would repeat it forever. Returns the legal-action mask (None: all).
         """
-        key = b"".join(np.ascontiguousarray(obs[k]).tobytes() for k in ("objects", "agent", "carrying"))
-        tried = self._tried.setdefault(key, set())
+        tried = episode.tried.setdefault(key, set())
         allowed = self.operators.masks.get(operator)
         if allowed is None or not tried:
-            mask = None
-        else:
-            mask = allowed.copy()
-            mask[list(tried)] = False
-            if not mask.any():  # everything was tried here: start over rather than stall
-                tried.clear()
-                mask = None
-        self._last_key = key
+            return None
+        mask = allowed.copy()
+        mask[list(tried)] = False
+        if not mask.any():  # everything was tried here: start over rather than stall
+            tried.clear()
+            return None
         return mask
 
     def grounding_accuracy(self) -> float:
@@ -185,6 +222,10 @@ class AbilPolicy:
         value = self._correct / self._total if self._total else math.nan
         self._correct = self._total = 0
         return value
+
+
+def _key(obs: dict) -> bytes:
+    return b"".join(np.ascontiguousarray(obs[k]).tobytes() for k in ("objects", "agent", "carrying"))
 
 
 class _AbilLearner:

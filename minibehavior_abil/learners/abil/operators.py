@@ -13,7 +13,14 @@ import numpy as np
 import torch
 
 from minibehavior_abil.learners.bc import BCConfig, BCNet, BCPolicy, train_bc
-from minibehavior_abil.learners.dt import DecisionTransformer, DTConfig, DTContext, build_windows, train_dt
+from minibehavior_abil.learners.dt import (
+    DecisionTransformer,
+    DTConfig,
+    DTContext,
+    DTState,
+    build_windows,
+    train_dt,
+)
 from minibehavior_abil.learners.modules import obs_to_tensors
 
 NUM_ROLES = 2
@@ -43,22 +50,20 @@ class OperatorPolicies:
             for name, net in nets.items()
         }  # fmt: skip
 
-    def reset(self) -> None:
-        """New episode."""
-        for runner in self.runners.values():
-            runner.reset()
+    def new_state(self, operator: str) -> Any:
+        """Fresh per-episode state of one operator's head (a DT context; nothing for BC)."""
+        return DTState() if self.head == "dt" else None
 
-    def start_segment(self) -> None:
-        """A new operator (or new arguments) starts: DT heads begin a fresh context."""
-        self.reset()
-
-    def act(self, operator: str, obs: dict, legal: np.ndarray | None = None) -> int:
-        """The operator's action (within ``legal`` if given); an operator never seen in training turns left."""
+    def act_many(self, operator: str, states: Sequence[Any], observations: Sequence[dict],
+                 legal: Sequence[np.ndarray | None]) -> list[int]:  # fmt: skip
+        """The operator head's actions for several episodes in one forward pass (within each ``legal``)."""
         runner = self.runners.get(operator)
-        if runner is None:
-            return 0
-        mask = None if legal is None else torch.as_tensor(legal, device=self.device)
-        return runner.act(obs, legal_action_mask=mask)
+        if runner is None:  # an operator never seen in the demonstrations: turn
+            return [0] * len(observations)
+        masks = [None if m is None else torch.as_tensor(m, device=self.device) for m in legal]
+        if self.head == "bc":
+            return runner.act_many(range(len(observations)), observations, None, masks)
+        return runner.step(states, observations, masks)
 
     def state_dicts(self) -> dict[str, Any]:
         """Weights of every head, keyed ``op/<name>``."""
