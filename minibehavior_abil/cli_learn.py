@@ -166,11 +166,16 @@ def eval_(
     table = Table(title=f"{method} on {task}/{variant}")
     for column in ("episodes", "success", "goal fraction", "mean steps", "s / episode", "grounding acc."):
         table.add_column(column, justify="right")
+    by_predicate = getattr(policy, "grounding_by_predicate", dict)()
     grounding = getattr(policy, "grounding_accuracy", lambda: math.nan)()
     table.add_row(str(summary.episodes), f"{summary.success_rate:.3f}", f"{summary.goal_fraction:.3f}",
                   f"{summary.mean_steps:.1f}", f"{summary.seconds_per_episode:.4f}",
                   "—" if math.isnan(grounding) else f"{grounding:.3f}")  # fmt: skip
     Console().print(table)
+    if by_predicate:
+        typer.echo(
+            "grounding accuracy per predicate: " + ", ".join(f"{p} {a:.3f}" for p, a in by_predicate.items())
+        )
 
 
 def register(app: typer.Typer) -> None:

@@ -119,6 +119,7 @@ class AbilPolicy:
         self.model: SymbolicModel | None = None
         self._task: tuple[str, str] | None = None
         self._correct = self._total = 0
+        self._by_predicate: dict[str, list[int]] = {}  # predicate -> [correct, total]
         self._episodes: list[Episode] = []
 
     def reset(self, task: Any | None = None) -> None:
@@ -184,9 +185,7 @@ class AbilPolicy:
         states = []
         for episode, p, info in zip(episodes, probs, infos, strict=True):
             if info is not None and "facts" in info:  # diagnostics only: never used to act
-                truth = np.array([atom in info["facts"] for atom in model.atoms])
-                self._correct += int(((p > 0.5) == truth).sum())
-                self._total += truth.size
+                self._score(p, info["facts"])
             cost = ((p[None, :] - model.truth) ** 2).sum(axis=1)
             states.append(episode.filter.update(cost, episode.last_action, episode.previous_obs))
         return states
@@ -217,11 +216,27 @@ class AbilPolicy:
             return None
         return mask
 
+    def _score(self, probs: np.ndarray, facts) -> None:
+        truth = np.array([atom in facts for atom in self.model.atoms])
+        right = (probs > 0.5) == truth
+        self._correct += int(right.sum())
+        self._total += truth.size
+        for atom, ok in zip(self.model.atoms, right, strict=True):
+            counts = self._by_predicate.setdefault(atom[0], [0, 0])
+            counts[0] += int(ok)
+            counts[1] += 1
+
     def grounding_accuracy(self) -> float:
         """Share of atoms f got right against the true atoms since the last call (NaN if none)."""
         value = self._correct / self._total if self._total else math.nan
         self._correct = self._total = 0
         return value
+
+    def grounding_by_predicate(self) -> dict[str, float]:
+        """Per predicate, the share of its atoms f got right since the last call (then reset)."""
+        out = {pred: right / total for pred, (right, total) in sorted(self._by_predicate.items()) if total}
+        self._by_predicate = {}
+        return out
 
 
 def _key(obs: dict) -> bytes:
