@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import os
 from pathlib import Path
 from typing import Annotated
@@ -55,6 +56,8 @@ def run(
 
     if executor not in ("local", "ray"):
         fail(f"--executor: unknown executor {executor!r} (valid choices: local, ray)")
+    if executor == "ray" and importlib.util.find_spec("ray") is None:
+        fail("--executor ray needs the optional extra: pip install 'minibehavior-abil[ray]'")
     options = RunOptions(
         suite=suite, preset=preset, tasks=split_list(tasks), methods=split_list(methods), splits=split_list(splits),
         seeds=tuple(int(s) for s in split_list(seeds, "--seeds", int) or ()) or None, overrides=parse_set_options(set_),
@@ -67,8 +70,21 @@ def run(
         check_overrides(planned)
     except SpecError as exc:
         fail(exc.format())
+    csv_path = out / f"{suite}.csv"
+    if csv_path.exists():  # rows are upserted into it: refuse a damaged file now, not after the first job
+        from minibehavior_abil.leaderboard import LeaderboardError, read_rows
+
+        try:
+            read_rows(csv_path)
+        except LeaderboardError as exc:
+            fail(f"--out: {exc}")
     typer.echo(f"{len(planned)} jobs ({suite}, preset {preset}); results in {out}/", err=True)
-    rows = run_suite(options)
+    try:
+        rows = run_suite(options)
+    except KeyboardInterrupt:
+        typer.echo(f"interrupted: finished jobs are cached and their rows are in {csv_path}; "
+                   "rerun the same command to resume", err=True)  # fmt: skip
+        raise typer.Exit(130) from None
     typer.echo(f"wrote {len(rows)} rows to {out / (suite + '.csv')} and {out / (suite + '.md')}")
 
 

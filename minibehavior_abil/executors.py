@@ -6,9 +6,12 @@ job's rows as soon as the job finishes.
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing as mp
 import queue as queue_module
-from collections.abc import Sequence
+import signal
+import threading
+from collections.abc import Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from pathlib import Path
 from typing import Any
@@ -46,7 +49,7 @@ def _drain(events: Any, progress: Progress, bars: dict[str, int]) -> None:
 
 
 def _run_local(jobs: Sequence[Job], options: Any, csv_path: Path, console: Console) -> list[dict[str, Any]]:
-    from minibehavior_abil.runner import _run_in_worker, _worker_init
+    from minibehavior_abil.runner import _pool_worker_init, _run_in_worker
 
     rows: list[dict[str, Any]] = []
     context = mp.get_context("spawn")
@@ -54,9 +57,10 @@ def _run_local(jobs: Sequence[Job], options: Any, csv_path: Path, console: Conso
         events = manager.Queue()
         overall = progress.add_task(f"{options.suite} ({options.preset})", total=len(jobs))
         bars: dict[str, int] = {}
-        with ProcessPoolExecutor(
-            max_workers=options.jobs, mp_context=context, initializer=_worker_init
-        ) as pool:
+        pool = ProcessPoolExecutor(
+            max_workers=options.jobs, mp_context=context, initializer=_pool_worker_init
+        )
+        try:
             pending = {}
             for job in jobs:
                 pending[pool.submit(_run_in_worker, job, str(options.cache), events)] = job
@@ -69,6 +73,14 @@ def _run_local(jobs: Sequence[Job], options: Any, csv_path: Path, console: Conso
                     _upsert(csv_path, job_rows)
                     rows.extend(job_rows)
                     progress.advance(overall)
+        except BaseException:
+            # Interrupted, or a job failed: stop now instead of running the queued jobs first. Everything
+            # finished is already cached (atomic writes), so rerunning the command resumes from here.
+            for process in list((getattr(pool, "_processes", None) or {}).values()):
+                process.terminate()
+            pool.shutdown(wait=True, cancel_futures=True)
+            raise
+        pool.shutdown(wait=True)
     return rows
 
 
@@ -93,15 +105,37 @@ def _run_ray(jobs: Sequence[Job], options: Any, csv_path: Path, console: Console
     with _progress(console) as progress:
         overall = progress.add_task(f"{options.suite} ({options.preset}) on ray", total=len(jobs))
         pending = {remote_job.remote(job, str(options.cache)): job for job in jobs}
-        while pending:
-            done, _ = ray.wait(list(pending), num_returns=1)
-            for ref in done:
-                pending.pop(ref)
-                job_rows = ray.get(ref)
-                _upsert(csv_path, job_rows)
-                rows.extend(job_rows)
-                progress.advance(overall)
+        try:
+            while pending:
+                done, _ = ray.wait(list(pending), num_returns=1)
+                for ref in done:
+                    pending.pop(ref)
+                    job_rows = ray.get(ref)
+                    _upsert(csv_path, job_rows)
+                    rows.extend(job_rows)
+                    progress.advance(overall)
+        except BaseException:
+            for ref in pending:  # do not leave the cluster busy with a run nobody collects
+                ray.cancel(ref, force=True)
+            raise
     return rows
+
+
+@contextlib.contextmanager
+def _sigterm_as_interrupt() -> Iterator[None]:
+    """SIGTERM (``kill``, a scheduler's time limit) stops the run like Ctrl-C, so no worker is orphaned."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def interrupt(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def execute(
@@ -110,8 +144,8 @@ def execute(
     """Run ``jobs`` with ``options.executor`` (``local`` or ``ray``) and upsert their rows into ``csv_path``."""
     console = console or Console(stderr=True)
     Path(csv_path).parent.mkdir(parents=True, exist_ok=True)
-    if options.executor == "ray":
-        return _run_ray(jobs, options, Path(csv_path), console)
-    if options.executor != "local":
+    if options.executor not in ("local", "ray"):
         raise ValueError(f"unknown executor {options.executor!r}; valid choices: local, ray")
-    return _run_local(jobs, options, Path(csv_path), console)
+    run = _run_ray if options.executor == "ray" else _run_local
+    with _sigterm_as_interrupt():
+        return run(jobs, options, Path(csv_path), console)

@@ -73,17 +73,36 @@ class Job:
 
 
 def make_config(config_cls: type, overrides: dict[str, Any], seed: int) -> Any:
-    """The learner's dataclass config with overrides applied; unknown fields raise ``ValueError``."""
+    """The learner's dataclass config with overrides applied.
+
+    Unknown fields, values of the wrong type and a ``seed`` override (the learner seed also picks the
+    demonstrations, so it comes from ``seed``) raise ``ValueError``.
+    """
     names = {f.name for f in dataclasses.fields(config_cls)}
     unknown = sorted(set(overrides) - names)
     if unknown:
         raise ValueError(
             f"unknown {config_cls.__name__} field(s) {', '.join(unknown)}; valid: {', '.join(sorted(names))}"
         )
+    if "seed" in overrides:
+        raise ValueError("seed is the learner seed (abil-bench run --seeds, train --seed), not a --set field")
+    for f in dataclasses.fields(config_cls):
+        if f.name in overrides:
+            _check_type(config_cls, f, overrides[f.name])
     values = dict(overrides)
     if "seed" in names:
         values["seed"] = seed
     return config_cls(**values)
+
+
+def _check_type(config_cls: type, f: dataclasses.Field, value: Any) -> None:
+    """A scalar field (bool, int, float, str default) accepts only a value of its type (an int for a float)."""
+    kind = type(f.default)
+    if kind not in (bool, int, float, str):
+        return
+    accepted = (int, float) if kind is float else (kind,)
+    if isinstance(value, bool) != (kind is bool) or not isinstance(value, accepted):
+        raise ValueError(f"{config_cls.__name__}.{f.name} expects {kind.__name__}, got {value!r}")
 
 
 def _demonstrations(job: Job, cache: Path, report: Report) -> list:
@@ -146,6 +165,7 @@ def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Re
     summary = evaluate(lambda env: policy, job.task, target.variant, seeds,
                        progress=lambda done: report(f"eval {target.variant}", done / job.eval_episodes))  # fmt: skip
     record = {
+        "git_commit": job.git_commit, "date": job.date,  # provenance of this number, kept when reused
         "episodes": summary.episodes, "success_rate": summary.success_rate, "goal_fraction": summary.goal_fraction,
         "mean_steps": summary.mean_steps, "seconds_per_episode": summary.seconds_per_episode,
         "grounding_accuracy": getattr(policy, "grounding_accuracy", lambda: math.nan)(),
@@ -166,8 +186,8 @@ def run_job(job: Job, cache: str | Path, report: Report | None = None) -> list[d
             "suite": job.suite, "suite_version": job.suite_version, "split": target.split, "task": job.task,
             "task_version": load_task(job.task, target.variant).version, "train_variant": job.train_variant,
             "eval_variant": target.variant, "method": job.method, "seed": job.seed, "demos": job.demos,
-            **record, "train_seconds": train_seconds, "config_hash": config_hash(job.eval_config(target)),
-            "package_version": __version__, "git_commit": job.git_commit, "date": job.date,
+            "git_commit": job.git_commit, "date": job.date, **record, "train_seconds": train_seconds,
+            "config_hash": config_hash(job.eval_config(target)), "package_version": __version__,
         })  # fmt: skip
     report("done", 1.0)
     return rows

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import datetime as dt
 import os
+import signal
 import subprocess
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -73,8 +74,14 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
     for method in methods:
         if method not in valid_methods and ":" not in method:
             raise SpecError(
-                suite.path, f"unknown method {method!r}", key="--methods", choices=set(valid_methods)
+                suite.path,
+                f"unknown method {method!r}",
+                key="--methods",
+                choices={*valid_methods, "package.module:factory"},
             )
+    not_run = sorted({m for m, _, _ in options.overrides} - set(methods))
+    if not_run:  # a typo in METHOD would otherwise be ignored silently
+        raise SpecError("--set", f"{not_run[0]!r} is not a method of this run", choices=methods)
     seeds = tuple(options.seeds or preset.seeds)
     commit, date = git_commit(), dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
     grouped: dict[tuple[str, str], list[EvalTarget]] = {}
@@ -107,12 +114,19 @@ def check_overrides(jobs: Sequence[Job]) -> None:
         SpecError: an unknown method or config field, naming the valid choices.
     """
     from minibehavior_abil.jobs import make_config
-    from minibehavior_abil.learners import UnknownLearnerError, get_learner
+    from minibehavior_abil.learners import UnknownLearnerError, get_learner, learner_names
 
     for method, overrides in sorted({(job.method, job.overrides) for job in jobs}):
         try:
-            make_config(get_learner(method).config_cls, dict(overrides), 0)
-        except (UnknownLearnerError, ValueError, TypeError) as exc:
+            learner = get_learner(method)
+        except (UnknownLearnerError, ImportError, AttributeError) as exc:  # e.g. a broken entry point
+            text = (
+                str(exc) if isinstance(exc, UnknownLearnerError) else f"cannot load method {method!r}: {exc}"
+            )
+            raise SpecError("--methods", text, choices=[*learner_names(), "package.module:factory"]) from None
+        try:
+            make_config(learner.config_cls, dict(overrides), 0)
+        except (ValueError, TypeError) as exc:
             raise SpecError("--set", f"{method}: {exc}") from None
 
 
@@ -123,6 +137,12 @@ def _worker_init() -> None:
     import torch
 
     torch.set_num_threads(1)
+
+
+def _pool_worker_init() -> None:
+    # Ctrl-C reaches the whole process group: the parent alone handles it (it terminates the workers).
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _worker_init()
 
 
 def _run_in_worker(job: Job, cache: str, queue: Any) -> list[dict[str, Any]]:

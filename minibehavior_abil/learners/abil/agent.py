@@ -133,6 +133,10 @@ class AbilPolicy:
         if task is not None and (self.model is None or self._task != (task.key, task.variant)):
             self.model = build_symbolic_model(load_knowledge(task.key), task)
             self._task = (task.key, task.variant)
+        if self.model is None:
+            raise ValueError(
+                "AbilPolicy.reset(task) needs the episode's TaskSpec the first time (to ground the KB)"
+            )
         self._episodes = [Episode(StateFilter(self.model, self.config.facing_weight)) for _ in range(count)]
 
     def act(self, obs: dict, info: dict | None = None) -> int:

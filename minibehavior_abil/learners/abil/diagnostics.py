@@ -121,7 +121,9 @@ def abduction_accuracy(
             edge = int(fired[t])
             if edge < 0 or ref == -1:
                 continue
-            reference_op = labels[t] if labels is not None else (model.edge_operator[ref] if ref >= 0 else None)
+            reference_op = (
+                labels[t] if labels is not None else (model.edge_operator[ref] if ref >= 0 else None)
+            )
             if model.edge_operator[edge] == reference_op:
                 op_hits += 1
                 bind_hits += ref >= 0 and tuple(model.edge_args[edge]) == tuple(model.edge_args[ref])

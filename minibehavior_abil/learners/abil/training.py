@@ -136,11 +136,12 @@ def abduction_rounds(
         targets = np.concatenate([model.truth[states] for states, _ in paths]).astype(np.float32)
         if probs is not None:
             history.append(float(((probs > 0.5) == (targets > 0.5)).mean()))
+        if config.oracle:
+            break  # the oracle acts on the true atoms: perception is never used, so it is not trained
         stage = f"abduction round {round_index + 1}"
         fit_perception(net, obs_to_tensors(obs, device), atoms, torch.as_tensor(targets, device=device),
-                       progress=lambda step, loss, stage=stage: progress(stage, step / config.perception_steps))  # fmt: skip
-        if config.oracle:
-            break
+                       progress=lambda step, loss, stage=stage: progress(stage, step / config.perception_steps),
+                       seed=config.seed + round_index)  # fmt: skip  # fresh minibatches every round
     return net, paths, history
 
 
