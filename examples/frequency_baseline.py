@@ -18,7 +18,7 @@ import numpy as np
 
 @dataclass(frozen=True)
 class FrequencyConfig:
-    """Hyperparameters (every field may be overridden with ``--set frequency_baseline:FrequencyLearner.seed=1``)."""
+    """Hyperparameters (every field may be overridden with ``--set frequency_baseline:FrequencyLearner.smoothing=1``)."""
 
     seed: int = 0
     """Seeds the action sampling."""
@@ -57,7 +57,11 @@ class FrequencyLearner:
 
     def save(self, policy: FrequencyPolicy, path: str | Path, meta: dict | None = None) -> None:
         """Write the probabilities and config as JSON."""
-        payload = {"probabilities": policy.probabilities.tolist(), "config": asdict(policy.config), "meta": meta}
+        payload = {
+            "probabilities": policy.probabilities.tolist(),
+            "config": asdict(policy.config),
+            "meta": meta,
+        }
         Path(path).parent.mkdir(parents=True, exist_ok=True)
         Path(path).write_text(json.dumps(payload))
 

@@ -7,15 +7,18 @@ content hashes, so a killed run resumes where it stopped and a repeated run reco
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
 from minibehavior_abil import __version__
 from minibehavior_abil.cache import config_hash, read_record, seal_file, sealed_metadata, write_record
+from minibehavior_abil.resources import knowledge_dir, tasks_dir
 from minibehavior_abil.spec.task import load_task
 
 Report = Callable[[str, float], None]
@@ -60,7 +63,7 @@ class Job:
         return {
             "task": self.task, "task_version": spec.version, "variant": self.train_variant, "method": self.method,
             "seed": self.seed, "demos": self.demos, "demo_seed": self.demo_seed, "overrides": dict(self.overrides),
-            "package": __version__,
+            "package": __version__, "code": code_fingerprint(),
         }  # fmt: skip
 
     def eval_config(self, target: EvalTarget) -> dict[str, Any]:
@@ -70,6 +73,26 @@ class Job:
             "train": self.train_config(), "variant": target.variant, "task_version": spec.version,
             "episodes": self.eval_episodes, "eval_seed": self.eval_seed,
         }  # fmt: skip
+
+
+@lru_cache(maxsize=1)
+def code_fingerprint() -> str:
+    """Hash of the package's Python sources and the task, suite and knowledge YAMLs.
+
+    Part of every cache key, so a change to a learner, the simulator or a knowledge base never reuses an
+    artefact computed by other code (the package version alone does not change between commits).
+    """
+    package = Path(__file__).resolve().parent
+    files = (
+        sorted(package.rglob("*.py"))
+        + sorted(tasks_dir().rglob("*.yaml"))
+        + sorted(knowledge_dir().glob("*.yaml"))
+    )
+    digest = hashlib.sha256()
+    for path in files:
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
 
 
 def make_config(config_cls: type, overrides: dict[str, Any], seed: int) -> Any:

@@ -9,14 +9,12 @@ inside functions, so importing this module stays cheap.
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import dataclasses
 import math
 import numbers
 import operator
 import os
-import tempfile
 from collections.abc import Iterable, Mapping
 from importlib import resources
 from pathlib import Path
@@ -262,22 +260,10 @@ def upsert_rows(csv_path: str | os.PathLike[str], rows: Iterable[ResultRow]) -> 
 
 
 def atomic_write(path: str | os.PathLike[str], data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in the same directory and ``os.replace``."""
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    mode = target.stat().st_mode & 0o777 if target.exists() else 0o644
-    handle, temp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "wb") as stream:
-            stream.write(data)
-            stream.flush()
-            os.fsync(stream.fileno())
-        os.chmod(temp, mode)
-        os.replace(temp, target)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(temp)
-        raise
+    """Write ``data`` to ``path`` atomically (see :func:`minibehavior_abil.cache.atomic_write_bytes`)."""
+    from minibehavior_abil.cache import atomic_write_bytes
+
+    atomic_write_bytes(path, data)
 
 
 def load_paper_results(path: str | os.PathLike[str] | None = None) -> pd.DataFrame:

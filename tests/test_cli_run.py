@@ -1,0 +1,136 @@
+"""Bad input to ``abil-bench run`` and ``abil-bench leaderboard``: exit code 2, one ``error: ...`` line naming
+the valid choices, no traceback, and nothing already written in ``--out`` lost. Nothing here trains anything.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from minibehavior_abil import cli
+from minibehavior_abil.leaderboard import ResultRow, read_rows, upsert_rows
+
+SMOKE = ("--preset", "smoke", "--methods", "bc,abil-bc")
+
+
+def invoke(*args: str | Path):
+    if not cli.app.registered_commands:
+        cli._register_commands()
+    result = CliRunner().invoke(cli.app, [str(a) for a in args])
+    assert "Traceback" not in result.output, result.output
+    return result
+
+
+def row(**overrides) -> ResultRow:
+    values = {
+        "suite": "minibehavior", "suite_version": 0, "split": "basic", "task": "installing_a_printer",
+        "task_version": 0, "train_variant": "base", "eval_variant": "base", "method": "bc", "seed": 0, "demos": 4,
+        "episodes": 3, "success_rate": 2 / 3, "goal_fraction": 0.75, "mean_steps": 21.0,
+        "seconds_per_episode": 0.01, "train_seconds": 1.5, "grounding_accuracy": math.nan,
+        "config_hash": "0123456789abcdef", "package_version": "0.1.0", "git_commit": "abc", "date": "2026-01-01",
+    }  # fmt: skip
+    return ResultRow(**{**values, **overrides})
+
+
+@pytest.fixture
+def out(tmp_path) -> Path:
+    """A leaderboard directory that already holds a CSV (and a note) from an earlier run."""
+    directory = tmp_path / "lb"
+    upsert_rows(directory / "minibehavior.csv", [row(), row(method="abil-bc", grounding_accuracy=0.9)])
+    (directory / "notes.txt").write_text("keep me")
+    return directory
+
+
+def snapshot(directory: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(directory)): p.read_bytes() for p in directory.rglob("*") if p.is_file()}
+
+
+def assert_one_line_error(result, *fragments: str) -> str:
+    assert result.exit_code == 2, result.output
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), result.stderr
+    for fragment in fragments:
+        assert fragment in lines[0], (fragment, lines[0])
+    return lines[0]
+
+
+BAD_RUNS = {
+    "unknown suite": (["--suite", "nosuch"], ["unknown suite 'nosuch'", "valid choices: minibehavior"]),
+    "unknown task": ([*SMOKE, "--tasks", "installing_a_printer,nosuch"],
+                     ["unknown task 'nosuch'", "valid choices:", "opening_packages", "sorting_books"]),
+    "unknown method": (["--preset", "smoke", "--methods", "bc,nosuch"],
+                       ["unknown method 'nosuch'", "abil-bc", "abil-dt", "dt", "package.module:factory"]),
+    "unimportable method": (["--preset", "smoke", "--methods", "no_such_module:Factory"],
+                            ["--methods", "cannot load method 'no_such_module:Factory'", "valid choices:", "abil-bc"]),
+    "unknown preset": (["--preset", "nosuch"], ["unknown preset 'nosuch'", "default, paper, smoke"]),
+    "unknown split": ([*SMOKE, "--splits", "nosuch"], ["unknown split 'nosuch'", "basic, compositional, gen"]),
+    "bad seeds": ([*SMOKE, "--seeds", "0,x"], ["--seeds", "int"]),
+    "--set without =": ([*SMOKE, "--set", "bc.steps"], ["--set: expected METHOD.FIELD=VALUE, got 'bc.steps'"]),
+    "--set without METHOD.": ([*SMOKE, "--set", "steps=5"], ["--set: expected METHOD.FIELD=VALUE, got 'steps=5'"]),
+    "--set unknown field": ([*SMOKE, "--set", "bc.nosuch=5"],
+                            ["--set", "bc", "nosuch", "valid: batch_size", "steps"]),
+    "--set wrong type": ([*SMOKE, "--set", "bc.steps=abc"], ["--set", "steps expects int, got 'abc'"]),
+    "--set a method not run": ([*SMOKE, "--set", "dt.steps=5"],
+                               ["--set", "'dt' is not a method of this run", "valid choices: abil-bc, bc"]),
+    "unknown executor": ([*SMOKE, "--executor", "slurm"], ["unknown executor 'slurm'", "local, ray"]),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("args, fragments", list(BAD_RUNS.values()), ids=list(BAD_RUNS))
+def test_bad_run_input_is_one_line_exit_2_and_keeps_out(out, tmp_path, args, fragments):
+    before = snapshot(out)
+    result = invoke("run", *args, "--out", out, "--cache", tmp_path / "cache")
+    assert_one_line_error(result, *fragments)
+    assert snapshot(out) == before
+    assert not (tmp_path / "cache").exists() or not any((tmp_path / "cache").iterdir())
+
+
+@pytest.mark.parametrize("option", ["--out", "--cache"])
+def test_unwritable_directory_is_one_line_exit_2(out, tmp_path, option):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a directory")
+    paths = {"--out": out, "--cache": tmp_path / "cache", option: blocker / "sub"}
+    before = snapshot(out)
+    result = invoke("run", *SMOKE, "--out", paths["--out"], "--cache", paths["--cache"])
+    assert_one_line_error(result, f"{option}: cannot write to {blocker / 'sub'}")
+    assert blocker.read_text() == "not a directory" and snapshot(out) == before
+
+
+def test_damaged_leaderboard_csv_is_refused_before_any_work(tmp_path):
+    out = tmp_path / "lb"
+    out.mkdir()
+    (out / "minibehavior.csv").write_text("suite,task\nminibehavior,x\n")
+    before = snapshot(out)
+    result = invoke("run", *SMOKE, "--out", out, "--cache", tmp_path / "cache")
+    assert_one_line_error(result, "--out", "minibehavior.csv", "header")
+    assert snapshot(out) == before and not (tmp_path / "cache" / "checkpoints").exists()
+
+
+def test_leaderboard_regenerates_markdown_and_figure_from_the_csv(out):
+    (out / "minibehavior.md").write_text("stale")
+    result = invoke("leaderboard", "--out", out)
+    assert result.exit_code == 0, result.output
+    text = (out / "minibehavior.md").read_text(encoding="utf-8")
+    assert text.startswith("<!-- generated by `abil-bench leaderboard")
+    assert "installing_a_printer" in text and "0.667 *(paper 0.903)*" in text and "abil-bc" in text
+    assert (out / "success_by_task.png").read_bytes().startswith(b"\x89PNG")
+    assert len(read_rows(out / "minibehavior.csv")) == 2 and (out / "notes.txt").read_text() == "keep me"
+
+
+def test_leaderboard_without_csv_is_one_line_exit_2(tmp_path):
+    result = invoke("leaderboard", "--out", tmp_path / "empty")
+    assert_one_line_error(result, "no such leaderboard CSV", "abil-bench run --suite minibehavior")
+    result = invoke("leaderboard", "--suite", "other", "--out", tmp_path)
+    assert_one_line_error(result, "other.csv")
+
+
+def test_leaderboard_with_damaged_csv_is_one_line_exit_2(out):
+    path = out / "minibehavior.csv"
+    path.write_text(path.read_text() + "minibehavior,0,basic\n")
+    before = snapshot(out)
+    result = invoke("leaderboard", "--out", out)
+    assert_one_line_error(result, "minibehavior.csv", "line 4")
+    assert snapshot(out) == before
