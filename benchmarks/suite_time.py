@@ -74,10 +74,11 @@ def extrapolate(measured: dict[str, float], frame: pd.DataFrame, base, target) -
     }
 
 
-def report(csv: str, wall_minutes: float, preset: str, target: str, workers: int) -> str:
+def report(csv: str, wall_minutes: float, preset: str, target: str, workers: int, methods: list[str]) -> str:
     """The markdown report."""
     suite = load_suite("minibehavior")
     frame = pd.read_csv(csv)
+    frame = frame[frame["method"].isin(methods or suite.methods)]
     base, other = suite.preset(preset), suite.preset(target)
     measured = shares(frame, suite, base)
     projected = extrapolate(measured, frame, base, other)
@@ -98,8 +99,8 @@ def report(csv: str, wall_minutes: float, preset: str, target: str, workers: int
         f"| total | {total:,.0f} | 100 | {total_p:,.0f} | 100 |", "",
         f"Extrapolated wall time of the `{target}` preset on {workers} workers: about "
         f"**{total_p / workers / 3600:.1f} hours** (the measured run's CPU total over {workers} workers is "
-        f"{total / workers / 60:.0f} minutes, against {wall_minutes:.0f} measured: the gap is process start-up, "
-        "caching and contention).", "",
+        f"{total / workers / 60:.0f} minutes against {wall_minutes:.0f} measured: runs reused from the cache count "
+        "in the rows but not in the wall time, and contention from other work inflates both).", "",
     ]  # fmt: skip
     return "\n".join(lines)
 
@@ -113,8 +114,9 @@ def main() -> None:
     parser.add_argument("--preset", default="default", help="the preset the run used")
     parser.add_argument("--extrapolate", default="paper", help="the preset to extrapolate to")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--methods", nargs="*", help="rows to count (default: the suite's methods)")
     args = parser.parse_args()
-    print(report(args.csv, args.wall_minutes, args.preset, args.extrapolate, args.workers))
+    print(report(args.csv, args.wall_minutes, args.preset, args.extrapolate, args.workers, args.methods))
 
 
 if __name__ == "__main__":
