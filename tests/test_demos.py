@@ -25,7 +25,13 @@ from minibehavior_abil.data.demos import (
     verify_demos,
     write_demos,
 )
-from minibehavior_abil.data.episode import OBSERVATION_KEYS, Episode, concat_steps, stack_episodes, str_to_fact
+from minibehavior_abil.data.episode import (
+    OBSERVATION_KEYS,
+    Episode,
+    concat_steps,
+    stack_episodes,
+    str_to_fact,
+)
 from minibehavior_abil.data.privileged import read_privileged
 from minibehavior_abil.data.rollout import random_actor, record_episode
 

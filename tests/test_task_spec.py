@@ -236,7 +236,6 @@ def test_missing_file(tmp_path):
         parse_task_file(tmp_path / "absent.yaml")
 
 
-
 def test_unknown_nested_keys_list_the_valid_keys(tmp_path):
     with pytest.raises(SpecError) as info:
         parse_task_file(tmp_path / "demo.yaml", text=TASK + GEN + "    objectz: {book: 1}\n")
