@@ -178,18 +178,25 @@ class AbilPolicy:
     def _states(
         self, episodes: Sequence[Episode], observations: Sequence[dict], infos: Sequence
     ) -> list[int]:
-        """The current FSM state of each episode: perception (one batched pass) then its state filter."""
+        """The current FSM state of each episode: perception (one batched pass) then its state filter.
+
+        The oracle feeds the filter the true atoms instead of perception's probabilities, so a situation the
+        knowledge base has no state for (say, a plate picked up by mistake) maps to the nearest state, as it
+        would for a perfect perception.
+        """
         model = self.model
-        if self.config.oracle:
-            exact = [model.state_from_facts(info["facts"]) if info else None for info in infos]
-            if all(state is not None for state in exact):
-                return exact
-        stacked = {k: np.stack([np.asarray(o[k]) for o in observations]) for k in observations[0]}
-        probs = predict_atoms(self.perception, stacked, model.atom_index, self.device)  # (B, A)
+        if self.config.oracle and all(info is not None and "facts" in info for info in infos):
+            probs = np.array(
+                [[atom in info["facts"] for atom in model.atoms] for info in infos], dtype=np.float64
+            )
+        else:
+            stacked = {k: np.stack([np.asarray(o[k]) for o in observations]) for k in observations[0]}
+            probs = predict_atoms(self.perception, stacked, model.atom_index, self.device)  # (B, A)
+            for p, info in zip(probs, infos, strict=True):
+                if info is not None and "facts" in info:  # diagnostics only: never used to act
+                    self._score(p, info["facts"])
         states = []
-        for episode, p, info in zip(episodes, probs, infos, strict=True):
-            if info is not None and "facts" in info:  # diagnostics only: never used to act
-                self._score(p, info["facts"])
+        for episode, p in zip(episodes, probs, strict=True):
             cost = ((p[None, :] - model.truth) ** 2).sum(axis=1)
             states.append(episode.filter.update(cost, episode.last_action, episode.previous_obs))
         return states
