@@ -127,12 +127,7 @@ class StateFilter:
 
     def __init__(self, model: SymbolicModel, facing_weight: float = 0.0) -> None:
         self.model, self.facing_weight = model, facing_weight
-        self.cost: np.ndarray | None = None
-        self.edge_cost: np.ndarray | None = None
-
-    def reset(self) -> None:
-        """Start a new episode."""
-        self.cost = None
+        self.cost: np.ndarray | None = None  # one filter per episode: the agent makes a new one at reset
 
     def update(self, state_cost: np.ndarray, last_action: int | None, obs: dict | None = None) -> int:
         """Add one step's per-state cost (S,) after taking ``last_action``; return the current best state.
