@@ -94,7 +94,7 @@ def _distance(obs: dict, rows: Sequence[int]) -> int:
 
 
 @dataclass
-class Episode:
+class EpisodeMemory:
     """What the agent remembers within one episode."""
 
     filter: StateFilter
@@ -120,7 +120,7 @@ class AbilPolicy:
         self._task: tuple[str, str] | None = None
         self._correct = self._total = 0
         self._by_predicate: dict[str, list[int]] = {}  # predicate -> [correct, total]
-        self._episodes: list[Episode] = []
+        self._episodes: list[EpisodeMemory] = []
 
     def reset(self, task: Any | None = None) -> None:
         """Ground the knowledge base on the episode's task variant (object counts may differ from training)."""
@@ -137,7 +137,9 @@ class AbilPolicy:
             raise ValueError(
                 "AbilPolicy.reset(task) needs the episode's TaskSpec the first time (to ground the KB)"
             )
-        self._episodes = [Episode(StateFilter(self.model, self.config.facing_weight)) for _ in range(count)]
+        self._episodes = [
+            EpisodeMemory(StateFilter(self.model, self.config.facing_weight)) for _ in range(count)
+        ]
 
     def act(self, obs: dict, info: dict | None = None) -> int:
         """One primitive action."""
@@ -176,7 +178,7 @@ class AbilPolicy:
         return actions
 
     def _states(
-        self, episodes: Sequence[Episode], observations: Sequence[dict], infos: Sequence
+        self, episodes: Sequence[EpisodeMemory], observations: Sequence[dict], infos: Sequence
     ) -> list[int]:
         """The current FSM state of each episode: perception (one batched pass) then its state filter.
 
@@ -186,9 +188,7 @@ class AbilPolicy:
         """
         model = self.model
         if self.config.oracle and all(info is not None and "facts" in info for info in infos):
-            probs = np.array(
-                [[atom in info["facts"] for atom in model.atoms] for info in infos], dtype=np.float64
-            )
+            probs = np.array([model.atom_truth(info["facts"]) for info in infos], dtype=np.float64)
         else:
             stacked = {k: np.stack([np.asarray(o[k]) for o in observations]) for k in observations[0]}
             probs = predict_atoms(self.perception, stacked, model.atom_index, self.device)  # (B, A)
@@ -210,7 +210,7 @@ class AbilPolicy:
         candidates = [e for e in out if model.edge_priority[e] == best]
         return min(candidates, key=lambda e: (_distance(obs, model.edge_args[e]), e))
 
-    def _untried(self, episode: Episode, operator: str, key: bytes) -> np.ndarray | None:
+    def _untried(self, episode: EpisodeMemory, operator: str, key: bytes) -> np.ndarray | None:
         """Within one operator segment, never repeat an action in an observation it was already taken in.
 
         A repeated observation means the last attempt made no progress (a failed pickup, or turning back and
@@ -228,7 +228,7 @@ class AbilPolicy:
         return mask
 
     def _score(self, probs: np.ndarray, facts) -> None:
-        truth = np.array([atom in facts for atom in self.model.atoms])
+        truth = self.model.atom_truth(facts)
         right = (probs > 0.5) == truth
         self._correct += int(right.sum())
         self._total += truth.size

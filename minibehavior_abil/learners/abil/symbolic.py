@@ -48,11 +48,13 @@ class SymbolicModel:
         out = np.flatnonzero(self.edges[:, 0] == state)
         return out[np.argsort(self.edge_priority[out], kind="stable")]
 
+    def atom_truth(self, facts) -> np.ndarray:
+        """bool (A,): which of the model's atoms are in ``facts`` (privileged: oracle and diagnostics only)."""
+        return np.array([atom in facts for atom in self.atoms], dtype=bool)
+
     def state_from_facts(self, facts) -> int | None:
         """The FSM state whose truth matches the true atoms (oracle use), if any."""
-        atoms = self.atoms
-        key = frozenset(atom for atom in atoms if atom in facts)
-        return self.state_of.get(key)
+        return self.state_of.get(frozenset(atom for atom in self.atoms if atom in facts))
 
 
 def build_symbolic_model(kb, spec) -> SymbolicModel:

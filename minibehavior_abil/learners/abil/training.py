@@ -89,10 +89,7 @@ def true_atoms(episode, model: SymbolicModel) -> np.ndarray:
     """Privileged truth (T + 1, A) of the model's atoms from the episode's stored facts (oracle only)."""
     from minibehavior_abil.data.episode import str_to_fact
 
-    rows = []
-    for facts in episode.privileged["facts"]:
-        present = {str_to_fact(f) for f in facts}
-        rows.append([atom in present for atom in model.atoms])
+    rows = [model.atom_truth({str_to_fact(f) for f in facts}) for facts in episode.privileged["facts"]]
     return np.asarray(rows, dtype=np.float32)
 
 
