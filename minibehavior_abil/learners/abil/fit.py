@@ -1,0 +1,102 @@
+"""How well a knowledge base explains demonstrations: the abduction's fit, before any training or evaluation.
+
+For each demonstration, exact abduction (:func:`~.abduction.abduce`, the objective ABIL trains with) finds the
+cheapest FSM path given per-step atom values and the demonstrated actions. With the *true* atoms (the
+privileged labels stored with every expert demonstration) a correct knowledge base explains every expert
+demonstration at cost zero: each step's atoms are a state of the FSM, and each change is an edge the
+demonstrated action may fire, while the agent faces the operator's object. A wrong knowledge base leaves
+demonstrations it explains only at a cost (the number of atoms it must get wrong, plus the facing penalty), or
+not at all (no path from an initial to an accepting state fires its edges on the demonstrated actions).
+
+:func:`knowledge_fit` is this knowledge-only check (privileged: a diagnostic, never a training signal);
+:func:`explainable` is the label-free part (is there any consistent path?), which the learner may use.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from minibehavior_abil.learners.abil.abduction import (
+    AbductionError,
+    abduce,
+    cost_from_probabilities,
+    edge_allowed_from_actions,
+)
+from minibehavior_abil.learners.abil.symbolic import SymbolicModel, facing_cost, facing_rows
+
+ZERO = 1e-9
+"""A demonstration whose abduction costs less than this is explained exactly."""
+TRUE_ATOMS = "true atoms (privileged labels of the expert demonstrations)"
+"""What :func:`knowledge_fit` abduces from, for reports."""
+
+
+@dataclass(frozen=True)
+class KnowledgeFit:
+    """Fit of one knowledge base on ``demos`` demonstrations.
+
+    ``explained``: demonstrations abduced at cost zero; ``unexplainable``: demonstrations with no consistent
+    path at all; ``mean_cost``: mean abduction cost over the others (the explainable ones; NaN if none).
+    """
+
+    demos: int
+    explained: int
+    unexplainable: int
+    mean_cost: float
+    atoms: str = TRUE_ATOMS
+
+    @property
+    def share_explained(self) -> float:
+        """Share of demonstrations explained at cost zero (NaN without demonstrations)."""
+        return self.explained / self.demos if self.demos else math.nan
+
+    def diagnostics(self) -> dict[str, float]:
+        """The fit as flat diagnostics (stored with a trained model and in leaderboard rows)."""
+        return {"kb_fit_explained": self.share_explained, "kb_fit_mean_cost": self.mean_cost,
+                "kb_fit_unexplainable": self.unexplainable / self.demos if self.demos else math.nan}  # fmt: skip
+
+    def summary(self) -> str:
+        """One line for the command line."""
+        cost = "n/a" if math.isnan(self.mean_cost) else f"{self.mean_cost:.3f}"
+        return (f"explained at zero cost: {self.explained}/{self.demos} ({self.share_explained:.3f}); "
+                f"mean cost {cost}; no consistent path: {self.unexplainable}/{self.demos}; atoms: {self.atoms}")  # fmt: skip
+
+
+def abduction_cost(probs: np.ndarray, episode: Any, model: SymbolicModel, facing_weight: float) -> float:
+    """The cost of the best FSM path for ``episode`` given atom values ``probs`` (T + 1, A); inf if none."""
+    actions = np.asarray(episode.actions)
+    cost = cost_from_probabilities(probs, model.truth, np.ones_like(model.truth))
+    allowed = edge_allowed_from_actions(actions, model.edge_actions)
+    obs = {k: np.asarray(episode.observations[k])[: len(actions)] for k in ("objects", "mask", "agent")}
+    edge_cost = facing_cost(model, facing_rows(obs), facing_weight) if facing_weight else None
+    try:
+        result = abduce(
+            cost, [tuple(e) for e in model.edges], allowed, model.initial, model.accepting, edge_cost
+        )
+    except AbductionError:
+        return math.inf
+    return result.total_cost
+
+
+def explainable(episode: Any, model: SymbolicModel) -> bool:
+    """Whether any FSM path fires its edges on the demonstrated actions (label-free: no atoms are read)."""
+    zeros = np.zeros((len(episode.actions) + 1, len(model.atoms)))
+    return math.isfinite(abduction_cost(zeros, episode, model, 0.0))
+
+
+def knowledge_fit(episodes: Sequence[Any], model: SymbolicModel, facing_weight: float = 1.0) -> KnowledgeFit:
+    """Abduce every demonstration from its true atoms (privileged) and summarise the costs."""
+    from minibehavior_abil.learners.abil.training import true_atoms
+
+    costs = [abduction_cost(true_atoms(ep, model), ep, model, facing_weight) for ep in episodes]
+    finite = [c for c in costs if math.isfinite(c)]
+    return KnowledgeFit(
+        demos=len(costs),
+        explained=sum(c < ZERO for c in finite),
+        unexplainable=len(costs) - len(finite),
+        mean_cost=float(np.mean(finite)) if finite else math.nan,
+    )

@@ -1,0 +1,159 @@
+"""Perturbed knowledge bases: apply a seeded :class:`Perturbation` to a task's KB and validate the result.
+
+``severity`` operations of the kind are applied one after another. For each, the operation's sites in the
+current KB are shuffled by a generator seeded with ``(seed, kind)`` (so severity 2 starts with severity 1's
+draw) and tried in that order: the first site whose result parses and grounds on every variant of the task is
+kept; every rejected site is recorded with the validation error. When no site is left (or ``max_draws`` were
+tried) the perturbation is impossible for this KB: :class:`PerturbationError` carries the reasons.
+
+>>> result = perturb_knowledge("installing_a_printer", Perturbation.parse("drop_edge:1:0"))
+>>> len(result.applied), result.kb.task
+(1, 'installing_a_printer')
+>>> knowledge_for("installing_a_printer", "") is load_knowledge("installing_a_printer")
+True
+"""
+
+from __future__ import annotations
+
+import zlib
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from minibehavior_abil.resources import knowledge_dir
+from minibehavior_abil.spec.catalog import load_catalog
+from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.fsm import ground_fsm
+from minibehavior_abil.spec.knowledge import load_knowledge, parse_knowledge_file
+from minibehavior_abil.spec.knowledge_model import KnowledgeBase
+from minibehavior_abil.spec.perturb_kinds import Kind, Perturbation, load_kinds
+from minibehavior_abil.spec.perturb_ops import OPERATIONS, Context
+from minibehavior_abil.spec.task import load_task, variant_names
+from minibehavior_abil.spec.yamlio import load_yaml
+
+__all__ = ["PerturbationError", "Perturbation", "PerturbedKnowledge", "knowledge_for", "perturb_knowledge"]
+
+
+class PerturbationError(ValueError):
+    """No valid draw of a perturbation exists for a KB; ``rejected`` holds ``(draw, reason)`` pairs."""
+
+    def __init__(self, message: str, rejected: tuple[tuple[str, str], ...] = ()) -> None:
+        super().__init__(message)
+        self.rejected = rejected
+
+
+@dataclass(frozen=True)
+class PerturbedKnowledge:
+    """A validated perturbed KB, what was applied (one line per operation) and the draws rejected on the way."""
+
+    perturbation: Perturbation
+    kb: KnowledgeBase
+    applied: tuple[str, ...]
+    rejected: tuple[tuple[str, str], ...]
+    text: str
+
+
+def _rng(perturbation: Perturbation) -> np.random.Generator:
+    return np.random.default_rng([perturbation.seed, zlib.crc32(perturbation.kind.encode())])
+
+
+def _context(kb: KnowledgeBase) -> Context:
+    catalog = load_catalog()
+    base = load_task(kb.task)
+    return Context(kb, {cat: catalog[cat].furniture for cat, _ in base.objects})
+
+
+def _validated(path: Path, data: dict, label: str) -> tuple[KnowledgeBase, tuple]:
+    """Parse and validate KB data like a knowledge file (grounding every variant); also its signature."""
+    text = yaml.safe_dump(data, sort_keys=False, width=120)
+    kb = parse_knowledge_file(Path(f"{path} [{label}]"), text, ground=False)
+    assert isinstance(kb, KnowledgeBase)
+    return kb, grounded_signature(kb)  # grounding is the rest of the validation
+
+
+def grounded_signature(kb: KnowledgeBase) -> tuple:
+    """What a learner sees of a KB on every variant: atoms, states and edges in priority order.
+
+    Grounds (and so validates) every variant. Two KBs with equal signatures ground to the same FSMs (node
+    names aside), so ABIL would behave the same.
+    """
+    out = []
+    for variant in variant_names(kb.task):
+        fsm = ground_fsm(kb, load_task(kb.task, variant))
+        edges = tuple(
+            (fsm.states[e.src], fsm.states[e.dst], e.operator, e.args, e.effect_actions) for e in fsm.edges
+        )
+        out.append((fsm.atoms, frozenset(fsm.states), edges, frozenset(fsm.states[s] for s in fsm.initial_states),
+                    frozenset(fsm.states[s] for s in fsm.accepting_states)))  # fmt: skip
+    return tuple(out)
+
+
+def _one_operation(kind: Kind, kb: KnowledgeBase, data: dict, rng: np.random.Generator, path: Path,
+                   label: str, max_draws: int, seen: list[tuple]) -> tuple[KnowledgeBase, dict, str, list]:  # fmt: skip
+    """Draw sites of one operation until a valid result: (kb, data, description, rejected draws).
+
+    ``seen`` holds the grounded signatures (:func:`grounded_signature`) of the KB before each operation: a
+    draw that grounds to one of them (a precondition that already held, swapping two edges back) is no
+    perturbation and is rejected.
+    """
+    operation = OPERATIONS[kind.operation]
+    sites = operation.sites(_context(kb), kind.params)
+    rejected: list[tuple[str, str]] = []
+    for position in rng.permutation(len(sites))[:max_draws]:
+        new_data, description = operation.apply(data, sites[int(position)], kb)
+        try:
+            new_kb, signature = _validated(path, new_data, label)
+        except SpecError as exc:
+            rejected.append((description, exc.message if exc.key is None else f"{exc.key}: {exc.message}"))
+            continue
+        if signature in seen:
+            rejected.append((description, "grounds to the same FSM as before (no effective change)"))
+            continue
+        return new_kb, new_data, description, rejected
+    why = "it has no site for it" if not sites else f"all {min(len(sites), max_draws)} draws were invalid"
+    raise PerturbationError(
+        f"{label} cannot be applied to the {kb.task} knowledge base: {why}", tuple(rejected)
+    )
+
+
+def perturb_knowledge(key: str, perturbation: Perturbation) -> PerturbedKnowledge:
+    """The KB of task ``key`` with ``perturbation`` applied and validated (see the module docstring).
+
+    Raises:
+        SpecError: unknown kind (listing the valid ones) or an invalid original KB.
+        PerturbationError: no valid draw exists; its ``rejected`` says why each draw failed.
+    """
+    kinds = load_kinds()
+    kind = kinds.get(perturbation.kind)
+    path = knowledge_dir() / f"{key}.yaml"
+    kb = load_knowledge(key)
+    data, _ = load_yaml(path)
+    rng, applied, rejected, seen = _rng(perturbation), [], [], [grounded_signature(kb)]
+    for _ in range(perturbation.severity):
+        try:
+            kb, new_data, description, refused = _one_operation(kind, kb, data, rng, path, perturbation.label,
+                                                                 kinds.max_draws, seen)  # fmt: skip
+        except PerturbationError as exc:
+            raise PerturbationError(str(exc), (*rejected, *exc.rejected)) from None
+        seen.append(grounded_signature(kb))
+        data = new_data
+        applied.append(description)
+        rejected.extend(refused)
+    text = yaml.safe_dump(data, sort_keys=False, width=120)
+    return PerturbedKnowledge(perturbation, kb, tuple(applied), tuple(rejected), text)
+
+
+@lru_cache(maxsize=64)
+def cached_perturbation(key: str, label: str) -> PerturbedKnowledge:
+    """:func:`perturb_knowledge` for ``KIND:SEVERITY:SEED`` text, cached."""
+    return perturb_knowledge(key, Perturbation.parse(label))
+
+
+def knowledge_for(key: str, perturbation: str = "") -> KnowledgeBase:
+    """The KB a learner uses: task ``key``'s as written, or perturbed by ``KIND:SEVERITY:SEED`` text."""
+    if not perturbation:
+        return load_knowledge(key)
+    return cached_perturbation(key, perturbation).kb
