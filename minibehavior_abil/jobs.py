@@ -51,11 +51,30 @@ class Job:
     overrides: tuple[tuple[str, Any], ...] = ()
     git_commit: str = "unknown"
     date: str = field(default="", compare=False)
+    perturbation: str = ""
+    """``KIND:SEVERITY:SEED``: the learner abduces and acts with the task's KB perturbed so (the demonstrations
+    still come from the expert with the correct KB); empty: the KB as written. Set only for methods whose config
+    has a ``kb_perturbation`` field."""
 
     @property
     def label(self) -> str:
         """Short human-readable name."""
-        return f"{self.method} {self.task}/{self.train_variant} seed {self.seed}"
+        extra = f" kb {self.perturbation}" if self.perturbation else ""
+        return f"{self.method} {self.task}/{self.train_variant} seed {self.seed}{extra}"
+
+    def learner_overrides(self) -> dict[str, Any]:
+        """The learner config fields this job sets: its overrides, plus its perturbation."""
+        extra = {"kb_perturbation": self.perturbation} if self.perturbation else {}
+        return {**dict(self.overrides), **extra}
+
+    def perturbation_columns(self) -> dict[str, Any]:
+        """The leaderboard's ``perturbation``, ``severity`` and ``perturbation_seed`` cells of this job."""
+        if not self.perturbation:
+            return {"perturbation": "none", "severity": 0, "perturbation_seed": 0}
+        from minibehavior_abil.spec.perturb_kinds import Perturbation
+
+        parsed = Perturbation.parse(self.perturbation)
+        return {"perturbation": parsed.kind, "severity": parsed.severity, "perturbation_seed": parsed.seed}
 
     def train_config(self) -> dict[str, Any]:
         """Everything the trained policy depends on (its cache key)."""
@@ -64,6 +83,7 @@ class Job:
             "task": self.task, "task_version": spec.version, "variant": self.train_variant, "method": self.method,
             "seed": self.seed, "demos": self.demos, "demo_seed": self.demo_seed, "overrides": dict(self.overrides),
             "package": __version__, "code": code_fingerprint(),
+            **({"kb_perturbation": self.perturbation} if self.perturbation else {}),
         }  # fmt: skip
 
     def eval_config(self, target: EvalTarget) -> dict[str, Any]:
@@ -152,7 +172,7 @@ def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, 
     meta = sealed_metadata(path)
     if meta is not None:
         return learner.load(path), float(meta["train_seconds"]), meta.get("diagnostics", {})
-    config = make_config(learner.config_cls, dict(job.overrides), job.seed)
+    config = make_config(learner.config_cls, job.learner_overrides(), job.seed)
     needs_demos = getattr(learner, "needs_demos", True)
     episodes = _demonstrations(job, cache, report) if needs_demos else []
     report("training", 0.0)
@@ -197,11 +217,16 @@ def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Re
     return record
 
 
+def _fit_columns(diagnostics: dict[str, Any]) -> dict[str, float]:
+    """The knowledge-fit cells of a row from the trained model's diagnostics (NaN where it has none)."""
+    return {name: float(diagnostics.get(name, math.nan)) for name in ("kb_fit_explained", "kb_fit_mean_cost")}
+
+
 def run_job(job: Job, cache: str | Path, report: Report | None = None) -> list[dict[str, Any]]:
     """Run (or reuse) the job; return one leaderboard row (as a dict) per evaluation target."""
     cache = Path(cache)
     report = report or (lambda stage, fraction: None)
-    policy, train_seconds, _ = _trained_policy(job, cache, report)
+    policy, train_seconds, diagnostics = _trained_policy(job, cache, report)
     rows = []
     for target in job.targets:
         record = _evaluate(job, target, policy, cache, report)
@@ -211,6 +236,7 @@ def run_job(job: Job, cache: str | Path, report: Report | None = None) -> list[d
             "eval_variant": target.variant, "method": job.method, "seed": job.seed, "demos": job.demos,
             "git_commit": job.git_commit, "date": job.date, **record, "train_seconds": train_seconds,
             "config_hash": config_hash(job.eval_config(target)), "package_version": __version__,
+            **job.perturbation_columns(), **_fit_columns(diagnostics),
         })  # fmt: skip
     report("done", 1.0)
     return rows

@@ -51,12 +51,16 @@ class ResultRow:
     """One evaluated run: a method trained once (seed) and evaluated on one (split, task, variant).
 
     Key (see :data:`KEY_COLUMNS`): ``suite, suite_version, split, task, task_version, train_variant,
-    eval_variant, method, seed, demos``. ``demos`` (demonstrations per task used for training) is part of the key
-    so that a ``data_efficiency`` split can hold several budgets for one seed.
+    eval_variant, method, seed, demos, perturbation, severity, perturbation_seed``. ``demos`` (demonstrations per
+    task used for training) is part of the key so that a ``data_efficiency`` split can hold several budgets for
+    one seed; ``perturbation`` (a kind of ``knowledge/_perturbations.yaml``, or ``none``), ``severity`` (0 when
+    none) and ``perturbation_seed`` name the knowledge base the learner used (the ``kb_robustness`` split).
 
     Values: ``episodes`` evaluated; ``success_rate`` and ``goal_fraction`` (mean over episodes, in [0, 1]);
     ``mean_steps``; ``seconds_per_episode`` (wall clock per evaluated episode); ``train_seconds``;
-    ``grounding_accuracy`` (ABIL: perception vs true atoms; NaN where not applicable); ``config_hash``;
+    ``grounding_accuracy`` (ABIL: perception vs true atoms; NaN where not applicable); ``kb_fit_explained`` and
+    ``kb_fit_mean_cost`` (ABIL: share of the training demonstrations its KB explains at zero abduction cost on
+    the true atoms, and the mean cost; NaN where not applicable); ``config_hash``;
     ``package_version``; ``git_commit``; ``date`` (ISO 8601). Time and step values may be NaN when unknown.
 
     Values are coerced on construction (numpy scalars become ``int``/``float``); a wrong type raises
@@ -73,6 +77,9 @@ class ResultRow:
     method: str
     seed: int
     demos: int
+    perturbation: str = dataclasses.field(default="none", kw_only=True)
+    severity: int = dataclasses.field(default=0, kw_only=True)
+    perturbation_seed: int = dataclasses.field(default=0, kw_only=True)
     episodes: int
     success_rate: float
     goal_fraction: float
@@ -84,6 +91,8 @@ class ResultRow:
     package_version: str
     git_commit: str
     date: str
+    kb_fit_explained: float = dataclasses.field(default=math.nan, kw_only=True)
+    kb_fit_mean_cost: float = dataclasses.field(default=math.nan, kw_only=True)
 
     def __post_init__(self) -> None:
         for field in dataclasses.fields(self):
@@ -96,6 +105,9 @@ class ResultRow:
         for name in ("success_rate", "goal_fraction"):
             _check_range(name, getattr(self, name), low=0.0, high=1.0)
         _check_range("grounding_accuracy", self.grounding_accuracy, low=0.0, high=1.0, nan_ok=True)
+        _check_range("severity", self.severity, low=0)
+        _check_range("kb_fit_explained", self.kb_fit_explained, low=0.0, high=1.0, nan_ok=True)
+        _check_range("kb_fit_mean_cost", self.kb_fit_mean_cost, low=0.0, nan_ok=True)
         for name in ("mean_steps", "seconds_per_episode", "train_seconds"):
             _check_range(name, getattr(self, name), low=0.0, nan_ok=True)
 
@@ -113,6 +125,8 @@ class ResultRow:
         """Parse CSV cells (as written by :meth:`to_record`); raises ``ValueError`` naming the bad column."""
         values: dict[str, Any] = {}
         for field in dataclasses.fields(cls):
+            if field.name not in record and field.name in OPTIONAL_COLUMNS:
+                continue  # a CSV written before the column existed: its default
             text = record[field.name]
             try:
                 if field.type == "int":
@@ -127,8 +141,10 @@ class ResultRow:
 
 
 COLUMNS: tuple[str, ...] = tuple(field.name for field in dataclasses.fields(ResultRow))
-KEY_COLUMNS: tuple[str, ...] = COLUMNS[:10]
-VALUE_COLUMNS: tuple[str, ...] = COLUMNS[10:]
+KEY_COLUMNS: tuple[str, ...] = COLUMNS[:13]
+VALUE_COLUMNS: tuple[str, ...] = COLUMNS[13:]
+OPTIONAL_COLUMNS: frozenset[str] = frozenset(f.name for f in dataclasses.fields(ResultRow) if f.kw_only)
+"""Columns added after the first leaderboards: a CSV without them reads with their defaults."""
 
 
 def _coerce(name: str, kind: Any, value: Any) -> Any:
@@ -191,7 +207,7 @@ def _parse_rows(path: Path, reader: Any) -> list[ResultRow]:
     header = next(reader, None)
     if header is None:
         raise LeaderboardError(f"{path}: empty file, expected the header {','.join(COLUMNS)}")
-    missing = [name for name in COLUMNS if name not in header]
+    missing = [name for name in COLUMNS if name not in header and name not in OPTIONAL_COLUMNS]
     unexpected = sorted(set(header) - set(COLUMNS))
     if missing or unexpected or len(set(header)) != len(header):
         raise LeaderboardError(

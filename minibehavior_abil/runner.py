@@ -52,9 +52,15 @@ def git_commit() -> str:
 
 
 def _choose(
-    kind: str, asked: Sequence[str] | None, preset: Sequence[str] | None, valid: Sequence[str], path: str
+    kind: str,
+    asked: Sequence[str] | None,
+    preset: Sequence[str] | None,
+    default: Sequence[str],
+    path: str,
+    valid: Sequence[str] | None = None,
 ):
-    chosen = tuple(asked or preset or valid)
+    valid = default if valid is None else valid
+    chosen = tuple(asked or preset or default)
     for value in chosen:
         if value not in valid:
             raise SpecError(path, f"unknown {kind} {value!r}", key=f"--{kind}s", choices=valid)
@@ -68,7 +74,7 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
     suite = suite or load_suite(options.suite)
     preset = suite.preset(options.preset)
     tasks = _choose("task", options.tasks, preset.tasks, suite.tasks, suite.path)
-    splits = _choose("split", options.splits, preset.splits, list(suite.splits), suite.path)
+    splits = _choose("split", options.splits, preset.splits, suite.default_splits(), suite.path, list(suite.splits))
     valid_methods = [*suite.methods, *suite.diagnostics, *learner_names()]
     methods = tuple(options.methods or preset.methods or suite.methods)
     for method in methods:
@@ -84,27 +90,61 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
         raise SpecError("--set", f"{not_run[0]!r} is not a method of this run", choices=methods)
     seeds = tuple(options.seeds or preset.seeds)
     commit, date = git_commit(), dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
-    grouped: dict[tuple[str, str], list[EvalTarget]] = {}
-    for split in splits:
-        for entry in suite.splits[split]:
-            if entry.task in tasks:
-                targets = grouped.setdefault((entry.task, entry.train_variant), [])
-                targets.extend(EvalTarget(split, v) for v in entry.eval_variants)
+    restricted = options.methods or preset.methods
     jobs = []
-    for (task, train_variant), targets in grouped.items():
-        for method in methods:
-            overrides = {
-                **preset.learners.get(method, {}),
-                **{f: v for m, f, v in options.overrides if m == method},
-            }
-            for seed in seeds:
-                jobs.append(Job(
-                    suite=suite.name, suite_version=suite.version, task=task, train_variant=train_variant,
-                    method=method, seed=seed, demos=preset.demos, demo_seed=suite.demo_seeds(seed, preset.demos).start,
-                    eval_episodes=preset.eval_episodes, eval_seed=suite.eval_seeds(preset.eval_episodes).start,
-                    targets=tuple(targets), overrides=tuple(sorted(overrides.items())), git_commit=commit, date=date,
-                ))  # fmt: skip
+    for (task, train_variant, method, seed, perturbation), targets in _groups(suite, splits, tasks, methods,
+                                                                             restricted, seeds).items():  # fmt: skip
+        overrides = {
+            **preset.learners.get(method, {}),
+            **{f: v for m, f, v in options.overrides if m == method},
+        }
+        jobs.append(Job(
+            suite=suite.name, suite_version=suite.version, task=task, train_variant=train_variant,
+            method=method, seed=seed, demos=preset.demos, demo_seed=suite.demo_seeds(seed, preset.demos).start,
+            eval_episodes=preset.eval_episodes, eval_seed=suite.eval_seeds(preset.eval_episodes).start,
+            targets=tuple(targets), overrides=tuple(sorted(overrides.items())), git_commit=commit, date=date,
+            perturbation=perturbation,
+        ))  # fmt: skip
     return jobs
+
+
+def _groups(suite: Suite, splits: Sequence[str], tasks: Sequence[str], methods: Sequence[str],
+            restricted: Sequence[str] | None, seeds: Sequence[int]) -> dict[tuple, list[EvalTarget]]:  # fmt: skip
+    """(task, train variant, method, seed, perturbation) -> evaluation targets: one job per distinct training.
+
+    A split with its own ``methods`` runs those (intersected with the methods the run names, if it names any);
+    its perturbations apply to the methods that read a knowledge base, and only where a valid draw exists.
+    """
+    from minibehavior_abil.perturbation_plan import applicable, planned_labels, reads_knowledge
+
+    grouped: dict[tuple, list[EvalTarget]] = {}
+    for split in splits:
+        plan = suite.plan(split)
+        chosen = methods if plan.methods is None else [m for m in plan.methods if not restricted or m in restricted]
+        for entry in suite.splits[split]:
+            if entry.task not in tasks:
+                continue
+            targets = [EvalTarget(split, v) for v in entry.eval_variants]
+            for method in chosen:
+                for seed in seeds:
+                    labels = planned_labels(entry.task, plan, seed) if plan.kinds and reads_knowledge(method) else []
+                    for label in ["", *(x for x in labels if applicable(entry.task, x))]:
+                        key = (entry.task, entry.train_variant, method, seed, label)
+                        grouped.setdefault(key, []).extend(targets)
+    return grouped
+
+
+def planned_perturbations(options: RunOptions, suite: Suite | None = None) -> list[tuple[str, str]]:
+    """Every ``(task, KIND:SEVERITY:SEED)`` the run's splits ask for, applicable or not (for the record)."""
+    from minibehavior_abil.perturbation_plan import planned_labels
+
+    suite = suite or load_suite(options.suite)
+    preset = suite.preset(options.preset)
+    tasks = _choose("task", options.tasks, preset.tasks, suite.tasks, suite.path)
+    splits = _choose("split", options.splits, preset.splits, suite.default_splits(), suite.path, list(suite.splits))
+    seeds = tuple(options.seeds or preset.seeds)
+    return [(entry.task, label) for split in splits for entry in suite.splits[split] if entry.task in tasks
+            for seed in seeds for label in planned_labels(entry.task, suite.plan(split), seed)]  # fmt: skip
 
 
 def check_overrides(jobs: Sequence[Job]) -> None:
@@ -116,7 +156,7 @@ def check_overrides(jobs: Sequence[Job]) -> None:
     from minibehavior_abil.jobs import make_config
     from minibehavior_abil.learners import UnknownLearnerError, get_learner, learner_names
 
-    for method, overrides in sorted({(job.method, job.overrides) for job in jobs}):
+    for method, overrides in sorted({(job.method, tuple(sorted(job.learner_overrides().items()))) for job in jobs}):
         try:
             learner = get_learner(method)
         except (UnknownLearnerError, ImportError, AttributeError) as exc:  # e.g. a broken entry point
@@ -159,7 +199,10 @@ def run_suite(options: RunOptions, console: Any = None) -> list[dict[str, Any]]:
     """Run every job of the suite (cached ones cost nothing) and write ``<out>/<suite>.{csv,md,png}``."""
     from minibehavior_abil.executors import execute
 
+    from minibehavior_abil.perturbation_plan import write_perturbation_log
+
     jobs = plan_jobs(options)
+    write_perturbation_log(options.out, planned_perturbations(options))
     csv_path = Path(options.out) / f"{options.suite}.csv"
     rows = execute(jobs, options, csv_path, console)
     from minibehavior_abil.leaderboard import write_leaderboard

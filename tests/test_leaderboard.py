@@ -128,6 +128,9 @@ def test_columns_are_keys_then_values() -> None:
         "method",
         "seed",
         "demos",
+        "perturbation",
+        "severity",
+        "perturbation_seed",
     )
     assert COLUMNS == KEY_COLUMNS + VALUE_COLUMNS
     assert "grounding_accuracy" in VALUE_COLUMNS and "date" in VALUE_COLUMNS

@@ -48,10 +48,11 @@ def invoke(args: list[str]):
 
 
 def expected_keys() -> set[tuple]:
-    """(split, task, eval variant, method, seed) of every row the tiny suite must produce."""
+    """(split, task, eval variant, method, seed) of every row the tiny suite must produce (on-request splits
+    such as kb_robustness run only when named)."""
     keys = set()
-    for split, entries in SUITE.splits.items():
-        for entry in entries:
+    for split in SUITE.default_splits():
+        for entry in SUITE.splits[split]:
             if entry.task in TASKS:
                 keys |= {
                     (split, entry.task, v, m, s)

@@ -146,14 +146,25 @@ def perturb_knowledge(key: str, perturbation: Perturbation) -> PerturbedKnowledg
     return PerturbedKnowledge(perturbation, kb, tuple(applied), tuple(rejected), text)
 
 
-@lru_cache(maxsize=64)
-def cached_perturbation(key: str, label: str) -> PerturbedKnowledge:
-    """:func:`perturb_knowledge` for ``KIND:SEVERITY:SEED`` text, cached."""
-    return perturb_knowledge(key, Perturbation.parse(label))
+@lru_cache(maxsize=1024)
+def try_perturbation(key: str, label: str) -> PerturbedKnowledge | PerturbationError:
+    """:func:`perturb_knowledge` for ``KIND:SEVERITY:SEED`` text, cached; an impossible one is returned."""
+    try:
+        return perturb_knowledge(key, Perturbation.parse(label))
+    except PerturbationError as exc:
+        return exc
 
 
 def knowledge_for(key: str, perturbation: str = "") -> KnowledgeBase:
-    """The KB a learner uses: task ``key``'s as written, or perturbed by ``KIND:SEVERITY:SEED`` text."""
+    """The KB a learner uses: task ``key``'s as written, or perturbed by ``KIND:SEVERITY:SEED`` text.
+
+    Raises:
+        PerturbationError: the perturbation has no valid draw for this KB.
+        ValueError, SpecError: malformed text or an unknown kind.
+    """
     if not perturbation:
         return load_knowledge(key)
-    return cached_perturbation(key, perturbation).kb
+    result = try_perturbation(key, perturbation)
+    if isinstance(result, PerturbationError):
+        raise result
+    return result.kb

@@ -6,7 +6,7 @@ evaluate on. A preset fixes the budget (demonstrations, evaluation episodes, see
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
@@ -20,12 +20,23 @@ from minibehavior_abil.spec.validation import validate_model
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
 
 
+class _PerturbationsModel(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    kinds: list[str] | None = None
+    severities: list[int] = Field(default_factory=lambda: [1], min_length=1)
+
+
 class _SplitModel(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
+    description: str = ""
     tasks: list[str] | None = None
     train: str | dict[str, str]
     eval: list[str] | dict[str, list[str]]
+    methods: list[str] | None = None
+    perturbations: _PerturbationsModel | None = None
+    on_request: bool = False
 
 
 class _SeedsModel(BaseModel):
@@ -74,6 +85,18 @@ class SplitTask:
 
 
 @dataclass(frozen=True)
+class SplitPlan:
+    """How a split is run: its ``methods`` (``None``: the run's), the knowledge perturbations
+    (``kinds`` x ``severities``; each learner seed is also the perturbation seed) and whether it runs only
+    when named (``on_request``: ``--splits`` or the preset's ``splits``)."""
+
+    methods: tuple[str, ...] | None = None
+    kinds: tuple[str, ...] = ()
+    severities: tuple[int, ...] = ()
+    on_request: bool = False
+
+
+@dataclass(frozen=True)
 class Preset:
     """A budget: demonstrations per training run, evaluation episodes, learner seeds, overrides."""
 
@@ -104,6 +127,15 @@ class Suite:
     seed_stride: int
     eval_seed: int
     presets: dict[str, Preset]
+    plans: dict[str, SplitPlan] = field(default_factory=dict)
+
+    def plan(self, split: str) -> SplitPlan:
+        """How ``split`` is run (the defaults for a split without options)."""
+        return self.plans.get(split, SplitPlan())
+
+    def default_splits(self) -> tuple[str, ...]:
+        """The splits a run executes when none are named: all but the ``on_request`` ones."""
+        return tuple(name for name in self.splits if not self.plan(name).on_request)
 
     def demo_seeds(self, learner_seed: int, count: int) -> range:
         """Environment seeds of the demonstrations of one training run."""
@@ -142,6 +174,31 @@ def _split_tasks(name: str, model: _SplitModel, suite_tasks: list[str], file: st
     return tuple(out)
 
 
+def _split_plan(name: str, model: _SplitModel, methods: list[str], file: str, lines: LineMap) -> SplitPlan:
+    """A split's methods and perturbations, checked against the suite's methods and the perturbation kinds."""
+    for method in model.methods or ():
+        if method not in methods:
+            raise SpecError(file, f"unknown method {method!r}", key=f"splits.{name}.methods",
+                            line=lines.line(("splits", name, "methods")), choices=methods)  # fmt: skip
+    kinds: tuple[str, ...] = ()
+    severities: tuple[int, ...] = ()
+    if model.perturbations is not None:
+        from minibehavior_abil.spec.perturb_kinds import load_kinds
+
+        known = load_kinds().kinds
+        kinds = tuple(model.perturbations.kinds or known)
+        for kind in kinds:
+            if kind not in known:
+                raise SpecError(file, f"unknown perturbation kind {kind!r}", key=f"splits.{name}.perturbations",
+                                line=lines.line(("splits", name, "perturbations")), choices=known)  # fmt: skip
+        severities = tuple(model.perturbations.severities)
+        if min(severities) < 1:
+            raise SpecError(file, "perturbation severities are >= 1", key=f"splits.{name}.perturbations",
+                            line=lines.line(("splits", name, "perturbations")))  # fmt: skip
+    methods_of = tuple(model.methods) if model.methods else None
+    return SplitPlan(methods_of, kinds, severities, model.on_request)
+
+
 def _check_seed_ranges(model: _SuiteModel, file: str, lines: LineMap) -> None:
     """Demonstration seeds of every preset and learner seed never reach the evaluation seeds."""
     for name, preset in model.presets.items():
@@ -166,6 +223,8 @@ def parse_suite_file(path: str | Path, text: str | None = None) -> Suite:
     splits = {
         name: _split_tasks(name, split, model.tasks, file, lines) for name, split in model.splits.items()
     }
+    methods = model.methods + model.diagnostics
+    plans = {name: _split_plan(name, split, methods, file, lines) for name, split in model.splits.items()}
     presets = {}
     for name, p in model.presets.items():
         for field_name, values, valid in (("tasks", p.tasks, model.tasks), ("splits", p.splits, list(splits)),
@@ -179,7 +238,7 @@ def parse_suite_file(path: str | Path, text: str | None = None) -> Suite:
                                tuple(p.splits) if p.splits else None, p.learners)  # fmt: skip
     return Suite(model.suite, model.version, model.description, file, tuple(model.tasks), splits,
                  tuple(model.methods), tuple(model.diagnostics), model.seeds.demos, model.seeds.stride,
-                 model.seeds.eval, presets)  # fmt: skip
+                 model.seeds.eval, presets, plans)  # fmt: skip
 
 
 def suite_names() -> list[str]:

@@ -28,6 +28,19 @@ splits:
     tasks: [opening_packages, throwing_away_leftovers]
     train: {opening_packages: n1, throwing_away_leftovers: n1}
     eval: {opening_packages: [base, n3], throwing_away_leftovers: [n2, base]}
+  kb_robustness:
+    description: >-
+      how much ABIL loses when its knowledge base is wrong: the learners abduce and act with a perturbed KB
+      (knowledge/_perturbations.yaml; the learner seed is the perturbation seed), the demonstrations still come
+      from the expert with the correct one; BC is the knowledge-free reference. Runs only when asked:
+      `abil-bench run --preset robustness` or `--splits kb_robustness` (docs/knowledge_robustness.md).
+    tasks: [installing_a_printer, laying_wood_floors, putting_away_dishes_after_cleaning, making_tea,
+            collect_misplaced_items]
+    train: base
+    eval: [base]
+    methods: [abil-bc, abil-dt, abil-oracle, bc]
+    perturbations: {severities: [1, 2]}
+    on_request: true
 methods: [bc, dt, abil-bc, abil-dt]
 diagnostics: [abil-oracle, expert]
 seeds:
@@ -49,6 +62,19 @@ presets:
       dt: {steps: 300}
       abil-bc: {steps: 600, perception_steps: 200, rounds: 2}
       abil-dt: {steps: 300, perception_steps: 200, rounds: 2}
+  robustness:
+    description: >-
+      the kb_robustness split at the default preset's budget with 3 seeds (hours on a 2-core CPU: about 300
+      ABIL trainings)
+    demos: 100
+    eval_episodes: 20
+    seeds: [0, 1, 2]
+    splits: [kb_robustness]
+    learners:
+      bc: {steps: 1000}
+      abil-bc: {steps: 600, perception_steps: 200, rounds: 2}
+      abil-dt: {steps: 300, perception_steps: 200, rounds: 2}
+      abil-oracle: {steps: 600, rounds: 1}
   paper:
     description: the paper's protocol (1,000 demonstrations, 100 evaluation episodes, 3 seeds)
     demos: 1000

@@ -62,6 +62,9 @@ class AbilConfig:
     """Seeds every initialisation and minibatch."""
     device: str = "auto"
     """``auto`` (CUDA if available, else CPU), ``cpu`` or ``cuda[:i]``."""
+    kb_perturbation: str = ""
+    """Abduce and act with the task's KB perturbed by ``KIND:SEVERITY:SEED`` (``knowledge/_perturbations.yaml``;
+    empty: the KB as written). The demonstrations still come from the expert with the correct KB."""
 
 
 @dataclass(frozen=True)
@@ -128,10 +131,10 @@ class AbilPolicy:
 
     def reset_many(self, task: Any | None, count: int) -> None:
         """Start ``count`` episodes of ``task`` (one task variant) evaluated in lockstep."""
-        from minibehavior_abil.spec.knowledge import load_knowledge
+        from minibehavior_abil.spec.perturb import knowledge_for
 
         if task is not None and (self.model is None or self._task != (task.key, task.variant)):
-            self.model = build_symbolic_model(load_knowledge(task.key), task)
+            self.model = build_symbolic_model(knowledge_for(task.key, self.config.kb_perturbation), task)
             self._task = (task.key, task.variant)
         if self.model is None:
             raise ValueError(
@@ -260,22 +263,29 @@ class _AbilLearner:
 
     def fit(self, episodes: Sequence, config: AbilConfig, progress=None, task=None) -> AbilPolicy:
         """Abduce, ground, segment and train the operator policies on the demonstrations of ``task``."""
-        from minibehavior_abil.spec.knowledge import load_knowledge
+        from minibehavior_abil.learners.abil.fit import fit_diagnostics, usable_demonstrations
+        from minibehavior_abil.spec.perturb import knowledge_for
 
         if task is None:
             raise ValueError("ABIL needs the task spec to ground its knowledge base")
         device = resolve_device(config.device)
-        model = build_symbolic_model(load_knowledge(task.key), task)
+        model = build_symbolic_model(knowledge_for(task.key, config.kb_perturbation), task)
+        fit = fit_diagnostics(episodes, model, config.facing_weight)  # privileged: reported, never trained on
+        episodes = usable_demonstrations(episodes, model)
         report = (
             (lambda stage, frac: progress(int(frac * config.steps), math.nan))
             if progress
             else (lambda s, f: None)
         )
-        perception, paths, history = abduction_rounds(episodes, model, config, device, report)
-        parts = segments(episodes, paths, model)
+        if episodes:
+            perception, paths, history = abduction_rounds(episodes, model, config, device, report)
+            parts = segments(episodes, paths, model)
+        else:  # the KB explains no demonstration: nothing to learn from (the policy only turns)
+            perception, parts, history = make_perception(config, device), [], []
         operators = train_operator_policies(parts, model.operator_actions, config, device)
         policy = AbilPolicy(task.key, config, perception, operators)
-        policy.diagnostics = {"abduction_agreement": history, "segments": len(parts)}
+        policy.diagnostics = {"abduction_agreement": history, "segments": len(parts),
+                              "demos_used": len(episodes), **fit}  # fmt: skip
         return policy
 
     def save(self, policy: AbilPolicy, path: str | Path, meta: dict | None = None) -> None:

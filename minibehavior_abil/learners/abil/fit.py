@@ -100,3 +100,15 @@ def knowledge_fit(episodes: Sequence[Any], model: SymbolicModel, facing_weight: 
         unexplainable=len(costs) - len(finite),
         mean_cost=float(np.mean(finite)) if finite else math.nan,
     )
+
+
+def usable_demonstrations(episodes: Sequence[Any], model: SymbolicModel) -> list[Any]:
+    """The demonstrations some FSM path explains (:func:`explainable`); abduction cannot use the others."""
+    return [ep for ep in episodes if explainable(ep, model)]
+
+
+def fit_diagnostics(episodes: Sequence[Any], model: SymbolicModel, facing_weight: float) -> dict[str, float]:
+    """:meth:`KnowledgeFit.diagnostics` of the demonstrations, or ``{}`` if they carry no true atoms."""
+    if not episodes or not all("facts" in (getattr(ep, "privileged", None) or {}) for ep in episodes):
+        return {}
+    return knowledge_fit(episodes, model, facing_weight).diagnostics()

@@ -1,0 +1,81 @@
+"""The knowledge perturbations of a run (the ``kb_robustness`` split): which jobs, and the record of each draw.
+
+A split with ``perturbations`` trains every method that reads a knowledge base (its config has a
+``kb_perturbation`` field: ABIL-BC, ABIL-DT, abil-oracle) once per kind x severity x learner seed, with the
+learner seed as the perturbation seed, besides the unperturbed run; other methods (BC) run unperturbed only,
+as the knowledge-free reference. A perturbation with no valid draw for a task is not run; the record
+(:func:`perturbation_records`, written to ``<out>/kb_perturbations.csv`` by :func:`write_perturbation_log`)
+says, for every planned perturbation, what was applied or why it could not be.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import io
+from collections.abc import Iterable
+from functools import lru_cache
+from pathlib import Path
+
+from minibehavior_abil.spec.suite import SplitPlan
+
+LOG_NAME = "kb_perturbations.csv"
+"""The record of the run's perturbations, next to the leaderboard CSV."""
+LOG_COLUMNS = ("task", "perturbation", "kind", "severity", "seed", "status", "applied", "rejected_draws", "reason")
+
+
+@lru_cache(maxsize=64)
+def reads_knowledge(method: str) -> bool:
+    """Whether ``method``'s config has a ``kb_perturbation`` field (it abduces and acts with a KB)."""
+    from minibehavior_abil.learners import get_learner
+
+    config_cls = get_learner(method).config_cls
+    return any(f.name == "kb_perturbation" for f in dataclasses.fields(config_cls))
+
+
+def planned_labels(task: str, plan: SplitPlan, seed: int) -> list[str]:
+    """Every ``KIND:SEVERITY:SEED`` the split asks for on ``task`` with learner seed ``seed`` (valid or not)."""
+    return [f"{kind}:{severity}:{seed}" for kind in plan.kinds for severity in plan.severities]
+
+
+def applicable(task: str, label: str) -> bool:
+    """Whether the perturbation has a valid draw for ``task``'s KB (cached)."""
+    from minibehavior_abil.spec.perturb import PerturbationError, try_perturbation
+
+    return not isinstance(try_perturbation(task, label), PerturbationError)
+
+
+def perturbation_records(planned: Iterable[tuple[str, str]]) -> list[dict[str, str]]:
+    """One record per distinct ``(task, label)``: applied operations, or why no valid draw exists."""
+    from minibehavior_abil.spec.perturb import PerturbationError, try_perturbation
+    from minibehavior_abil.spec.perturb_kinds import Perturbation
+
+    out = []
+    for task, label in sorted(set(planned)):
+        result, parsed = try_perturbation(task, label), Perturbation.parse(label)
+        common = {"task": task, "perturbation": label, "kind": parsed.kind, "severity": str(parsed.severity),
+                  "seed": str(parsed.seed)}  # fmt: skip
+        if isinstance(result, PerturbationError):
+            reasons = "; ".join(f"{what}: {why}" for what, why in result.rejected[:3])
+            out.append({**common, "status": "impossible", "applied": "", "rejected_draws": str(len(result.rejected)),
+                        "reason": f"{result} ({reasons})" if reasons else str(result)})  # fmt: skip
+        else:
+            out.append({**common, "status": "applied", "applied": " | ".join(result.applied),
+                        "rejected_draws": str(len(result.rejected)), "reason": ""})  # fmt: skip
+    return out
+
+
+def write_perturbation_log(out_dir: str | Path, planned: Iterable[tuple[str, str]]) -> Path | None:
+    """Write ``<out_dir>/kb_perturbations.csv`` (atomically) for the planned perturbations; None if there are none."""
+    records = perturbation_records(planned)
+    if not records:
+        return None
+    from minibehavior_abil.cache import atomic_write_bytes
+
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=LOG_COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(records)
+    path = Path(out_dir) / LOG_NAME
+    atomic_write_bytes(path, buffer.getvalue().encode("utf-8"))
+    return path
