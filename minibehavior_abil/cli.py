@@ -1,7 +1,8 @@
 """``abil-bench``: the command line. Thin: parse arguments, call one function, print the result.
 
 Each group of commands lives in its own module (``cli_env``: list, validate, render, play; ``cli_learn``:
-demos, train, eval; ``cli_run``: run, leaderboard). Heavy imports stay inside the commands.
+demos, train, eval; ``cli_run``: run, leaderboard; ``cli_knowledge``: check-knowledge). Heavy imports stay
+inside the commands.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ def _register_commands() -> None:
     from minibehavior_abil import cli_env
 
     cli_env.register(app)
-    for name in ("cli_learn", "cli_run"):
+    for name in ("cli_learn", "cli_run", "cli_knowledge"):
         try:
             module = __import__(f"minibehavior_abil.{name}", fromlist=["register"])
         except ModuleNotFoundError as exc:

@@ -21,7 +21,17 @@ from minibehavior_abil.spec.suite import SplitPlan
 
 LOG_NAME = "kb_perturbations.csv"
 """The record of the run's perturbations, next to the leaderboard CSV."""
-LOG_COLUMNS = ("task", "perturbation", "kind", "severity", "seed", "status", "applied", "rejected_draws", "reason")
+LOG_COLUMNS = (
+    "task",
+    "perturbation",
+    "kind",
+    "severity",
+    "seed",
+    "status",
+    "applied",
+    "rejected_draws",
+    "reason",
+)
 
 
 @lru_cache(maxsize=64)

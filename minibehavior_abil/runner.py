@@ -74,7 +74,9 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
     suite = suite or load_suite(options.suite)
     preset = suite.preset(options.preset)
     tasks = _choose("task", options.tasks, preset.tasks, suite.tasks, suite.path)
-    splits = _choose("split", options.splits, preset.splits, suite.default_splits(), suite.path, list(suite.splits))
+    splits = _choose(
+        "split", options.splits, preset.splits, suite.default_splits(), suite.path, list(suite.splits)
+    )
     valid_methods = [*suite.methods, *suite.diagnostics, *learner_names()]
     methods = tuple(options.methods or preset.methods or suite.methods)
     for method in methods:
@@ -120,14 +122,22 @@ def _groups(suite: Suite, splits: Sequence[str], tasks: Sequence[str], methods: 
     grouped: dict[tuple, list[EvalTarget]] = {}
     for split in splits:
         plan = suite.plan(split)
-        chosen = methods if plan.methods is None else [m for m in plan.methods if not restricted or m in restricted]
+        chosen = (
+            methods
+            if plan.methods is None
+            else [m for m in plan.methods if not restricted or m in restricted]
+        )
         for entry in suite.splits[split]:
             if entry.task not in tasks:
                 continue
             targets = [EvalTarget(split, v) for v in entry.eval_variants]
             for method in chosen:
                 for seed in seeds:
-                    labels = planned_labels(entry.task, plan, seed) if plan.kinds and reads_knowledge(method) else []
+                    labels = (
+                        planned_labels(entry.task, plan, seed)
+                        if plan.kinds and reads_knowledge(method)
+                        else []
+                    )
                     for label in ["", *(x for x in labels if applicable(entry.task, x))]:
                         key = (entry.task, entry.train_variant, method, seed, label)
                         grouped.setdefault(key, []).extend(targets)
@@ -141,7 +151,9 @@ def planned_perturbations(options: RunOptions, suite: Suite | None = None) -> li
     suite = suite or load_suite(options.suite)
     preset = suite.preset(options.preset)
     tasks = _choose("task", options.tasks, preset.tasks, suite.tasks, suite.path)
-    splits = _choose("split", options.splits, preset.splits, suite.default_splits(), suite.path, list(suite.splits))
+    splits = _choose(
+        "split", options.splits, preset.splits, suite.default_splits(), suite.path, list(suite.splits)
+    )
     seeds = tuple(options.seeds or preset.seeds)
     return [(entry.task, label) for split in splits for entry in suite.splits[split] if entry.task in tasks
             for seed in seeds for label in planned_labels(entry.task, suite.plan(split), seed)]  # fmt: skip
@@ -156,7 +168,9 @@ def check_overrides(jobs: Sequence[Job]) -> None:
     from minibehavior_abil.jobs import make_config
     from minibehavior_abil.learners import UnknownLearnerError, get_learner, learner_names
 
-    for method, overrides in sorted({(job.method, tuple(sorted(job.learner_overrides().items()))) for job in jobs}):
+    for method, overrides in sorted(
+        {(job.method, tuple(sorted(job.learner_overrides().items()))) for job in jobs}
+    ):
         try:
             learner = get_learner(method)
         except (UnknownLearnerError, ImportError, AttributeError) as exc:  # e.g. a broken entry point
@@ -198,7 +212,6 @@ def _run_in_worker(job: Job, cache: str, queue: Any) -> list[dict[str, Any]]:
 def run_suite(options: RunOptions, console: Any = None) -> list[dict[str, Any]]:
     """Run every job of the suite (cached ones cost nothing) and write ``<out>/<suite>.{csv,md,png}``."""
     from minibehavior_abil.executors import execute
-
     from minibehavior_abil.perturbation_plan import write_perturbation_log
 
     jobs = plan_jobs(options)

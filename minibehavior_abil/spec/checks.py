@@ -1,9 +1,10 @@
 """Validate data files (catalog, tasks, suites, knowledge bases) and report every problem as a :class:`SpecError`.
 
 Used by ``abil-bench validate``. Dispatch by file: ``tasks/_objects.yaml`` is the catalog, ``tasks/suites/*.yaml``
-suites, ``knowledge/*.yaml`` knowledge bases, any other YAML a task file, which is also sampled (three seeds per
-variant) so that impossible placements are caught before an environment is built. Parsers written by other
-modules (suites, knowledge bases) are imported lazily and skipped with a note when they do not exist yet.
+suites, ``knowledge/_perturbations.yaml`` the perturbation kinds, ``knowledge/*.yaml`` knowledge bases, any other
+YAML a task file, which is also sampled (three seeds per variant) so that impossible placements are caught before
+an environment is built. Parsers written by other modules (suites, knowledge bases) are imported lazily and
+skipped with a note when they do not exist yet.
 """
 
 from __future__ import annotations
@@ -38,9 +39,11 @@ def expand_paths(paths: Iterable[str | Path]) -> list[Path]:
 
 
 def kind_of(path: Path) -> str:
-    """``"catalog"``, ``"suite"``, ``"knowledge"`` or ``"task"``, from the file's name and folder."""
+    """``"catalog"``, ``"perturbations"``, ``"suite"``, ``"knowledge"`` or ``"task"``, from the file's name and folder."""
     if path.name == "_objects.yaml":
         return "catalog"
+    if path.name == "_perturbations.yaml":
+        return "perturbations"
     if path.parent.name == "suites":
         return "suite"
     if path.parent.name == "knowledge":
@@ -99,6 +102,10 @@ def check_file(path: str | Path, note: Note | None = None) -> list[SpecError]:
     try:
         if kind == "catalog":
             parse_catalog(path)
+        elif kind == "perturbations":
+            from minibehavior_abil.spec.perturb_kinds import parse_kinds_file
+
+            parse_kinds_file(path)
         elif kind == "task":
             return check_sampling(path, _catalog_for(path))
         else:

@@ -1,0 +1,91 @@
+"""``abil-bench check-knowledge``: how well a knowledge base (optionally perturbed) explains expert demonstrations.
+
+The demonstrations always come from the expert with the task's correct knowledge base; the checked KB is the one
+ABIL would abduce with. The fit is computed on the demonstrations' true atoms (their privileged labels), so it
+measures the knowledge alone, before any perception is trained or any evaluation runs.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+
+from minibehavior_abil.cli_common import fail
+
+
+def _kb_for(task: str, perturb: str | None, severity: int, seed: int):
+    """The checked KB and lines describing it; exits 2 on bad input or an impossible perturbation."""
+    from minibehavior_abil.resources import knowledge_dir
+    from minibehavior_abil.spec.errors import SpecError
+    from minibehavior_abil.spec.knowledge import load_knowledge
+    from minibehavior_abil.spec.perturb import PerturbationError, perturb_knowledge
+    from minibehavior_abil.spec.perturb_kinds import Perturbation, load_kinds
+
+    path = knowledge_dir() / f"{task}.yaml"
+    try:
+        if perturb is None:
+            return load_knowledge(task), [f"knowledge base: {path} (as written)"]
+        kinds = load_kinds()
+        kinds.get(perturb)
+        if severity < 1 or seed < 0:
+            fail(f"--severity must be >= 1 and --seed >= 0, got {severity} and {seed}")
+        result = perturb_knowledge(task, Perturbation(perturb, severity, seed))
+    except SpecError as exc:
+        fail(exc.format())
+    except PerturbationError as exc:
+        reasons = "".join(f"\n  rejected: {what}: {why}" for what, why in exc.rejected)
+        fail(f"{exc}{reasons}")
+    lines = [
+        f"knowledge base: {path} perturbed by {result.perturbation.label} ({kinds.get(perturb).description})"
+    ]
+    lines += [f"  applied: {text}" for text in result.applied]
+    lines += [f"  rejected draw: {what}: {why}" for what, why in result.rejected]
+    return result.kb, lines
+
+
+def check_knowledge(
+    task: Annotated[str, typer.Argument(help="Task key, gym name or gym id.")],
+    variant: Annotated[
+        str | None, typer.Option(help="Task variant of the demonstrations (default: base).")
+    ] = None,
+    demos: Annotated[
+        int, typer.Option(help="Expert demonstrations to explain (env seeds 0..N-1).", min=1)
+    ] = 20,
+    perturb: Annotated[
+        str | None, typer.Option(help="Perturbation kind of knowledge/_perturbations.yaml (default: none).")
+    ] = None,
+    severity: Annotated[int, typer.Option(help="With --perturb: how many operations are applied.")] = 1,
+    seed: Annotated[int, typer.Option(help="With --perturb: the seed the operations are drawn from.")] = 0,
+) -> None:
+    """Print the abduction's fit of a task's knowledge base on N expert demonstrations.
+
+    The share explained at zero cost is 1.0 for a correct knowledge base; a perturbation that removes what the
+    expert does lowers it. Example: `abil-bench check-knowledge making_tea --demos 20 --perturb drop_edge`.
+    """
+    from minibehavior_abil.cli_env import resolve_task
+    from minibehavior_abil.experts.generate import expert_episode
+    from minibehavior_abil.learners.abil.fit import knowledge_fit
+    from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
+    from minibehavior_abil.spec.errors import SpecError
+    from minibehavior_abil.spec.task import load_task
+
+    key, variant = resolve_task(task, variant)
+    kb, lines = _kb_for(key, perturb, severity, seed)
+    spec = load_task(key, variant)
+    try:
+        model = build_symbolic_model(kb, spec)
+    except SpecError as exc:
+        fail(exc.format())
+    episodes = [expert_episode(spec, s) for s in range(demos)]
+    fit = knowledge_fit(episodes, model)
+    for line in lines:
+        typer.echo(line)
+    typer.echo(f"fit on {demos} expert demonstrations of {key}/{variant} (env seeds 0..{demos - 1}; the expert "
+               f"follows the correct knowledge base):")  # fmt: skip
+    typer.echo(f"  {fit.summary()}")
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``check-knowledge`` to the ``abil-bench`` app."""
+    app.command("check-knowledge")(check_knowledge)
