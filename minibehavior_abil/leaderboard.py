@@ -328,9 +328,11 @@ def render_markdown(
         LeaderboardError: the CSV is malformed or has no rows for ``suite``.
     """
     from minibehavior_abil.leaderboard_markdown import load_suite, render
+    from minibehavior_abil.leaderboard_robustness import LOG_NAME
 
     frame, notes = load_suite(csv_path, suite)
-    return render(frame, _paper_frame(paper), suite=suite, source=Path(csv_path).name, notes=notes)
+    return render(frame, _paper_frame(paper), suite=suite, source=Path(csv_path).name, notes=notes,
+                  perturbation_log=Path(csv_path).parent / LOG_NAME)  # fmt: skip
 
 
 def write_leaderboard(
@@ -339,14 +341,15 @@ def write_leaderboard(
     suite: str,
     paper: pd.DataFrame | str | os.PathLike[str] | None = None,
 ) -> list[Path]:
-    """Write ``<suite>.md``, ``success_by_task.png`` and (if there are data-efficiency rows) ``data_efficiency.png``.
+    """Write ``<suite>.md``, ``success_by_task.png``, and ``data_efficiency.png`` / ``kb_robustness.png`` when the
+    CSV has rows of those splits.
 
     Every file is written atomically; the markdown last, so that the figures it links exist.
 
     Returns:
         The paths written, figures first.
     """
-    from minibehavior_abil import leaderboard_plots
+    from minibehavior_abil import leaderboard_plots, leaderboard_robustness
     from minibehavior_abil.leaderboard_markdown import (
         data_efficiency_task,
         load_suite,
@@ -362,8 +365,12 @@ def write_leaderboard(
     task = data_efficiency_task(frame)
     if task is not None:
         figures["data_efficiency.png"] = leaderboard_plots.data_efficiency(frame, task, methods)
+    robustness = leaderboard_robustness.figure(frame, methods)
+    if robustness is not None:
+        figures[leaderboard_robustness.FIGURE] = robustness
     for name, png in figures.items():
         atomic_write(out / name, png)
-    text = render(frame, reference, suite=suite, source=Path(csv_path).name, notes=notes)
+    text = render(frame, reference, suite=suite, source=Path(csv_path).name, notes=notes,
+                  perturbation_log=Path(csv_path).parent / leaderboard_robustness.LOG_NAME)  # fmt: skip
     atomic_write(out / f"{suite}.md", text.encode("utf-8"))
     return [*(out / name for name in figures), out / f"{suite}.md"]

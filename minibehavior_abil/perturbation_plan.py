@@ -17,10 +17,9 @@ from collections.abc import Iterable
 from functools import lru_cache
 from pathlib import Path
 
+from minibehavior_abil.leaderboard_robustness import LOG_NAME
 from minibehavior_abil.spec.suite import SplitPlan
 
-LOG_NAME = "kb_perturbations.csv"
-"""The record of the run's perturbations, next to the leaderboard CSV."""
 LOG_COLUMNS = (
     "task",
     "perturbation",

@@ -87,9 +87,10 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
                 key="--methods",
                 choices={*valid_methods, "package.module:factory"},
             )
-    not_run = sorted({m for m, _, _ in options.overrides} - set(methods))
+    running = {*methods, *(m for split in splits for m in suite.plan(split).methods or ())}
+    not_run = sorted({m for m, _, _ in options.overrides} - running)
     if not_run:  # a typo in METHOD would otherwise be ignored silently
-        raise SpecError("--set", f"{not_run[0]!r} is not a method of this run", choices=methods)
+        raise SpecError("--set", f"{not_run[0]!r} is not a method of this run", choices=running)
     seeds = tuple(options.seeds or preset.seeds)
     commit, date = git_commit(), dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
     restricted = options.methods or preset.methods
