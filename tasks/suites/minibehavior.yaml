@@ -75,6 +75,20 @@ presets:
       abil-bc: {steps: 600, perception_steps: 200, rounds: 2}
       abil-dt: {steps: 300, perception_steps: 200, rounds: 2}
       abil-oracle: {steps: 600, rounds: 1}
+  robustness_check:
+    description: >-
+      a bounded end-to-end check of kb_robustness (preliminary: 2 tasks, 1 seed, 20 demonstrations, 10
+      evaluation episodes, shortened training; ABIL-DT left out)
+    demos: 20
+    eval_episodes: 10
+    seeds: [0]
+    tasks: [installing_a_printer, making_tea]
+    methods: [abil-bc, abil-oracle, bc]
+    splits: [kb_robustness]
+    learners:
+      bc: {steps: 500}
+      abil-bc: {steps: 300, perception_steps: 150, rounds: 2}
+      abil-oracle: {steps: 300, rounds: 1}
   paper:
     description: the paper's protocol (1,000 demonstrations, 100 evaluation episodes, 3 seeds)
     demos: 1000
