@@ -30,7 +30,6 @@ import torch
 
 from minibehavior_abil.evaluation import evaluate
 from minibehavior_abil.experts.generate import expert_episode
-from minibehavior_abil.jobs import make_config
 from minibehavior_abil.learners import get_learner
 from minibehavior_abil.learners.abil.abduction import (
     AbductionError,
@@ -41,7 +40,8 @@ from minibehavior_abil.learners.abil.abduction import (
 )
 from minibehavior_abil.learners.abil.symbolic import SymbolicModel, build_symbolic_model
 from minibehavior_abil.learners.abil.training import true_atoms
-from minibehavior_abil.spec.knowledge import load_knowledge
+from minibehavior_abil.runner.jobs import make_config
+from minibehavior_abil.spec.knowledge.parse import load_knowledge
 from minibehavior_abil.spec.suite import load_suite
 from minibehavior_abil.spec.task import load_task
 

@@ -11,7 +11,7 @@ import pytest
 import typer
 from typer.testing import CliRunner
 
-from minibehavior_abil import cli_env
+from minibehavior_abil.cli import env as cli_env
 from minibehavior_abil.env.actions import Action
 from minibehavior_abil.env.household import HouseholdEnv
 from minibehavior_abil.resources import tasks_dir

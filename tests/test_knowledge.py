@@ -10,13 +10,13 @@ from minibehavior_abil.env.actions import Action
 from minibehavior_abil.resources import knowledge_dir
 from minibehavior_abil.spec.checks import validate_paths
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.knowledge import (
+from minibehavior_abil.spec.knowledge.domain import ACTION_NAMES, load_domain, parse_domain_file
+from minibehavior_abil.spec.knowledge.parse import (
     KnowledgeBase,
     knowledge_files,
     load_knowledge,
     parse_knowledge_file,
 )
-from minibehavior_abil.spec.knowledge_domain import ACTION_NAMES, load_domain, parse_domain_file
 from minibehavior_abil.spec.task import task_keys
 from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
 

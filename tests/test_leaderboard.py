@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from minibehavior_abil.leaderboard import (
+from minibehavior_abil.reporting.leaderboard import (
     COLUMNS,
     KEY_COLUMNS,
     VALUE_COLUMNS,
@@ -342,7 +342,7 @@ def test_no_data_efficiency_rows_skips_that_figure(tmp_path: Path) -> None:
 
 def test_import_is_cheap() -> None:
     code = (
-        "import sys, minibehavior_abil.leaderboard; "
+        "import sys, minibehavior_abil.reporting.leaderboard; "
         "print(sorted(m for m in ('pandas', 'matplotlib', 'tabulate') if m in sys.modules))"
     )
     root = Path(__file__).resolve().parents[1]

@@ -22,14 +22,14 @@ from minibehavior_abil.data.episode import str_to_fact
 from minibehavior_abil.env.household import HouseholdEnv
 from minibehavior_abil.evaluation import evaluate
 from minibehavior_abil.experts.generate import expert_episode
-from minibehavior_abil.jobs import make_config
 from minibehavior_abil.learners import LEARNERS, UnknownLearnerError, get_learner, learner_names
 from minibehavior_abil.learners.abil.agent import AbilOracleConfig
 from minibehavior_abil.learners.abil.diagnostics import abduction_accuracy, true_path
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
 from minibehavior_abil.learners.abil.training import abduction_rounds
-from minibehavior_abil.spec.fsm import follow, load_fsm
-from minibehavior_abil.spec.knowledge import load_knowledge
+from minibehavior_abil.runner.jobs import make_config
+from minibehavior_abil.spec.fsm.machine import follow, load_fsm
+from minibehavior_abil.spec.knowledge.parse import load_knowledge
 from minibehavior_abil.spec.suite import load_suite
 from minibehavior_abil.spec.task import TaskSpec, load_task
 

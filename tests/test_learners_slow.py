@@ -15,8 +15,8 @@ import torch
 
 from minibehavior_abil.evaluation import evaluate
 from minibehavior_abil.experts.generate import expert_episode
-from minibehavior_abil.jobs import make_config
 from minibehavior_abil.learners import get_learner
+from minibehavior_abil.runner.jobs import make_config
 from minibehavior_abil.spec.suite import load_suite
 from minibehavior_abil.spec.task import load_task
 

@@ -18,10 +18,10 @@ from pathlib import Path
 
 import pytest
 
-from minibehavior_abil.cache import config_hash, read_record, verified_file
-from minibehavior_abil.cli_common import parse_set_options
-from minibehavior_abil.leaderboard import KEY_COLUMNS, read_rows
-from minibehavior_abil.runner import RunOptions, plan_jobs
+from minibehavior_abil.cli.common import parse_set_options
+from minibehavior_abil.reporting.leaderboard import KEY_COLUMNS, read_rows
+from minibehavior_abil.runner.cache import config_hash, read_record, verified_file
+from minibehavior_abil.runner.plan import RunOptions, plan_jobs
 
 REPO = Path(__file__).resolve().parents[1]
 TINY = ("bc.steps=5", "abil-bc.steps=5", "abil-bc.perception_steps=5", "abil-bc.rounds=1")

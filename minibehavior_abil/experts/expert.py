@@ -34,8 +34,8 @@ from minibehavior_abil.env.actions import Action
 from minibehavior_abil.env.world import DIR_TO_VEC, World
 from minibehavior_abil.experts import execute
 from minibehavior_abil.experts.navigation import FORWARD, LEFT, RIGHT, Navigator
-from minibehavior_abil.spec.fsm import GroundFsm, ground_fsm, load_fsm
-from minibehavior_abil.spec.knowledge import KnowledgeBase, load_knowledge
+from minibehavior_abil.spec.fsm.machine import GroundFsm, ground_fsm, load_fsm
+from minibehavior_abil.spec.knowledge.parse import KnowledgeBase, load_knowledge
 from minibehavior_abil.spec.task import BASE, TaskSpec, load_task, variant_names
 
 Fact = tuple[str, ...]

@@ -102,7 +102,11 @@ def check_file(path: str | Path, note: Note | None = None) -> list[SpecError]:
         elif kind == "task":
             return check_sampling(path, _catalog_for(path))
         else:
-            module = "minibehavior_abil.spec.suite" if kind == "suite" else "minibehavior_abil.spec.knowledge"
+            module = (
+                "minibehavior_abil.spec.suite"
+                if kind == "suite"
+                else "minibehavior_abil.spec.knowledge.parse"
+            )
             function = "parse_suite_file" if kind == "suite" else "parse_knowledge_file"
             parser = _optional(module, function, path, note)
             if parser is not None:

@@ -128,7 +128,7 @@ class AbilPolicy:
 
     def reset_many(self, task: Any | None, count: int) -> None:
         """Start ``count`` episodes of ``task`` (one task variant) evaluated in lockstep."""
-        from minibehavior_abil.spec.knowledge import load_knowledge
+        from minibehavior_abil.spec.knowledge.parse import load_knowledge
 
         if task is not None and (self.model is None or self._task != (task.key, task.variant)):
             self.model = build_symbolic_model(load_knowledge(task.key), task)
@@ -260,7 +260,7 @@ class _AbilLearner:
 
     def fit(self, episodes: Sequence, config: AbilConfig, progress=None, task=None) -> AbilPolicy:
         """Abduce, ground, segment and train the operator policies on the demonstrations of ``task``."""
-        from minibehavior_abil.spec.knowledge import load_knowledge
+        from minibehavior_abil.spec.knowledge.parse import load_knowledge
 
         if task is None:
             raise ValueError("ABIL needs the task spec to ground its knowledge base")

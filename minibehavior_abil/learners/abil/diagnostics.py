@@ -81,7 +81,7 @@ def abduction_accuracy(
         ``episodes``, ``steps`` and ``firings`` (true firings).
 
     >>> import numpy as np
-    >>> from minibehavior_abil.spec.knowledge import load_knowledge
+    >>> from minibehavior_abil.spec.knowledge.parse import load_knowledge
     >>> from minibehavior_abil.spec.task import load_task
     >>> from minibehavior_abil.experts.generate import expert_episode
     >>> from minibehavior_abil.learners.abil.symbolic import build_symbolic_model

@@ -59,7 +59,7 @@ class SymbolicModel:
 
 def build_symbolic_model(kb, spec) -> SymbolicModel:
     """Ground ``kb`` on ``spec`` (one task variant) and pack it into arrays."""
-    from minibehavior_abil.spec.fsm import ground_fsm
+    from minibehavior_abil.spec.fsm.machine import ground_fsm
 
     ground = ground_fsm(kb, spec)
     rows = {name: i for i, (name, _) in enumerate(spec.instances())}

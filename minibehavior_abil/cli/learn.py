@@ -9,7 +9,7 @@ from typing import Annotated
 
 import typer
 
-from minibehavior_abil.cli_common import fail, parse_set_options
+from minibehavior_abil.cli.common import fail, parse_set_options
 
 SUITE = "minibehavior"
 
@@ -95,8 +95,8 @@ def train(
     """
     import time
 
-    from minibehavior_abil.jobs import make_config
     from minibehavior_abil.learners import UnknownLearnerError, get_learner
+    from minibehavior_abil.runner.jobs import make_config
 
     spec = _spec(task, variant)
     try:

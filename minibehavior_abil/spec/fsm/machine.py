@@ -1,7 +1,7 @@
 """Grounding a knowledge base for one (task, variant): the finite symbolic state space and its edges.
 
 A *symbolic state* is the set of tracked ground atoms that are true (the projection of the world's facts onto
-the KB's atoms). Starting from every initial state (:mod:`minibehavior_abil.spec.fsm_init`), breadth-first
+the KB's atoms). Starting from every initial state (:mod:`minibehavior_abil.spec.fsm.initial`), breadth-first
 search applies every grounded edge whose source node, ``if`` guard and operator precondition hold, giving
 ``states``, ``edges`` (``src -> dst``; edges that change nothing are dropped) and the truth matrix. Grounding
 also checks the KB: every reached state belongs to a node, each edge lands in one of its ``to`` nodes, an
@@ -29,11 +29,12 @@ from functools import lru_cache
 
 import numpy as np
 
-from minibehavior_abil.spec import fsm_ground, logic
+from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog, load_catalog
-from minibehavior_abil.spec.fsm_init import InitialStateError, initial_states
-from minibehavior_abil.spec.knowledge import KnowledgeBase, load_knowledge
-from minibehavior_abil.spec.knowledge_domain import ACTION_NAMES
+from minibehavior_abil.spec.fsm import ground as fsm_ground
+from minibehavior_abil.spec.fsm.initial import InitialStateError, initial_states
+from minibehavior_abil.spec.knowledge.domain import ACTION_NAMES
+from minibehavior_abil.spec.knowledge.parse import KnowledgeBase, load_knowledge
 from minibehavior_abil.spec.task import BASE, TaskSpec, load_task
 
 Fact = tuple[str, ...]

@@ -1,6 +1,6 @@
 """The records of a knowledge base: the YAML schema (pydantic, strict) and the validated frozen dataclasses.
 
-Parsing and validation live in :mod:`minibehavior_abil.spec.knowledge`; the format is in docs/knowledge.md.
+Parsing and validation live in :mod:`minibehavior_abil.spec.knowledge.parse`; the format is in docs/knowledge.md.
 """
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.knowledge_domain import Domain, Execute
-from minibehavior_abil.spec.knowledge_syntax import Param
+from minibehavior_abil.spec.knowledge.domain import Domain, Execute
+from minibehavior_abil.spec.knowledge.syntax import Param
 from minibehavior_abil.spec.yamlio import LineMap
 
 

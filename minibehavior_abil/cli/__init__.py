@@ -1,7 +1,7 @@
 """``abil-bench``: the command line. Thin: parse arguments, call one function, print the result.
 
-Each group of commands lives in its own module (``cli_env``: list, validate, render, play; ``cli_learn``:
-demos, train, eval; ``cli_run``: run, leaderboard). Heavy imports stay inside the commands.
+Each group of commands lives in its own module (``cli.env``: list, validate, render, play; ``cli.learn``:
+demos, train, eval; ``cli.run``: run, leaderboard). Heavy imports stay inside the commands.
 """
 
 from __future__ import annotations
@@ -20,10 +20,10 @@ app = typer.Typer(
 
 
 def _register_commands() -> None:
-    from minibehavior_abil import cli_env
+    from minibehavior_abil.cli import env as cli_env
 
     cli_env.register(app)
-    for name in ("cli_learn", "cli_run"):
+    for name in ("cli.learn", "cli.run"):
         try:
             module = __import__(f"minibehavior_abil.{name}", fromlist=["register"])
         except ModuleNotFoundError as exc:

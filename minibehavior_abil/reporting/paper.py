@@ -1,6 +1,6 @@
 """Read the ABIL paper's Mini-BEHAVIOR results CSV and map its settings onto our splits and variants.
 
-The public entry point is :func:`minibehavior_abil.leaderboard.load_paper_results`.
+The public entry point is :func:`minibehavior_abil.reporting.leaderboard.load_paper_results`.
 """
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from minibehavior_abil.leaderboard import PAPER_COMPOSITIONAL_VARIANTS, LeaderboardError
+from minibehavior_abil.reporting.leaderboard import PAPER_COMPOSITIONAL_VARIANTS, LeaderboardError
 
 if TYPE_CHECKING:
     import pandas as pd

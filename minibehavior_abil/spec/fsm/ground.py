@@ -15,8 +15,8 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
 from minibehavior_abil.spec import logic
-from minibehavior_abil.spec.knowledge import Edge, KnowledgeBase
-from minibehavior_abil.spec.knowledge_syntax import is_wildcard
+from minibehavior_abil.spec.knowledge.parse import Edge, KnowledgeBase
+from minibehavior_abil.spec.knowledge.syntax import is_wildcard
 from minibehavior_abil.spec.task import TaskSpec
 
 Fact = tuple[str, ...]

@@ -18,7 +18,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from minibehavior_abil.resources import knowledge_dir
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.knowledge_syntax import (
+from minibehavior_abil.spec.knowledge.syntax import (
     Param,
     SyntaxProblem,
     is_wildcard,

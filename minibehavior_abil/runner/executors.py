@@ -19,11 +19,11 @@ from typing import Any
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-from minibehavior_abil.jobs import Job
+from minibehavior_abil.runner.jobs import Job
 
 
 def _upsert(csv_path: Path, rows: list[dict[str, Any]]) -> None:
-    from minibehavior_abil.leaderboard import ResultRow, upsert_rows
+    from minibehavior_abil.reporting.leaderboard import ResultRow, upsert_rows
 
     upsert_rows(csv_path, [ResultRow(**row) for row in rows])
 
@@ -49,7 +49,7 @@ def _drain(events: Any, progress: Progress, bars: dict[str, int]) -> None:
 
 
 def _run_local(jobs: Sequence[Job], options: Any, csv_path: Path, console: Console) -> list[dict[str, Any]]:
-    from minibehavior_abil.runner import _pool_worker_init, _run_in_worker
+    from minibehavior_abil.runner.plan import _pool_worker_init, _run_in_worker
 
     rows: list[dict[str, Any]] = []
     context = mp.get_context("spawn")
@@ -91,7 +91,7 @@ def _run_ray(jobs: Sequence[Job], options: Any, csv_path: Path, console: Console
         raise RuntimeError(
             "--executor ray needs the optional extra: pip install 'minibehavior-abil[ray]'"
         ) from None
-    from minibehavior_abil.runner import _run_in_worker, _worker_init
+    from minibehavior_abil.runner.plan import _run_in_worker, _worker_init
 
     if not ray.is_initialized():
         ray.init(num_cpus=options.jobs, include_dashboard=False, log_to_driver=False)

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from minibehavior_abil.jobs import EvalTarget, Job
+from minibehavior_abil.runner.jobs import EvalTarget, Job
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.suite import Suite, load_suite
 
@@ -113,8 +113,8 @@ def check_overrides(jobs: Sequence[Job]) -> None:
     Raises:
         SpecError: an unknown method or config field, naming the valid choices.
     """
-    from minibehavior_abil.jobs import make_config
     from minibehavior_abil.learners import UnknownLearnerError, get_learner, learner_names
+    from minibehavior_abil.runner.jobs import make_config
 
     for method, overrides in sorted({(job.method, job.overrides) for job in jobs}):
         try:
@@ -146,7 +146,7 @@ def _pool_worker_init() -> None:
 
 
 def _run_in_worker(job: Job, cache: str, queue: Any) -> list[dict[str, Any]]:
-    from minibehavior_abil.jobs import run_job
+    from minibehavior_abil.runner.jobs import run_job
 
     def report(stage: str, fraction: float) -> None:
         if queue is not None:
@@ -157,12 +157,12 @@ def _run_in_worker(job: Job, cache: str, queue: Any) -> list[dict[str, Any]]:
 
 def run_suite(options: RunOptions, console: Any = None) -> list[dict[str, Any]]:
     """Run every job of the suite (cached ones cost nothing) and write ``<out>/<suite>.{csv,md,png}``."""
-    from minibehavior_abil.executors import execute
+    from minibehavior_abil.runner.executors import execute
 
     jobs = plan_jobs(options)
     csv_path = Path(options.out) / f"{options.suite}.csv"
     rows = execute(jobs, options, csv_path, console)
-    from minibehavior_abil.leaderboard import write_leaderboard
+    from minibehavior_abil.reporting.leaderboard import write_leaderboard
 
     write_leaderboard(csv_path, Path(options.out), options.suite)
     return rows

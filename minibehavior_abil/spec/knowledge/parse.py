@@ -22,7 +22,7 @@ from minibehavior_abil.resources import knowledge_dir
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog, load_catalog
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.knowledge_domain import (
+from minibehavior_abil.spec.knowledge.domain import (
     ACTION_INDEX,
     ACTION_NAMES,
     Domain,
@@ -31,8 +31,8 @@ from minibehavior_abil.spec.knowledge_domain import (
     load_domain,
     parse_domain_file,
 )
-from minibehavior_abil.spec.knowledge_model import Edge, EdgeModel, KnowledgeBase, KnowledgeModel, Template
-from minibehavior_abil.spec.knowledge_syntax import (
+from minibehavior_abil.spec.knowledge.model import Edge, EdgeModel, KnowledgeBase, KnowledgeModel, Template
+from minibehavior_abil.spec.knowledge.syntax import (
     Param,
     SyntaxProblem,
     is_wildcard,
@@ -41,7 +41,7 @@ from minibehavior_abil.spec.knowledge_syntax import (
     parse_params,
     parse_template,
 )
-from minibehavior_abil.spec.knowledge_terms import check_categories, check_condition, rename
+from minibehavior_abil.spec.knowledge.terms import check_categories, check_condition, rename
 from minibehavior_abil.spec.task import TaskSpec, load_task, task_keys, variant_names
 from minibehavior_abil.spec.validation import validate_model
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
@@ -255,7 +255,7 @@ def parse_knowledge_file(path: str | Path, text: str | None = None, catalog: Cat
     kb = KnowledgeBase(model.task, str(path), model.description, templates, nodes, model.initial,
                        tuple(model.accepting), tuple(edges), domain, lines)  # fmt: skip
     if ground:
-        from minibehavior_abil.spec.fsm import ground_fsm  # fsm imports this module
+        from minibehavior_abil.spec.fsm.machine import ground_fsm  # fsm imports this module
 
         for spec in specs:
             ground_fsm(kb, spec, catalog)

@@ -17,8 +17,8 @@ from pathlib import Path
 from typing import Any
 
 from minibehavior_abil import __version__
-from minibehavior_abil.cache import config_hash, read_record, seal_file, sealed_metadata, write_record
 from minibehavior_abil.resources import knowledge_dir, tasks_dir
+from minibehavior_abil.runner.cache import config_hash, read_record, seal_file, sealed_metadata, write_record
 from minibehavior_abil.spec.task import load_task
 
 Report = Callable[[str, float], None]
@@ -82,7 +82,7 @@ def code_fingerprint() -> str:
     Part of every cache key, so a change to a learner, the simulator or a knowledge base never reuses an
     artefact computed by other code (the package version alone does not change between commits).
     """
-    package = Path(__file__).resolve().parent
+    package = Path(__file__).resolve().parents[1]  # the whole minibehavior_abil package
     files = (
         sorted(package.rglob("*.py"))
         + sorted(tasks_dir().rglob("*.yaml"))

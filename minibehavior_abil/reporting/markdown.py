@@ -1,6 +1,6 @@
 """Render a suite's leaderboard markdown from its result rows, with the paper's numbers beside ours.
 
-Used by :func:`minibehavior_abil.leaderboard.render_markdown` and ``write_leaderboard``. Output is deterministic:
+Used by :func:`minibehavior_abil.reporting.leaderboard.render_markdown` and ``write_leaderboard``. Output is deterministic:
 rows and columns are sorted, floats have a fixed format, and tabulate's number parsing is off.
 """
 
@@ -11,7 +11,7 @@ import os
 from collections.abc import Iterable
 from typing import TYPE_CHECKING, Any
 
-from minibehavior_abil.leaderboard import (
+from minibehavior_abil.reporting.leaderboard import (
     COLUMNS,
     DATA_EFFICIENCY_SPLIT,
     MAIN_SPLITS,

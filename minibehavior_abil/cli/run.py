@@ -9,7 +9,7 @@ from typing import Annotated
 
 import typer
 
-from minibehavior_abil.cli_common import fail, parse_set_options, split_list
+from minibehavior_abil.cli.common import fail, parse_set_options, split_list
 
 
 def run(
@@ -51,7 +51,7 @@ def run(
 
         abil-bench run --suite minibehavior --preset smoke --jobs 2
     """
-    from minibehavior_abil.runner import RunOptions, check_overrides, plan_jobs, run_suite
+    from minibehavior_abil.runner.plan import RunOptions, check_overrides, plan_jobs, run_suite
     from minibehavior_abil.spec.errors import SpecError
 
     if executor not in ("local", "ray"):
@@ -72,7 +72,7 @@ def run(
         fail(exc.format())
     csv_path = out / f"{suite}.csv"
     if csv_path.exists():  # rows are upserted into it: refuse a damaged file now, not after the first job
-        from minibehavior_abil.leaderboard import LeaderboardError, read_rows
+        from minibehavior_abil.reporting.leaderboard import LeaderboardError, read_rows
 
         try:
             read_rows(csv_path)
@@ -105,7 +105,7 @@ def leaderboard(
     ),
 ) -> None:
     """Regenerate <suite>.md and the figures from <out>/<suite>.csv (with the paper's numbers beside ours)."""
-    from minibehavior_abil.leaderboard import LeaderboardError, write_leaderboard
+    from minibehavior_abil.reporting.leaderboard import LeaderboardError, write_leaderboard
 
     csv_path = out / f"{suite}.csv"
     if not csv_path.is_file():

@@ -3,7 +3,7 @@
 ``leaderboard/<suite>.csv`` holds one :class:`ResultRow` per key (:data:`KEY_COLUMNS`). A rerun replaces its own
 rows (:func:`upsert_rows`). :func:`write_leaderboard` regenerates ``<suite>.md`` and its figures from the CSV,
 with the ABIL paper's Mini-BEHAVIOR numbers (:func:`load_paper_results`) beside ours. The tables live in
-``leaderboard_markdown.py`` and the figures in ``leaderboard_plots.py``. pandas and matplotlib are imported only
+``markdown.py`` and the figures in ``plots.py``. pandas and matplotlib are imported only
 inside functions, so importing this module stays cheap.
 """
 
@@ -260,8 +260,8 @@ def upsert_rows(csv_path: str | os.PathLike[str], rows: Iterable[ResultRow]) -> 
 
 
 def atomic_write(path: str | os.PathLike[str], data: bytes) -> None:
-    """Write ``data`` to ``path`` atomically (see :func:`minibehavior_abil.cache.atomic_write_bytes`)."""
-    from minibehavior_abil.cache import atomic_write_bytes
+    """Write ``data`` to ``path`` atomically (see :func:`minibehavior_abil.runner.cache.atomic_write_bytes`)."""
+    from minibehavior_abil.runner.cache import atomic_write_bytes
 
     atomic_write_bytes(path, data)
 
@@ -283,7 +283,7 @@ def load_paper_results(path: str | os.PathLike[str] | None = None) -> pd.DataFra
     Raises:
         LeaderboardError: the file is unreadable or has unknown columns, numbers, settings or tasks.
     """
-    from minibehavior_abil.leaderboard_paper import read_paper
+    from minibehavior_abil.reporting.paper import read_paper
 
     if path is None:
         with resources.as_file(resources.files("minibehavior_abil.paper") / PAPER_CSV) as file:
@@ -311,7 +311,7 @@ def render_markdown(
     Raises:
         LeaderboardError: the CSV is malformed or has no rows for ``suite``.
     """
-    from minibehavior_abil.leaderboard_markdown import load_suite, render
+    from minibehavior_abil.reporting.markdown import load_suite, render
 
     frame, notes = load_suite(csv_path, suite)
     return render(frame, _paper_frame(paper), suite=suite, source=Path(csv_path).name, notes=notes)
@@ -330,8 +330,8 @@ def write_leaderboard(
     Returns:
         The paths written, figures first.
     """
-    from minibehavior_abil import leaderboard_plots
-    from minibehavior_abil.leaderboard_markdown import (
+    from minibehavior_abil.reporting import plots as leaderboard_plots
+    from minibehavior_abil.reporting.markdown import (
         data_efficiency_task,
         load_suite,
         ordered_methods,
