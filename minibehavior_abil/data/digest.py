@@ -2,20 +2,10 @@
 
 from __future__ import annotations
 
-import hashlib
 from collections.abc import Iterable
 from pathlib import Path
 
-_CHUNK = 1 << 20
-
-
-def sha256_file(path: str | Path) -> str:
-    """The hex SHA-256 of a file's bytes."""
-    digest = hashlib.sha256()
-    with open(path, "rb") as handle:
-        while chunk := handle.read(_CHUNK):
-            digest.update(chunk)
-    return digest.hexdigest()
+from minibehavior_abil.files import sha256_file
 
 
 def describe_files(directory: str | Path, names: Iterable[str]) -> dict[str, dict[str, int | str] | None]:

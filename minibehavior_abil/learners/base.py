@@ -173,7 +173,7 @@ def save_checkpoint(
         "config": config_dict,
         "meta": dict(meta),
     }
-    from minibehavior_abil.runner.cache import atomic_write_bytes
+    from minibehavior_abil.files import atomic_write_bytes
 
     buffer = io.BytesIO()
     torch.save(payload, buffer)

@@ -260,8 +260,8 @@ def upsert_rows(csv_path: str | os.PathLike[str], rows: Iterable[ResultRow]) -> 
 
 
 def atomic_write(path: str | os.PathLike[str], data: bytes) -> None:
-    """Write ``data`` to ``path`` atomically (see :func:`minibehavior_abil.runner.cache.atomic_write_bytes`)."""
-    from minibehavior_abil.runner.cache import atomic_write_bytes
+    """Write ``data`` to ``path`` atomically (see :func:`minibehavior_abil.files.atomic_write_bytes`)."""
+    from minibehavior_abil.files import atomic_write_bytes
 
     atomic_write_bytes(path, data)
 

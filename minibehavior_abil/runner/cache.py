@@ -1,6 +1,6 @@
 """Content-addressed cache: every artefact is stored under the hash of the config that produced it.
 
-Writes are atomic (temp file + ``os.replace``), JSON records carry a checksum of their payload, and binary
+Writes are atomic (:func:`minibehavior_abil.files.atomic_write_bytes`), JSON records carry a checksum of their payload, and binary
 artefacts a sidecar digest, so a corrupted file is detected and recomputed, never silently used.
 """
 
@@ -8,38 +8,16 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
+
+from minibehavior_abil.files import atomic_write_bytes, sha256_file
 
 
 def config_hash(config: Any) -> str:
     """A short stable hash of a JSON-serialisable config (key order does not matter)."""
     text = json.dumps(config, sort_keys=True, separators=(",", ":"), default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
-
-
-def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> None:
-    """Write ``data`` to ``path`` atomically (a reader sees the old file or the new one, never half).
-
-    A temporary file in the same directory is written, synced and renamed over ``path``; an existing file's
-    permissions are kept. Every writer of results, checkpoints and leaderboards goes through here.
-    """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    mode = path.stat().st_mode & 0o777 if path.exists() else 0o644
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.chmod(tmp, mode)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def _digest(payload: Any) -> str:
@@ -63,28 +41,19 @@ def read_record(path: str | Path) -> Any | None:
     return body["payload"]
 
 
-def file_digest(path: str | Path) -> str:
-    """SHA-256 of a file's bytes."""
-    sha = hashlib.sha256()
-    with open(path, "rb") as handle:
-        for block in iter(lambda: handle.read(1 << 20), b""):
-            sha.update(block)
-    return sha.hexdigest()
-
-
 def verified_file(path: str | Path) -> bool:
     """Whether ``path`` exists and matches the digest recorded beside it by :func:`seal_file`."""
     path = Path(path)
     record = read_record(path.with_name(path.name + ".sha256.json"))
     if record is None or not path.is_file():
         return False
-    return record.get("sha256") == file_digest(path)
+    return record.get("sha256") == sha256_file(path)
 
 
 def seal_file(path: str | Path, extra: dict[str, Any] | None = None) -> None:
     """Record the digest of a finished artefact (and ``extra`` metadata) beside it."""
     path = Path(path)
-    write_record(path.with_name(path.name + ".sha256.json"), {"sha256": file_digest(path), **(extra or {})})
+    write_record(path.with_name(path.name + ".sha256.json"), {"sha256": sha256_file(path), **(extra or {})})
 
 
 def sealed_metadata(path: str | Path) -> dict[str, Any] | None:
