@@ -1,7 +1,7 @@
 """Expert demonstrations per second per task, and the projected time for 1,000 demonstrations of each task.
 
 A demonstration is what ``abil-bench demos`` stores: reset, the knowledge-driven expert rolled out to success
-through ``env.step`` (observations, facts, privileged labels recorded: ``experts.generate.expert_episode``).
+through ``env.step`` (observations, facts, privileged labels recorded: ``data.expert_episodes.expert_episode``).
 Times are CPU seconds of this process (``time.process_time``). The target of issue 3: 15,000 demonstrations
 (1,000 per task, base variants) in under 3 minutes on this 2-core machine, i.e. two worker processes.
 
@@ -13,7 +13,7 @@ from __future__ import annotations
 import argparse
 import time
 
-from minibehavior_abil.experts.generate import expert_episode
+from minibehavior_abil.data.expert_episodes import expert_episode
 from minibehavior_abil.spec.task import load_task, task_keys
 
 TARGET_SECONDS = 180.0

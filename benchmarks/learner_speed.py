@@ -28,8 +28,8 @@ from collections.abc import Callable, Sequence
 import numpy as np
 import torch
 
+from minibehavior_abil.data.expert_episodes import expert_episode
 from minibehavior_abil.evaluation import evaluate
-from minibehavior_abil.experts.generate import expert_episode
 from minibehavior_abil.learners import get_learner
 from minibehavior_abil.learners.abil.abduction import (
     AbductionError,

@@ -19,7 +19,7 @@ import time
 
 import pandas as pd
 
-from minibehavior_abil.experts.generate import expert_episode
+from minibehavior_abil.data.expert_episodes import expert_episode
 from minibehavior_abil.learners import get_learner
 from minibehavior_abil.spec.suite import load_suite
 from minibehavior_abil.spec.task import load_task

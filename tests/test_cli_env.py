@@ -12,10 +12,12 @@ import typer
 from typer.testing import CliRunner
 
 from minibehavior_abil.cli import env as cli_env
+from minibehavior_abil.data import demos
 from minibehavior_abil.env.actions import Action
+from minibehavior_abil.env.checks import validate_paths
 from minibehavior_abil.env.household import HouseholdEnv
 from minibehavior_abil.resources import tasks_dir
-from minibehavior_abil.spec.checks import kind_of, validate_paths
+from minibehavior_abil.spec.checks import kind_of
 
 RUNNER = CliRunner()
 
@@ -125,7 +127,6 @@ def test_bad_arguments_list_the_choices(app, tmp_path, args, expected):
 
 
 def test_render_replays_a_demo(app, tmp_path):
-    demos = pytest.importorskip("minibehavior_abil.data.demos")
     from minibehavior_abil.data.rollout import random_actor, record_episode
 
     env = gym.make("MiniBehavior/InstallingAPrinter-v0")

@@ -13,12 +13,12 @@ import numpy as np
 import pytest
 
 import minibehavior_abil  # noqa: F401  (registers the environments)
+from minibehavior_abil.data.expert_episodes import expert_episode
 from minibehavior_abil.env.actions import apply
 from minibehavior_abil.env.household import HouseholdEnv
 from minibehavior_abil.env.world import DIR_TO_VEC, World
 from minibehavior_abil.evaluation import evaluate
 from minibehavior_abil.experts.expert import KnowledgeExpert
-from minibehavior_abil.experts.generate import expert_episode
 from minibehavior_abil.experts.navigation import Navigator
 from minibehavior_abil.experts.policy import ExpertLearner, ExpertPolicy
 from minibehavior_abil.experts.report import expert_lengths, markdown

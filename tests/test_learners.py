@@ -19,9 +19,9 @@ import torch
 from torch import nn
 
 from minibehavior_abil.data.episode import str_to_fact
+from minibehavior_abil.data.expert_episodes import expert_episode
 from minibehavior_abil.env.household import HouseholdEnv
 from minibehavior_abil.evaluation import evaluate
-from minibehavior_abil.experts.generate import expert_episode
 from minibehavior_abil.learners import LEARNERS, UnknownLearnerError, get_learner, learner_names
 from minibehavior_abil.learners.abil.agent import AbilOracleConfig
 from minibehavior_abil.learners.abil.diagnostics import abduction_accuracy, true_path

@@ -13,8 +13,8 @@ import time
 import pytest
 import torch
 
+from minibehavior_abil.data.expert_episodes import expert_episode
 from minibehavior_abil.evaluation import evaluate
-from minibehavior_abil.experts.generate import expert_episode
 from minibehavior_abil.learners import get_learner
 from minibehavior_abil.runner.jobs import make_config
 from minibehavior_abil.spec.suite import load_suite

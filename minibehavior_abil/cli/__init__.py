@@ -20,17 +20,10 @@ app = typer.Typer(
 
 
 def _register_commands() -> None:
-    from minibehavior_abil.cli import env as cli_env
+    from minibehavior_abil.cli import env, learn, run
 
-    cli_env.register(app)
-    for name in ("cli.learn", "cli.run"):
-        try:
-            module = __import__(f"minibehavior_abil.{name}", fromlist=["register"])
-        except ModuleNotFoundError as exc:
-            if exc.name != f"minibehavior_abil.{name}":
-                raise
-            continue
-        module.register(app)
+    for group in (env, learn, run):
+        group.register(app)
 
 
 def main() -> None:

@@ -116,13 +116,11 @@ def validate_command(
 
     Examples: `abil-bench validate`, `abil-bench validate tasks/making_tea.yaml`, `abil-bench validate knowledge/`.
     """
-    from minibehavior_abil.spec.checks import default_paths, expand_paths, validate_paths
+    from minibehavior_abil.env.checks import validate_paths
+    from minibehavior_abil.spec.checks import default_paths, expand_paths
 
     files = expand_paths(paths) if paths else default_paths()
-    notes: list[str] = []
-    errors = validate_paths(files, note=notes.append)
-    for note in notes:
-        typer.echo(f"note: {note}")
+    errors = validate_paths(files)
     for error in errors:
         typer.echo(error.format().replace("\n", " "))
     typer.echo(f"{len(files)} files checked, {len(errors)} errors")
@@ -131,10 +129,8 @@ def validate_command(
 
 # ------------------------------------------------------------------------------------------------ render
 def _demo_episode(path: str, index: int) -> tuple[str, str, int, list[int]]:
-    try:
-        from minibehavior_abil.data import demos
-    except ModuleNotFoundError as exc:
-        raise _fail(f"--demo needs minibehavior_abil.data.demos, which is not available ({exc})") from None
+    from minibehavior_abil.data import demos
+
     try:
         task, variant, seed, actions = demos.load_episode_actions(path, index)
     except Exception as exc:  # any unreadable or foreign file: one line, no traceback

@@ -32,7 +32,7 @@ def _progress():
 
 def _demos(spec, n: int, seed: int, cache: Path):
     from minibehavior_abil.data.demos import get_or_create_demos
-    from minibehavior_abil.experts.generate import expert_episode
+    from minibehavior_abil.data.expert_episodes import expert_episode
 
     with _progress() as bars:
         bar = bars.add_task(f"expert demonstrations {spec.key}/{spec.variant}", total=n)

@@ -130,7 +130,7 @@ def _check_type(config_cls: type, f: dataclasses.Field, value: Any) -> None:
 
 def _demonstrations(job: Job, cache: Path, report: Report) -> list:
     from minibehavior_abil.data.demos import get_or_create_demos
-    from minibehavior_abil.experts.generate import expert_episode
+    from minibehavior_abil.data.expert_episodes import expert_episode
 
     spec = load_task(job.task, job.train_variant)
     made = [0]

@@ -1,24 +1,25 @@
 """Validate data files (catalog, tasks, suites, knowledge bases) and report every problem as a :class:`SpecError`.
 
 Used by ``abil-bench validate``. Dispatch by file: ``tasks/_objects.yaml`` is the catalog, ``tasks/suites/*.yaml``
-suites, ``knowledge/*.yaml`` knowledge bases, any other YAML a task file, which is also sampled (three seeds per
-variant) so that impossible placements are caught before an environment is built. Parsers written by other
-modules (suites, knowledge bases) are imported lazily and skipped with a note when they do not exist yet.
+suites, ``knowledge/*.yaml`` knowledge bases, any other YAML a task file. A task file is handed to a
+``task_check``: here it is only parsed; :mod:`minibehavior_abil.env.checks` passes one that also samples layouts
+with the engine (the spec layer does not know the engine).
 """
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
 from minibehavior_abil.resources import knowledge_dir, tasks_dir
 from minibehavior_abil.spec.catalog import Catalog, load_catalog, parse_catalog
 from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.knowledge.parse import parse_knowledge_file
+from minibehavior_abil.spec.suite import parse_suite_file
 from minibehavior_abil.spec.task import parse_task_file
 
-SAMPLE_SEEDS = (0, 1, 2)
-Note = Callable[[str], None]
+#: Checks one task file against a catalog; returns its problems.
+TaskCheck = Callable[[Path, Catalog], list[SpecError]]
 
 
 def default_paths() -> list[Path]:
@@ -48,16 +49,6 @@ def kind_of(path: Path) -> str:
     return "task"
 
 
-def _optional(module: str, function: str, path: Path, note: Note) -> Callable | None:
-    try:
-        return getattr(importlib.import_module(module), function)
-    except ModuleNotFoundError as exc:
-        if exc.name is None or not module.startswith(exc.name):
-            raise
-    note(f"{path}: skipped ({module} is not available yet)")
-    return None
-
-
 def _catalog_for(path: Path) -> Catalog:
     """The catalog next to a task file if there is one (a copied tasks folder), else the package's."""
     local = path.parent / "_objects.yaml"
@@ -66,51 +57,23 @@ def _catalog_for(path: Path) -> Catalog:
     return load_catalog()
 
 
-def check_sampling(path: Path, catalog: Catalog) -> list[SpecError]:
-    """Parse a task file, then sample a layout of every variant with seeds 0..2."""
-    import numpy as np
-
-    from minibehavior_abil.env.sampler import SamplingError, plan_init, sample_world
-
-    errors = []
-    for spec in parse_task_file(path, catalog=catalog):
-        try:
-            plan = plan_init(spec, catalog)
-            for seed in SAMPLE_SEEDS:
-                sample_world(spec, catalog, np.random.default_rng(seed), plan)
-        except SamplingError as exc:
-            reason = str(exc).removeprefix(f"{spec.path}: ")
-            errors.append(
-                SpecError(path, f"impossible placement in variant {spec.variant!r}: {reason}", key="init")
-            )
-        except Exception as exc:  # an engine failure on valid-looking data is still a problem of this file
-            errors.append(SpecError(path, f"cannot build variant {spec.variant!r}: {type(exc).__name__}: {exc}",
-                                    key="init"))  # fmt: skip
-    return errors
+def parse_task(path: Path, catalog: Catalog) -> list[SpecError]:
+    """Parse a task file and every variant of it (raises :class:`SpecError` on the first problem)."""
+    parse_task_file(path, catalog=catalog)
+    return []
 
 
-def check_file(path: str | Path, note: Note | None = None) -> list[SpecError]:
+def check_file(path: str | Path, task_check: TaskCheck = parse_task) -> list[SpecError]:
     """Validate one file; problems are returned, never raised."""
     path = Path(path)
-    note = note or (lambda message: None)
     if not path.is_file():
         return [SpecError(path, "no such file" if not path.exists() else "not a file")]
-    kind = kind_of(path)
+    parsers = {"catalog": parse_catalog, "suite": parse_suite_file, "knowledge": parse_knowledge_file}
     try:
-        if kind == "catalog":
-            parse_catalog(path)
-        elif kind == "task":
-            return check_sampling(path, _catalog_for(path))
-        else:
-            module = (
-                "minibehavior_abil.spec.suite"
-                if kind == "suite"
-                else "minibehavior_abil.spec.knowledge.parse"
-            )
-            function = "parse_suite_file" if kind == "suite" else "parse_knowledge_file"
-            parser = _optional(module, function, path, note)
-            if parser is not None:
-                parser(path)
+        kind = kind_of(path)
+        if kind == "task":
+            return task_check(path, _catalog_for(path))
+        parsers[kind](path)
     except SpecError as exc:
         return [exc]
     except (OSError, UnicodeDecodeError) as exc:
@@ -120,11 +83,11 @@ def check_file(path: str | Path, note: Note | None = None) -> list[SpecError]:
     return []
 
 
-def validate_paths(paths: Iterable[str | Path], note: Note | None = None) -> list[SpecError]:
+def validate_paths(paths: Iterable[str | Path], task_check: TaskCheck = parse_task) -> list[SpecError]:
     """Validate files and folders (folders: every YAML below them); all problems, in file order.
 
     Args:
         paths: files or directories.
-        note: called with informational messages (e.g. a file skipped because its parser is not written yet).
+        task_check: what to do with a task file (default: parse it).
     """
-    return [error for path in expand_paths(paths) for error in check_file(path, note)]
+    return [error for path in expand_paths(paths) for error in check_file(path, task_check)]

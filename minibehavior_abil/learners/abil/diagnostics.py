@@ -83,7 +83,7 @@ def abduction_accuracy(
     >>> import numpy as np
     >>> from minibehavior_abil.spec.knowledge.parse import load_knowledge
     >>> from minibehavior_abil.spec.task import load_task
-    >>> from minibehavior_abil.experts.generate import expert_episode
+    >>> from minibehavior_abil.data.expert_episodes import expert_episode
     >>> from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
     >>> spec = load_task("installing_a_printer")
     >>> model = build_symbolic_model(load_knowledge(spec.key), spec)

@@ -1,4 +1,4 @@
-"""Expert demonstrations: one recorded episode of the knowledge-driven expert, with its privileged labels.
+"""Expert demonstrations: one run of the knowledge-driven expert recorded as an episode with privileged labels.
 
 :func:`expert_episode` is the ``generate`` function of :func:`minibehavior_abil.data.demos.get_or_create_demos`.
 Besides the true facts (always recorded), every state carries the expert's labels: ``fsm_state`` (index into the
@@ -30,9 +30,15 @@ def expert_episode(spec: TaskSpec, seed: int) -> Episode:
     env = HouseholdEnv(spec)
     expert = KnowledgeExpert.for_spec(spec)
     expert.reset()
-    episode = record_episode(env, lambda e: expert.act(e.unwrapped.world),
-                             seed, label_fn=lambda e: expert.labels(e.unwrapped.world))  # fmt: skip
+    episode = record_episode(
+        env,
+        lambda e: expert.act(e.unwrapped.world),
+        seed,
+        label_fn=lambda e: expert.labels(e.unwrapped.world),
+    )
     if not episode.success:
-        raise ExpertError(f"{spec.key}/{spec.variant} seed {seed}: the expert did not reach the goal within "
-                          f"{spec.max_steps} steps")  # fmt: skip
+        raise ExpertError(
+            f"{spec.key}/{spec.variant} seed {seed}: the expert did not reach the goal within "
+            f"{spec.max_steps} steps"
+        )
     return episode
