@@ -10,6 +10,7 @@ from minibehavior_abil.env.actions import Action
 from minibehavior_abil.resources import knowledge_dir
 from minibehavior_abil.spec.checks import validate_paths
 from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.fsm.machine import check_knowledge_file
 from minibehavior_abil.spec.knowledge.domain import ACTION_NAMES, load_domain, parse_domain_file
 from minibehavior_abil.spec.knowledge.parse import (
     KnowledgeBase,
@@ -108,14 +109,14 @@ MALFORMED = {
 def test_malformed_knowledge_is_rejected(case: str) -> None:
     text, message = MALFORMED[case]
     with pytest.raises(SpecError) as caught:
-        parse_knowledge_file("bad_kb.yaml", text=text)
+        check_knowledge_file("bad_kb.yaml", text=text)
     assert message in str(caught.value), str(caught.value)
     assert str(caught.value).startswith("bad_kb.yaml")
 
 
 def test_errors_name_file_line_and_key() -> None:
     with pytest.raises(SpecError) as caught:
-        parse_knowledge_file("bad_kb.yaml", text=_replace("operator: pick", "operator: grab"))
+        check_knowledge_file("bad_kb.yaml", text=_replace("operator: pick", "operator: grab"))
     error = caught.value
     assert error.key == "edges.0.operator"
     assert error.line == SORTING.splitlines().index("    operator: pick") + 1
@@ -128,7 +129,7 @@ def test_dead_ends_and_unreachable_accepting_states_are_rejected() -> None:
     unguarded = _replace("    if: (exists (?f - electric_refrigerator) (open ?f))\n", "", unguarded)
     # now the knife may be taken and used with every container closed, and then it can never be put away
     with pytest.raises(SpecError, match="dead end: state .*cannot reach an accepting state"):
-        parse_knowledge_file("bad_kb.yaml", text=unguarded)
+        check_knowledge_file("bad_kb.yaml", text=unguarded)
     dishes = (knowledge_dir() / "putting_away_dishes_after_cleaning.yaml").read_text(encoding="utf-8")
     edges = dishes.split("edges:\n")[1].split("  - from: ")
     never_open = (
@@ -137,14 +138,14 @@ def test_dead_ends_and_unreachable_accepting_states_are_rejected() -> None:
         + "".join("  - from: " + e for e in edges[1:] if "operator: open" not in e)
     )
     with pytest.raises(SpecError, match="no accepting state is reachable from the initial states"):
-        parse_knowledge_file("bad_kb.yaml", text=never_open)
+        check_knowledge_file("bad_kb.yaml", text=never_open)
 
 
 def test_operator_preconditions_must_be_tracked() -> None:
     text = _replace("  - (handsfree)\n", "")
     text = text.replace("free: (handsfree)", "free: (not (exists (?b - book hardback) (inhand ?b)))")
     with pytest.raises(SpecError, match="precondition of operator 'pick' uses 'handsfree'"):
-        parse_knowledge_file("bad_kb.yaml", text=text)
+        check_knowledge_file("bad_kb.yaml", text=text)
 
 
 MALFORMED_DOMAIN = {

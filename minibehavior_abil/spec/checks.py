@@ -14,7 +14,7 @@ from pathlib import Path
 from minibehavior_abil.resources import knowledge_dir, tasks_dir
 from minibehavior_abil.spec.catalog import Catalog, load_catalog, parse_catalog
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.knowledge.parse import parse_knowledge_file
+from minibehavior_abil.spec.fsm.machine import check_knowledge_file
 from minibehavior_abil.spec.suite import parse_suite_file
 from minibehavior_abil.spec.task import parse_task_file
 
@@ -68,7 +68,7 @@ def check_file(path: str | Path, task_check: TaskCheck = parse_task) -> list[Spe
     path = Path(path)
     if not path.is_file():
         return [SpecError(path, "no such file" if not path.exists() else "not a file")]
-    parsers = {"catalog": parse_catalog, "suite": parse_suite_file, "knowledge": parse_knowledge_file}
+    parsers = {"catalog": parse_catalog, "suite": parse_suite_file, "knowledge": check_knowledge_file}
     try:
         kind = kind_of(path)
         if kind == "task":

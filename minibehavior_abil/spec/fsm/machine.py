@@ -26,6 +26,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 
@@ -33,9 +34,9 @@ from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog, load_catalog
 from minibehavior_abil.spec.fsm import ground as fsm_ground
 from minibehavior_abil.spec.fsm.initial import InitialStateError, initial_states
-from minibehavior_abil.spec.knowledge.domain import ACTION_NAMES
-from minibehavior_abil.spec.knowledge.parse import KnowledgeBase, load_knowledge
-from minibehavior_abil.spec.task import BASE, TaskSpec, load_task
+from minibehavior_abil.spec.knowledge.domain import ACTION_NAMES, Domain
+from minibehavior_abil.spec.knowledge.parse import KnowledgeBase, load_knowledge, parse_knowledge_file
+from minibehavior_abil.spec.task import BASE, TaskSpec, load_task, variant_names
 
 Fact = tuple[str, ...]
 State = frozenset[Fact]
@@ -173,6 +174,22 @@ def ground_fsm(kb: KnowledgeBase, spec: TaskSpec, catalog: Catalog | None = None
     )  # fmt: skip
     return GroundFsm(spec.key, spec.variant, atoms, tuple(found.states), kb.node_names, tuple(found.nodes),
                      edges, tuple(initial), tuple(accepting), classify)  # fmt: skip
+
+
+def check_knowledge_file(
+    path: str | Path, text: str | None = None, catalog: Catalog | None = None
+) -> KnowledgeBase | Domain:
+    """Parse a knowledge file (see ``parse_knowledge_file``) and ground it on every variant of its task.
+
+    Raises:
+        SpecError: a parse problem, or a grounding check that fails on some variant.
+    """
+    catalog = catalog or load_catalog()
+    kb = parse_knowledge_file(path, text, catalog)
+    if isinstance(kb, KnowledgeBase):
+        for variant in variant_names(kb.task):
+            ground_fsm(kb, load_task(kb.task, variant), catalog)
+    return kb
 
 
 @lru_cache(maxsize=128)

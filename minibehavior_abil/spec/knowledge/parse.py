@@ -226,13 +226,15 @@ def _specs_for(task: str, path: Path, lines: LineMap) -> list[TaskSpec]:
     return [load_task(task, variant) for variant in variant_names(task)]
 
 
-def parse_knowledge_file(path: str | Path, text: str | None = None, catalog: Catalog | None = None,
-                         ground: bool = True) -> KnowledgeBase | Domain:  # fmt: skip
-    """Parse and validate a knowledge file (or ``text`` standing for it).
+def parse_knowledge_file(
+    path: str | Path, text: str | None = None, catalog: Catalog | None = None
+) -> KnowledgeBase | Domain:
+    """Parse and validate a knowledge file (or ``text`` standing for it), without grounding it.
 
     A file whose name starts with ``_`` is the domain (returns a :class:`Domain`). Otherwise the KB is
     checked against ``_domain.yaml`` (the one next to the file, else the package's), the catalog and every
-    variant of its task; with ``ground`` (default) every variant is also grounded and checked.
+    variant of its task. Grounding every variant (the search and its checks) is
+    :func:`minibehavior_abil.spec.fsm.machine.check_knowledge_file`.
     """
     path = Path(path)
     if path.name.startswith("_"):
@@ -243,8 +245,8 @@ def parse_knowledge_file(path: str | Path, text: str | None = None, catalog: Cat
     data, lines = load_yaml(path, text)
     model = validate_model(KnowledgeModel, data, path, lines)
     if text is None and model.task != path.stem:
-        raise SpecError(path, f"task {model.task!r} must equal the file name {path.stem!r}", key="task",
-                        line=lines.line(("task",)))  # fmt: skip
+        message = f"task {model.task!r} must equal the file name {path.stem!r}"
+        raise SpecError(path, message, key="task", line=lines.line(("task",)))
     specs = _specs_for(model.task, path, lines)
     ctx = _Context(path, lines, domain, catalog, specs)
     templates, nodes = _templates(model, ctx), _nodes(model, ctx)
@@ -252,14 +254,18 @@ def parse_knowledge_file(path: str | Path, text: str | None = None, catalog: Cat
     names = [n for n, _ in nodes]
     edges = [_edge(i, em, names, restrict, ctx) for i, em in enumerate(model.edges)]
     _check_reachable(names, model.initial, model.accepting, edges, ctx)
-    kb = KnowledgeBase(model.task, str(path), model.description, templates, nodes, model.initial,
-                       tuple(model.accepting), tuple(edges), domain, lines)  # fmt: skip
-    if ground:
-        from minibehavior_abil.spec.fsm.machine import ground_fsm  # fsm imports this module
-
-        for spec in specs:
-            ground_fsm(kb, spec, catalog)
-    return kb
+    return KnowledgeBase(
+        model.task,
+        str(path),
+        model.description,
+        templates,
+        nodes,
+        model.initial,
+        tuple(model.accepting),
+        tuple(edges),
+        domain,
+        lines,
+    )
 
 
 def knowledge_files() -> list[Path]:
@@ -269,7 +275,7 @@ def knowledge_files() -> list[Path]:
 
 @lru_cache(maxsize=64)
 def load_knowledge(key: str) -> KnowledgeBase:
-    """The validated knowledge base of task ``key`` (cached).
+    """The validated knowledge base of task ``key`` (cached; grounded per variant by ``load_fsm``).
 
     Raises:
         SpecError: the file is missing or invalid.
