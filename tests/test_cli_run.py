@@ -11,7 +11,7 @@ import pytest
 from typer.testing import CliRunner
 
 from minibehavior_abil import cli
-from minibehavior_abil.reporting.leaderboard import ResultRow, read_rows, upsert_rows
+from minibehavior_abil.reporting.rows import ResultRow, read_rows, upsert_rows
 
 SMOKE = ("--preset", "smoke", "--methods", "bc,abil-bc")
 

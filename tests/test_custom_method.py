@@ -13,7 +13,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from minibehavior_abil.reporting.leaderboard import read_rows
+from minibehavior_abil.reporting.rows import read_rows
 
 REPO = Path(__file__).resolve().parents[1]
 DOC = REPO / "docs" / "custom_method.md"

@@ -17,17 +17,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from minibehavior_abil.reporting.leaderboard import (
+from minibehavior_abil.reporting.leaderboard import render_markdown, write_leaderboard
+from minibehavior_abil.reporting.paper import load_paper_results
+from minibehavior_abil.reporting.rows import (
     COLUMNS,
     KEY_COLUMNS,
     VALUE_COLUMNS,
     LeaderboardError,
     ResultRow,
-    load_paper_results,
     read_rows,
-    render_markdown,
     upsert_rows,
-    write_leaderboard,
 )
 
 GOLDEN = Path(__file__).parent / "golden" / "leaderboard_small.md"

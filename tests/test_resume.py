@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 
 from minibehavior_abil.cli.common import parse_set_options
-from minibehavior_abil.reporting.leaderboard import KEY_COLUMNS, read_rows
+from minibehavior_abil.reporting.rows import KEY_COLUMNS, read_rows
 from minibehavior_abil.runner.cache import config_hash, read_record, verified_file
 from minibehavior_abil.runner.plan import RunOptions, plan_jobs
 

@@ -1,4 +1,6 @@
-"""The ABIL paper's Mini-BEHAVIOR results (KDD 2025), shipped as ``abil_paper_minibehavior.csv``.
+"""The ABIL paper's Mini-BEHAVIOR results (KDD 2025) as data.
 
-Read it with :func:`minibehavior_abil.reporting.leaderboard.load_paper_results`.
+``abil_paper_minibehavior.csv`` holds the paper's numbers; ``compositional_variants.csv`` says which of our
+variants each compositional setting ("Open 2", "Throw 3") evaluates. Read both with
+:mod:`minibehavior_abil.reporting.paper`.
 """

@@ -1,294 +1,23 @@
-"""Leaderboard rows: the CSV schema, atomic upserts, the paper's numbers and the generated report.
+"""The leaderboard report: ``<suite>.md`` and its figures, generated from the CSV beside the paper's numbers.
 
-``leaderboard/<suite>.csv`` holds one :class:`ResultRow` per key (:data:`KEY_COLUMNS`). A rerun replaces its own
-rows (:func:`upsert_rows`). :func:`write_leaderboard` regenerates ``<suite>.md`` and its figures from the CSV,
-with the ABIL paper's Mini-BEHAVIOR numbers (:func:`load_paper_results`) beside ours. The tables live in
-``markdown.py`` and the figures in ``plots.py``. pandas and matplotlib are imported only
-inside functions, so importing this module stays cheap.
+Rows (schema, reading, upserts) are :mod:`rows`; the paper's numbers :mod:`paper`; the tables :mod:`markdown`
+and the figures :mod:`plots`. This module only puts them together. pandas and matplotlib are imported inside
+those modules' functions, so importing this one stays cheap.
 """
 
 from __future__ import annotations
 
-import csv
-import dataclasses
-import math
-import numbers
-import operator
 import os
-from collections.abc import Iterable, Mapping
-from importlib import resources
 from pathlib import Path
-from types import MappingProxyType
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from minibehavior_abil.reporting import plots
+from minibehavior_abil.reporting.markdown import data_efficiency_task, load_suite, ordered_methods, render
+from minibehavior_abil.reporting.paper import PAPER_METHODS, load_paper_results
+from minibehavior_abil.reporting.rows import atomic_write
 
 if TYPE_CHECKING:
     import pandas as pd
-
-PAPER_METHODS: tuple[str, ...] = ("bc", "dt", "abil-bc", "abil-dt")
-"""The paper's methods that this suite re-runs, in the paper's order (PDSketch is in the paper only)."""
-METHOD_ORDER: tuple[str, ...] = (*PAPER_METHODS, "abil-oracle", "expert")
-"""Column order of methods in every table; other methods follow alphabetically."""
-MAIN_SPLITS: tuple[tuple[str, str], ...] = (("basic", "Basic"), ("gen", "Gen"))
-"""The splits of the paper's main table, with their column labels."""
-DATA_EFFICIENCY_SPLIT = "data_efficiency"
-PAPER_COMPOSITIONAL_VARIANTS: Mapping[str, Mapping[int, str]] = MappingProxyType(
-    {
-        "opening_packages": MappingProxyType({1: "n1", 2: "base", 3: "n3"}),
-        "throwing_away_leftovers": MappingProxyType({1: "n1", 2: "n2", 3: "base"}),
-    }
-)
-"""Task -> evaluated object count -> our variant name (base has 2 packages, resp. 3 hamburgers)."""
-PAPER_CSV = "abil_paper_minibehavior.csv"
-"""The paper's numbers, shipped in ``minibehavior_abil/paper/``."""
-
-
-class LeaderboardError(Exception):
-    """A leaderboard file is missing, malformed or inconsistent; the message names the file and the problem."""
-
-
-@dataclasses.dataclass(frozen=True)
-class ResultRow:
-    """One evaluated run: a method trained once (seed) and evaluated on one (split, task, variant).
-
-    Key (see :data:`KEY_COLUMNS`): ``suite, suite_version, split, task, task_version, train_variant,
-    eval_variant, method, seed, demos``. ``demos`` (demonstrations per task used for training) is part of the key
-    so that a ``data_efficiency`` split can hold several budgets for one seed.
-
-    Values: ``episodes`` evaluated; ``success_rate`` and ``goal_fraction`` (mean over episodes, in [0, 1]);
-    ``mean_steps``; ``seconds_per_episode`` (wall clock per evaluated episode); ``train_seconds``;
-    ``grounding_accuracy`` (ABIL: perception vs true atoms; NaN where not applicable); ``config_hash``;
-    ``package_version``; ``git_commit``; ``date`` (ISO 8601). Time and step values may be NaN when unknown.
-
-    Values are coerced on construction (numpy scalars become ``int``/``float``); a wrong type raises
-    ``TypeError`` and a value out of range raises ``ValueError``.
-    """
-
-    suite: str
-    suite_version: int
-    split: str
-    task: str
-    task_version: int
-    train_variant: str
-    eval_variant: str
-    method: str
-    seed: int
-    demos: int
-    episodes: int
-    success_rate: float
-    goal_fraction: float
-    mean_steps: float
-    seconds_per_episode: float
-    train_seconds: float
-    grounding_accuracy: float
-    config_hash: str
-    package_version: str
-    git_commit: str
-    date: str
-
-    def __post_init__(self) -> None:
-        for field in dataclasses.fields(self):
-            object.__setattr__(self, field.name, _coerce(field.name, field.type, getattr(self, field.name)))
-        for name in KEY_COLUMNS:
-            if getattr(self, name) == "":
-                raise ValueError(f"{name} must not be empty")
-        _check_range("episodes", self.episodes, low=1)
-        _check_range("demos", self.demos, low=0)
-        for name in ("success_rate", "goal_fraction"):
-            _check_range(name, getattr(self, name), low=0.0, high=1.0)
-        _check_range("grounding_accuracy", self.grounding_accuracy, low=0.0, high=1.0, nan_ok=True)
-        for name in ("mean_steps", "seconds_per_episode", "train_seconds"):
-            _check_range(name, getattr(self, name), low=0.0, nan_ok=True)
-
-    @property
-    def key(self) -> tuple[Any, ...]:
-        """The values of :data:`KEY_COLUMNS`; rows with equal keys replace each other."""
-        return tuple(getattr(self, name) for name in KEY_COLUMNS)
-
-    def to_record(self) -> dict[str, str]:
-        """The CSV cells: floats as ``repr`` (exact round trip), NaN as an empty cell."""
-        return {name: _format_cell(getattr(self, name)) for name in COLUMNS}
-
-    @classmethod
-    def from_record(cls, record: Mapping[str, str]) -> ResultRow:
-        """Parse CSV cells (as written by :meth:`to_record`); raises ``ValueError`` naming the bad column."""
-        values: dict[str, Any] = {}
-        for field in dataclasses.fields(cls):
-            text = record[field.name]
-            try:
-                if field.type == "int":
-                    values[field.name] = int(text)
-                elif field.type == "float":
-                    values[field.name] = float(text) if text.strip() else math.nan
-                else:
-                    values[field.name] = text
-            except ValueError:
-                raise ValueError(f"column {field.name}: {text!r} is not a valid {field.type}") from None
-        return cls(**values)
-
-
-COLUMNS: tuple[str, ...] = tuple(field.name for field in dataclasses.fields(ResultRow))
-KEY_COLUMNS: tuple[str, ...] = COLUMNS[:10]
-VALUE_COLUMNS: tuple[str, ...] = COLUMNS[10:]
-
-
-def _coerce(name: str, kind: Any, value: Any) -> Any:
-    if kind == "str":
-        if not isinstance(value, str):
-            raise TypeError(f"{name} must be a str, got {value!r}")
-        return value
-    if isinstance(value, bool):
-        raise TypeError(f"{name} must be a number, got {value!r}")
-    if kind == "int":
-        try:
-            return operator.index(value)
-        except TypeError:
-            raise TypeError(f"{name} must be an int, got {value!r}") from None
-    if not isinstance(value, numbers.Real):
-        raise TypeError(f"{name} must be a float, got {value!r}")
-    return float(value)
-
-
-def _check_range(name: str, value: float, low: float, high: float = math.inf, nan_ok: bool = False) -> None:
-    if isinstance(value, float) and math.isnan(value):
-        if not nan_ok:
-            raise ValueError(f"{name} must not be NaN")
-    elif not low <= value <= high:
-        raise ValueError(f"{name} = {value!r} is outside [{low}, {high}]")
-
-
-def _format_cell(value: Any) -> str:
-    if isinstance(value, float):
-        return "" if math.isnan(value) else repr(value)
-    return str(value)
-
-
-def _describe_key(key: tuple[Any, ...]) -> str:
-    return ", ".join(f"{name}={value}" for name, value in zip(KEY_COLUMNS, key, strict=True))
-
-
-def read_rows(csv_path: str | os.PathLike[str]) -> list[ResultRow]:
-    """Read and validate a leaderboard CSV.
-
-    Raises:
-        LeaderboardError: the file is missing, unreadable, not UTF-8, has a header other than :data:`COLUMNS`
-            (any order), a row with the wrong number of cells or a bad value, or a repeated key.
-    """
-    path = Path(csv_path)
-    try:
-        with path.open(newline="", encoding="utf-8-sig") as handle:
-            return _parse_rows(path, csv.reader(handle))
-    except FileNotFoundError:
-        raise LeaderboardError(f"{path}: no such leaderboard file") from None
-    except OSError as exc:
-        raise LeaderboardError(f"{path}: cannot read ({exc.strerror or exc})") from None
-    except UnicodeDecodeError as exc:
-        raise LeaderboardError(f"{path}: not UTF-8 text (bad byte at offset {exc.start})") from None
-    except csv.Error as exc:
-        raise LeaderboardError(f"{path}: malformed CSV ({exc})") from None
-
-
-def _parse_rows(path: Path, reader: Any) -> list[ResultRow]:
-    header = next(reader, None)
-    if header is None:
-        raise LeaderboardError(f"{path}: empty file, expected the header {','.join(COLUMNS)}")
-    missing = [name for name in COLUMNS if name not in header]
-    unexpected = sorted(set(header) - set(COLUMNS))
-    if missing or unexpected or len(set(header)) != len(header):
-        raise LeaderboardError(
-            f"{path}, line 1: the header does not match the leaderboard schema "
-            f"(missing: {', '.join(missing) or '-'}; unexpected: {', '.join(unexpected) or '-'}; "
-            f"{len(header) - len(set(header))} repeated)"
-        )
-    rows: list[ResultRow] = []
-    first_line: dict[tuple[Any, ...], int] = {}
-    for cells in reader:
-        if not cells:
-            continue
-        line = reader.line_num
-        if len(cells) != len(header):
-            raise LeaderboardError(f"{path}, line {line}: {len(cells)} cells, expected {len(header)}")
-        try:
-            row = ResultRow.from_record(dict(zip(header, cells, strict=True)))
-        except (TypeError, ValueError) as exc:
-            raise LeaderboardError(f"{path}, line {line}: {exc}") from None
-        if row.key in first_line:
-            raise LeaderboardError(
-                f"{path}, line {line}: repeats the key of line {first_line[row.key]} ({_describe_key(row.key)})"
-            )
-        first_line[row.key] = line
-        rows.append(row)
-    return rows
-
-
-def format_csv(rows: Iterable[ResultRow]) -> str:
-    """The CSV text for ``rows``: the header, then the rows sorted by key, ``\\n`` line endings."""
-    lines = [",".join(COLUMNS)]
-    for row in sorted(rows, key=lambda r: r.key):
-        record = row.to_record()
-        lines.append(_csv_line([record[name] for name in COLUMNS]))
-    return "\n".join(lines) + "\n"
-
-
-def _csv_line(cells: list[str]) -> str:
-    # csv.writer leaves a lone "\r" unquoted when lineterminator is "\n"; quote it (and "," '"' "\n") here.
-    special = ',"\r\n'
-    return ",".join('"' + c.replace('"', '""') + '"' if any(ch in c for ch in special) else c for c in cells)
-
-
-def upsert_rows(csv_path: str | os.PathLike[str], rows: Iterable[ResultRow]) -> None:
-    """Insert ``rows`` into the leaderboard CSV, replacing existing rows with the same key.
-
-    The file is rewritten atomically (a temporary file in the same directory, then ``os.replace``), sorted by
-    key, so the same rows always give the same bytes. Not safe for concurrent writers: call it from one process
-    (the runner's parent), not from every worker.
-
-    Raises:
-        LeaderboardError: the existing file is malformed (see :func:`read_rows`), or ``rows`` repeats a key.
-        TypeError: an element of ``rows`` is not a :class:`ResultRow`.
-    """
-    path = Path(csv_path)
-    batch: dict[tuple[Any, ...], ResultRow] = {}
-    for row in rows:
-        if not isinstance(row, ResultRow):
-            raise TypeError(f"upsert_rows expects ResultRow objects, got {type(row).__name__}")
-        if row.key in batch:
-            raise LeaderboardError(f"{path}: the new rows repeat the key ({_describe_key(row.key)})")
-        batch[row.key] = row
-    merged = {row.key: row for row in read_rows(path)} if path.exists() else {}
-    merged.update(batch)
-    atomic_write(path, format_csv(merged.values()).encode("utf-8"))
-
-
-def atomic_write(path: str | os.PathLike[str], data: bytes) -> None:
-    """Write ``data`` to ``path`` atomically (see :func:`minibehavior_abil.files.atomic_write_bytes`)."""
-    from minibehavior_abil.files import atomic_write_bytes
-
-    atomic_write_bytes(path, data)
-
-
-def load_paper_results(path: str | os.PathLike[str] | None = None) -> pd.DataFrame:
-    """The ABIL paper's Mini-BEHAVIOR numbers, mapped onto our splits and variants.
-
-    Args:
-        path: a CSV with columns ``table, task, setting, method, success_mean, success_std, note``; by default
-            the copy shipped in ``minibehavior_abil/paper/``.
-
-    Returns:
-        One row per paper cell (tables ``main``, ``compositional``, ``timing``) with the added columns
-        ``split``, ``train_variant``, ``eval_variant`` and ``objects`` (evaluated object count, compositional
-        only). ``basic`` -> split ``basic``, eval ``base``; ``gen`` -> split ``gen``, eval ``gen``;
-        ``n<k>_train``/``n<k>_eval`` -> split ``compositional``, train ``n1``, eval per
-        :data:`PAPER_COMPOSITIONAL_VARIANTS`. Unreadable means are NaN; ``note`` is ``""`` when absent.
-
-    Raises:
-        LeaderboardError: the file is unreadable or has unknown columns, numbers, settings or tasks.
-    """
-    from minibehavior_abil.reporting.paper import read_paper
-
-    if path is None:
-        with resources.as_file(resources.files("minibehavior_abil.paper") / PAPER_CSV) as file:
-            return read_paper(Path(file))
-    return read_paper(Path(path))
 
 
 def _paper_frame(paper: pd.DataFrame | str | os.PathLike[str] | None) -> pd.DataFrame:
@@ -311,8 +40,6 @@ def render_markdown(
     Raises:
         LeaderboardError: the CSV is malformed or has no rows for ``suite``.
     """
-    from minibehavior_abil.reporting.markdown import load_suite, render
-
     frame, notes = load_suite(csv_path, suite)
     return render(frame, _paper_frame(paper), suite=suite, source=Path(csv_path).name, notes=notes)
 
@@ -330,22 +57,14 @@ def write_leaderboard(
     Returns:
         The paths written, figures first.
     """
-    from minibehavior_abil.reporting import plots as leaderboard_plots
-    from minibehavior_abil.reporting.markdown import (
-        data_efficiency_task,
-        load_suite,
-        ordered_methods,
-        render,
-    )
-
     frame, notes = load_suite(csv_path, suite)
     reference = _paper_frame(paper)
     methods = ordered_methods([*PAPER_METHODS, *frame["method"]])
     out = Path(out_dir)
-    figures = {"success_by_task.png": leaderboard_plots.success_by_task(frame, reference, methods)}
+    figures = {"success_by_task.png": plots.success_by_task(frame, reference, methods)}
     task = data_efficiency_task(frame)
     if task is not None:
-        figures["data_efficiency.png"] = leaderboard_plots.data_efficiency(frame, task, methods)
+        figures["data_efficiency.png"] = plots.data_efficiency(frame, task, methods)
     for name, png in figures.items():
         atomic_write(out / name, png)
     text = render(frame, reference, suite=suite, source=Path(csv_path).name, notes=notes)

@@ -11,13 +11,12 @@ import os
 from collections.abc import Iterable
 from typing import TYPE_CHECKING, Any
 
-from minibehavior_abil.reporting.leaderboard import (
+from minibehavior_abil.reporting.paper import PAPER_METHODS, compositional_variants
+from minibehavior_abil.reporting.rows import (
     COLUMNS,
     DATA_EFFICIENCY_SPLIT,
     MAIN_SPLITS,
     METHOD_ORDER,
-    PAPER_COMPOSITIONAL_VARIANTS,
-    PAPER_METHODS,
     LeaderboardError,
     read_rows,
 )
@@ -217,7 +216,7 @@ def _compositional(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str])
     keys = {key[:3] for key in ours} | {key[:3] for key in ref}
 
     def count(task: str, variant: str) -> int | None:
-        counts = {v: n for n, v in PAPER_COMPOSITIONAL_VARIANTS.get(task, {}).items()}
+        counts = {v: n for n, v in compositional_variants().get(task, {}).items()}
         return counts.get(variant)
 
     order = sorted(keys, key=lambda k: (k[0], k[1], count(k[0], k[2]) or math.inf, k[2]))

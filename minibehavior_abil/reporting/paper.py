@@ -1,19 +1,66 @@
-"""Read the ABIL paper's Mini-BEHAVIOR results CSV and map its settings onto our splits and variants.
+"""The ABIL paper's Mini-BEHAVIOR numbers, mapped onto our splits and variants.
 
-The public entry point is :func:`minibehavior_abil.reporting.leaderboard.load_paper_results`.
+Both tables are data in ``minibehavior_abil/paper/``: the paper's results (``abil_paper_minibehavior.csv``) and
+which of our variants each compositional setting evaluates (``compositional_variants.csv``).
 """
 
 from __future__ import annotations
 
+import csv
+import os
+from collections.abc import Mapping
+from functools import lru_cache
+from importlib import resources
 from pathlib import Path
+from types import MappingProxyType
 from typing import TYPE_CHECKING
 
-from minibehavior_abil.reporting.leaderboard import PAPER_COMPOSITIONAL_VARIANTS, LeaderboardError
+from minibehavior_abil.reporting.rows import LeaderboardError
 
 if TYPE_CHECKING:
     import pandas as pd
 
 PAPER_COLUMNS = ("table", "task", "setting", "method", "success_mean", "success_std", "note")
+PAPER_METHODS: tuple[str, ...] = ("bc", "dt", "abil-bc", "abil-dt")
+"""The paper's methods that this suite re-runs, in the paper's order (PDSketch is in the paper only)."""
+PAPER_CSV = "abil_paper_minibehavior.csv"
+COMPOSITIONAL_CSV = "compositional_variants.csv"
+
+
+@lru_cache(maxsize=1)
+def compositional_variants() -> Mapping[str, Mapping[int, str]]:
+    """Task -> evaluated object count -> our variant name, from ``paper/compositional_variants.csv``.
+
+    For example ``opening_packages`` evaluates 1, 2, 3 packages on ``n1``, ``base`` (two packages), ``n3``.
+    """
+    table: dict[str, dict[int, str]] = {}
+    text = (resources.files("minibehavior_abil.paper") / COMPOSITIONAL_CSV).read_text(encoding="utf-8")
+    for record in csv.DictReader(text.splitlines()):
+        table.setdefault(record["task"], {})[int(record["objects"])] = record["variant"]
+    return MappingProxyType({task: MappingProxyType(counts) for task, counts in table.items()})
+
+
+def load_paper_results(path: str | os.PathLike[str] | None = None) -> pd.DataFrame:
+    """The ABIL paper's Mini-BEHAVIOR numbers, mapped onto our splits and variants.
+
+    Args:
+        path: a CSV with columns ``table, task, setting, method, success_mean, success_std, note``; by default
+            the copy shipped in ``minibehavior_abil/paper/``.
+
+    Returns:
+        One row per paper cell (tables ``main``, ``compositional``, ``timing``) with the added columns
+        ``split``, ``train_variant``, ``eval_variant`` and ``objects`` (evaluated object count, compositional
+        only). ``basic`` -> split ``basic``, eval ``base``; ``gen`` -> split ``gen``, eval ``gen``;
+        ``n<k>_train``/``n<k>_eval`` -> split ``compositional``, train ``n1``, eval per
+        :func:`compositional_variants`. Unreadable means are NaN; ``note`` is ``""`` when absent.
+
+    Raises:
+        LeaderboardError: the file is unreadable or has unknown columns, numbers, settings or tasks.
+    """
+    if path is None:
+        with resources.as_file(resources.files("minibehavior_abil.paper") / PAPER_CSV) as file:
+            return read_paper(Path(file))
+    return read_paper(Path(path))
 
 
 def read_paper(path: Path) -> pd.DataFrame:
@@ -46,7 +93,7 @@ def _map_setting(
         return setting, "base", "base" if setting == "basic" else "gen", None
     if table == "compositional" and setting in ("n1_train", "n2_eval", "n3_eval"):
         count = int(setting[1])
-        variants = PAPER_COMPOSITIONAL_VARIANTS.get(task)
+        variants = compositional_variants().get(task)
         if variants is None:
             raise LeaderboardError(f"{path}, line {line}: no variant mapping for compositional task {task!r}")
         return "compositional", variants[1], variants[count], count

@@ -9,7 +9,7 @@ from __future__ import annotations
 import io
 from typing import TYPE_CHECKING
 
-from minibehavior_abil.reporting.leaderboard import DATA_EFFICIENCY_SPLIT, MAIN_SPLITS
+from minibehavior_abil.reporting.rows import DATA_EFFICIENCY_SPLIT, MAIN_SPLITS
 
 if TYPE_CHECKING:
     import pandas as pd

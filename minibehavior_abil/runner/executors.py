@@ -1,31 +1,54 @@
 """Executors for benchmark jobs: a local process pool (default) or Ray, with rich progress bars.
 
-Both run the same importable job function; the parent process alone writes the leaderboard CSV, upserting each
-job's rows as soon as the job finishes.
+Both run :func:`minibehavior_abil.runner.jobs.run_job` in worker processes set up here (one torch thread each).
+The parent receives each finished job's rows and hands them to the caller's ``on_rows`` callback at once (the
+command line upserts them into the leaderboard CSV), so an interrupted run loses nothing.
 """
 
 from __future__ import annotations
 
 import contextlib
 import multiprocessing as mp
+import os
 import queue as queue_module
 import signal
 import threading
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-from pathlib import Path
+from dataclasses import dataclass
 from typing import Any
 
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-from minibehavior_abil.runner.jobs import Job
+from minibehavior_abil.runner.jobs import Job, run_job
+
+EXECUTORS = ("local", "ray")
+Rows = list[dict[str, Any]]
+RowsCallback = Callable[[Rows], None]
 
 
-def _upsert(csv_path: Path, rows: list[dict[str, Any]]) -> None:
-    from minibehavior_abil.reporting.leaderboard import ResultRow, upsert_rows
+def _worker_init() -> None:
+    # One OpenMP thread per worker that sleeps when idle: oversubscription makes small models ~20x slower.
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+    import torch
 
-    upsert_rows(csv_path, [ResultRow(**row) for row in rows])
+    torch.set_num_threads(1)
+
+
+def _pool_worker_init() -> None:
+    # Ctrl-C reaches the whole process group: the parent alone handles it (it terminates the workers).
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _worker_init()
+
+
+def _run_in_worker(job: Job, cache: str, queue: Any) -> Rows:
+    def report(stage: str, fraction: float) -> None:
+        if queue is not None:
+            queue.put((job.label, stage, fraction))
+
+    return run_job(job, cache, report)
 
 
 def _progress(console: Console) -> Progress:
@@ -48,31 +71,40 @@ def _drain(events: Any, progress: Progress, bars: dict[str, int]) -> None:
                         visible=not finished)  # fmt: skip
 
 
-def _run_local(jobs: Sequence[Job], options: Any, csv_path: Path, console: Console) -> list[dict[str, Any]]:
-    from minibehavior_abil.runner.plan import _pool_worker_init, _run_in_worker
+@dataclass(frozen=True)
+class _Run:
+    """One call of :func:`execute`, as the two executors need it."""
 
-    rows: list[dict[str, Any]] = []
+    jobs: Sequence[Job]
+    workers: int
+    cache: str
+    on_rows: RowsCallback
+    console: Console
+    title: str
+
+
+def _collect(run: _Run, rows: Rows, job_rows: Rows, progress: Progress, overall: int) -> None:
+    run.on_rows(job_rows)
+    rows.extend(job_rows)
+    progress.advance(overall)
+
+
+def _run_local(run: _Run) -> Rows:
+    rows: Rows = []
     context = mp.get_context("spawn")
-    with context.Manager() as manager, _progress(console) as progress:
+    with context.Manager() as manager, _progress(run.console) as progress:
         events = manager.Queue()
-        overall = progress.add_task(f"{options.suite} ({options.preset})", total=len(jobs))
+        overall = progress.add_task(run.title, total=len(run.jobs))
         bars: dict[str, int] = {}
-        pool = ProcessPoolExecutor(
-            max_workers=options.jobs, mp_context=context, initializer=_pool_worker_init
-        )
+        pool = ProcessPoolExecutor(max_workers=run.workers, mp_context=context, initializer=_pool_worker_init)
         try:
-            pending = {}
-            for job in jobs:
-                pending[pool.submit(_run_in_worker, job, str(options.cache), events)] = job
+            pending = {pool.submit(_run_in_worker, job, run.cache, events): job for job in run.jobs}
             while pending:
                 done, _ = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
                 _drain(events, progress, bars)
                 for future in done:
                     pending.pop(future)
-                    job_rows = future.result()
-                    _upsert(csv_path, job_rows)
-                    rows.extend(job_rows)
-                    progress.advance(overall)
+                    _collect(run, rows, future.result(), progress, overall)
         except BaseException:
             # Interrupted, or a job failed: stop now instead of running the queued jobs first. Everything
             # finished is already cached (atomic writes), so rerunning the command resumes from here.
@@ -84,36 +116,31 @@ def _run_local(jobs: Sequence[Job], options: Any, csv_path: Path, console: Conso
     return rows
 
 
-def _run_ray(jobs: Sequence[Job], options: Any, csv_path: Path, console: Console) -> list[dict[str, Any]]:
+def _run_ray(run: _Run) -> Rows:
     try:
         import ray
     except ImportError:
         raise RuntimeError(
             "--executor ray needs the optional extra: pip install 'minibehavior-abil[ray]'"
         ) from None
-    from minibehavior_abil.runner.plan import _run_in_worker, _worker_init
-
     if not ray.is_initialized():
-        ray.init(num_cpus=options.jobs, include_dashboard=False, log_to_driver=False)
+        ray.init(num_cpus=run.workers, include_dashboard=False, log_to_driver=False)
 
     @ray.remote(num_cpus=1)
-    def remote_job(job: Job, cache: str) -> list[dict[str, Any]]:
+    def remote_job(job: Job, cache: str) -> Rows:
         _worker_init()
         return _run_in_worker(job, cache, None)
 
-    rows: list[dict[str, Any]] = []
-    with _progress(console) as progress:
-        overall = progress.add_task(f"{options.suite} ({options.preset}) on ray", total=len(jobs))
-        pending = {remote_job.remote(job, str(options.cache)): job for job in jobs}
+    rows: Rows = []
+    with _progress(run.console) as progress:
+        overall = progress.add_task(f"{run.title} on ray", total=len(run.jobs))
+        pending = {remote_job.remote(job, run.cache): job for job in run.jobs}
         try:
             while pending:
                 done, _ = ray.wait(list(pending), num_returns=1)
                 for ref in done:
                     pending.pop(ref)
-                    job_rows = ray.get(ref)
-                    _upsert(csv_path, job_rows)
-                    rows.extend(job_rows)
-                    progress.advance(overall)
+                    _collect(run, rows, ray.get(ref), progress, overall)
         except BaseException:
             for ref in pending:  # do not leave the cluster busy with a run nobody collects
                 ray.cancel(ref, force=True)
@@ -139,13 +166,28 @@ def _sigterm_as_interrupt() -> Iterator[None]:
 
 
 def execute(
-    jobs: Sequence[Job], options: Any, csv_path: Path, console: Console | None = None
-) -> list[dict[str, Any]]:
-    """Run ``jobs`` with ``options.executor`` (``local`` or ``ray``) and upsert their rows into ``csv_path``."""
-    console = console or Console(stderr=True)
-    Path(csv_path).parent.mkdir(parents=True, exist_ok=True)
-    if options.executor not in ("local", "ray"):
-        raise ValueError(f"unknown executor {options.executor!r}; valid choices: local, ray")
-    run = _run_ray if options.executor == "ray" else _run_local
+    jobs: Sequence[Job],
+    *,
+    executor: str = "local",
+    workers: int = 1,
+    cache: str | os.PathLike[str],
+    on_rows: RowsCallback,
+    console: Console | None = None,
+    title: str = "jobs",
+) -> Rows:
+    """Run ``jobs`` on ``executor`` (``local`` or ``ray``) with ``workers`` processes; return every row.
+
+    Args:
+        jobs: the planned jobs (see :func:`minibehavior_abil.runner.plan.plan_jobs`).
+        executor: ``local`` (a process pool) or ``ray``.
+        workers: how many jobs run at once.
+        cache: the cache folder every job reads and writes.
+        on_rows: called in this process with each finished job's rows, as soon as the job finishes.
+        console: where the progress bars go (default: stderr).
+        title: the label of the overall progress bar.
+    """
+    if executor not in EXECUTORS:
+        raise ValueError(f"unknown executor {executor!r}; valid choices: {', '.join(EXECUTORS)}")
+    run = _Run(jobs, workers, str(cache), on_rows, console or Console(stderr=True), title)
     with _sigterm_as_interrupt():
-        return run(jobs, options, Path(csv_path), console)
+        return _run_ray(run) if executor == "ray" else _run_local(run)

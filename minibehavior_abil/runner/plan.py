@@ -1,15 +1,12 @@
-"""``run_suite``: expand a suite into jobs, run them on an executor with progress, write the leaderboard.
+"""Planning a run: expand a suite and preset into jobs, validating every choice before any work starts.
 
-Rows are upserted into ``<out>/<suite>.csv`` as each job finishes, so an interrupted run loses nothing; the
-markdown and figures are regenerated at the end. Executors: a local process pool (default, one torch thread
-per worker) or Ray tasks (``--executor ray``, the optional ``[ray]`` extra).
+The jobs then run on an executor (:mod:`minibehavior_abil.runner.executors`); ``abil-bench run`` upserts
+their rows into the leaderboard as each job finishes.
 """
 
 from __future__ import annotations
 
 import datetime as dt
-import os
-import signal
 import subprocess
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -128,41 +125,3 @@ def check_overrides(jobs: Sequence[Job]) -> None:
             make_config(learner.config_cls, dict(overrides), 0)
         except (ValueError, TypeError) as exc:
             raise SpecError("--set", f"{method}: {exc}") from None
-
-
-def _worker_init() -> None:
-    # One OpenMP thread per worker that sleeps when idle: oversubscription makes small models ~20x slower.
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
-    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
-    import torch
-
-    torch.set_num_threads(1)
-
-
-def _pool_worker_init() -> None:
-    # Ctrl-C reaches the whole process group: the parent alone handles it (it terminates the workers).
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    _worker_init()
-
-
-def _run_in_worker(job: Job, cache: str, queue: Any) -> list[dict[str, Any]]:
-    from minibehavior_abil.runner.jobs import run_job
-
-    def report(stage: str, fraction: float) -> None:
-        if queue is not None:
-            queue.put((job.label, stage, fraction))
-
-    return run_job(job, cache, report)
-
-
-def run_suite(options: RunOptions, console: Any = None) -> list[dict[str, Any]]:
-    """Run every job of the suite (cached ones cost nothing) and write ``<out>/<suite>.{csv,md,png}``."""
-    from minibehavior_abil.runner.executors import execute
-
-    jobs = plan_jobs(options)
-    csv_path = Path(options.out) / f"{options.suite}.csv"
-    rows = execute(jobs, options, csv_path, console)
-    from minibehavior_abil.reporting.leaderboard import write_leaderboard
-
-    write_leaderboard(csv_path, Path(options.out), options.suite)
-    return rows
