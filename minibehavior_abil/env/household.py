@@ -37,7 +37,7 @@ class HouseholdEnv(gym.Env):
 
     def __init__(
         self,
-        task: str | TaskSpec = "installing_a_printer",
+        task: str | TaskSpec,
         variant: str = BASE,
         render_mode: str | None = None,
         max_steps: int | None = None,

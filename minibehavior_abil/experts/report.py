@@ -1,7 +1,7 @@
 """The expert plan-length table: per task and variant, mean / min / max length and share of ``max_steps``.
 
 Beside our numbers it shows the paper's horizons: the ABIL evaluation ``MAX_STEPS`` and the released ABIL
-scripted expert's success count and mean length over 100 resets (``docs/paper_expert_lengths.csv``, from
+scripted expert's success count and mean length over 100 resets (``minibehavior_abil/paper/expert_lengths.csv``, package data, from
 the reference study of the paper's code, section 1.4). Generate ``docs/expert_lengths.md`` with::
 
     python -m minibehavior_abil.experts.report --seeds 200 --out docs/expert_lengths.md
@@ -13,14 +13,14 @@ import argparse
 import csv
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from importlib import resources
 from pathlib import Path
 
 from minibehavior_abil.env.household import HouseholdEnv
 from minibehavior_abil.experts.expert import KnowledgeExpert
-from minibehavior_abil.resources import data_root
 from minibehavior_abil.spec.task import TaskSpec, all_specs
 
-PAPER_FILE = "docs/paper_expert_lengths.csv"
+PAPER_FILE = "expert_lengths.csv"  # in the package minibehavior_abil.paper
 
 
 @dataclass(frozen=True)
@@ -64,11 +64,13 @@ def expert_lengths(spec: TaskSpec, seeds: Iterable[int]) -> LengthRow:
 
 def read_paper(path: str | Path | None = None) -> dict[tuple[str, str], dict[str, str]]:
     """``(task, variant) -> {paper_max_steps, paper_expert_ok, paper_expert_mean}`` from the provenance CSV."""
-    path = Path(path) if path else data_root() / PAPER_FILE
-    if not path.is_file():
+    if path is None:
+        text = (resources.files("minibehavior_abil.paper") / PAPER_FILE).read_text(encoding="utf-8")
+    elif Path(path).is_file():
+        text = Path(path).read_text(encoding="utf-8")
+    else:
         return {}
-    with open(path, newline="", encoding="utf-8") as handle:
-        return {(row["task"], row["variant"]): row for row in csv.DictReader(handle)}
+    return {(row["task"], row["variant"]): row for row in csv.DictReader(text.splitlines())}
 
 
 def markdown(rows: Sequence[LengthRow], paper: dict[tuple[str, str], dict[str, str]]) -> str:
@@ -81,7 +83,7 @@ def markdown(rows: Sequence[LengthRow], paper: dict[tuple[str, str], dict[str, s
         "variant: episode length in primitive steps until the goal holds (mean, min, max), the task's "
         "`max_steps` and the mean as a share of it. Paper columns: the ABIL evaluation horizon `MAX_STEPS` "
         "and the released ABIL scripted expert (100 resets, env seed 33): how many plans succeeded and their "
-        "mean length (reference study of the paper's code, section 1.4; `docs/paper_expert_lengths.csv`). The "
+        "mean length (reference study of the paper's code, section 1.4; `minibehavior_abil/paper/expert_lengths.csv`). The "
         "paper's mean is over the layouts its expert solved; the others were rejected. Where our horizon is "
         "above the paper's, the expert's worst case over 6000 seeds needed it (see the task's `changes`).",
         "",
