@@ -102,8 +102,10 @@ def run_lockstep(spec: TaskSpec, policy, seeds: Sequence[int], progress=None) ->
         if progress is not None:
             progress(sum(done))
     seconds = (time.perf_counter() - start) / len(envs)
-    return [EpisodeResult(s, bool(infos[i]["success"]), float(infos[i]["goal_fraction"]), steps[i], seconds)
-            for i, s in enumerate(seeds)]  # fmt: skip
+    return [
+        EpisodeResult(s, bool(infos[i]["success"]), float(infos[i]["goal_fraction"]), steps[i], seconds)
+        for i, s in enumerate(seeds)
+    ]
 
 
 def evaluate(

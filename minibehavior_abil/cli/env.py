@@ -80,9 +80,20 @@ def list_command(
 
     specs = all_specs()
     if as_json:
-        rows = [{"task": s.key, "variant": s.variant, "gym_id": s.gym_id, "width": s.width, "height": s.height,
-                 "rooms": [s.rows, s.cols], "max_steps": s.max_steps, "objects": dict(s.objects),
-                 "description": s.description} for s in specs]  # fmt: skip
+        rows = [
+            {
+                "task": s.key,
+                "variant": s.variant,
+                "gym_id": s.gym_id,
+                "width": s.width,
+                "height": s.height,
+                "rooms": [s.rows, s.cols],
+                "max_steps": s.max_steps,
+                "objects": dict(s.objects),
+                "description": s.description,
+            }
+            for s in specs
+        ]
         typer.echo(json.dumps(rows, indent=2))
         return
     from rich.console import Console
@@ -97,8 +108,14 @@ def list_command(
         grids = dict.fromkeys(f"{s.width}x{s.height}" for s in group)
         steps = dict.fromkeys(str(s.max_steps) for s in group)
         objects = " ".join(f"{cat}×{n}" if n > 1 else cat for cat, n in base.objects)
-        table.add_row(key, ", ".join(s.variant for s in group), "\n".join(s.gym_id for s in group),
-                      " / ".join(grids), objects, " / ".join(steps))  # fmt: skip
+        table.add_row(
+            key,
+            ", ".join(s.variant for s in group),
+            "\n".join(s.gym_id for s in group),
+            " / ".join(grids),
+            objects,
+            " / ".join(steps),
+        )
     Console(width=None if sys.stdout.isatty() else 200).print(table)
 
 
@@ -209,8 +226,10 @@ def render_command(
             iio.imwrite(out, np.stack(frames), duration=1000.0 / fps, loop=0)
     except OSError as exc:
         raise _fail(f"cannot write {out}: {exc}") from None
-    typer.echo(f"wrote {out} ({len(frames)} frame(s) of {env.task.gym_id}, seed {seed}; "
-               f"success={info['success']}, goal_fraction={info['goal_fraction']:.2f})")  # fmt: skip
+    typer.echo(
+        f"wrote {out} ({len(frames)} frame(s) of {env.task.gym_id}, seed {seed}; "
+        f"success={info['success']}, goal_fraction={info['goal_fraction']:.2f})"
+    )
 
 
 # ------------------------------------------------------------------------------------------------ play
@@ -251,8 +270,10 @@ def play_loop(env: Any, window: Any, seed: int, tile_size: int = 32) -> None:
         _, _, terminated, truncated, info = env.step(action)
         done = terminated or truncated
         status = "ok" if info["action_done"] else "failed"
-        line = (f"step {env.step_count}: {action.name} ({status})  success={info['success']}  "
-                f"goal_fraction={info['goal_fraction']:.2f}" + ("  [truncated]" if truncated else ""))  # fmt: skip
+        line = (
+            f"step {env.step_count}: {action.name} ({status})  success={info['success']}  "
+            f"goal_fraction={info['goal_fraction']:.2f}" + ("  [truncated]" if truncated else "")
+        )
         typer.echo(line)
         show(line)
 

@@ -41,8 +41,9 @@ def _demos(spec, n: int, seed: int, cache: Path):
             bars.advance(bar)
             return expert_episode(spec, s)
 
-        episodes = get_or_create_demos(spec.key, spec.variant, n, seed, spec.version, root=cache / "datasets",
-                                       generate=generate)  # fmt: skip
+        episodes = get_or_create_demos(
+            spec.key, spec.variant, n, seed, spec.version, root=cache / "datasets", generate=generate
+        )
         bars.update(bar, completed=n)
     return episodes
 
@@ -66,9 +67,11 @@ def demos(
     episodes = _demos(spec, n, seed, out)
     lengths = [len(ep) for ep in episodes]
     did = dataset_id(task, variant, n, seed, spec.version)
-    typer.echo(f"{did}: {len(episodes)} episodes, success {sum(ep.success for ep in episodes)}/{len(episodes)}, "
-               f"length mean {sum(lengths) / len(lengths):.1f} (min {min(lengths)}, max {max(lengths)}) "
-               f"in {out / 'datasets'}")  # fmt: skip
+    typer.echo(
+        f"{did}: {len(episodes)} episodes, success {sum(ep.success for ep in episodes)}/{len(episodes)}, "
+        f"length mean {sum(lengths) / len(lengths):.1f} (min {min(lengths)}, max {max(lengths)}) "
+        f"in {out / 'datasets'}"
+    )
 
 
 def train(
@@ -168,9 +171,14 @@ def eval_(
         table.add_column(column, justify="right")
     by_predicate = getattr(policy, "grounding_by_predicate", dict)()
     grounding = getattr(policy, "grounding_accuracy", lambda: math.nan)()
-    table.add_row(str(summary.episodes), f"{summary.success_rate:.3f}", f"{summary.goal_fraction:.3f}",
-                  f"{summary.mean_steps:.1f}", f"{summary.seconds_per_episode:.4f}",
-                  "—" if math.isnan(grounding) else f"{grounding:.3f}")  # fmt: skip
+    table.add_row(
+        str(summary.episodes),
+        f"{summary.success_rate:.3f}",
+        f"{summary.goal_fraction:.3f}",
+        f"{summary.mean_steps:.1f}",
+        f"{summary.seconds_per_episode:.4f}",
+        "—" if math.isnan(grounding) else f"{grounding:.3f}",
+    )
     Console().print(table)
     if by_predicate:
         typer.echo(

@@ -23,8 +23,14 @@ Fact = tuple[str, ...]
 Target = tuple[tuple[int, int], int]
 """A cell to face and the effect primitive to emit there."""
 
-_SIMPLE = {"open": Action.open, "close": Action.close, "toggle": Action.toggle, "slice": Action.slice,
-           "cook": Action.cook, "drop_in": Action.drop_in}  # fmt: skip
+_SIMPLE = {
+    "open": Action.open,
+    "close": Action.close,
+    "toggle": Action.toggle,
+    "slice": Action.slice,
+    "cook": Action.cook,
+    "drop_in": Action.drop_in,
+}
 
 
 def _drop_level(world: World, cell: tuple[int, int], target: Obj, then: str) -> int | None:
@@ -82,8 +88,9 @@ def project(world: World, atoms: Sequence[Fact]) -> frozenset[Fact]:
     return frozenset(atom for atom in atoms if holds(world, atom))
 
 
-def simulate(world: World, pose: tuple[tuple[int, int], int], action: int,
-             rng: np.random.Generator) -> World | None:  # fmt: skip
+def simulate(
+    world: World, pose: tuple[tuple[int, int], int], action: int, rng: np.random.Generator
+) -> World | None:
     """A copy of ``world`` after emitting ``action`` from ``pose`` (``None`` if the action would fail)."""
     twin = world.copy()
     twin.agent_pos, twin.agent_dir = pose

@@ -126,8 +126,12 @@ class KnowledgeExpert:
     def labels(self, world: World, facts: Iterable[Fact] | None = None) -> dict[str, object]:
         """Privileged labels of the current step: FSM state and node, operator and arguments (``None``: idle)."""
         decision = self.prepare(world, facts)
-        return {"fsm_state": decision.state, "fsm_node": self.fsm.node_of_state[decision.state],
-                "operator": decision.operator, "args": list(decision.args)}  # fmt: skip
+        return {
+            "fsm_state": decision.state,
+            "fsm_node": self.fsm.node_of_state[decision.state],
+            "operator": decision.operator,
+            "args": list(decision.args),
+        }
 
     # ------------------------------------------------------------------------------------------ deciding
     def _decide(self, world: World, state: int) -> None:
@@ -147,8 +151,10 @@ class KnowledgeExpert:
                 self._plan = plan
                 return
         node = self.fsm.node_of_state[state]
-        raise ExpertError(f"{self.fsm.task}/{self.fsm.variant}: no enabled edge can be realised in node {node!r} "
-                          f"(state {state}, {len(out)} enabled edges)")  # fmt: skip
+        raise ExpertError(
+            f"{self.fsm.task}/{self.fsm.variant}: no enabled edge can be realised in node {node!r} "
+            f"(state {state}, {len(out)} enabled edges)"
+        )
 
     def _realise(
         self, world: World, nav: Navigator, start: int, edges: list[int]
@@ -195,8 +201,10 @@ class KnowledgeExpert:
             cells = set()
             for e in group:
                 ground = self.fsm.edges[e]
-                cells.update(nav.cell(x, y) for (x, y), _ in
-                             execute.targets(world, self._edges[ground.lifted], dict(ground.binding)))  # fmt: skip
+                cells.update(
+                    nav.cell(x, y)
+                    for (x, y), _ in execute.targets(world, self._edges[ground.lifted], dict(ground.binding))
+                )
             for pose in nav.hits(start, cells):
                 return len(nav.path(pose)) + 1
         return UNREACHABLE

@@ -68,8 +68,13 @@ class ExpertLearner:
     config_cls = ExpertConfig
     needs_demos = False
 
-    def fit(self, episodes: Sequence[Any], config: ExpertConfig, progress: Any = None,
-            task: TaskSpec | None = None) -> ExpertPolicy:  # fmt: skip
+    def fit(
+        self,
+        episodes: Sequence[Any],
+        config: ExpertConfig,
+        progress: Any = None,
+        task: TaskSpec | None = None,
+    ) -> ExpertPolicy:
         """No training."""
         return ExpertPolicy()
 

@@ -104,8 +104,11 @@ def markdown(rows: Sequence[LengthRow], paper: dict[tuple[str, str], dict[str, s
     return "\n".join(lines) + "\n"
 
 
-def length_table(seeds: Iterable[int] = range(200), specs: Sequence[TaskSpec] | None = None,
-                 paper: str | Path | None = None) -> str:  # fmt: skip
+def length_table(
+    seeds: Iterable[int] = range(200),
+    specs: Sequence[TaskSpec] | None = None,
+    paper: str | Path | None = None,
+) -> str:
     """Run the expert on ``seeds`` for every spec (default: the whole registry) and return the markdown."""
     seeds = list(seeds)
     rows = [expert_lengths(spec, seeds) for spec in (specs if specs is not None else all_specs())]

@@ -57,8 +57,13 @@ def render(csv_path: str) -> str:
         grounding = [rows[rows["method"] == m]["grounding_accuracy"].dropna() for m in ("abil-bc", "abil-dt")]
         cells.append(" / ".join(f"{g.mean():.3f}" if len(g) else "—" for g in grounding))
         lines.append("| " + " | ".join(cells) + " |")
-    lines += ["", "| average over tasks | " + " | ".join(
-        _average(frame, m, s) for m in methods for s, _, _ in SETTINGS) + " | |", ""]  # fmt: skip
+    lines += [
+        "",
+        "| average over tasks | "
+        + " | ".join(_average(frame, m, s) for m in methods for s, _, _ in SETTINGS)
+        + " | |",
+        "",
+    ]
     return "\n".join(lines)
 
 

@@ -53,9 +53,13 @@ def _run_in_worker(job: Job, cache: str, queue: Any) -> Rows:
 
 def _progress(console: Console) -> Progress:
     return Progress(
-        TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-        console=console, transient=False,
-    )  # fmt: skip
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        console=console,
+        transient=False,
+    )
 
 
 def _drain(events: Any, progress: Progress, bars: dict[str, int]) -> None:
@@ -67,8 +71,12 @@ def _drain(events: Any, progress: Progress, bars: dict[str, int]) -> None:
         if label not in bars:
             bars[label] = progress.add_task(f"  {label}", total=100)
         finished = stage == "done"
-        progress.update(bars[label], completed=int(fraction * 100), description=f"  {label}: {stage}",
-                        visible=not finished)  # fmt: skip
+        progress.update(
+            bars[label],
+            completed=int(fraction * 100),
+            description=f"  {label}: {stage}",
+            visible=not finished,
+        )
 
 
 @dataclass(frozen=True)

@@ -61,18 +61,28 @@ class Job:
         """Everything the trained policy depends on (its cache key)."""
         spec = load_task(self.task, self.train_variant)
         return {
-            "task": self.task, "task_version": spec.version, "variant": self.train_variant, "method": self.method,
-            "seed": self.seed, "demos": self.demos, "demo_seed": self.demo_seed, "overrides": dict(self.overrides),
-            "package": __version__, "code": code_fingerprint(),
-        }  # fmt: skip
+            "task": self.task,
+            "task_version": spec.version,
+            "variant": self.train_variant,
+            "method": self.method,
+            "seed": self.seed,
+            "demos": self.demos,
+            "demo_seed": self.demo_seed,
+            "overrides": dict(self.overrides),
+            "package": __version__,
+            "code": code_fingerprint(),
+        }
 
     def eval_config(self, target: EvalTarget) -> dict[str, Any]:
         """Everything one evaluation depends on (its cache key)."""
         spec = load_task(self.task, target.variant)
         return {
-            "train": self.train_config(), "variant": target.variant, "task_version": spec.version,
-            "episodes": self.eval_episodes, "eval_seed": self.eval_seed,
-        }  # fmt: skip
+            "train": self.train_config(),
+            "variant": target.variant,
+            "task_version": spec.version,
+            "episodes": self.eval_episodes,
+            "eval_seed": self.eval_seed,
+        }
 
 
 @lru_cache(maxsize=1)
@@ -140,8 +150,15 @@ def _demonstrations(job: Job, cache: Path, report: Report) -> list:
         report("demonstrations", made[0] / job.demos)
         return expert_episode(spec, seed)
 
-    return get_or_create_demos(job.task, job.train_variant, job.demos, job.demo_seed, spec.version,
-                               root=cache / "datasets", generate=generate)  # fmt: skip
+    return get_or_create_demos(
+        job.task,
+        job.train_variant,
+        job.demos,
+        job.demo_seed,
+        spec.version,
+        root=cache / "datasets",
+        generate=generate,
+    )
 
 
 def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, dict[str, Any]]:
@@ -185,14 +202,23 @@ def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Re
     if record is not None:
         return record
     seeds = range(job.eval_seed, job.eval_seed + job.eval_episodes)
-    summary = evaluate(lambda env: policy, job.task, target.variant, seeds,
-                       progress=lambda done: report(f"eval {target.variant}", done / job.eval_episodes))  # fmt: skip
+    summary = evaluate(
+        lambda env: policy,
+        job.task,
+        target.variant,
+        seeds,
+        progress=lambda done: report(f"eval {target.variant}", done / job.eval_episodes),
+    )
     record = {
-        "git_commit": job.git_commit, "date": job.date,  # provenance of this number, kept when reused
-        "episodes": summary.episodes, "success_rate": summary.success_rate, "goal_fraction": summary.goal_fraction,
-        "mean_steps": summary.mean_steps, "seconds_per_episode": summary.seconds_per_episode,
+        "git_commit": job.git_commit,
+        "date": job.date,  # provenance of this number, kept when reused
+        "episodes": summary.episodes,
+        "success_rate": summary.success_rate,
+        "goal_fraction": summary.goal_fraction,
+        "mean_steps": summary.mean_steps,
+        "seconds_per_episode": summary.seconds_per_episode,
         "grounding_accuracy": getattr(policy, "grounding_accuracy", lambda: math.nan)(),
-    }  # fmt: skip
+    }
     write_record(path, record)
     return record
 
@@ -205,12 +231,25 @@ def run_job(job: Job, cache: str | Path, report: Report | None = None) -> list[d
     rows = []
     for target in job.targets:
         record = _evaluate(job, target, policy, cache, report)
-        rows.append({
-            "suite": job.suite, "suite_version": job.suite_version, "split": target.split, "task": job.task,
-            "task_version": load_task(job.task, target.variant).version, "train_variant": job.train_variant,
-            "eval_variant": target.variant, "method": job.method, "seed": job.seed, "demos": job.demos,
-            "git_commit": job.git_commit, "date": job.date, **record, "train_seconds": train_seconds,
-            "config_hash": config_hash(job.eval_config(target)), "package_version": __version__,
-        })  # fmt: skip
+        rows.append(
+            {
+                "suite": job.suite,
+                "suite_version": job.suite_version,
+                "split": target.split,
+                "task": job.task,
+                "task_version": load_task(job.task, target.variant).version,
+                "train_variant": job.train_variant,
+                "eval_variant": target.variant,
+                "method": job.method,
+                "seed": job.seed,
+                "demos": job.demos,
+                "git_commit": job.git_commit,
+                "date": job.date,
+                **record,
+                "train_seconds": train_seconds,
+                "config_hash": config_hash(job.eval_config(target)),
+                "package_version": __version__,
+            }
+        )
     report("done", 1.0)
     return rows

@@ -39,10 +39,22 @@ def git_commit() -> str:
     """The checkout's commit (with ``-dirty`` when it has uncommitted changes), or ``unknown``."""
     here = Path(__file__).resolve().parent
     try:
-        commit = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], cwd=here, capture_output=True,
-                                text=True, timeout=5, check=True).stdout.strip()  # fmt: skip
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=here,
-                               capture_output=True, text=True, timeout=5, check=True).stdout.strip()  # fmt: skip
+        commit = subprocess.run(
+            ["git", "rev-parse", "--short=12", "HEAD"],
+            cwd=here,
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            cwd=here,
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
+        ).stdout.strip()
     except (OSError, subprocess.SubprocessError):
         return "unknown"
     return commit + ("-dirty" if dirty else "")
@@ -95,12 +107,24 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
                 **{f: v for m, f, v in options.overrides if m == method},
             }
             for seed in seeds:
-                jobs.append(Job(
-                    suite=suite.name, suite_version=suite.version, task=task, train_variant=train_variant,
-                    method=method, seed=seed, demos=preset.demos, demo_seed=suite.demo_seeds(seed, preset.demos).start,
-                    eval_episodes=preset.eval_episodes, eval_seed=suite.eval_seeds(preset.eval_episodes).start,
-                    targets=tuple(targets), overrides=tuple(sorted(overrides.items())), git_commit=commit, date=date,
-                ))  # fmt: skip
+                jobs.append(
+                    Job(
+                        suite=suite.name,
+                        suite_version=suite.version,
+                        task=task,
+                        train_variant=train_variant,
+                        method=method,
+                        seed=seed,
+                        demos=preset.demos,
+                        demo_seed=suite.demo_seeds(seed, preset.demos).start,
+                        eval_episodes=preset.eval_episodes,
+                        eval_seed=suite.eval_seeds(preset.eval_episodes).start,
+                        targets=tuple(targets),
+                        overrides=tuple(sorted(overrides.items())),
+                        git_commit=commit,
+                        date=date,
+                    )
+                )
     return jobs
 
 

@@ -107,8 +107,15 @@ def rules(kb: KnowledgeBase, spec: TaskSpec, tracked: frozenset[Fact]) -> list[R
             check = _both(
                 _compile(edge.guard, binding, by_category), _compile(edge.pre, binding, by_category)
             )
-            out.append(Rule(edge, combo, check, _effects(edge.add, binding, tracked),
-                            _effects(edge.delete, binding, tracked)))  # fmt: skip
+            out.append(
+                Rule(
+                    edge,
+                    combo,
+                    check,
+                    _effects(edge.add, binding, tracked),
+                    _effects(edge.delete, binding, tracked),
+                )
+            )
     return out
 
 
@@ -122,8 +129,11 @@ def classifier(kb: KnowledgeBase, spec: TaskSpec) -> Callable[[State], str | Non
         for atom in logic.iter_atoms(grounded):
             unknown = [a for a in atom.args if a not in names]
             if unknown:
-                raise kb.fail(f"unknown object {unknown[0]!r} in variant {spec.variant!r}", ("nodes", name),
-                              sorted(names))  # fmt: skip
+                raise kb.fail(
+                    f"unknown object {unknown[0]!r} in variant {spec.variant!r}",
+                    ("nodes", name),
+                    sorted(names),
+                )
         compiled.append((name, logic.compile_formula(grounded)))
 
     def classify(state: State) -> str | None:
@@ -160,8 +170,13 @@ class _Space:
         return self.index[state]
 
 
-def search(kb: KnowledgeBase, spec: TaskSpec, starts: list[State], all_rules: list[Rule],
-           classify: Callable[[State], str | None]) -> Search:  # fmt: skip
+def search(
+    kb: KnowledgeBase,
+    spec: TaskSpec,
+    starts: list[State],
+    all_rules: list[Rule],
+    classify: Callable[[State], str | None],
+) -> Search:
     """Breadth-first search from ``starts``; raises SpecError on a state without node or a wrong ``to``."""
     space = _Space(kb, spec, classify)
     for state in starts:
@@ -183,9 +198,12 @@ def search(kb: KnowledgeBase, spec: TaskSpec, starts: list[State], all_rules: li
             edge, objects = rule.edge, " ".join(rule.objects)
             d = space.visit(successor, f"after edge {edge.index} {edge.operator} {objects}")
             if space.nodes[d] not in edge.targets:
-                raise kb.fail(f"variant {spec.variant!r}: edge {edge.index} ({edge.operator} {objects}) leads from "
-                              f"node {node!r} to node {space.nodes[d]!r}, not {' or '.join(map(repr, edge.targets))}: "
-                              f"{show(state)} -> {show(successor)}", ("edges", edge.index, "to"))  # fmt: skip
+                raise kb.fail(
+                    f"variant {spec.variant!r}: edge {edge.index} ({edge.operator} {objects}) leads from "
+                    f"node {node!r} to node {space.nodes[d]!r}, not {' or '.join(map(repr, edge.targets))}: "
+                    f"{show(state)} -> {show(successor)}",
+                    ("edges", edge.index, "to"),
+                )
             transitions.append((s, d, rule))
     return Search(space.states, space.nodes, transitions)
 
@@ -195,17 +213,22 @@ def check_search(kb: KnowledgeBase, spec: TaskSpec, found: Search, initial: list
     where = f"variant {spec.variant!r}"
     if not any(found.nodes[s] == kb.initial for s in initial):
         seen = sorted({found.nodes[s] for s in initial})
-        raise kb.fail(f"{where}: no initial state belongs to the initial node {kb.initial!r} (they belong to "
-                      f"{', '.join(seen)})", ("initial",))  # fmt: skip
+        raise kb.fail(
+            f"{where}: no initial state belongs to the initial node {kb.initial!r} (they belong to "
+            f"{', '.join(seen)})",
+            ("initial",),
+        )
     accepting = [s for s, node in enumerate(found.nodes) if node in kb.accepting]
     if not accepting:
         raise kb.fail(f"{where}: no accepting state is reachable from the initial states", ("accepting",))
     goal = spec.grounded_goal()
     for s in accepting:
         if not logic.evaluate(goal, found.states[s].__contains__):
-            raise kb.fail(f"{where}: accepting node {found.nodes[s]!r} does not imply the task goal: state "
-                          f"{show(found.states[s])} belongs to it but fails {spec.goal_text.strip()}",
-                          ("accepting",))  # fmt: skip
+            raise kb.fail(
+                f"{where}: accepting node {found.nodes[s]!r} does not imply the task goal: state "
+                f"{show(found.states[s])} belongs to it but fails {spec.goal_text.strip()}",
+                ("accepting",),
+            )
     back: dict[int, list[int]] = {}
     for src, dst, _ in found.transitions:
         back.setdefault(dst, []).append(src)
@@ -217,8 +240,11 @@ def check_search(kb: KnowledgeBase, spec: TaskSpec, found: Search, initial: list
                 frontier.append(src)
     for s, state in enumerate(found.states):
         if s not in alive:
-            raise kb.fail(f"{where}: dead end: state {show(state)} (node {found.nodes[s]!r}) cannot reach an "
-                          "accepting state", ("nodes", found.nodes[s]))  # fmt: skip
+            raise kb.fail(
+                f"{where}: dead end: state {show(state)} (node {found.nodes[s]!r}) cannot reach an "
+                "accepting state",
+                ("nodes", found.nodes[s]),
+            )
     return accepting
 
 
@@ -229,5 +255,8 @@ def check_goal_tracked(kb: KnowledgeBase, spec: TaskSpec, tracked: frozenset[Fac
     """
     for fact in logic.atoms(spec.grounded_goal()):
         if fact not in tracked and len(set(fact[1:])) == len(fact) - 1:
-            raise kb.fail(f"variant {spec.variant!r}: the goal atom ({' '.join(fact)}) is not tracked; add a "
-                          "predicate template that covers it", ("predicates",))  # fmt: skip
+            raise kb.fail(
+                f"variant {spec.variant!r}: the goal atom ({' '.join(fact)}) is not tracked; add a "
+                "predicate template that covers it",
+                ("predicates",),
+            )

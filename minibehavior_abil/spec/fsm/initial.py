@@ -176,8 +176,10 @@ def initial_states(spec: TaskSpec, catalog: Catalog, atoms: Sequence[Fact]) -> l
             key = (fact[0], *sorted(fact[1:])) if fact[0] in SYMMETRIC else fact
             groups.setdefault(key, []).append(fact)
     if len(groups) > MAX_FREE:
-        raise InitialStateError(f"{len(groups)} tracked atoms have a random truth at reset (at most {MAX_FREE}): "
-                                + ", ".join("(" + " ".join(k) + ")" for k in groups))  # fmt: skip
+        raise InitialStateError(
+            f"{len(groups)} tracked atoms have a random truth at reset (at most {MAX_FREE}): "
+            + ", ".join("(" + " ".join(k) + ")" for k in groups)
+        )
     out = []
     for choice in itertools.product((False, True), repeat=len(groups)):
         state = set(fixed)

@@ -90,9 +90,13 @@ class GroundFsm:
         for e, edge in enumerate(self.edges):
             out[edge.src].append(e)
             between.setdefault((edge.src, edge.dst), []).append(e)
-        for name, value in (("truth", truth), ("_atomset", frozenset(self.atoms)),
-                            ("_index", {s: i for i, s in enumerate(self.states)}),
-                            ("_out", tuple(map(tuple, out))), ("_between", {k: tuple(v) for k, v in between.items()})):  # fmt: skip
+        for name, value in (
+            ("truth", truth),
+            ("_atomset", frozenset(self.atoms)),
+            ("_index", {s: i for i, s in enumerate(self.states)}),
+            ("_out", tuple(map(tuple, out))),
+            ("_between", {k: tuple(v) for k, v in between.items()}),
+        ):
             object.__setattr__(self, name, value)
 
     # ------------------------------------------------------------------------------------------ queries
@@ -167,13 +171,29 @@ def ground_fsm(kb: KnowledgeBase, spec: TaskSpec, catalog: Catalog | None = None
     initial = list(dict.fromkeys(index[s] for s in starts))
     accepting = fsm_ground.check_search(kb, spec, found, initial)
     edges = tuple(
-        GroundEdge(src, dst, rule.edge.operator, rule.objects[: rule.edge.arity],
-                   frozenset(rule.edge.effect_actions), rule.edge.index,
-                   tuple((var, obj) for (var, _), obj in zip(rule.edge.args, rule.objects, strict=True)))
+        GroundEdge(
+            src,
+            dst,
+            rule.edge.operator,
+            rule.objects[: rule.edge.arity],
+            frozenset(rule.edge.effect_actions),
+            rule.edge.index,
+            tuple((var, obj) for (var, _), obj in zip(rule.edge.args, rule.objects, strict=True)),
+        )
         for src, dst, rule in found.transitions
-    )  # fmt: skip
-    return GroundFsm(spec.key, spec.variant, atoms, tuple(found.states), kb.node_names, tuple(found.nodes),
-                     edges, tuple(initial), tuple(accepting), classify)  # fmt: skip
+    )
+    return GroundFsm(
+        spec.key,
+        spec.variant,
+        atoms,
+        tuple(found.states),
+        kb.node_names,
+        tuple(found.nodes),
+        edges,
+        tuple(initial),
+        tuple(accepting),
+        classify,
+    )
 
 
 def check_knowledge_file(
@@ -249,8 +269,14 @@ def follow(
             bindings.append(None if edge < 0 else fsm.edges[edge].args)
         states.append(s)
     accepting = bool(states) and states[-1] in set(fsm.accepting_states)
-    return Trace(tuple(states), tuple(fsm.node_of_state[s] for s in states), tuple(fired), tuple(bindings),
-                 left_at, accepting)  # fmt: skip
+    return Trace(
+        tuple(states),
+        tuple(fsm.node_of_state[s] for s in states),
+        tuple(fired),
+        tuple(bindings),
+        left_at,
+        accepting,
+    )
 
 
 def _explain(fsm: GroundFsm, src: int, dst: int, action: int | None) -> int | None:

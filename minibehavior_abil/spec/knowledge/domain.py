@@ -152,8 +152,9 @@ def type_accepts(declared: str, actual: str) -> bool:
     return declared == "object" or declared == actual
 
 
-def check_atom(atom: logic.Atom, signatures: dict[str, tuple[str, ...]], types: dict[str, str],
-               wildcards: bool) -> str | None:  # fmt: skip
+def check_atom(
+    atom: logic.Atom, signatures: dict[str, tuple[str, ...]], types: dict[str, str], wildcards: bool
+) -> str | None:
     """Why ``atom`` does not fit the signatures given variable types (``None`` if it does)."""
     if atom.pred not in signatures:
         return f"unknown predicate {atom.pred!r}"
@@ -212,8 +213,17 @@ def _build_operator(
         raise _fail(
             file, lines, (*where, "effect_actions"), f"effect action(s) {', '.join(extra)} not in actions"
         )
-    return OperatorSchema(name, params, tuple(op.actions), tuple(op.effect_actions),
-                          _build_execute(op, types, file, lines, where), pre, add, delete, op.description)  # fmt: skip
+    return OperatorSchema(
+        name,
+        params,
+        tuple(op.actions),
+        tuple(op.effect_actions),
+        _build_execute(op, types, file, lines, where),
+        pre,
+        add,
+        delete,
+        op.description,
+    )
 
 
 def _build_execute(
@@ -231,8 +241,12 @@ def _build_execute(
             file, lines, (*where, "execute", "then"), f"unknown effect kind {ex.then!r}", EFFECT_KINDS
         )
     if not set(EFFECT_KINDS[ex.then]) & set(op.effect_actions):
-        raise _fail(file, lines, (*where, "execute", "then"),
-                    f"{ex.then} emits {', '.join(EFFECT_KINDS[ex.then])}, none of which is an effect action")  # fmt: skip
+        raise _fail(
+            file,
+            lines,
+            (*where, "execute", "then"),
+            f"{ex.then} emits {', '.join(EFFECT_KINDS[ex.then])}, none of which is an effect action",
+        )
     return Execute(mode, var, ex.then)
 
 

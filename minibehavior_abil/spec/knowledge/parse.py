@@ -60,8 +60,13 @@ class _Context:
         self.tracked: set[str] = set()
 
     def fail(self, where: tuple, message: str, choices=None) -> SpecError:
-        return SpecError(self.path, message, key=".".join(str(p) for p in where) or None,
-                         line=self.lines.line(where), choices=choices)  # fmt: skip
+        return SpecError(
+            self.path,
+            message,
+            key=".".join(str(p) for p in where) or None,
+            line=self.lines.line(where),
+            choices=choices,
+        )
 
 
 def _templates(model: KnowledgeModel, ctx: _Context) -> tuple[Template, ...]:
@@ -121,8 +126,11 @@ def _operator_actions(model: KnowledgeModel, ctx: _Context) -> dict[str, tuple[s
             if action not in ACTION_INDEX:
                 raise ctx.fail(("operators", name, "actions", i), f"unknown action {action!r}", ACTION_NAMES)
             if action not in allowed:
-                raise ctx.fail(("operators", name, "actions", i),
-                               f"action {action!r} is not allowed for operator {name!r} by the domain", allowed)  # fmt: skip
+                raise ctx.fail(
+                    ("operators", name, "actions", i),
+                    f"action {action!r} is not allowed for operator {name!r} by the domain",
+                    allowed,
+                )
         out[name] = tuple(use.actions)
     return out
 
@@ -140,8 +148,12 @@ def _edge(i: int, em: EdgeModel, names: list[str], restrict: dict, ctx: _Context
     op = ctx.domain.operators[em.operator]
     for atom in () if op.pre is None else logic.iter_atoms(op.pre):
         if atom.pred not in ctx.tracked:
-            raise ctx.fail((*where, "operator"), f"the precondition of operator {em.operator!r} uses "
-                           f"{atom.pred!r}, which this knowledge base does not track", sorted(ctx.tracked))  # fmt: skip
+            raise ctx.fail(
+                (*where, "operator"),
+                f"the precondition of operator {em.operator!r} uses "
+                f"{atom.pred!r}, which this knowledge base does not track",
+                sorted(ctx.tracked),
+            )
     try:
         args = parse_params(em.args)
         guard, add, delete = parse_formula(em.if_), parse_atoms(em.add), parse_atoms(em.del_)
@@ -155,19 +167,30 @@ def _edge(i: int, em: EdgeModel, names: list[str], restrict: dict, ctx: _Context
     if not effects:
         raise ctx.fail((*where, "operator"), f"the task's actions for {em.operator!r} leave no effect action")
     return Edge(
-        i, em.from_, targets, em.operator, args, len(op.parameters), guard,
+        i,
+        em.from_,
+        targets,
+        em.operator,
+        args,
+        len(op.parameters),
+        guard,
         None if op.pre is None else logic.substitute(op.pre, mapping),
-        tuple(rename(a, mapping) for a in op.add) + add, tuple(rename(a, mapping) for a in op.delete) + delete,
+        tuple(rename(a, mapping) for a in op.add) + add,
+        tuple(rename(a, mapping) for a in op.delete) + delete,
         Execute(op.execute.mode, mapping[op.execute.var], op.execute.then),
-        tuple(ACTION_INDEX[a] for a in actions), effects, em.description,
-    )  # fmt: skip
+        tuple(ACTION_INDEX[a] for a in actions),
+        effects,
+        em.description,
+    )
 
 
 def _check_args(args: tuple[Param, ...], op: OperatorSchema, ctx: _Context, where: tuple) -> None:
     if len(args) < len(op.parameters):
         wanted = " ".join(f"{v} - {t[0]}" for v, t in op.parameters)
-        raise ctx.fail((*where, "args"), f"operator {op.name!r} takes {len(op.parameters)} argument(s) "
-                       f"({wanted}), got {len(args)}")  # fmt: skip
+        raise ctx.fail(
+            (*where, "args"),
+            f"operator {op.name!r} takes {len(op.parameters)} argument(s) ({wanted}), got {len(args)}",
+        )
     for position, (var, cats) in enumerate(args):
         if is_wildcard(var):
             raise ctx.fail((*where, "args"), f"{var}: names starting with ?_ are reserved for del wildcards")
@@ -177,8 +200,14 @@ def _check_args(args: tuple[Param, ...], op: OperatorSchema, ctx: _Context, wher
             raise ctx.fail((*where, "args"), f"{var}: {problem[0]}", problem[1])
 
 
-def _check_guard_and_effects(guard: logic.Expr | None, add: tuple[logic.Atom, ...], delete: tuple[logic.Atom, ...],
-                             variables: set[str], ctx: _Context, where: tuple) -> None:  # fmt: skip
+def _check_guard_and_effects(
+    guard: logic.Expr | None,
+    add: tuple[logic.Atom, ...],
+    delete: tuple[logic.Atom, ...],
+    variables: set[str],
+    ctx: _Context,
+    where: tuple,
+) -> None:
     if guard is not None:
         problem = check_condition(guard, variables, ctx.tracked, ctx.catalog, ctx.task_categories)
         if problem:

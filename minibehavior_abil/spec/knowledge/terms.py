@@ -15,8 +15,9 @@ from minibehavior_abil.spec.vocabulary import ABILITIES, PREDICATE_ARITY
 Problem = tuple[str, Iterable[str] | None] | None
 
 
-def check_categories(categories: Iterable[str], slot: str, catalog: Catalog, task_categories: list[str],
-                     context: str) -> Problem:  # fmt: skip
+def check_categories(
+    categories: Iterable[str], slot: str, catalog: Catalog, task_categories: list[str], context: str
+) -> Problem:
     """Categories of one variable: known to the catalog and the task, of the slot's kind, with the ability."""
     for cat in categories:
         if cat not in catalog:
@@ -25,15 +26,19 @@ def check_categories(categories: Iterable[str], slot: str, catalog: Catalog, tas
             return f"the task has no instance of category {cat!r}", task_categories
         kind = "furniture" if catalog[cat].furniture else "item"
         if slot != "object" and kind != slot:
-            return f"category {cat!r} is {'furniture' if kind == 'furniture' else 'an item'}, but {context} " \
-                   f"expects {'an item' if slot == 'item' else 'furniture'} there", None  # fmt: skip
+            return (
+                f"category {cat!r} is {'furniture' if kind == 'furniture' else 'an item'}, but {context} "
+                f"expects {'an item' if slot == 'item' else 'furniture'} there",
+                None,
+            )
         if context in ABILITIES and context not in catalog[cat].abilities:
             return f"category {cat!r} has no ability {context!r}", catalog[cat].abilities
     return None
 
 
-def check_condition(expr: logic.Expr, free: set[str], tracked: set[str], catalog: Catalog,
-                    task_categories: list[str]) -> Problem:  # fmt: skip
+def check_condition(
+    expr: logic.Expr, free: set[str], tracked: set[str], catalog: Catalog, task_categories: list[str]
+) -> Problem:
     """A node condition or edge guard: bound variables, known categories, tracked predicates, arities."""
     unbound = sorted(logic.free_variables(expr) - free)
     if unbound:
