@@ -72,35 +72,15 @@ def _choose(
 
 def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
     """Expand the suite and preset into jobs (one per distinct training), validating every choice."""
-    from minibehavior_abil.learners import learner_names
-
     suite = suite or load_suite(options.suite)
     preset = suite.preset(options.preset)
     tasks = _choose("task", options.tasks, preset.tasks, suite.tasks, suite.path)
     splits = _choose("split", options.splits, preset.splits, list(suite.splits), suite.path)
-    valid_methods = [*suite.methods, *suite.diagnostics, *learner_names()]
-    methods = tuple(options.methods or preset.methods or suite.methods)
-    for method in methods:
-        if method not in valid_methods and ":" not in method:
-            raise SpecError(
-                suite.path,
-                f"unknown method {method!r}",
-                key="--methods",
-                choices={*valid_methods, "package.module:factory"},
-            )
-    not_run = sorted({m for m, _, _ in options.overrides} - set(methods))
-    if not_run:  # a typo in METHOD would otherwise be ignored silently
-        raise SpecError("--set", f"{not_run[0]!r} is not a method of this run", choices=methods)
+    methods = _choose_methods(options, suite, preset)
     seeds = tuple(options.seeds or preset.seeds)
     commit, date = git_commit(), dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
-    grouped: dict[tuple[str, str], list[EvalTarget]] = {}
-    for split in splits:
-        for entry in suite.splits[split]:
-            if entry.task in tasks:
-                targets = grouped.setdefault((entry.task, entry.train_variant), [])
-                targets.extend(EvalTarget(split, v) for v in entry.eval_variants)
     jobs = []
-    for (task, train_variant), targets in grouped.items():
+    for (task, train_variant), targets in _targets_by_training(suite, splits, tasks).items():
         for method in methods:
             overrides = {
                 **preset.learners.get(method, {}),
@@ -126,6 +106,39 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
                     )
                 )
     return jobs
+
+
+def _choose_methods(options: RunOptions, suite: Suite, preset: Any) -> tuple[str, ...]:
+    """The run's methods (asked, else the preset's, else the suite's); every ``--set`` must name one of them."""
+    from minibehavior_abil.learners import learner_names
+
+    valid_methods = [*suite.methods, *suite.diagnostics, *learner_names()]
+    methods = tuple(options.methods or preset.methods or suite.methods)
+    for method in methods:
+        if method not in valid_methods and ":" not in method:
+            raise SpecError(
+                suite.path,
+                f"unknown method {method!r}",
+                key="--methods",
+                choices={*valid_methods, "package.module:factory"},
+            )
+    not_run = sorted({m for m, _, _ in options.overrides} - set(methods))
+    if not_run:  # a typo in METHOD would otherwise be ignored silently
+        raise SpecError("--set", f"{not_run[0]!r} is not a method of this run", choices=methods)
+    return methods
+
+
+def _targets_by_training(
+    suite: Suite, splits: Sequence[str], tasks: Sequence[str]
+) -> dict[tuple[str, str], list[EvalTarget]]:
+    """``(task, train_variant) -> evaluation targets``: one training serves every split that shares it."""
+    grouped: dict[tuple[str, str], list[EvalTarget]] = {}
+    for split in splits:
+        for entry in suite.splits[split]:
+            if entry.task in tasks:
+                targets = grouped.setdefault((entry.task, entry.train_variant), [])
+                targets.extend(EvalTarget(split, v) for v in entry.eval_variants)
+    return grouped
 
 
 def check_overrides(jobs: Sequence[Job]) -> None:

@@ -9,9 +9,11 @@ cell (``face: ?x`` or ``face_free_floor_next_to: ?q``), then emit one effect pri
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -181,38 +183,9 @@ def _build_operator(
         add, delete = parse_atoms(op.add), parse_atoms(op.del_)
     except SyntaxProblem as exc:
         raise _fail(file, lines, where, str(exc)) from None
-    types: dict[str, str] = {}
-    for var, kinds in params:
-        if len(kinds) != 1 or kinds[0] not in ARG_TYPES:
-            raise _fail(
-                file, lines, (*where, "parameters"), f"{var}: type must be one of item, furniture, object"
-            )
-        types[var] = kinds[0]
-    for field, atoms, wild in (("add", add, False), ("del", delete, True)):
-        for atom in atoms:
-            problem = check_atom(atom, signatures, types, wild)
-            if problem:
-                raise _fail(
-                    file, lines, (*where, field), problem, signatures if "predicate" in problem else None
-                )
-    if pre is not None:
-        for atom in logic.iter_atoms(pre):
-            problem = check_atom(atom, signatures, types, False)
-            if problem:
-                raise _fail(file, lines, (*where, "pre"), problem)
-    for field, names in (("actions", op.actions), ("effect_actions", op.effect_actions)):
-        for action in names:
-            if action not in ACTION_INDEX:
-                raise _fail(file, lines, (*where, field), f"unknown action {action!r}", ACTION_NAMES)
-    if not set(NAVIGATION) <= set(op.actions):
-        raise _fail(
-            file, lines, (*where, "actions"), "every operator may navigate: include left, right, forward"
-        )
-    extra = sorted(set(op.effect_actions) - set(op.actions))
-    if extra:
-        raise _fail(
-            file, lines, (*where, "effect_actions"), f"effect action(s) {', '.join(extra)} not in actions"
-        )
+    types = _param_types(params, file, lines, where)
+    _check_effects(add, delete, pre, signatures, types, file, lines, where)
+    _check_actions(op, file, lines, where)
     return OperatorSchema(
         name,
         params,
@@ -224,6 +197,56 @@ def _build_operator(
         delete,
         op.description,
     )
+
+
+def _param_types(params: Sequence[Param], file: Path, lines: LineMap, where: tuple) -> dict[str, str]:
+    """``variable -> item | furniture | object`` of an operator's parameters (one type each)."""
+    types: dict[str, str] = {}
+    for var, kinds in params:
+        if len(kinds) != 1 or kinds[0] not in ARG_TYPES:
+            message = f"{var}: type must be one of item, furniture, object"
+            raise _fail(file, lines, (*where, "parameters"), message)
+        types[var] = kinds[0]
+    return types
+
+
+def _check_effects(
+    add: Sequence,
+    delete: Sequence,
+    pre: Any,
+    signatures: dict,
+    types: dict,
+    file: Path,
+    lines: LineMap,
+    where: tuple,
+) -> None:
+    """Every atom of ``add``, ``del`` (wildcards allowed) and ``pre`` names a known predicate and parameters."""
+    for field, atoms, wild in (("add", add, False), ("del", delete, True)):
+        for atom in atoms:
+            problem = check_atom(atom, signatures, types, wild)
+            if problem:
+                choices = signatures if "predicate" in problem else None
+                raise _fail(file, lines, (*where, field), problem, choices)
+    if pre is not None:
+        for atom in logic.iter_atoms(pre):
+            problem = check_atom(atom, signatures, types, False)
+            if problem:
+                raise _fail(file, lines, (*where, "pre"), problem)
+
+
+def _check_actions(op: _OperatorModel, file: Path, lines: LineMap, where: tuple) -> None:
+    """Known actions; navigation always allowed; effect actions a subset of the actions."""
+    for field, names in (("actions", op.actions), ("effect_actions", op.effect_actions)):
+        for action in names:
+            if action not in ACTION_INDEX:
+                raise _fail(file, lines, (*where, field), f"unknown action {action!r}", ACTION_NAMES)
+    if not set(NAVIGATION) <= set(op.actions):
+        message = "every operator may navigate: include left, right, forward"
+        raise _fail(file, lines, (*where, "actions"), message)
+    extra = sorted(set(op.effect_actions) - set(op.actions))
+    if extra:
+        message = f"effect action(s) {', '.join(extra)} not in actions"
+        raise _fail(file, lines, (*where, "effect_actions"), message)
 
 
 def _build_execute(
