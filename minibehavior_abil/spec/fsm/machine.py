@@ -170,7 +170,23 @@ def ground_fsm(kb: KnowledgeBase, spec: TaskSpec, catalog: Catalog | None = None
     index = {state: i for i, state in enumerate(found.states)}
     initial = list(dict.fromkeys(index[s] for s in starts))
     accepting = fsm_ground.check_search(kb, spec, found, initial)
-    edges = tuple(
+    return GroundFsm(
+        spec.key,
+        spec.variant,
+        atoms,
+        tuple(found.states),
+        kb.node_names,
+        tuple(found.nodes),
+        _ground_edges(found),
+        tuple(initial),
+        tuple(accepting),
+        classify,
+    )
+
+
+def _ground_edges(found: fsm_ground.Search) -> tuple[GroundEdge, ...]:
+    """The search's transitions as edges between state indices, with the operator's objects."""
+    return tuple(
         GroundEdge(
             src,
             dst,
@@ -181,18 +197,6 @@ def ground_fsm(kb: KnowledgeBase, spec: TaskSpec, catalog: Catalog | None = None
             tuple((var, obj) for (var, _), obj in zip(rule.edge.args, rule.objects, strict=True)),
         )
         for src, dst, rule in found.transitions
-    )
-    return GroundFsm(
-        spec.key,
-        spec.variant,
-        atoms,
-        tuple(found.states),
-        kb.node_names,
-        tuple(found.nodes),
-        edges,
-        tuple(initial),
-        tuple(accepting),
-        classify,
     )
 
 

@@ -4,8 +4,9 @@ A knowledge base names the atoms perception must ground (``predicates``: lifted 
 ``(inhand ?b - book hardback)``), the FSM ``nodes`` (name -> condition over those atoms, tested in file order),
 the ``initial`` and ``accepting`` nodes, and ``edges`` (operator of ``knowledge/_domain.yaml`` with typed
 arguments, an optional ``if`` guard and optional extra ``add``/``del`` effects). Loading validates every name
-against the domain, the catalog and the task, then grounds the FSM for every variant of the task
-(:func:`minibehavior_abil.spec.fsm.ground_fsm`) to check reachability and that accepting means the goal.
+against the domain, the catalog and the task (edges: ``edges.py``); grounding the FSM for every variant to
+check reachability and that accepting means the goal is
+:func:`minibehavior_abil.spec.fsm.machine.check_knowledge_file`.
 Format and semantics: docs/knowledge.md.
 
 >>> kb = load_knowledge("sorting_books")
@@ -26,22 +27,17 @@ from minibehavior_abil.spec.knowledge.domain import (
     ACTION_INDEX,
     ACTION_NAMES,
     Domain,
-    Execute,
-    OperatorSchema,
     load_domain,
     parse_domain_file,
 )
-from minibehavior_abil.spec.knowledge.model import Edge, EdgeModel, KnowledgeBase, KnowledgeModel, Template
+from minibehavior_abil.spec.knowledge.edges import ParseContext, build_edge
+from minibehavior_abil.spec.knowledge.model import Edge, KnowledgeBase, KnowledgeModel, Template
 from minibehavior_abil.spec.knowledge.syntax import (
-    Param,
     SyntaxProblem,
-    is_wildcard,
-    parse_atoms,
     parse_formula,
-    parse_params,
     parse_template,
 )
-from minibehavior_abil.spec.knowledge.terms import check_categories, check_condition, rename
+from minibehavior_abil.spec.knowledge.terms import check_categories, check_condition
 from minibehavior_abil.spec.task import TaskSpec, load_task, task_keys, variant_names
 from minibehavior_abil.spec.validation import validate_model
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
@@ -51,25 +47,7 @@ __all__ = ["Edge", "KnowledgeBase", "Template", "knowledge_files", "load_knowled
 UNTRACKABLE = ("inreach",)  # changes with every turn of the agent: no FSM edge could explain it
 
 
-class _Context:
-    """What a KB file is checked against: the domain, the catalog, the task's categories, the file's lines."""
-
-    def __init__(self, path: Path, lines: LineMap, domain: Domain, catalog: Catalog, specs: list[TaskSpec]):
-        self.path, self.lines, self.domain, self.catalog, self.specs = path, lines, domain, catalog, specs
-        self.task_categories = sorted({cat for spec in specs for cat, _ in spec.objects})
-        self.tracked: set[str] = set()
-
-    def fail(self, where: tuple, message: str, choices=None) -> SpecError:
-        return SpecError(
-            self.path,
-            message,
-            key=".".join(str(p) for p in where) or None,
-            line=self.lines.line(where),
-            choices=choices,
-        )
-
-
-def _templates(model: KnowledgeModel, ctx: _Context) -> tuple[Template, ...]:
+def _templates(model: KnowledgeModel, ctx: ParseContext) -> tuple[Template, ...]:
     out = []
     for i, text in enumerate(model.predicates):
         where = ("predicates", i)
@@ -93,7 +71,7 @@ def _templates(model: KnowledgeModel, ctx: _Context) -> tuple[Template, ...]:
     return tuple(out)
 
 
-def _nodes(model: KnowledgeModel, ctx: _Context) -> tuple[tuple[str, logic.Expr], ...]:
+def _nodes(model: KnowledgeModel, ctx: ParseContext) -> tuple[tuple[str, logic.Expr], ...]:
     out = []
     for name, text in model.nodes.items():
         where = ("nodes", name)
@@ -116,7 +94,7 @@ def _nodes(model: KnowledgeModel, ctx: _Context) -> tuple[tuple[str, logic.Expr]
     return tuple(out)
 
 
-def _operator_actions(model: KnowledgeModel, ctx: _Context) -> dict[str, tuple[str, ...]]:
+def _operator_actions(model: KnowledgeModel, ctx: ParseContext) -> dict[str, tuple[str, ...]]:
     out = {}
     for name, use in model.operators.items():
         if name not in ctx.domain.operators:
@@ -135,101 +113,8 @@ def _operator_actions(model: KnowledgeModel, ctx: _Context) -> dict[str, tuple[s
     return out
 
 
-def _edge(i: int, em: EdgeModel, names: list[str], restrict: dict, ctx: _Context) -> Edge:
-    where = ("edges", i)
-    if em.from_ not in names:
-        raise ctx.fail((*where, "from"), f"unknown node {em.from_!r}", names)
-    targets = (em.to,) if isinstance(em.to, str) else tuple(em.to)
-    for target in targets:
-        if target not in names:
-            raise ctx.fail((*where, "to"), f"unknown node {target!r}", names)
-    if em.operator not in ctx.domain.operators:
-        raise ctx.fail((*where, "operator"), f"unknown operator {em.operator!r}", ctx.domain.operators)
-    op = ctx.domain.operators[em.operator]
-    for atom in () if op.pre is None else logic.iter_atoms(op.pre):
-        if atom.pred not in ctx.tracked:
-            raise ctx.fail(
-                (*where, "operator"),
-                f"the precondition of operator {em.operator!r} uses "
-                f"{atom.pred!r}, which this knowledge base does not track",
-                sorted(ctx.tracked),
-            )
-    try:
-        args = parse_params(em.args)
-        guard, add, delete = parse_formula(em.if_), parse_atoms(em.add), parse_atoms(em.del_)
-    except SyntaxProblem as exc:
-        raise ctx.fail(where, str(exc)) from None
-    _check_args(args, op, ctx, where)
-    _check_guard_and_effects(guard, add, delete, {var for var, _ in args}, ctx, where)
-    mapping = {p: a for (p, _), (a, _) in zip(op.parameters, args, strict=False)}
-    actions = restrict.get(em.operator, op.actions)
-    effects = tuple(ACTION_INDEX[a] for a in op.effect_actions if a in actions)
-    if not effects:
-        raise ctx.fail((*where, "operator"), f"the task's actions for {em.operator!r} leave no effect action")
-    return Edge(
-        i,
-        em.from_,
-        targets,
-        em.operator,
-        args,
-        len(op.parameters),
-        guard,
-        None if op.pre is None else logic.substitute(op.pre, mapping),
-        tuple(rename(a, mapping) for a in op.add) + add,
-        tuple(rename(a, mapping) for a in op.delete) + delete,
-        Execute(op.execute.mode, mapping[op.execute.var], op.execute.then),
-        tuple(ACTION_INDEX[a] for a in actions),
-        effects,
-        em.description,
-    )
-
-
-def _check_args(args: tuple[Param, ...], op: OperatorSchema, ctx: _Context, where: tuple) -> None:
-    if len(args) < len(op.parameters):
-        wanted = " ".join(f"{v} - {t[0]}" for v, t in op.parameters)
-        raise ctx.fail(
-            (*where, "args"),
-            f"operator {op.name!r} takes {len(op.parameters)} argument(s) ({wanted}), got {len(args)}",
-        )
-    for position, (var, cats) in enumerate(args):
-        if is_wildcard(var):
-            raise ctx.fail((*where, "args"), f"{var}: names starting with ?_ are reserved for del wildcards")
-        slot = op.parameters[position][1][0] if position < len(op.parameters) else "object"
-        problem = check_categories(cats, slot, ctx.catalog, ctx.task_categories, op.name)
-        if problem:
-            raise ctx.fail((*where, "args"), f"{var}: {problem[0]}", problem[1])
-
-
-def _check_guard_and_effects(
-    guard: logic.Expr | None,
-    add: tuple[logic.Atom, ...],
-    delete: tuple[logic.Atom, ...],
-    variables: set[str],
-    ctx: _Context,
-    where: tuple,
-) -> None:
-    if guard is not None:
-        problem = check_condition(guard, variables, ctx.tracked, ctx.catalog, ctx.task_categories)
-        if problem:
-            raise ctx.fail((*where, "if"), problem[0], problem[1])
-    for field, atoms in (("add", add), ("del", delete)):
-        for atom in atoms:
-            problem = _effect_problem(atom, variables, ctx.tracked, field == "del")
-            if problem:
-                raise ctx.fail((*where, field), problem)
-
-
-def _effect_problem(atom: logic.Atom, variables: set[str], tracked: set[str], wildcards: bool) -> str | None:
-    if atom.pred not in tracked:
-        return f"effect on {atom.pred!r}, which this knowledge base does not track"
-    for arg in atom.args:
-        if arg.startswith("?") and arg not in variables and not (wildcards and is_wildcard(arg)):
-            return f"variable {arg} is not an argument of the edge"
-    return None
-
-
 def _check_reachable(
-    kb_nodes: list[str], initial: str, accepting: list[str], edges: list[Edge], ctx: _Context
+    kb_nodes: list[str], initial: str, accepting: list[str], edges: list[Edge], ctx: ParseContext
 ) -> None:
     seen, frontier = {initial}, [initial]
     while frontier:
@@ -277,11 +162,11 @@ def parse_knowledge_file(
         message = f"task {model.task!r} must equal the file name {path.stem!r}"
         raise SpecError(path, message, key="task", line=lines.line(("task",)))
     specs = _specs_for(model.task, path, lines)
-    ctx = _Context(path, lines, domain, catalog, specs)
+    ctx = ParseContext(path, lines, domain, catalog, specs)
     templates, nodes = _templates(model, ctx), _nodes(model, ctx)
     restrict = _operator_actions(model, ctx)
     names = [n for n, _ in nodes]
-    edges = [_edge(i, em, names, restrict, ctx) for i, em in enumerate(model.edges)]
+    edges = [build_edge(i, em, names, restrict, ctx) for i, em in enumerate(model.edges)]
     _check_reachable(names, model.initial, model.accepting, edges, ctx)
     return KnowledgeBase(
         model.task,
