@@ -1,7 +1,7 @@
 """Render a suite's leaderboard markdown from its result rows, with the paper's numbers beside ours.
 
-Used by :func:`minibehavior_abil.reporting.leaderboard.render_markdown` and ``write_leaderboard``. Output is deterministic:
-rows and columns are sorted, floats have a fixed format, and tabulate's number parsing is off.
+Used by :func:`minibehavior_abil.reporting.leaderboard.render_markdown` and ``write_leaderboard``. Output is
+deterministic: rows and columns are sorted, floats have a fixed format (``cells.py``), tabulate's parsing is off.
 """
 
 from __future__ import annotations
@@ -9,8 +9,18 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Iterable
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+from minibehavior_abil.reporting.cells import (
+    DASH,
+    cell,
+    cells,
+    mean_std,
+    num,
+    paper_cells,
+    signed,
+    table,
+)
 from minibehavior_abil.reporting.paper import PAPER_METHODS, compositional_variants
 from minibehavior_abil.reporting.rows import (
     COLUMNS,
@@ -23,10 +33,6 @@ from minibehavior_abil.reporting.rows import (
 
 if TYPE_CHECKING:
     import pandas as pd
-
-Cell = tuple[float, float, int]
-"""Ours for one table cell: mean and sample std of success over runs, and the number of runs."""
-DASH = "—"
 
 
 def ordered_methods(methods: Iterable[str]) -> list[str]:
@@ -110,49 +116,6 @@ def render(frame: pd.DataFrame, paper: pd.DataFrame, *, suite: str, source: str,
     return "\n\n".join(parts) + "\n"
 
 
-def _table(headers: list[str], rows: list[list[str]]) -> str:
-    from tabulate import tabulate
-
-    return tabulate(rows, headers=headers, tablefmt="pipe", disable_numparse=True)
-
-
-def _num(value: Any, digits: int = 3) -> str:
-    return DASH if _isnan(value) else f"{float(value):.{digits}f}"
-
-
-def _isnan(value: Any) -> bool:
-    import pandas as pd
-
-    return bool(pd.isna(value))
-
-
-def _signed(value: float) -> str:
-    return DASH if _isnan(value) else f"{round(value, 3) + 0.0:+.3f}"
-
-
-def _mean_std(mean: float, std: float, runs: int) -> str:
-    return _num(mean) if runs < 2 or _isnan(std) else f"{mean:.3f} ± {std:.3f}"
-
-
-def _cells(frame: pd.DataFrame, by: list[str]) -> dict[tuple[Any, ...], Cell]:
-    if frame.empty:
-        return {}
-    stats = frame.groupby([*by, "method"], sort=True)["success_rate"].agg(["mean", "std", "count"])
-    return {key: (row["mean"], row["std"], int(row["count"])) for key, row in stats.iterrows()}
-
-
-def _paper_cells(paper: pd.DataFrame, table: str, by: list[str]) -> dict[tuple[Any, ...], float]:
-    rows = paper.loc[paper["table"] == table]
-    return {(*(r[c] for c in by), r["method"]): r["success_mean"] for _, r in rows.iterrows()}
-
-
-def _cell(ours: Cell | None, paper: float | None) -> str:
-    text = _mean_std(*ours) if ours else DASH
-    if paper is None:
-        return text
-    return f"{text} *(paper {'n/a' if _isnan(paper) else _num(paper)})*"
-
-
 def _summary(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]) -> str:
     main = paper.loc[paper["table"] == "main"]
     rows = []
@@ -171,9 +134,9 @@ def _summary(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]) -> st
                 [
                     method,
                     label,
-                    _mean_std(means.mean(), per_seed.std(), len(per_seed)) if len(means) else DASH,
-                    _num(ref.mean()) if len(ref) else DASH,
-                    _signed((means[both] - ref[both]).mean()) if len(both) else DASH,
+                    mean_std(means.mean(), per_seed.std(), len(per_seed)) if len(means) else DASH,
+                    num(ref.mean()) if len(ref) else DASH,
+                    signed((means[both] - ref[both]).mean()) if len(both) else DASH,
                     f"{len(means)} / {len(ref)} / {len(both)}",
                     f"{seeds}" + (f" ({len(per_seed)} cover all)" if len(per_seed) < seeds else ""),
                 ]
@@ -187,32 +150,30 @@ def _summary(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]) -> st
         "tasks: ours / paper / both",
         "seeds",
     ]
-    return _table(headers, rows)
+    return table(headers, rows)
 
 
 def _main(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]) -> list[str]:
-    ours = _cells(frame.loc[frame["split"].isin([s for s, _ in MAIN_SPLITS])], ["split", "task"])
-    ref = _paper_cells(paper, "main", ["split", "task"])
+    ours = cells(frame.loc[frame["split"].isin([s for s, _ in MAIN_SPLITS])], ["split", "task"])
+    ref = paper_cells(paper, "main", ["split", "task"])
     tasks = sorted({key[1] for key in ours} | {key[1] for key in ref})
     headers = ["task", *(f"{m} {label}" for m in methods for _, label in MAIN_SPLITS)]
     rows = [
         [
             task,
-            *(_cell(ours.get((s, task, m)), ref.get((s, task, m))) for m in methods for s, _ in MAIN_SPLITS),
+            *(cell(ours.get((s, task, m)), ref.get((s, task, m))) for m in methods for s, _ in MAIN_SPLITS),
         ]
         for task in tasks
     ]
     main = paper.loc[(paper["table"] == "main") & paper["method"].isin(methods) & (paper["note"] != "")]
     notes = [f"- `{r['task']}`, {r['setting']}, {r['method']}: {r['note']}." for _, r in main.iterrows()]
-    return (
-        [_table(headers, rows), "Paper notes:\n\n" + "\n".join(notes)] if notes else [_table(headers, rows)]
-    )
+    return [table(headers, rows), "Paper notes:\n\n" + "\n".join(notes)] if notes else [table(headers, rows)]
 
 
 def _compositional(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]) -> str:
     by = ["task", "train_variant", "eval_variant"]
-    ours = _cells(frame.loc[frame["split"] == "compositional"], by)
-    ref = _paper_cells(paper, "compositional", by)
+    ours = cells(frame.loc[frame["split"] == "compositional"], by)
+    ref = paper_cells(paper, "compositional", by)
     keys = {key[:3] for key in ours} | {key[:3] for key in ref}
 
     def count(task: str, variant: str) -> int | None:
@@ -227,11 +188,11 @@ def _compositional(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str])
             train,
             ev,
             str(count(task, ev) or DASH),
-            *(_cell(ours.get((task, train, ev, m)), ref.get((task, train, ev, m))) for m in methods),
+            *(cell(ours.get((task, train, ev, m)), ref.get((task, train, ev, m))) for m in methods),
         ]
         for task, train, ev in order
     ]
-    return _table(headers, rows)
+    return table(headers, rows)
 
 
 def _data_efficiency(frame: pd.DataFrame, methods: list[str]) -> list[str]:
@@ -242,12 +203,12 @@ def _data_efficiency(frame: pd.DataFrame, methods: list[str]) -> list[str]:
             f"No rows with split `{DATA_EFFICIENCY_SPLIT}`, so the figure `data_efficiency.png` is not drawn."
         ]
     by = ["task", "eval_variant", "demos"]
-    ours = _cells(rows_of_split, by)
+    ours = cells(rows_of_split, by)
     shown = ordered_methods(rows_of_split["method"])
     keys = sorted({key[:3] for key in ours})
-    rows = [[t, v, str(d), *(_cell(ours.get((t, v, d, m)), None) for m in shown)] for t, v, d in keys]
+    rows = [[t, v, str(d), *(cell(ours.get((t, v, d, m)), None) for m in shown)] for t, v, d in keys]
     figure = f"![Success rate against demonstrations per task, `{task}`](data_efficiency.png)"
-    return [_table(["task", "eval", "demos", *shown], rows), figure]
+    return [table(["task", "eval", "demos", *shown], rows), figure]
 
 
 def _other_splits(frame: pd.DataFrame) -> list[str]:
@@ -255,11 +216,11 @@ def _other_splits(frame: pd.DataFrame) -> list[str]:
     parts = []
     for split in sorted(set(frame["split"]) - known):
         rows_of_split = frame.loc[frame["split"] == split]
-        ours = _cells(rows_of_split, ["task", "train_variant", "eval_variant"])
+        ours = cells(rows_of_split, ["task", "train_variant", "eval_variant"])
         shown = ordered_methods(rows_of_split["method"])
         keys = sorted({key[:3] for key in ours})
-        rows = [[t, tr, ev, *(_cell(ours.get((t, tr, ev, m)), None) for m in shown)] for t, tr, ev in keys]
-        parts += [f"## Split `{split}`", _table(["task", "train", "eval", *shown], rows)]
+        rows = [[t, tr, ev, *(cell(ours.get((t, tr, ev, m)), None) for m in shown)] for t, tr, ev in keys]
+        parts += [f"## Split `{split}`", table(["task", "train", "eval", *shown], rows)]
     return parts
 
 
@@ -273,8 +234,8 @@ def _timing(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]) -> str
             [
                 method,
                 str(len(ours)),
-                _num(ours["seconds_per_episode"].mean()),
-                _num(ours["train_seconds"].mean(), 1),
+                num(ours["seconds_per_episode"].mean()),
+                num(ours["train_seconds"].mean(), 1),
                 note or DASH,
             ]
         )
@@ -283,7 +244,7 @@ def _timing(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]) -> str
         "Ours: mean over all runs (rows) of the method, every split. The paper does not say whether its time is"
         " per episode or per 100-episode evaluation."
     )
-    return _table(headers, rows) + "\n\n" + caption
+    return table(headers, rows) + "\n\n" + caption
 
 
 def _coverage(frame: pd.DataFrame) -> str:
@@ -293,7 +254,7 @@ def _coverage(frame: pd.DataFrame) -> str:
     }
     keys = sorted({key[:3] for key in groups}, key=lambda k: (_split_order(k[0]), k[1:]))
     rows = [[s, t, v, *(_coverage_cell(groups.get((s, t, v, m))) for m in methods)] for s, t, v in keys]
-    return _table(["split", "task", "eval", *methods], rows)
+    return table(["split", "task", "eval", *methods], rows)
 
 
 def _coverage_cell(group: pd.DataFrame | None) -> str:
@@ -315,4 +276,4 @@ def _provenance(frame: pd.DataFrame) -> str:
         span = dates[0] if dates[0] == dates[-1] else f"{dates[0]} … {dates[-1]}"
         shown = f"`{commit}`" if commit else DASH
         rows.append([shown, version or DASH, str(len(group)), str(group["config_hash"].nunique()), span])
-    return _table(["git commit", "package version", "rows", "config hashes", "dates"], rows)
+    return table(["git commit", "package version", "rows", "config hashes", "dates"], rows)
