@@ -2,7 +2,7 @@
 
 Abduction (:func:`~.training.abduce_episode`) returns, per demonstration, the FSM state of every step and the
 edge fired after every action. :func:`true_path` reads the same two sequences from the episode's privileged
-facts (the trace semantics of :func:`minibehavior_abil.spec.fsm.follow`), and :func:`abduction_accuracy`
+facts (the trace semantics of :func:`minibehavior_abil.spec.fsm.machine.follow`), and :func:`abduction_accuracy`
 compares them. The learners never read these labels; only the diagnostics and the oracle row do.
 """
 
@@ -27,7 +27,7 @@ def true_path(episode: Any, model: SymbolicModel) -> tuple[np.ndarray, np.ndarra
     ``states[t]`` is the FSM state whose truth assignment equals the true atoms (:data:`OUTSIDE` if none);
     ``fired[t]`` is -1 if the state did not change between ``t`` and ``t + 1``, else the lowest-index edge from
     ``states[t]`` to ``states[t + 1]`` that ``actions[t]`` can make fire (:data:`UNEXPLAINED` if none), as in
-    :func:`minibehavior_abil.spec.fsm.follow`.
+    :func:`minibehavior_abil.spec.fsm.machine.follow`.
     """
     from minibehavior_abil.data.episode import str_to_fact
 

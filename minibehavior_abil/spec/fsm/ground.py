@@ -1,4 +1,4 @@
-"""The search behind :func:`minibehavior_abil.spec.fsm.ground_fsm`: rules, breadth-first search, checks.
+"""The search behind :func:`minibehavior_abil.spec.fsm.machine.ground_fsm`: rules, breadth-first search, checks.
 
 Semantics (docs/knowledge.md): a state belongs to the first node (file order) whose condition holds; an
 edge applies in state ``s`` under a binding of its variables to distinct objects when ``s`` belongs to its

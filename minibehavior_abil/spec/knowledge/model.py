@@ -90,7 +90,7 @@ class Edge:
 
 @dataclass(frozen=True)
 class KnowledgeBase:
-    """A validated knowledge base (lifted; ground it with :func:`minibehavior_abil.spec.fsm.ground_fsm`)."""
+    """A validated knowledge base (lifted; ground it with :func:`minibehavior_abil.spec.fsm.machine.ground_fsm`)."""
 
     task: str
     path: str
