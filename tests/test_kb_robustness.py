@@ -8,19 +8,14 @@ from pathlib import Path
 
 import pytest
 
-from minibehavior_abil.jobs import Job
-from minibehavior_abil.leaderboard import (
-    ResultRow,
-    read_rows,
-    render_markdown,
-    upsert_rows,
-    write_leaderboard,
-)
-from minibehavior_abil.leaderboard_robustness import LOG_NAME
-from minibehavior_abil.perturbation_plan import applicable, perturbation_records, reads_knowledge
-from minibehavior_abil.runner import RunOptions, plan_jobs, planned_perturbations
+from minibehavior_abil.runner.jobs import Job
+from minibehavior_abil.reporting.leaderboard import render_markdown, write_leaderboard
+from minibehavior_abil.reporting.rows import ResultRow, read_rows, upsert_rows
+from minibehavior_abil.spec.perturb.kinds import PERTURBATION_LOG as LOG_NAME
+from minibehavior_abil.runner.perturbations import applicable, perturbation_records, reads_knowledge
+from minibehavior_abil.runner.plan import RunOptions, plan_jobs, planned_perturbations
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.perturb_kinds import Perturbation
+from minibehavior_abil.spec.perturb.kinds import Perturbation
 from minibehavior_abil.spec.suite import load_suite, parse_suite_file
 from minibehavior_abil.spec.task import task_keys
 

@@ -15,15 +15,15 @@ from typer.testing import CliRunner
 
 from minibehavior_abil import cli
 from minibehavior_abil.data.episode import str_to_fact
-from minibehavior_abil.experts.generate import expert_episode
+from minibehavior_abil.data.expert_episodes import expert_episode
 from minibehavior_abil.learners.abil.fit import explainable, knowledge_fit
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
 from minibehavior_abil.resources import knowledge_dir
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.fsm import follow, ground_fsm, load_fsm
-from minibehavior_abil.spec.knowledge import load_knowledge, parse_knowledge_file
-from minibehavior_abil.spec.perturb import knowledge_for
-from minibehavior_abil.spec.perturb_ops import OPERATIONS
+from minibehavior_abil.spec.fsm.machine import check_knowledge_file, follow, ground_fsm, load_fsm
+from minibehavior_abil.spec.knowledge.parse import load_knowledge
+from minibehavior_abil.spec.perturb.apply import knowledge_for
+from minibehavior_abil.spec.perturb.operations import OPERATIONS
 from minibehavior_abil.spec.task import TaskSpec, load_task
 from minibehavior_abil.spec.yamlio import load_yaml
 
@@ -72,7 +72,7 @@ def test_dropping_an_edge_the_expert_needs_lowers_the_fit(task_key: str) -> None
     for index in _used_edges(task_key):
         dropped, _ = OPERATIONS["drop_edge"].apply(data, (index,), kb)
         try:  # most needed edges cannot go: the KB would be invalid (dead ends, no accepting state)
-            smaller = parse_knowledge_file(path, yaml.safe_dump(dropped, sort_keys=False))
+            smaller = check_knowledge_file(path, yaml.safe_dump(dropped, sort_keys=False))
             fsm, model = ground_fsm(smaller, spec), build_symbolic_model(smaller, spec)
         except SpecError:
             continue
@@ -93,7 +93,7 @@ def test_the_shipped_drop_edge_kind_is_noticed_on_making_tea() -> None:
 
 
 def test_abil_trains_on_a_kb_that_explains_nothing_and_reports_the_fit() -> None:
-    from minibehavior_abil.jobs import make_config
+    from minibehavior_abil.runner.jobs import make_config
     from minibehavior_abil.learners import get_learner
 
     learner = get_learner("abil-oracle")

@@ -10,17 +10,17 @@ import pytest
 
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.knowledge import load_knowledge
-from minibehavior_abil.spec.knowledge_model import KnowledgeBase
-from minibehavior_abil.spec.perturb import (
+from minibehavior_abil.spec.knowledge.parse import load_knowledge
+from minibehavior_abil.spec.knowledge.model import KnowledgeBase
+from minibehavior_abil.spec.perturb.apply import (
     PerturbationError,
     grounded_signature,
     knowledge_for,
     perturb_knowledge,
     try_perturbation,
 )
-from minibehavior_abil.spec.perturb_kinds import Perturbation, load_kinds, parse_kinds_file
-from minibehavior_abil.spec.perturb_ops import OPERATIONS, without_atom
+from minibehavior_abil.spec.perturb.kinds import Perturbation, load_kinds, parse_kinds_file
+from minibehavior_abil.spec.perturb.operations import OPERATIONS, without_atom
 
 KINDS = sorted(load_kinds().kinds)
 

@@ -131,7 +131,7 @@ class AbilPolicy:
 
     def reset_many(self, task: Any | None, count: int) -> None:
         """Start ``count`` episodes of ``task`` (one task variant) evaluated in lockstep."""
-        from minibehavior_abil.spec.perturb import knowledge_for
+        from minibehavior_abil.spec.perturb.apply import knowledge_for
 
         if task is not None and (self.model is None or self._task != (task.key, task.variant)):
             self.model = build_symbolic_model(knowledge_for(task.key, self.config.kb_perturbation), task)
@@ -264,7 +264,7 @@ class _AbilLearner:
     def fit(self, episodes: Sequence, config: AbilConfig, progress=None, task=None) -> AbilPolicy:
         """Abduce, ground, segment and train the operator policies on the demonstrations of ``task``."""
         from minibehavior_abil.learners.abil.fit import fit_diagnostics, usable_demonstrations
-        from minibehavior_abil.spec.perturb import knowledge_for
+        from minibehavior_abil.spec.perturb.apply import knowledge_for
 
         if task is None:
             raise ValueError("ABIL needs the task spec to ground its knowledge base")
@@ -284,8 +284,8 @@ class _AbilLearner:
             perception, parts, history = make_perception(config, device), [], []
         operators = train_operator_policies(parts, model.operator_actions, config, device)
         policy = AbilPolicy(task.key, config, perception, operators)
-        policy.diagnostics = {"abduction_agreement": history, "segments": len(parts),
-                              "demos_used": len(episodes), **fit}  # fmt: skip
+        policy.diagnostics = {"abduction_agreement": history, "segments": len(parts), "demos_used": len(episodes),
+                              **fit}  # fmt: skip
         return policy
 
     def save(self, policy: AbilPolicy, path: str | Path, meta: dict | None = None) -> None:

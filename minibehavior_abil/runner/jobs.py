@@ -1,0 +1,282 @@
+"""One benchmark job: train one method on one (task, variant, seed), evaluate it on every target variant.
+
+A job is a pure function of its config. Demonstrations, checkpoints and evaluation results are cached under
+content hashes, so a killed run resumes where it stopped and a repeated run recomputes nothing.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+from minibehavior_abil import __version__
+from minibehavior_abil.resources import knowledge_dir, tasks_dir
+from minibehavior_abil.runner.cache import config_hash, read_record, seal_file, sealed_metadata, write_record
+from minibehavior_abil.spec.task import load_task
+
+Report = Callable[[str, float], None]
+"""``report(stage, fraction)``: progress of the running job (stage text, 0..1)."""
+
+
+@dataclass(frozen=True)
+class EvalTarget:
+    """Evaluate on ``variant`` and file the result under ``split``."""
+
+    split: str
+    variant: str
+
+
+@dataclass(frozen=True)
+class Job:
+    """Train ``method`` on ``demos`` demonstrations of (task, train_variant) with ``seed``; evaluate targets."""
+
+    suite: str
+    suite_version: int
+    task: str
+    train_variant: str
+    method: str
+    seed: int
+    demos: int
+    demo_seed: int
+    eval_episodes: int
+    eval_seed: int
+    targets: tuple[EvalTarget, ...]
+    overrides: tuple[tuple[str, Any], ...] = ()
+    git_commit: str = "unknown"
+    date: str = field(default="", compare=False)
+    perturbation: str = ""
+    """``KIND:SEVERITY:SEED``: the learner abduces and acts with the task's KB perturbed so (the demonstrations
+    still come from the expert with the correct KB); empty: the KB as written. Set only for methods whose config
+    has a ``kb_perturbation`` field."""
+
+    @property
+    def label(self) -> str:
+        """Short human-readable name."""
+        extra = f" kb {self.perturbation}" if self.perturbation else ""
+        return f"{self.method} {self.task}/{self.train_variant} seed {self.seed}{extra}"
+
+    def learner_overrides(self) -> dict[str, Any]:
+        """The learner config fields this job sets: its overrides, plus its perturbation."""
+        extra = {"kb_perturbation": self.perturbation} if self.perturbation else {}
+        return {**dict(self.overrides), **extra}
+
+    def perturbation_columns(self) -> dict[str, Any]:
+        """The leaderboard's ``perturbation``, ``severity`` and ``perturbation_seed`` cells of this job."""
+        if not self.perturbation:
+            return {"perturbation": "none", "severity": 0, "perturbation_seed": 0}
+        from minibehavior_abil.spec.perturb.kinds import Perturbation
+
+        parsed = Perturbation.parse(self.perturbation)
+        return {"perturbation": parsed.kind, "severity": parsed.severity, "perturbation_seed": parsed.seed}
+
+    def train_config(self) -> dict[str, Any]:
+        """Everything the trained policy depends on (its cache key)."""
+        spec = load_task(self.task, self.train_variant)
+        return {
+            "task": self.task,
+            "task_version": spec.version,
+            "variant": self.train_variant,
+            "method": self.method,
+            "seed": self.seed,
+            "demos": self.demos,
+            "demo_seed": self.demo_seed,
+            "overrides": dict(self.overrides),
+            "package": __version__,
+            "code": code_fingerprint(),
+            **({"kb_perturbation": self.perturbation} if self.perturbation else {}),
+        }
+
+    def eval_config(self, target: EvalTarget) -> dict[str, Any]:
+        """Everything one evaluation depends on (its cache key)."""
+        spec = load_task(self.task, target.variant)
+        return {
+            "train": self.train_config(),
+            "variant": target.variant,
+            "task_version": spec.version,
+            "episodes": self.eval_episodes,
+            "eval_seed": self.eval_seed,
+        }
+
+
+@lru_cache(maxsize=1)
+def code_fingerprint() -> str:
+    """Hash of the package's Python sources and the task, suite and knowledge YAMLs.
+
+    Part of every cache key, so a change to a learner, the simulator or a knowledge base never reuses an
+    artefact computed by other code (the package version alone does not change between commits).
+    """
+    package = Path(__file__).resolve().parents[1]  # the whole minibehavior_abil package
+    files = (
+        sorted(package.rglob("*.py"))
+        + sorted(tasks_dir().rglob("*.yaml"))
+        + sorted(knowledge_dir().glob("*.yaml"))
+    )
+    digest = hashlib.sha256()
+    for path in files:
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def make_config(config_cls: type, overrides: dict[str, Any], seed: int) -> Any:
+    """The learner's dataclass config with overrides applied.
+
+    Unknown fields, values of the wrong type and a ``seed`` override (the learner seed also picks the
+    demonstrations, so it comes from ``seed``) raise ``ValueError``.
+    """
+    names = {f.name for f in dataclasses.fields(config_cls)}
+    unknown = sorted(set(overrides) - names)
+    if unknown:
+        raise ValueError(
+            f"unknown {config_cls.__name__} field(s) {', '.join(unknown)}; valid: {', '.join(sorted(names))}"
+        )
+    if "seed" in overrides:
+        raise ValueError("seed is the learner seed (abil-bench run --seeds, train --seed), not a --set field")
+    for f in dataclasses.fields(config_cls):
+        if f.name in overrides:
+            _check_type(config_cls, f, overrides[f.name])
+    values = dict(overrides)
+    if "seed" in names:
+        values["seed"] = seed
+    return config_cls(**values)
+
+
+def _check_type(config_cls: type, f: dataclasses.Field, value: Any) -> None:
+    """A scalar field (bool, int, float, str default) accepts only a value of its type (an int for a float)."""
+    kind = type(f.default)
+    if kind not in (bool, int, float, str):
+        return
+    accepted = (int, float) if kind is float else (kind,)
+    if isinstance(value, bool) != (kind is bool) or not isinstance(value, accepted):
+        raise ValueError(f"{config_cls.__name__}.{f.name} expects {kind.__name__}, got {value!r}")
+
+
+def _demonstrations(job: Job, cache: Path, report: Report) -> list:
+    from minibehavior_abil.data.demos import get_or_create_demos
+    from minibehavior_abil.data.expert_episodes import expert_episode
+
+    spec = load_task(job.task, job.train_variant)
+    made = [0]
+
+    def generate(seed: int):
+        made[0] += 1
+        report("demonstrations", made[0] / job.demos)
+        return expert_episode(spec, seed)
+
+    return get_or_create_demos(
+        job.task,
+        job.train_variant,
+        job.demos,
+        job.demo_seed,
+        spec.version,
+        root=cache / "datasets",
+        generate=generate,
+    )
+
+
+def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, dict[str, Any]]:
+    from minibehavior_abil.learners import get_learner
+
+    learner = get_learner(job.method)
+    path = cache / "checkpoints" / f"{config_hash(job.train_config())}.pt"
+    meta = sealed_metadata(path)
+    if meta is not None:
+        return learner.load(path), float(meta["train_seconds"]), meta.get("diagnostics", {})
+    config = make_config(learner.config_cls, job.learner_overrides(), job.seed)
+    needs_demos = getattr(learner, "needs_demos", True)
+    episodes = _demonstrations(job, cache, report) if needs_demos else []
+    report("training", 0.0)
+    start = time.perf_counter()
+    policy = learner.fit(
+        episodes,
+        config,
+        progress=_training_progress(config, report),
+        task=load_task(job.task, job.train_variant),
+    )
+    seconds = time.perf_counter() - start
+    diagnostics = dict(getattr(policy, "diagnostics", {}) or {})
+    learner.save(policy, path, {"job": job.train_config()})
+    seal_file(
+        path, {"train_seconds": seconds, "diagnostics": diagnostics, "config": dataclasses.asdict(config)}
+    )
+    return policy, seconds, diagnostics
+
+
+def _training_progress(config: Any, report: Report) -> Callable[[int, float], None]:
+    total = max(1, int(getattr(config, "steps", 1)))
+    return lambda step, loss: report("training", min(1.0, step / total))
+
+
+def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Report) -> dict[str, Any]:
+    from minibehavior_abil.evaluation import evaluate
+
+    path = cache / "results" / f"{config_hash(job.eval_config(target))}.json"
+    record = read_record(path)
+    if record is not None:
+        return record
+    seeds = range(job.eval_seed, job.eval_seed + job.eval_episodes)
+    summary = evaluate(
+        lambda env: policy,
+        job.task,
+        target.variant,
+        seeds,
+        progress=lambda done: report(f"eval {target.variant}", done / job.eval_episodes),
+    )
+    record = {
+        "git_commit": job.git_commit,
+        "date": job.date,  # provenance of this number, kept when reused
+        "episodes": summary.episodes,
+        "success_rate": summary.success_rate,
+        "goal_fraction": summary.goal_fraction,
+        "mean_steps": summary.mean_steps,
+        "seconds_per_episode": summary.seconds_per_episode,
+        "grounding_accuracy": getattr(policy, "grounding_accuracy", lambda: math.nan)(),
+    }
+    write_record(path, record)
+    return record
+
+
+def _fit_columns(diagnostics: dict[str, Any]) -> dict[str, float]:
+    """The knowledge-fit cells of a row from the trained model's diagnostics (NaN where it has none)."""
+    return {name: float(diagnostics.get(name, math.nan)) for name in ("kb_fit_explained", "kb_fit_mean_cost")}
+
+
+def run_job(job: Job, cache: str | Path, report: Report | None = None) -> list[dict[str, Any]]:
+    """Run (or reuse) the job; return one leaderboard row (as a dict) per evaluation target."""
+    cache = Path(cache)
+    report = report or (lambda stage, fraction: None)
+    policy, train_seconds, diagnostics = _trained_policy(job, cache, report)
+    rows = []
+    for target in job.targets:
+        record = _evaluate(job, target, policy, cache, report)
+        rows.append(
+            {
+                "suite": job.suite,
+                "suite_version": job.suite_version,
+                "split": target.split,
+                "task": job.task,
+                "task_version": load_task(job.task, target.variant).version,
+                "train_variant": job.train_variant,
+                "eval_variant": target.variant,
+                "method": job.method,
+                "seed": job.seed,
+                "demos": job.demos,
+                "git_commit": job.git_commit,
+                "date": job.date,
+                **record,
+                "train_seconds": train_seconds,
+                "config_hash": config_hash(job.eval_config(target)),
+                "package_version": __version__,
+                **job.perturbation_columns(),
+                **_fit_columns(diagnostics),
+            }
+        )
+    report("done", 1.0)
+    return rows

@@ -1,0 +1,216 @@
+"""Planning a run: expand a suite and preset into jobs, validating every choice before any work starts.
+
+The jobs then run on an executor (:mod:`minibehavior_abil.runner.executors`); ``abil-bench run`` upserts
+their rows into the leaderboard as each job finishes.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import subprocess
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from minibehavior_abil.runner.jobs import EvalTarget, Job
+from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.suite import Suite, load_suite
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """What ``abil-bench run`` was asked to do."""
+
+    suite: str = "minibehavior"
+    preset: str = "default"
+    tasks: tuple[str, ...] | None = None
+    methods: tuple[str, ...] | None = None
+    splits: tuple[str, ...] | None = None
+    seeds: tuple[int, ...] | None = None
+    overrides: tuple[tuple[str, str, Any], ...] = ()  # (method, field, value) from --set
+    jobs: int = 1
+    executor: str = "local"
+    out: Path = Path("leaderboard")
+    cache: Path = Path(".abil-cache")
+
+
+def git_commit() -> str:
+    """The checkout's commit (with ``-dirty`` when it has uncommitted changes), or ``unknown``."""
+    here = Path(__file__).resolve().parent
+    try:
+        commit = subprocess.run(
+            ["git", "rev-parse", "--short=12", "HEAD"],
+            cwd=here,
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            cwd=here,
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return commit + ("-dirty" if dirty else "")
+
+
+def _choose(
+    kind: str,
+    asked: Sequence[str] | None,
+    preset: Sequence[str] | None,
+    default: Sequence[str],
+    path: str,
+    valid: Sequence[str] | None = None,
+):
+    valid = default if valid is None else valid
+    chosen = tuple(asked or preset or default)
+    for value in chosen:
+        if value not in valid:
+            raise SpecError(path, f"unknown {kind} {value!r}", key=f"--{kind}s", choices=valid)
+    return chosen
+
+
+def _choose_splits(options: RunOptions, suite: Suite, preset: Any) -> tuple[str, ...]:
+    """The run's splits: asked, else the preset's, else every split that is not ``on_request``."""
+    return _choose("split", options.splits, preset.splits, suite.default_splits(), suite.path, list(suite.splits))
+
+
+def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
+    """Expand the suite and preset into jobs (one per distinct training), validating every choice."""
+    suite = suite or load_suite(options.suite)
+    preset = suite.preset(options.preset)
+    tasks = _choose("task", options.tasks, preset.tasks, suite.tasks, suite.path)
+    splits = _choose_splits(options, suite, preset)
+    methods = _choose_methods(options, suite, preset, splits)
+    seeds = tuple(options.seeds or preset.seeds)
+    restricted = options.methods or preset.methods
+    commit, date = git_commit(), dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
+    jobs = []
+    trainings = _targets_by_training(suite, splits, tasks, methods, restricted, seeds)
+    for (task, train_variant, method, seed, perturbation), targets in trainings.items():
+        overrides = {
+            **preset.learners.get(method, {}),
+            **{f: v for m, f, v in options.overrides if m == method},
+        }
+        jobs.append(
+            Job(
+                suite=suite.name,
+                suite_version=suite.version,
+                task=task,
+                train_variant=train_variant,
+                method=method,
+                seed=seed,
+                demos=preset.demos,
+                demo_seed=suite.demo_seeds(seed, preset.demos).start,
+                eval_episodes=preset.eval_episodes,
+                eval_seed=suite.eval_seeds(preset.eval_episodes).start,
+                targets=tuple(targets),
+                overrides=tuple(sorted(overrides.items())),
+                git_commit=commit,
+                date=date,
+                perturbation=perturbation,
+            )
+        )
+    return jobs
+
+
+def _choose_methods(options: RunOptions, suite: Suite, preset: Any, splits: Sequence[str]) -> tuple[str, ...]:
+    """The run's methods (asked, else the preset's, else the suite's); every ``--set`` must name one of them
+    or one that a chosen split brings (``kb_robustness`` brings abil-oracle)."""
+    from minibehavior_abil.learners import learner_names
+
+    valid_methods = [*suite.methods, *suite.diagnostics, *learner_names()]
+    methods = tuple(options.methods or preset.methods or suite.methods)
+    for method in methods:
+        if method not in valid_methods and ":" not in method:
+            raise SpecError(
+                suite.path,
+                f"unknown method {method!r}",
+                key="--methods",
+                choices={*valid_methods, "package.module:factory"},
+            )
+    running = {*methods, *(m for split in splits for m in suite.plan(split).methods or ())}
+    not_run = sorted({m for m, _, _ in options.overrides} - running)
+    if not_run:  # a typo in METHOD would otherwise be ignored silently
+        raise SpecError("--set", f"{not_run[0]!r} is not a method of this run", choices=running)
+    return methods
+
+
+def _targets_by_training(
+    suite: Suite,
+    splits: Sequence[str],
+    tasks: Sequence[str],
+    methods: Sequence[str],
+    restricted: Sequence[str] | None,
+    seeds: Sequence[int],
+) -> dict[tuple, list[EvalTarget]]:
+    """``(task, train_variant, method, seed, perturbation) -> evaluation targets``: one job per distinct training,
+    which serves every split that shares it.
+
+    A split with its own ``methods`` runs those (intersected with the methods the run names, if it names any);
+    its perturbations apply to the methods that read a knowledge base, and only where a valid draw exists.
+    """
+    from minibehavior_abil.runner.perturbations import applicable, planned_labels, reads_knowledge
+
+    grouped: dict[tuple, list[EvalTarget]] = {}
+    for split in splits:
+        plan = suite.plan(split)
+        chosen = methods if plan.methods is None else [m for m in plan.methods if not restricted or m in restricted]
+        for entry in suite.splits[split]:
+            if entry.task not in tasks:
+                continue
+            targets = [EvalTarget(split, v) for v in entry.eval_variants]
+            for method in chosen:
+                for seed in seeds:
+                    labels = planned_labels(entry.task, plan, seed) if plan.kinds and reads_knowledge(method) else []
+                    for label in ["", *(x for x in labels if applicable(entry.task, x))]:
+                        key = (entry.task, entry.train_variant, method, seed, label)
+                        grouped.setdefault(key, []).extend(targets)
+    return grouped
+
+
+def planned_perturbations(options: RunOptions, suite: Suite | None = None) -> list[tuple[str, str]]:
+    """Every ``(task, KIND:SEVERITY:SEED)`` the run's splits ask for, applicable or not (for the record)."""
+    from minibehavior_abil.runner.perturbations import planned_labels
+
+    suite = suite or load_suite(options.suite)
+    preset = suite.preset(options.preset)
+    tasks = _choose("task", options.tasks, preset.tasks, suite.tasks, suite.path)
+    seeds = tuple(options.seeds or preset.seeds)
+    return [
+        (entry.task, label)
+        for split in _choose_splits(options, suite, preset)
+        for entry in suite.splits[split]
+        if entry.task in tasks
+        for seed in seeds
+        for label in planned_labels(entry.task, suite.plan(split), seed)
+    ]
+
+
+def check_overrides(jobs: Sequence[Job]) -> None:
+    """Build every job's learner config once in the parent, so a bad ``--set`` fails before any work starts.
+
+    Raises:
+        SpecError: an unknown method or config field, naming the valid choices.
+    """
+    from minibehavior_abil.learners import UnknownLearnerError, get_learner, learner_names
+    from minibehavior_abil.runner.jobs import make_config
+
+    for method, overrides in sorted({(job.method, tuple(sorted(job.learner_overrides().items()))) for job in jobs}):
+        try:
+            learner = get_learner(method)
+        except (UnknownLearnerError, ImportError, AttributeError) as exc:  # e.g. a broken entry point
+            text = (
+                str(exc) if isinstance(exc, UnknownLearnerError) else f"cannot load method {method!r}: {exc}"
+            )
+            raise SpecError("--methods", text, choices=[*learner_names(), "package.module:factory"]) from None
+        try:
+            make_config(learner.config_cls, dict(overrides), 0)
+        except (ValueError, TypeError) as exc:
+            raise SpecError("--set", f"{method}: {exc}") from None

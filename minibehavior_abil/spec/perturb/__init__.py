@@ -1,0 +1,1 @@
+"""Knowledge-base perturbations: kinds as data (``kinds``), generic edits (``operations``), seeded draws (``apply``)."""
