@@ -8,13 +8,13 @@ from pathlib import Path
 
 import pytest
 
-from minibehavior_abil.runner.jobs import Job
 from minibehavior_abil.reporting.leaderboard import render_markdown, write_leaderboard
 from minibehavior_abil.reporting.rows import ResultRow, read_rows, upsert_rows
-from minibehavior_abil.spec.perturb.kinds import PERTURBATION_LOG as LOG_NAME
+from minibehavior_abil.runner.jobs import Job
 from minibehavior_abil.runner.perturbations import applicable, perturbation_records, reads_knowledge
 from minibehavior_abil.runner.plan import RunOptions, plan_jobs, planned_perturbations
 from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.perturb.kinds import PERTURBATION_LOG as LOG_NAME
 from minibehavior_abil.spec.perturb.kinds import Perturbation
 from minibehavior_abil.spec.suite import load_suite, parse_suite_file
 from minibehavior_abil.spec.task import task_keys
@@ -56,16 +56,22 @@ def test_the_cache_key_and_the_row_cells_cover_the_perturbation() -> None:
     perturbed = next(job for job in jobs if job.perturbation)
     assert perturbed.learner_overrides()["kb_perturbation"] == perturbed.perturbation
     kind, severity, seed = perturbed.perturbation.split(":")
-    assert perturbed.perturbation_columns() == {"perturbation": kind, "severity": int(severity),
-                                                "perturbation_seed": int(seed)}  # fmt: skip
+    assert perturbed.perturbation_columns() == {
+        "perturbation": kind,
+        "severity": int(severity),
+        "perturbation_seed": int(seed),
+    }
     plain = next(job for job in jobs if not job.perturbation)
     assert "kb_perturbation" not in plain.train_config()
     assert plain.perturbation_columns()["perturbation"] == "none"
 
 
 def test_run_methods_restrict_the_split_methods() -> None:
-    jobs = plan_jobs(RunOptions(splits=("kb_robustness",), tasks=("installing_a_printer",), seeds=(0,),
-                                methods=("bc", "abil-bc")))  # fmt: skip
+    jobs = plan_jobs(
+        RunOptions(
+            splits=("kb_robustness",), tasks=("installing_a_printer",), seeds=(0,), methods=("bc", "abil-bc")
+        )
+    )
     assert {job.method for job in jobs} == {"bc", "abil-bc"}
 
 
@@ -100,17 +106,44 @@ presets: {{p: {{demos: 1, eval_episodes: 1, seeds: [0]}}}}
 
 
 # ------------------------------------------------------------------------------------------- leaderboard
-def row(method: str, task: str, seed: int, success: float, kind: str = "none", severity: int = 0,
-        fit: float = math.nan) -> ResultRow:  # fmt: skip
+def row(
+    method: str,
+    task: str,
+    seed: int,
+    success: float,
+    kind: str = "none",
+    severity: int = 0,
+    fit: float = math.nan,
+) -> ResultRow:
     """A kb_robustness row."""
     return ResultRow(
-        suite="minibehavior", suite_version=0, split="kb_robustness", task=task, task_version=0,
-        train_variant="base", eval_variant="base", method=method, seed=seed, demos=20, episodes=10,
-        success_rate=success, goal_fraction=success, mean_steps=10.0, seconds_per_episode=0.1,
-        train_seconds=1.0, grounding_accuracy=math.nan, config_hash="c", package_version="0.1.0",
-        git_commit="abc", date="2026-01-01", perturbation=kind, severity=severity, perturbation_seed=seed,
-        kb_fit_explained=fit, kb_fit_mean_cost=0.0 if fit == 1.0 else 2.0,
-    )  # fmt: skip
+        suite="minibehavior",
+        suite_version=0,
+        split="kb_robustness",
+        task=task,
+        task_version=0,
+        train_variant="base",
+        eval_variant="base",
+        method=method,
+        seed=seed,
+        demos=20,
+        episodes=10,
+        success_rate=success,
+        goal_fraction=success,
+        mean_steps=10.0,
+        seconds_per_episode=0.1,
+        train_seconds=1.0,
+        grounding_accuracy=math.nan,
+        config_hash="c",
+        package_version="0.1.0",
+        git_commit="abc",
+        date="2026-01-01",
+        perturbation=kind,
+        severity=severity,
+        perturbation_seed=seed,
+        kb_fit_explained=fit,
+        kb_fit_mean_cost=0.0 if fit == 1.0 else 2.0,
+    )
 
 
 def robustness_rows() -> list[ResultRow]:
@@ -127,8 +160,10 @@ def robustness_rows() -> list[ResultRow]:
 def test_the_section_shows_success_against_severity_beside_the_unperturbed_kb(tmp_path: Path) -> None:
     csv_path = tmp_path / "minibehavior.csv"
     upsert_rows(csv_path, robustness_rows())
-    (tmp_path / LOG_NAME).write_text("task,perturbation,kind,severity,seed,status,applied,rejected_draws,reason\n"
-                                     "opening_packages,drop_edge:1:0,drop_edge,1,0,impossible,,0,no site\n")  # fmt: skip
+    (tmp_path / LOG_NAME).write_text(
+        "task,perturbation,kind,severity,seed,status,applied,rejected_draws,reason\n"
+        "opening_packages,drop_edge:1:0,drop_edge,1,0,impossible,,0,no site\n"
+    )
     text = render_markdown(csv_path, "minibehavior")
     section = text.split("## Knowledge robustness")[1].split("\n## ")[0]
     cells = [
@@ -154,8 +189,12 @@ def test_a_csv_without_the_new_columns_still_reads(tmp_path: Path) -> None:
     upsert_rows(path, [row("bc", "installing_a_printer", 0, 0.5)])
     lines = path.read_text().splitlines()
     header = lines[0].split(",")
-    keep = [i for i, name in enumerate(header) if name not in
-            ("perturbation", "severity", "perturbation_seed", "kb_fit_explained", "kb_fit_mean_cost")]  # fmt: skip
+    keep = [
+        i
+        for i, name in enumerate(header)
+        if name
+        not in ("perturbation", "severity", "perturbation_seed", "kb_fit_explained", "kb_fit_mean_cost")
+    ]
     path.write_text("\n".join(",".join(line.split(",")[i] for i in keep) for line in lines) + "\n")
     (old,) = read_rows(path)
     assert (old.perturbation, old.severity, old.perturbation_seed) == ("none", 0, 0)

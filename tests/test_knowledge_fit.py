@@ -93,8 +93,8 @@ def test_the_shipped_drop_edge_kind_is_noticed_on_making_tea() -> None:
 
 
 def test_abil_trains_on_a_kb_that_explains_nothing_and_reports_the_fit() -> None:
-    from minibehavior_abil.runner.jobs import make_config
     from minibehavior_abil.learners import get_learner
+    from minibehavior_abil.runner.jobs import make_config
 
     learner = get_learner("abil-oracle")
     spec = load_task("making_tea")
@@ -103,8 +103,11 @@ def test_abil_trains_on_a_kb_that_explains_nothing_and_reports_the_fit() -> None
     )
     policy = learner.fit(list(demos("making_tea")), config, task=spec)
     assert policy.diagnostics["demos_used"] == 0 and policy.diagnostics["kb_fit_explained"] == 0.0
-    correct = learner.fit(list(demos("installing_a_printer")), make_config(learner.config_cls, {"steps": 2}, 0),
-                          task=load_task("installing_a_printer"))  # fmt: skip
+    correct = learner.fit(
+        list(demos("installing_a_printer")),
+        make_config(learner.config_cls, {"steps": 2}, 0),
+        task=load_task("installing_a_printer"),
+    )
     assert correct.diagnostics["kb_fit_explained"] == 1.0 and correct.diagnostics["kb_fit_mean_cost"] == 0.0
 
 
@@ -121,7 +124,9 @@ def test_check_knowledge_prints_the_fit_and_refuses_bad_input() -> None:
     result = _invoke(["check-knowledge", "making_tea", "--demos", "2", "--perturb", "drop_edge"])
     assert result.exit_code == 0 and "applied: dropped edge" in result.output
     assert "explained at zero cost: 0/2" in result.output
-    for args, message in ((["--perturb", "nope"], "unknown perturbation kind"),
-                          (["--perturb", "rename_argument_type"], "cannot be applied")):  # fmt: skip
+    for args, message in (
+        (["--perturb", "nope"], "unknown perturbation kind"),
+        (["--perturb", "rename_argument_type"], "cannot be applied"),
+    ):
         result = _invoke(["check-knowledge", "installing_a_printer", "--demos", "1", *args])
         assert result.exit_code == 2 and message in result.output and "Traceback" not in result.output

@@ -81,8 +81,10 @@ def check_knowledge(
     fit = knowledge_fit(episodes, model)
     for line in lines:
         typer.echo(line)
-    typer.echo(f"fit on {demos} expert demonstrations of {key}/{variant} (env seeds 0..{demos - 1}; the expert "
-               f"follows the correct knowledge base):")  # fmt: skip
+    typer.echo(
+        f"fit on {demos} expert demonstrations of {key}/{variant} (env seeds 0..{demos - 1}; the expert "
+        f"follows the correct knowledge base):"
+    )
     typer.echo(f"  {fit.summary()}")
 
 

@@ -42,8 +42,14 @@ def render_markdown(
         LeaderboardError: the CSV is malformed or has no rows for ``suite``.
     """
     frame, notes = load_suite(csv_path, suite)
-    return render(frame, _paper_frame(paper), suite=suite, source=Path(csv_path).name, notes=notes,
-                  perturbation_log=Path(csv_path).parent / PERTURBATION_LOG)  # fmt: skip
+    return render(
+        frame,
+        _paper_frame(paper),
+        suite=suite,
+        source=Path(csv_path).name,
+        notes=notes,
+        perturbation_log=Path(csv_path).parent / PERTURBATION_LOG,
+    )
 
 
 def write_leaderboard(
@@ -73,7 +79,13 @@ def write_leaderboard(
         figures[robustness.FIGURE] = kb_figure
     for name, png in figures.items():
         atomic_write(out / name, png)
-    text = render(frame, reference, suite=suite, source=Path(csv_path).name, notes=notes,
-                  perturbation_log=Path(csv_path).parent / PERTURBATION_LOG)  # fmt: skip
+    text = render(
+        frame,
+        reference,
+        suite=suite,
+        source=Path(csv_path).name,
+        notes=notes,
+        perturbation_log=Path(csv_path).parent / PERTURBATION_LOG,
+    )
     atomic_write(out / f"{suite}.md", text.encode("utf-8"))
     return [*(out / name for name in figures), out / f"{suite}.md"]

@@ -11,6 +11,7 @@ import os
 from collections.abc import Iterable
 from typing import TYPE_CHECKING
 
+from minibehavior_abil.reporting import robustness
 from minibehavior_abil.reporting.cells import (
     DASH,
     cell,
@@ -21,7 +22,6 @@ from minibehavior_abil.reporting.cells import (
     signed,
     table,
 )
-from minibehavior_abil.reporting import robustness
 from minibehavior_abil.reporting.paper import PAPER_METHODS, compositional_variants
 from minibehavior_abil.reporting.rows import (
     COLUMNS,
@@ -85,8 +85,15 @@ def _split_order(split: str) -> tuple[int, str]:
     return (known.index(split) if split in known else len(known), split)
 
 
-def render(frame: pd.DataFrame, paper: pd.DataFrame, *, suite: str, source: str, notes: list[str],
-           perturbation_log: os.PathLike[str] | None = None) -> str:  # fmt: skip
+def render(
+    frame: pd.DataFrame,
+    paper: pd.DataFrame,
+    *,
+    suite: str,
+    source: str,
+    notes: list[str],
+    perturbation_log: os.PathLike[str] | None = None,
+) -> str:
     """The whole markdown document for one suite (``frame`` as returned by :func:`load_suite`).
 
     ``perturbation_log``: the runner's ``kb_perturbations.csv``, listed in the knowledge-robustness section.

@@ -60,14 +60,34 @@ def summary_rows(rows: pd.DataFrame, methods: list[str]) -> list[list[str]]:
         mine = paired.loc[paired["method"] == method]
         if mine.empty:  # a knowledge-free method (BC): its unperturbed success is the reference line
             own = rows.loc[(rows["method"] == method) & (rows["perturbation"] == NONE)]
-            out.append([method, "(reads no KB)", "0", str(own["task"].nunique()), str(len(own)),
-                        _num(own["success_rate"].mean()), DASH, DASH, DASH])  # fmt: skip
+            out.append(
+                [
+                    method,
+                    "(reads no KB)",
+                    "0",
+                    str(own["task"].nunique()),
+                    str(len(own)),
+                    _num(own["success_rate"].mean()),
+                    DASH,
+                    DASH,
+                    DASH,
+                ]
+            )
             continue
         for (kind, severity), group in mine.groupby(["perturbation", "severity"], sort=True):
-            out.append([method, kind, str(severity), str(group["task"].nunique()), str(len(group)),
-                        _num(group["reference"].mean()), _num(group["success_rate"].mean()),
-                        _num(group["success_rate"].mean() - group["reference"].mean()),
-                        _num(group["kb_fit_explained"].mean())])  # fmt: skip
+            out.append(
+                [
+                    method,
+                    kind,
+                    str(severity),
+                    str(group["task"].nunique()),
+                    str(len(group)),
+                    _num(group["reference"].mean()),
+                    _num(group["success_rate"].mean()),
+                    _num(group["success_rate"].mean() - group["reference"].mean()),
+                    _num(group["kb_fit_explained"].mean()),
+                ]
+            )
     return out
 
 
@@ -107,7 +127,7 @@ def section(frame: pd.DataFrame, methods: list[str], log_path: Path | None = Non
         _table(
             ["method", "kind", "severity", "tasks", "runs", "unperturbed", "perturbed", "Δ", "fit"],
             summary_rows(rows, shown),
-        ),  # fmt: skip
+        ),
         f"![Success against severity per perturbation kind]({FIGURE})",
         "Does the fit predict the loss? Pearson r over perturbed runs between the fit and the loss (unperturbed"
         " minus perturbed success of the same task and seed); a negative r means a KB that explains fewer"
@@ -117,8 +137,10 @@ def section(frame: pd.DataFrame, methods: list[str], log_path: Path | None = Non
     impossible = impossible_perturbations(log_path)
     if impossible:
         listed = [[r["task"], r["perturbation"], r["reason"][:160]] for r in impossible]
-        parts += [f"Perturbations with no valid draw ({len(impossible)}, from `{PERTURBATION_LOG}`):",
-                  _table(["task", "perturbation", "reason"], listed)]  # fmt: skip
+        parts += [
+            f"Perturbations with no valid draw ({len(impossible)}, from `{PERTURBATION_LOG}`):",
+            _table(["task", "perturbation", "reason"], listed),
+        ]
     return parts
 
 

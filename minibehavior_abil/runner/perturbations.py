@@ -62,15 +62,34 @@ def perturbation_records(planned: Iterable[tuple[str, str]]) -> list[dict[str, s
     out = []
     for task, label in sorted(set(planned)):
         result, parsed = try_perturbation(task, label), Perturbation.parse(label)
-        common = {"task": task, "perturbation": label, "kind": parsed.kind, "severity": str(parsed.severity),
-                  "seed": str(parsed.seed)}  # fmt: skip
+        common = {
+            "task": task,
+            "perturbation": label,
+            "kind": parsed.kind,
+            "severity": str(parsed.severity),
+            "seed": str(parsed.seed),
+        }
         if isinstance(result, PerturbationError):
             reasons = "; ".join(f"{what}: {why}" for what, why in result.rejected[:3])
-            out.append({**common, "status": "impossible", "applied": "", "rejected_draws": str(len(result.rejected)),
-                        "reason": f"{result} ({reasons})" if reasons else str(result)})  # fmt: skip
+            out.append(
+                {
+                    **common,
+                    "status": "impossible",
+                    "applied": "",
+                    "rejected_draws": str(len(result.rejected)),
+                    "reason": f"{result} ({reasons})" if reasons else str(result),
+                }
+            )
         else:
-            out.append({**common, "status": "applied", "applied": " | ".join(result.applied),
-                        "rejected_draws": str(len(result.rejected)), "reason": ""})  # fmt: skip
+            out.append(
+                {
+                    **common,
+                    "status": "applied",
+                    "applied": " | ".join(result.applied),
+                    "rejected_draws": str(len(result.rejected)),
+                    "reason": "",
+                }
+            )
     return out
 
 

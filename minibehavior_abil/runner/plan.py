@@ -78,7 +78,9 @@ def _choose(
 
 def _choose_splits(options: RunOptions, suite: Suite, preset: Any) -> tuple[str, ...]:
     """The run's splits: asked, else the preset's, else every split that is not ``on_request``."""
-    return _choose("split", options.splits, preset.splits, suite.default_splits(), suite.path, list(suite.splits))
+    return _choose(
+        "split", options.splits, preset.splits, suite.default_splits(), suite.path, list(suite.splits)
+    )
 
 
 def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
@@ -161,14 +163,22 @@ def _targets_by_training(
     grouped: dict[tuple, list[EvalTarget]] = {}
     for split in splits:
         plan = suite.plan(split)
-        chosen = methods if plan.methods is None else [m for m in plan.methods if not restricted or m in restricted]
+        chosen = (
+            methods
+            if plan.methods is None
+            else [m for m in plan.methods if not restricted or m in restricted]
+        )
         for entry in suite.splits[split]:
             if entry.task not in tasks:
                 continue
             targets = [EvalTarget(split, v) for v in entry.eval_variants]
             for method in chosen:
                 for seed in seeds:
-                    labels = planned_labels(entry.task, plan, seed) if plan.kinds and reads_knowledge(method) else []
+                    labels = (
+                        planned_labels(entry.task, plan, seed)
+                        if plan.kinds and reads_knowledge(method)
+                        else []
+                    )
                     for label in ["", *(x for x in labels if applicable(entry.task, x))]:
                         key = (entry.task, entry.train_variant, method, seed, label)
                         grouped.setdefault(key, []).extend(targets)
@@ -202,7 +212,9 @@ def check_overrides(jobs: Sequence[Job]) -> None:
     from minibehavior_abil.learners import UnknownLearnerError, get_learner, learner_names
     from minibehavior_abil.runner.jobs import make_config
 
-    for method, overrides in sorted({(job.method, tuple(sorted(job.learner_overrides().items()))) for job in jobs}):
+    for method, overrides in sorted(
+        {(job.method, tuple(sorted(job.learner_overrides().items()))) for job in jobs}
+    ):
         try:
             learner = get_learner(method)
         except (UnknownLearnerError, ImportError, AttributeError) as exc:  # e.g. a broken entry point

@@ -72,8 +72,12 @@ def check_file(path: str | Path, task_check: TaskCheck = parse_task) -> list[Spe
     path = Path(path)
     if not path.is_file():
         return [SpecError(path, "no such file" if not path.exists() else "not a file")]
-    parsers = {"catalog": parse_catalog, "suite": parse_suite_file, "knowledge": check_knowledge_file,
-               "perturbations": parse_kinds_file}  # fmt: skip
+    parsers = {
+        "catalog": parse_catalog,
+        "suite": parse_suite_file,
+        "knowledge": check_knowledge_file,
+        "perturbations": parse_kinds_file,
+    }
     try:
         kind = kind_of(path)
         if kind == "task":

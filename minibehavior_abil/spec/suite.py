@@ -178,23 +178,37 @@ def _split_plan(name: str, model: _SplitModel, methods: list[str], file: str, li
     """A split's methods and perturbations, checked against the suite's methods and the perturbation kinds."""
     for method in model.methods or ():
         if method not in methods:
-            raise SpecError(file, f"unknown method {method!r}", key=f"splits.{name}.methods",
-                            line=lines.line(("splits", name, "methods")), choices=methods)  # fmt: skip
+            raise SpecError(
+                file,
+                f"unknown method {method!r}",
+                key=f"splits.{name}.methods",
+                line=lines.line(("splits", name, "methods")),
+                choices=methods,
+            )
     kinds: tuple[str, ...] = ()
     severities: tuple[int, ...] = ()
     if model.perturbations is not None:
-        from minibehavior_abil.spec.perturb_kinds import load_kinds
+        from minibehavior_abil.spec.perturb.kinds import load_kinds
 
         known = load_kinds().kinds
         kinds = tuple(model.perturbations.kinds or known)
         for kind in kinds:
             if kind not in known:
-                raise SpecError(file, f"unknown perturbation kind {kind!r}", key=f"splits.{name}.perturbations",
-                                line=lines.line(("splits", name, "perturbations")), choices=known)  # fmt: skip
+                raise SpecError(
+                    file,
+                    f"unknown perturbation kind {kind!r}",
+                    key=f"splits.{name}.perturbations",
+                    line=lines.line(("splits", name, "perturbations")),
+                    choices=known,
+                )
         severities = tuple(model.perturbations.severities)
         if min(severities) < 1:
-            raise SpecError(file, "perturbation severities are >= 1", key=f"splits.{name}.perturbations",
-                            line=lines.line(("splits", name, "perturbations")))  # fmt: skip
+            raise SpecError(
+                file,
+                "perturbation severities are >= 1",
+                key=f"splits.{name}.perturbations",
+                line=lines.line(("splits", name, "perturbations")),
+            )
     methods_of = tuple(model.methods) if model.methods else None
     return SplitPlan(methods_of, kinds, severities, model.on_request)
 
@@ -236,9 +250,21 @@ def parse_suite_file(path: str | Path, text: str | None = None) -> Suite:
         presets[name] = Preset(name, p.description, p.demos, p.eval_episodes, tuple(p.seeds),
                                tuple(p.tasks) if p.tasks else None, tuple(p.methods) if p.methods else None,
                                tuple(p.splits) if p.splits else None, p.learners)  # fmt: skip
-    return Suite(model.suite, model.version, model.description, file, tuple(model.tasks), splits,
-                 tuple(model.methods), tuple(model.diagnostics), model.seeds.demos, model.seeds.stride,
-                 model.seeds.eval, presets, plans)  # fmt: skip
+    return Suite(
+        model.suite,
+        model.version,
+        model.description,
+        file,
+        tuple(model.tasks),
+        splits,
+        tuple(model.methods),
+        tuple(model.diagnostics),
+        model.seeds.demos,
+        model.seeds.stride,
+        model.seeds.eval,
+        presets,
+        plans,
+    )
 
 
 def suite_names() -> list[str]:

@@ -284,8 +284,12 @@ class _AbilLearner:
             perception, parts, history = make_perception(config, device), [], []
         operators = train_operator_policies(parts, model.operator_actions, config, device)
         policy = AbilPolicy(task.key, config, perception, operators)
-        policy.diagnostics = {"abduction_agreement": history, "segments": len(parts), "demos_used": len(episodes),
-                              **fit}  # fmt: skip
+        policy.diagnostics = {
+            "abduction_agreement": history,
+            "segments": len(parts),
+            "demos_used": len(episodes),
+            **fit,
+        }
         return policy
 
     def save(self, policy: AbilPolicy, path: str | Path, meta: dict | None = None) -> None:

@@ -56,14 +56,19 @@ class KnowledgeFit:
 
     def diagnostics(self) -> dict[str, float]:
         """The fit as flat diagnostics (stored with a trained model and in leaderboard rows)."""
-        return {"kb_fit_explained": self.share_explained, "kb_fit_mean_cost": self.mean_cost,
-                "kb_fit_unexplainable": self.unexplainable / self.demos if self.demos else math.nan}  # fmt: skip
+        return {
+            "kb_fit_explained": self.share_explained,
+            "kb_fit_mean_cost": self.mean_cost,
+            "kb_fit_unexplainable": self.unexplainable / self.demos if self.demos else math.nan,
+        }
 
     def summary(self) -> str:
         """One line for the command line."""
         cost = "n/a" if math.isnan(self.mean_cost) else f"{self.mean_cost:.3f}"
-        return (f"explained at zero cost: {self.explained}/{self.demos} ({self.share_explained:.3f}); "
-                f"mean cost {cost}; no consistent path: {self.unexplainable}/{self.demos}; atoms: {self.atoms}")  # fmt: skip
+        return (
+            f"explained at zero cost: {self.explained}/{self.demos} ({self.share_explained:.3f}); "
+            f"mean cost {cost}; no consistent path: {self.unexplainable}/{self.demos}; atoms: {self.atoms}"
+        )
 
 
 def abduction_cost(probs: np.ndarray, episode: Any, model: SymbolicModel, facing_weight: float) -> float:

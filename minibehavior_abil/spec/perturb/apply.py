@@ -27,8 +27,8 @@ from minibehavior_abil.resources import knowledge_dir
 from minibehavior_abil.spec.catalog import load_catalog
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.fsm.machine import ground_fsm
-from minibehavior_abil.spec.knowledge.parse import load_knowledge, parse_knowledge_file
 from minibehavior_abil.spec.knowledge.model import KnowledgeBase
+from minibehavior_abil.spec.knowledge.parse import load_knowledge, parse_knowledge_file
 from minibehavior_abil.spec.perturb.kinds import Kind, Perturbation, load_kinds
 from minibehavior_abil.spec.perturb.operations import OPERATIONS, Context
 from minibehavior_abil.spec.task import load_task, variant_names
@@ -86,13 +86,28 @@ def grounded_signature(kb: KnowledgeBase) -> tuple:
         edges = tuple(
             (fsm.states[e.src], fsm.states[e.dst], e.operator, e.args, e.effect_actions) for e in fsm.edges
         )
-        out.append((fsm.atoms, frozenset(fsm.states), edges, frozenset(fsm.states[s] for s in fsm.initial_states),
-                    frozenset(fsm.states[s] for s in fsm.accepting_states)))  # fmt: skip
+        out.append(
+            (
+                fsm.atoms,
+                frozenset(fsm.states),
+                edges,
+                frozenset(fsm.states[s] for s in fsm.initial_states),
+                frozenset(fsm.states[s] for s in fsm.accepting_states),
+            )
+        )
     return tuple(out)
 
 
-def _one_operation(kind: Kind, kb: KnowledgeBase, data: dict, rng: np.random.Generator, path: Path,
-                   label: str, max_draws: int, seen: list[tuple]) -> tuple[KnowledgeBase, dict, str, list]:  # fmt: skip
+def _one_operation(
+    kind: Kind,
+    kb: KnowledgeBase,
+    data: dict,
+    rng: np.random.Generator,
+    path: Path,
+    label: str,
+    max_draws: int,
+    seen: list[tuple],
+) -> tuple[KnowledgeBase, dict, str, list]:
     """Draw sites of one operation until a valid result: (kb, data, description, rejected draws).
 
     ``seen`` holds the grounded signatures (:func:`grounded_signature`) of the KB before each operation: a
@@ -134,8 +149,9 @@ def perturb_knowledge(key: str, perturbation: Perturbation) -> PerturbedKnowledg
     rng, applied, rejected, seen = _rng(perturbation), [], [], [grounded_signature(kb)]
     for _ in range(perturbation.severity):
         try:
-            kb, new_data, description, refused = _one_operation(kind, kb, data, rng, path, perturbation.label,
-                                                                 kinds.max_draws, seen)  # fmt: skip
+            kb, new_data, description, refused = _one_operation(
+                kind, kb, data, rng, path, perturbation.label, kinds.max_draws, seen
+            )
         except PerturbationError as exc:
             raise PerturbationError(str(exc), (*rejected, *exc.rejected)) from None
         seen.append(grounded_signature(kb))

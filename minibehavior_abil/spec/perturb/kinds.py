@@ -111,8 +111,13 @@ def parse_kinds_file(path: str | Path, text: str | None = None) -> Kinds:
     for name, kind in model.kinds.items():
         where = ("kinds", name, "operation")
         if kind.operation not in OPERATIONS:
-            raise SpecError(path, f"unknown operation {kind.operation!r}", key=".".join(where),
-                            line=lines.line(where), choices=OPERATIONS)  # fmt: skip
+            raise SpecError(
+                path,
+                f"unknown operation {kind.operation!r}",
+                key=".".join(where),
+                line=lines.line(where),
+                choices=OPERATIONS,
+            )
         problem = OPERATIONS[kind.operation].check_params(kind.params)
         if problem:
             where = ("kinds", name, "params")

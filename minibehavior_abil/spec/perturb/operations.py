@@ -154,8 +154,9 @@ def _drop_atom(data: dict, site: Site, kb: KnowledgeBase) -> tuple[dict, str]:
 
 
 # ------------------------------------------------------------------------------------- add_precondition
-def spurious_atom(template_pred: str, template: tuple[Param, ...], edge_args: tuple[Param, ...],
-                  negate: bool) -> logic.Expr:  # fmt: skip
+def spurious_atom(
+    template_pred: str, template: tuple[Param, ...], edge_args: tuple[Param, ...], negate: bool
+) -> logic.Expr:
     """An atom of a tracked template over the edge's variables where the categories agree, else quantified.
 
     >>> logic.to_text(spurious_atom("ontop", (("?b", ("book",)), ("?s", ("shelf",))), (("?x", ("book",)),), True))
@@ -258,13 +259,24 @@ def _retype(data: dict, site: Site, kb: KnowledgeBase) -> tuple[dict, str]:
     return out, f"{_edge_text(kb, index)}: argument {var} retyped from {' '.join(before)} to {category}"
 
 
-OPERATIONS: Mapping[str, Operation] = MappingProxyType({
-    "drop_edge": Operation("drop_edge", {"select": ("optional_or_order_free", "any")}, _drop_edge_sites, _drop_edge),
-    "drop_condition_atom": Operation("drop_condition_atom", {"conditions": ("any", "nodes", "guards")}, _drop_atom_sites,
-                                     _drop_atom),
-    "add_precondition": Operation("add_precondition", {"polarity": ("either", "positive", "negative")},
-                                  _precondition_sites, _add_precondition),
-    "swap_edges": Operation("swap_edges", {"among": ("any", "consecutive", "same_source")}, _swap_sites, _swap_edges),
-    "retype_argument": Operation("retype_argument", {}, _retype_sites, _retype),
-})  # fmt: skip
+OPERATIONS: Mapping[str, Operation] = MappingProxyType(
+    {
+        "drop_edge": Operation(
+            "drop_edge", {"select": ("optional_or_order_free", "any")}, _drop_edge_sites, _drop_edge
+        ),
+        "drop_condition_atom": Operation(
+            "drop_condition_atom", {"conditions": ("any", "nodes", "guards")}, _drop_atom_sites, _drop_atom
+        ),
+        "add_precondition": Operation(
+            "add_precondition",
+            {"polarity": ("either", "positive", "negative")},
+            _precondition_sites,
+            _add_precondition,
+        ),
+        "swap_edges": Operation(
+            "swap_edges", {"among": ("any", "consecutive", "same_source")}, _swap_sites, _swap_edges
+        ),
+        "retype_argument": Operation("retype_argument", {}, _retype_sites, _retype),
+    }
+)
 """Operation name -> operation; the kinds file names these."""
