@@ -1,6 +1,6 @@
 # Knowledge-base perturbations: named, seeded ways to make a knowledge base wrong (the kb_robustness split).
 #
-# Each kind names one generic operation (minibehavior_abil/spec/perturb_ops.py) and its parameters; the code
+# Each kind names one generic operation (minibehavior_abil/spec/perturb/operations.py) and its parameters; the code
 # that applies it knows nothing about any task. A perturbation is written KIND:SEVERITY:SEED, e.g.
 # drop_edge:2:0: SEVERITY operations of the kind, drawn deterministically from SEED. Every operation is
 # applied to the KB file's data, and the result is validated like any knowledge file (parsed, grounded on every

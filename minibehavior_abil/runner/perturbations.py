@@ -107,3 +107,28 @@ def write_perturbation_log(out_dir: str | Path, planned: Iterable[tuple[str, str
     path = Path(out_dir) / PERTURBATION_LOG
     atomic_write_bytes(path, buffer.getvalue().encode("utf-8"))
     return path
+
+
+def applicability_table(tasks: Iterable[str], kinds: Iterable[str], severities: Iterable[int], seeds: int) -> str:
+    """Markdown: per task and kind, how many of ``seeds`` perturbation seeds have a valid draw, per severity."""
+    kinds, severities = list(kinds), list(severities)
+    lines = ["| task | " + " | ".join(kinds) + " |", "|" + "---|" * (len(kinds) + 1)]
+    for task in tasks:
+        cells = []
+        for kind in kinds:
+            counts = [sum(applicable(task, f"{kind}:{sev}:{seed}") for seed in range(seeds)) for sev in severities]
+            cells.append(" / ".join(str(c) for c in counts))
+        lines.append(f"| {task} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    """Print the applicability of every kind on every task (severities 1 and 2, seeds 0..2)."""
+    from minibehavior_abil.spec.perturb.kinds import load_kinds
+    from minibehavior_abil.spec.task import task_keys
+
+    print(applicability_table(task_keys(), sorted(load_kinds().kinds), (1, 2), 3))
+
+
+if __name__ == "__main__":
+    main()
