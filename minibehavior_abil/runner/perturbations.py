@@ -109,14 +109,18 @@ def write_perturbation_log(out_dir: str | Path, planned: Iterable[tuple[str, str
     return path
 
 
-def applicability_table(tasks: Iterable[str], kinds: Iterable[str], severities: Iterable[int], seeds: int) -> str:
+def applicability_table(
+    tasks: Iterable[str], kinds: Iterable[str], severities: Iterable[int], seeds: int
+) -> str:
     """Markdown: per task and kind, how many of ``seeds`` perturbation seeds have a valid draw, per severity."""
     kinds, severities = list(kinds), list(severities)
     lines = ["| task | " + " | ".join(kinds) + " |", "|" + "---|" * (len(kinds) + 1)]
     for task in tasks:
         cells = []
         for kind in kinds:
-            counts = [sum(applicable(task, f"{kind}:{sev}:{seed}") for seed in range(seeds)) for sev in severities]
+            counts = [
+                sum(applicable(task, f"{kind}:{sev}:{seed}") for seed in range(seeds)) for sev in severities
+            ]
             cells.append(" / ".join(str(c) for c in counts))
         lines.append(f"| {task} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
