@@ -65,7 +65,7 @@ BAD_RUNS = {
                        ["unknown method 'nosuch'", "abil-bc", "abil-dt", "dt", "package.module:factory"]),
     "unimportable method": (["--preset", "smoke", "--methods", "no_such_module:Factory"],
                             ["--methods", "cannot load method 'no_such_module:Factory'", "valid choices:", "abil-bc"]),
-    "unknown preset": (["--preset", "nosuch"], ["unknown preset 'nosuch'", "default, paper, smoke"]),
+    "unknown preset": (["--preset", "nosuch"], ["unknown preset 'nosuch'", "valid choices: default, paper"]),
     "unknown split": ([*SMOKE, "--splits", "nosuch"], ["unknown split 'nosuch'", "basic, compositional, gen"]),
     "bad seeds": ([*SMOKE, "--seeds", "0,x"], ["--seeds", "int"]),
     "--set without =": ([*SMOKE, "--set", "bc.steps"], ["--set: expected METHOD.FIELD=VALUE, got 'bc.steps'"]),
