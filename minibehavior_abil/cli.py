@@ -39,7 +39,13 @@ def main() -> None:
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
     _register_commands()
-    app()
+    from minibehavior_abil.spec.errors import SpecError
+
+    try:
+        app()
+    except SpecError as exc:  # a data file went bad under a command: its one line, never a traceback
+        typer.echo(f"error: {exc.format()}", err=True)
+        raise SystemExit(2) from None
 
 
 if __name__ == "__main__":

@@ -33,17 +33,22 @@ def resolve_task(task: str, variant: str | None) -> tuple[str, str]:
     Raises:
         typer.Exit: (code 2) unknown task or variant, after printing the valid choices.
     """
-    from minibehavior_abil.spec.task import BASE, all_specs, task_keys
+    from minibehavior_abil.spec.registry import scan_tasks
+    from minibehavior_abil.spec.task import BASE
 
-    specs = all_specs()
+    scan = scan_tasks()
+    specs = scan.specs
     by_id = {spec.gym_id: spec for spec in specs}
     by_name = {spec.name: spec.key for spec in specs if spec.variant == BASE}
+    broken = next((b for b in scan.broken if task in (b.key, *(i for i, _ in b.gym_ids))), None)
+    if broken is not None:
+        raise _fail(broken.error.format())
     if task in by_id:
         key, variant = by_id[task].key, variant or by_id[task].variant
-    elif task in task_keys() or task in by_name:
+    elif task in scan.task_keys() or task in by_name:
         key = by_name.get(task, task)
     else:
-        raise _fail(f"unknown task {task!r} (valid choices: {', '.join(task_keys())})")
+        raise _fail(f"unknown task {task!r} (valid choices: {', '.join(scan.task_keys())})")
     variants = [spec.variant for spec in specs if spec.key == key]
     variant = variant or BASE
     if variant not in variants:
@@ -74,11 +79,19 @@ def list_command(
 ) -> None:
     """List every task with its variants, gym ids, grid size, objects and horizon.
 
+    Task files that do not load are named on stderr (exit code 0: the healthy tasks are listed).
     Examples: `abil-bench list`, `abil-bench list --json | jq '.[].gym_id'`.
     """
-    from minibehavior_abil.spec.task import all_specs
+    from minibehavior_abil.spec.registry import scan_tasks
 
-    specs = all_specs()
+    scan = scan_tasks()
+    specs = scan.specs
+    for broken in scan.broken:
+        typer.echo(f"broken task file: {broken.error.format()}", err=True)
+    if scan.broken:
+        typer.echo(
+            f"{len(scan.broken)} task file(s) not loaded; `abil-bench validate` lists every problem", err=True
+        )
     if as_json:
         rows = [{"task": s.key, "variant": s.variant, "gym_id": s.gym_id, "width": s.width, "height": s.height,
                  "rooms": [s.rows, s.cols], "max_steps": s.max_steps, "objects": dict(s.objects),

@@ -3,6 +3,10 @@
 # (StanfordVL mini_behavior/objects.py, utils/object_properties.json, utils/object_actions.json).
 #
 # Fields of a category:
+#   id              the category's number in observations (the `category` column of the object rows and the type
+#                   channels of the grid encoding), 1..127, unique. Ids are append-only: a new category takes the
+#                   next free id and no id is ever changed or reused, so adding a category changes no other
+#                   task's observations (a file-order index would shift every category after it).
 #   furniture       true for furniture (multi-cell, fixed in place), false for items (1x1, can be carried).
 #   footprint       [width (x extent), height (y extent)] in cells; furniture only. Items are always [1, 1], so
 #                   the field is omitted for them.
@@ -38,6 +42,7 @@
 categories:
   # ------------------------------------------------------------------------------------------------ furniture
   ashcan:
+    id: 1
     furniture: true
     footprint: [1, 1]
     levels: [0, 1, 2]
@@ -48,6 +53,7 @@ categories:
     actions: []
     roles: []
   bed:
+    id: 2
     furniture: true
     footprint: [3, 2]
     levels: [0]
@@ -58,6 +64,7 @@ categories:
     actions: []
     roles: []
   box:
+    id: 3
     furniture: true
     footprint: [3, 3]          # 2x2 in the original class; BoxingBooks (its only user) resizes it to 3x3
     levels: [0]
@@ -68,6 +75,7 @@ categories:
     actions: []
     roles: []
   bucket:
+    id: 4
     furniture: true
     footprint: [1, 2]
     levels: [0]
@@ -78,6 +86,7 @@ categories:
     actions: []
     roles: []
   cabinet:
+    id: 5
     furniture: true
     footprint: [2, 3]
     levels: [0, 1, 2]
@@ -88,6 +97,7 @@ categories:
     actions: [open, close]
     roles: []
   car:
+    id: 6
     furniture: true
     footprint: [3, 2]
     levels: [0, 1]
@@ -98,6 +108,7 @@ categories:
     actions: [open, close]
     roles: []
   chair:
+    id: 7
     furniture: true
     footprint: [1, 1]
     levels: [0, 1]
@@ -108,6 +119,7 @@ categories:
     actions: []
     roles: []
   countertop:
+    id: 8
     furniture: true
     footprint: [3, 2]
     levels: [0]
@@ -118,6 +130,7 @@ categories:
     actions: []
     roles: []
   electric_refrigerator:
+    id: 9
     furniture: true
     footprint: [2, 3]
     levels: [0, 1, 2]
@@ -128,6 +141,7 @@ categories:
     actions: [open, close]
     roles: [cold_source]
   shelf:
+    id: 10
     furniture: true
     footprint: [2, 3]
     levels: [0, 1]
@@ -138,6 +152,7 @@ categories:
     actions: []
     roles: []
   sink:
+    id: 11
     furniture: true
     footprint: [2, 2]
     levels: [0]
@@ -148,6 +163,7 @@ categories:
     actions: [toggle]
     roles: [water_source]
   sofa:
+    id: 12
     furniture: true
     footprint: [3, 2]
     levels: [0]
@@ -158,6 +174,7 @@ categories:
     actions: []
     roles: []
   stove:
+    id: 13
     furniture: true
     footprint: [3, 2]
     levels: [0, 1]
@@ -168,6 +185,7 @@ categories:
     actions: [toggle, open, close]
     roles: [heat_source]
   table:
+    id: 14
     furniture: true
     footprint: [3, 2]
     levels: [1]                # level 0 under the table is free (an item can lie under it)
@@ -181,160 +199,191 @@ categories:
   # ------------------------------------------------------------------------------------------------ items
   # Colours are a rendering choice (the original draws every item as a white icon); none is black, the floor colour.
   apple:
+    id: 15
     furniture: false
     abilities: [cooked, frozen, sliced]
     actions: [pickup, drop, drop_in, slice, cook]
     color: red
   basket:
+    id: 16
     furniture: false
     abilities: [dusty, stained]
     actions: []                # absent from object_actions.json: it cannot be picked up (a static obstacle)
     color: orange
   book:
+    id: 17
     furniture: false
     abilities: [dusty]
     actions: [pickup, drop, drop_in]
     color: white
   carton:
+    id: 18
     furniture: false
     abilities: [dusty]
     actions: [pickup, drop, drop_in]
     color: brown
   document:
+    id: 19
     furniture: false
     abilities: [dusty]
     actions: [pickup, drop, drop_in]
     color: white
   folder:
+    id: 20
     furniture: false
     abilities: [dusty]
     actions: [pickup, drop, drop_in]
     color: yellow
   gym_shoe:
+    id: 21
     furniture: false
     abilities: [dusty, stained]
     actions: [pickup, drop, drop_in]
     color: l_blue
   hammer:
+    id: 22
     furniture: false
     abilities: [dusty, stained]
     actions: [pickup, drop, drop_in]
     color: red
   hamburger:
+    id: 23
     furniture: false
     abilities: [cooked, frozen]
     actions: [pickup, drop, drop_in, cook]
     color: brown
   hardback:
+    id: 24
     furniture: false
     abilities: [dusty]
     actions: [pickup, drop, drop_in]
     color: red
   kettle:
+    id: 25
     furniture: false
     abilities: [dusty, stained]
     actions: [pickup, drop, drop_in]
     color: grey
   knife:
+    id: 26
     furniture: false
     abilities: [dusty, stained]
     actions: [pickup, drop, drop_in]
     color: grey
     roles: [slicer]
   lemon:
+    id: 27
     furniture: false
     abilities: [cooked, frozen, sliced]
     actions: [pickup, drop, drop_in, slice, cook]
     color: yellow
   marker:
+    id: 28
     furniture: false
     abilities: [dusty, stained]
     actions: [pickup, drop, drop_in]
     color: purple
   necklace:
+    id: 29
     furniture: false
     abilities: [dusty, stained]
     actions: [pickup, drop, drop_in]
     color: yellow
   notebook:
+    id: 30
     furniture: false
     abilities: [dusty]
     actions: [pickup, drop, drop_in]
     color: l_green
   package:
+    id: 31
     furniture: false
     abilities: [dusty, open]
     actions: [pickup, drop, drop_in, open, close]
     color: brown
   pan:
+    id: 32
     furniture: false
     abilities: [dusty, stained]
     actions: [pickup, drop, drop_in]
     color: purple
     roles: [cookware]
   plate:
+    id: 33
     furniture: false
     abilities: [dusty, stained]
     actions: [pickup, drop, drop_in]
     color: white
   plywood:
+    id: 34
     furniture: false
     abilities: [dusty, stained]
     actions: [pickup, drop, drop_in]
     color: tan
   pot_plant:
+    id: 35
     furniture: false
     abilities: [soaked]
     actions: [pickup, drop, drop_in]
     color: green
   printer:
+    id: 36
     furniture: false
     abilities: [dusty, toggled_on]
     actions: [pickup, drop, drop_in, toggle]
     color: grey
   rag:
+    id: 37
     furniture: false
     abilities: [stained, soaked]
     actions: [pickup, drop, drop_in]
     color: pink
     roles: [cleaner, scrubber]
   saw:
+    id: 38
     furniture: false
     abilities: [dusty, stained]
     actions: [pickup, drop, drop_in]
     color: grey
   scrub_brush:
+    id: 39
     furniture: false
     abilities: [dusty, stained, soaked]
     actions: [pickup, drop, drop_in]
     color: l_green
     roles: [cleaner, scrubber]
   shoe:
+    id: 40
     furniture: false
     abilities: [dusty, stained]
     actions: [pickup, drop, drop_in]
     color: brown
   soap:
+    id: 41
     furniture: false
     abilities: []
     actions: [pickup, drop, drop_in]
     color: l_green
   sock:
+    id: 42
     furniture: false
     abilities: [dusty, stained]
     actions: [pickup, drop, drop_in]
     color: pink
   tea_bag:
+    id: 43
     furniture: false
     abilities: [dusty, stained, soaked]
     actions: [pickup, drop, drop_in]
     color: l_green
   teapot:
+    id: 44
     furniture: false
     abilities: [dusty, stained]
     actions: [pickup, drop, drop_in]
     color: orange
   towel:
+    id: 45
     furniture: false
     abilities: [stained, soaked]
     actions: [pickup, drop, drop_in]

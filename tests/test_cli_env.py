@@ -66,7 +66,7 @@ def _task_text(key: str, init: str = "(onfloor printer_0)", objects: str = "{tab
         ("key: [unclosed\n", "invalid YAML"),
         (_task_text("wrong_key"), "must equal the file name"),
         (_task_text("broken", objects="{table: 1, printer: 1, spaceship: 1}"), "spaceship"),
-        (_task_text("broken", init="(inside printer_0 table_0)"), "impossible placement"),
+        (_task_text("broken", init="(inside printer_0 table_0)"), "table cannot contain anything"),
     ],
 )
 def test_validate_reports_broken_files(app, tmp_path, text, expected):

@@ -260,6 +260,7 @@ categories:
     levels: [1]
     contain_levels: []
     color: tan
+    id: 1
 """
 
 BAD_CATALOGS = [
@@ -268,14 +269,14 @@ BAD_CATALOGS = [
     ("bad colour", CATALOG.replace("color: tan", "color: mauve"),
      ["categories.table.color", "'tan'", "'l_blue'"], 7),
     ("unknown ability", CATALOG + "    abilities: [sparkly]\n",
-     ["categories.table.abilities[0]", "'dusty'", "'frozen'"], 8),
-    ("unknown role", CATALOG + "    roles: [wizard]\n", ["categories.table.roles[0]", "'cleaner'"], 8),
-    ("unknown field", CATALOG + "    size: 3\n", ["categories.table.size", "unknown key"], 8),
+     ["categories.table.abilities[0]", "'dusty'", "'frozen'"], 9),
+    ("unknown role", CATALOG + "    roles: [wizard]\n", ["categories.table.roles[0]", "'cleaner'"], 9),
+    ("unknown field", CATALOG + "    size: 3\n", ["categories.table.size", "unknown key"], 9),
     ("furniture without levels", CATALOG.replace("levels: [1]", "levels: []"),
      ["categories.table", "at least one level"], 2),
     ("footprint too large", CATALOG.replace("[3, 2]", "[9, 2]"), ["footprint sides must be between 1 and 5"], 2),
     ("pickable furniture", CATALOG + "    actions: [pickup]\n", ["furniture cannot be picked up"], 2),
-    ("item with a footprint", "categories:\n  book:\n    footprint: [2, 1]\n",
+    ("item with a footprint", "categories:\n  book:\n    id: 1\n    footprint: [2, 1]\n",
      ["categories.book", "items are 1x1"], 2),
     ("level out of range", CATALOG.replace("levels: [1]", "levels: [3]"), ["categories.table.levels[0]"], 5),
     ("empty catalog", "categories: {}\n", ["categories", "at least 1 item"], 1),
@@ -300,7 +301,7 @@ def test_malformed_catalog_rejected(tmp_path, text, needles, line):
 
 
 def test_task_with_custom_catalog():
-    catalog = parse_catalog("c.yaml", text=CATALOG + "  printer:\n    actions: [pickup, drop]\n")
+    catalog = parse_catalog("c.yaml", text=CATALOG + "  printer:\n    id: 2\n    actions: [pickup, drop]\n")
     specs = parse_task_file("demo.yaml", text=TASK, catalog=catalog)
     assert specs[0].objects == (("table", 1), ("printer", 1))
     with pytest.raises(SpecError, match="unknown category 'basket'"):

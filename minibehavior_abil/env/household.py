@@ -13,7 +13,7 @@ from minibehavior_abil.env.observations import observation_space, observe
 from minibehavior_abil.env.sampler import plan_init, sample_world
 from minibehavior_abil.env.world import World
 from minibehavior_abil.spec import logic
-from minibehavior_abil.spec.catalog import load_catalog
+from minibehavior_abil.spec.catalog import MAX_CATEGORY_ID, load_catalog
 from minibehavior_abil.spec.task import BASE, TaskSpec, load_task
 
 
@@ -61,7 +61,7 @@ class HouseholdEnv(gym.Env):
         num_objects = len(self.task.instances())
         num_doors = self.task.rows * (self.task.cols - 1) + self.task.cols * (self.task.rows - 1)
         self.observation_space = observation_space(
-            num_objects, self.task.width, self.task.height, len(self.catalog.categories), num_doors
+            num_objects, self.task.width, self.task.height, MAX_CATEGORY_ID, num_doors
         )
         self.action_space = spaces.Discrete(len(actions.Action))
         self.world: World | None = None

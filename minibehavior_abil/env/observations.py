@@ -12,6 +12,7 @@ import numpy as np
 from gymnasium import spaces
 
 from minibehavior_abil.env.world import DIR_TO_VEC, World
+from minibehavior_abil.spec.catalog import MAX_CATEGORY_ID
 from minibehavior_abil.spec.vocabulary import ABILITIES
 
 OBJECT_FEATURES: tuple[str, ...] = ("category", "x", "y", "level", "width", "height", "carried", *ABILITIES)
@@ -20,11 +21,15 @@ NUM_FEATURES = len(OBJECT_FEATURES)
 
 
 def observation_space(
-    num_objects: int, width: int, height: int, num_categories: int, num_doors: int = 0
+    num_objects: int, width: int, height: int, max_category_id: int = MAX_CATEGORY_ID, num_doors: int = 0
 ) -> spaces.Dict:
-    """The ``Dict`` space of :func:`observe` for a task with ``num_objects`` rows and ``num_doors`` doorways."""
+    """The ``Dict`` space of :func:`observe` for a task with ``num_objects`` rows and ``num_doors`` doorways.
+
+    The ``category`` column holds the catalog's append-only ids, bounded by the fixed ``MAX_CATEGORY_ID`` rather
+    than by the catalog's size, so adding a category changes no task's space.
+    """
     high = np.full((num_objects, NUM_FEATURES), 1, dtype=np.int16)
-    high[:, COLUMN["category"]] = num_categories
+    high[:, COLUMN["category"]] = max_category_id
     high[:, COLUMN["x"]] = width - 1
     high[:, COLUMN["y"]] = height - 1
     high[:, COLUMN["level"]] = 2

@@ -31,6 +31,7 @@ from gymnasium import spaces
 
 from minibehavior_abil.env.render import render_frame
 from minibehavior_abil.env.world import DIR_TO_VEC, NUM_LEVELS, Obj, World
+from minibehavior_abil.spec.catalog import MAX_CATEGORY_ID
 
 UNSEEN, EMPTY, WALL, DOOR, AGENT = 0, 1, 2, 3, 4
 CATEGORY_OFFSET = 4
@@ -117,11 +118,11 @@ def egocentric_view(grid: np.ndarray, world: World, size: int = VIEW_SIZE) -> np
     return view
 
 
-def grid_space(width: int, height: int, num_categories: int, full: bool) -> spaces.Box:
-    """The ``Box`` of a ``(width, height, 32)`` encoding with per-channel bounds."""
+def grid_space(width: int, height: int, max_category_id: int, full: bool) -> spaces.Box:
+    """The ``Box`` of a ``(width, height, 32)`` encoding with per-channel bounds (type ids up to ``max_category_id``)."""
     high = np.ones(NUM_CHANNELS, dtype=np.uint8)
     types = [0] + [item_channel(level) for level in range(NUM_LEVELS)]
-    high[types] = num_categories + CATEGORY_OFFSET
+    high[types] = max_category_id + CATEGORY_OFFSET
     if full:
         high[1] = 3  # the agent cell's direction
     return spaces.Box(0, np.broadcast_to(high, (width, height, NUM_CHANNELS)).copy(), dtype=np.uint8)
@@ -147,11 +148,10 @@ class GridImageObservation(gym.ObservationWrapper):
             raise ValueError(f"view must be 'full' or 'egocentric', got {view!r}")
         self.view = view
         base: Any = env.unwrapped
-        num_categories = len(base.catalog.categories)
         if view == "full":
-            self.observation_space = grid_space(base.task.width, base.task.height, num_categories, True)
+            self.observation_space = grid_space(base.task.width, base.task.height, MAX_CATEGORY_ID, True)
         else:
-            self.observation_space = grid_space(VIEW_SIZE, VIEW_SIZE, num_categories, False)
+            self.observation_space = grid_space(VIEW_SIZE, VIEW_SIZE, MAX_CATEGORY_ID, False)
 
     def observation(self, observation: Any) -> np.ndarray:
         """The encoding of the current state (the wrapped observation is ignored)."""

@@ -13,7 +13,7 @@ from minibehavior_abil.resources import tasks_dir
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.validation import validate_model
 from minibehavior_abil.spec.vocabulary import ABILITIES, COLORS, OBJECT_ACTIONS, ROLES
-from minibehavior_abil.spec.yamlio import load_yaml
+from minibehavior_abil.spec.yamlio import LineMap, load_yaml
 
 Ability = Literal["dusty", "stained", "soaked", "open", "toggled_on", "sliced", "cooked", "frozen"]
 ObjectAction = Literal["pickup", "drop", "drop_in", "toggle", "open", "close", "slice", "cook"]
@@ -23,6 +23,8 @@ Color = Literal[
     "l_green", "black",
 ]  # fmt: skip
 Level = Literal[0, 1, 2]
+MAX_CATEGORY_ID = 127
+"""Largest category id: observation spaces use it as the bound, so adding a category never changes them."""
 
 assert set(Ability.__args__) == set(ABILITIES)  # type: ignore[attr-defined]
 assert set(ObjectAction.__args__) == set(OBJECT_ACTIONS)  # type: ignore[attr-defined]
@@ -33,6 +35,7 @@ assert set(Color.__args__) == set(COLORS)  # type: ignore[attr-defined]
 class _CategoryModel(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
+    id: int = Field(ge=1, le=MAX_CATEGORY_ID)
     furniture: bool = False
     footprint: tuple[int, int] = (1, 1)
     levels: tuple[Level, ...] = ()
@@ -69,7 +72,10 @@ class _CatalogModel(BaseModel):
 
 @dataclass(frozen=True)
 class ObjectCategory:
-    """One kind of object. Items are 1x1; furniture has a footprint and occupies ``levels``."""
+    """One kind of object. Items are 1x1; furniture has a footprint and occupies ``levels``.
+
+    ``index`` is the catalog's append-only ``id``: the category's number in observations.
+    """
 
     name: str
     index: int
@@ -102,7 +108,7 @@ class ObjectCategory:
 
 @dataclass(frozen=True)
 class Catalog:
-    """Category name -> :class:`ObjectCategory`; indices are stable (file order, starting at 1)."""
+    """Category name -> :class:`ObjectCategory` (file order); indices are the catalog's append-only ids."""
 
     path: str
     categories: dict[str, ObjectCategory]
@@ -114,24 +120,54 @@ class Catalog:
         return name in self.categories
 
     def names(self) -> list[str]:
-        """Category names in index order."""
+        """Category names in file order."""
         return list(self.categories)
 
     def by_index(self, index: int) -> ObjectCategory:
-        """The category with observation index ``index``."""
-        return list(self.categories.values())[index - 1]
+        """The category with observation index (id) ``index``; ``KeyError`` when no category has it."""
+        for category in self.categories.values():
+            if category.index == index:
+                return category
+        raise KeyError(f"no category has id {index}")
+
+
+def _check_ids_given(data: object, path: str | Path, lines: LineMap) -> None:
+    """Every category has an ``id``; a missing one is reported with the next free id to give it."""
+    entries = data.get("categories") if isinstance(data, dict) else None
+    if not isinstance(entries, dict):
+        return  # the schema reports it
+    given = [e["id"] for e in entries.values() if isinstance(e, dict) and isinstance(e.get("id"), int)]
+    for name, entry in entries.items():
+        if isinstance(entry, dict) and "id" not in entry:
+            free = max(given, default=0) + 1
+            message = (
+                f"category {name!r} has no id; ids are append-only, so give it the next free one: id: {free}"
+            )
+            raise SpecError(path, message, key=f"categories.{name}.id", line=lines.line(("categories", name)))
 
 
 def parse_catalog(path: str | Path, text: str | None = None) -> Catalog:
     """Parse and validate a catalog file (or ``text`` standing for it)."""
     data, lines = load_yaml(path, text)
+    _check_ids_given(data, path, lines)
     model = validate_model(_CatalogModel, data, path, lines)
-    categories = {}
-    for index, (name, entry) in enumerate(model.categories.items(), start=1):
+    categories: dict[str, ObjectCategory] = {}
+    owner: dict[int, str] = {}
+    next_free = max(entry.id for entry in model.categories.values()) + 1
+    for name, entry in model.categories.items():
+        where = {"key": f"categories.{name}", "line": lines.line(("categories", name))}
         if not name.isidentifier() or name != name.lower():
-            raise SpecError(path, "category names are lower_snake_case", key=f"categories.{name}",
-                            line=lines.line(("categories", name)))  # fmt: skip
-        categories[name] = ObjectCategory(name=name, index=index, **entry.model_dump())
+            raise SpecError(path, "category names are lower_snake_case", **where)
+        if entry.id in owner:
+            raise SpecError(
+                path,
+                f"id {entry.id} is already the id of {owner[entry.id]!r}; ids are unique and "
+                f"append-only (next free id: {next_free})",
+                **where,
+            )
+        owner[entry.id] = name
+        fields = entry.model_dump(exclude={"id"})
+        categories[name] = ObjectCategory(name=name, index=entry.id, **fields)
     return Catalog(str(path), categories)
 
 

@@ -16,6 +16,7 @@ from minibehavior_abil.resources import knowledge_dir, tasks_dir
 from minibehavior_abil.spec.catalog import Catalog, load_catalog, parse_catalog
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.task import parse_task_file
+from minibehavior_abil.spec.yamlio import load_yaml
 
 SAMPLE_SEEDS = (0, 1, 2)
 Note = Callable[[str], None]
@@ -101,10 +102,10 @@ def check_file(path: str | Path, note: Note | None = None) -> list[SpecError]:
             parse_catalog(path)
         elif kind == "task":
             return check_sampling(path, _catalog_for(path))
+        elif kind == "suite":
+            return check_suite(path)
         else:
-            module = "minibehavior_abil.spec.suite" if kind == "suite" else "minibehavior_abil.spec.knowledge"
-            function = "parse_suite_file" if kind == "suite" else "parse_knowledge_file"
-            parser = _optional(module, function, path, note)
+            parser = _optional("minibehavior_abil.spec.knowledge", "parse_knowledge_file", path, note)
             if parser is not None:
                 parser(path)
     except SpecError as exc:
@@ -116,11 +117,57 @@ def check_file(path: str | Path, note: Note | None = None) -> list[SpecError]:
     return []
 
 
+def check_suite(path: Path) -> list[SpecError]:
+    """Parse a suite, then check that every task it names has a knowledge base that fits it.
+
+    A suite task without ``knowledge/<task>.yaml``, or whose knowledge base does not load against the task's
+    variants, would only fail once a run reaches it; here it is one error per task.
+    """
+    from minibehavior_abil.spec.knowledge import load_knowledge
+    from minibehavior_abil.spec.suite import parse_suite_file
+
+    suite = parse_suite_file(path)
+    _, lines = load_yaml(path)
+    errors = []
+    for index, task in enumerate(suite.tasks):
+        where = {"key": f"tasks[{index}]", "line": lines.line(("tasks", index))}
+        kb_path = knowledge_dir() / f"{task}.yaml"
+        if not kb_path.is_file():
+            message = (f"task {task!r} has no knowledge base: write {kb_path} (format: docs/knowledge.md) "
+                       "or remove the task from the suite")  # fmt: skip
+            errors.append(SpecError(path, message, **where))
+            continue
+        try:
+            load_knowledge(task)
+        except SpecError as exc:
+            errors.append(
+                SpecError(path, f"task {task!r}: its knowledge base does not fit it: {exc}", **where)
+            )
+    return errors
+
+
 def validate_paths(paths: Iterable[str | Path], note: Note | None = None) -> list[SpecError]:
     """Validate files and folders (folders: every YAML below them); all problems, in file order.
+
+    Each problem is reported once: a file that fails only because a file it depends on is broken (every
+    knowledge base reads ``knowledge/_domain.yaml``, every task ``tasks/_objects.yaml``, a knowledge base its
+    task) adds no second copy of that error; one note names the files it held back.
 
     Args:
         paths: files or directories.
         note: called with informational messages (e.g. a file skipped because its parser is not written yet).
     """
-    return [error for path in expand_paths(paths) for error in check_file(path, note)]
+    note = note or (lambda message: None)
+    errors: list[SpecError] = []
+    held_back: dict[str, list[str]] = {}
+    for path in expand_paths(paths):
+        for error in check_file(path, note):
+            if any(error.format() == known.format() for known in errors):
+                held_back.setdefault(error.file, []).append(path.name)
+                continue
+            errors.append(error)
+    for file, dependents in held_back.items():
+        note(
+            f"{len(dependents)} file(s) not checked further because {file} has errors: {', '.join(dependents)}"
+        )
+    return errors

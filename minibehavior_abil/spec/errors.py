@@ -32,6 +32,11 @@ class SpecError(ValueError):
         self.message = message
         super().__init__(self.format())
 
+    def __reduce__(self) -> tuple:
+        # Rebuild from the fields, not from ``args`` (the formatted text), so the error crosses process and
+        # Ray boundaries intact: pickle would otherwise call ``SpecError(text)`` and fail on the missing message.
+        return (type(self), (self.file, self.message, self.key, self.line, self.choices))
+
     def format(self) -> str:
         """One line: ``file:line: key: message (valid choices: ...)``."""
         where = self.file if self.line is None else f"{self.file}:{self.line}"

@@ -12,6 +12,7 @@ from minibehavior_abil.resources import tasks_dir
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog, load_catalog
 from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.relations import relation_problem
 from minibehavior_abil.spec.validation import validate_model
 from minibehavior_abil.spec.vocabulary import ABILITIES, INIT_PREDICATES, PREDICATE_ARITY
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
@@ -160,6 +161,9 @@ def _check_formula(
             elif arg not in names and not (category_args and position == 1 and arg in spec_objects):
                 choices = sorted(names | (set(spec_objects) if category_args and position == 1 else set()))
                 raise SpecError(file, f"unknown object {arg!r}", key=key, line=line, choices=choices)
+    relation = relation_problem(expr, spec_objects, catalog)
+    if relation is not None:
+        raise SpecError(file, relation[0], key=key, line=line, choices=relation[1])
 
 
 def _bound_variables(expr: logic.Expr) -> set[str]:

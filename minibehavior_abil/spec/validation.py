@@ -1,17 +1,25 @@
-"""Turn pydantic validation errors into :class:`SpecError` with file, line and key."""
+"""Turn pydantic validation errors into :class:`SpecError` with file, line and key.
+
+One error is reported per file: the first one pydantic finds, except that a misspelt required key (an unknown
+key next to a missing one that it resembles) is reported once, as the unknown key with the known key it
+resembles, instead of as two unrelated problems.
+"""
 
 from __future__ import annotations
 
+import difflib
 from pathlib import Path
 from types import UnionType
 from typing import Any, TypeVar, Union, get_args, get_origin
 
 from pydantic import BaseModel, ValidationError
+from pydantic.fields import FieldInfo
 
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.yamlio import LineMap, dotted
 
 ModelT = TypeVar("ModelT", bound=BaseModel)
+Loc = tuple[Any, ...]
 
 
 def validate_model(model: type[ModelT], data: Any, file: str | Path, lines: LineMap) -> ModelT:
@@ -21,20 +29,51 @@ def validate_model(model: type[ModelT], data: Any, file: str | Path, lines: Line
     try:
         return model.model_validate(data)
     except ValidationError as exc:
-        error = exc.errors()[0]
-        loc = tuple(part for part in error["loc"] if not str(part).startswith("function-"))
-        key = dotted(loc) or None
-        message = error["msg"]
-        choices = None
-        if error["type"] == "extra_forbidden":
-            message = "unknown key"
-            parent = model
-            choices = _known_keys(parent, loc[:-1])
-        elif error["type"] == "missing":
-            message = "required key is missing"
-        elif "expected" in error.get("ctx", {}):
-            message = f"{message}"
-        raise SpecError(file, message, key=key, line=lines.line(loc), choices=choices) from None
+        raise spec_error(model, exc.errors(), file, lines) from None
+
+
+def _loc(error: dict[str, Any]) -> Loc:
+    return tuple(part for part in error["loc"] if not str(part).startswith("function-"))
+
+
+def resembling(name: str, known: list[str] | None) -> str | None:
+    """The known key that ``name`` is most likely a misspelling of, or ``None``.
+
+    >>> resembling("max_step", ["goal", "max_steps", "objects"])
+    'max_steps'
+    """
+    matches = difflib.get_close_matches(str(name), known or [], n=1, cutoff=0.6)
+    return matches[0] if matches else None
+
+
+def _misspelling(errors: list[dict[str, Any]], missing: Loc) -> Loc | None:
+    """An unknown key beside the ``missing`` one that resembles it."""
+    for error in errors:
+        loc = _loc(error)
+        beside = error["type"] == "extra_forbidden" and loc[:-1] == missing[:-1]
+        if beside and resembling(str(loc[-1]), [str(missing[-1])]):
+            return loc
+    return None
+
+
+def spec_error(
+    model: type[BaseModel], errors: list[dict[str, Any]], file: str | Path, lines: LineMap
+) -> SpecError:
+    """The :class:`SpecError` reporting the first of pydantic's ``errors`` for ``model``."""
+    error = errors[0]
+    loc = _loc(error)
+    message, choices = error["msg"], None
+    if error["type"] == "missing":
+        typo = _misspelling(errors, loc)
+        if typo is None:
+            return SpecError(file, "required key is missing", key=dotted(loc), line=lines.line(loc))
+        message = f"unknown key; did you mean the required key {loc[-1]!r}?"
+        loc, choices = typo, _known_keys(model, typo[:-1])
+    elif error["type"] == "extra_forbidden":
+        choices = _known_keys(model, loc[:-1])
+        guess = resembling(str(loc[-1]), choices)
+        message = "unknown key" + (f"; did you mean {guess!r}?" if guess else "")
+    return SpecError(file, message, key=dotted(loc) or None, line=lines.line(loc), choices=choices)
 
 
 def _step_into(annotation: Any) -> Any:
@@ -45,8 +84,17 @@ def _step_into(annotation: Any) -> Any:
     return annotation
 
 
-def _known_keys(model: type[BaseModel], path: tuple[Any, ...]) -> list[str] | None:
-    """The field names of the (nested) model at ``path``, for 'unknown key' messages."""
+def _key_of(name: str, field: FieldInfo) -> str:
+    """The key a field is written as in YAML (its alias, e.g. ``del`` for ``del_``)."""
+    return field.alias or name
+
+
+def _field(model: type[BaseModel], key: str) -> FieldInfo | None:
+    return next((f for name, f in model.model_fields.items() if _key_of(name, f) == key), None)
+
+
+def _known_keys(model: type[BaseModel], path: Loc) -> list[str] | None:
+    """The keys of the (nested) model at ``path``, for 'unknown key' messages."""
     current: Any = model
     parts = list(path)
     while parts:
@@ -58,7 +106,7 @@ def _known_keys(model: type[BaseModel], path: tuple[Any, ...]) -> list[str] | No
             current = args[-1] if origin is dict else (args[0] if args else None)
             continue
         if isinstance(current, type) and issubclass(current, BaseModel):
-            field = current.model_fields.get(str(parts.pop(0)))
+            field = _field(current, str(parts.pop(0)))
             if field is None:
                 return None
             current = field.annotation
@@ -66,5 +114,5 @@ def _known_keys(model: type[BaseModel], path: tuple[Any, ...]) -> list[str] | No
         return None
     current = _step_into(current)
     if isinstance(current, type) and issubclass(current, BaseModel):
-        return sorted(current.model_fields)
+        return sorted(_key_of(name, f) for name, f in current.model_fields.items())
     return None

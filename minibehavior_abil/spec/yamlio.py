@@ -29,24 +29,35 @@ class LineMap:
         return self.lines.get((), None)
 
 
-def _walk(node: yaml.Node, path: KeyPath, out: dict[KeyPath, int]) -> None:
+def _walk(node: yaml.Node, path: KeyPath, out: dict[KeyPath, int], file: Path) -> None:
+    """Record the line of every key; a key given twice in one mapping is an error (YAML keeps the last)."""
     out.setdefault(path, node.start_mark.line + 1)
     if isinstance(node, yaml.MappingNode):
+        first_line: dict[str, int] = {}
         for key_node, value_node in node.value:
-            key = key_node.value
-            out[(*path, key)] = key_node.start_mark.line + 1
-            _walk(value_node, (*path, key), out)
+            key, line = key_node.value, key_node.start_mark.line + 1
+            if key in first_line:
+                raise SpecError(
+                    file,
+                    f"duplicate key {key!r} (first given at line {first_line[key]})",
+                    key=dotted((*path, key)),
+                    line=line,
+                )
+            first_line[key] = line
+            out[(*path, key)] = line
+            _walk(value_node, (*path, key), out, file)
     elif isinstance(node, yaml.SequenceNode):
         for index, item in enumerate(node.value):
             out[(*path, index)] = item.start_mark.line + 1
-            _walk(item, (*path, index), out)
+            _walk(item, (*path, index), out, file)
 
 
 def load_yaml(path: str | Path, text: str | None = None) -> tuple[Any, LineMap]:
     """Parse a YAML file (or ``text`` standing for it) into plain data and a :class:`LineMap`.
 
     Raises:
-        SpecError: the file is missing or is not valid YAML (with the line of the syntax error).
+        SpecError: the file is missing, is not valid YAML (with the line of the syntax error) or gives a key
+            twice in one mapping.
     """
     path = Path(path)
     if text is None:
@@ -64,7 +75,7 @@ def load_yaml(path: str | Path, text: str | None = None) -> tuple[Any, LineMap]:
         raise SpecError(path, f"invalid YAML: {problem}", line=line) from None
     lines: dict[KeyPath, int] = {}
     if node is not None:
-        _walk(node, (), lines)
+        _walk(node, (), lines, path)
     return data, LineMap(lines)
 
 
