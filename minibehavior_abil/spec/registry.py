@@ -13,6 +13,7 @@ from pathlib import Path
 
 import yaml
 
+from minibehavior_abil.spec.catalog import load_catalog
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.task import BASE, TaskSpec, gym_id, load_task, task_files, variant_names
 
@@ -66,6 +67,10 @@ def scan_tasks() -> TaskScan:
     """Load every task file; a file that fails becomes a :class:`BrokenTask` instead of an exception."""
     specs: list[TaskSpec] = []
     broken: list[BrokenTask] = []
+    try:
+        load_catalog()
+    except SpecError as error:  # every task reads the catalog: one parse, the same error for each
+        return TaskScan((), tuple(BrokenTask(p.stem, p, error, declared_ids(p)) for p in task_files()))
     for path in task_files():
         try:
             specs.extend(load_task(path.stem, variant) for variant in variant_names(path.stem))
