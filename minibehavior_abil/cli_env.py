@@ -177,13 +177,16 @@ def render_command(
     tile_size: Annotated[int, typer.Option(help="Pixels per cell.")] = 32,
     fps: Annotated[float, typer.Option(help="GIF frames per second.")] = 4.0,
     highlight: Annotated[bool, typer.Option(help="Lighten the agent's 7x7 view.")] = False,
+    legend: Annotated[
+        bool, typer.Option("--legend", help="Add a strip naming the agent and every category with its look.")
+    ] = False,
 ) -> None:
     """Draw a task: a PNG of the reset frame, or a GIF of an action sequence.
 
     A PNG shows the frame after the last action (the reset frame when no actions are given). The sequence stops
     early when the episode ends.
 
-    Examples: `abil-bench render sorting_books --seed 3 --out books.png`,
+    Examples: `abil-bench render sorting_books --seed 3 --out books.png` (add `--legend` to name what is drawn),
     `abil-bench render making_tea --variant gen --actions "left,forward,open" --out tea.gif`,
     `abil-bench render cleaning_shoes --random 40 --out shoes.gif`,
     `abil-bench render --demo <dataset dir or id> --index 2 --out replay.gif` (task, variant, seed and actions
@@ -193,6 +196,7 @@ def render_command(
     import numpy as np
 
     from minibehavior_abil.env.household import HouseholdEnv
+    from minibehavior_abil.env.legend import with_legend
     from minibehavior_abil.env.render import render_frame
     from minibehavior_abil.env.sampler import SamplingError
 
@@ -212,10 +216,15 @@ def render_command(
         raise _fail(str(exc)) from None
     if random is not None:
         steps += [int(a) for a in np.random.default_rng(seed).integers(env.action_space.n, size=random)]
-    frames = [render_frame(env.world, tile_size, highlight)]
+
+    def draw() -> np.ndarray:
+        frame = render_frame(env.world, tile_size, highlight)
+        return with_legend(frame, env.world, max(16, tile_size * 3 // 4)) if legend else frame
+
+    frames = [draw()]
     for action in steps:
         _, _, terminated, truncated, info = env.step(action)
-        frames.append(render_frame(env.world, tile_size, highlight))
+        frames.append(draw())
         if terminated or truncated:
             break
     try:

@@ -1,4 +1,5 @@
-"""Rendering: every registered id draws headless, every colour is drawable, closed containers hide their contents."""
+"""Rendering: every id draws headless, every colour is drawable, closed containers hide their contents, every
+category looks different from every other and from the agent, and the legend names them."""
 
 from __future__ import annotations
 
@@ -10,8 +11,12 @@ import numpy as np
 import pytest
 from conftest import carry, face, make_world, place
 
-from minibehavior_abil.env import render
+from minibehavior_abil.env import tiles
+from minibehavior_abil.env.drawing import SHAPES
+from minibehavior_abil.env.glyphs import assign_glyphs, glyph_of
+from minibehavior_abil.env.legend import PAD, legend_entries, legend_icon, legend_strip, with_legend
 from minibehavior_abil.env.render import COLORS, SLOTS, render_frame, view_cells
+from minibehavior_abil.spec.catalog import load_catalog
 from minibehavior_abil.spec.vocabulary import COLORS as VOCABULARY_COLORS
 
 TS = 32
@@ -124,10 +129,88 @@ def test_warm_frame_is_fast():
     env.render()
     best = min(_timed(env.render) for _ in range(5))
     assert best < 0.010, f"warm 16x16 frame took {best * 1000:.1f} ms"
-    assert render._tile.cache_info().hits > 0
+    assert tiles.tile.cache_info().hits > 0
 
 
 def _timed(fn) -> float:
     start = time.perf_counter()
     fn()
     return time.perf_counter() - start
+
+
+# ----------------------------------------------------------------------------------------------- distinct looks
+CATEGORIES = load_catalog().names()
+
+
+def _look(category: str) -> np.ndarray:
+    """The cell of one instance of ``category`` alone in a room (item on the floor, furniture top-left)."""
+    world = make_world(category)
+    place(world, f"{category}_0", 3, 3)
+    frame = render_frame(world, TS)
+    width, height = world.by_name[f"{category}_0"].category.footprint
+    return frame[3 * TS : (3 + height) * TS, 3 * TS : (3 + width) * TS]
+
+
+def test_every_category_has_its_own_glyph_and_colour():
+    glyphs = {name: glyph_of(load_catalog()[name]) for name in CATEGORIES}
+    assert all(
+        g.shape in SHAPES and g.shape != "triangle" for g in glyphs.values()
+    )  # triangles are the agent
+    looks = {(g.color, g.shape, g.outlined, load_catalog()[n].furniture) for n, g in glyphs.items()}
+    assert len(looks) == len(CATEGORIES)
+
+
+def test_no_two_items_are_drawn_alike_nor_like_the_agent():
+    items = [name for name in CATEGORIES if not load_catalog()[name].furniture]
+    cells = {name: _look(name) for name in items}
+    agent = _cell(render_frame(make_world("book"), TS), 1, 1)
+    for i, a in enumerate(items):
+        assert not np.array_equal(cells[a], agent)
+        for b in items[i + 1 :]:
+            assert not np.array_equal(cells[a], cells[b]), f"{a} and {b} look the same"
+
+
+def test_furniture_of_one_colour_and_footprint_looks_different():
+    furniture = [name for name in CATEGORIES if load_catalog()[name].furniture]
+    for i, a in enumerate(furniture):
+        for b in furniture[i + 1 :]:
+            look_a, look_b = _look(a), _look(b)
+            assert look_a.shape != look_b.shape or not np.array_equal(look_a, look_b), (
+                f"{a} and {b} look alike"
+            )
+
+
+def test_a_new_category_changes_no_other_glyph():
+    catalog = load_catalog()
+    red = next(c for c in catalog.categories.values() if c.color == "red" and not c.furniture)
+    newcomer = dataclasses.replace(
+        red, name="zz_red_item", index=max(c.index for c in catalog.categories.values()) + 1
+    )
+    before = assign_glyphs(tuple(catalog.categories.values()))
+    after = assign_glyphs((*catalog.categories.values(), newcomer))
+    assert all(after[name] == glyph for name, glyph in before.items())
+    assert (after["zz_red_item"].color, after["zz_red_item"].shape) not in {
+        (g.color, g.shape) for n, g in before.items() if not catalog[n].furniture
+    }
+
+
+def test_legend_names_every_category_of_the_task():
+    env = gym.make("MiniBehavior/SortingBooks-Gen-v0")
+    env.reset(seed=0)
+    world = env.unwrapped.world
+    entries = legend_entries(world)
+    assert [label for label, _ in entries] == [
+        "agent",
+        *dict.fromkeys(o.category.name for o in world.objects),
+    ]
+    frame = render_frame(world, TS)
+    strip = legend_strip(world, frame.shape[1], icon_size=24)
+    assert strip.shape[1] == frame.shape[1] and strip.shape[0] >= 24 + 2 * PAD
+    assert with_legend(frame, world).shape == (frame.shape[0] + strip.shape[0], frame.shape[1], 3)
+    one_row = legend_strip(world, 4000, icon_size=24)
+    assert one_row.shape[0] == 24 + 2 * PAD
+    band = one_row[PAD : PAD + 24]
+    for label, obj in entries:  # each icon is drawn once, in order
+        icon = legend_icon(obj, 24)
+        hits = [x for x in range(4000 - 24) if np.array_equal(band[:, x : x + 24], icon)]
+        assert len(hits) == 1 or label == "agent" and hits, label
