@@ -96,36 +96,20 @@ def code_fingerprint() -> str:
 
 
 def make_config(config_cls: type, overrides: dict[str, Any], seed: int) -> Any:
-    """The learner's dataclass config with overrides applied.
+    """The learner's dataclass config with overrides applied, every value checked (type and range).
 
-    Unknown fields, values of the wrong type and a ``seed`` override (the learner seed also picks the
-    demonstrations, so it comes from ``seed``) raise ``ValueError``.
+    Unknown fields, values of the wrong type or out of range (:mod:`minibehavior_abil.learners.settings`) and
+    a ``seed`` override (the learner seed also picks the demonstrations, so it comes from ``seed``) raise
+    ``ValueError``.
     """
-    names = {f.name for f in dataclasses.fields(config_cls)}
-    unknown = sorted(set(overrides) - names)
-    if unknown:
-        raise ValueError(
-            f"unknown {config_cls.__name__} field(s) {', '.join(unknown)}; valid: {', '.join(sorted(names))}"
-        )
+    from minibehavior_abil.learners.settings import validated_config
+
     if "seed" in overrides:
         raise ValueError("seed is the learner seed (abil-bench run --seeds, train --seed), not a --set field")
-    for f in dataclasses.fields(config_cls):
-        if f.name in overrides:
-            _check_type(config_cls, f, overrides[f.name])
     values = dict(overrides)
-    if "seed" in names:
+    if "seed" in {f.name for f in dataclasses.fields(config_cls)}:
         values["seed"] = seed
-    return config_cls(**values)
-
-
-def _check_type(config_cls: type, f: dataclasses.Field, value: Any) -> None:
-    """A scalar field (bool, int, float, str default) accepts only a value of its type (an int for a float)."""
-    kind = type(f.default)
-    if kind not in (bool, int, float, str):
-        return
-    accepted = (int, float) if kind is float else (kind,)
-    if isinstance(value, bool) != (kind is bool) or not isinstance(value, accepted):
-        raise ValueError(f"{config_cls.__name__}.{f.name} expects {kind.__name__}, got {value!r}")
+    return validated_config(config_cls, values)
 
 
 def _demonstrations(job: Job, cache: Path, report: Report) -> list:

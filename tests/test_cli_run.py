@@ -72,7 +72,15 @@ BAD_RUNS = {
     "--set without METHOD.": ([*SMOKE, "--set", "steps=5"], ["--set: expected METHOD.FIELD=VALUE, got 'steps=5'"]),
     "--set unknown field": ([*SMOKE, "--set", "bc.nosuch=5"],
                             ["--set", "bc", "nosuch", "valid: batch_size", "steps"]),
-    "--set wrong type": ([*SMOKE, "--set", "bc.steps=abc"], ["--set", "steps expects int, got 'abc'"]),
+    "--set wrong type": ([*SMOKE, "--set", "bc.steps=abc"], ["--set", "BCConfig.steps='abc'", "valid integer"]),
+    "--set steps 0": ([*SMOKE, "--set", "bc.steps=0"], ["--set", "BCConfig.steps=0", "greater than or equal to 1"]),
+    "--set float steps": ([*SMOKE, "--set", "bc.steps=1.5"], ["BCConfig.steps=1.5", "valid integer"]),
+    "--set batch size 0": ([*SMOKE, "--set", "abil-bc.batch_size=0"], ["AbilBCConfig.batch_size=0", "greater than or equal to 1"]),
+    "--set lr 0": ([*SMOKE, "--set", "bc.lr=0"], ["BCConfig.lr=0", "greater than 0"]),
+    "--set negative lr": ([*SMOKE, "--set", "bc.lr=-0.1"], ["BCConfig.lr=-0.1", "greater than 0"]),
+    "--set perception steps 0": ([*SMOKE, "--set", "abil-bc.perception_steps=0"],
+                                 ["AbilBCConfig.perception_steps=0", "greater than or equal to 1"]),
+    "--set unknown device": ([*SMOKE, "--set", "bc.device=gpu"], ["BCConfig.device='gpu'", "auto, cpu or cuda"]),
     "--set a method not run": ([*SMOKE, "--set", "dt.steps=5"],
                                ["--set", "'dt' is not a method of this run", "valid choices: abil-bc, bc"]),
     "unknown executor": ([*SMOKE, "--executor", "slurm"], ["unknown executor 'slurm'", "local, ray"]),
@@ -133,4 +141,15 @@ def test_leaderboard_with_damaged_csv_is_one_line_exit_2(out):
     before = snapshot(out)
     result = invoke("leaderboard", "--out", out)
     assert_one_line_error(result, "minibehavior.csv", "line 4")
+    assert snapshot(out) == before
+
+
+def test_cuda_on_a_machine_without_it_is_refused_before_any_work(out, tmp_path):
+    import torch
+
+    if torch.cuda.is_available():
+        pytest.skip("this machine has CUDA")
+    before = snapshot(out)
+    result = invoke("run", *SMOKE, "--set", "bc.device=cuda", "--out", out, "--cache", tmp_path / "cache")
+    assert_one_line_error(result, "BCConfig.device='cuda'", "CUDA is not available")
     assert snapshot(out) == before
