@@ -1,24 +1,27 @@
 """Validate data files (catalog, tasks, suites, knowledge bases) and report every problem as a :class:`SpecError`.
 
 Used by ``abil-bench validate``. Dispatch by file: ``tasks/_objects.yaml`` is the catalog, ``tasks/suites/*.yaml``
-suites, ``knowledge/*.yaml`` knowledge bases, any other YAML a task file, which is also sampled (three seeds per
-variant) so that impossible placements are caught before an environment is built. Parsers written by other
-modules (suites, knowledge bases) are imported lazily and skipped with a note when they do not exist yet.
+suites, ``knowledge/*.yaml`` knowledge bases, any other YAML a task file. A task file is handed to a
+``task_check``: here it is only parsed; :mod:`minibehavior_abil.env.checks` passes one that also samples layouts
+with the engine (the spec layer does not know the engine).
 """
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
 from minibehavior_abil.resources import knowledge_dir, tasks_dir
 from minibehavior_abil.spec.catalog import Catalog, load_catalog, parse_catalog
 from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.fsm.machine import check_knowledge_file
+from minibehavior_abil.spec.suite import parse_suite_file
 from minibehavior_abil.spec.task import parse_task_file
 from minibehavior_abil.spec.yamlio import load_yaml
 
-SAMPLE_SEEDS = (0, 1, 2)
+#: Checks one task file against a catalog; returns its problems.
+TaskCheck = Callable[[Path, Catalog], list[SpecError]]
+#: Receives informational lines (e.g. which files a broken dependency held back).
 Note = Callable[[str], None]
 
 
@@ -49,16 +52,6 @@ def kind_of(path: Path) -> str:
     return "task"
 
 
-def _optional(module: str, function: str, path: Path, note: Note) -> Callable | None:
-    try:
-        return getattr(importlib.import_module(module), function)
-    except ModuleNotFoundError as exc:
-        if exc.name is None or not module.startswith(exc.name):
-            raise
-    note(f"{path}: skipped ({module} is not available yet)")
-    return None
-
-
 def _catalog_for(path: Path) -> Catalog:
     """The catalog next to a task file if there is one (a copied tasks folder), else the package's."""
     local = path.parent / "_objects.yaml"
@@ -67,47 +60,25 @@ def _catalog_for(path: Path) -> Catalog:
     return load_catalog()
 
 
-def check_sampling(path: Path, catalog: Catalog) -> list[SpecError]:
-    """Parse a task file, then sample a layout of every variant with seeds 0..2."""
-    import numpy as np
-
-    from minibehavior_abil.env.sampler import SamplingError, plan_init, sample_world
-
-    errors = []
-    for spec in parse_task_file(path, catalog=catalog):
-        try:
-            plan = plan_init(spec, catalog)
-            for seed in SAMPLE_SEEDS:
-                sample_world(spec, catalog, np.random.default_rng(seed), plan)
-        except SamplingError as exc:
-            reason = str(exc).removeprefix(f"{spec.path}: ")
-            errors.append(
-                SpecError(path, f"impossible placement in variant {spec.variant!r}: {reason}", key="init")
-            )
-        except Exception as exc:  # an engine failure on valid-looking data is still a problem of this file
-            errors.append(SpecError(path, f"cannot build variant {spec.variant!r}: {type(exc).__name__}: {exc}",
-                                    key="init"))  # fmt: skip
-    return errors
+def parse_task(path: Path, catalog: Catalog) -> list[SpecError]:
+    """Parse a task file and every variant of it (raises :class:`SpecError` on the first problem)."""
+    parse_task_file(path, catalog=catalog)
+    return []
 
 
-def check_file(path: str | Path, note: Note | None = None) -> list[SpecError]:
+def check_file(path: str | Path, task_check: TaskCheck = parse_task) -> list[SpecError]:
     """Validate one file; problems are returned, never raised."""
     path = Path(path)
-    note = note or (lambda message: None)
     if not path.is_file():
         return [SpecError(path, "no such file" if not path.exists() else "not a file")]
-    kind = kind_of(path)
+    parsers = {"catalog": parse_catalog, "knowledge": check_knowledge_file}
     try:
-        if kind == "catalog":
-            parse_catalog(path)
-        elif kind == "task":
-            return check_sampling(path, _catalog_for(path))
-        elif kind == "suite":
+        kind = kind_of(path)
+        if kind == "task":
+            return task_check(path, _catalog_for(path))
+        if kind == "suite":
             return check_suite(path)
-        else:
-            parser = _optional("minibehavior_abil.spec.knowledge", "parse_knowledge_file", path, note)
-            if parser is not None:
-                parser(path)
+        parsers[kind](path)
     except SpecError as exc:
         return [exc]
     except (OSError, UnicodeDecodeError) as exc:
@@ -120,12 +91,9 @@ def check_file(path: str | Path, note: Note | None = None) -> list[SpecError]:
 def check_suite(path: Path) -> list[SpecError]:
     """Parse a suite, then check that every task it names has a knowledge base that fits it.
 
-    A suite task without ``knowledge/<task>.yaml``, or whose knowledge base does not load against the task's
-    variants, would only fail once a run reaches it; here it is one error per task.
+    A suite task without ``knowledge/<task>.yaml``, or whose knowledge base does not load and ground on every
+    variant of the task, would only fail once a run reaches it; here it is one error per task.
     """
-    from minibehavior_abil.spec.knowledge import load_knowledge
-    from minibehavior_abil.spec.suite import parse_suite_file
-
     suite = parse_suite_file(path)
     _, lines = load_yaml(path)
     errors = []
@@ -133,12 +101,14 @@ def check_suite(path: Path) -> list[SpecError]:
         where = {"key": f"tasks[{index}]", "line": lines.line(("tasks", index))}
         kb_path = knowledge_dir() / f"{task}.yaml"
         if not kb_path.is_file():
-            message = (f"task {task!r} has no knowledge base: write {kb_path} (format: docs/knowledge.md) "
-                       "or remove the task from the suite")  # fmt: skip
+            message = (
+                f"task {task!r} has no knowledge base: write {kb_path} (format: docs/knowledge.md) "
+                "or remove the task from the suite"
+            )
             errors.append(SpecError(path, message, **where))
             continue
         try:
-            load_knowledge(task)
+            check_knowledge_file(kb_path)
         except SpecError as exc:
             errors.append(
                 SpecError(path, f"task {task!r}: its knowledge base does not fit it: {exc}", **where)
@@ -146,7 +116,9 @@ def check_suite(path: Path) -> list[SpecError]:
     return errors
 
 
-def validate_paths(paths: Iterable[str | Path], note: Note | None = None) -> list[SpecError]:
+def validate_paths(
+    paths: Iterable[str | Path], task_check: TaskCheck = parse_task, note: Note | None = None
+) -> list[SpecError]:
     """Validate files and folders (folders: every YAML below them); all problems, in file order.
 
     Each problem is reported once: a file that fails only because a file it depends on is broken (every
@@ -155,19 +127,20 @@ def validate_paths(paths: Iterable[str | Path], note: Note | None = None) -> lis
 
     Args:
         paths: files or directories.
-        note: called with informational messages (e.g. a file skipped because its parser is not written yet).
+        task_check: what to do with a task file (default: parse it).
+        note: receives one line per broken file that held others back.
     """
-    note = note or (lambda message: None)
     errors: list[SpecError] = []
     held_back: dict[str, list[str]] = {}
     for path in expand_paths(paths):
-        for error in check_file(path, note):
+        for error in check_file(path, task_check):
             if any(error.format() == known.format() for known in errors):
                 held_back.setdefault(error.file, []).append(path.name)
                 continue
             errors.append(error)
     for file, dependents in held_back.items():
-        note(
-            f"{len(dependents)} file(s) not checked further because {file} has errors: {', '.join(dependents)}"
-        )
+        if note is not None:
+            note(
+                f"{len(dependents)} file(s) not checked further because {file} has errors: {', '.join(dependents)}"
+            )
     return errors

@@ -9,16 +9,18 @@ cell (``face: ?x`` or ``face_free_floor_next_to: ?q``), then emit one effect pri
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
 from minibehavior_abil.resources import knowledge_dir
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.knowledge_syntax import (
+from minibehavior_abil.spec.knowledge.syntax import (
     Param,
     SyntaxProblem,
     is_wildcard,
@@ -152,8 +154,9 @@ def type_accepts(declared: str, actual: str) -> bool:
     return declared == "object" or declared == actual
 
 
-def check_atom(atom: logic.Atom, signatures: dict[str, tuple[str, ...]], types: dict[str, str],
-               wildcards: bool) -> str | None:  # fmt: skip
+def check_atom(
+    atom: logic.Atom, signatures: dict[str, tuple[str, ...]], types: dict[str, str], wildcards: bool
+) -> str | None:
     """Why ``atom`` does not fit the signatures given variable types (``None`` if it does)."""
     if atom.pred not in signatures:
         return f"unknown predicate {atom.pred!r}"
@@ -180,40 +183,70 @@ def _build_operator(
         add, delete = parse_atoms(op.add), parse_atoms(op.del_)
     except SyntaxProblem as exc:
         raise _fail(file, lines, where, str(exc)) from None
+    types = _param_types(params, file, lines, where)
+    _check_effects(add, delete, pre, signatures, types, file, lines, where)
+    _check_actions(op, file, lines, where)
+    return OperatorSchema(
+        name,
+        params,
+        tuple(op.actions),
+        tuple(op.effect_actions),
+        _build_execute(op, types, file, lines, where),
+        pre,
+        add,
+        delete,
+        op.description,
+    )
+
+
+def _param_types(params: Sequence[Param], file: Path, lines: LineMap, where: tuple) -> dict[str, str]:
+    """``variable -> item | furniture | object`` of an operator's parameters (one type each)."""
     types: dict[str, str] = {}
     for var, kinds in params:
         if len(kinds) != 1 or kinds[0] not in ARG_TYPES:
-            raise _fail(
-                file, lines, (*where, "parameters"), f"{var}: type must be one of item, furniture, object"
-            )
+            message = f"{var}: type must be one of item, furniture, object"
+            raise _fail(file, lines, (*where, "parameters"), message)
         types[var] = kinds[0]
+    return types
+
+
+def _check_effects(
+    add: Sequence,
+    delete: Sequence,
+    pre: Any,
+    signatures: dict,
+    types: dict,
+    file: Path,
+    lines: LineMap,
+    where: tuple,
+) -> None:
+    """Every atom of ``add``, ``del`` (wildcards allowed) and ``pre`` names a known predicate and parameters."""
     for field, atoms, wild in (("add", add, False), ("del", delete, True)):
         for atom in atoms:
             problem = check_atom(atom, signatures, types, wild)
             if problem:
-                raise _fail(
-                    file, lines, (*where, field), problem, signatures if "predicate" in problem else None
-                )
+                choices = signatures if "predicate" in problem else None
+                raise _fail(file, lines, (*where, field), problem, choices)
     if pre is not None:
         for atom in logic.iter_atoms(pre):
             problem = check_atom(atom, signatures, types, False)
             if problem:
                 raise _fail(file, lines, (*where, "pre"), problem)
+
+
+def _check_actions(op: _OperatorModel, file: Path, lines: LineMap, where: tuple) -> None:
+    """Known actions; navigation always allowed; effect actions a subset of the actions."""
     for field, names in (("actions", op.actions), ("effect_actions", op.effect_actions)):
         for action in names:
             if action not in ACTION_INDEX:
                 raise _fail(file, lines, (*where, field), f"unknown action {action!r}", ACTION_NAMES)
     if not set(NAVIGATION) <= set(op.actions):
-        raise _fail(
-            file, lines, (*where, "actions"), "every operator may navigate: include left, right, forward"
-        )
+        message = "every operator may navigate: include left, right, forward"
+        raise _fail(file, lines, (*where, "actions"), message)
     extra = sorted(set(op.effect_actions) - set(op.actions))
     if extra:
-        raise _fail(
-            file, lines, (*where, "effect_actions"), f"effect action(s) {', '.join(extra)} not in actions"
-        )
-    return OperatorSchema(name, params, tuple(op.actions), tuple(op.effect_actions),
-                          _build_execute(op, types, file, lines, where), pre, add, delete, op.description)  # fmt: skip
+        message = f"effect action(s) {', '.join(extra)} not in actions"
+        raise _fail(file, lines, (*where, "effect_actions"), message)
 
 
 def _build_execute(
@@ -231,8 +264,12 @@ def _build_execute(
             file, lines, (*where, "execute", "then"), f"unknown effect kind {ex.then!r}", EFFECT_KINDS
         )
     if not set(EFFECT_KINDS[ex.then]) & set(op.effect_actions):
-        raise _fail(file, lines, (*where, "execute", "then"),
-                    f"{ex.then} emits {', '.join(EFFECT_KINDS[ex.then])}, none of which is an effect action")  # fmt: skip
+        raise _fail(
+            file,
+            lines,
+            (*where, "execute", "then"),
+            f"{ex.then} emits {', '.join(EFFECT_KINDS[ex.then])}, none of which is an effect action",
+        )
     return Execute(mode, var, ex.then)
 
 

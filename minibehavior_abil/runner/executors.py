@@ -1,0 +1,201 @@
+"""Executors for benchmark jobs: a local process pool (default) or Ray, with rich progress bars.
+
+Both run :func:`minibehavior_abil.runner.jobs.run_job` in worker processes set up here (one torch thread each).
+The parent receives each finished job's rows and hands them to the caller's ``on_rows`` callback at once (the
+command line upserts them into the leaderboard CSV), so an interrupted run loses nothing.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing as mp
+import os
+import queue as queue_module
+import signal
+import threading
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass
+from typing import Any
+
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+from minibehavior_abil.runner.jobs import Job, run_job
+
+EXECUTORS = ("local", "ray")
+Rows = list[dict[str, Any]]
+RowsCallback = Callable[[Rows], None]
+
+
+def _worker_init() -> None:
+    # One OpenMP thread per worker that sleeps when idle: oversubscription makes small models ~20x slower.
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+    import torch
+
+    torch.set_num_threads(1)
+
+
+def _pool_worker_init() -> None:
+    # Ctrl-C reaches the whole process group: the parent alone handles it (it terminates the workers).
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _worker_init()
+
+
+def _run_in_worker(job: Job, cache: str, queue: Any) -> Rows:
+    def report(stage: str, fraction: float) -> None:
+        if queue is not None:
+            queue.put((job.label, stage, fraction))
+
+    return run_job(job, cache, report)
+
+
+def _progress(console: Console) -> Progress:
+    return Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        console=console,
+        transient=False,
+    )
+
+
+def _drain(events: Any, progress: Progress, bars: dict[str, int]) -> None:
+    while True:
+        try:
+            label, stage, fraction = events.get_nowait()
+        except (queue_module.Empty, EOFError, OSError):
+            return
+        if label not in bars:
+            bars[label] = progress.add_task(f"  {label}", total=100)
+        finished = stage == "done"
+        progress.update(
+            bars[label],
+            completed=int(fraction * 100),
+            description=f"  {label}: {stage}",
+            visible=not finished,
+        )
+
+
+@dataclass(frozen=True)
+class _Run:
+    """One call of :func:`execute`, as the two executors need it."""
+
+    jobs: Sequence[Job]
+    workers: int
+    cache: str
+    on_rows: RowsCallback
+    console: Console
+    title: str
+
+
+def _collect(run: _Run, rows: Rows, job_rows: Rows, progress: Progress, overall: int) -> None:
+    run.on_rows(job_rows)
+    rows.extend(job_rows)
+    progress.advance(overall)
+
+
+def _run_local(run: _Run) -> Rows:
+    rows: Rows = []
+    context = mp.get_context("spawn")
+    with context.Manager() as manager, _progress(run.console) as progress:
+        events = manager.Queue()
+        overall = progress.add_task(run.title, total=len(run.jobs))
+        bars: dict[str, int] = {}
+        pool = ProcessPoolExecutor(max_workers=run.workers, mp_context=context, initializer=_pool_worker_init)
+        try:
+            pending = {pool.submit(_run_in_worker, job, run.cache, events): job for job in run.jobs}
+            while pending:
+                done, _ = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
+                _drain(events, progress, bars)
+                for future in done:
+                    pending.pop(future)
+                    _collect(run, rows, future.result(), progress, overall)
+        except BaseException:
+            # Interrupted, or a job failed: stop now instead of running the queued jobs first. Everything
+            # finished is already cached (atomic writes), so rerunning the command resumes from here.
+            for process in list((getattr(pool, "_processes", None) or {}).values()):
+                process.terminate()
+            pool.shutdown(wait=True, cancel_futures=True)
+            raise
+        pool.shutdown(wait=True)
+    return rows
+
+
+def _run_ray(run: _Run) -> Rows:
+    try:
+        import ray
+    except ImportError:
+        raise RuntimeError(
+            "--executor ray needs the optional extra: pip install 'minibehavior-abil[ray]'"
+        ) from None
+    if not ray.is_initialized():
+        ray.init(num_cpus=run.workers, include_dashboard=False, log_to_driver=False)
+
+    @ray.remote(num_cpus=1)
+    def remote_job(job: Job, cache: str) -> Rows:
+        _worker_init()
+        return _run_in_worker(job, cache, None)
+
+    rows: Rows = []
+    with _progress(run.console) as progress:
+        overall = progress.add_task(f"{run.title} on ray", total=len(run.jobs))
+        pending = {remote_job.remote(job, run.cache): job for job in run.jobs}
+        try:
+            while pending:
+                done, _ = ray.wait(list(pending), num_returns=1)
+                for ref in done:
+                    pending.pop(ref)
+                    _collect(run, rows, ray.get(ref), progress, overall)
+        except BaseException:
+            for ref in pending:  # do not leave the cluster busy with a run nobody collects
+                ray.cancel(ref, force=True)
+            raise
+    return rows
+
+
+@contextlib.contextmanager
+def _sigterm_as_interrupt() -> Iterator[None]:
+    """SIGTERM (``kill``, a scheduler's time limit) stops the run like Ctrl-C, so no worker is orphaned."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def interrupt(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def execute(
+    jobs: Sequence[Job],
+    *,
+    executor: str = "local",
+    workers: int = 1,
+    cache: str | os.PathLike[str],
+    on_rows: RowsCallback,
+    console: Console | None = None,
+    title: str = "jobs",
+) -> Rows:
+    """Run ``jobs`` on ``executor`` (``local`` or ``ray``) with ``workers`` processes; return every row.
+
+    Args:
+        jobs: the planned jobs (see :func:`minibehavior_abil.runner.plan.plan_jobs`).
+        executor: ``local`` (a process pool) or ``ray``.
+        workers: how many jobs run at once.
+        cache: the cache folder every job reads and writes.
+        on_rows: called in this process with each finished job's rows, as soon as the job finishes.
+        console: where the progress bars go (default: stderr).
+        title: the label of the overall progress bar.
+    """
+    if executor not in EXECUTORS:
+        raise ValueError(f"unknown executor {executor!r}; valid choices: {', '.join(EXECUTORS)}")
+    run = _Run(jobs, workers, str(cache), on_rows, console or Console(stderr=True), title)
+    with _sigterm_as_interrupt():
+        return _run_ray(run) if executor == "ray" else _run_local(run)
