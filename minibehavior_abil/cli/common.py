@@ -16,10 +16,15 @@ def fail(message: str, code: int = 2) -> NoReturn:
 
 
 def split_list(text: str | None, option: str = "", kind: Callable[[str], Any] = str) -> tuple | None:
-    """``"a,b"`` -> ``("a", "b")``; ``None`` stays ``None``. Bad values exit 2 naming the option."""
+    """``"a,b"`` -> ``("a", "b")``; ``None`` stays ``None``. Empty entries and bad values exit 2 naming the option.
+
+    ``--seeds ,`` or ``--tasks ""`` are mistakes, not "use the default": they are refused.
+    """
     if text is None:
         return None
-    items = [part.strip() for part in text.split(",") if part.strip()]
+    items = [part.strip() for part in text.split(",")]
+    if not all(items):
+        fail(f"{option}: expected a comma-separated list without empty entries, got {text!r}")
     try:
         return tuple(kind(item) for item in items)
     except ValueError:

@@ -55,25 +55,28 @@ def run(
 
         abil-bench run --suite minibehavior --preset smoke --jobs 2
     """
-    from minibehavior_abil.runner.plan import RunOptions
+    from minibehavior_abil.runner.plan import InvalidOptions, RunOptions
 
     if executor not in ("local", "ray"):
         fail(f"--executor: unknown executor {executor!r} (valid choices: local, ray)")
     if executor == "ray" and importlib.util.find_spec("ray") is None:
         fail("--executor ray needs the optional extra: pip install 'minibehavior-abil[ray]'")
-    options = RunOptions(
-        suite=suite,
-        preset=preset,
-        tasks=split_list(tasks),
-        methods=split_list(methods),
-        splits=split_list(splits),
-        seeds=tuple(int(s) for s in split_list(seeds, "--seeds", int) or ()) or None,
-        overrides=parse_set_options(set_),
-        jobs=jobs,
-        executor=executor,
-        out=out,
-        cache=cache,
-    )
+    try:
+        options = RunOptions(
+            suite=suite,
+            preset=preset,
+            tasks=split_list(tasks, "--tasks"),
+            methods=split_list(methods, "--methods"),
+            splits=split_list(splits, "--splits"),
+            seeds=split_list(seeds, "--seeds", int),
+            overrides=parse_set_options(set_),
+            jobs=jobs,
+            executor=executor,
+            out=out,
+            cache=cache,
+        )
+    except InvalidOptions as exc:
+        fail(str(exc))
     planned = _checked_plan(options)
     csv_path = out / f"{suite}.csv"
     typer.echo(f"{len(planned)} jobs ({suite}, preset {preset}); results in {out}/", err=True)
