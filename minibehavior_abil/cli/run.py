@@ -12,6 +12,7 @@ import typer
 from minibehavior_abil.cli.common import fail, parse_set_options, split_list
 
 if TYPE_CHECKING:
+    from minibehavior_abil.runner.failures import JobFailure
     from minibehavior_abil.runner.jobs import Job
     from minibehavior_abil.runner.plan import RunOptions
 
@@ -78,15 +79,78 @@ def run(
     except InvalidOptions as exc:
         fail(str(exc))
     planned = _checked_plan(options)
-    csv_path = out / f"{suite}.csv"
-    typer.echo(f"{len(planned)} jobs ({suite}, preset {preset}); results in {out}/", err=True)
+    csv_path = leaderboard_csv(options)
+    _announce(options, planned)
     try:
-        rows = run_suite(options, planned)
+        rows, failures = run_suite(options, planned)
     except KeyboardInterrupt:
         message = f"interrupted: finished jobs are cached and their rows are in {csv_path}"
         typer.echo(f"{message}; rerun the same command to resume", err=True)
         raise typer.Exit(130) from None
-    typer.echo(f"wrote {len(rows)} rows to {csv_path} and {out / (suite + '.md')}")
+    typer.echo(f"wrote {len(rows)} rows to {csv_path} and {csv_path.with_suffix('.md')}")
+    if failures:
+        from minibehavior_abil.runner.failures import failures_path
+
+        typer.echo(
+            f"{len(failures)} of {len(planned)} jobs failed (listed in {failures_path(csv_path)}):", err=True
+        )
+        for failure in failures:
+            typer.echo(f"  {failure.summary()}", err=True)
+        raise typer.Exit(1)
+
+
+def leaderboard_csv(options: RunOptions) -> Path:
+    """``<out>/<suite>.csv`` for the suite's protocol preset, ``<out>/<suite>-<preset>.csv`` for the others."""
+    from minibehavior_abil.spec.suite import load_suite
+
+    return Path(options.out) / f"{load_suite(options.suite).leaderboard_stem(options.preset)}.csv"
+
+
+def _announce(options: RunOptions, planned: list[Job]) -> None:
+    """Before any work: how many jobs, how many are cached or restart, roughly how long, tasks outside the suite."""
+    from minibehavior_abil.runner.jobs import is_cached, running_marker
+    from minibehavior_abil.runner.plan import outside_suite
+    from minibehavior_abil.spec.suite import load_suite
+
+    suite = load_suite(options.suite)
+    for task in outside_suite(sorted({job.task for job in planned}), suite):
+        typer.echo(
+            f"note: {task} is not part of suite {suite.name}; it runs with the splits' common train/eval variants"
+            f" (list it under tasks: in {suite.path} to make it part of the suite)",
+            err=True,
+        )
+    cached = sum(is_cached(job, options.cache) for job in planned)
+    restarted = sum(running_marker(job, options.cache).exists() for job in planned)
+    parts = [f"{len(planned)} jobs ({suite.name}, preset {options.preset})"]
+    if cached:
+        parts.append(f"{cached} found in the cache")
+    parts.append(_estimate(options, suite, len(planned) - cached))
+    typer.echo("; ".join(parts) + f"; results in {leaderboard_csv(options)}", err=True)
+    if restarted:
+        typer.echo(
+            f"{restarted} job(s) were running when the last run was interrupted; they restart (their finished"
+            " steps, such as demonstrations and checkpoints, are reused)",
+            err=True,
+        )
+
+
+def _estimate(options: RunOptions, suite: Any, to_run: int) -> str:
+    """Rough wall time from the preset's measured minutes, scaled by the share of its jobs left and the workers."""
+    from minibehavior_abil.runner.plan import RunOptions, plan_jobs
+
+    minutes = suite.preset(options.preset).minutes
+    if to_run == 0:
+        return "nothing to run"
+    if minutes is None:
+        return "no time estimate for this preset"
+    full = len(plan_jobs(RunOptions(suite=options.suite, preset=options.preset)))
+    workers = max(1, min(options.jobs, to_run))
+    left = minutes * to_run / max(1, full) * 2 / workers
+    return (
+        f"roughly {left:.0f} min on {workers} worker(s)"
+        if left >= 1
+        else f"under a minute on {workers} worker(s)"
+    )
 
 
 def _checked_plan(options: RunOptions) -> list[Job]:
@@ -102,7 +166,7 @@ def _checked_plan(options: RunOptions) -> list[Job]:
         check_overrides(planned)
     except SpecError as exc:
         fail(exc.format())
-    csv_path = options.out / f"{options.suite}.csv"
+    csv_path = leaderboard_csv(options)
     if csv_path.exists():  # rows are upserted into it: refuse a damaged file now, not after the first job
         try:
             read_rows(csv_path)
@@ -111,27 +175,42 @@ def _checked_plan(options: RunOptions) -> list[Job]:
     return planned
 
 
-def run_suite(options: RunOptions, jobs: list[Job]) -> list[dict[str, Any]]:
-    """Run ``jobs`` (cached ones cost nothing) and write ``<out>/<suite>.{csv,md,png}``.
+def run_suite(options: RunOptions, jobs: list[Job]) -> tuple[list[dict[str, Any]], list[JobFailure]]:
+    """Run ``jobs`` (cached ones cost nothing) and write the preset's leaderboard CSV, markdown and figures.
 
-    Rows are upserted into ``<out>/<suite>.csv`` as each job finishes, so an interrupted run loses nothing; the
-    markdown and figures are regenerated at the end.
+    Rows are upserted into the CSV as each job finishes, so an interrupted run loses nothing; a job that raises
+    is recorded in ``<csv stem>-failures.csv`` and the others go on. The markdown and figures are regenerated
+    at the end. Returns the rows and the failures.
     """
     from minibehavior_abil.reporting.leaderboard import write_leaderboard
     from minibehavior_abil.reporting.rows import ResultRow, upsert_rows
     from minibehavior_abil.runner.executors import execute
+    from minibehavior_abil.runner.failures import failures_path, update_failures
 
-    csv_path = Path(options.out) / f"{options.suite}.csv"
+    csv_path = leaderboard_csv(options)
+    failed_file = failures_path(csv_path)
+    failures: list[JobFailure] = []
+
+    def on_rows(job: Job, job_rows: list[dict[str, Any]]) -> None:
+        upsert_rows(csv_path, [ResultRow(**row) for row in job_rows])
+        update_failures(failed_file, succeeded=[job])
+
+    def on_failure(failure: JobFailure) -> None:
+        failures.append(failure)
+        update_failures(failed_file, failed=[failure])
+
     rows = execute(
         jobs,
         executor=options.executor,
         workers=options.jobs,
         cache=options.cache,
-        on_rows=lambda job_rows: upsert_rows(csv_path, [ResultRow(**row) for row in job_rows]),
+        on_rows=on_rows,
+        on_failure=on_failure,
         title=f"{options.suite} ({options.preset})",
     )
-    write_leaderboard(csv_path, Path(options.out), options.suite)
-    return rows
+    if csv_path.exists():
+        write_leaderboard(csv_path, Path(options.out), options.suite)
+    return rows, failures
 
 
 def _check_writable(path: Path, option: str) -> None:
@@ -145,23 +224,31 @@ def _check_writable(path: Path, option: str) -> None:
 
 
 def leaderboard(
-    suite: Annotated[str, typer.Option(help="Suite whose CSV to render.")] = "minibehavior",
-    out: Annotated[Path, typer.Option(help="Leaderboard directory holding <suite>.csv.")] = Path(
+    suite: Annotated[str, typer.Option(help="Suite whose CSV files to render.")] = "minibehavior",
+    out: Annotated[Path, typer.Option(help="Leaderboard directory holding the suite's CSV files.")] = Path(
         "leaderboard"
     ),
 ) -> None:
-    """Regenerate <suite>.md and the figures from <out>/<suite>.csv (with the paper's numbers beside ours)."""
+    """Regenerate the markdown and figures of every leaderboard CSV of the suite in --out (one per preset).
+
+    ``<suite>.csv`` holds the suite's protocol preset (the paper's), ``<suite>-<preset>.csv`` each other one.
+    """
     from minibehavior_abil.reporting.leaderboard import write_leaderboard
     from minibehavior_abil.reporting.rows import LeaderboardError
 
-    csv_path = out / f"{suite}.csv"
-    if not csv_path.is_file():
-        fail(f"{csv_path}: no such leaderboard CSV; run `abil-bench run --suite {suite}` first")
-    try:
-        write_leaderboard(csv_path, out, suite)
-    except LeaderboardError as exc:
-        fail(str(exc))
-    typer.echo(f"wrote {out / (suite + '.md')}")
+    files = [p for p in sorted(out.glob(f"{suite}*.csv")) if _is_leaderboard(p.stem, suite)]
+    if not files:
+        fail(f"{out}: no leaderboard CSV of suite {suite!r}; run `abil-bench run --suite {suite}` first")
+    for csv_path in files:
+        try:
+            write_leaderboard(csv_path, out, suite)
+        except LeaderboardError as exc:
+            fail(str(exc))
+        typer.echo(f"wrote {csv_path.with_suffix('.md')}")
+
+
+def _is_leaderboard(stem: str, suite: str) -> bool:
+    return stem == suite or (stem.startswith(f"{suite}-") and not stem.endswith("-failures"))
 
 
 def register(app: typer.Typer) -> None:

@@ -41,7 +41,10 @@ def render_markdown(
         LeaderboardError: the CSV is malformed or has no rows for ``suite``.
     """
     frame, notes = load_suite(csv_path, suite)
-    return render(frame, _paper_frame(paper), suite=suite, source=Path(csv_path).name, notes=notes)
+    figure = f"{Path(csv_path).stem}-success_by_task.png"
+    return render(
+        frame, _paper_frame(paper), suite=suite, source=Path(csv_path).name, notes=notes, figure=figure
+    )
 
 
 def write_leaderboard(
@@ -50,7 +53,8 @@ def write_leaderboard(
     suite: str,
     paper: pd.DataFrame | str | os.PathLike[str] | None = None,
 ) -> list[Path]:
-    """Write ``<suite>.md``, ``success_by_task.png`` and (if there are data-efficiency rows) ``data_efficiency.png``.
+    """Write ``<stem>.md``, ``<stem>-success_by_task.png`` (and ``<stem>-data_efficiency.png`` when there are
+    data-efficiency rows) for the CSV ``<stem>.csv``: one report per leaderboard file, so presets never mix.
 
     Every file is written atomically; the markdown last, so that the figures it links exist.
 
@@ -60,13 +64,14 @@ def write_leaderboard(
     frame, notes = load_suite(csv_path, suite)
     reference = _paper_frame(paper)
     methods = ordered_methods([*PAPER_METHODS, *frame["method"]])
-    out = Path(out_dir)
-    figures = {"success_by_task.png": plots.success_by_task(frame, reference, methods)}
+    out, stem = Path(out_dir), Path(csv_path).stem
+    figures = {f"{stem}-success_by_task.png": plots.success_by_task(frame, reference, methods)}
     task = data_efficiency_task(frame)
     if task is not None:
-        figures["data_efficiency.png"] = plots.data_efficiency(frame, task, methods)
+        figures[f"{stem}-data_efficiency.png"] = plots.data_efficiency(frame, task, methods)
     for name, png in figures.items():
         atomic_write(out / name, png)
-    text = render(frame, reference, suite=suite, source=Path(csv_path).name, notes=notes)
-    atomic_write(out / f"{suite}.md", text.encode("utf-8"))
-    return [*(out / name for name in figures), out / f"{suite}.md"]
+    figure = f"{stem}-success_by_task.png"
+    text = render(frame, reference, suite=suite, source=Path(csv_path).name, notes=notes, figure=figure)
+    atomic_write(out / f"{stem}.md", text.encode("utf-8"))
+    return [*(out / name for name in figures), out / f"{stem}.md"]

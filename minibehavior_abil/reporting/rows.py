@@ -1,6 +1,8 @@
 """Leaderboard rows: the CSV schema, reading it, atomic upserts, and the constants every report shares.
 
-``leaderboard/<suite>.csv`` holds one :class:`ResultRow` per key (:data:`KEY_COLUMNS`). A rerun replaces its own
+``leaderboard/<suite>.csv`` (the suite's protocol preset) and ``leaderboard/<suite>-<preset>.csv`` (every other
+preset, see :meth:`minibehavior_abil.spec.suite.Suite.leaderboard_stem`) hold one :class:`ResultRow` per key
+(:data:`KEY_COLUMNS`). A rerun replaces its own
 rows (:func:`upsert_rows`). The markdown (``markdown.py``) and figures (``plots.py``) read rows through here;
 ``leaderboard.py`` puts them together.
 """
@@ -34,14 +36,18 @@ class LeaderboardError(Exception):
 class ResultRow:
     """One evaluated run: a method trained once (seed) and evaluated on one (split, task, variant).
 
-    Key (see :data:`KEY_COLUMNS`): ``suite, suite_version, split, task, task_version, train_variant,
-    eval_variant, method, seed, demos``. ``demos`` (demonstrations per task used for training) is part of the key
-    so that a ``data_efficiency`` split can hold several budgets for one seed.
+    Key (see :data:`KEY_COLUMNS`): ``suite, suite_version, preset, split, task, task_version, train_variant,
+    eval_variant, method, learner_config_hash, seed, demos``. ``preset`` names the budget the row was run with
+    and ``learner_config_hash`` the learner's effective config (seed excluded), so rows of different budgets or
+    ``--set`` overrides never replace, nor get averaged with, each other. ``demos`` (demonstrations per task used
+    for training) is part of the key so that a ``data_efficiency`` split can hold several budgets for one seed.
 
     Values: ``episodes`` evaluated; ``success_rate`` and ``goal_fraction`` (mean over episodes, in [0, 1]);
     ``mean_steps``; ``seconds_per_episode`` (wall clock per evaluated episode); ``train_seconds``;
-    ``grounding_accuracy`` (ABIL: perception vs true atoms; NaN where not applicable); ``config_hash``;
-    ``package_version``; ``git_commit``; ``date`` (ISO 8601). Time and step values may be NaN when unknown.
+    ``grounding_accuracy`` (ABIL: perception vs true atoms; NaN where not applicable); ``config_hash`` (what was
+    computed: task, variants, method, learner config, seed, demonstration and evaluation seeds; equal hashes are
+    the same experiment); ``code_hash`` (with which code: the package's Python sources); ``package_version``;
+    ``git_commit``; ``date`` (ISO 8601). Time and step values may be NaN when unknown.
 
     Values are coerced on construction (numpy scalars become ``int``/``float``); a wrong type raises
     ``TypeError`` and a value out of range raises ``ValueError``.
@@ -49,12 +55,14 @@ class ResultRow:
 
     suite: str
     suite_version: int
+    preset: str
     split: str
     task: str
     task_version: int
     train_variant: str
     eval_variant: str
     method: str
+    learner_config_hash: str
     seed: int
     demos: int
     episodes: int
@@ -65,6 +73,7 @@ class ResultRow:
     train_seconds: float
     grounding_accuracy: float
     config_hash: str
+    code_hash: str
     package_version: str
     git_commit: str
     date: str
@@ -111,8 +120,8 @@ class ResultRow:
 
 
 COLUMNS: tuple[str, ...] = tuple(field.name for field in dataclasses.fields(ResultRow))
-KEY_COLUMNS: tuple[str, ...] = COLUMNS[:10]
-VALUE_COLUMNS: tuple[str, ...] = COLUMNS[10:]
+KEY_COLUMNS: tuple[str, ...] = COLUMNS[: COLUMNS.index("demos") + 1]
+VALUE_COLUMNS: tuple[str, ...] = COLUMNS[len(KEY_COLUMNS) :]
 
 
 def _coerce(name: str, kind: Any, value: Any) -> Any:

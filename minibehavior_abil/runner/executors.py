@@ -2,7 +2,10 @@
 
 Both run :func:`minibehavior_abil.runner.jobs.run_job` in worker processes set up here (one torch thread each).
 The parent receives each finished job's rows and hands them to the caller's ``on_rows`` callback at once (the
-command line upserts them into the leaderboard CSV), so an interrupted run loses nothing.
+command line upserts them into the leaderboard CSV), so an interrupted run loses nothing. A job that raises
+becomes a :class:`~minibehavior_abil.runner.failures.JobFailure` handed to ``on_failure``, and the other jobs go
+on: the worker catches the exception itself and sends back plain strings, so nothing depends on the exception
+surviving a pickle round trip, and a worker that dies is recorded the same way.
 """
 
 from __future__ import annotations
@@ -13,19 +16,29 @@ import os
 import queue as queue_module
 import signal
 import threading
+import traceback
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from typing import Any
 
 from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    TextColumn,
+    TimeElapsedColumn,
+    TimeRemainingColumn,
+)
 
+from minibehavior_abil.runner.failures import JobFailure
 from minibehavior_abil.runner.jobs import Job, run_job
 
 EXECUTORS = ("local", "ray")
 Rows = list[dict[str, Any]]
-RowsCallback = Callable[[Rows], None]
+RowsCallback = Callable[[Job, Rows], None]
+FailureCallback = Callable[[JobFailure], None]
 
 
 def _worker_init() -> None:
@@ -43,12 +56,16 @@ def _pool_worker_init() -> None:
     _worker_init()
 
 
-def _run_in_worker(job: Job, cache: str, queue: Any) -> Rows:
+def _run_in_worker(job: Job, cache: str, queue: Any) -> Rows | JobFailure:
     def report(stage: str, fraction: float) -> None:
         if queue is not None:
             queue.put((job.label, stage, fraction))
 
-    return run_job(job, cache, report)
+    try:
+        return run_job(job, cache, report)
+    except Exception as exc:  # recorded by the parent; the run goes on with the other jobs
+        report("failed", 1.0)
+        return JobFailure.from_exception(job, exc, traceback.format_exc())
 
 
 def _progress(console: Console) -> Progress:
@@ -57,6 +74,8 @@ def _progress(console: Console) -> Progress:
         BarColumn(),
         MofNCompleteColumn(),
         TimeElapsedColumn(),
+        TextColumn("eta"),
+        TimeRemainingColumn(),
         console=console,
         transient=False,
     )
@@ -70,7 +89,7 @@ def _drain(events: Any, progress: Progress, bars: dict[str, int]) -> None:
             return
         if label not in bars:
             bars[label] = progress.add_task(f"  {label}", total=100)
-        finished = stage == "done"
+        finished = stage in ("done", "failed")
         progress.update(
             bars[label],
             completed=int(fraction * 100),
@@ -87,14 +106,28 @@ class _Run:
     workers: int
     cache: str
     on_rows: RowsCallback
+    on_failure: FailureCallback
     console: Console
     title: str
 
 
-def _collect(run: _Run, rows: Rows, job_rows: Rows, progress: Progress, overall: int) -> None:
-    run.on_rows(job_rows)
-    rows.extend(job_rows)
+def _collect(
+    run: _Run, rows: Rows, job: Job, outcome: Rows | JobFailure, progress: Progress, overall: int
+) -> None:
+    if isinstance(outcome, JobFailure):
+        run.on_failure(outcome)
+    else:
+        run.on_rows(job, outcome)
+        rows.extend(outcome)
     progress.advance(overall)
+
+
+def _outcome(job: Job, get: Callable[[], Rows | JobFailure]) -> Rows | JobFailure:
+    """The job's result, or its failure when collecting it raises (a worker that died, an unpicklable value)."""
+    try:
+        return get()
+    except Exception as exc:
+        return JobFailure.from_exception(job, exc)
 
 
 def _run_local(run: _Run) -> Rows:
@@ -111,10 +144,10 @@ def _run_local(run: _Run) -> Rows:
                 done, _ = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
                 _drain(events, progress, bars)
                 for future in done:
-                    pending.pop(future)
-                    _collect(run, rows, future.result(), progress, overall)
+                    job = pending.pop(future)
+                    _collect(run, rows, job, _outcome(job, future.result), progress, overall)
         except BaseException:
-            # Interrupted, or a job failed: stop now instead of running the queued jobs first. Everything
+            # Interrupted (or the parent failed): stop now instead of running the queued jobs first. Everything
             # finished is already cached (atomic writes), so rerunning the command resumes from here.
             for process in list((getattr(pool, "_processes", None) or {}).values()):
                 process.terminate()
@@ -135,7 +168,7 @@ def _run_ray(run: _Run) -> Rows:
         ray.init(num_cpus=run.workers, include_dashboard=False, log_to_driver=False)
 
     @ray.remote(num_cpus=1)
-    def remote_job(job: Job, cache: str) -> Rows:
+    def remote_job(job: Job, cache: str) -> Rows | JobFailure:
         _worker_init()
         return _run_in_worker(job, cache, None)
 
@@ -147,8 +180,8 @@ def _run_ray(run: _Run) -> Rows:
             while pending:
                 done, _ = ray.wait(list(pending), num_returns=1)
                 for ref in done:
-                    pending.pop(ref)
-                    _collect(run, rows, ray.get(ref), progress, overall)
+                    job = pending.pop(ref)
+                    _collect(run, rows, job, _outcome(job, lambda ref=ref: ray.get(ref)), progress, overall)
         except BaseException:
             for ref in pending:  # do not leave the cluster busy with a run nobody collects
                 ray.cancel(ref, force=True)
@@ -180,6 +213,7 @@ def execute(
     workers: int = 1,
     cache: str | os.PathLike[str],
     on_rows: RowsCallback,
+    on_failure: FailureCallback | None = None,
     console: Console | None = None,
     title: str = "jobs",
 ) -> Rows:
@@ -190,12 +224,26 @@ def execute(
         executor: ``local`` (a process pool) or ``ray``.
         workers: how many jobs run at once.
         cache: the cache folder every job reads and writes.
-        on_rows: called in this process with each finished job's rows, as soon as the job finishes.
+        on_rows: called in this process as ``on_rows(job, rows)`` as soon as a job finishes.
+        on_failure: called with the :class:`JobFailure` of each job that raised (default: raise it as a
+            ``RuntimeError`` once the other jobs are done, so no failure goes unnoticed).
         console: where the progress bars go (default: stderr).
         title: the label of the overall progress bar.
     """
     if executor not in EXECUTORS:
         raise ValueError(f"unknown executor {executor!r}; valid choices: {', '.join(EXECUTORS)}")
-    run = _Run(jobs, workers, str(cache), on_rows, console or Console(stderr=True), title)
+    failures: list[JobFailure] = []
+    run = _Run(
+        jobs,
+        workers,
+        str(cache),
+        on_rows,
+        on_failure or failures.append,
+        console or Console(stderr=True),
+        title,
+    )
     with _sigterm_as_interrupt():
-        return _run_ray(run) if executor == "ray" else _run_local(run)
+        rows = _run_ray(run) if executor == "ray" else _run_local(run)
+    if failures:
+        raise RuntimeError(f"{len(failures)} job(s) failed; first: {failures[0].summary()}")
+    return rows

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
+import json
 import math
 import time
 from collections.abc import Callable
@@ -39,6 +40,7 @@ class Job:
 
     suite: str
     suite_version: int
+    preset: str
     task: str
     train_variant: str
     method: str
@@ -49,6 +51,8 @@ class Job:
     eval_seed: int
     targets: tuple[EvalTarget, ...]
     overrides: tuple[tuple[str, Any], ...] = ()
+    learner_config: str = "{}"
+    """The learner's effective config as canonical JSON, seed and device left out (see :func:`learner_config`)."""
     git_commit: str = "unknown"
     date: str = field(default="", compare=False)
 
@@ -57,50 +61,83 @@ class Job:
         """Short human-readable name."""
         return f"{self.method} {self.task}/{self.train_variant} seed {self.seed}"
 
+    @property
+    def learner_config_hash(self) -> str:
+        """Hash of the effective learner config: equal for every seed of one experiment."""
+        return config_hash({"method": self.method, "config": json.loads(self.learner_config)})
+
     def train_config(self) -> dict[str, Any]:
-        """Everything the trained policy depends on (its cache key)."""
-        spec = load_task(self.task, self.train_variant)
+        """What the trained policy is: the experiment, without the code or the data files' bytes."""
         return {
             "task": self.task,
-            "task_version": spec.version,
             "variant": self.train_variant,
             "method": self.method,
+            "learner_config": json.loads(self.learner_config),
             "seed": self.seed,
             "demos": self.demos,
             "demo_seed": self.demo_seed,
-            "overrides": dict(self.overrides),
-            "package": __version__,
-            "code": code_fingerprint(),
         }
 
     def eval_config(self, target: EvalTarget) -> dict[str, Any]:
-        """Everything one evaluation depends on (its cache key)."""
-        spec = load_task(self.task, target.variant)
+        """What one evaluation is (its row's ``config_hash``): the training plus the evaluated variant and seeds."""
         return {
             "train": self.train_config(),
             "variant": target.variant,
-            "task_version": spec.version,
             "episodes": self.eval_episodes,
             "eval_seed": self.eval_seed,
         }
 
+    def train_key(self) -> str:
+        """Cache key of the trained policy: its config, exactly the data files it reads, and the code."""
+        return config_hash(
+            {"config": self.train_config(), "inputs": job_inputs(self.task), "code": code_hash()}
+        )
+
+    def eval_key(self, target: EvalTarget) -> str:
+        """Cache key of one evaluation."""
+        inputs, code = job_inputs(self.task), code_hash()
+        return config_hash({"config": self.eval_config(target), "inputs": inputs, "code": code})
+
+
+def learner_config(config: Any) -> str:
+    """Canonical JSON of a learner config dataclass, without ``seed`` (a row column) and ``device``."""
+    values = {k: v for k, v in dataclasses.asdict(config).items() if k not in ("seed", "device")}
+    return json.dumps(values, sort_keys=True, default=str)
+
+
+@lru_cache(maxsize=256)
+def job_inputs(task: str) -> dict[str, Any]:
+    """The data a job of ``task`` reads: its task file, its knowledge base (and the shared domain), and the
+    catalog entries of the categories its variants use; nothing of any other task.
+
+    Adding a task or a category changes no other task's inputs (category ids are append-only).
+    """
+    from minibehavior_abil.files import sha256_file
+    from minibehavior_abil.spec.catalog import load_catalog
+    from minibehavior_abil.spec.task import variant_names
+
+    catalog = load_catalog()
+    categories = sorted({c for v in variant_names(task) for c, _ in load_task(task, v).objects})
+    files = {
+        "task": tasks_dir() / f"{task}.yaml",
+        "knowledge": knowledge_dir() / f"{task}.yaml",
+        "domain": knowledge_dir() / "_domain.yaml",
+    }
+    digests = {name: sha256_file(path) if path.is_file() else "" for name, path in files.items()}
+    return {**digests, "catalog": {c: dataclasses.asdict(catalog[c]) for c in categories}}
+
 
 @lru_cache(maxsize=1)
-def code_fingerprint() -> str:
-    """Hash of the package's Python sources and the task, suite and knowledge YAMLs.
+def code_hash() -> str:
+    """Hash of the package's Python sources: the code column of every row and part of every cache key.
 
-    Part of every cache key, so a change to a learner, the simulator or a knowledge base never reuses an
-    artefact computed by other code (the package version alone does not change between commits).
+    Data files are not in it (each job's key names the files it reads, :func:`job_inputs`), so adding a task
+    re-runs nothing else; a change to a learner or the simulator re-runs everything.
     """
     package = Path(__file__).resolve().parents[1]  # the whole minibehavior_abil package
-    files = (
-        sorted(package.rglob("*.py"))
-        + sorted(tasks_dir().rglob("*.yaml"))
-        + sorted(knowledge_dir().glob("*.yaml"))
-    )
     digest = hashlib.sha256()
-    for path in files:
-        digest.update(path.name.encode())
+    for path in sorted(package.rglob("*.py")):
+        digest.update(str(path.relative_to(package)).encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
 
@@ -149,7 +186,7 @@ def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, 
     from minibehavior_abil.learners import get_learner
 
     learner = get_learner(job.method)
-    path = cache / "checkpoints" / f"{config_hash(job.train_config())}.pt"
+    path = cache / "checkpoints" / f"{job.train_key()}.pt"
     meta = sealed_metadata(path)
     if meta is not None:
         return learner.load(path), float(meta["train_seconds"]), meta.get("diagnostics", {})
@@ -166,7 +203,7 @@ def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, 
     )
     seconds = time.perf_counter() - start
     diagnostics = dict(getattr(policy, "diagnostics", {}) or {})
-    learner.save(policy, path, {"job": job.train_config()})
+    learner.save(policy, path, {"job": job.train_config(), "code": code_hash()})
     seal_file(
         path, {"train_seconds": seconds, "diagnostics": diagnostics, "config": dataclasses.asdict(config)}
     )
@@ -181,7 +218,7 @@ def _training_progress(config: Any, report: Report) -> Callable[[int, float], No
 def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Report) -> dict[str, Any]:
     from minibehavior_abil.evaluation import evaluate
 
-    path = cache / "results" / f"{config_hash(job.eval_config(target))}.json"
+    path = cache / "results" / f"{job.eval_key(target)}.json"
     record = read_record(path)
     if record is not None:
         return record
@@ -207,10 +244,34 @@ def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Re
     return record
 
 
+def is_cached(job: Job, cache: str | Path) -> bool:
+    """Whether the job's checkpoint and every evaluation are in the cache (a rerun costs nothing)."""
+    cache = Path(cache)
+    if sealed_metadata(cache / "checkpoints" / f"{job.train_key()}.pt") is None:
+        return False
+    return all(read_record(cache / "results" / f"{job.eval_key(t)}.json") is not None for t in job.targets)
+
+
+def running_marker(job: Job, cache: str | Path) -> Path:
+    """A file that exists while the job runs; one left behind means the job was interrupted."""
+    return Path(cache) / "running" / f"{job.train_key()}-{config_hash(job.eval_config(job.targets[0]))}"
+
+
 def run_job(job: Job, cache: str | Path, report: Report | None = None) -> list[dict[str, Any]]:
     """Run (or reuse) the job; return one leaderboard row (as a dict) per evaluation target."""
     cache = Path(cache)
     report = report or (lambda stage, fraction: None)
+    marker = running_marker(job, cache)
+    marker.parent.mkdir(parents=True, exist_ok=True)
+    marker.write_text(job.label)
+    try:
+        rows = _run_job(job, cache, report)
+    finally:
+        marker.unlink(missing_ok=True)
+    return rows
+
+
+def _run_job(job: Job, cache: Path, report: Report) -> list[dict[str, Any]]:
     policy, train_seconds, _ = _trained_policy(job, cache, report)
     rows = []
     for target in job.targets:
@@ -219,12 +280,14 @@ def run_job(job: Job, cache: str | Path, report: Report | None = None) -> list[d
             {
                 "suite": job.suite,
                 "suite_version": job.suite_version,
+                "preset": job.preset,
                 "split": target.split,
                 "task": job.task,
                 "task_version": load_task(job.task, target.variant).version,
                 "train_variant": job.train_variant,
                 "eval_variant": target.variant,
                 "method": job.method,
+                "learner_config_hash": job.learner_config_hash,
                 "seed": job.seed,
                 "demos": job.demos,
                 "git_commit": job.git_commit,
@@ -232,6 +295,7 @@ def run_job(job: Job, cache: str | Path, report: Report | None = None) -> list[d
                 **record,
                 "train_seconds": train_seconds,
                 "config_hash": config_hash(job.eval_config(target)),
+                "code_hash": code_hash(),
                 "package_version": __version__,
             }
         )

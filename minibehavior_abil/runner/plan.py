@@ -114,23 +114,27 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
     """Expand the suite and preset into jobs (one per distinct training), validating every choice."""
     suite = suite or load_suite(options.suite)
     preset = suite.preset(options.preset)
-    tasks = _choose("task", options.tasks, preset.tasks, suite.tasks, suite.path)
+    tasks = _choose_tasks(options, suite, preset)
     splits = _choose("split", options.splits, preset.splits, list(suite.splits), suite.path)
     methods = _choose_methods(options, suite, preset)
     seeds = tuple(options.seeds or preset.seeds)
     commit, date = git_commit(), dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
     jobs = []
-    for (task, train_variant), targets in _targets_by_training(suite, splits, tasks).items():
+    for (task, train_variant), targets in _targets_by_training(
+        suite, splits, tasks, options.tasks or ()
+    ).items():
         for method in methods:
             overrides = {
                 **preset.learners.get(method, {}),
                 **{f: v for m, f, v in options.overrides if m == method},
             }
+            config = _learner_config(method, overrides)
             for seed in seeds:
                 jobs.append(
                     Job(
                         suite=suite.name,
                         suite_version=suite.version,
+                        preset=preset.name,
                         task=task,
                         train_variant=train_variant,
                         method=method,
@@ -141,6 +145,7 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
                         eval_seed=suite.eval_seeds(preset.eval_episodes).start,
                         targets=tuple(targets),
                         overrides=tuple(sorted(overrides.items())),
+                        learner_config=config,
                         git_commit=commit,
                         date=date,
                     )
@@ -169,36 +174,79 @@ def _choose_methods(options: RunOptions, suite: Suite, preset: Any) -> tuple[str
 
 
 def _targets_by_training(
-    suite: Suite, splits: Sequence[str], tasks: Sequence[str]
+    suite: Suite, splits: Sequence[str], tasks: Sequence[str], asked: Sequence[str] = ()
 ) -> dict[tuple[str, str], list[EvalTarget]]:
-    """``(task, train_variant) -> evaluation targets``: one training serves every split that shares it."""
+    """``(task, train_variant) -> evaluation targets``: one training serves every split that shares it.
+
+    A task in ``asked`` (named by ``--tasks``) that fits none of the splits is an error; others are skipped.
+    """
     grouped: dict[tuple[str, str], list[EvalTarget]] = {}
-    for split in splits:
-        for entry in suite.splits[split]:
-            if entry.task in tasks:
-                targets = grouped.setdefault((entry.task, entry.train_variant), [])
-                targets.extend(EvalTarget(split, v) for v in entry.eval_variants)
+    for task in tasks:
+        entries = [entry for split in splits if (entry := suite.split_task(split, task)) is not None]
+        if not entries and task in asked:
+            raise SpecError(
+                suite.path,
+                f"task {task!r} fits none of the splits {', '.join(splits)} (they need "
+                "variants it does not declare); add it to the suite's splits",
+                key="--tasks",
+            )
+        for entry in entries:
+            targets = grouped.setdefault((entry.task, entry.train_variant), [])
+            targets.extend(EvalTarget(entry.split, v) for v in entry.eval_variants)
     return grouped
+
+
+def outside_suite(tasks: Sequence[str], suite: Suite) -> list[str]:
+    """The chosen tasks that the suite does not list (they run with the splits' common rules)."""
+    return [task for task in tasks if task not in suite.tasks]
+
+
+def _choose_tasks(options: RunOptions, suite: Suite, preset: Any) -> tuple[str, ...]:
+    """The run's tasks: asked (any registered task with a knowledge base), else the preset's, else the suite's."""
+    from minibehavior_abil.resources import knowledge_dir
+    from minibehavior_abil.spec.registry import scan_tasks
+
+    if not options.tasks:
+        return tuple(preset.tasks or suite.tasks)
+    scan = scan_tasks()
+    for task in outside_suite(options.tasks, suite):
+        broken = scan.broken_task(task)
+        if broken is not None:
+            raise broken.error
+        if task not in scan.task_keys():
+            raise SpecError(suite.path, f"unknown task {task!r}", key="--tasks", choices=scan.task_keys())
+        if not (knowledge_dir() / f"{task}.yaml").is_file():
+            message = (
+                f"task {task!r} has no knowledge base: write {knowledge_dir() / (task + '.yaml')} "
+                f"(docs/knowledge.md), then run it with --tasks {task}, or list it under tasks: in this file"
+            )
+            raise SpecError(suite.path, message, key="--tasks")
+    return tuple(options.tasks)
+
+
+def _learner_config(method: str, overrides: dict[str, Any]) -> str:
+    """The method's effective learner config (canonical JSON), checked; a bad method or value is a SpecError."""
+    from minibehavior_abil.learners import UnknownLearnerError, get_learner, learner_names
+    from minibehavior_abil.runner.jobs import learner_config, make_config
+
+    try:
+        learner = get_learner(method)
+    except (UnknownLearnerError, ImportError, AttributeError) as exc:  # e.g. a broken entry point
+        text = str(exc) if isinstance(exc, UnknownLearnerError) else f"cannot load method {method!r}: {exc}"
+        raise SpecError("--methods", text, choices=[*learner_names(), "package.module:factory"]) from None
+    try:
+        return learner_config(make_config(learner.config_cls, dict(overrides), 0))
+    except (ValueError, TypeError) as exc:
+        raise SpecError("--set", f"{method}: {exc}") from None
 
 
 def check_overrides(jobs: Sequence[Job]) -> None:
     """Build every job's learner config once in the parent, so a bad ``--set`` fails before any work starts.
 
+    :func:`plan_jobs` already does this for the jobs it plans; this checks jobs built some other way.
+
     Raises:
         SpecError: an unknown method or config field, naming the valid choices.
     """
-    from minibehavior_abil.learners import UnknownLearnerError, get_learner, learner_names
-    from minibehavior_abil.runner.jobs import make_config
-
     for method, overrides in sorted({(job.method, job.overrides) for job in jobs}):
-        try:
-            learner = get_learner(method)
-        except (UnknownLearnerError, ImportError, AttributeError) as exc:  # e.g. a broken entry point
-            text = (
-                str(exc) if isinstance(exc, UnknownLearnerError) else f"cannot load method {method!r}: {exc}"
-            )
-            raise SpecError("--methods", text, choices=[*learner_names(), "package.module:factory"]) from None
-        try:
-            make_config(learner.config_cls, dict(overrides), 0)
-        except (ValueError, TypeError) as exc:
-            raise SpecError("--set", f"{method}: {exc}") from None
+        _learner_config(method, dict(overrides))

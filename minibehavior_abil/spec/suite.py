@@ -6,7 +6,7 @@ evaluate on. A preset fixes the budget (demonstrations, evaluation episodes, see
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
@@ -47,6 +47,7 @@ class _PresetModel(BaseModel):
     methods: list[str] | None = None
     splits: list[str] | None = None
     learners: dict[str, dict[str, Any]] = Field(default_factory=dict)
+    minutes: float | None = Field(default=None, gt=0)
 
 
 class _SuiteModel(BaseModel):
@@ -61,6 +62,7 @@ class _SuiteModel(BaseModel):
     diagnostics: list[str] = Field(default_factory=list)
     seeds: _SeedsModel
     presets: dict[str, _PresetModel] = Field(min_length=1)
+    protocol: str | None = None
 
 
 @dataclass(frozen=True)
@@ -86,6 +88,8 @@ class Preset:
     methods: tuple[str, ...] | None
     splits: tuple[str, ...] | None
     learners: dict[str, dict[str, Any]]
+    minutes: float | None = None
+    """Measured (or extrapolated) wall time of the whole preset with 2 workers, for the run's estimate."""
 
 
 @dataclass(frozen=True)
@@ -104,6 +108,29 @@ class Suite:
     seed_stride: int
     eval_seed: int
     presets: dict[str, Preset]
+    protocol: str | None = None
+    """The preset whose rows are ``<suite>.csv`` (the published protocol); others write ``<suite>-<preset>.csv``."""
+    split_rules: dict[str, tuple[str | None, tuple[str, ...] | None]] = field(default_factory=dict)
+    """Split -> (train variant, eval variants) when the split gives them for every task alike (else None)."""
+
+    def leaderboard_stem(self, preset: str) -> str:
+        """The leaderboard file name (without ``.csv``) of a preset's rows: one file per preset, never mixed."""
+        return self.name if preset == self.protocol else f"{self.name}-{preset}"
+
+    def split_task(self, split: str, task: str) -> SplitTask | None:
+        """How ``task`` (possibly outside the suite) is trained and evaluated in ``split``, or ``None``.
+
+        A task of the split gets its own entry; another task gets the split's common rule when the split has
+        one and the task declares those variants (``gen`` needs a ``gen`` variant).
+        """
+        own = next((entry for entry in self.splits.get(split, ()) if entry.task == task), None)
+        train, evals = self.split_rules.get(split, (None, None))
+        if own is not None or train is None or not evals:
+            return own
+        known = variant_names(task)
+        if train not in known or any(v not in known for v in evals):
+            return None
+        return SplitTask(split, task, train, evals)
 
     def demo_seeds(self, learner_seed: int, count: int) -> range:
         """Environment seeds of the demonstrations of one training run."""
@@ -176,10 +203,21 @@ def parse_suite_file(path: str | Path, text: str | None = None) -> Suite:
                                     line=lines.line(("presets", name, field_name)), choices=valid)  # fmt: skip
         presets[name] = Preset(name, p.description, p.demos, p.eval_episodes, tuple(p.seeds),
                                tuple(p.tasks) if p.tasks else None, tuple(p.methods) if p.methods else None,
-                               tuple(p.splits) if p.splits else None, p.learners)  # fmt: skip
+                               tuple(p.splits) if p.splits else None, p.learners, p.minutes)  # fmt: skip
+    if model.protocol is not None and model.protocol not in presets:
+        raise SpecError(file, f"unknown preset {model.protocol!r}", key="protocol",
+                        line=lines.line(("protocol",)), choices=presets)  # fmt: skip
+    rules = {name: _split_rule(split) for name, split in model.splits.items()}
     return Suite(model.suite, model.version, model.description, file, tuple(model.tasks), splits,
                  tuple(model.methods), tuple(model.diagnostics), model.seeds.demos, model.seeds.stride,
-                 model.seeds.eval, presets)  # fmt: skip
+                 model.seeds.eval, presets, model.protocol, rules)  # fmt: skip
+
+
+def _split_rule(model: _SplitModel) -> tuple[str | None, tuple[str, ...] | None]:
+    """A split's train/eval variants when they are the same for every task (plain strings/lists), else None."""
+    train = model.train if isinstance(model.train, str) else None
+    evals = tuple(model.eval) if isinstance(model.eval, list) else None
+    return (train, evals) if model.tasks is None else (None, None)
 
 
 def suite_names() -> list[str]:

@@ -29,6 +29,9 @@ splits:
     train: {opening_packages: n1, throwing_away_leftovers: n1}
     eval: {opening_packages: [base, n3], throwing_away_leftovers: [n2, base]}
 methods: [bc, dt, abil-bc, abil-dt]
+# The preset whose rows are leaderboard/minibehavior.csv (the paper's protocol); every other preset writes its own
+# leaderboard/minibehavior-<preset>.csv, so a smoke or default run never changes a protocol number.
+protocol: paper
 diagnostics: [abil-oracle, expert]
 seeds:
   # Demonstration episode i of learner seed s uses env seed demos + s * stride + i; evaluation episode j
@@ -44,6 +47,7 @@ presets:
     demos: 100
     eval_episodes: 20
     seeds: [0, 1]
+    minutes: 31  # measured with --jobs 2 (benchmarks/suite_time.md)
     learners:
       bc: {steps: 1000}
       dt: {steps: 300}
@@ -54,11 +58,13 @@ presets:
     demos: 1000
     eval_episodes: 100
     seeds: [0, 1, 2]
+    minutes: 140  # extrapolated from the default run, 2 workers (benchmarks/suite_time.md)
   smoke:
     description: a seconds-long end-to-end check (CI)
     demos: 4
     eval_episodes: 3
     seeds: [0]
+    minutes: 3  # measured with --jobs 2 on the shared 2-core machine (one run)
     tasks: [installing_a_printer, opening_packages]
     learners:
       bc: {steps: 20}
