@@ -3,7 +3,7 @@
 Reads a finished run's leaderboard CSV (training seconds and evaluation seconds per episode of every row) and
 its wall time, measures the expert's demonstration cost per task in this process, and writes a markdown report:
 
-    python benchmarks/suite_time.py --csv leaderboard/minibehavior.csv --wall-minutes 52.3 \\
+    python benchmarks/suite_time.py --csv leaderboard/minibehavior-default.csv --wall-minutes 52.3 \\
         --preset default --extrapolate paper > benchmarks/suite_time.md
 
 Training and evaluation seconds are summed over distinct runs (CPU-bound single-thread work, so their sum over
@@ -109,7 +109,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("--csv", default="leaderboard/minibehavior.csv")
+    parser.add_argument("--csv", default="leaderboard/minibehavior-default.csv")
     parser.add_argument("--wall-minutes", type=float, required=True, help="measured wall time of the run")
     parser.add_argument("--preset", default="default", help="the preset the run used")
     parser.add_argument("--extrapolate", default="paper", help="the preset to extrapolate to")

@@ -43,7 +43,7 @@ def test_the_documented_command_scores_the_example(tmp_path):
     env, args = documented_command()
     assert env == {"PYTHONPATH": "examples"} and args == ["run", "--preset", "smoke", "--methods", METHOD]
     abil_bench(args, tmp_path, [str(REPO / env["PYTHONPATH"])])
-    rows = read_rows(tmp_path / "lb" / "minibehavior.csv")
+    rows = read_rows(tmp_path / "lb" / "minibehavior-smoke.csv")
     assert {row.method for row in rows} == {METHOD}
     assert {(row.split, row.task, row.eval_variant) for row in rows} == {
         ("basic", "installing_a_printer", "base"), ("gen", "installing_a_printer", "gen"),
@@ -51,7 +51,7 @@ def test_the_documented_command_scores_the_example(tmp_path):
         ("compositional", "opening_packages", "base"), ("compositional", "opening_packages", "n3"),
     }  # fmt: skip
     assert all(row.episodes == 3 and row.demos == 4 and 0 <= row.success_rate <= 1 for row in rows)
-    text = (tmp_path / "lb" / "minibehavior.md").read_text(encoding="utf-8")
+    text = (tmp_path / "lb" / "minibehavior-smoke.md").read_text(encoding="utf-8")
     assert re.search(rf"^\| {re.escape(METHOD)} +\| Basic +\| 0\.\d{{3}} ", text, re.M)  # summary row
     assert f"| {METHOD} Basic" in text  # a column of the main table
     assert text.count(METHOD) >= 5  # summary, main table, compositional table, timing, coverage
@@ -67,5 +67,5 @@ def test_an_entry_point_registers_a_short_name(tmp_path):
     args = ["run", "--preset", "smoke", "--methods", "frequency", "--tasks", "installing_a_printer",
             "--splits", "basic", "--set", "frequency.smoothing=1"]  # fmt: skip
     abil_bench(args, tmp_path, [str(REPO / "examples"), str(tmp_path / "site")])
-    (row,) = read_rows(tmp_path / "lb" / "minibehavior.csv")
+    (row,) = read_rows(tmp_path / "lb" / "minibehavior-smoke.csv")
     assert (row.method, row.task, row.split) == ("frequency", "installing_a_printer", "basic")

@@ -38,12 +38,14 @@ def make_row(**overrides: object) -> ResultRow:
     values: dict[str, object] = {
         "suite": SUITE,
         "suite_version": 0,
+        "preset": "default",
         "split": "basic",
         "task": "installing_a_printer",
         "task_version": 0,
         "train_variant": "base",
         "eval_variant": "base",
         "method": "bc",
+        "learner_config_hash": "lc0",
         "seed": 0,
         "demos": 100,
         "episodes": 100,
@@ -54,6 +56,7 @@ def make_row(**overrides: object) -> ResultRow:
         "train_seconds": 30.0,
         "grounding_accuracy": math.nan,
         "config_hash": "cfg0",
+        "code_hash": "code0",
         "package_version": "0.1.0",
         "git_commit": "abc1234",
         "date": "2026-01-01",
@@ -119,12 +122,14 @@ def test_columns_are_keys_then_values() -> None:
     assert KEY_COLUMNS == (
         "suite",
         "suite_version",
+        "preset",
         "split",
         "task",
         "task_version",
         "train_variant",
         "eval_variant",
         "method",
+        "learner_config_hash",
         "seed",
         "demos",
     )
@@ -322,9 +327,10 @@ def test_write_leaderboard_writes_markdown_and_figures(tmp_path: Path) -> None:
     upsert_rows(csv_path, golden_rows())
     out = tmp_path / "out"
     written = write_leaderboard(csv_path, out, SUITE)
-    assert [p.name for p in written] == ["success_by_task.png", "data_efficiency.png", "minibehavior.md"]
+    figures = ["minibehavior-success_by_task.png", "minibehavior-data_efficiency.png"]
+    assert [p.name for p in written] == [*figures, "minibehavior.md"]
     assert (out / "minibehavior.md").read_text(encoding="utf-8") == render_markdown(csv_path, SUITE)
-    for name in ("success_by_task.png", "data_efficiency.png"):
+    for name in figures:
         _assert_png(out / name)
     assert sorted(os.listdir(out)) == sorted(p.name for p in written)
 
@@ -333,10 +339,31 @@ def test_no_data_efficiency_rows_skips_that_figure(tmp_path: Path) -> None:
     csv_path = tmp_path / "minibehavior.csv"
     upsert_rows(csv_path, [row for row in golden_rows() if row.split != "data_efficiency"])
     written = write_leaderboard(csv_path, tmp_path, SUITE)
-    assert not (tmp_path / "data_efficiency.png").exists()
-    assert [p.name for p in written] == ["success_by_task.png", "minibehavior.md"]
-    assert "figure `data_efficiency.png` is not drawn" in (tmp_path / "minibehavior.md").read_text()
-    _assert_png(tmp_path / "success_by_task.png")
+    assert not (tmp_path / "minibehavior-data_efficiency.png").exists()
+    assert [p.name for p in written] == ["minibehavior-success_by_task.png", "minibehavior.md"]
+    assert (
+        "figure `minibehavior-data_efficiency.png` is not drawn" in (tmp_path / "minibehavior.md").read_text()
+    )
+    _assert_png(tmp_path / "minibehavior-success_by_task.png")
+
+
+def test_rows_of_different_configs_are_never_averaged(tmp_path: Path) -> None:
+    path = tmp_path / "minibehavior-default.csv"
+    rows = [make_row(seed=s, success_rate=0.9) for s in (0, 1)]
+    rows += [make_row(seed=s, learner_config_hash="lc_other", success_rate=0.1) for s in (0, 1)]
+    upsert_rows(path, rows)
+    text = render_markdown(path, SUITE)
+    assert "bc [default lc0]" in text and "bc [default lc_oth]" in text
+    assert "0.900" in text and "0.100" in text and "0.500" not in text  # never the mean of both configs
+    assert "never averaged together" in text
+
+
+def test_a_second_preset_in_one_file_is_shown_apart(tmp_path: Path) -> None:
+    path = tmp_path / "minibehavior.csv"
+    upsert_rows(path, [make_row(success_rate=0.9), make_row(preset="smoke", success_rate=0.1)])
+    assert len(read_rows(path)) == 2  # the preset is part of the key: the smoke row replaced nothing
+    text = render_markdown(path, SUITE)
+    assert "presets `default`, `smoke`" in text and "bc [smoke lc0]" in text
 
 
 def test_import_is_cheap() -> None:

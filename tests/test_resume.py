@@ -20,7 +20,7 @@ import pytest
 
 from minibehavior_abil.cli.common import parse_set_options
 from minibehavior_abil.reporting.rows import KEY_COLUMNS, read_rows
-from minibehavior_abil.runner.cache import config_hash, read_record, verified_file
+from minibehavior_abil.runner.cache import read_record, verified_file
 from minibehavior_abil.runner.plan import RunOptions, plan_jobs
 
 REPO = Path(__file__).resolve().parents[1]
@@ -85,7 +85,7 @@ def alive(pid: int) -> bool:
 )
 def test_killed_run_resumes_without_recomputing_or_losing_rows(tmp_path, sig, target):
     out, cache = tmp_path / "lb", tmp_path / "cache"
-    csv_path = out / "minibehavior.csv"
+    csv_path = out / "minibehavior-smoke.csv"
     process = subprocess.Popen(command(out, cache), cwd=REPO, start_new_session=True,
                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)  # fmt: skip
     deadline = time.monotonic() + 180
@@ -141,15 +141,10 @@ def test_corrupted_cache_files_are_detected_and_recomputed(tmp_path):
         preset="smoke", tasks=("installing_a_printer",), methods=("bc", "abil-bc"), splits=("basic",),
         overrides=parse_set_options(list(TINY)),
     ))}  # fmt: skip
-    checkpoint = {
-        m: cache / "checkpoints" / f"{config_hash(job.train_config())}.pt" for m, job in jobs.items()
-    }
-    result = {
-        m: cache / "results" / f"{config_hash(job.eval_config(job.targets[0]))}.json"
-        for m, job in jobs.items()
-    }
+    checkpoint = {m: cache / "checkpoints" / f"{job.train_key()}.pt" for m, job in jobs.items()}
+    result = {m: cache / "results" / f"{job.eval_key(job.targets[0])}.json" for m, job in jobs.items()}
     assert all(p.is_file() for p in [*checkpoint.values(), *result.values()])
-    rows = {row.method: row for row in read_rows(out / "minibehavior.csv")}
+    rows = {row.method: row for row in read_rows(out / "minibehavior-smoke.csv")}
     good_result = result["bc"].read_bytes()
 
     # bc: a truncated checkpoint and a result whose number was edited (checksum no longer matches)
@@ -169,8 +164,8 @@ def test_corrupted_cache_files_are_detected_and_recomputed(tmp_path):
     assert read_record(result["bc"]) is not None and read_record(result["abil-bc"]) is not None  # rewritten
     assert result["bc"].read_bytes() != json.dumps(body).encode()
     assert untouched[0].stat().st_mtime_ns == untouched[1]  # the intact checkpoint was reused
-    after = {row.method: row for row in read_rows(out / "minibehavior.csv")}
-    assert set(after) == {"bc", "abil-bc"} and len(csv_keys(out / "minibehavior.csv")) == 2
+    after = {row.method: row for row in read_rows(out / "minibehavior-smoke.csv")}
+    assert set(after) == {"bc", "abil-bc"} and len(csv_keys(out / "minibehavior-smoke.csv")) == 2
     assert after["bc"].success_rate != 0.77
     for method in ("bc", "abil-bc"):  # a job is a pure function of its config: the same numbers again
         for name in ("success_rate", "goal_fraction", "mean_steps"):

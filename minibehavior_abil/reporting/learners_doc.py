@@ -2,7 +2,7 @@
 
 Built from a leaderboard CSV (the rows of real runs), so every number traces back to a command:
 
-    python -m minibehavior_abil.reporting.learners_doc leaderboard/minibehavior.csv > docs/learners.md
+    python -m minibehavior_abil.reporting.learners_doc leaderboard/minibehavior-default.csv > docs/learners.md
 """
 
 from __future__ import annotations
@@ -76,4 +76,4 @@ def _average(frame, method: str, split: str) -> str:
 
 
 if __name__ == "__main__":
-    print(render(sys.argv[1] if len(sys.argv) > 1 else "leaderboard/minibehavior.csv"))
+    print(render(sys.argv[1] if len(sys.argv) > 1 else "leaderboard/minibehavior-default.csv"))
