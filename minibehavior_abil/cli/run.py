@@ -87,7 +87,8 @@ def run(
         message = f"interrupted: finished jobs are cached and their rows are in {csv_path}"
         typer.echo(f"{message}; rerun the same command to resume", err=True)
         raise typer.Exit(130) from None
-    typer.echo(f"wrote {len(rows)} rows to {csv_path} and {csv_path.with_suffix('.md')}")
+    if rows:
+        typer.echo(f"wrote {len(rows)} rows to {csv_path} and {csv_path.with_suffix('.md')}")
     if failures:
         from minibehavior_abil.runner.failures import failures_path
 

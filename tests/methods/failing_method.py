@@ -48,6 +48,7 @@ class FailingLearner:
 
     def save(self, policy: ConstantPolicy, path: str | Path, meta: dict | None = None) -> None:
         """Write a small JSON file."""
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
         Path(path).write_text(json.dumps({"meta": meta or {}}, default=str))
 
     def load(self, path: str | Path) -> ConstantPolicy:
