@@ -189,3 +189,28 @@ def _job_markers(cache: Path, args: tuple) -> list[str]:
         f"print(*(running_marker(j, {str(cache)!r}).name for j in plan_jobs(opts)))\n"
     )
     return abil_bench(code=code).stdout.split()
+
+
+def test_demos_and_render_demo_share_one_cache_root(tmp_path):
+    env_free = {k: v for k, v in os.environ.items() if k != "ABIL_BENCH_CACHE"}
+    pythonpath = os.pathsep.join([str(REPO)])
+    common = {"cwd": tmp_path, "capture_output": True, "text": True, "timeout": 300,
+              "env": {**env_free, "PYTHONPATH": pythonpath}}  # fmt: skip
+    made = subprocess.run(
+        [sys.executable, "-m", "minibehavior_abil", "demos", "installing_a_printer", "-n", "2"], **common
+    )
+    assert made.returncode == 0, made.stderr
+    replay = [sys.executable, "-m", "minibehavior_abil", "render", "--demo",
+              "minibehavior/installing_a_printer-base-n2-s0-v0", "--out", "replay.gif"]  # fmt: skip
+    shown = subprocess.run(replay, **common)
+    assert shown.returncode == 0, shown.stderr
+    assert (tmp_path / "replay.gif").stat().st_size > 0 and (tmp_path / ".abil-cache" / "datasets").is_dir()
+    code = (
+        "import minari\n"
+        "from minibehavior_abil.data.demos import load_minari_dataset\n"
+        "did = 'minibehavior/installing_a_printer-base-n2-s0-v0'\n"
+        "print(load_minari_dataset(did).total_episodes, minari.load_dataset(did).total_episodes)\n"
+    )
+    env = {**common["env"], "MINARI_DATASETS_PATH": str(tmp_path / ".abil-cache" / "datasets")}
+    loaded = subprocess.run([sys.executable, "-c", code], **{**common, "env": env})
+    assert loaded.returncode == 0 and loaded.stdout.split() == ["2", "2"], loaded.stderr

@@ -2,7 +2,7 @@
 
 A dataset's id is ``minibehavior/<task>-<variant>-n<count>-s<seed>-v<version>`` (:func:`dataset_id`), stored
 under a dataset root: by default ``<cache>/datasets`` (:func:`default_root`: ``$ABIL_BENCH_CACHE/datasets``,
-else ``~/.cache/minibehavior-abil/datasets``), or the ``root`` argument. Nothing is read from or written to a
+else ``./.abil-cache/datasets``, the command line's cache), or the ``root`` argument. Nothing is read from or written to a
 hub or ``~/.minari``. The file layout, atomic publication and corruption checks are described in
 :mod:`minibehavior_abil.data.storage`.
 
@@ -47,6 +47,7 @@ __all__ = [
     "dataset_dir",
     "dataset_id",
     "default_root",
+    "load_minari_dataset",
     "demo_seeds",
     "get_or_create_demos",
     "load_demos",
@@ -154,6 +155,14 @@ def _resolve(path_or_id: str | Path, root: str | Path | None) -> Path:
             path = path.parent
         return path.parent if path.name == "data" else path
     return dataset_dir(str(path_or_id), root)
+
+
+def load_minari_dataset(path_or_id: str | Path, root: str | Path | None = None) -> minari.MinariDataset:
+    """The :class:`minari.MinariDataset` of a dataset directory or id (looked up under ``root``), read locally.
+
+    >>> # load_minari_dataset("minibehavior/installing_a_printer-base-n100-s0-v0").total_episodes  -> 100
+    """
+    return minari.MinariDataset(_resolve(path_or_id, root) / "data")
 
 
 def load_episode_actions(

@@ -72,12 +72,12 @@ class CorruptDatasetError(RuntimeError):
 
 
 def default_root() -> Path:
-    """``$ABIL_BENCH_CACHE/datasets``, else ``$XDG_CACHE_HOME/minibehavior-abil/datasets`` (``~/.cache``)."""
-    cache = os.environ.get(CACHE_ENV_VAR)
-    if cache:
-        return Path(cache) / "datasets"
-    xdg = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
-    return Path(xdg) / "minibehavior-abil" / "datasets"
+    """``$ABIL_BENCH_CACHE/datasets``, else ``./.abil-cache/datasets``.
+
+    The one cache root of the command line: ``abil-bench run`` and ``train`` (``--cache``), ``demos`` (``--out``)
+    and ``render --demo`` all default to ``.abil-cache``, so a dataset ``demos`` wrote is found by its id.
+    """
+    return Path(os.environ.get(CACHE_ENV_VAR) or ".abil-cache") / "datasets"
 
 
 def _root(root: str | Path | None) -> Path:
