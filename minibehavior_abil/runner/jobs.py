@@ -7,19 +7,17 @@ content hashes, so a killed run resumes where it stopped and a repeated run reco
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
 import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
 from minibehavior_abil import __version__
-from minibehavior_abil.resources import knowledge_dir, tasks_dir
 from minibehavior_abil.runner.cache import config_hash, read_record, seal_file, sealed_metadata, write_record
+from minibehavior_abil.runner.keys import code_hash, job_inputs
 from minibehavior_abil.spec.task import load_task
 
 Report = Callable[[str, float], None]
@@ -97,49 +95,6 @@ class Job:
         """Cache key of one evaluation."""
         inputs, code = job_inputs(self.task), code_hash()
         return config_hash({"config": self.eval_config(target), "inputs": inputs, "code": code})
-
-
-def learner_config(config: Any) -> str:
-    """Canonical JSON of a learner config dataclass, without ``seed`` (a row column) and ``device``."""
-    values = {k: v for k, v in dataclasses.asdict(config).items() if k not in ("seed", "device")}
-    return json.dumps(values, sort_keys=True, default=str)
-
-
-@lru_cache(maxsize=256)
-def job_inputs(task: str) -> dict[str, Any]:
-    """The data a job of ``task`` reads: its task file, its knowledge base (and the shared domain), and the
-    catalog entries of the categories its variants use; nothing of any other task.
-
-    Adding a task or a category changes no other task's inputs (category ids are append-only).
-    """
-    from minibehavior_abil.files import sha256_file
-    from minibehavior_abil.spec.catalog import load_catalog
-    from minibehavior_abil.spec.task import variant_names
-
-    catalog = load_catalog()
-    categories = sorted({c for v in variant_names(task) for c, _ in load_task(task, v).objects})
-    files = {
-        "task": tasks_dir() / f"{task}.yaml",
-        "knowledge": knowledge_dir() / f"{task}.yaml",
-        "domain": knowledge_dir() / "_domain.yaml",
-    }
-    digests = {name: sha256_file(path) if path.is_file() else "" for name, path in files.items()}
-    return {**digests, "catalog": {c: dataclasses.asdict(catalog[c]) for c in categories}}
-
-
-@lru_cache(maxsize=1)
-def code_hash() -> str:
-    """Hash of the package's Python sources: the code column of every row and part of every cache key.
-
-    Data files are not in it (each job's key names the files it reads, :func:`job_inputs`), so adding a task
-    re-runs nothing else; a change to a learner or the simulator re-runs everything.
-    """
-    package = Path(__file__).resolve().parents[1]  # the whole minibehavior_abil package
-    digest = hashlib.sha256()
-    for path in sorted(package.rglob("*.py")):
-        digest.update(str(path.relative_to(package)).encode())
-        digest.update(path.read_bytes())
-    return digest.hexdigest()[:16]
 
 
 def make_config(config_cls: type, overrides: dict[str, Any], seed: int) -> Any:

@@ -227,7 +227,8 @@ def _choose_tasks(options: RunOptions, suite: Suite, preset: Any) -> tuple[str, 
 def _learner_config(method: str, overrides: dict[str, Any]) -> str:
     """The method's effective learner config (canonical JSON), checked; a bad method or value is a SpecError."""
     from minibehavior_abil.learners import UnknownLearnerError, get_learner, learner_names
-    from minibehavior_abil.runner.jobs import learner_config, make_config
+    from minibehavior_abil.runner.jobs import make_config
+    from minibehavior_abil.runner.keys import learner_config
 
     try:
         learner = get_learner(method)
