@@ -52,7 +52,9 @@ def test_perturbed_jobs_only_for_methods_that_read_knowledge() -> None:
 def test_the_cache_key_and_the_row_cells_cover_the_perturbation() -> None:
     jobs = [job for job in plan_jobs(ROBUST) if job.method == "abil-bc"]
     keys = {str(sorted(job.train_config().items())) for job in jobs}
-    assert len(keys) == len(jobs)
+    assert len(keys) == len({job.train_key() for job in jobs}) == len(jobs)
+    # the perturbation is a row column of its own: rows of one method share a learner config (never relabelled)
+    assert len({job.learner_config_hash for job in jobs}) == 1
     perturbed = next(job for job in jobs if job.perturbation)
     assert perturbed.learner_overrides()["kb_perturbation"] == perturbed.perturbation
     kind, severity, seed = perturbed.perturbation.split(":")
@@ -138,6 +140,9 @@ def row(
         package_version="0.1.0",
         git_commit="abc",
         date="2026-01-01",
+        preset="robustness_check",
+        learner_config_hash="l" + method,
+        code_hash="code",
         perturbation=kind,
         severity=severity,
         perturbation_seed=seed,
@@ -158,9 +163,9 @@ def robustness_rows() -> list[ResultRow]:
 
 
 def test_the_section_shows_success_against_severity_beside_the_unperturbed_kb(tmp_path: Path) -> None:
-    csv_path = tmp_path / "minibehavior.csv"
+    csv_path = tmp_path / "minibehavior-robustness_check.csv"
     upsert_rows(csv_path, robustness_rows())
-    (tmp_path / LOG_NAME).write_text(
+    (tmp_path / f"minibehavior-robustness_check-{LOG_NAME}").write_text(
         "task,perturbation,kind,severity,seed,status,applied,rejected_draws,reason\n"
         "opening_packages,drop_edge:1:0,drop_edge,1,0,impossible,,0,no site\n"
     )
@@ -180,8 +185,9 @@ def test_the_section_shows_success_against_severity_beside_the_unperturbed_kb(tm
     assert ["abil-bc", "9", "0.711", "0.231", "-1.000"] in cells, section
     assert "## Split `kb_robustness`" not in text  # not repeated as a generic split
     written = write_leaderboard(csv_path, tmp_path, "minibehavior")
-    assert tmp_path / "kb_robustness.png" in written
-    assert (tmp_path / "kb_robustness.png").read_bytes()[:4] == b"\x89PNG"
+    figure = tmp_path / "minibehavior-robustness_check-kb_robustness.png"
+    assert figure in written and figure.read_bytes()[:4] == b"\x89PNG"
+    assert "(minibehavior-robustness_check-kb_robustness.png)" in text
 
 
 def test_a_csv_without_the_new_columns_still_reads(tmp_path: Path) -> None:

@@ -33,17 +33,22 @@ def resolve_task(task: str, variant: str | None) -> tuple[str, str]:
     Raises:
         typer.Exit: (code 2) unknown task or variant, after printing the valid choices.
     """
-    from minibehavior_abil.spec.task import BASE, all_specs, task_keys
+    from minibehavior_abil.spec.registry import scan_tasks
+    from minibehavior_abil.spec.task import BASE
 
-    specs = all_specs()
+    scan = scan_tasks()
+    specs = scan.specs
     by_id = {spec.gym_id: spec for spec in specs}
     by_name = {spec.name: spec.key for spec in specs if spec.variant == BASE}
+    broken = next((b for b in scan.broken if task in (b.key, *(i for i, _ in b.gym_ids))), None)
+    if broken is not None:
+        raise _fail(broken.error.format())
     if task in by_id:
         key, variant = by_id[task].key, variant or by_id[task].variant
-    elif task in task_keys() or task in by_name:
+    elif task in scan.task_keys() or task in by_name:
         key = by_name.get(task, task)
     else:
-        raise _fail(f"unknown task {task!r} (valid choices: {', '.join(task_keys())})")
+        raise _fail(f"unknown task {task!r} (valid choices: {', '.join(scan.task_keys())})")
     variants = [spec.variant for spec in specs if spec.key == key]
     variant = variant or BASE
     if variant not in variants:
@@ -74,11 +79,19 @@ def list_command(
 ) -> None:
     """List every task with its variants, gym ids, grid size, objects and horizon.
 
+    Task files that do not load are named on stderr (exit code 0: the healthy tasks are listed).
     Examples: `abil-bench list`, `abil-bench list --json | jq '.[].gym_id'`.
     """
-    from minibehavior_abil.spec.task import all_specs
+    from minibehavior_abil.spec.registry import scan_tasks
 
-    specs = all_specs()
+    scan = scan_tasks()
+    specs = scan.specs
+    for broken in scan.broken:
+        typer.echo(f"broken task file: {broken.error.format()}", err=True)
+    if scan.broken:
+        typer.echo(
+            f"{len(scan.broken)} task file(s) not loaded; `abil-bench validate` lists every problem", err=True
+        )
     if as_json:
         rows = [
             {
@@ -137,7 +150,7 @@ def validate_command(
     from minibehavior_abil.spec.checks import default_paths, expand_paths
 
     files = expand_paths(paths) if paths else default_paths()
-    errors = validate_paths(files)
+    errors = validate_paths(files, note=lambda line: typer.echo(f"note: {line}"))
     for error in errors:
         typer.echo(error.format().replace("\n", " "))
     typer.echo(f"{len(files)} files checked, {len(errors)} errors")
@@ -177,13 +190,16 @@ def render_command(
     tile_size: Annotated[int, typer.Option(help="Pixels per cell.")] = 32,
     fps: Annotated[float, typer.Option(help="GIF frames per second.")] = 4.0,
     highlight: Annotated[bool, typer.Option(help="Lighten the agent's 7x7 view.")] = False,
+    legend: Annotated[
+        bool, typer.Option("--legend", help="Add a strip naming the agent and every category with its look.")
+    ] = False,
 ) -> None:
     """Draw a task: a PNG of the reset frame, or a GIF of an action sequence.
 
     A PNG shows the frame after the last action (the reset frame when no actions are given). The sequence stops
     early when the episode ends.
 
-    Examples: `abil-bench render sorting_books --seed 3 --out books.png`,
+    Examples: `abil-bench render sorting_books --seed 3 --out books.png` (add `--legend` to name what is drawn),
     `abil-bench render making_tea --variant gen --actions "left,forward,open" --out tea.gif`,
     `abil-bench render cleaning_shoes --random 40 --out shoes.gif`,
     `abil-bench render --demo <dataset dir or id> --index 2 --out replay.gif` (task, variant, seed and actions
@@ -193,6 +209,7 @@ def render_command(
     import numpy as np
 
     from minibehavior_abil.env.household import HouseholdEnv
+    from minibehavior_abil.env.legend import with_legend
     from minibehavior_abil.env.render import render_frame
     from minibehavior_abil.env.sampler import SamplingError
 
@@ -212,10 +229,15 @@ def render_command(
         raise _fail(str(exc)) from None
     if random is not None:
         steps += [int(a) for a in np.random.default_rng(seed).integers(env.action_space.n, size=random)]
-    frames = [render_frame(env.world, tile_size, highlight)]
+
+    def draw() -> np.ndarray:
+        frame = render_frame(env.world, tile_size, highlight)
+        return with_legend(frame, env.world, max(16, tile_size * 3 // 4)) if legend else frame
+
+    frames = [draw()]
     for action in steps:
         _, _, terminated, truncated, info = env.step(action)
-        frames.append(render_frame(env.world, tile_size, highlight))
+        frames.append(draw())
         if terminated or truncated:
             break
     try:

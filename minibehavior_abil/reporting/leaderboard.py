@@ -27,6 +27,12 @@ def _paper_frame(paper: pd.DataFrame | str | os.PathLike[str] | None) -> pd.Data
     return paper
 
 
+def perturbation_log_path(csv_path: str | os.PathLike[str]) -> Path:
+    """``<stem>-kb_perturbations.csv`` beside the leaderboard CSV ``<stem>.csv`` (written by ``abil-bench run``)."""
+    path = Path(csv_path)
+    return path.with_name(f"{path.stem}-{PERTURBATION_LOG}")
+
+
 def render_markdown(
     csv_path: str | os.PathLike[str], suite: str, paper: pd.DataFrame | str | os.PathLike[str] | None = None
 ) -> str:
@@ -42,13 +48,15 @@ def render_markdown(
         LeaderboardError: the CSV is malformed or has no rows for ``suite``.
     """
     frame, notes = load_suite(csv_path, suite)
+    figure = f"{Path(csv_path).stem}-success_by_task.png"
     return render(
         frame,
         _paper_frame(paper),
         suite=suite,
         source=Path(csv_path).name,
         notes=notes,
-        perturbation_log=Path(csv_path).parent / PERTURBATION_LOG,
+        figure=figure,
+        perturbation_log=perturbation_log_path(csv_path),
     )
 
 
@@ -58,8 +66,9 @@ def write_leaderboard(
     suite: str,
     paper: pd.DataFrame | str | os.PathLike[str] | None = None,
 ) -> list[Path]:
-    """Write ``<suite>.md``, ``success_by_task.png``, and ``data_efficiency.png`` / ``kb_robustness.png`` when the
-    CSV has rows of those splits.
+    """Write ``<stem>.md``, ``<stem>-success_by_task.png`` (and ``<stem>-data_efficiency.png`` /
+    ``<stem>-kb_robustness.png`` when there are data-efficiency / kb_robustness rows) for the CSV ``<stem>.csv``:
+    one report per leaderboard file, so presets never mix.
 
     Every file is written atomically; the markdown last, so that the figures it links exist.
 
@@ -69,23 +78,25 @@ def write_leaderboard(
     frame, notes = load_suite(csv_path, suite)
     reference = _paper_frame(paper)
     methods = ordered_methods([*PAPER_METHODS, *frame["method"]])
-    out = Path(out_dir)
-    figures = {"success_by_task.png": plots.success_by_task(frame, reference, methods)}
+    out, stem = Path(out_dir), Path(csv_path).stem
+    figures = {f"{stem}-success_by_task.png": plots.success_by_task(frame, reference, methods)}
     task = data_efficiency_task(frame)
     if task is not None:
-        figures["data_efficiency.png"] = plots.data_efficiency(frame, task, methods)
+        figures[f"{stem}-data_efficiency.png"] = plots.data_efficiency(frame, task, methods)
     kb_figure = robustness.figure(frame, methods)
     if kb_figure is not None:
-        figures[robustness.FIGURE] = kb_figure
+        figures[f"{stem}-{robustness.FIGURE}"] = kb_figure
     for name, png in figures.items():
         atomic_write(out / name, png)
+    figure = f"{stem}-success_by_task.png"
     text = render(
         frame,
         reference,
         suite=suite,
         source=Path(csv_path).name,
         notes=notes,
-        perturbation_log=Path(csv_path).parent / PERTURBATION_LOG,
+        figure=figure,
+        perturbation_log=perturbation_log_path(csv_path),
     )
-    atomic_write(out / f"{suite}.md", text.encode("utf-8"))
-    return [*(out / name for name in figures), out / f"{suite}.md"]
+    atomic_write(out / f"{stem}.md", text.encode("utf-8"))
+    return [*(out / name for name in figures), out / f"{stem}.md"]

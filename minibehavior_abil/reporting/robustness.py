@@ -15,8 +15,6 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from minibehavior_abil.spec.perturb.kinds import PERTURBATION_LOG
-
 if TYPE_CHECKING:
     import pandas as pd
 
@@ -112,7 +110,9 @@ def impossible_perturbations(log_path: Path | None) -> list[dict[str, str]]:
         return [r for r in csv.DictReader(io.StringIO(handle.read())) if r.get("status") == "impossible"]
 
 
-def section(frame: pd.DataFrame, methods: list[str], log_path: Path | None = None) -> list[str]:
+def section(
+    frame: pd.DataFrame, methods: list[str], log_path: Path | None = None, figure_name: str = FIGURE
+) -> list[str]:
     """The markdown parts of the section (empty when the leaderboard has no ``kb_robustness`` rows)."""
     rows = split_rows(frame)
     if rows.empty:
@@ -128,7 +128,7 @@ def section(frame: pd.DataFrame, methods: list[str], log_path: Path | None = Non
             ["method", "kind", "severity", "tasks", "runs", "unperturbed", "perturbed", "Δ", "fit"],
             summary_rows(rows, shown),
         ),
-        f"![Success against severity per perturbation kind]({FIGURE})",
+        f"![Success against severity per perturbation kind]({figure_name})",
         "Does the fit predict the loss? Pearson r over perturbed runs between the fit and the loss (unperturbed"
         " minus perturbed success of the same task and seed); a negative r means a KB that explains fewer"
         " demonstrations loses more.",
@@ -138,7 +138,7 @@ def section(frame: pd.DataFrame, methods: list[str], log_path: Path | None = Non
     if impossible:
         listed = [[r["task"], r["perturbation"], r["reason"][:160]] for r in impossible]
         parts += [
-            f"Perturbations with no valid draw ({len(impossible)}, from `{PERTURBATION_LOG}`):",
+            f"Perturbations with no valid draw ({len(impossible)}, from `{Path(log_path).name}`):",
             _table(["task", "perturbation", "reason"], listed),
         ]
     return parts

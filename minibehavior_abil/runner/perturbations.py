@@ -4,7 +4,8 @@ A split with ``perturbations`` trains every method that reads a knowledge base (
 ``kb_perturbation`` field: ABIL-BC, ABIL-DT, abil-oracle) once per kind x severity x learner seed, with the
 learner seed as the perturbation seed, besides the unperturbed run; other methods (BC) run unperturbed only,
 as the knowledge-free reference. A perturbation with no valid draw for a task is not run; the record
-(:func:`perturbation_records`, written to ``<out>/kb_perturbations.csv`` by :func:`write_perturbation_log`)
+(:func:`perturbation_records`, written to ``<stem>-kb_perturbations.csv`` beside the leaderboard CSV by
+:func:`write_perturbation_log`)
 says, for every planned perturbation, what was applied or why it could not be.
 """
 
@@ -17,7 +18,6 @@ from collections.abc import Iterable
 from functools import lru_cache
 from pathlib import Path
 
-from minibehavior_abil.spec.perturb.kinds import PERTURBATION_LOG
 from minibehavior_abil.spec.suite import SplitPlan
 
 LOG_COLUMNS = (
@@ -93,8 +93,8 @@ def perturbation_records(planned: Iterable[tuple[str, str]]) -> list[dict[str, s
     return out
 
 
-def write_perturbation_log(out_dir: str | Path, planned: Iterable[tuple[str, str]]) -> Path | None:
-    """Write ``<out_dir>/kb_perturbations.csv`` (atomically) for the planned perturbations; None if there are none."""
+def write_perturbation_log(path: str | Path, planned: Iterable[tuple[str, str]]) -> Path | None:
+    """Write the record of the planned perturbations to ``path`` (atomically); None if there are none."""
     records = perturbation_records(planned)
     if not records:
         return None
@@ -104,9 +104,8 @@ def write_perturbation_log(out_dir: str | Path, planned: Iterable[tuple[str, str
     writer = csv.DictWriter(buffer, fieldnames=LOG_COLUMNS, lineterminator="\n")
     writer.writeheader()
     writer.writerows(records)
-    path = Path(out_dir) / PERTURBATION_LOG
-    atomic_write_bytes(path, buffer.getvalue().encode("utf-8"))
-    return path
+    atomic_write_bytes(Path(path), buffer.getvalue().encode("utf-8"))
+    return Path(path)
 
 
 def applicability_table(

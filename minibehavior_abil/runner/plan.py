@@ -9,30 +9,70 @@ from __future__ import annotations
 import datetime as dt
 import subprocess
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any, Literal
+
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError
 
 from minibehavior_abil.runner.jobs import EvalTarget, Job
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.suite import Suite, load_suite
 
 
-@dataclass(frozen=True)
-class RunOptions:
-    """What ``abil-bench run`` was asked to do."""
+def _unique(values: tuple | None) -> tuple | None:
+    if values is not None:
+        repeated = sorted({str(v) for v in values if values.count(v) > 1})
+        if repeated:
+            raise ValueError(f"{', '.join(repeated)} given more than once")
+    return values
 
-    suite: str = "minibehavior"
-    preset: str = "default"
-    tasks: tuple[str, ...] | None = None
-    methods: tuple[str, ...] | None = None
-    splits: tuple[str, ...] | None = None
-    seeds: tuple[int, ...] | None = None
+
+Names = Annotated[
+    tuple[Annotated[str, Field(min_length=1)], ...] | None, Field(min_length=1), AfterValidator(_unique)
+]
+Seeds = Annotated[
+    tuple[Annotated[int, Field(ge=0)], ...] | None, Field(min_length=1), AfterValidator(_unique)
+]
+
+
+class RunOptions(BaseModel):
+    """What ``abil-bench run`` was asked to do, checked on construction (pydantic).
+
+    Lists are ``None`` for "the preset's"; when given they are non-empty, without repeats (``--seeds 0,0``
+    would run one seed twice) and seeds are at least 0. A bad value raises :class:`InvalidOptions`.
+    """
+
+    model_config = ConfigDict(frozen=True, extra="forbid", arbitrary_types_allowed=True)
+
+    suite: Annotated[str, Field(min_length=1)] = "minibehavior"
+    preset: Annotated[str, Field(min_length=1)] = "default"
+    tasks: Names = None
+    methods: Names = None
+    splits: Names = None
+    seeds: Seeds = None
     overrides: tuple[tuple[str, str, Any], ...] = ()  # (method, field, value) from --set
-    jobs: int = 1
-    executor: str = "local"
+    jobs: Annotated[int, Field(ge=1)] = 1
+    executor: Literal["local", "ray"] = "local"
     out: Path = Path("leaderboard")
     cache: Path = Path(".abil-cache")
+
+    def __init__(self, **values: Any) -> None:
+        try:
+            super().__init__(**values)
+        except ValidationError as exc:
+            error = exc.errors()[0]
+            option = "--" + str(error["loc"][0]) if error["loc"] else "options"
+            value = values.get(str(error["loc"][0])) if error["loc"] else None
+            message = error["msg"].removeprefix("Value error, ")
+            raise InvalidOptions(f"{option}: {message} (got {_shown(value)})") from None
+
+
+class InvalidOptions(ValueError):
+    """A run option is out of range; the message is one line naming the option."""
+
+
+def _shown(value: Any) -> str:
+    return ",".join(map(str, value)) if isinstance(value, tuple) else repr(value)
 
 
 def git_commit() -> str:
@@ -87,14 +127,14 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
     """Expand the suite and preset into jobs (one per distinct training), validating every choice."""
     suite = suite or load_suite(options.suite)
     preset = suite.preset(options.preset)
-    tasks = _choose("task", options.tasks, preset.tasks, suite.tasks, suite.path)
+    tasks = _choose_tasks(options, suite, preset)
     splits = _choose_splits(options, suite, preset)
     methods = _choose_methods(options, suite, preset, splits)
     seeds = tuple(options.seeds or preset.seeds)
     restricted = options.methods or preset.methods
     commit, date = git_commit(), dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
     jobs = []
-    trainings = _targets_by_training(suite, splits, tasks, methods, restricted, seeds)
+    trainings = _targets_by_training(suite, splits, tasks, methods, restricted, seeds, options.tasks or ())
     for (task, train_variant, method, seed, perturbation), targets in trainings.items():
         overrides = {
             **preset.learners.get(method, {}),
@@ -104,6 +144,7 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
             Job(
                 suite=suite.name,
                 suite_version=suite.version,
+                preset=preset.name,
                 task=task,
                 train_variant=train_variant,
                 method=method,
@@ -114,6 +155,7 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
                 eval_seed=suite.eval_seeds(preset.eval_episodes).start,
                 targets=tuple(targets),
                 overrides=tuple(sorted(overrides.items())),
+                learner_config=_learner_config(method, overrides),  # the perturbation is a column of its own
                 git_commit=commit,
                 date=date,
                 perturbation=perturbation,
@@ -151,38 +193,48 @@ def _targets_by_training(
     methods: Sequence[str],
     restricted: Sequence[str] | None,
     seeds: Sequence[int],
+    asked: Sequence[str] = (),
 ) -> dict[tuple, list[EvalTarget]]:
     """``(task, train_variant, method, seed, perturbation) -> evaluation targets``: one job per distinct training,
     which serves every split that shares it.
 
     A split with its own ``methods`` runs those (intersected with the methods the run names, if it names any);
-    its perturbations apply to the methods that read a knowledge base, and only where a valid draw exists.
+    its perturbations apply to the methods that read a knowledge base, and only where a valid draw exists. A
+    task in ``asked`` (named by ``--tasks``) that fits none of the splits is an error; others are skipped.
     """
+    grouped: dict[tuple, list[EvalTarget]] = {}
+    for task in tasks:
+        entries = [entry for split in splits if (entry := suite.split_task(split, task)) is not None]
+        if not entries and task in asked:
+            raise SpecError(
+                suite.path,
+                f"task {task!r} fits none of the splits {', '.join(splits)} (they need "
+                "variants it does not declare); add it to the suite's splits",
+                key="--tasks",
+            )
+        for entry in entries:
+            for key in _trainings(suite, entry, methods, restricted, seeds):
+                grouped.setdefault(key, []).extend(EvalTarget(entry.split, v) for v in entry.eval_variants)
+    return grouped
+
+
+def _trainings(
+    suite: Suite, entry: Any, methods: Sequence[str], restricted: Sequence[str] | None, seeds: Sequence[int]
+) -> list[tuple]:
+    """The trainings one split entry needs: per method and seed, unperturbed and each applicable perturbation."""
     from minibehavior_abil.runner.perturbations import applicable, planned_labels, reads_knowledge
 
-    grouped: dict[tuple, list[EvalTarget]] = {}
-    for split in splits:
-        plan = suite.plan(split)
-        chosen = (
-            methods
-            if plan.methods is None
-            else [m for m in plan.methods if not restricted or m in restricted]
-        )
-        for entry in suite.splits[split]:
-            if entry.task not in tasks:
-                continue
-            targets = [EvalTarget(split, v) for v in entry.eval_variants]
-            for method in chosen:
-                for seed in seeds:
-                    labels = (
-                        planned_labels(entry.task, plan, seed)
-                        if plan.kinds and reads_knowledge(method)
-                        else []
-                    )
-                    for label in ["", *(x for x in labels if applicable(entry.task, x))]:
-                        key = (entry.task, entry.train_variant, method, seed, label)
-                        grouped.setdefault(key, []).extend(targets)
-    return grouped
+    plan = suite.plan(entry.split)
+    chosen = (
+        methods if plan.methods is None else [m for m in plan.methods if not restricted or m in restricted]
+    )
+    out = []
+    for method in chosen:
+        for seed in seeds:
+            labels = planned_labels(entry.task, plan, seed) if plan.kinds and reads_knowledge(method) else []
+            for label in ["", *(x for x in labels if applicable(entry.task, x))]:
+                out.append((entry.task, entry.train_variant, method, seed, label))
+    return out
 
 
 def planned_perturbations(options: RunOptions, suite: Suite | None = None) -> list[tuple[str, str]]:
@@ -191,38 +243,71 @@ def planned_perturbations(options: RunOptions, suite: Suite | None = None) -> li
 
     suite = suite or load_suite(options.suite)
     preset = suite.preset(options.preset)
-    tasks = _choose("task", options.tasks, preset.tasks, suite.tasks, suite.path)
     seeds = tuple(options.seeds or preset.seeds)
     return [
-        (entry.task, label)
+        (task, label)
         for split in _choose_splits(options, suite, preset)
-        for entry in suite.splits[split]
-        if entry.task in tasks
+        for task in _choose_tasks(options, suite, preset)
+        if suite.split_task(split, task) is not None
         for seed in seeds
-        for label in planned_labels(entry.task, suite.plan(split), seed)
+        for label in planned_labels(task, suite.plan(split), seed)
     ]
+
+
+def outside_suite(tasks: Sequence[str], suite: Suite) -> list[str]:
+    """The chosen tasks that the suite does not list (they run with the splits' common rules)."""
+    return [task for task in tasks if task not in suite.tasks]
+
+
+def _choose_tasks(options: RunOptions, suite: Suite, preset: Any) -> tuple[str, ...]:
+    """The run's tasks: asked (any registered task with a knowledge base), else the preset's, else the suite's."""
+    from minibehavior_abil.resources import knowledge_dir
+    from minibehavior_abil.spec.registry import scan_tasks
+
+    if not options.tasks:
+        return tuple(preset.tasks or suite.tasks)
+    scan = scan_tasks()
+    for task in outside_suite(options.tasks, suite):
+        broken = scan.broken_task(task)
+        if broken is not None:
+            raise broken.error
+        if task not in scan.task_keys():
+            raise SpecError(suite.path, f"unknown task {task!r}", key="--tasks", choices=scan.task_keys())
+        if not (knowledge_dir() / f"{task}.yaml").is_file():
+            message = (
+                f"task {task!r} has no knowledge base: write {knowledge_dir() / (task + '.yaml')} "
+                f"(docs/knowledge.md), then run it with --tasks {task}, or list it under tasks: in this file"
+            )
+            raise SpecError(suite.path, message, key="--tasks")
+    return tuple(options.tasks)
+
+
+def _learner_config(method: str, overrides: dict[str, Any]) -> str:
+    """The method's effective learner config (canonical JSON), checked; a bad method or value is a SpecError."""
+    from minibehavior_abil.learners import UnknownLearnerError, get_learner, learner_names
+    from minibehavior_abil.runner.jobs import make_config
+    from minibehavior_abil.runner.keys import learner_config
+
+    try:
+        learner = get_learner(method)
+    except (UnknownLearnerError, ImportError, AttributeError) as exc:  # e.g. a broken entry point
+        text = str(exc) if isinstance(exc, UnknownLearnerError) else f"cannot load method {method!r}: {exc}"
+        raise SpecError("--methods", text, choices=[*learner_names(), "package.module:factory"]) from None
+    try:
+        return learner_config(make_config(learner.config_cls, dict(overrides), 0))
+    except (ValueError, TypeError) as exc:
+        raise SpecError("--set", f"{method}: {exc}") from None
 
 
 def check_overrides(jobs: Sequence[Job]) -> None:
     """Build every job's learner config once in the parent, so a bad ``--set`` fails before any work starts.
 
+    :func:`plan_jobs` already does this for the jobs it plans; this checks jobs built some other way.
+
     Raises:
         SpecError: an unknown method or config field, naming the valid choices.
     """
-    from minibehavior_abil.learners import UnknownLearnerError, get_learner, learner_names
-    from minibehavior_abil.runner.jobs import make_config
-
     for method, overrides in sorted(
         {(job.method, tuple(sorted(job.learner_overrides().items()))) for job in jobs}
     ):
-        try:
-            learner = get_learner(method)
-        except (UnknownLearnerError, ImportError, AttributeError) as exc:  # e.g. a broken entry point
-            text = (
-                str(exc) if isinstance(exc, UnknownLearnerError) else f"cannot load method {method!r}: {exc}"
-            )
-            raise SpecError("--methods", text, choices=[*learner_names(), "package.module:factory"]) from None
-        try:
-            make_config(learner.config_cls, dict(overrides), 0)
-        except (ValueError, TypeError) as exc:
-            raise SpecError("--set", f"{method}: {exc}") from None
+        _learner_config(method, dict(overrides))
