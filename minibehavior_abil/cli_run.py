@@ -37,6 +37,13 @@ def run(
         int, typer.Option(help="Parallel worker processes (default: CPU count).", min=1)
     ] = os.cpu_count() or 1,
     executor: Annotated[str, typer.Option(help="local (process pool) or ray (optional extra).")] = "local",
+    ray_address: Annotated[
+        str | None,
+        typer.Option(
+            help="Ray cluster to join with --executor ray: auto, host:port, ray://host:port "
+            "(default: $RAY_ADDRESS, else start a local instance)."
+        ),
+    ] = None,
     out: Annotated[Path, typer.Option(help="Leaderboard directory (CSV, markdown, figures).")] = Path(
         "leaderboard"
     ),
@@ -58,10 +65,12 @@ def run(
         fail(f"--executor: unknown executor {executor!r} (valid choices: local, ray)")
     if executor == "ray" and importlib.util.find_spec("ray") is None:
         fail("--executor ray needs the optional extra: pip install 'minibehavior-abil[ray]'")
+    if ray_address is not None and executor != "ray":
+        fail("--ray-address: only used with --executor ray")
     options = RunOptions(
         suite=suite, preset=preset, tasks=split_list(tasks), methods=split_list(methods), splits=split_list(splits),
         seeds=tuple(int(s) for s in split_list(seeds, "--seeds", int) or ()) or None, overrides=parse_set_options(set_),
-        jobs=jobs, executor=executor, out=out, cache=cache,
+        jobs=jobs, executor=executor, ray_address=ray_address, out=out, cache=cache,
     )  # fmt: skip
     _check_writable(out, "--out")
     _check_writable(cache, "--cache")
@@ -79,8 +88,17 @@ def run(
         except LeaderboardError as exc:
             fail(f"--out: {exc}")
     typer.echo(f"{len(planned)} jobs ({suite}, preset {preset}); results in {out}/", err=True)
+    from minibehavior_abil.executors import JobsFailed
+    from minibehavior_abil.ray_cluster import ClusterError
+
     try:
         rows = run_suite(options)
+    except ClusterError as exc:
+        fail(str(exc))
+    except JobsFailed as exc:
+        for label, error in exc.failures:
+            typer.echo(f"failed: {label}: {error}", err=True)
+        fail(f"{exc}; the other jobs' rows are in {csv_path}", code=1)
     except KeyboardInterrupt:
         typer.echo(f"interrupted: finished jobs are cached and their rows are in {csv_path}; "
                    "rerun the same command to resume", err=True)  # fmt: skip

@@ -84,40 +84,38 @@ def _run_local(jobs: Sequence[Job], options: Any, csv_path: Path, console: Conso
     return rows
 
 
+class JobsFailed(RuntimeError):
+    """Some jobs raised; the others finished and their rows are written. ``failures``: (job label, error)."""
+
+    def __init__(self, failures: Sequence[tuple[str, str]]) -> None:
+        super().__init__(f"{len(failures)} job(s) failed")
+        self.failures = list(failures)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (type(self), (self.failures,))
+
+
 def _run_ray(jobs: Sequence[Job], options: Any, csv_path: Path, console: Console) -> list[dict[str, Any]]:
-    try:
-        import ray
-    except ImportError:
-        raise RuntimeError(
-            "--executor ray needs the optional extra: pip install 'minibehavior-abil[ray]'"
-        ) from None
-    from minibehavior_abil.runner import _run_in_worker, _worker_init
-
-    if not ray.is_initialized():
-        ray.init(num_cpus=options.jobs, include_dashboard=False, log_to_driver=False)
-
-    @ray.remote(num_cpus=1)
-    def remote_job(job: Job, cache: str) -> list[dict[str, Any]]:
-        _worker_init()
-        return _run_in_worker(job, cache, None)
+    from minibehavior_abil.ray_executor import run_on_ray
 
     rows: list[dict[str, Any]] = []
+    failures: list[tuple[str, str]] = []
     with _progress(console) as progress:
         overall = progress.add_task(f"{options.suite} ({options.preset}) on ray", total=len(jobs))
-        pending = {remote_job.remote(job, str(options.cache)): job for job in jobs}
-        try:
-            while pending:
-                done, _ = ray.wait(list(pending), num_returns=1)
-                for ref in done:
-                    pending.pop(ref)
-                    job_rows = ray.get(ref)
-                    _upsert(csv_path, job_rows)
-                    rows.extend(job_rows)
-                    progress.advance(overall)
-        except BaseException:
-            for ref in pending:  # do not leave the cluster busy with a run nobody collects
-                ray.cancel(ref, force=True)
-            raise
+
+        def on_rows(job: Job, job_rows: list[dict[str, Any]]) -> None:
+            _upsert(csv_path, job_rows)
+            rows.extend(job_rows)
+            progress.advance(overall)
+
+        def on_failure(job: Job, error: BaseException) -> None:
+            failures.append((job.label, f"{type(error).__name__}: {error}"))
+            progress.advance(overall)
+
+        run_on_ray(jobs, Path(options.cache), options.jobs, on_rows, on_failure,
+                   address=getattr(options, "ray_address", None))  # fmt: skip
+    if failures:
+        raise JobsFailed(failures)
     return rows
 
 

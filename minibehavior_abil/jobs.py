@@ -144,11 +144,21 @@ def _demonstrations(job: Job, cache: Path, report: Report) -> list:
                                root=cache / "datasets", generate=generate)  # fmt: skip
 
 
+def checkpoint_path(job: Job, cache: str | Path) -> Path:
+    """Where ``job``'s trained policy is cached (its digest sidecar sits beside it)."""
+    return Path(cache) / "checkpoints" / f"{config_hash(job.train_config())}.pt"
+
+
+def result_path(job: Job, target: EvalTarget, cache: str | Path) -> Path:
+    """Where ``job``'s evaluation on ``target`` is cached."""
+    return Path(cache) / "results" / f"{config_hash(job.eval_config(target))}.json"
+
+
 def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, dict[str, Any]]:
     from minibehavior_abil.learners import get_learner
 
     learner = get_learner(job.method)
-    path = cache / "checkpoints" / f"{config_hash(job.train_config())}.pt"
+    path = checkpoint_path(job, cache)
     meta = sealed_metadata(path)
     if meta is not None:
         return learner.load(path), float(meta["train_seconds"]), meta.get("diagnostics", {})
@@ -180,7 +190,7 @@ def _training_progress(config: Any, report: Report) -> Callable[[int, float], No
 def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Report) -> dict[str, Any]:
     from minibehavior_abil.evaluation import evaluate
 
-    path = cache / "results" / f"{config_hash(job.eval_config(target))}.json"
+    path = result_path(job, target, cache)
     record = read_record(path)
     if record is not None:
         return record

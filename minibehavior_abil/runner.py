@@ -34,6 +34,7 @@ class RunOptions:
     overrides: tuple[tuple[str, str, Any], ...] = ()  # (method, field, value) from --set
     jobs: int = 1
     executor: str = "local"
+    ray_address: str | None = None  # --ray-address; None: RAY_ADDRESS, else a local Ray instance
     out: Path = Path("leaderboard")
     cache: Path = Path(".abil-cache")
 

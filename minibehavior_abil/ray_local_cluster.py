@@ -1,0 +1,104 @@
+"""A multi-node Ray cluster on this machine, for the tests and ``benchmarks/ray_overhead.py``.
+
+Each node (head and workers) is a separate set of processes from ``ray.cluster_utils.Cluster`` with a
+temporary directory of its own: Ray's session files and the node's ``TMPDIR`` (where jobs keep their scratch
+caches) live there, so no node sees another's files, and the nodes start without ``PYTHONPATH``, so they
+cannot import a checkout: they run what the driver ships. The head node runs no dashboard.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+HIDDEN_FROM_NODES = ("PYTHONPATH",)
+"""Variables of the test process a node must not inherit (a node has the environment, not the checkout)."""
+
+
+@dataclass
+class LocalCluster:
+    """A running test cluster: ``address`` for ``RAY_ADDRESS``; each node's temporary directory."""
+
+    cluster: Any
+    root: Path
+    node_dirs: dict[str, Path] = field(default_factory=dict)
+    nodes: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def address(self) -> str:
+        """The head's GCS address (``host:port``)."""
+        return self.cluster.address
+
+    def add_worker(self, name: str, cpus: int = 1) -> Any:
+        """Start a worker node ``name`` with ``cpus`` CPUs in its own directory; return Ray's node handle."""
+        node_dir = self._node_dir(name)
+        with _node_environment(node_dir):
+            node = self.cluster.add_node(num_cpus=cpus, temp_dir=str(node_dir))
+        self.nodes[name] = node
+        self.cluster.wait_for_nodes()
+        return node
+
+    def remove_worker(self, name: str) -> None:
+        """Kill every process of worker ``name`` at once (a lost machine, not a graceful shutdown)."""
+        self.cluster.remove_node(self.nodes.pop(name), allow_graceful=False)
+
+    def shutdown(self) -> None:
+        """Stop every node (idempotent): afterwards the cluster is gone and no process of it runs."""
+        if self.cluster.head_node is not None or self.cluster.worker_nodes:
+            self.cluster.shutdown()
+        self.nodes.clear()
+
+    def busy_nodes(self) -> list[str]:
+        """The live nodes holding a job's scratch cache right now (see ``ray_executor.remote_job``)."""
+        return [name for name in self.nodes if any(self.node_dirs[name].glob("abil-job-*"))]
+
+    def _node_dir(self, name: str) -> Path:
+        node_dir = self.root / name
+        (node_dir / "ray").mkdir(parents=True)  # Ray writes <TMPDIR>/ray/ray_current_cluster for the head
+        self.node_dirs[name] = node_dir
+        return node_dir
+
+
+@contextlib.contextmanager
+def _node_environment(node_dir: Path) -> Iterator[None]:
+    """The environment a node's processes inherit: its own TMPDIR, no checkout on the path."""
+    saved = {name: os.environ.get(name) for name in ("TMPDIR", *HIDDEN_FROM_NODES)}
+    os.environ["TMPDIR"] = str(node_dir)
+    for name in HIDDEN_FROM_NODES:
+        os.environ.pop(name, None)
+    try:
+        yield
+    finally:
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
+
+
+@contextlib.contextmanager
+def local_cluster(root: Path, workers: int = 1, cpus: int = 1) -> Iterator[LocalCluster]:
+    """A head and ``workers`` worker nodes of ``cpus`` CPUs each under ``root``; every process ends on exit.
+
+    The cluster runs without token authentication (it listens on this machine only, for the duration of a
+    test) so that it neither needs nor writes a token file.
+    """
+    from ray.cluster_utils import Cluster
+
+    cluster = Cluster(enable_token_auth=False)
+    handle = LocalCluster(cluster, Path(root))
+    try:
+        head_dir = handle._node_dir("head")
+        with _node_environment(head_dir):
+            handle.nodes["head"] = cluster.add_node(
+                num_cpus=cpus, temp_dir=str(head_dir), include_dashboard=False
+            )
+        for index in range(workers):
+            handle.add_worker(f"worker{index + 1}", cpus)
+        yield handle
+    finally:
+        handle.shutdown()

@@ -1,0 +1,210 @@
+"""``--executor ray`` on a real multi-node Ray cluster (``ray.cluster_utils.Cluster`` on this machine).
+
+Each node is a separate set of processes with its own temporary directory and no ``PYTHONPATH``, so the jobs
+run the package the driver ships. The run is the smoke preset cut to two cheap jobs (bc on
+installing_a_printer, seeds 0 and 1, 30 optimisation steps), so that both nodes of a head + worker cluster
+are busy at once; its rows are compared with a run of the local process pool.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from minibehavior_abil import cli
+from minibehavior_abil.cache import verified_file
+from minibehavior_abil.leaderboard import read_rows
+from minibehavior_abil.ray_cluster import ray_session
+from minibehavior_abil.ray_executor import run_on_ray
+from minibehavior_abil.ray_local_cluster import local_cluster
+from minibehavior_abil.runner import RunOptions, plan_jobs
+
+ray = pytest.importorskip("ray")
+
+RUN = ("--preset", "smoke", "--tasks", "installing_a_printer", "--methods", "bc", "--seeds", "0,1",
+       "--set", "bc.steps=30", "--jobs", "2")  # fmt: skip
+METRICS = ("config_hash", "episodes", "success_rate", "goal_fraction", "mean_steps", "grounding_accuracy")
+
+
+def invoke(out: Path, cache: Path, *extra: str, env: dict[str, str] | None = None, code: int = 0):
+    """The real ``abil-bench run`` in-process; ``code`` is the expected exit code."""
+    if not cli.app.registered_commands:
+        cli._register_commands()
+    args = ["run", *RUN, "--out", str(out), "--cache", str(cache), *extra]
+    result = CliRunner().invoke(cli.app, args, env=env)
+    assert "Traceback" not in result.output, result.output
+    assert result.exit_code == code, result.output
+    return result
+
+
+def rows_by_key(out: Path) -> dict:
+    return {row.key: row for row in read_rows(out / "minibehavior.csv")}
+
+
+def assert_same_rows(out: Path, reference: Path) -> None:
+    """The same keys, config hashes and numbers as the reference run (a job is a pure function of its config)."""
+    mine, theirs = rows_by_key(out), rows_by_key(reference)
+    assert set(mine) == set(theirs) and len(mine) == 4
+    for key, row in mine.items():
+        for name in METRICS:
+            a, b = getattr(row, name), getattr(theirs[key], name)
+            assert a == b or (math.isnan(a) and math.isnan(b)), (key, name, a, b)
+
+
+def snapshot(cache: Path) -> dict[str, tuple[int, int]]:
+    return {str(p.relative_to(cache)): (p.stat().st_mtime_ns, p.stat().st_size) for p in cache.rglob("*")
+            if p.is_file()}  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory) -> Path:
+    """The same run on the local process pool: its leaderboard directory."""
+    root = tmp_path_factory.mktemp("reference")
+    invoke(root / "lb", root / "cache")
+    return root / "lb"
+
+
+@pytest.fixture(scope="module")
+def cluster(tmp_path_factory):
+    """A head and one worker node, one CPU each."""
+    with local_cluster(tmp_path_factory.mktemp("cluster")) as handle:
+        yield handle
+
+
+@pytest.fixture(scope="module")
+def cluster_run(cluster, tmp_path_factory) -> tuple[Path, Path]:
+    """The run on the cluster, joined through ``RAY_ADDRESS``: (leaderboard dir, driver cache)."""
+    root = tmp_path_factory.mktemp("cluster-run")
+    invoke(root / "lb", root / "cache", "--executor", "ray", env={"RAY_ADDRESS": cluster.address})
+    return root / "lb", root / "cache"
+
+
+def test_nodes_run_the_package_and_tasks_the_driver_ships(cluster):
+    @ray.remote(num_cpus=1)
+    def where() -> tuple[str, str, str]:
+        import minibehavior_abil
+        from minibehavior_abil.jobs import code_fingerprint
+        from minibehavior_abil.resources import data_root
+
+        return minibehavior_abil.__file__, str(data_root()), code_fingerprint()
+
+    from minibehavior_abil.jobs import code_fingerprint
+
+    with ray_session(cluster.address, 1) as options:
+        found = ray.get([where.options(**options).remote() for _ in range(4)])
+    checkout = str(Path(__file__).resolve().parents[1])
+    for package, data, fingerprint in found:
+        assert not package.startswith(checkout) and "working_dir_files" in package, package
+        assert data.startswith(str(cluster.root)) and data.endswith("_data"), data
+        assert fingerprint == code_fingerprint()  # the same cache keys as the driver's
+
+
+def test_smoke_run_on_a_two_node_cluster_matches_a_local_run(cluster, cluster_run, reference):
+    out, cache = cluster_run
+    assert_same_rows(out, reference)
+    assert "success_by_task.png" in (out / "minibehavior.md").read_text(encoding="utf-8")
+    checkpoints = sorted((cache / "checkpoints").glob("*.pt"))
+    assert len(checkpoints) == 2 and all(verified_file(path) for path in checkpoints)
+    assert len(list((cache / "results").glob("*.json"))) == 4
+    assert not (cache / "datasets").exists()  # demonstrations stay on the node that needed them
+    assert not cluster.busy_nodes()  # every job removed its scratch cache
+
+
+def test_a_job_that_raises_is_recorded_once_and_the_others_finish(cluster, tmp_path):
+    good, bad = plan_jobs(RunOptions(preset="smoke", tasks=("installing_a_printer",), methods=("bc",),
+                                     seeds=(0, 1), overrides=(("bc", "steps", 30),)))  # fmt: skip
+    bad = dataclasses.replace(bad, overrides=(("no_such_field", 1),))  # passes planning, fails in the job
+    rows, failures = [], []
+    run_on_ray([good, bad], tmp_path, 2, lambda job, r: rows.append((job, r)),
+               lambda job, error: failures.append((job, error)), address=cluster.address)  # fmt: skip
+    assert [job for job, _ in rows] == [good] and len(rows[0][1]) == 2
+    assert len(failures) == 1 and failures[0][0] == bad
+    assert isinstance(failures[0][1], ValueError) and "no_such_field" in str(failures[0][1])
+
+
+def test_a_lost_node_is_retried_and_the_rows_match_a_local_run(cluster, reference, tmp_path):
+    cluster.add_worker("worker2")
+    removed = []
+
+    def remove_worker_when_busy() -> None:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and not removed:
+            for name in cluster.busy_nodes():
+                if name != "head":
+                    cluster.remove_worker(name)  # mid-job: its scratch cache is there
+                    removed.append(name)
+                    return
+            time.sleep(0.05)
+
+    watcher = threading.Thread(target=remove_worker_when_busy, daemon=True)
+    watcher.start()
+    invoke(tmp_path / "lb", tmp_path / "cache", "--executor", "ray", env={"RAY_ADDRESS": cluster.address})
+    watcher.join(timeout=5)
+    assert removed, "no job ran on a worker node"
+    assert_same_rows(tmp_path / "lb", reference)
+
+
+def test_interrupting_the_driver_cancels_the_clusters_jobs(cluster, tmp_path):
+    env = {**os.environ, "RAY_ADDRESS": cluster.address}
+    args = ["run", *RUN, "--set", "bc.steps=5000", "--executor", "ray", "--out", str(tmp_path / "lb"),
+            "--cache", str(tmp_path / "cache")]  # fmt: skip
+    driver = subprocess.Popen([sys.executable, "-m", "minibehavior_abil", *args], env=env,
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)  # fmt: skip
+    try:
+        deadline = time.monotonic() + 120
+        while not cluster.busy_nodes():
+            assert driver.poll() is None and time.monotonic() < deadline, driver.communicate()[0]
+            time.sleep(0.1)
+        time.sleep(1.0)
+        driver.send_signal(signal.SIGINT)
+        output, _ = driver.communicate(timeout=60)
+    finally:
+        driver.kill()
+    assert driver.returncode == 130, output
+    assert "Traceback" not in output and "interrupted" in output
+    deadline = time.monotonic() + 30
+    while busy_workers() and time.monotonic() < deadline:
+        time.sleep(0.5)
+    assert busy_workers() == []
+    assert not cluster.busy_nodes()  # cancelled politely: the jobs removed their scratch caches
+
+
+def busy_workers() -> list[str]:
+    """Ray worker processes executing a job (a worker names itself after the task it runs)."""
+    titles = subprocess.run(["ps", "-eo", "args"], capture_output=True, text=True, check=True).stdout
+    return [line for line in titles.splitlines() if line.startswith("ray::remote_job")]
+
+
+@pytest.mark.parametrize(
+    "address",
+    ["127.0.0.1:1", "no-port", "ray://127.0.0.1:1", "127.0.0.1:99999"],
+)
+def test_a_wrong_address_is_a_one_line_error(address, tmp_path):
+    for extra, env in ((("--ray-address", address), None), ((), {"RAY_ADDRESS": address})):
+        result = invoke(tmp_path / "lb", tmp_path / "cache", "--executor", "ray", *extra, env=env, code=2)
+        error = [line for line in result.output.splitlines() if line.startswith("error:")]
+        assert len(error) == 1 and address in error[0], result.output
+        assert ("--ray-address" if extra else "RAY_ADDRESS") in error[0]
+    assert not ray.is_initialized()
+
+
+def test_resume_from_the_driver_cache_after_the_cluster_is_gone(cluster, cluster_run, reference):
+    """Last in this module: it shuts the cluster down."""
+    out, cache = cluster_run
+    cluster.shutdown()
+    before, csv_before = snapshot(cache), (out / "minibehavior.csv").read_bytes()
+    invoke(out, cache, env={"RAY_ADDRESS": ""})  # the local pool, reading what the cluster brought home
+    assert snapshot(cache) == before  # nothing retrained, re-evaluated or rewritten
+    assert (out / "minibehavior.csv").read_bytes() == csv_before
+    result = invoke(out, cache, "--executor", "ray", env={"RAY_ADDRESS": cluster.address}, code=2)
+    assert "cannot reach a Ray cluster" in result.output
