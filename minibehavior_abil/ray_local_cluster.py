@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import contextlib
 import os
+import shutil
+import tempfile
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -81,16 +83,17 @@ def _node_environment(node_dir: Path) -> Iterator[None]:
 
 
 @contextlib.contextmanager
-def local_cluster(root: Path, workers: int = 1, cpus: int = 1) -> Iterator[LocalCluster]:
-    """A head and ``workers`` worker nodes of ``cpus`` CPUs each under ``root``; every process ends on exit.
+def local_cluster(workers: int = 1, cpus: int = 1) -> Iterator[LocalCluster]:
+    """A head and ``workers`` worker nodes of ``cpus`` CPUs each; every process and file is gone on exit.
 
-    The cluster runs without token authentication (it listens on this machine only, for the duration of a
-    test) so that it neither needs nor writes a token file.
+    The node directories sit in a fresh directory directly under the system's temporary directory, because
+    Ray's socket paths inside them must stay under 108 bytes. The cluster runs without token authentication
+    (it listens on this machine only, for the duration of a test), so it neither needs nor writes a token file.
     """
     from ray.cluster_utils import Cluster
 
     cluster = Cluster(enable_token_auth=False)
-    handle = LocalCluster(cluster, Path(root))
+    handle = LocalCluster(cluster, Path(tempfile.mkdtemp(prefix="abil-rc-")))
     try:
         head_dir = handle._node_dir("head")
         with _node_environment(head_dir):
@@ -102,3 +105,4 @@ def local_cluster(root: Path, workers: int = 1, cpus: int = 1) -> Iterator[Local
         yield handle
     finally:
         handle.shutdown()
+        shutil.rmtree(handle.root, ignore_errors=True)

@@ -75,9 +75,9 @@ def reference(tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="module")
-def cluster(tmp_path_factory):
+def cluster():
     """A head and one worker node, one CPU each."""
-    with local_cluster(tmp_path_factory.mktemp("cluster")) as handle:
+    with local_cluster() as handle:
         yield handle
 
 
@@ -201,10 +201,12 @@ def test_a_wrong_address_is_a_one_line_error(address, tmp_path):
 def test_resume_from_the_driver_cache_after_the_cluster_is_gone(cluster, cluster_run, reference):
     """Last in this module: it shuts the cluster down."""
     out, cache = cluster_run
+    address = cluster.address
     cluster.shutdown()
     before, csv_before = snapshot(cache), (out / "minibehavior.csv").read_bytes()
-    invoke(out, cache, env={"RAY_ADDRESS": ""})  # the local pool, reading what the cluster brought home
-    assert snapshot(cache) == before  # nothing retrained, re-evaluated or rewritten
-    assert (out / "minibehavior.csv").read_bytes() == csv_before
-    result = invoke(out, cache, "--executor", "ray", env={"RAY_ADDRESS": cluster.address}, code=2)
-    assert "cannot reach a Ray cluster" in result.output
+    result = invoke(out, cache, "--executor", "ray", env={"RAY_ADDRESS": address}, code=2)
+    assert f"cannot reach a Ray cluster at {address!r}" in result.output
+    for executor in ("local", "ray"):  # the local pool, then a fresh local Ray instance
+        invoke(out, cache, "--executor", executor, env={"RAY_ADDRESS": ""})
+        assert snapshot(cache) == before  # nothing retrained, re-evaluated or rewritten
+        assert (out / "minibehavior.csv").read_bytes() == csv_before
