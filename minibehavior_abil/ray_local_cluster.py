@@ -83,8 +83,11 @@ def _node_environment(node_dir: Path) -> Iterator[None]:
 
 
 @contextlib.contextmanager
-def local_cluster(workers: int = 1, cpus: int = 1) -> Iterator[LocalCluster]:
-    """A head and ``workers`` worker nodes of ``cpus`` CPUs each; every process and file is gone on exit.
+def local_cluster(workers: int = 1, cpus: int = 1, head_cpus: int | None = None) -> Iterator[LocalCluster]:
+    """A head (``head_cpus``, default ``cpus``) and ``workers`` worker nodes of ``cpus`` CPUs each.
+
+    Every process and file of the cluster is gone on exit. A head with 0 CPUs runs no jobs: the driver's
+    machine then only coordinates, as on a real cluster.
 
     The node directories sit in a fresh directory directly under the system's temporary directory, because
     Ray's socket paths inside them must stay under 108 bytes. The cluster runs without token authentication
@@ -98,7 +101,9 @@ def local_cluster(workers: int = 1, cpus: int = 1) -> Iterator[LocalCluster]:
         head_dir = handle._node_dir("head")
         with _node_environment(head_dir):
             handle.nodes["head"] = cluster.add_node(
-                num_cpus=cpus, temp_dir=str(head_dir), include_dashboard=False
+                num_cpus=cpus if head_cpus is None else head_cpus,
+                temp_dir=str(head_dir),
+                include_dashboard=False,
             )
         for index in range(workers):
             handle.add_worker(f"worker{index + 1}", cpus)
