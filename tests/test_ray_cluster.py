@@ -198,6 +198,31 @@ def test_a_wrong_address_is_a_one_line_error(address, tmp_path):
     assert not ray.is_initialized()
 
 
+@pytest.mark.slow
+def test_the_whole_smoke_preset_on_a_three_node_cluster_matches_the_local_pool(tmp_path):
+    """Every method of the smoke preset (12 jobs) on a head and two workers, against the local pool."""
+    if not cli.app.registered_commands:
+        cli._register_commands()
+    smoke = ["run", "--preset", "smoke", "--jobs", "3"]
+    for name, env in (("local", {"RAY_ADDRESS": ""}), ("ray", None)):
+        out, cache = tmp_path / name / "lb", tmp_path / name / "cache"
+        args = [*smoke, "--out", str(out), "--cache", str(cache)]
+        if env is None:
+            with local_cluster(workers=2) as three_nodes:
+                result = CliRunner().invoke(cli.app, [*args, "--executor", "ray"],
+                                            env={"RAY_ADDRESS": three_nodes.address})  # fmt: skip
+                assert not three_nodes.busy_nodes()
+        else:
+            result = CliRunner().invoke(cli.app, args, env=env)
+        assert result.exit_code == 0 and "Traceback" not in result.output, result.output
+    local, remote = rows_by_key(tmp_path / "local" / "lb"), rows_by_key(tmp_path / "ray" / "lb")
+    assert set(local) == set(remote) and len(local) == 24
+    for key, row in remote.items():
+        for name in METRICS:
+            a, b = getattr(row, name), getattr(local[key], name)
+            assert a == b or (math.isnan(a) and math.isnan(b)), (key, name, a, b)
+
+
 def test_resume_from_the_driver_cache_after_the_cluster_is_gone(cluster, cluster_run, reference):
     """Last in this module: it shuts the cluster down."""
     out, cache = cluster_run
