@@ -42,8 +42,7 @@ FailureCallback = Callable[[Job, BaseException], None]
 
 
 def collect_artefacts(root: Path, skip: Artefacts | None = None) -> Artefacts:
-    """Every finished file under ``root`` except the node-only folders, temporary files and ``skip``'s
-    unchanged entries."""
+    """Every finished file under ``root``, except node-only folders, temporary files and unchanged ``skip`` entries."""
     skip = skip or {}
     found: Artefacts = {}
     for path in sorted(root.rglob("*")):
