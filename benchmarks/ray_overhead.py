@@ -29,7 +29,7 @@ from minibehavior_abil.jobs import run_job
 from minibehavior_abil.ray_cluster import ray_session
 from minibehavior_abil.ray_executor import NODE_FAILURE_RETRIES, remote_job, store_artefacts
 from minibehavior_abil.ray_local_cluster import local_cluster
-from minibehavior_abil.runner import RunOptions, _worker_init, plan_jobs
+from minibehavior_abil.runner import RunOptions, plan_jobs
 
 
 def probe_jobs(seeds: int, steps: int) -> list:
@@ -108,8 +108,9 @@ def measure(seeds: int, steps: int, payload_mb: float) -> dict[str, float]:
     imports of the job's code, which the cold-start figure covers).
     """
     import ray
+    import torch
 
-    _worker_init()  # the baseline runs with one torch thread, like a worker
+    torch.set_num_threads(1)  # the baseline runs with one torch thread, like a worker
     jobs = probe_jobs(seeds, steps)
     with local_cluster(workers=1, head_cpus=0) as cluster:
         start = time.perf_counter()

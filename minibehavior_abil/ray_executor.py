@@ -84,9 +84,9 @@ def driver_inputs(job: Job, cache: Path) -> tuple[Artefacts, bool]:
 
 def remote_job(job: Job, inputs: Artefacts) -> tuple[list[dict[str, Any]], Artefacts]:
     """The Ray task body: run ``job`` in a scratch cache seeded with ``inputs``; return its rows and new files."""
-    from minibehavior_abil.runner import _worker_init
+    import torch
 
-    _worker_init()
+    torch.set_num_threads(1)  # one job per CPU; the runtime_env sets OMP_NUM_THREADS=1 and a passive wait
     with tempfile.TemporaryDirectory(prefix="abil-job-") as scratch:
         root = Path(scratch)
         store_artefacts(root, inputs)
