@@ -81,7 +81,9 @@ def check_reachable(address: str, source: str) -> None:
 @contextlib.contextmanager
 def shipped_package() -> Iterator[Path]:
     """A temporary ``working_dir`` with a copy of the package and, inside it, the driver's tasks and knowledge."""
-    package = Path(__file__).resolve().parent
+    import minibehavior_abil
+
+    package = Path(minibehavior_abil.__file__).resolve().parent  # the whole package, wherever this module sits
     root = data_root()
     with tempfile.TemporaryDirectory(prefix="abil-ship-") as stage:
         target = Path(stage) / package.name
