@@ -40,8 +40,8 @@ class ClusterError(RuntimeError):
 
 def requested_address(option: str | None) -> str | None:
     """The cluster to join: ``--ray-address`` first, then ``RAY_ADDRESS``; ``None`` means start locally."""
-    address = option if option is not None else os.environ.get(ADDRESS_ENV_VAR)
-    return address.strip() or None if address is not None else None
+    address = option if option is not None else os.environ.get(ADDRESS_ENV_VAR, "")
+    return address.strip() or None  # an empty RAY_ADDRESS means none, as for Ray itself
 
 
 def _host_port(address: str, source: str) -> tuple[str, int]:
