@@ -1,6 +1,6 @@
 """What ``--executor ray`` adds to each job, measured on a local two-node cluster in this run.
 
-The cluster (``minibehavior_abil.ray_local_cluster``) has a head with no CPUs (it only coordinates, like the
+The cluster (``minibehavior_abil.runner.ray_local_cluster``) has a head with no CPUs (it only coordinates, like the
 driver's machine of a real cluster) and one worker node with one CPU, each a separate set of processes with
 its own temporary directory. Measured:
 
@@ -25,11 +25,11 @@ import tempfile
 import time
 from pathlib import Path
 
-from minibehavior_abil.jobs import run_job
-from minibehavior_abil.ray_cluster import ray_session
-from minibehavior_abil.ray_executor import NODE_FAILURE_RETRIES, remote_job, store_artefacts
-from minibehavior_abil.ray_local_cluster import local_cluster
-from minibehavior_abil.runner import RunOptions, plan_jobs
+from minibehavior_abil.runner.jobs import run_job
+from minibehavior_abil.runner.plan import RunOptions, plan_jobs
+from minibehavior_abil.runner.ray_cluster import ray_session
+from minibehavior_abil.runner.ray_executor import NODE_FAILURE_RETRIES, remote_job, store_artefacts
+from minibehavior_abil.runner.ray_local_cluster import local_cluster
 
 
 def probe_jobs(seeds: int, steps: int) -> list:
@@ -68,7 +68,7 @@ def task_timings(ray, options: dict, payload_bytes: int, repeats: int = 20) -> d
     def warm_up() -> int:
         import torch
 
-        import minibehavior_abil.jobs  # noqa: F401  (what a job imports first: the package and torch)
+        import minibehavior_abil.runner.jobs  # noqa: F401  (what a job imports first: the package and torch)
 
         return torch.get_num_threads()
 

@@ -5,10 +5,15 @@ from __future__ import annotations
 
 import pytest
 
-from minibehavior_abil.cache import verified_file
-from minibehavior_abil.jobs import checkpoint_path, result_path, run_job
-from minibehavior_abil.ray_executor import collect_artefacts, driver_inputs, remote_job, store_artefacts
-from minibehavior_abil.runner import RunOptions, plan_jobs
+from minibehavior_abil.runner.cache import verified_file
+from minibehavior_abil.runner.jobs import checkpoint_path, result_path, run_job
+from minibehavior_abil.runner.plan import RunOptions, plan_jobs
+from minibehavior_abil.runner.ray_executor import (
+    collect_artefacts,
+    driver_inputs,
+    remote_job,
+    store_artefacts,
+)
 
 
 def same_numbers(rows: list[dict], reference: list[dict], *extra: str) -> bool:
@@ -80,7 +85,7 @@ def test_a_fresh_node_returns_checkpoint_digest_and_results_but_no_demonstration
 
 def test_store_writes_sidecars_last_and_stays_inside_the_cache(tmp_path, monkeypatch):
     order = []
-    monkeypatch.setattr("minibehavior_abil.ray_executor.atomic_write_bytes",
+    monkeypatch.setattr("minibehavior_abil.runner.ray_executor.atomic_write_bytes",
                         lambda path, data: order.append(path.name))  # fmt: skip
     store_artefacts(tmp_path, {"checkpoints/a.pt.sha256.json": b"{}", "checkpoints/a.pt": b"x",
                                "results/r.json": b"{}"})  # fmt: skip

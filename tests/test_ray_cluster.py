@@ -22,12 +22,12 @@ import pytest
 from typer.testing import CliRunner
 
 from minibehavior_abil import cli
-from minibehavior_abil.cache import verified_file
-from minibehavior_abil.leaderboard import read_rows
-from minibehavior_abil.ray_cluster import ray_session
-from minibehavior_abil.ray_executor import run_on_ray
-from minibehavior_abil.ray_local_cluster import local_cluster
-from minibehavior_abil.runner import RunOptions, plan_jobs
+from minibehavior_abil.reporting.rows import read_rows
+from minibehavior_abil.runner.cache import verified_file
+from minibehavior_abil.runner.plan import RunOptions, plan_jobs
+from minibehavior_abil.runner.ray_cluster import ray_session
+from minibehavior_abil.runner.ray_executor import run_on_ray
+from minibehavior_abil.runner.ray_local_cluster import local_cluster
 
 ray = pytest.importorskip("ray")
 
@@ -93,12 +93,12 @@ def test_nodes_run_the_package_and_tasks_the_driver_ships(cluster):
     @ray.remote(num_cpus=1)
     def where() -> tuple[str, str, str]:
         import minibehavior_abil
-        from minibehavior_abil.jobs import code_fingerprint
         from minibehavior_abil.resources import data_root
+        from minibehavior_abil.runner.jobs import code_fingerprint
 
         return minibehavior_abil.__file__, str(data_root()), code_fingerprint()
 
-    from minibehavior_abil.jobs import code_fingerprint
+    from minibehavior_abil.runner.jobs import code_fingerprint
 
     with ray_session(cluster.address, 1) as options:
         found = ray.get([where.options(**options).remote() for _ in range(4)])

@@ -1,22 +1,19 @@
-"""``run_suite``: expand a suite into jobs, run them on an executor with progress, write the leaderboard.
+"""Planning a run: expand a suite and preset into jobs, validating every choice before any work starts.
 
-Rows are upserted into ``<out>/<suite>.csv`` as each job finishes, so an interrupted run loses nothing; the
-markdown and figures are regenerated at the end. Executors: a local process pool (default, one torch thread
-per worker) or Ray tasks (``--executor ray``, the optional ``[ray]`` extra).
+The jobs then run on an executor (:mod:`minibehavior_abil.runner.executors`); ``abil-bench run`` upserts
+their rows into the leaderboard as each job finishes.
 """
 
 from __future__ import annotations
 
 import datetime as dt
-import os
-import signal
 import subprocess
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from minibehavior_abil.jobs import EvalTarget, Job
+from minibehavior_abil.runner.jobs import EvalTarget, Job
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.suite import Suite, load_suite
 
@@ -43,10 +40,22 @@ def git_commit() -> str:
     """The checkout's commit (with ``-dirty`` when it has uncommitted changes), or ``unknown``."""
     here = Path(__file__).resolve().parent
     try:
-        commit = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], cwd=here, capture_output=True,
-                                text=True, timeout=5, check=True).stdout.strip()  # fmt: skip
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=here,
-                               capture_output=True, text=True, timeout=5, check=True).stdout.strip()  # fmt: skip
+        commit = subprocess.run(
+            ["git", "rev-parse", "--short=12", "HEAD"],
+            cwd=here,
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            cwd=here,
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
+        ).stdout.strip()
     except (OSError, subprocess.SubprocessError):
         return "unknown"
     return commit + ("-dirty" if dirty else "")
@@ -64,12 +73,46 @@ def _choose(
 
 def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
     """Expand the suite and preset into jobs (one per distinct training), validating every choice."""
-    from minibehavior_abil.learners import learner_names
-
     suite = suite or load_suite(options.suite)
     preset = suite.preset(options.preset)
     tasks = _choose("task", options.tasks, preset.tasks, suite.tasks, suite.path)
     splits = _choose("split", options.splits, preset.splits, list(suite.splits), suite.path)
+    methods = _choose_methods(options, suite, preset)
+    seeds = tuple(options.seeds or preset.seeds)
+    commit, date = git_commit(), dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
+    jobs = []
+    for (task, train_variant), targets in _targets_by_training(suite, splits, tasks).items():
+        for method in methods:
+            overrides = {
+                **preset.learners.get(method, {}),
+                **{f: v for m, f, v in options.overrides if m == method},
+            }
+            for seed in seeds:
+                jobs.append(
+                    Job(
+                        suite=suite.name,
+                        suite_version=suite.version,
+                        task=task,
+                        train_variant=train_variant,
+                        method=method,
+                        seed=seed,
+                        demos=preset.demos,
+                        demo_seed=suite.demo_seeds(seed, preset.demos).start,
+                        eval_episodes=preset.eval_episodes,
+                        eval_seed=suite.eval_seeds(preset.eval_episodes).start,
+                        targets=tuple(targets),
+                        overrides=tuple(sorted(overrides.items())),
+                        git_commit=commit,
+                        date=date,
+                    )
+                )
+    return jobs
+
+
+def _choose_methods(options: RunOptions, suite: Suite, preset: Any) -> tuple[str, ...]:
+    """The run's methods (asked, else the preset's, else the suite's); every ``--set`` must name one of them."""
+    from minibehavior_abil.learners import learner_names
+
     valid_methods = [*suite.methods, *suite.diagnostics, *learner_names()]
     methods = tuple(options.methods or preset.methods or suite.methods)
     for method in methods:
@@ -83,29 +126,20 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
     not_run = sorted({m for m, _, _ in options.overrides} - set(methods))
     if not_run:  # a typo in METHOD would otherwise be ignored silently
         raise SpecError("--set", f"{not_run[0]!r} is not a method of this run", choices=methods)
-    seeds = tuple(options.seeds or preset.seeds)
-    commit, date = git_commit(), dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
+    return methods
+
+
+def _targets_by_training(
+    suite: Suite, splits: Sequence[str], tasks: Sequence[str]
+) -> dict[tuple[str, str], list[EvalTarget]]:
+    """``(task, train_variant) -> evaluation targets``: one training serves every split that shares it."""
     grouped: dict[tuple[str, str], list[EvalTarget]] = {}
     for split in splits:
         for entry in suite.splits[split]:
             if entry.task in tasks:
                 targets = grouped.setdefault((entry.task, entry.train_variant), [])
                 targets.extend(EvalTarget(split, v) for v in entry.eval_variants)
-    jobs = []
-    for (task, train_variant), targets in grouped.items():
-        for method in methods:
-            overrides = {
-                **preset.learners.get(method, {}),
-                **{f: v for m, f, v in options.overrides if m == method},
-            }
-            for seed in seeds:
-                jobs.append(Job(
-                    suite=suite.name, suite_version=suite.version, task=task, train_variant=train_variant,
-                    method=method, seed=seed, demos=preset.demos, demo_seed=suite.demo_seeds(seed, preset.demos).start,
-                    eval_episodes=preset.eval_episodes, eval_seed=suite.eval_seeds(preset.eval_episodes).start,
-                    targets=tuple(targets), overrides=tuple(sorted(overrides.items())), git_commit=commit, date=date,
-                ))  # fmt: skip
-    return jobs
+    return grouped
 
 
 def check_overrides(jobs: Sequence[Job]) -> None:
@@ -114,8 +148,8 @@ def check_overrides(jobs: Sequence[Job]) -> None:
     Raises:
         SpecError: an unknown method or config field, naming the valid choices.
     """
-    from minibehavior_abil.jobs import make_config
     from minibehavior_abil.learners import UnknownLearnerError, get_learner, learner_names
+    from minibehavior_abil.runner.jobs import make_config
 
     for method, overrides in sorted({(job.method, job.overrides) for job in jobs}):
         try:
@@ -129,41 +163,3 @@ def check_overrides(jobs: Sequence[Job]) -> None:
             make_config(learner.config_cls, dict(overrides), 0)
         except (ValueError, TypeError) as exc:
             raise SpecError("--set", f"{method}: {exc}") from None
-
-
-def _worker_init() -> None:
-    # One OpenMP thread per worker that sleeps when idle: oversubscription makes small models ~20x slower.
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
-    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
-    import torch
-
-    torch.set_num_threads(1)
-
-
-def _pool_worker_init() -> None:
-    # Ctrl-C reaches the whole process group: the parent alone handles it (it terminates the workers).
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    _worker_init()
-
-
-def _run_in_worker(job: Job, cache: str, queue: Any) -> list[dict[str, Any]]:
-    from minibehavior_abil.jobs import run_job
-
-    def report(stage: str, fraction: float) -> None:
-        if queue is not None:
-            queue.put((job.label, stage, fraction))
-
-    return run_job(job, cache, report)
-
-
-def run_suite(options: RunOptions, console: Any = None) -> list[dict[str, Any]]:
-    """Run every job of the suite (cached ones cost nothing) and write ``<out>/<suite>.{csv,md,png}``."""
-    from minibehavior_abil.executors import execute
-
-    jobs = plan_jobs(options)
-    csv_path = Path(options.out) / f"{options.suite}.csv"
-    rows = execute(jobs, options, csv_path, console)
-    from minibehavior_abil.leaderboard import write_leaderboard
-
-    write_leaderboard(csv_path, Path(options.out), options.suite)
-    return rows

@@ -1,10 +1,8 @@
-"""Leaderboard rows: the CSV schema, atomic upserts, the paper's numbers and the generated report.
+"""Leaderboard rows: the CSV schema, reading it, atomic upserts, and the constants every report shares.
 
 ``leaderboard/<suite>.csv`` holds one :class:`ResultRow` per key (:data:`KEY_COLUMNS`). A rerun replaces its own
-rows (:func:`upsert_rows`). :func:`write_leaderboard` regenerates ``<suite>.md`` and its figures from the CSV,
-with the ABIL paper's Mini-BEHAVIOR numbers (:func:`load_paper_results`) beside ours. The tables live in
-``leaderboard_markdown.py`` and the figures in ``leaderboard_plots.py``. pandas and matplotlib are imported only
-inside functions, so importing this module stays cheap.
+rows (:func:`upsert_rows`). The markdown (``markdown.py``) and figures (``plots.py``) read rows through here;
+``leaderboard.py`` puts them together.
 """
 
 from __future__ import annotations
@@ -16,30 +14,16 @@ import numbers
 import operator
 import os
 from collections.abc import Iterable, Mapping
-from importlib import resources
 from pathlib import Path
-from types import MappingProxyType
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
-if TYPE_CHECKING:
-    import pandas as pd
+from minibehavior_abil.files import atomic_write_bytes
 
-PAPER_METHODS: tuple[str, ...] = ("bc", "dt", "abil-bc", "abil-dt")
-"""The paper's methods that this suite re-runs, in the paper's order (PDSketch is in the paper only)."""
-METHOD_ORDER: tuple[str, ...] = (*PAPER_METHODS, "abil-oracle", "expert")
+METHOD_ORDER: tuple[str, ...] = ("bc", "dt", "abil-bc", "abil-dt", "abil-oracle", "expert")
 """Column order of methods in every table; other methods follow alphabetically."""
 MAIN_SPLITS: tuple[tuple[str, str], ...] = (("basic", "Basic"), ("gen", "Gen"))
 """The splits of the paper's main table, with their column labels."""
 DATA_EFFICIENCY_SPLIT = "data_efficiency"
-PAPER_COMPOSITIONAL_VARIANTS: Mapping[str, Mapping[int, str]] = MappingProxyType(
-    {
-        "opening_packages": MappingProxyType({1: "n1", 2: "base", 3: "n3"}),
-        "throwing_away_leftovers": MappingProxyType({1: "n1", 2: "n2", 3: "base"}),
-    }
-)
-"""Task -> evaluated object count -> our variant name (base has 2 packages, resp. 3 hamburgers)."""
-PAPER_CSV = "abil_paper_minibehavior.csv"
-"""The paper's numbers, shipped in ``minibehavior_abil/paper/``."""
 
 
 class LeaderboardError(Exception):
@@ -260,94 +244,5 @@ def upsert_rows(csv_path: str | os.PathLike[str], rows: Iterable[ResultRow]) -> 
 
 
 def atomic_write(path: str | os.PathLike[str], data: bytes) -> None:
-    """Write ``data`` to ``path`` atomically (see :func:`minibehavior_abil.cache.atomic_write_bytes`)."""
-    from minibehavior_abil.cache import atomic_write_bytes
-
+    """Write ``data`` to ``path`` atomically (see :func:`minibehavior_abil.files.atomic_write_bytes`)."""
     atomic_write_bytes(path, data)
-
-
-def load_paper_results(path: str | os.PathLike[str] | None = None) -> pd.DataFrame:
-    """The ABIL paper's Mini-BEHAVIOR numbers, mapped onto our splits and variants.
-
-    Args:
-        path: a CSV with columns ``table, task, setting, method, success_mean, success_std, note``; by default
-            the copy shipped in ``minibehavior_abil/paper/``.
-
-    Returns:
-        One row per paper cell (tables ``main``, ``compositional``, ``timing``) with the added columns
-        ``split``, ``train_variant``, ``eval_variant`` and ``objects`` (evaluated object count, compositional
-        only). ``basic`` -> split ``basic``, eval ``base``; ``gen`` -> split ``gen``, eval ``gen``;
-        ``n<k>_train``/``n<k>_eval`` -> split ``compositional``, train ``n1``, eval per
-        :data:`PAPER_COMPOSITIONAL_VARIANTS`. Unreadable means are NaN; ``note`` is ``""`` when absent.
-
-    Raises:
-        LeaderboardError: the file is unreadable or has unknown columns, numbers, settings or tasks.
-    """
-    from minibehavior_abil.leaderboard_paper import read_paper
-
-    if path is None:
-        with resources.as_file(resources.files("minibehavior_abil.paper") / PAPER_CSV) as file:
-            return read_paper(Path(file))
-    return read_paper(Path(path))
-
-
-def _paper_frame(paper: pd.DataFrame | str | os.PathLike[str] | None) -> pd.DataFrame:
-    if paper is None or isinstance(paper, (str, os.PathLike)):
-        return load_paper_results(paper)
-    return paper
-
-
-def render_markdown(
-    csv_path: str | os.PathLike[str], suite: str, paper: pd.DataFrame | str | os.PathLike[str] | None = None
-) -> str:
-    """The leaderboard markdown for ``suite``, generated from ``csv_path``; deterministic for a given CSV.
-
-    Args:
-        csv_path: the leaderboard CSV.
-        suite: the suite whose rows are shown (latest suite version; latest version of each task).
-        paper: the paper's numbers as returned by :func:`load_paper_results`, or a path to such a CSV;
-            by default the shipped copy.
-
-    Raises:
-        LeaderboardError: the CSV is malformed or has no rows for ``suite``.
-    """
-    from minibehavior_abil.leaderboard_markdown import load_suite, render
-
-    frame, notes = load_suite(csv_path, suite)
-    return render(frame, _paper_frame(paper), suite=suite, source=Path(csv_path).name, notes=notes)
-
-
-def write_leaderboard(
-    csv_path: str | os.PathLike[str],
-    out_dir: str | os.PathLike[str],
-    suite: str,
-    paper: pd.DataFrame | str | os.PathLike[str] | None = None,
-) -> list[Path]:
-    """Write ``<suite>.md``, ``success_by_task.png`` and (if there are data-efficiency rows) ``data_efficiency.png``.
-
-    Every file is written atomically; the markdown last, so that the figures it links exist.
-
-    Returns:
-        The paths written, figures first.
-    """
-    from minibehavior_abil import leaderboard_plots
-    from minibehavior_abil.leaderboard_markdown import (
-        data_efficiency_task,
-        load_suite,
-        ordered_methods,
-        render,
-    )
-
-    frame, notes = load_suite(csv_path, suite)
-    reference = _paper_frame(paper)
-    methods = ordered_methods([*PAPER_METHODS, *frame["method"]])
-    out = Path(out_dir)
-    figures = {"success_by_task.png": leaderboard_plots.success_by_task(frame, reference, methods)}
-    task = data_efficiency_task(frame)
-    if task is not None:
-        figures["data_efficiency.png"] = leaderboard_plots.data_efficiency(frame, task, methods)
-    for name, png in figures.items():
-        atomic_write(out / name, png)
-    text = render(frame, reference, suite=suite, source=Path(csv_path).name, notes=notes)
-    atomic_write(out / f"{suite}.md", text.encode("utf-8"))
-    return [*(out / name for name in figures), out / f"{suite}.md"]

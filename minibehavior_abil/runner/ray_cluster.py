@@ -83,7 +83,9 @@ def shipped_package() -> Iterator[Path]:
     """A temporary ``working_dir`` with a copy of the package and, inside it, the driver's tasks and knowledge."""
     import minibehavior_abil
 
-    package = Path(minibehavior_abil.__file__).resolve().parent  # the whole package, wherever this module sits
+    package = (
+        Path(minibehavior_abil.__file__).resolve().parent
+    )  # the whole package, wherever this module sits
     root = data_root()
     with tempfile.TemporaryDirectory(prefix="abil-ship-") as stage:
         target = Path(stage) / package.name

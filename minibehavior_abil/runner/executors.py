@@ -1,0 +1,214 @@
+"""Executors for benchmark jobs: a local process pool (default) or Ray, with rich progress bars.
+
+Both run :func:`minibehavior_abil.runner.jobs.run_job` in worker processes set up here (one torch thread each).
+The parent receives each finished job's rows and hands them to the caller's ``on_rows`` callback at once (the
+command line upserts them into the leaderboard CSV), so an interrupted run loses nothing.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing as mp
+import os
+import queue as queue_module
+import signal
+import threading
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+from minibehavior_abil.runner.jobs import Job, run_job
+
+EXECUTORS = ("local", "ray")
+Rows = list[dict[str, Any]]
+RowsCallback = Callable[[Rows], None]
+
+
+def _worker_init() -> None:
+    # One OpenMP thread per worker that sleeps when idle: oversubscription makes small models ~20x slower.
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+    import torch
+
+    torch.set_num_threads(1)
+
+
+def _pool_worker_init() -> None:
+    # Ctrl-C reaches the whole process group: the parent alone handles it (it terminates the workers).
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _worker_init()
+
+
+def _run_in_worker(job: Job, cache: str, queue: Any) -> Rows:
+    def report(stage: str, fraction: float) -> None:
+        if queue is not None:
+            queue.put((job.label, stage, fraction))
+
+    return run_job(job, cache, report)
+
+
+def _progress(console: Console) -> Progress:
+    return Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        console=console,
+        transient=False,
+    )
+
+
+def _drain(events: Any, progress: Progress, bars: dict[str, int]) -> None:
+    while True:
+        try:
+            label, stage, fraction = events.get_nowait()
+        except (queue_module.Empty, EOFError, OSError):
+            return
+        if label not in bars:
+            bars[label] = progress.add_task(f"  {label}", total=100)
+        finished = stage == "done"
+        progress.update(
+            bars[label],
+            completed=int(fraction * 100),
+            description=f"  {label}: {stage}",
+            visible=not finished,
+        )
+
+
+@dataclass(frozen=True)
+class _Run:
+    """One call of :func:`execute`, as the two executors need it."""
+
+    jobs: Sequence[Job]
+    workers: int
+    cache: str
+    on_rows: RowsCallback
+    console: Console
+    title: str
+    ray_address: str | None = None
+
+
+def _collect(run: _Run, rows: Rows, job_rows: Rows, progress: Progress, overall: int) -> None:
+    run.on_rows(job_rows)
+    rows.extend(job_rows)
+    progress.advance(overall)
+
+
+def _run_local(run: _Run) -> Rows:
+    rows: Rows = []
+    context = mp.get_context("spawn")
+    with context.Manager() as manager, _progress(run.console) as progress:
+        events = manager.Queue()
+        overall = progress.add_task(run.title, total=len(run.jobs))
+        bars: dict[str, int] = {}
+        pool = ProcessPoolExecutor(max_workers=run.workers, mp_context=context, initializer=_pool_worker_init)
+        try:
+            pending = {pool.submit(_run_in_worker, job, run.cache, events): job for job in run.jobs}
+            while pending:
+                done, _ = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
+                _drain(events, progress, bars)
+                for future in done:
+                    pending.pop(future)
+                    _collect(run, rows, future.result(), progress, overall)
+        except BaseException:
+            # Interrupted, or a job failed: stop now instead of running the queued jobs first. Everything
+            # finished is already cached (atomic writes), so rerunning the command resumes from here.
+            for process in list((getattr(pool, "_processes", None) or {}).values()):
+                process.terminate()
+            pool.shutdown(wait=True, cancel_futures=True)
+            raise
+        pool.shutdown(wait=True)
+    return rows
+
+
+class JobsFailed(RuntimeError):
+    """Some jobs raised; the others finished and their rows went to ``on_rows``. ``failures``: (label, error)."""
+
+    def __init__(self, failures: Sequence[tuple[str, str]]) -> None:
+        super().__init__(f"{len(failures)} job(s) failed")
+        self.failures = list(failures)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (type(self), (self.failures,))
+
+
+def _run_ray(run: _Run) -> Rows:
+    from minibehavior_abil.runner.ray_executor import run_on_ray
+
+    rows: Rows = []
+    failures: list[tuple[str, str]] = []
+    with _progress(run.console) as progress:
+        overall = progress.add_task(f"{run.title} on ray", total=len(run.jobs))
+
+        def on_failure(job: Job, error: BaseException) -> None:
+            failures.append((job.label, f"{type(error).__name__}: {error}"))
+            progress.advance(overall)
+
+        run_on_ray(
+            run.jobs,
+            Path(run.cache),
+            run.workers,
+            lambda job, job_rows: _collect(run, rows, job_rows, progress, overall),
+            on_failure,
+            address=run.ray_address,
+        )
+    if failures:
+        raise JobsFailed(failures)
+    return rows
+
+
+@contextlib.contextmanager
+def _sigterm_as_interrupt() -> Iterator[None]:
+    """SIGTERM (``kill``, a scheduler's time limit) stops the run like Ctrl-C, so no worker is orphaned."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def interrupt(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def execute(
+    jobs: Sequence[Job],
+    *,
+    executor: str = "local",
+    workers: int = 1,
+    cache: str | os.PathLike[str],
+    on_rows: RowsCallback,
+    console: Console | None = None,
+    title: str = "jobs",
+    ray_address: str | None = None,
+) -> Rows:
+    """Run ``jobs`` on ``executor`` (``local`` or ``ray``) with ``workers`` processes; return every row.
+
+    Args:
+        jobs: the planned jobs (see :func:`minibehavior_abil.runner.plan.plan_jobs`).
+        executor: ``local`` (a process pool) or ``ray``.
+        workers: how many jobs run at once.
+        cache: the cache folder every job reads and writes.
+        on_rows: called in this process with each finished job's rows, as soon as the job finishes.
+        console: where the progress bars go (default: stderr).
+        title: the label of the overall progress bar.
+        ray_address: the Ray cluster to join (``None``: ``RAY_ADDRESS``, else a local instance); see
+            :mod:`minibehavior_abil.runner.ray_cluster`.
+
+    Raises:
+        JobsFailed: (ray) some jobs raised; every other job finished and reached ``on_rows``.
+        minibehavior_abil.runner.ray_cluster.ClusterError: (ray) the cluster cannot be reached.
+    """
+    if executor not in EXECUTORS:
+        raise ValueError(f"unknown executor {executor!r}; valid choices: {', '.join(EXECUTORS)}")
+    run = _Run(jobs, workers, str(cache), on_rows, console or Console(stderr=True), title, ray_address)
+    with _sigterm_as_interrupt():
+        return _run_ray(run) if executor == "ray" else _run_local(run)
