@@ -126,10 +126,12 @@ def test_a_job_that_raises_is_recorded_once_and_the_others_finish(cluster, tmp_p
     bad = dataclasses.replace(bad, overrides=(("no_such_field", 1),))  # passes planning, fails in the job
     rows, failures = [], []
     run_on_ray([good, bad], tmp_path, 2, lambda job, r: rows.append((job, r)),
-               lambda job, error: failures.append((job, error)), address=cluster.address)  # fmt: skip
+               lambda job, error, details: failures.append((job, error, details)),
+               address=cluster.address)  # fmt: skip
     assert [job for job, _ in rows] == [good] and len(rows[0][1]) == 2
     assert len(failures) == 1 and failures[0][0] == bad
     assert isinstance(failures[0][1], ValueError) and "no_such_field" in str(failures[0][1])
+    assert "make_config" in failures[0][2]  # the traceback from the node, where the job raised
 
 
 def test_a_lost_node_is_retried_and_the_rows_match_a_local_run(cluster, reference, tmp_path):

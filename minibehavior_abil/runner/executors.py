@@ -145,7 +145,7 @@ def _run_ray(run: _Run) -> Rows:
     with _progress(run.console) as progress:
         overall = progress.add_task(f"{run.title} on ray", total=len(run.jobs))
 
-        def on_failure(job: Job, error: BaseException) -> None:
+        def on_failure(job: Job, error: BaseException, details: str) -> None:
             failures.append((job.label, f"{type(error).__name__}: {error}"))
             progress.advance(overall)
 

@@ -18,6 +18,7 @@ job removes its scratch directory, then by force).
 from __future__ import annotations
 
 import tempfile
+import traceback
 from collections import deque
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -38,7 +39,9 @@ NODE_ONLY = ("datasets",)
 Artefacts = dict[str, bytes]
 """Cache files by their POSIX path relative to the cache root."""
 RowsCallback = Callable[[Job, list[dict[str, Any]]], None]
-FailureCallback = Callable[[Job, BaseException], None]
+FailureCallback = Callable[[Job, BaseException, str], None]
+"""``on_failure(job, error, details)``: the job's own exception (Ray's error when the job never finished, e.g.
+its node died more often than retried) and the traceback text from where it ran."""
 
 
 def collect_artefacts(root: Path, skip: Artefacts | None = None) -> Artefacts:
@@ -157,7 +160,7 @@ def _run_on_driver(job: Job, cache: Path, on_rows: RowsCallback, on_failure: Fai
     try:
         rows = run_job(job, cache)
     except Exception as error:  # a job's own failure is recorded like a remote one, the others go on
-        on_failure(job, error)
+        on_failure(job, error, traceback.format_exc())
         return
     on_rows(job, rows)
 
@@ -168,7 +171,7 @@ def _collect(ref: Any, job: Job, cache: Path, on_rows: RowsCallback, on_failure:
     try:
         rows, artefacts = ray.get(ref)
     except ray.exceptions.RayError as error:
-        on_failure(job, _failure(error))
+        on_failure(job, _failure(error), str(error))  # a RayTaskError's text is the remote traceback
         return
     store_artefacts(cache, artefacts)
     on_rows(job, rows)
