@@ -64,12 +64,7 @@ def run(
     """
     from minibehavior_abil.runner.plan import RunOptions
 
-    if executor not in ("local", "ray"):
-        fail(f"--executor: unknown executor {executor!r} (valid choices: local, ray)")
-    if executor == "ray" and importlib.util.find_spec("ray") is None:
-        fail("--executor ray needs the optional extra: pip install 'minibehavior-abil[ray]'")
-    if ray_address is not None and executor != "ray":
-        fail("--ray-address: only used with --executor ray")
+    _check_executor(executor, ray_address)
     options = RunOptions(
         suite=suite,
         preset=preset,
@@ -149,6 +144,24 @@ def run_suite(options: RunOptions, jobs: list[Job]) -> list[dict[str, Any]]:
     )
     write_leaderboard(csv_path, Path(options.out), options.suite)
     return rows
+
+
+def _check_executor(executor: str, ray_address: str | None) -> None:
+    """The executor exists, Ray is installed for it and its cluster answers; else one line and exit 2."""
+    if executor not in ("local", "ray"):
+        fail(f"--executor: unknown executor {executor!r} (valid choices: local, ray)")
+    if ray_address is not None and executor != "ray":
+        fail("--ray-address: only used with --executor ray")
+    if executor != "ray":
+        return
+    if importlib.util.find_spec("ray") is None:
+        fail("--executor ray needs the optional extra: pip install 'minibehavior-abil[ray]'")
+    from minibehavior_abil.runner.ray_cluster import ClusterError, check_address
+
+    try:  # before planning: an unreachable cluster is one line, not a progress bar
+        check_address(ray_address)
+    except ClusterError as exc:
+        fail(str(exc))
 
 
 def _check_writable(path: Path, option: str) -> None:

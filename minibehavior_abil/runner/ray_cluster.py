@@ -78,6 +78,13 @@ def check_reachable(address: str, source: str) -> None:
         raise ClusterError(f"{source}: cannot reach a Ray cluster at {address!r} ({reason})") from None
 
 
+def check_address(option: str | None) -> None:
+    """Fail fast on the cluster asked for (``--ray-address``, else ``RAY_ADDRESS``); no address is fine."""
+    address = requested_address(option)
+    if address is not None:
+        check_reachable(address, "--ray-address" if option is not None else ADDRESS_ENV_VAR)
+
+
 @contextlib.contextmanager
 def shipped_package() -> Iterator[Path]:
     """A temporary ``working_dir`` with a copy of the package and, inside it, the driver's tasks and knowledge."""
@@ -137,9 +144,8 @@ def ray_session(address_option: str | None, cpus: int) -> Iterator[dict[str, Any
         with shipped_package() as stage:
             yield {"runtime_env": runtime_env(stage)}
         return
+    check_address(address_option)
     address = requested_address(address_option)
-    if address is not None:
-        check_reachable(address, "--ray-address" if address_option is not None else ADDRESS_ENV_VAR)
     with shipped_package() as stage:
         _init(address, cpus, runtime_env(stage))  # uploads the working_dir: the stage may go afterwards
     try:
