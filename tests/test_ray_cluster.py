@@ -48,7 +48,7 @@ def invoke(out: Path, cache: Path, *extra: str, env: dict[str, str] | None = Non
 
 
 def rows_by_key(out: Path) -> dict:
-    return {row.key: row for row in read_rows(out / "minibehavior.csv")}
+    return {row.key: row for row in read_rows(out / "minibehavior-smoke.csv")}
 
 
 def assert_same_rows(out: Path, reference: Path) -> None:
@@ -112,7 +112,7 @@ def test_nodes_run_the_package_and_tasks_the_driver_ships(cluster):
 def test_smoke_run_on_a_two_node_cluster_matches_a_local_run(cluster, cluster_run, reference):
     out, cache = cluster_run
     assert_same_rows(out, reference)
-    assert "success_by_task.png" in (out / "minibehavior.md").read_text(encoding="utf-8")
+    assert "minibehavior-smoke-success_by_task.png" in (out / "minibehavior-smoke.md").read_text(encoding="utf-8")
     checkpoints = sorted((cache / "checkpoints").glob("*.pt"))
     assert len(checkpoints) == 2 and all(verified_file(path) for path in checkpoints)
     assert len(list((cache / "results").glob("*.json"))) == 4
@@ -230,10 +230,10 @@ def test_resume_from_the_driver_cache_after_the_cluster_is_gone(cluster, cluster
     out, cache = cluster_run
     address = cluster.address
     cluster.shutdown()
-    before, csv_before = snapshot(cache), (out / "minibehavior.csv").read_bytes()
+    before, csv_before = snapshot(cache), (out / "minibehavior-smoke.csv").read_bytes()
     result = invoke(out, cache, "--executor", "ray", env={"RAY_ADDRESS": address}, code=2)
     assert f"cannot reach a Ray cluster at {address!r}" in result.output
     for executor in ("local", "ray"):  # the local pool, then a fresh local Ray instance
         invoke(out, cache, "--executor", executor, env={"RAY_ADDRESS": ""})
         assert snapshot(cache) == before  # nothing retrained, re-evaluated or rewritten
-        assert (out / "minibehavior.csv").read_bytes() == csv_before
+        assert (out / "minibehavior-smoke.csv").read_bytes() == csv_before
