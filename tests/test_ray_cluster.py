@@ -91,28 +91,31 @@ def cluster_run(cluster, tmp_path_factory) -> tuple[Path, Path]:
 
 def test_nodes_run_the_package_and_tasks_the_driver_ships(cluster):
     @ray.remote(num_cpus=1)
-    def where() -> tuple[str, str, str]:
+    def where() -> tuple[str, str, str, dict]:
         import minibehavior_abil
         from minibehavior_abil.resources import data_root
-        from minibehavior_abil.runner.jobs import code_fingerprint
+        from minibehavior_abil.runner.keys import code_hash, job_inputs
 
-        return minibehavior_abil.__file__, str(data_root()), code_fingerprint()
+        return minibehavior_abil.__file__, str(data_root()), code_hash(), job_inputs("installing_a_printer")
 
-    from minibehavior_abil.runner.jobs import code_fingerprint
+    from minibehavior_abil.runner.keys import code_hash, job_inputs
 
     with ray_session(cluster.address, 1) as options:
         found = ray.get([where.options(**options).remote() for _ in range(4)])
     checkout = str(Path(__file__).resolve().parents[1])
-    for package, data, fingerprint in found:
+    for package, data, code, inputs in found:
         assert not package.startswith(checkout) and "working_dir_files" in package, package
         assert data.startswith(str(cluster.root)) and data.endswith("_data"), data
-        assert fingerprint == code_fingerprint()  # the same cache keys as the driver's
+        # the same cache keys as the driver's: the same code and the same task, knowledge and catalog inputs
+        assert (code, inputs) == (code_hash(), job_inputs("installing_a_printer"))
 
 
 def test_smoke_run_on_a_two_node_cluster_matches_a_local_run(cluster, cluster_run, reference):
     out, cache = cluster_run
     assert_same_rows(out, reference)
-    assert "minibehavior-smoke-success_by_task.png" in (out / "minibehavior-smoke.md").read_text(encoding="utf-8")
+    assert "minibehavior-smoke-success_by_task.png" in (out / "minibehavior-smoke.md").read_text(
+        encoding="utf-8"
+    )
     checkpoints = sorted((cache / "checkpoints").glob("*.pt"))
     assert len(checkpoints) == 2 and all(verified_file(path) for path in checkpoints)
     assert len(list((cache / "results").glob("*.json"))) == 4
