@@ -20,6 +20,7 @@ import traceback
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from rich.console import Console
@@ -109,6 +110,7 @@ class _Run:
     on_failure: FailureCallback
     console: Console
     title: str
+    ray_address: str | None = None
 
 
 def _collect(
@@ -158,34 +160,19 @@ def _run_local(run: _Run) -> Rows:
 
 
 def _run_ray(run: _Run) -> Rows:
-    try:
-        import ray
-    except ImportError:
-        raise RuntimeError(
-            "--executor ray needs the optional extra: pip install 'minibehavior-abil[ray]'"
-        ) from None
-    if not ray.is_initialized():
-        ray.init(num_cpus=run.workers, include_dashboard=False, log_to_driver=False)
-
-    @ray.remote(num_cpus=1)
-    def remote_job(job: Job, cache: str) -> Rows | JobFailure:
-        _worker_init()
-        return _run_in_worker(job, cache, None)
+    from minibehavior_abil.runner.ray_executor import run_on_ray
 
     rows: Rows = []
     with _progress(run.console) as progress:
         overall = progress.add_task(f"{run.title} on ray", total=len(run.jobs))
-        pending = {remote_job.remote(job, run.cache): job for job in run.jobs}
-        try:
-            while pending:
-                done, _ = ray.wait(list(pending), num_returns=1)
-                for ref in done:
-                    job = pending.pop(ref)
-                    _collect(run, rows, job, _outcome(job, lambda ref=ref: ray.get(ref)), progress, overall)
-        except BaseException:
-            for ref in pending:  # do not leave the cluster busy with a run nobody collects
-                ray.cancel(ref, force=True)
-            raise
+
+        def on_rows(job: Job, job_rows: Rows) -> None:
+            _collect(run, rows, job, job_rows, progress, overall)
+
+        def on_failure(job: Job, error: BaseException, details: str) -> None:
+            _collect(run, rows, job, JobFailure.from_exception(job, error, details), progress, overall)
+
+        run_on_ray(run.jobs, Path(run.cache), run.workers, on_rows, on_failure, address=run.ray_address)
     return rows
 
 
@@ -216,6 +203,7 @@ def execute(
     on_failure: FailureCallback | None = None,
     console: Console | None = None,
     title: str = "jobs",
+    ray_address: str | None = None,
 ) -> Rows:
     """Run ``jobs`` on ``executor`` (``local`` or ``ray``) with ``workers`` processes; return every row.
 
@@ -229,6 +217,8 @@ def execute(
             ``RuntimeError`` once the other jobs are done, so no failure goes unnoticed).
         console: where the progress bars go (default: stderr).
         title: the label of the overall progress bar.
+        ray_address: the Ray cluster to join (``None``: ``RAY_ADDRESS``, else a local instance); see
+            :mod:`minibehavior_abil.runner.ray_cluster`, whose ``ClusterError`` says when it cannot be used.
     """
     if executor not in EXECUTORS:
         raise ValueError(f"unknown executor {executor!r}; valid choices: {', '.join(EXECUTORS)}")
@@ -241,6 +231,7 @@ def execute(
         on_failure or failures.append,
         console or Console(stderr=True),
         title,
+        ray_address,
     )
     with _sigterm_as_interrupt():
         rows = _run_ray(run) if executor == "ray" else _run_local(run)
