@@ -124,8 +124,11 @@ def _buffer(index: int, ep: Episode) -> EpisodeBuffer:
 def _create_minari(
     episodes: Sequence[Episode], dataset_id: str, staging: Path, meta: Mapping[str, Any]
 ) -> None:
-    """Build the Minari part of the dataset under the staging root ``staging``."""
-    gym_id = load_task(episodes[0].task, episodes[0].variant).gym_id
+    """Build the Minari part of the dataset under the staging root ``staging``.
+
+    The environment is ``meta["gym_id"]`` when given (another suite's id), else the Mini-BEHAVIOR task's.
+    """
+    gym_id = meta.get("gym_id") or load_task(episodes[0].task, episodes[0].variant).gym_id
     env = gym.make(gym_id)
     keys = set(env.observation_space.spaces)
     for i, ep in enumerate(episodes):

@@ -1,0 +1,1 @@
+"""The BabyAI suite's environment layer: the generic level builder, the observation adapter, registration."""

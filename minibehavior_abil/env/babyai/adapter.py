@@ -1,0 +1,194 @@
+"""The BabyAI suite's observation adapter: a minigrid level -> the object-row observation the learners read.
+
+The learners read the Mini-BEHAVIOR observation format (architecture.md section 3.2): ``objects`` rows of 15
+int columns, ``mask``, ``agent``, ``carrying``, ``surroundings``, ``doors``. This module fills it from a
+:class:`~minibehavior_abil.env.babyai.level.DataLevel`, so no learner has per-suite code:
+
+* one row per world object (interior objects, keys, doors; walls are not objects, ``surroundings`` shows them),
+  then one row per **mission token** (the paper feeds its goal predicates' names as tokens): a row whose
+  category is the word (``word_red``, ``word_key``, ``word_goto``) and whose position is -1 (not in the grid);
+* ``category`` indexes :data:`CATEGORIES` (1-based; 0 stays free, "some other object" for ABIL's focus): one
+  category per (colour, kind) pair, as the paper embeds the (type, colour) encoding, then the words;
+* the 8 state columns keep their Mini-BEHAVIOR positions; BabyAI uses two of them: ``open`` (a door is open)
+  and the first state column, named ``locked`` here (:data:`OBJECT_FEATURES`); the others are always 0;
+* ``level`` is 0 for a placed object (one level per cell) and -1 for a carried one or a token row.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from gymnasium import spaces
+from minigrid.core.world_object import WorldObj
+
+from minibehavior_abil.env.babyai.level import STEPS, DataLevel
+from minibehavior_abil.spec.babyai import COLORS, KINDS, VERBS, BabyTaskSpec
+
+THING_KINDS = (*KINDS, "door")
+WORDS = (*VERBS, *THING_KINDS, *COLORS)
+CATEGORIES: tuple[str, ...] = (
+    *(f"{color}_{kind}" for kind in THING_KINDS for color in COLORS),
+    *(f"word_{word}" for word in WORDS),
+)
+"""Category names in index order (index = position + 1)."""
+CATEGORY_INDEX = {name: i + 1 for i, name in enumerate(CATEGORIES)}
+OBJECT_FEATURES = (
+    "category",
+    "x",
+    "y",
+    "level",
+    "width",
+    "height",
+    "carried",
+    "locked",
+    "unused_8",
+    "unused_9",
+    "open",
+    "unused_11",
+    "unused_12",
+    "unused_13",
+    "unused_14",
+)
+"""Column names of BabyAI rows; ``open`` is at the Mini-BEHAVIOR ``open`` column (10)."""
+LOCKED, OPEN = 7, 10
+NUM_FEATURES = len(OBJECT_FEATURES)
+
+
+def mission_words(spec: BabyTaskSpec, level: DataLevel) -> tuple[str, ...]:
+    """The mission as words: the verb, then the described kind(s) and colour (``goto key red``)."""
+    mission = spec.mission
+    if mission.verb == "put":
+        return ("put", mission.move, mission.fixed)
+    target = level.target
+    words = [mission.verb, target.type]
+    if "color" in mission.describe:
+        words.append(target.color)
+    return tuple(words)
+
+
+def num_tokens(spec: BabyTaskSpec) -> int:
+    """Mission rows of a task (fixed per task, so the observation shape is fixed)."""
+    mission = spec.mission
+    return 3 if mission.verb == "put" else 2 + ("color" in mission.describe)
+
+
+def observation_space(spec: BabyTaskSpec) -> spaces.Dict:
+    """The ``Dict`` space of :func:`observe` for ``spec``."""
+    rows = spec.num_rows + num_tokens(spec)
+    size = spec.room_size
+    high = np.ones((rows, NUM_FEATURES), dtype=np.int16)
+    high[:, 0] = len(CATEGORIES)
+    high[:, 1:3] = size - 1
+    low = np.zeros_like(high)
+    low[:, 1:4] = -1
+    return spaces.Dict(
+        {
+            "objects": spaces.Box(low=low, high=high, dtype=np.int16),
+            "mask": spaces.Box(0, 1, shape=(rows,), dtype=np.int8),
+            "agent": spaces.Box(
+                low=np.zeros(3, dtype=np.int16),
+                high=np.array([size - 1, size - 1, 3], dtype=np.int16),
+                dtype=np.int16,
+            ),
+            "carrying": spaces.Box(-1, rows - 1, shape=(1,), dtype=np.int16),
+            "surroundings": spaces.Box(0, 1, shape=(4,), dtype=np.int8),
+            "doors": spaces.Box(-1, size - 1, shape=(1, 2), dtype=np.int16),
+        }
+    )
+
+
+def _thing_row(obj: WorldObj, carried: bool) -> list[int]:
+    row = [0] * NUM_FEATURES
+    row[0] = CATEGORY_INDEX[f"{obj.color}_{obj.type}"]
+    row[4] = row[5] = 1
+    if carried:
+        row[1] = row[2] = row[3] = -1
+        row[6] = 1
+    else:
+        row[1], row[2] = int(obj.cur_pos[0]), int(obj.cur_pos[1])
+    if obj.type == "door":
+        row[LOCKED], row[OPEN] = int(obj.is_locked), int(obj.is_open)
+    return row
+
+
+def passable(level: DataLevel, x: int, y: int) -> bool:
+    """Whether forward may enter cell (x, y): inside the grid, empty or overlappable, and not a door."""
+    if not (0 <= x < level.width and 0 <= y < level.height):
+        return False
+    cell = level.grid.get(x, y)
+    return cell is None or (cell.can_overlap() and cell.type != "door")
+
+
+def surroundings(level: DataLevel) -> np.ndarray:
+    """Whether the agent could step into the cell in front, to its right, behind and to its left."""
+    x, y = (int(v) for v in level.agent_pos)
+    out = np.zeros(4, dtype=np.int8)
+    for i in range(4):
+        dx, dy = STEPS[(level.agent_dir + i) % 4]
+        out[i] = passable(level, x + dx, y + dy)
+    return out
+
+
+def observe(spec: BabyTaskSpec, level: DataLevel) -> dict[str, np.ndarray]:
+    """The observation dict of the level's current state (fresh arrays)."""
+    rows = [_thing_row(obj, obj is level.carrying) for obj in level.things]
+    for word in mission_words(spec, level):
+        token = [0] * NUM_FEATURES
+        token[0], token[1], token[2], token[3], token[4], token[5] = (
+            CATEGORY_INDEX[f"word_{word}"],
+            -1,
+            -1,
+            -1,
+            1,
+            1,
+        )
+        rows.append(token)
+    carrying = next((i for i, obj in enumerate(level.things) if obj is level.carrying), -1)
+    return {
+        "surroundings": surroundings(level),
+        "doors": np.full((1, 2), -1, dtype=np.int16),
+        "objects": np.array(rows, dtype=np.int16).reshape(len(rows), NUM_FEATURES),
+        "mask": np.ones(len(rows), dtype=np.int8),
+        "agent": np.array((*(int(v) for v in level.agent_pos), level.agent_dir), dtype=np.int16),
+        "carrying": np.array((carrying,), dtype=np.int16),
+    }
+
+
+def row_names(level: DataLevel) -> list[str]:
+    """Stable names of the world-object rows (``o0``, ``o1``, ...), used in the privileged facts."""
+    return [f"o{i}" for i in range(len(level.things))]
+
+
+def facts(spec: BabyTaskSpec, level: DataLevel) -> frozenset[tuple[str, ...]]:
+    """The privileged true atoms: kind, colour, mission match, holding, facing, open, locked, next-to."""
+    names = row_names(level)
+    front = tuple(int(v) for v in level.front_pos)
+    out: set[tuple[str, ...]] = set()
+    if level.carrying is None:
+        out.add(("handsfree",))
+    placed = []
+    for name, obj in zip(names, level.things, strict=True):
+        out |= {("kind", name, obj.type), ("color", name, obj.color)}
+        if _matches(spec, level, obj):
+            out.add(("matches", name))
+        if obj is level.carrying:
+            out.add(("inhand", name))
+            continue
+        pos = (int(obj.cur_pos[0]), int(obj.cur_pos[1]))
+        placed.append((name, pos))
+        if pos == front:
+            out.add(("facing", name))
+        if obj.type == "door":
+            out |= {("open", name)} if obj.is_open else set()
+            out |= {("locked", name)} if obj.is_locked else set()
+    for a, pa in placed:
+        out |= {("nextto", a, b) for b, pb in placed if abs(pa[0] - pb[0]) + abs(pa[1] - pb[1]) == 1}
+    return frozenset(out)
+
+
+def _matches(spec: BabyTaskSpec, level: DataLevel, obj: WorldObj) -> bool:
+    """Whether ``obj`` fits the mission's description (for put: the kind to move or the kind to reach)."""
+    mission = spec.mission
+    if mission.verb == "put":
+        return obj.type in (mission.move, mission.fixed)
+    target = level.target
+    return obj.type == target.type and ("color" not in mission.describe or obj.color == target.color)

@@ -1,0 +1,58 @@
+"""The BabyAI suite's expert: minigrid's ``BabyAIBot`` planning on the level, in the shared action indices.
+
+The bot is a subgoal-stack planner (go next to, pick up, open, drop); with the whole 7x7 room in view its
+paths are short (3 to 13 steps on these levels, ``docs/babyai.md``). It is privileged: it reads the level, not
+the observation. :func:`babyai_expert_episode` is the ``generate`` function of the demonstration cache, like
+:func:`minibehavior_abil.experts.generate.expert_episode` for Mini-BEHAVIOR.
+"""
+
+from __future__ import annotations
+
+from minigrid.utils.baby_ai_bot import BabyAIBot
+
+from minibehavior_abil.data.episode import Episode
+from minibehavior_abil.data.rollout import record_episode
+from minibehavior_abil.env.babyai.env import FROM_MINIGRID, BabyAIEnv
+from minibehavior_abil.experts.expert import ExpertError
+from minibehavior_abil.spec.babyai import BabyTaskSpec
+
+
+class BotExpert:
+    """Drives a :class:`BabyAIEnv` with ``BabyAIBot``; one instance per episode (the bot keeps a plan)."""
+
+    def __init__(self) -> None:
+        self.bot: BabyAIBot | None = None
+        self.last: int | None = None
+
+    def _bot(self, env: BabyAIEnv) -> BabyAIBot:
+        if self.bot is None:
+            self.bot = BabyAIBot(env.unwrapped.level)
+        return self.bot
+
+    def act(self, env: BabyAIEnv) -> int:
+        """The bot's next action as a shared primitive index (its ``done`` becomes the no-op ``open``)."""
+        native = self._bot(env).replan(self.last)
+        self.last = int(native)
+        return FROM_MINIGRID.get(int(native), 4)
+
+    def labels(self, env: BabyAIEnv) -> dict[str, str]:
+        """Privileged label of the current state: the bot's current subgoal (``done`` once its stack is empty)."""
+        stack = self._bot(env).stack
+        return {"subgoal": type(stack[-1]).__name__ if stack else "done"}
+
+
+def babyai_expert_episode(spec: BabyTaskSpec, seed: int) -> Episode:
+    """Reset ``spec``'s environment with ``seed`` and record the bot until the mission succeeds.
+
+    Raises:
+        ExpertError: the bot did not succeed within the task's ``max_steps`` (the tests check 200 seeds of
+            every task and variant).
+    """
+    env = BabyAIEnv(spec)
+    expert = BotExpert()
+    episode = record_episode(env, expert.act, seed, label_fn=expert.labels)
+    if not episode.success:
+        raise ExpertError(
+            f"{spec.key}/{spec.variant} seed {seed}: the bot did not succeed within {spec.max_steps} steps"
+        )
+    return episode

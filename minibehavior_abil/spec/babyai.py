@@ -1,0 +1,280 @@
+"""BabyAI task specs (``tasks/babyai/<key>.yaml``): single-room levels as data, validated strictly.
+
+A file describes one level of the ABIL paper's BabyAI suite: the room, the interior objects (kind and colour,
+drawn with or without replacement), the doors on the outer wall (locked or not, with their keys), the agent's
+start, what it carries at the start, and the mission (a verb and a description of its object). Variants replace
+top-level layout keys (``gen`` has 8 objects instead of 4, ...). The environment that interprets a spec is
+:class:`minibehavior_abil.env.babyai.env.BabyAIEnv`; nothing here imports gymnasium.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from minibehavior_abil.resources import tasks_dir
+from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.validation import validate_model
+from minibehavior_abil.spec.yamlio import load_yaml
+
+BASE = "base"
+NAMESPACE = "AbilBabyAI"
+COLORS = ("red", "green", "blue", "purple", "yellow", "grey")
+"""minigrid's six colours, in minigrid's colour-index order."""
+KINDS = ("key", "ball", "box")
+"""Interior object kinds (doors sit on the wall)."""
+VERBS = ("goto", "pickup", "open", "put")
+
+Kind = Literal["key", "ball", "box", "any"]
+Color = Literal["red", "green", "blue", "purple", "yellow", "grey", "any"]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class ObjectGroup(_Strict):
+    """``count`` interior objects of ``kind`` (``any``: uniform over key, ball, box) and ``color``."""
+
+    kind: Kind = "any"
+    color: Color = "any"
+    count: int = Field(default=1, ge=1, le=12)
+
+
+class Doors(_Strict):
+    """``count`` doors on random outer-wall cells (never corners), colours drawn with replacement."""
+
+    count: int = Field(default=0, ge=0, le=12)
+    locked: bool = False
+
+
+class Pairs(_Strict):
+    """``count`` locked doors on the wall, each with a key of its colour; colours drawn without replacement.
+
+    ``keys``: ``inside`` puts every key on a free interior cell; ``held_goal`` gives the agent the goal door's
+    key at the start and places no other key (the paper's ``gen_open``).
+    """
+
+    count: int = Field(ge=1, le=6)
+    keys: Literal["inside", "held_goal"] = "inside"
+
+
+class Agent(_Strict):
+    """The start: a fixed cell and direction, or ``random: true`` (any free interior cell and direction)."""
+
+    random: bool = False
+    pos: tuple[int, int] = (3, 3)
+    dir: int = Field(default=0, ge=0, le=3)
+
+
+class Mission(_Strict):
+    """What the instruction asks.
+
+    ``goto`` / ``pickup``: an interior object drawn uniformly among those placed, described by ``describe``
+    (``[kind]`` or ``[kind, color]``); ``open``: a door drawn among the doors (or the goal pair), described by
+    its colour; ``put``: move an object of kind ``move`` next to one of kind ``fixed`` (type only, as in the
+    paper: any such pair counts, either may be moved).
+    """
+
+    verb: Literal["goto", "pickup", "open", "put"]
+    describe: tuple[Literal["kind", "color"], ...] = ("kind", "color")
+    move: Literal["key", "ball", "box"] | None = None
+    fixed: Literal["key", "ball", "box"] | None = None
+
+    @model_validator(mode="after")
+    def _put_names_both(self) -> Mission:
+        if (self.verb == "put") != (self.move is not None and self.fixed is not None):
+            raise ValueError("'move' and 'fixed' are required for verb put and only allowed there")
+        return self
+
+
+class _Layout(_Strict):
+    """The keys a variant may replace."""
+
+    room_size: int | None = Field(default=None, ge=5, le=12)
+    max_steps: int | None = Field(default=None, ge=1)
+    objects: tuple[ObjectGroup, ...] | None = None
+    distinct_kinds: bool | None = None
+    doors: Doors | None = None
+    pairs: Pairs | None = None
+    agent: Agent | None = None
+    exclude: tuple[tuple[int, int], ...] | None = None
+    not_adjacent: bool | None = None
+
+
+class _Variant(_Layout):
+    description: str = ""
+
+
+class _TaskModel(_Layout):
+    key: str
+    version: int = Field(ge=0)
+    name: str
+    description: str
+    paper_task: str
+    changes: str = ""
+    mission: Mission
+    variants: dict[str, _Variant] = Field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class BabyTaskSpec:
+    """One resolved (task, variant) of the BabyAI suite: everything the level builder needs, immutable."""
+
+    key: str
+    variant: str
+    version: int
+    name: str
+    description: str
+    paper_task: str
+    changes: str
+    room_size: int
+    max_steps: int
+    objects: tuple[ObjectGroup, ...]
+    distinct_kinds: bool
+    doors: Doors
+    pairs: Pairs | None
+    agent: Agent
+    exclude: tuple[tuple[int, int], ...]
+    not_adjacent: bool
+    mission: Mission
+    path: str
+    variants: tuple[str, ...]
+
+    @property
+    def gym_id(self) -> str:
+        """``AbilBabyAI/<Name>-v<version>``, with ``-<Variant>`` for a non-base variant."""
+        suffix = "" if self.variant == BASE else "-" + self.variant.capitalize()
+        return f"{NAMESPACE}/{self.name}{suffix}-v{self.version}"
+
+    @property
+    def num_objects(self) -> int:
+        """Interior objects placed by ``objects`` (keys of pairs not included)."""
+        return sum(group.count for group in self.objects)
+
+    @property
+    def num_rows(self) -> int:
+        """Observation rows for things in the world: interior objects, pair keys, doors."""
+        pairs = self.pairs
+        pair_rows = 0 if pairs is None else pairs.count + (pairs.count if pairs.keys == "inside" else 1)
+        return self.num_objects + self.doors.count + pair_rows
+
+
+DEFAULTS = _Layout(
+    room_size=7,
+    max_steps=30,
+    objects=(),
+    distinct_kinds=False,
+    doors=Doors(),
+    agent=Agent(),
+    exclude=(),
+    not_adjacent=False,
+)
+
+
+def babyai_dir() -> Path:
+    """``<root>/tasks/babyai``."""
+    return tasks_dir() / "babyai"
+
+
+def task_files() -> list[Path]:
+    """The BabyAI task files, sorted."""
+    return sorted(p for p in babyai_dir().glob("*.yaml") if not p.name.startswith("_"))
+
+
+def task_keys() -> list[str]:
+    """Every BabyAI task key (file stems)."""
+    return [p.stem for p in task_files()]
+
+
+def _resolve(model: _TaskModel, variant: str, path: Path) -> BabyTaskSpec:
+    override = model.variants[variant] if variant != BASE else _Variant()
+    fields = {}
+    for name in _Layout.model_fields:
+        for source in (override, model, DEFAULTS):
+            value = getattr(source, name)
+            if value is not None:
+                fields[name] = value
+                break
+        else:
+            fields[name] = None
+    description = override.description or model.description
+    spec = BabyTaskSpec(
+        key=model.key,
+        variant=variant,
+        version=model.version,
+        name=model.name,
+        description=description,
+        paper_task=model.paper_task,
+        changes=model.changes,
+        mission=model.mission,
+        path=str(path),
+        variants=(BASE, *model.variants),
+        **fields,
+    )
+    _check(spec, path)
+    return spec
+
+
+def _check(spec: BabyTaskSpec, path: Path) -> None:
+    """Layout checks pydantic cannot express; one-line errors naming the key."""
+    where = f"variants.{spec.variant}" if spec.variant != BASE else None
+    interior = (spec.room_size - 2) ** 2
+    if spec.num_objects + (spec.pairs.count if spec.pairs else 0) + 1 > interior:
+        raise SpecError(
+            path,
+            f"{spec.num_objects} objects do not fit a {spec.room_size}x{spec.room_size} room",
+            key=where or "objects",
+        )
+    verb = spec.mission.verb
+    if verb in ("goto", "pickup") and not spec.objects:
+        raise SpecError(path, f"verb {verb} needs interior objects", key="objects")
+    if verb == "open" and not (spec.doors.count or spec.pairs):
+        raise SpecError(path, "verb open needs doors or pairs", key="doors")
+    if spec.pairs and spec.pairs.count > len(COLORS):
+        raise SpecError(path, f"at most {len(COLORS)} pairs (distinct colours)", key="pairs.count")
+
+
+def parse_task_file(path: str | Path) -> tuple[BabyTaskSpec, ...]:
+    """Every variant of one BabyAI task file (base first); :class:`SpecError` on any problem."""
+    path = Path(path)
+    data, lines = load_yaml(path)
+    model = validate_model(_TaskModel, data, path, lines)
+    if model.key != path.stem:
+        raise SpecError(
+            path,
+            f"key {model.key!r} must equal the file stem {path.stem!r}",
+            key="key",
+            line=lines.line(("key",)),
+        )
+    return tuple(_resolve(model, v, path) for v in (BASE, *model.variants))
+
+
+@cache
+def _variants(key: str) -> tuple[BabyTaskSpec, ...]:
+    path = babyai_dir() / f"{key}.yaml"
+    if not path.is_file():
+        raise SpecError(babyai_dir(), f"unknown BabyAI task {key!r}", choices=task_keys())
+    return parse_task_file(path)
+
+
+def load_babyai_task(key: str, variant: str = BASE) -> BabyTaskSpec:
+    """The resolved (task, variant); :class:`SpecError` names the valid keys or variants."""
+    for spec in _variants(key):
+        if spec.variant == variant:
+            return spec
+    raise SpecError(
+        babyai_dir() / f"{key}.yaml",
+        f"unknown variant {variant!r}",
+        key="variants",
+        choices=[s.variant for s in _variants(key)],
+    )
+
+
+def all_babyai_specs() -> list[BabyTaskSpec]:
+    """Every (task, variant) of the BabyAI suite."""
+    return [spec for key in task_keys() for spec in _variants(key)]
