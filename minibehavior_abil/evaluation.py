@@ -9,6 +9,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -77,7 +78,9 @@ def run_episode(env: HouseholdEnv, policy, seed: int) -> EpisodeResult:
     )
 
 
-def run_lockstep(spec: TaskSpec, policy, seeds: Sequence[int], progress=None) -> list[EpisodeResult]:
+def run_lockstep(
+    spec: TaskSpec, policy, seeds: Sequence[int], progress=None, make_env: Callable = HouseholdEnv
+) -> list[EpisodeResult]:
     """Roll out one episode per seed in lockstep: the policy acts for all running episodes at once.
 
     For policies with ``reset_many(task, n)`` and ``act_many(slots, observations, infos)``, whose networks then
@@ -85,7 +88,7 @@ def run_lockstep(spec: TaskSpec, policy, seeds: Sequence[int], progress=None) ->
     the whole batch divided by its size (the cost per evaluated episode).
     """
     start = time.perf_counter()
-    envs = [HouseholdEnv(spec) for _ in seeds]
+    envs = [make_env(spec) for _ in seeds]
     observations, infos = map(
         list, zip(*(env.reset(seed=s) for env, s in zip(envs, seeds, strict=True)), strict=True)
     )
@@ -108,21 +111,23 @@ def run_lockstep(spec: TaskSpec, policy, seeds: Sequence[int], progress=None) ->
 
 def evaluate(
     make_policy: Callable[[HouseholdEnv], object],
-    task: str | TaskSpec,
+    task: str | TaskSpec | Any,
     variant: str,
     seeds: Iterable[int],
     progress: Callable[[int], None] | None = None,
     batch: int = 50,
+    make_env: Callable = HouseholdEnv,
 ) -> EvaluationSummary:
     """Evaluate on every seed. ``make_policy(env)`` builds the policy once for the env (experts need it).
 
     Policies that can act for many episodes at once (``act_many``) run ``batch`` episodes in lockstep; the
     others (and any policy that binds to one environment, like the expert) run them one after another. Both
-    give the same actions: a policy's episodes never share state.
+    give the same actions: a policy's episodes never share state. ``make_env(spec)`` builds the suite's
+    environment (``HouseholdEnv`` for Mini-BEHAVIOR; a task spec of another suite comes with its builder).
     """
-    spec = task if isinstance(task, TaskSpec) else load_task(task, variant)
+    spec = load_task(task, variant) if isinstance(task, str) else task
     seeds = list(seeds)
-    env = HouseholdEnv(spec)
+    env = make_env(spec)
     policy = make_policy(env)
     bind = getattr(policy, "bind", None)
     if bind is not None:  # policies that act on the simulator itself (the expert) see this env
@@ -133,7 +138,7 @@ def evaluate(
             chunk = seeds[first : first + batch]
             done_before = len(results)
             report = (lambda k, base=done_before: progress(base + k)) if progress is not None else None
-            results.extend(run_lockstep(spec, policy, chunk, report))
+            results.extend(run_lockstep(spec, policy, chunk, report, make_env))
     else:
         for index, seed in enumerate(seeds):
             results.append(run_episode(env, policy, seed))

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
+import importlib
 import math
 import time
 from collections.abc import Callable
@@ -19,7 +20,7 @@ from typing import Any
 from minibehavior_abil import __version__
 from minibehavior_abil.cache import config_hash, read_record, seal_file, sealed_metadata, write_record
 from minibehavior_abil.resources import knowledge_dir, tasks_dir
-from minibehavior_abil.spec.task import load_task
+from minibehavior_abil.spec.suite import Environment
 
 Report = Callable[[str, float], None]
 """``report(stage, fraction)``: progress of the running job (stage text, 0..1)."""
@@ -51,6 +52,12 @@ class Job:
     overrides: tuple[tuple[str, Any], ...] = ()
     git_commit: str = "unknown"
     date: str = field(default="", compare=False)
+    environment: Environment = Environment()
+    """The suite's task loader, env builder and expert (Mini-BEHAVIOR's by default)."""
+
+    def spec(self, variant: str) -> Any:
+        """The resolved task spec of ``variant`` from the suite's task module."""
+        return self.environment.task_module().load_task(self.task, variant)
 
     @property
     def label(self) -> str:
@@ -59,7 +66,7 @@ class Job:
 
     def train_config(self) -> dict[str, Any]:
         """Everything the trained policy depends on (its cache key)."""
-        spec = load_task(self.task, self.train_variant)
+        spec = self.spec(self.train_variant)
         return {
             "task": self.task, "task_version": spec.version, "variant": self.train_variant, "method": self.method,
             "seed": self.seed, "demos": self.demos, "demo_seed": self.demo_seed, "overrides": dict(self.overrides),
@@ -68,7 +75,7 @@ class Job:
 
     def eval_config(self, target: EvalTarget) -> dict[str, Any]:
         """Everything one evaluation depends on (its cache key)."""
-        spec = load_task(self.task, target.variant)
+        spec = self.spec(target.variant)
         return {
             "train": self.train_config(), "variant": target.variant, "task_version": spec.version,
             "episodes": self.eval_episodes, "eval_seed": self.eval_seed,
@@ -93,6 +100,12 @@ def code_fingerprint() -> str:
         digest.update(path.name.encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
+
+
+def resolve(path: str) -> Any:
+    """The object an import path ``package.module:name`` names."""
+    module, _, name = path.partition(":")
+    return getattr(importlib.import_module(module), name)
 
 
 def make_config(config_cls: type, overrides: dict[str, Any], seed: int) -> Any:
@@ -130,9 +143,9 @@ def _check_type(config_cls: type, f: dataclasses.Field, value: Any) -> None:
 
 def _demonstrations(job: Job, cache: Path, report: Report) -> list:
     from minibehavior_abil.data.demos import get_or_create_demos
-    from minibehavior_abil.experts.generate import expert_episode
 
-    spec = load_task(job.task, job.train_variant)
+    spec = job.spec(job.train_variant)
+    expert_episode = resolve(job.environment.expert)
     made = [0]
 
     def generate(seed: int):
@@ -141,7 +154,8 @@ def _demonstrations(job: Job, cache: Path, report: Report) -> list:
         return expert_episode(spec, seed)
 
     return get_or_create_demos(job.task, job.train_variant, job.demos, job.demo_seed, spec.version,
-                               root=cache / "datasets", generate=generate)  # fmt: skip
+                               root=cache / "datasets", generate=generate,
+                               metadata={"gym_id": spec.gym_id})  # fmt: skip
 
 
 def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, dict[str, Any]]:
@@ -161,7 +175,7 @@ def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, 
         episodes,
         config,
         progress=_training_progress(config, report),
-        task=load_task(job.task, job.train_variant),
+        task=job.spec(job.train_variant),
     )
     seconds = time.perf_counter() - start
     diagnostics = dict(getattr(policy, "diagnostics", {}) or {})
@@ -185,8 +199,9 @@ def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Re
     if record is not None:
         return record
     seeds = range(job.eval_seed, job.eval_seed + job.eval_episodes)
-    summary = evaluate(lambda env: policy, job.task, target.variant, seeds,
-                       progress=lambda done: report(f"eval {target.variant}", done / job.eval_episodes))  # fmt: skip
+    summary = evaluate(lambda env: policy, job.spec(target.variant), target.variant, seeds,
+                       progress=lambda done: report(f"eval {target.variant}", done / job.eval_episodes),
+                       make_env=resolve(job.environment.builder))  # fmt: skip
     record = {
         "git_commit": job.git_commit, "date": job.date,  # provenance of this number, kept when reused
         "episodes": summary.episodes, "success_rate": summary.success_rate, "goal_fraction": summary.goal_fraction,
@@ -207,7 +222,7 @@ def run_job(job: Job, cache: str | Path, report: Report | None = None) -> list[d
         record = _evaluate(job, target, policy, cache, report)
         rows.append({
             "suite": job.suite, "suite_version": job.suite_version, "split": target.split, "task": job.task,
-            "task_version": load_task(job.task, target.variant).version, "train_variant": job.train_variant,
+            "task_version": job.spec(target.variant).version, "train_variant": job.train_variant,
             "eval_variant": target.variant, "method": job.method, "seed": job.seed, "demos": job.demos,
             "git_commit": job.git_commit, "date": job.date, **record, "train_seconds": train_seconds,
             "config_hash": config_hash(job.eval_config(target)), "package_version": __version__,

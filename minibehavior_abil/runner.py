@@ -103,6 +103,7 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
                     method=method, seed=seed, demos=preset.demos, demo_seed=suite.demo_seeds(seed, preset.demos).start,
                     eval_episodes=preset.eval_episodes, eval_seed=suite.eval_seeds(preset.eval_episodes).start,
                     targets=tuple(targets), overrides=tuple(sorted(overrides.items())), git_commit=commit, date=date,
+                    environment=suite.environment,
                 ))  # fmt: skip
     return jobs
 

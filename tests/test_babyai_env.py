@@ -23,7 +23,7 @@ IDS = [s.gym_id for s in SPECS]
 
 def test_registry_has_every_task_and_variant() -> None:
     ids = register_babyai_envs()
-    assert ids == IDS and len(ids) == 13
+    assert ids == IDS and len(ids) == 15
     assert {"AbilBabyAI/GoTo-Gen-v0", "AbilBabyAI/Unlock-v0", "AbilBabyAI/Put-Gen-v0"} <= set(ids)
     assert all(i in gym.registry for i in ids)
 
@@ -56,20 +56,27 @@ def test_layout_follows_the_spec(baby: BabyTaskSpec) -> None:
     for seed in range(30):
         obs, info = env.reset(seed=seed)
         level = env.level
+        lay = level.layout  # the spec itself, or the part of a mixture laying out this episode
+        assert lay is spec or lay in spec.parts
         assert level.width == level.height == spec.room_size == 7
-        assert len(level.things) == spec.num_rows
+        assert len(level.things) == lay.num_rows <= spec.num_rows
         interior = [o for o in level.things if o.type != "door" and o is not level.carrying]
         assert all(1 <= o.cur_pos[0] <= 5 and 1 <= o.cur_pos[1] <= 5 for o in interior)
         doors = [o for o in level.things if o.type == "door"]
         assert all(o.cur_pos[0] in (0, 6) or o.cur_pos[1] in (0, 6) for o in doors)
         assert all(tuple(o.cur_pos) not in {(0, 0), (0, 6), (6, 0), (6, 6)} for o in doors)
-        assert {tuple(o.cur_pos) for o in interior}.isdisjoint({tuple(c) for c in spec.exclude})
-        if not spec.agent.random:
-            assert tuple(level.agent_pos) == spec.agent.pos and level.agent_dir == spec.agent.dir
-        if spec.pairs is not None:
-            assert len({d.color for d in doors}) == spec.pairs.count and all(d.is_locked for d in doors)
+        assert {tuple(o.cur_pos) for o in interior}.isdisjoint({tuple(c) for c in lay.exclude})
+        if not lay.agent.random:
+            assert tuple(level.agent_pos) == lay.agent.pos and level.agent_dir == lay.agent.dir
+        if lay.pairs is not None:
+            assert len({d.color for d in doors}) == lay.pairs.count and all(d.is_locked for d in doors)
+            held = lay.pairs.keys == "held_goal"
+            assert (level.carrying is not None) == held
+            assert not held or level.carrying.color == level.target.color
         assert any(f[0] == "matches" for f in info["facts"])
-        assert not info["success"] and obs["mask"].all()
+        assert not info["success"] and obs["mask"].sum() == len(level.things) + len(
+            adapter.mission_words(spec, level)
+        )
 
 
 def test_mission_tokens_are_rows_that_name_the_target() -> None:
@@ -79,6 +86,18 @@ def test_mission_tokens_are_rows_that_name_the_target() -> None:
     tokens = [adapter.CATEGORIES[c - 1] for c in obs["objects"][-3:, 0]]
     assert tokens == ["word_pickup", f"word_{target.type}", f"word_{target.color}"]
     assert (obs["objects"][-3:, 1:4] == -1).all()
+
+
+def test_mixture_draws_both_parts_and_pads_rows() -> None:
+    spec = load_babyai_task("pickup_open")
+    env = BabyAIEnv(spec)
+    seen = set()
+    for seed in range(20):
+        obs, _ = env.reset(seed=seed)
+        seen.add(env.level.layout.variant)
+        assert obs["objects"].shape == (spec.num_rows + 3, 15) and env.observation_space.contains(obs)
+        assert (obs["objects"][obs["mask"] == 0] == 0).all()
+    assert seen == {"pickup", "open"}
 
 
 def test_put_succeeds_when_either_object_is_moved() -> None:

@@ -58,7 +58,7 @@ def assert_one_line_error(result, *fragments: str) -> str:
 
 
 BAD_RUNS = {
-    "unknown suite": (["--suite", "nosuch"], ["unknown suite 'nosuch'", "valid choices: minibehavior"]),
+    "unknown suite": (["--suite", "nosuch"], ["unknown suite 'nosuch'", "valid choices: babyai, minibehavior"]),
     "unknown task": ([*SMOKE, "--tasks", "installing_a_printer,nosuch"],
                      ["unknown task 'nosuch'", "valid choices:", "opening_packages", "sorting_books"]),
     "unknown method": (["--preset", "smoke", "--methods", "bc,nosuch"],

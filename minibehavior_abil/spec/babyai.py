@@ -104,10 +104,12 @@ class _Layout(_Strict):
     agent: Agent | None = None
     exclude: tuple[tuple[int, int], ...] | None = None
     not_adjacent: bool | None = None
+    mixture: tuple[str, ...] | None = None
 
 
 class _Variant(_Layout):
     description: str = ""
+    mission: Mission | None = None
 
 
 class _TaskModel(_Layout):
@@ -144,6 +146,9 @@ class BabyTaskSpec:
     mission: Mission
     path: str
     variants: tuple[str, ...]
+    mixture: tuple[str, ...] = ()
+    parts: tuple[BabyTaskSpec, ...] = ()
+    """For a mixture: the resolved variants one of which (uniformly, from the seed) lays out each episode."""
 
     @property
     def gym_id(self) -> str:
@@ -158,13 +163,16 @@ class BabyTaskSpec:
 
     @property
     def num_rows(self) -> int:
-        """Observation rows for things in the world: interior objects, pair keys, doors."""
+        """Observation rows for things in the world: interior objects, pair keys, doors (a mixture: the most)."""
+        if self.parts:
+            return max(part.num_rows for part in self.parts)
         pairs = self.pairs
         pair_rows = 0 if pairs is None else pairs.count + (pairs.count if pairs.keys == "inside" else 1)
         return self.num_objects + self.doors.count + pair_rows
 
 
 DEFAULTS = _Layout(
+    mixture=(),
     room_size=7,
     max_steps=30,
     objects=(),
@@ -191,7 +199,7 @@ def task_keys() -> list[str]:
     return [p.stem for p in task_files()]
 
 
-def _resolve(model: _TaskModel, variant: str, path: Path) -> BabyTaskSpec:
+def _resolve(model: _TaskModel, variant: str, path: Path, resolved: dict[str, BabyTaskSpec]) -> BabyTaskSpec:
     override = model.variants[variant] if variant != BASE else _Variant()
     fields = {}
     for name in _Layout.model_fields:
@@ -202,27 +210,34 @@ def _resolve(model: _TaskModel, variant: str, path: Path) -> BabyTaskSpec:
                 break
         else:
             fields[name] = None
+    if variant != BASE and override.mixture is None:
+        fields["mixture"] = ()  # a variant that lays out its own episodes is not the base's mixture
+    parts = tuple(_part(name, variant, path, resolved) for name in fields["mixture"])
     description = override.description or model.description
-    spec = BabyTaskSpec(
-        key=model.key,
-        variant=variant,
-        version=model.version,
-        name=model.name,
-        description=description,
-        paper_task=model.paper_task,
-        changes=model.changes,
-        mission=model.mission,
-        path=str(path),
-        variants=(BASE, *model.variants),
-        **fields,
-    )
+    spec = BabyTaskSpec(key=model.key, variant=variant, version=model.version, name=model.name,
+                        description=description, paper_task=model.paper_task, changes=model.changes,
+                        mission=override.mission or model.mission, path=str(path),
+                        variants=(BASE, *model.variants), parts=parts, **fields)  # fmt: skip
     _check(spec, path)
     return spec
+
+
+def _part(name: str, variant: str, path: Path, resolved: dict[str, BabyTaskSpec]) -> BabyTaskSpec:
+    where = "mixture" if variant == BASE else f"variants.{variant}.mixture"
+    part = resolved.get(name)
+    if part is None:
+        raise SpecError(path, f"mixture part {name!r} is not a variant without a mixture", key=where,
+                        choices=sorted(resolved))  # fmt: skip
+    return part
 
 
 def _check(spec: BabyTaskSpec, path: Path) -> None:
     """Layout checks pydantic cannot express; one-line errors naming the key."""
     where = f"variants.{spec.variant}" if spec.variant != BASE else None
+    if spec.parts and len({part.room_size for part in spec.parts}) > 1:
+        raise SpecError(path, "the parts of a mixture must share one room size", key=where or "mixture")
+    if spec.parts:
+        return  # each part was checked on its own
     interior = (spec.room_size - 2) ** 2
     if spec.num_objects + (spec.pairs.count if spec.pairs else 0) + 1 > interior:
         raise SpecError(
@@ -251,7 +266,12 @@ def parse_task_file(path: str | Path) -> tuple[BabyTaskSpec, ...]:
             key="key",
             line=lines.line(("key",)),
         )
-    return tuple(_resolve(model, v, path) for v in (BASE, *model.variants))
+    names = (BASE, *model.variants)
+    plain = [v for v in names if not (model.mixture if v == BASE else model.variants[v].mixture)]
+    resolved: dict[str, BabyTaskSpec] = {}
+    for variant in plain + [v for v in names if v not in plain]:  # mixtures after the parts they name
+        resolved[variant] = _resolve(model, variant, path, resolved if variant not in plain else {})
+    return tuple(resolved[v] for v in names)
 
 
 @cache
@@ -278,3 +298,12 @@ def load_babyai_task(key: str, variant: str = BASE) -> BabyTaskSpec:
 def all_babyai_specs() -> list[BabyTaskSpec]:
     """Every (task, variant) of the BabyAI suite."""
     return [spec for key in task_keys() for spec in _variants(key)]
+
+
+def variant_names(key: str) -> list[str]:
+    """The variants of a BabyAI task, base first (the suite loader's registry interface)."""
+    return [spec.variant for spec in _variants(key)]
+
+
+load_task = load_babyai_task
+"""The suite loader's registry interface: ``load_task(key, variant)``."""

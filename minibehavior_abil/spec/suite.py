@@ -15,7 +15,6 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from minibehavior_abil.resources import tasks_dir
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.task import task_keys, variant_names
 from minibehavior_abil.spec.validation import validate_model
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
 
@@ -49,10 +48,43 @@ class _PresetModel(BaseModel):
     learners: dict[str, dict[str, Any]] = Field(default_factory=dict)
 
 
+class _EnvironmentModel(BaseModel):
+    """What a suite brings (design D12): where its tasks live and which code interprets them."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    tasks: str = Field(default="minibehavior_abil.spec.task", pattern=r"^[\w.]+$")
+    builder: str = Field(default="minibehavior_abil.env.household:HouseholdEnv", pattern=r"^[\w.]+:\w+$")
+    expert: str = Field(default="minibehavior_abil.experts.generate:expert_episode", pattern=r"^[\w.]+:\w+$")
+    adapter: str = Field(default="minibehavior_abil.env.observations", pattern=r"^[\w.]+$")
+
+
+@dataclass(frozen=True)
+class Environment:
+    """A suite's environment plumbing, as import paths (resolved by the runner, never by the spec layer).
+
+    ``tasks``: the spec module of its task files (``task_keys()``, ``variant_names(key)``,
+    ``load_task(key, variant)``); ``builder``: the gymnasium env class (``builder(spec)``); ``expert``:
+    ``expert(spec, seed) -> Episode``; ``adapter``: the module that writes the learners' object rows.
+    """
+
+    tasks: str = "minibehavior_abil.spec.task"
+    builder: str = "minibehavior_abil.env.household:HouseholdEnv"
+    expert: str = "minibehavior_abil.experts.generate:expert_episode"
+    adapter: str = "minibehavior_abil.env.observations"
+
+    def task_module(self) -> Any:
+        """The spec module that loads this suite's task files (spec layer: safe to import here)."""
+        import importlib
+
+        return importlib.import_module(self.tasks)
+
+
 class _SuiteModel(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     suite: str
+    environment: _EnvironmentModel = Field(default_factory=_EnvironmentModel)
     version: int = Field(ge=0)
     description: str = ""
     tasks: list[str] = Field(min_length=1)
@@ -104,6 +136,7 @@ class Suite:
     seed_stride: int
     eval_seed: int
     presets: dict[str, Preset]
+    environment: Environment = Environment()
 
     def demo_seeds(self, learner_seed: int, count: int) -> range:
         """Environment seeds of the demonstrations of one training run."""
@@ -121,7 +154,10 @@ class Suite:
         return self.presets[name]
 
 
-def _split_tasks(name: str, model: _SplitModel, suite_tasks: list[str], file: str, lines: LineMap) -> tuple:
+def _split_tasks(
+    name: str, model: _SplitModel, suite_tasks: list[str], file: str, lines: LineMap, registry: Any
+) -> tuple:
+    task_keys, variant_names = registry.task_keys, registry.variant_names
     tasks = model.tasks or suite_tasks
     out = []
     for task in tasks:
@@ -158,13 +194,21 @@ def parse_suite_file(path: str | Path, text: str | None = None) -> Suite:
     file = str(path)
     data, lines = load_yaml(path, text)
     model = validate_model(_SuiteModel, data, file, lines)
+    environment = Environment(**model.environment.model_dump())
+    try:
+        registry = environment.task_module()
+    except ImportError:
+        raise SpecError(file, f"no task module {environment.tasks!r}", key="environment.tasks",
+                        line=lines.line(("environment", "tasks"))) from None  # fmt: skip
+    task_keys = registry.task_keys
     for index, task in enumerate(model.tasks):
         if task not in task_keys():
             raise SpecError(file, f"unknown task {task!r}", key=f"tasks[{index}]",
                             line=lines.line(("tasks", index)), choices=task_keys())  # fmt: skip
     _check_seed_ranges(model, file, lines)
     splits = {
-        name: _split_tasks(name, split, model.tasks, file, lines) for name, split in model.splits.items()
+        name: _split_tasks(name, split, model.tasks, file, lines, registry)
+        for name, split in model.splits.items()
     }
     presets = {}
     for name, p in model.presets.items():
@@ -179,7 +223,7 @@ def parse_suite_file(path: str | Path, text: str | None = None) -> Suite:
                                tuple(p.splits) if p.splits else None, p.learners)  # fmt: skip
     return Suite(model.suite, model.version, model.description, file, tuple(model.tasks), splits,
                  tuple(model.methods), tuple(model.diagnostics), model.seeds.demos, model.seeds.stride,
-                 model.seeds.eval, presets)  # fmt: skip
+                 model.seeds.eval, presets, environment)  # fmt: skip
 
 
 def suite_names() -> list[str]:

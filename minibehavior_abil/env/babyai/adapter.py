@@ -55,7 +55,7 @@ NUM_FEATURES = len(OBJECT_FEATURES)
 
 def mission_words(spec: BabyTaskSpec, level: DataLevel) -> tuple[str, ...]:
     """The mission as words: the verb, then the described kind(s) and colour (``goto key red``)."""
-    mission = spec.mission
+    mission = level.layout.mission
     if mission.verb == "put":
         return ("put", mission.move, mission.fixed)
     target = level.target
@@ -66,7 +66,9 @@ def mission_words(spec: BabyTaskSpec, level: DataLevel) -> tuple[str, ...]:
 
 
 def num_tokens(spec: BabyTaskSpec) -> int:
-    """Mission rows of a task (fixed per task, so the observation shape is fixed)."""
+    """Mission rows of a task (fixed per task, so the observation shape is fixed; a mixture: the most)."""
+    if spec.parts:
+        return max(num_tokens(part) for part in spec.parts)
     mission = spec.mission
     return 3 if mission.verb == "put" else 2 + ("color" in mission.describe)
 
@@ -129,25 +131,32 @@ def surroundings(level: DataLevel) -> np.ndarray:
 
 
 def observe(spec: BabyTaskSpec, level: DataLevel) -> dict[str, np.ndarray]:
-    """The observation dict of the level's current state (fresh arrays)."""
+    """The observation dict of the level's current state (fresh arrays).
+
+    A mixture's episodes may have fewer rows than its largest part: the missing rows are padding (all zeros,
+    ``mask`` 0), after the object rows and before the mission rows.
+    """
     rows = [_thing_row(obj, obj is level.carrying) for obj in level.things]
-    for word in mission_words(spec, level):
+    padding = spec.num_rows - len(rows)
+    rows += [[0] * NUM_FEATURES] * padding
+    words = mission_words(spec, level)
+    for word in words:
         token = [0] * NUM_FEATURES
-        token[0], token[1], token[2], token[3], token[4], token[5] = (
-            CATEGORY_INDEX[f"word_{word}"],
-            -1,
-            -1,
-            -1,
-            1,
-            1,
-        )
+        token[0], token[4], token[5] = CATEGORY_INDEX[f"word_{word}"], 1, 1
+        token[1] = token[2] = token[3] = -1
         rows.append(token)
+    token_padding = num_tokens(spec) - len(words)
+    rows += [[0] * NUM_FEATURES] * token_padding
+    mask = np.ones(len(rows), dtype=np.int8)
+    mask[len(level.things) : spec.num_rows] = 0
+    if token_padding:
+        mask[-token_padding:] = 0
     carrying = next((i for i, obj in enumerate(level.things) if obj is level.carrying), -1)
     return {
         "surroundings": surroundings(level),
         "doors": np.full((1, 2), -1, dtype=np.int16),
         "objects": np.array(rows, dtype=np.int16).reshape(len(rows), NUM_FEATURES),
-        "mask": np.ones(len(rows), dtype=np.int8),
+        "mask": mask,
         "agent": np.array((*(int(v) for v in level.agent_pos), level.agent_dir), dtype=np.int16),
         "carrying": np.array((carrying,), dtype=np.int16),
     }
@@ -187,7 +196,7 @@ def facts(spec: BabyTaskSpec, level: DataLevel) -> frozenset[tuple[str, ...]]:
 
 def _matches(spec: BabyTaskSpec, level: DataLevel, obj: WorldObj) -> bool:
     """Whether ``obj`` fits the mission's description (for put: the kind to move or the kind to reach)."""
-    mission = spec.mission
+    mission = level.layout.mission
     if mission.verb == "put":
         return obj.type in (mission.move, mission.fixed)
     target = level.target

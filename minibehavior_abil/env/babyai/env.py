@@ -89,7 +89,7 @@ class BabyAIEnv(gym.Env):
         before = self._snapshot()
         _, _, verified, _, _ = level.step(native)
         self.step_count += 1
-        success = self._put_done() if self.task.mission.verb == "put" else bool(verified)
+        success = self._put_done() if level.layout.mission.verb == "put" else bool(verified)
         truncated = not success and self.step_count >= self.max_steps
         info = self._info(success, action_done=native in (0, 1) or self._snapshot() != before)
         return adapter.observe(self.task, level), 1.0 if success else 0.0, success, truncated, info
@@ -102,6 +102,8 @@ class BabyAIEnv(gym.Env):
 
     def _put_done(self) -> bool:
         """The paper's put check: a ``move`` object 4-adjacent to a ``fixed`` one, neither carried."""
+        if self.level.layout.mission.verb != "put":
+            return False
         return self.level.move_next_to_fixed()
 
     def _info(self, success: bool, action_done: bool) -> dict[str, Any]:

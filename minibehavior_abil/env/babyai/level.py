@@ -31,6 +31,7 @@ class LayoutError(RuntimeError):
 class DataLevel(RoomGridLevel):
     """A 1x1-room BabyAI level configured by ``spec``.
 
+    A mixture spec (``parts``) draws one part per episode from the seed; ``layout`` is the part in use.
     After ``reset``, ``things`` lists the world objects in observation-row order: interior objects (in the
     order of the spec's groups), the keys of the door/key pairs, then the doors; ``target`` is the object the
     mission was drawn for (one of ``things``).
@@ -38,6 +39,7 @@ class DataLevel(RoomGridLevel):
 
     def __init__(self, spec: BabyTaskSpec, render_mode: str | None = None) -> None:
         self.spec = spec
+        self.layout = spec  # the spec laying out the current episode (one of a mixture's parts)
         self.things: list[WorldObj] = []
         self.target: WorldObj | None = None
         self._held: WorldObj | None = None
@@ -51,6 +53,8 @@ class DataLevel(RoomGridLevel):
 
     def _gen_grid(self, width: int, height: int) -> None:
         for _ in range(MAX_LAYOUT_TRIES):
+            parts = self.spec.parts
+            self.layout = parts[self._rand_int(0, len(parts))] if parts else self.spec
             super(RoomGridLevel, self)._gen_grid(width, height)  # RoomGrid: walls, agent at the centre
             self._held = None
             if self._populate():
@@ -75,7 +79,7 @@ class DataLevel(RoomGridLevel):
     # -------------------------------------------------------------------------------------- layout
     def _populate(self) -> bool:
         """Place the agent, doors, pairs and objects and set ``instrs``; False if the layout is invalid."""
-        spec = self.spec
+        spec = self.layout
         self._place_agent()
         pair_colors, pair_doors = self._place_pair_doors()
         doors = [
@@ -94,14 +98,14 @@ class DataLevel(RoomGridLevel):
         return COLORS[self._rand_int(0, len(COLORS))]
 
     def _place_agent(self) -> None:
-        agent = self.spec.agent
+        agent = self.layout.agent
         if agent.random:
             MiniGridEnv.place_agent(self, top=(1, 1), size=(self.width - 2, self.height - 2), rand_dir=True)
         else:
             self.agent_pos, self.agent_dir = tuple(agent.pos), agent.dir
 
     def _draw_objects(self) -> Iterator[WorldObj]:
-        spec = self.spec
+        spec = self.layout
         pool = list(KINDS)
         for group in spec.objects:
             for _ in range(group.count):
@@ -120,7 +124,7 @@ class DataLevel(RoomGridLevel):
         Keeping the cells in front of the doors free keeps every door reachable: in stock minigrid keys block
         movement, so a key there would make its door impossible to face (the paper's keys can be walked over).
         """
-        excluded = {tuple(cell) for cell in self.spec.exclude}
+        excluded = {tuple(cell) for cell in self.layout.exclude}
         excluded |= {
             self._inside_of(tuple(o.cur_pos)) for o in self.grid.grid if o is not None and o.type == "door"
         }
@@ -149,7 +153,7 @@ class DataLevel(RoomGridLevel):
 
     def _place_pair_doors(self) -> tuple[list[str], list[Door]]:
         """The locked doors of the door/key pairs (distinct colours) and the goal pair's index."""
-        pairs = self.spec.pairs
+        pairs = self.layout.pairs
         if pairs is None:
             return [], []
         colors = list(COLORS)
@@ -162,7 +166,7 @@ class DataLevel(RoomGridLevel):
         """One key per pair colour placed inside, or (``held_goal``) only the goal's key, in the agent's hand."""
         if not colors:
             return []
-        if self.spec.pairs.keys == "held_goal":
+        if self.layout.pairs.keys == "held_goal":
             key = Key(colors[self._goal_pair])
             key.cur_pos = (-1, -1)
             self._held = key
@@ -170,7 +174,7 @@ class DataLevel(RoomGridLevel):
         return [self._place_inside(Key(c)) for c in colors]
 
     def _mission(self, objects: list[WorldObj], pair_doors: list[Door], doors: list[Door]):
-        mission = self.spec.mission
+        mission = self.layout.mission
         if mission.verb == "put":
             instr = PutNextInstr(ObjDesc(mission.move), ObjDesc(mission.fixed))
             return instr, None
@@ -184,7 +188,7 @@ class DataLevel(RoomGridLevel):
 
     def move_next_to_fixed(self) -> bool:
         """Whether an object of the mission's ``move`` kind is 4-adjacent to one of its ``fixed`` kind."""
-        mission = self.spec.mission
+        mission = self.layout.mission
         moving = [o.cur_pos for o in self.things if o.type == mission.move and o is not self.carrying]
         fixed = [o.cur_pos for o in self.things if o.type == mission.fixed and o is not self.carrying]
         return any(abs(a[0] - b[0]) + abs(a[1] - b[1]) == 1 for a in moving for b in fixed)

@@ -1,0 +1,59 @@
+suite: babyai
+version: 0
+description: >-
+  The ABIL paper's BabyAI experiments (KDD 2025, arXiv 2411.18201) on minigrid's own BabyAI machinery: six
+  single-room 7x7 levels (tasks/babyai/), Basic and Gen, the paper's 30-step cap, BabyAIBot demonstrations.
+  basic: train and evaluate on Basic; gen: train on Basic, evaluate on Gen (Goto/Pickup 4 -> 8 objects,
+  Open 4 -> 8 doors, Unlock 2 -> 3 door/key pairs, Put + a key); compositional: train on the pickup and
+  open-with-key-held halves (tasks/babyai/pickup_open.yaml), evaluate on each and on Basic Unlock.
+  Differences from the paper: docs/babyai.md.
+environment:
+  tasks: minibehavior_abil.spec.babyai
+  builder: minibehavior_abil.env.babyai.env:BabyAIEnv
+  expert: minibehavior_abil.experts.babyai:babyai_expert_episode
+  adapter: minibehavior_abil.env.babyai.adapter
+tasks: [gotosingle, goto, pickup, open, put, unlock, pickup_open]
+splits:
+  basic:
+    tasks: [gotosingle, goto, pickup, open, put, unlock]
+    train: base
+    eval: [base]
+  gen:
+    tasks: [goto, pickup, open, put, unlock]
+    train: base
+    eval: [gen]
+  compositional:
+    tasks: [pickup_open]
+    train: base
+    eval: [pickup, open, unlock]
+methods: [bc, dt]
+diagnostics: [expert]
+seeds:
+  demos: 0
+  stride: 1000000
+  eval: 1000000000
+presets:
+  default:
+    description: >-
+      sized for about 10 minutes on a 2-core CPU: 200 demonstrations, 50 evaluation episodes per variant,
+      2 seeds, shortened training (the learners' own defaults are the paper preset's)
+    demos: 200
+    eval_episodes: 50
+    seeds: [0, 1]
+    learners:
+      bc: {steps: 600}
+      dt: {steps: 300}
+  paper:
+    description: the paper's protocol (1,000 demonstrations, 100 evaluation episodes, 3 seeds)
+    demos: 1000
+    eval_episodes: 100
+    seeds: [0, 1, 2]
+  smoke:
+    description: a seconds-long end-to-end check (CI)
+    demos: 4
+    eval_episodes: 3
+    seeds: [0]
+    tasks: [goto, pickup_open]
+    learners:
+      bc: {steps: 20}
+      dt: {steps: 20}
