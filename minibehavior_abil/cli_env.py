@@ -71,35 +71,56 @@ def list_command(
     as_json: Annotated[
         bool, typer.Option("--json", help="Print one JSON object per (task, variant).")
     ] = False,
+    suite: Annotated[
+        str, typer.Option(help="List this suite's tasks (tasks/suites/<name>.yaml), e.g. babyai.")
+    ] = "minibehavior",
 ) -> None:
     """List every task with its variants, gym ids, grid size, objects and horizon.
 
-    Examples: `abil-bench list`, `abil-bench list --json | jq '.[].gym_id'`.
+    Examples: `abil-bench list`, `abil-bench list --suite babyai`, `abil-bench list --json | jq '.[].gym_id'`.
     """
-    from minibehavior_abil.spec.task import all_specs
-
-    specs = all_specs()
+    specs = _suite_specs(suite)
     if as_json:
         rows = [{"task": s.key, "variant": s.variant, "gym_id": s.gym_id, "width": s.width, "height": s.height,
-                 "rooms": [s.rows, s.cols], "max_steps": s.max_steps, "objects": dict(s.objects),
-                 "description": s.description} for s in specs]  # fmt: skip
+                 "rooms": [getattr(s, "rows", 1), getattr(s, "cols", 1)], "max_steps": s.max_steps,
+                 "objects": getattr(s, "layout_summary", None) or dict(s.objects), "description": s.description}
+                for s in specs]  # fmt: skip
         typer.echo(json.dumps(rows, indent=2))
         return
     from rich.console import Console
     from rich.table import Table
 
-    table = Table(title=f"{len({s.key for s in specs})} tasks, {len(specs)} environments")
+    table = Table(title=f"{suite}: {len({s.key for s in specs})} tasks, {len(specs)} environments")
     for column in ("task", "variants", "gym ids", "grid", "objects (base)", "max_steps"):
         table.add_column(column, overflow="fold")
     for key in dict.fromkeys(s.key for s in specs):
         group = [s for s in specs if s.key == key]
-        base = group[0]
         grids = dict.fromkeys(f"{s.width}x{s.height}" for s in group)
         steps = dict.fromkeys(str(s.max_steps) for s in group)
-        objects = " ".join(f"{cat}×{n}" if n > 1 else cat for cat, n in base.objects)
         table.add_row(key, ", ".join(s.variant for s in group), "\n".join(s.gym_id for s in group),
-                      " / ".join(grids), objects, " / ".join(steps))  # fmt: skip
+                      " / ".join(grids), _objects_text(group[0]), " / ".join(steps))  # fmt: skip
     Console(width=None if sys.stdout.isatty() else 200).print(table)
+
+
+def _suite_specs(suite: str) -> list:
+    """Every (task, variant) spec of the suite's tasks, loaded by the suite's task module."""
+    from minibehavior_abil.spec.errors import SpecError
+    from minibehavior_abil.spec.suite import load_suite
+
+    try:
+        loaded = load_suite(suite)
+    except SpecError as error:
+        raise _fail(str(error)) from None
+    tasks = loaded.environment.task_module()
+    return [tasks.load_task(key, variant) for key in loaded.tasks for variant in tasks.variant_names(key)]
+
+
+def _objects_text(spec: Any) -> str:
+    """What a spec places: its own ``layout_summary`` (BabyAI), else the category counts (Mini-BEHAVIOR)."""
+    summary = getattr(spec, "layout_summary", None)
+    if summary is not None:
+        return summary
+    return " ".join(f"{cat}×{n}" if n > 1 else cat for cat, n in spec.objects)
 
 
 # ------------------------------------------------------------------------------------------------ validate

@@ -38,8 +38,8 @@ PAPER_COMPOSITIONAL_VARIANTS: Mapping[str, Mapping[int, str]] = MappingProxyType
     }
 )
 """Task -> evaluated object count -> our variant name (base has 2 packages, resp. 3 hamburgers)."""
-PAPER_CSV = "abil_paper_minibehavior.csv"
-"""The paper's numbers, shipped in ``minibehavior_abil/paper/``."""
+PAPER_CSV = "abil_paper_{suite}.csv"
+"""The paper's numbers per suite (``minibehavior``, ``babyai``), shipped in ``minibehavior_abil/paper/``."""
 
 
 class LeaderboardError(Exception):
@@ -266,19 +266,24 @@ def atomic_write(path: str | os.PathLike[str], data: bytes) -> None:
     atomic_write_bytes(path, data)
 
 
-def load_paper_results(path: str | os.PathLike[str] | None = None) -> pd.DataFrame:
-    """The ABIL paper's Mini-BEHAVIOR numbers, mapped onto our splits and variants.
+def load_paper_results(
+    path: str | os.PathLike[str] | None = None, suite: str = "minibehavior"
+) -> pd.DataFrame:
+    """The ABIL paper's numbers for ``suite``, mapped onto our splits and variants.
 
     Args:
         path: a CSV with columns ``table, task, setting, method, success_mean, success_std, note``; by default
-            the copy shipped in ``minibehavior_abil/paper/``.
+            the suite's copy shipped in ``minibehavior_abil/paper/`` (no file: an empty table, a suite the
+            paper does not have).
+        suite: whose shipped copy to read when ``path`` is None.
 
     Returns:
         One row per paper cell (tables ``main``, ``compositional``, ``timing``) with the added columns
         ``split``, ``train_variant``, ``eval_variant`` and ``objects`` (evaluated object count, compositional
         only). ``basic`` -> split ``basic``, eval ``base``; ``gen`` -> split ``gen``, eval ``gen``;
         ``n<k>_train``/``n<k>_eval`` -> split ``compositional``, train ``n1``, eval per
-        :data:`PAPER_COMPOSITIONAL_VARIANTS`. Unreadable means are NaN; ``note`` is ``""`` when absent.
+        :data:`PAPER_COMPOSITIONAL_VARIANTS`; ``eval_<variant>`` -> split ``compositional``, train ``base``,
+        eval ``<variant>`` (BabyAI). Unreadable means are NaN; ``note`` is ``""`` when absent.
 
     Raises:
         LeaderboardError: the file is unreadable or has unknown columns, numbers, settings or tasks.
@@ -286,14 +291,17 @@ def load_paper_results(path: str | os.PathLike[str] | None = None) -> pd.DataFra
     from minibehavior_abil.leaderboard_paper import read_paper
 
     if path is None:
-        with resources.as_file(resources.files("minibehavior_abil.paper") / PAPER_CSV) as file:
+        shipped = resources.files("minibehavior_abil.paper") / PAPER_CSV.format(suite=suite)
+        if not shipped.is_file():
+            return read_paper(None)
+        with resources.as_file(shipped) as file:
             return read_paper(Path(file))
     return read_paper(Path(path))
 
 
-def _paper_frame(paper: pd.DataFrame | str | os.PathLike[str] | None) -> pd.DataFrame:
+def _paper_frame(paper: pd.DataFrame | str | os.PathLike[str] | None, suite: str) -> pd.DataFrame:
     if paper is None or isinstance(paper, (str, os.PathLike)):
-        return load_paper_results(paper)
+        return load_paper_results(paper, suite)
     return paper
 
 
@@ -314,7 +322,7 @@ def render_markdown(
     from minibehavior_abil.leaderboard_markdown import load_suite, render
 
     frame, notes = load_suite(csv_path, suite)
-    return render(frame, _paper_frame(paper), suite=suite, source=Path(csv_path).name, notes=notes)
+    return render(frame, _paper_frame(paper, suite), suite=suite, source=Path(csv_path).name, notes=notes)
 
 
 def write_leaderboard(
@@ -339,7 +347,7 @@ def write_leaderboard(
     )
 
     frame, notes = load_suite(csv_path, suite)
-    reference = _paper_frame(paper)
+    reference = _paper_frame(paper, suite)
     methods = ordered_methods([*PAPER_METHODS, *frame["method"]])
     out = Path(out_dir)
     figures = {"success_by_task.png": leaderboard_plots.success_by_task(frame, reference, methods)}

@@ -16,11 +16,17 @@ if TYPE_CHECKING:
 PAPER_COLUMNS = ("table", "task", "setting", "method", "success_mean", "success_std", "note")
 
 
-def read_paper(path: Path) -> pd.DataFrame:
-    """Load one paper CSV (see ``load_paper_results``); raises ``LeaderboardError`` naming the file."""
+def read_paper(path: Path | None) -> pd.DataFrame:
+    """Load one paper CSV (see ``load_paper_results``); raises ``LeaderboardError`` naming the file.
+
+    ``None`` gives the empty table (a suite the paper does not report).
+    """
     import pandas as pd
 
     columns = list(PAPER_COLUMNS)
+    if path is None:
+        order = ["table", "task", "setting", "method", "split", "train_variant", "eval_variant", "objects"]
+        return pd.DataFrame({name: pd.Series(dtype=object) for name in [*order, *columns[4:]]})
     try:
         frame = pd.read_csv(path, dtype=str, keep_default_na=False)
         if list(frame.columns) != columns:
@@ -44,6 +50,8 @@ def _map_setting(
 ) -> tuple[str, str, str, int | None]:
     if table in ("main", "timing") and setting in ("basic", "gen"):
         return setting, "base", "base" if setting == "basic" else "gen", None
+    if table == "compositional" and setting.startswith("eval_"):
+        return "compositional", "base", setting.removeprefix("eval_"), None
     if table == "compositional" and setting in ("n1_train", "n2_eval", "n3_eval"):
         count = int(setting[1])
         variants = PAPER_COMPOSITIONAL_VARIANTS.get(task)

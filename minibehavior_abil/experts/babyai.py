@@ -8,12 +8,17 @@ the observation. :func:`babyai_expert_episode` is the ``generate`` function of t
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
 from minigrid.utils.baby_ai_bot import BabyAIBot
 
 from minibehavior_abil.data.episode import Episode
 from minibehavior_abil.data.rollout import record_episode
 from minibehavior_abil.env.babyai.env import FROM_MINIGRID, BabyAIEnv
 from minibehavior_abil.experts.expert import ExpertError
+from minibehavior_abil.experts.policy import ExpertConfig, ExpertLearner
 from minibehavior_abil.spec.babyai import BabyTaskSpec
 
 
@@ -56,3 +61,40 @@ def babyai_expert_episode(spec: BabyTaskSpec, seed: int) -> Episode:
             f"{spec.key}/{spec.variant} seed {seed}: the bot did not succeed within {spec.max_steps} steps"
         )
     return episode
+
+
+class BotPolicy:
+    """The bot as an evaluated policy (the ``bot`` diagnostic row): it acts on the bound env's level."""
+
+    def __init__(self) -> None:
+        self._env: BabyAIEnv | None = None
+        self._expert = BotExpert()
+        self.diagnostics: dict[str, Any] = {}
+
+    def bind(self, env: BabyAIEnv) -> None:
+        """Attach the environment whose level the bot plans on (called by the evaluation)."""
+        self._env = env.unwrapped
+
+    def reset(self, task: Any = None) -> None:
+        """Start an episode: a fresh bot, created at the first action (after the env's reset)."""
+        self._expert = BotExpert()
+
+    def act(self, obs: dict, info: dict | None = None) -> int:
+        """The bot's next action."""
+        if self._env is None:
+            raise RuntimeError("BotPolicy.bind(env) must be called before act()")
+        return self._expert.act(self._env)
+
+
+class BotLearner(ExpertLearner):
+    """The ``bot`` learner: ``fit`` returns a :class:`BotPolicy` without reading any demonstration."""
+
+    name = "bot"
+
+    def fit(self, episodes: Sequence[Any], config: ExpertConfig, progress: Any = None, task: Any = None):
+        """No training."""
+        return BotPolicy()
+
+    def load(self, path: str | Path) -> BotPolicy:
+        """A fresh :class:`BotPolicy` (the file only marks that the row was run)."""
+        return BotPolicy()

@@ -20,6 +20,7 @@ LEARNERS: dict[str, str] = {
     "abil-dt": "minibehavior_abil.learners.abil.agent:AbilDTLearner",
     "abil-oracle": "minibehavior_abil.learners.abil.agent:AbilOracleLearner",
     "expert": "minibehavior_abil.experts.policy:ExpertLearner",
+    "bot": "minibehavior_abil.experts.babyai:BotLearner",
 }
 ENTRY_POINT_GROUP = "minibehavior_abil.learners"
 

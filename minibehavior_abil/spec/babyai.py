@@ -157,6 +157,32 @@ class BabyTaskSpec:
         return f"{NAMESPACE}/{self.name}{suffix}-v{self.version}"
 
     @property
+    def width(self) -> int:
+        """Grid width (walls included)."""
+        return self.room_size
+
+    @property
+    def height(self) -> int:
+        """Grid height (walls included)."""
+        return self.room_size
+
+    @property
+    def layout_summary(self) -> str:
+        """One line: what the level places (for ``abil-bench list``)."""
+        if self.parts:
+            return "mixture of " + ", ".join(part.variant for part in self.parts)
+        parts = [f"{g.color if g.color != 'any' else ''} {g.kind}×{g.count}".strip() for g in self.objects]
+        if self.doors.count:
+            parts.append(f"{'locked ' if self.doors.locked else ''}door×{self.doors.count}")
+        if self.pairs:
+            parts.append(
+                f"locked door+key×{self.pairs.count}"
+                + (" (goal key held)" if self.pairs.keys == "held_goal" else "")
+            )
+        start = "random start" if self.agent.random else f"start {self.agent.pos} dir {self.agent.dir}"
+        return f"{', '.join(parts)}; {start}; {self.mission.verb}"
+
+    @property
     def num_objects(self) -> int:
         """Interior objects placed by ``objects`` (keys of pairs not included)."""
         return sum(group.count for group in self.objects)

@@ -38,11 +38,13 @@ def expand_paths(paths: Iterable[str | Path]) -> list[Path]:
 
 
 def kind_of(path: Path) -> str:
-    """``"catalog"``, ``"suite"``, ``"knowledge"`` or ``"task"``, from the file's name and folder."""
+    """``"catalog"``, ``"suite"``, ``"knowledge"``, ``"babyai_task"`` or ``"task"``, from the name and folder."""
     if path.name == "_objects.yaml":
         return "catalog"
     if path.parent.name == "suites":
         return "suite"
+    if path.parent.name == "babyai" and path.parent.parent.name == "tasks":
+        return "babyai_task"
     if path.parent.name == "knowledge":
         return "knowledge"
     return "task"
@@ -89,6 +91,24 @@ def check_sampling(path: Path, catalog: Catalog) -> list[SpecError]:
     return errors
 
 
+def check_babyai_sampling(path: Path) -> list[SpecError]:
+    """Parse a BabyAI task file, then lay out every variant with seeds 0..2 on minigrid's level."""
+    from minibehavior_abil.env.babyai.env import BabyAIEnv
+    from minibehavior_abil.spec.babyai import parse_task_file as parse_babyai_file
+
+    errors = []
+    for spec in parse_babyai_file(path):
+        try:
+            env = BabyAIEnv(spec)
+            for seed in SAMPLE_SEEDS:
+                env.reset(seed=seed)
+        except Exception as exc:  # an engine failure on valid-looking data is still a problem of this file
+            errors.append(
+                SpecError(path, f"cannot build variant {spec.variant!r}: {type(exc).__name__}: {exc}")
+            )
+    return errors
+
+
 def check_file(path: str | Path, note: Note | None = None) -> list[SpecError]:
     """Validate one file; problems are returned, never raised."""
     path = Path(path)
@@ -101,6 +121,8 @@ def check_file(path: str | Path, note: Note | None = None) -> list[SpecError]:
             parse_catalog(path)
         elif kind == "task":
             return check_sampling(path, _catalog_for(path))
+        elif kind == "babyai_task":
+            return check_babyai_sampling(path)
         else:
             module = "minibehavior_abil.spec.suite" if kind == "suite" else "minibehavior_abil.spec.knowledge"
             function = "parse_suite_file" if kind == "suite" else "parse_knowledge_file"

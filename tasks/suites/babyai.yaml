@@ -27,7 +27,7 @@ splits:
     train: base
     eval: [pickup, open, unlock]
 methods: [bc, dt]
-diagnostics: [expert]
+diagnostics: [bot]
 seeds:
   demos: 0
   stride: 1000000
