@@ -98,3 +98,22 @@ class BotLearner(ExpertLearner):
     def load(self, path: str | Path) -> BotPolicy:
         """A fresh :class:`BotPolicy` (the file only marks that the row was run)."""
         return BotPolicy()
+
+
+def bot_length_table(seeds: int = 200) -> str:
+    """Markdown table of the bot's episode lengths on ``seeds`` seeds of every (task, variant)."""
+    import numpy as np
+
+    from minibehavior_abil.spec.babyai import all_babyai_specs
+
+    lines = ["| gym id | solved | mean steps | max steps |", "|:--|--:|--:|--:|"]
+    for spec in all_babyai_specs():
+        lengths = [len(babyai_expert_episode(spec, seed)) for seed in range(seeds)]
+        lines.append(
+            f"| `{spec.gym_id}` | {len(lengths)}/{seeds} | {np.mean(lengths):.2f} | {max(lengths)} |"
+        )
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    print(bot_length_table())
