@@ -35,14 +35,12 @@ seeds:
 presets:
   default:
     description: >-
-      sized for about 10 minutes on a 2-core CPU: 200 demonstrations, 50 evaluation episodes per variant,
-      2 seeds, shortened training (the learners' own defaults are the paper preset's)
+      200 demonstrations, 50 evaluation episodes per variant, 2 seeds, the learners' own training budgets;
+      28 trainings of about 30 s of CPU each (BC, 2000 steps, measured) plus demonstrations and evaluation,
+      sized for 10 minutes on an idle 2-core CPU
     demos: 200
     eval_episodes: 50
     seeds: [0, 1]
-    learners:
-      bc: {steps: 600}
-      dt: {steps: 300}
   paper:
     description: the paper's protocol (1,000 demonstrations, 100 evaluation episodes, 3 seeds)
     demos: 1000
