@@ -81,10 +81,20 @@ def list_command(
     """
     specs = _suite_specs(suite)
     if as_json:
-        rows = [{"task": s.key, "variant": s.variant, "gym_id": s.gym_id, "width": s.width, "height": s.height,
-                 "rooms": [getattr(s, "rows", 1), getattr(s, "cols", 1)], "max_steps": s.max_steps,
-                 "objects": getattr(s, "layout_summary", None) or dict(s.objects), "description": s.description}
-                for s in specs]  # fmt: skip
+        rows = [
+            {
+                "task": s.key,
+                "variant": s.variant,
+                "gym_id": s.gym_id,
+                "width": s.width,
+                "height": s.height,
+                "rooms": [getattr(s, "rows", 1), getattr(s, "cols", 1)],
+                "max_steps": s.max_steps,
+                "objects": getattr(s, "layout_summary", None) or dict(s.objects),
+                "description": s.description,
+            }
+            for s in specs
+        ]
         typer.echo(json.dumps(rows, indent=2))
         return
     from rich.console import Console
@@ -97,8 +107,14 @@ def list_command(
         group = [s for s in specs if s.key == key]
         grids = dict.fromkeys(f"{s.width}x{s.height}" for s in group)
         steps = dict.fromkeys(str(s.max_steps) for s in group)
-        table.add_row(key, ", ".join(s.variant for s in group), "\n".join(s.gym_id for s in group),
-                      " / ".join(grids), _objects_text(group[0]), " / ".join(steps))  # fmt: skip
+        table.add_row(
+            key,
+            ", ".join(s.variant for s in group),
+            "\n".join(s.gym_id for s in group),
+            " / ".join(grids),
+            _objects_text(group[0]),
+            " / ".join(steps),
+        )
     Console(width=None if sys.stdout.isatty() else 200).print(table)
 
 

@@ -12,115 +12,43 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
-from typing import Literal
-
-from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from minibehavior_abil.resources import tasks_dir
+from minibehavior_abil.spec.babyai_schema import (
+    COLORS,
+    DEFAULTS,
+    KINDS,
+    VERBS,
+    Agent,
+    Doors,
+    LayoutModel,
+    Mission,
+    ObjectGroup,
+    Pairs,
+    TaskModel,
+    VariantModel,
+)
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.validation import validate_model
 from minibehavior_abil.spec.yamlio import load_yaml
 
+__all__ = [
+    "BASE",
+    "COLORS",
+    "KINDS",
+    "NAMESPACE",
+    "VERBS",
+    "BabyTaskSpec",
+    "all_babyai_specs",
+    "load_babyai_task",
+    "load_task",
+    "parse_task_file",
+    "task_keys",
+    "variant_names",
+]
+
 BASE = "base"
 NAMESPACE = "AbilBabyAI"
-COLORS = ("red", "green", "blue", "purple", "yellow", "grey")
-"""minigrid's six colours, in minigrid's colour-index order."""
-KINDS = ("key", "ball", "box")
-"""Interior object kinds (doors sit on the wall)."""
-VERBS = ("goto", "pickup", "open", "put")
-
-Kind = Literal["key", "ball", "box", "any"]
-Color = Literal["red", "green", "blue", "purple", "yellow", "grey", "any"]
-
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class ObjectGroup(_Strict):
-    """``count`` interior objects of ``kind`` (``any``: uniform over key, ball, box) and ``color``."""
-
-    kind: Kind = "any"
-    color: Color = "any"
-    count: int = Field(default=1, ge=1, le=12)
-
-
-class Doors(_Strict):
-    """``count`` doors on random outer-wall cells (never corners), colours drawn with replacement."""
-
-    count: int = Field(default=0, ge=0, le=12)
-    locked: bool = False
-
-
-class Pairs(_Strict):
-    """``count`` locked doors on the wall, each with a key of its colour; colours drawn without replacement.
-
-    ``keys``: ``inside`` puts every key on a free interior cell; ``held_goal`` gives the agent the goal door's
-    key at the start and places no other key (the paper's ``gen_open``).
-    """
-
-    count: int = Field(ge=1, le=6)
-    keys: Literal["inside", "held_goal"] = "inside"
-
-
-class Agent(_Strict):
-    """The start: a fixed cell and direction, or ``random: true`` (any free interior cell and direction)."""
-
-    random: bool = False
-    pos: tuple[int, int] = (3, 3)
-    dir: int = Field(default=0, ge=0, le=3)
-
-
-class Mission(_Strict):
-    """What the instruction asks.
-
-    ``goto`` / ``pickup``: an interior object drawn uniformly among those placed, described by ``describe``
-    (``[kind]`` or ``[kind, color]``); ``open``: a door drawn among the doors (or the goal pair), described by
-    its colour; ``put``: move an object of kind ``move`` next to one of kind ``fixed`` (type only, as in the
-    paper: any such pair counts, either may be moved).
-    """
-
-    verb: Literal["goto", "pickup", "open", "put"]
-    describe: tuple[Literal["kind", "color"], ...] = ("kind", "color")
-    move: Literal["key", "ball", "box"] | None = None
-    fixed: Literal["key", "ball", "box"] | None = None
-
-    @model_validator(mode="after")
-    def _put_names_both(self) -> Mission:
-        if (self.verb == "put") != (self.move is not None and self.fixed is not None):
-            raise ValueError("'move' and 'fixed' are required for verb put and only allowed there")
-        return self
-
-
-class _Layout(_Strict):
-    """The keys a variant may replace."""
-
-    room_size: int | None = Field(default=None, ge=5, le=12)
-    max_steps: int | None = Field(default=None, ge=1)
-    objects: tuple[ObjectGroup, ...] | None = None
-    distinct_kinds: bool | None = None
-    doors: Doors | None = None
-    pairs: Pairs | None = None
-    agent: Agent | None = None
-    exclude: tuple[tuple[int, int], ...] | None = None
-    not_adjacent: bool | None = None
-    mixture: tuple[str, ...] | None = None
-
-
-class _Variant(_Layout):
-    description: str = ""
-    mission: Mission | None = None
-
-
-class _TaskModel(_Layout):
-    key: str
-    version: int = Field(ge=0)
-    name: str
-    description: str
-    paper_task: str
-    changes: str = ""
-    mission: Mission
-    variants: dict[str, _Variant] = Field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -197,19 +125,6 @@ class BabyTaskSpec:
         return self.num_objects + self.doors.count + pair_rows
 
 
-DEFAULTS = _Layout(
-    mixture=(),
-    room_size=7,
-    max_steps=30,
-    objects=(),
-    distinct_kinds=False,
-    doors=Doors(),
-    agent=Agent(),
-    exclude=(),
-    not_adjacent=False,
-)
-
-
 def babyai_dir() -> Path:
     """``<root>/tasks/babyai``."""
     return tasks_dir() / "babyai"
@@ -225,10 +140,10 @@ def task_keys() -> list[str]:
     return [p.stem for p in task_files()]
 
 
-def _resolve(model: _TaskModel, variant: str, path: Path, resolved: dict[str, BabyTaskSpec]) -> BabyTaskSpec:
-    override = model.variants[variant] if variant != BASE else _Variant()
+def _resolve(model: TaskModel, variant: str, path: Path, resolved: dict[str, BabyTaskSpec]) -> BabyTaskSpec:
+    override = model.variants[variant] if variant != BASE else VariantModel()
     fields = {}
-    for name in _Layout.model_fields:
+    for name in LayoutModel.model_fields:
         for source in (override, model, DEFAULTS):
             value = getattr(source, name)
             if value is not None:
@@ -240,10 +155,20 @@ def _resolve(model: _TaskModel, variant: str, path: Path, resolved: dict[str, Ba
         fields["mixture"] = ()  # a variant that lays out its own episodes is not the base's mixture
     parts = tuple(_part(name, variant, path, resolved) for name in fields["mixture"])
     description = override.description or model.description
-    spec = BabyTaskSpec(key=model.key, variant=variant, version=model.version, name=model.name,
-                        description=description, paper_task=model.paper_task, changes=model.changes,
-                        mission=override.mission or model.mission, path=str(path),
-                        variants=(BASE, *model.variants), parts=parts, **fields)  # fmt: skip
+    spec = BabyTaskSpec(
+        key=model.key,
+        variant=variant,
+        version=model.version,
+        name=model.name,
+        description=description,
+        paper_task=model.paper_task,
+        changes=model.changes,
+        mission=override.mission or model.mission,
+        path=str(path),
+        variants=(BASE, *model.variants),
+        parts=parts,
+        **fields,
+    )
     _check(spec, path)
     return spec
 
@@ -252,8 +177,12 @@ def _part(name: str, variant: str, path: Path, resolved: dict[str, BabyTaskSpec]
     where = "mixture" if variant == BASE else f"variants.{variant}.mixture"
     part = resolved.get(name)
     if part is None:
-        raise SpecError(path, f"mixture part {name!r} is not a variant without a mixture", key=where,
-                        choices=sorted(resolved))  # fmt: skip
+        raise SpecError(
+            path,
+            f"mixture part {name!r} is not a variant without a mixture",
+            key=where,
+            choices=sorted(resolved),
+        )
     return part
 
 
@@ -284,7 +213,7 @@ def parse_task_file(path: str | Path) -> tuple[BabyTaskSpec, ...]:
     """Every variant of one BabyAI task file (base first); :class:`SpecError` on any problem."""
     path = Path(path)
     data, lines = load_yaml(path)
-    model = validate_model(_TaskModel, data, path, lines)
+    model = validate_model(TaskModel, data, path, lines)
     if model.key != path.stem:
         raise SpecError(
             path,
