@@ -13,19 +13,28 @@ from minibehavior_abil.spec.babyai import BabyTaskSpec, all_babyai_specs, load_b
 
 SPECS = all_babyai_specs()
 IDS = [s.gym_id for s in SPECS]
-SEEDS = 200
 
 
-@pytest.mark.parametrize("baby", SPECS, ids=IDS)
-def test_bot_solves_200_seeds_within_the_cap(baby: BabyTaskSpec) -> None:
+def _check_bot(baby: BabyTaskSpec, seeds: int) -> None:
     lengths = []
-    for seed in range(SEEDS):
+    for seed in range(seeds):
         episode = babyai_expert_episode(baby, seed)  # raises ExpertError on a failure
         assert episode.success and episode.terminations[-1] and not episode.truncations.any()
         assert set(episode.actions.tolist()) <= set(FROM_MINIGRID.values())
         lengths.append(len(episode))
     assert max(lengths) <= baby.max_steps
     assert 2 <= np.mean(lengths) <= 15  # the reference measured 3-13 steps on these levels
+
+
+@pytest.mark.parametrize("baby", SPECS, ids=IDS)
+def test_bot_solves_20_seeds_within_the_cap(baby: BabyTaskSpec) -> None:
+    _check_bot(baby, 20)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("baby", SPECS, ids=IDS)
+def test_bot_solves_200_seeds_within_the_cap(baby: BabyTaskSpec) -> None:
+    _check_bot(baby, 200)
 
 
 def test_demonstrations_round_trip_through_minari(tmp_path) -> None:
