@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from minibehavior_abil.data.babyai_episodes import babyai_expert_episode
 from minibehavior_abil.data.demos import get_or_create_demos, load_demos
 from minibehavior_abil.env.babyai.env import FROM_MINIGRID
-from minibehavior_abil.experts.babyai import babyai_expert_episode
 from minibehavior_abil.spec.babyai import BabyTaskSpec, all_babyai_specs, load_babyai_task
 
 SPECS = all_babyai_specs()

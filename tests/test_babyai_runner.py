@@ -8,9 +8,10 @@ from __future__ import annotations
 
 import pytest
 
-from minibehavior_abil.jobs import run_job
-from minibehavior_abil.leaderboard import ResultRow, load_paper_results
-from minibehavior_abil.runner import RunOptions, plan_jobs
+from minibehavior_abil.reporting.paper import load_paper_results
+from minibehavior_abil.reporting.rows import ResultRow
+from minibehavior_abil.runner.jobs import run_job
+from minibehavior_abil.runner.plan import RunOptions, plan_jobs
 from minibehavior_abil.spec.babyai import BabyTaskSpec
 from minibehavior_abil.spec.suite import load_suite
 

@@ -2,8 +2,7 @@
 
 The bot is a subgoal-stack planner (go next to, pick up, open, drop); with the whole 7x7 room in view its
 paths are short (3 to 13 steps on these levels, ``docs/babyai.md``). It is privileged: it reads the level, not
-the observation. :func:`babyai_expert_episode` is the ``generate`` function of the demonstration cache, like
-:func:`minibehavior_abil.experts.generate.expert_episode` for Mini-BEHAVIOR.
+the observation. Its recorded episodes are :func:`minibehavior_abil.data.babyai_episodes.babyai_expert_episode`.
 """
 
 from __future__ import annotations
@@ -14,12 +13,8 @@ from typing import Any
 
 from minigrid.utils.baby_ai_bot import BabyAIBot
 
-from minibehavior_abil.data.episode import Episode
-from minibehavior_abil.data.rollout import record_episode
 from minibehavior_abil.env.babyai.env import FROM_MINIGRID, BabyAIEnv
-from minibehavior_abil.experts.expert import ExpertError
 from minibehavior_abil.experts.policy import ExpertConfig, ExpertLearner
-from minibehavior_abil.spec.babyai import BabyTaskSpec
 
 
 class BotExpert:
@@ -44,23 +39,6 @@ class BotExpert:
         """Privileged label of the current state: the bot's current subgoal (``done`` once its stack is empty)."""
         stack = self._bot(env).stack
         return {"subgoal": type(stack[-1]).__name__ if stack else "done"}
-
-
-def babyai_expert_episode(spec: BabyTaskSpec, seed: int) -> Episode:
-    """Reset ``spec``'s environment with ``seed`` and record the bot until the mission succeeds.
-
-    Raises:
-        ExpertError: the bot did not succeed within the task's ``max_steps`` (the tests check 200 seeds of
-            every task and variant).
-    """
-    env = BabyAIEnv(spec)
-    expert = BotExpert()
-    episode = record_episode(env, expert.act, seed, label_fn=expert.labels)
-    if not episode.success:
-        raise ExpertError(
-            f"{spec.key}/{spec.variant} seed {seed}: the bot did not succeed within {spec.max_steps} steps"
-        )
-    return episode
 
 
 class BotPolicy:
@@ -98,22 +76,3 @@ class BotLearner(ExpertLearner):
     def load(self, path: str | Path) -> BotPolicy:
         """A fresh :class:`BotPolicy` (the file only marks that the row was run)."""
         return BotPolicy()
-
-
-def bot_length_table(seeds: int = 200) -> str:
-    """Markdown table of the bot's episode lengths on ``seeds`` seeds of every (task, variant)."""
-    import numpy as np
-
-    from minibehavior_abil.spec.babyai import all_babyai_specs
-
-    lines = ["| gym id | solved | mean steps | max steps |", "|:--|--:|--:|--:|"]
-    for spec in all_babyai_specs():
-        lengths = [len(babyai_expert_episode(spec, seed)) for seed in range(seeds)]
-        lines.append(
-            f"| `{spec.gym_id}` | {len(lengths)}/{seeds} | {np.mean(lengths):.2f} | {max(lengths)} |"
-        )
-    return "\n".join(lines)
-
-
-if __name__ == "__main__":
-    print(bot_length_table())

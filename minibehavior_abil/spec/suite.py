@@ -55,7 +55,9 @@ class _EnvironmentModel(BaseModel):
 
     tasks: str = Field(default="minibehavior_abil.spec.task", pattern=r"^[\w.]+$")
     builder: str = Field(default="minibehavior_abil.env.household:HouseholdEnv", pattern=r"^[\w.]+:\w+$")
-    expert: str = Field(default="minibehavior_abil.experts.generate:expert_episode", pattern=r"^[\w.]+:\w+$")
+    expert: str = Field(
+        default="minibehavior_abil.data.expert_episodes:expert_episode", pattern=r"^[\w.]+:\w+$"
+    )
     adapter: str = Field(default="minibehavior_abil.env.observations", pattern=r"^[\w.]+$")
 
 
@@ -70,7 +72,7 @@ class Environment:
 
     tasks: str = "minibehavior_abil.spec.task"
     builder: str = "minibehavior_abil.env.household:HouseholdEnv"
-    expert: str = "minibehavior_abil.experts.generate:expert_episode"
+    expert: str = "minibehavior_abil.data.expert_episodes:expert_episode"
     adapter: str = "minibehavior_abil.env.observations"
 
     def task_module(self) -> Any:

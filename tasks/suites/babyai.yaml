@@ -10,7 +10,7 @@ description: >-
 environment:
   tasks: minibehavior_abil.spec.babyai
   builder: minibehavior_abil.env.babyai.env:BabyAIEnv
-  expert: minibehavior_abil.experts.babyai:babyai_expert_episode
+  expert: minibehavior_abil.data.babyai_episodes:babyai_expert_episode
   adapter: minibehavior_abil.env.babyai.adapter
 tasks: [gotosingle, goto, pickup, open, put, unlock, pickup_open]
 splits:
