@@ -12,7 +12,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from minibehavior_abil.reporting import plots
-from minibehavior_abil.reporting.markdown import data_efficiency_task, load_suite, ordered_methods, render
+from minibehavior_abil.reporting.markdown import (
+    data_efficiency_task,
+    figure_name,
+    load_suite,
+    ordered_methods,
+    render,
+)
 from minibehavior_abil.reporting.paper import PAPER_METHODS, load_paper_results
 from minibehavior_abil.reporting.rows import atomic_write
 
@@ -52,6 +58,9 @@ def write_leaderboard(
 ) -> list[Path]:
     """Write ``<suite>.md``, ``success_by_task.png`` and (if there are data-efficiency rows) ``data_efficiency.png``.
 
+    Figures of suites other than Mini-BEHAVIOR carry the suite's name (``babyai_success_by_task.png``,
+    :func:`~minibehavior_abil.reporting.markdown.figure_name`), so every suite can write to ``leaderboard/``.
+
     Every file is written atomically; the markdown last, so that the figures it links exist.
 
     Returns:
@@ -61,10 +70,10 @@ def write_leaderboard(
     reference = _paper_frame(paper, suite)
     methods = ordered_methods([*PAPER_METHODS, *frame["method"]])
     out = Path(out_dir)
-    figures = {"success_by_task.png": plots.success_by_task(frame, reference, methods)}
+    figures = {figure_name(suite, "success_by_task.png"): plots.success_by_task(frame, reference, methods)}
     task = data_efficiency_task(frame)
     if task is not None:
-        figures["data_efficiency.png"] = plots.data_efficiency(frame, task, methods)
+        figures[figure_name(suite, "data_efficiency.png")] = plots.data_efficiency(frame, task, methods)
     for name, png in figures.items():
         atomic_write(out / name, png)
     text = render(frame, reference, suite=suite, source=Path(csv_path).name, notes=notes)

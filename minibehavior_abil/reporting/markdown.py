@@ -41,6 +41,15 @@ def ordered_methods(methods: Iterable[str]) -> list[str]:
     return [m for m in METHOD_ORDER if m in unique] + sorted(unique - set(METHOD_ORDER))
 
 
+UNPREFIXED_SUITE = "minibehavior"
+"""The suite whose figures keep their plain names (they were committed before there were other suites)."""
+
+
+def figure_name(suite: str, name: str) -> str:
+    """The file name of a figure of ``suite``: ``babyai_success_by_task.png``, so suites can share a folder."""
+    return name if suite == UNPREFIXED_SUITE else f"{suite}_{name}"
+
+
 def data_efficiency_task(frame: pd.DataFrame) -> str | None:
     """The task drawn in ``data_efficiency.png``: most demonstration budgets, ties alphabetical; None if no rows."""
     budgets = frame.loc[frame["split"] == DATA_EFFICIENCY_SPLIT].groupby("task")["demos"].nunique()
@@ -100,11 +109,12 @@ def render(frame: pd.DataFrame, paper: pd.DataFrame, *, suite: str, source: str,
         _summary(frame, paper, methods),
         "## Main table (Basic and Gen)",
         *_main(frame, paper, methods),
-        "![Per-task success rate, Basic and Gen; diamonds are the paper's values](success_by_task.png)",
+        "![Per-task success rate, Basic and Gen; diamonds are the paper's values]"
+        f"({figure_name(suite, 'success_by_task.png')})",
         "## Compositional generalisation",
         _compositional(frame, paper, methods),
         "## Data efficiency",
-        *_data_efficiency(frame, methods),
+        *_data_efficiency(frame, methods, figure_name(suite, "data_efficiency.png")),
         *_other_splits(frame),
         "## Timing",
         _timing(frame, paper, methods),
@@ -195,19 +205,17 @@ def _compositional(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str])
     return table(headers, rows)
 
 
-def _data_efficiency(frame: pd.DataFrame, methods: list[str]) -> list[str]:
+def _data_efficiency(frame: pd.DataFrame, methods: list[str], figure_file: str) -> list[str]:
     rows_of_split = frame.loc[frame["split"] == DATA_EFFICIENCY_SPLIT]
     task = data_efficiency_task(frame)
     if task is None:
-        return [
-            f"No rows with split `{DATA_EFFICIENCY_SPLIT}`, so the figure `data_efficiency.png` is not drawn."
-        ]
+        return [f"No rows with split `{DATA_EFFICIENCY_SPLIT}`, so the figure `{figure_file}` is not drawn."]
     by = ["task", "eval_variant", "demos"]
     ours = cells(rows_of_split, by)
     shown = ordered_methods(rows_of_split["method"])
     keys = sorted({key[:3] for key in ours})
     rows = [[t, v, str(d), *(cell(ours.get((t, v, d, m)), None) for m in shown)] for t, v, d in keys]
-    figure = f"![Success rate against demonstrations per task, `{task}`](data_efficiency.png)"
+    figure = f"![Success rate against demonstrations per task, `{task}`]({figure_file})"
     return [table(["task", "eval", "demos", *shown], rows), figure]
 
 
