@@ -13,6 +13,7 @@ from minibehavior_abil.reporting.rows import ResultRow
 from minibehavior_abil.runner.jobs import run_job
 from minibehavior_abil.runner.plan import RunOptions, plan_jobs
 from minibehavior_abil.spec.babyai import BabyTaskSpec
+from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.suite import load_suite
 
 SUITE = load_suite("babyai")
@@ -80,3 +81,8 @@ def test_paper_numbers_of_the_suite() -> None:
         "open": 1.0,
         "unlock": 0.98,
     }
+
+
+def test_the_bot_serves_only_babyai() -> None:
+    with pytest.raises(SpecError, match="method 'bot' serves only the suites babyai"):
+        plan_jobs(RunOptions(suite="minibehavior", preset="smoke", methods=("bc", "bot")))

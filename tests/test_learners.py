@@ -22,7 +22,7 @@ from minibehavior_abil.data.episode import str_to_fact
 from minibehavior_abil.data.expert_episodes import expert_episode
 from minibehavior_abil.env.household import HouseholdEnv
 from minibehavior_abil.evaluation import evaluate
-from minibehavior_abil.learners import LEARNERS, UnknownLearnerError, get_learner, learner_names
+from minibehavior_abil.learners import LEARNERS, UnknownLearnerError, get_learner, learner_names, serves
 from minibehavior_abil.learners.abil.agent import AbilOracleConfig
 from minibehavior_abil.learners.abil.diagnostics import abduction_accuracy, true_path
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
@@ -33,7 +33,7 @@ from minibehavior_abil.spec.knowledge.parse import load_knowledge
 from minibehavior_abil.spec.suite import load_suite
 from minibehavior_abil.spec.task import TaskSpec, load_task
 
-NAMES = list(LEARNERS)
+NAMES = [name for name in LEARNERS if serves(name, "minibehavior")]  # the bot plans on BabyAI levels only
 TASK = "installing_a_printer"
 TINY = {"steps": 5, "perception_steps": 5, "rounds": 1, "device": "cpu"}
 """Overrides applied where the learner's config has the field (``make_config`` rejects unknown ones)."""

@@ -23,6 +23,14 @@ LEARNERS: dict[str, str] = {
     "bot": "minibehavior_abil.experts.babyai:BotLearner",
 }
 ENTRY_POINT_GROUP = "minibehavior_abil.learners"
+SUITE_ONLY: dict[str, tuple[str, ...]] = {"bot": ("babyai",)}
+"""Registered methods that serve only some suites (an expert that plans on one suite's simulator); every other
+method serves every suite."""
+
+
+def serves(name: str, suite: str) -> bool:
+    """Whether the registered method ``name`` can run on ``suite``'s environments."""
+    return suite in SUITE_ONLY.get(name, (suite,))
 
 
 class UnknownLearnerError(KeyError):

@@ -111,7 +111,7 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
 
 def _choose_methods(options: RunOptions, suite: Suite, preset: Any) -> tuple[str, ...]:
     """The run's methods (asked, else the preset's, else the suite's); every ``--set`` must name one of them."""
-    from minibehavior_abil.learners import learner_names
+    from minibehavior_abil.learners import SUITE_ONLY, learner_names, serves
 
     valid_methods = [*suite.methods, *suite.diagnostics, *learner_names()]
     methods = tuple(options.methods or preset.methods or suite.methods)
@@ -122,6 +122,12 @@ def _choose_methods(options: RunOptions, suite: Suite, preset: Any) -> tuple[str
                 f"unknown method {method!r}",
                 key="--methods",
                 choices={*valid_methods, "package.module:factory"},
+            )
+        if not serves(method, suite.name):
+            raise SpecError(
+                suite.path,
+                f"method {method!r} serves only the suites {', '.join(SUITE_ONLY[method])}",
+                key="--methods",
             )
     not_run = sorted({m for m, _, _ in options.overrides} - set(methods))
     if not_run:  # a typo in METHOD would otherwise be ignored silently
