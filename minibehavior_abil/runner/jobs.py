@@ -7,19 +7,18 @@ content hashes, so a killed run resumes where it stopped and a repeated run reco
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import importlib
+import json
 import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
 from minibehavior_abil import __version__
-from minibehavior_abil.resources import knowledge_dir, tasks_dir
 from minibehavior_abil.runner.cache import config_hash, read_record, seal_file, sealed_metadata, write_record
+from minibehavior_abil.runner.keys import code_hash, job_inputs
 from minibehavior_abil.spec.suite import Environment
 
 Report = Callable[[str, float], None]
@@ -40,6 +39,7 @@ class Job:
 
     suite: str
     suite_version: int
+    preset: str
     task: str
     train_variant: str
     method: str
@@ -50,10 +50,12 @@ class Job:
     eval_seed: int
     targets: tuple[EvalTarget, ...]
     overrides: tuple[tuple[str, Any], ...] = ()
+    learner_config: str = "{}"
+    """The learner's effective config as canonical JSON, seed and device left out (see :func:`learner_config`)."""
     git_commit: str = "unknown"
     date: str = field(default="", compare=False)
     environment: Environment = Environment()
-    """The suite's task loader, env builder and expert (Mini-BEHAVIOR's by default)."""
+    """The suite's task module, env builder and expert (Mini-BEHAVIOR's by default)."""
 
     def spec(self, variant: str) -> Any:
         """The resolved task spec of ``variant`` from the suite's task module."""
@@ -64,52 +66,46 @@ class Job:
         """Short human-readable name."""
         return f"{self.method} {self.task}/{self.train_variant} seed {self.seed}"
 
+    @property
+    def learner_config_hash(self) -> str:
+        """Hash of the effective learner config: equal for every seed of one experiment."""
+        return config_hash({"method": self.method, "config": json.loads(self.learner_config)})
+
     def train_config(self) -> dict[str, Any]:
-        """Everything the trained policy depends on (its cache key)."""
-        spec = self.spec(self.train_variant)
+        """What the trained policy is: the experiment, without the code or the data files' bytes."""
         return {
             "task": self.task,
-            "task_version": spec.version,
             "variant": self.train_variant,
             "method": self.method,
+            "learner_config": json.loads(self.learner_config),
             "seed": self.seed,
             "demos": self.demos,
             "demo_seed": self.demo_seed,
-            "overrides": dict(self.overrides),
-            "package": __version__,
-            "code": code_fingerprint(),
         }
 
     def eval_config(self, target: EvalTarget) -> dict[str, Any]:
-        """Everything one evaluation depends on (its cache key)."""
-        spec = self.spec(target.variant)
+        """What one evaluation is (its row's ``config_hash``): the training plus the evaluated variant and seeds."""
         return {
             "train": self.train_config(),
             "variant": target.variant,
-            "task_version": spec.version,
             "episodes": self.eval_episodes,
             "eval_seed": self.eval_seed,
         }
 
+    def train_key(self) -> str:
+        """Cache key of the trained policy: its config, exactly the data files it reads, and the code."""
+        return config_hash(
+            {
+                "config": self.train_config(),
+                "inputs": job_inputs(self.task, self.environment.tasks),
+                "code": code_hash(),
+            }
+        )
 
-@lru_cache(maxsize=1)
-def code_fingerprint() -> str:
-    """Hash of the package's Python sources and the task, suite and knowledge YAMLs.
-
-    Part of every cache key, so a change to a learner, the simulator or a knowledge base never reuses an
-    artefact computed by other code (the package version alone does not change between commits).
-    """
-    package = Path(__file__).resolve().parents[1]  # the whole minibehavior_abil package
-    files = (
-        sorted(package.rglob("*.py"))
-        + sorted(tasks_dir().rglob("*.yaml"))
-        + sorted(knowledge_dir().glob("*.yaml"))
-    )
-    digest = hashlib.sha256()
-    for path in files:
-        digest.update(path.name.encode())
-        digest.update(path.read_bytes())
-    return digest.hexdigest()[:16]
+    def eval_key(self, target: EvalTarget) -> str:
+        """Cache key of one evaluation."""
+        inputs, code = job_inputs(self.task, self.environment.tasks), code_hash()
+        return config_hash({"config": self.eval_config(target), "inputs": inputs, "code": code})
 
 
 def resolve(path: str) -> Any:
@@ -119,36 +115,20 @@ def resolve(path: str) -> Any:
 
 
 def make_config(config_cls: type, overrides: dict[str, Any], seed: int) -> Any:
-    """The learner's dataclass config with overrides applied.
+    """The learner's dataclass config with overrides applied, every value checked (type and range).
 
-    Unknown fields, values of the wrong type and a ``seed`` override (the learner seed also picks the
-    demonstrations, so it comes from ``seed``) raise ``ValueError``.
+    Unknown fields, values of the wrong type or out of range (:mod:`minibehavior_abil.learners.settings`) and
+    a ``seed`` override (the learner seed also picks the demonstrations, so it comes from ``seed``) raise
+    ``ValueError``.
     """
-    names = {f.name for f in dataclasses.fields(config_cls)}
-    unknown = sorted(set(overrides) - names)
-    if unknown:
-        raise ValueError(
-            f"unknown {config_cls.__name__} field(s) {', '.join(unknown)}; valid: {', '.join(sorted(names))}"
-        )
+    from minibehavior_abil.learners.settings import validated_config
+
     if "seed" in overrides:
         raise ValueError("seed is the learner seed (abil-bench run --seeds, train --seed), not a --set field")
-    for f in dataclasses.fields(config_cls):
-        if f.name in overrides:
-            _check_type(config_cls, f, overrides[f.name])
     values = dict(overrides)
-    if "seed" in names:
+    if "seed" in {f.name for f in dataclasses.fields(config_cls)}:
         values["seed"] = seed
-    return config_cls(**values)
-
-
-def _check_type(config_cls: type, f: dataclasses.Field, value: Any) -> None:
-    """A scalar field (bool, int, float, str default) accepts only a value of its type (an int for a float)."""
-    kind = type(f.default)
-    if kind not in (bool, int, float, str):
-        return
-    accepted = (int, float) if kind is float else (kind,)
-    if isinstance(value, bool) != (kind is bool) or not isinstance(value, accepted):
-        raise ValueError(f"{config_cls.__name__}.{f.name} expects {kind.__name__}, got {value!r}")
+    return validated_config(config_cls, values)
 
 
 def _demonstrations(job: Job, cache: Path, report: Report) -> list:
@@ -179,7 +159,7 @@ def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, 
     from minibehavior_abil.learners import get_learner
 
     learner = get_learner(job.method)
-    path = cache / "checkpoints" / f"{config_hash(job.train_config())}.pt"
+    path = cache / "checkpoints" / f"{job.train_key()}.pt"
     meta = sealed_metadata(path)
     if meta is not None:
         return learner.load(path), float(meta["train_seconds"]), meta.get("diagnostics", {})
@@ -196,7 +176,7 @@ def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, 
     )
     seconds = time.perf_counter() - start
     diagnostics = dict(getattr(policy, "diagnostics", {}) or {})
-    learner.save(policy, path, {"job": job.train_config()})
+    learner.save(policy, path, {"job": job.train_config(), "code": code_hash()})
     seal_file(
         path, {"train_seconds": seconds, "diagnostics": diagnostics, "config": dataclasses.asdict(config)}
     )
@@ -211,7 +191,7 @@ def _training_progress(config: Any, report: Report) -> Callable[[int, float], No
 def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Report) -> dict[str, Any]:
     from minibehavior_abil.evaluation import evaluate
 
-    path = cache / "results" / f"{config_hash(job.eval_config(target))}.json"
+    path = cache / "results" / f"{job.eval_key(target)}.json"
     record = read_record(path)
     if record is not None:
         return record
@@ -238,10 +218,34 @@ def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Re
     return record
 
 
+def is_cached(job: Job, cache: str | Path) -> bool:
+    """Whether the job's checkpoint and every evaluation are in the cache (a rerun costs nothing)."""
+    cache = Path(cache)
+    if sealed_metadata(cache / "checkpoints" / f"{job.train_key()}.pt") is None:
+        return False
+    return all(read_record(cache / "results" / f"{job.eval_key(t)}.json") is not None for t in job.targets)
+
+
+def running_marker(job: Job, cache: str | Path) -> Path:
+    """A file that exists while the job runs; one left behind means the job was interrupted."""
+    return Path(cache) / "running" / f"{job.train_key()}-{config_hash(job.eval_config(job.targets[0]))}"
+
+
 def run_job(job: Job, cache: str | Path, report: Report | None = None) -> list[dict[str, Any]]:
     """Run (or reuse) the job; return one leaderboard row (as a dict) per evaluation target."""
     cache = Path(cache)
     report = report or (lambda stage, fraction: None)
+    marker = running_marker(job, cache)
+    marker.parent.mkdir(parents=True, exist_ok=True)
+    marker.write_text(job.label)
+    try:
+        rows = _run_job(job, cache, report)
+    finally:
+        marker.unlink(missing_ok=True)
+    return rows
+
+
+def _run_job(job: Job, cache: Path, report: Report) -> list[dict[str, Any]]:
     policy, train_seconds, _ = _trained_policy(job, cache, report)
     rows = []
     for target in job.targets:
@@ -250,12 +254,14 @@ def run_job(job: Job, cache: str | Path, report: Report | None = None) -> list[d
             {
                 "suite": job.suite,
                 "suite_version": job.suite_version,
+                "preset": job.preset,
                 "split": target.split,
                 "task": job.task,
                 "task_version": job.spec(target.variant).version,
                 "train_variant": job.train_variant,
                 "eval_variant": target.variant,
                 "method": job.method,
+                "learner_config_hash": job.learner_config_hash,
                 "seed": job.seed,
                 "demos": job.demos,
                 "git_commit": job.git_commit,
@@ -263,6 +269,7 @@ def run_job(job: Job, cache: str | Path, report: Report | None = None) -> list[d
                 **record,
                 "train_seconds": train_seconds,
                 "config_hash": config_hash(job.eval_config(target)),
+                "code_hash": code_hash(),
                 "package_version": __version__,
             }
         )

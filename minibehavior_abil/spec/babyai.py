@@ -140,6 +140,11 @@ def task_keys() -> list[str]:
     return [p.stem for p in task_files()]
 
 
+def task_path(key: str) -> Path:
+    """The file of BabyAI task ``key`` (whether or not it exists)."""
+    return babyai_dir() / f"{key}.yaml"
+
+
 def _resolve(model: TaskModel, variant: str, path: Path, resolved: dict[str, BabyTaskSpec]) -> BabyTaskSpec:
     override = model.variants[variant] if variant != BASE else VariantModel()
     fields = {}

@@ -26,6 +26,9 @@ splits:
     tasks: [pickup_open]
     train: base
     eval: [pickup, open, unlock]
+# The preset whose rows are leaderboard/babyai.csv (the paper's protocol); every other preset writes its own
+# leaderboard/babyai-<preset>.csv.
+protocol: paper
 methods: [bc, dt]
 diagnostics: [bot]
 seeds:
