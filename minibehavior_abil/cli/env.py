@@ -133,10 +133,10 @@ def _suite_specs(suite: str) -> list:
     try:
         loaded = load_suite(suite)
     except SpecError as error:
-        raise _fail(str(error)) from None
-    if (
-        loaded.environment.tasks == Environment().tasks
-    ):  # Mini-BEHAVIOR's module: all of tasks/, not just the suite
+        if suite != "minibehavior":  # the default listing survives a broken task file (it names it below)
+            raise _fail(str(error)) from None
+        loaded = None
+    if loaded is None or loaded.environment.tasks == Environment().tasks:  # every task file of the module
         scan = scan_tasks()
         for broken in scan.broken:
             typer.echo(f"broken task file: {broken.error.format()}", err=True)
