@@ -340,3 +340,98 @@ categories:
     actions: [pickup, drop, drop_in]
     color: white
     roles: [cleaner, scrubber]
+
+  # ---------------------------------------------------- the five other Mini-BEHAVIOR tasks (appended: ids are stable)
+  # Sources: minibehavior_more_tasks.md section 6 (the original's object_properties.json / object_actions.json).
+  bin:
+    furniture: true
+    footprint: [1, 1]
+    levels: [0, 1, 2]
+    contain_levels: [0, 1, 2]
+    walkable: false
+    color: slate
+    abilities: [dusty, stained]
+    actions: []
+    roles: []
+  oatmeal:
+    furniture: false
+    abilities: [cooked, frozen]
+    actions: [pickup, drop, drop_in]
+    color: beige
+  chip:
+    furniture: false
+    abilities: [cooked]
+    actions: [pickup, drop, drop_in, cook]
+    color: gold
+  vegetable_oil:
+    furniture: false
+    abilities: [cooked, frozen]
+    actions: [pickup, drop, drop_in, cook]
+    color: khaki
+  sugar:
+    furniture: false
+    abilities: [cooked]
+    actions: [pickup, drop, drop_in]
+    color: lavender
+  date:
+    furniture: false
+    abilities: [cooked, frozen]
+    actions: [pickup, drop, drop_in, cook]
+    color: maroon
+  olive:
+    furniture: false
+    abilities: [cooked, frozen]
+    actions: [pickup, drop, drop_in, cook]
+    color: olive
+  fish:
+    furniture: false
+    abilities: [cooked, frozen]
+    actions: [pickup, drop, drop_in, cook]
+    color: teal
+  candle:
+    furniture: false
+    abilities: [dusty]
+    actions: [pickup, drop, drop_in]
+    color: cream
+  lettuce:
+    furniture: false
+    abilities: [frozen]
+    actions: [pickup, drop, drop_in]
+    color: lime
+  tomato:
+    furniture: false
+    abilities: [cooked, frozen, sliced]
+    actions: [pickup, drop, drop_in, slice, cook]
+    color: crimson
+  radish:
+    furniture: false
+    abilities: [cooked, frozen, stained]
+    actions: [pickup, drop, drop_in, cook]
+    color: magenta
+  carving_knife:
+    furniture: false
+    abilities: [dusty, stained]
+    actions: [pickup, drop, drop_in]
+    color: navy
+    roles: [slicer]
+  broom:
+    furniture: false
+    abilities: [dusty]
+    actions: [pickup, drop, drop_in]
+    color: coral
+    roles: [cleaner]
+  dustpan:
+    furniture: false
+    abilities: [dusty, stained]
+    actions: [pickup, drop, drop_in]
+    color: indigo
+  blender:
+    furniture: false
+    abilities: [dusty, stained, toggled_on]
+    actions: [pickup, drop, drop_in, toggle]
+    color: cyan
+  casserole:
+    furniture: false
+    abilities: [cooked, frozen, stained]
+    actions: [pickup, drop, drop_in, cook]
+    color: plum

@@ -53,14 +53,15 @@ def test_ontop_stack_on_floor():
     assert true_facts(world, "onfloor") == {("onfloor", "book_0")}
 
 
-def test_ontop_shelf_only_at_level_2_not_inside():
+def test_ontop_shelf_from_its_top_level_as_in_the_original():
     world = make_world("shelf", "book", "book", "book", size=10)
     place(world, "shelf_0", 4, 3)
     for i in range(3):
         place(world, f"book_{i}", 4, 3, i)
     assert true_facts(world, "inside") == {("inside", "book_0", "shelf_0"), ("inside", "book_1", "shelf_0")}
-    assert ("ontop", "book_2", "shelf_0") in true_facts(world, "ontop")
-    assert not holds(world, "ontop", "book_0", "shelf_0") and not holds(world, "ontop", "book_1", "shelf_0")
+    # the original reads a cell item@2, furn@2, item@1, furn@1, ...: an item at the shelf's own level 1 is on it
+    assert {("ontop", "book_1", "shelf_0"), ("ontop", "book_2", "shelf_0")} <= true_facts(world, "ontop")
+    assert not holds(world, "ontop", "book_0", "shelf_0")
     assert not holds(world, "inside", "book_2", "shelf_0")
 
 
@@ -71,18 +72,18 @@ def test_inside_vs_ontop_single_level_containers(container):
     place(world, "book_0", 4, 3, 0)
     place(world, "book_1", 4, 4, 1)  # another cell of the same container, on top of it
     furniture = f"{container}_0"
-    assert holds(world, "inside", "book_0", furniture) and not holds(world, "ontop", "book_0", furniture)
+    assert holds(world, "inside", "book_0", furniture) and holds(world, "ontop", "book_0", furniture)
     assert holds(world, "ontop", "book_1", furniture) and not holds(world, "inside", "book_1", furniture)
     assert not holds(world, "onfloor", "book_0") and not holds(world, "onfloor", "book_1")
 
 
-def test_inside_cabinet_at_every_level_never_ontop():
+def test_inside_cabinet_ontop_only_at_its_top_level():
     world = make_world("cabinet", "plate", "plate", "plate", size=10)
     place(world, "cabinet_0", 4, 3).states["open"] = True
     for i in range(3):
         place(world, f"plate_{i}", 4, 5, i)
     assert true_facts(world, "inside") == {("inside", f"plate_{i}", "cabinet_0") for i in range(3)}
-    assert not any(fact[2] == "cabinet_0" for fact in true_facts(world, "ontop"))
+    assert {f for f in true_facts(world, "ontop") if f[2] == "cabinet_0"} == {("ontop", "plate_2", "cabinet_0")}
     world.by_name["cabinet_0"].states["open"] = False
     assert len(true_facts(world, "inside")) == 3  # closing does not change what is inside
 

@@ -19,11 +19,15 @@ def _top(obj: Obj) -> int:
 
 
 def ontop(world: World, a: Obj, b: Obj) -> bool:
-    """``a`` is an item above ``b``'s top in a cell ``b`` covers (through stacks)."""
+    """``a`` is an item at or above ``b``'s top level in a cell ``b`` covers (items: above ``b``, through stacks).
+
+    As in the original's cell order (item@2, furn@2, item@1, furn@1, ...), an item at the furniture's own top
+    level counts: a book dropped into a shelf's level 1, an item inside a box or sink, at level 2 of a cabinet.
+    """
     if a.furniture or a.pos is None or b.pos is None or a is b:
         return False
     if b.furniture:
-        return world.furn[a.pos[0]][a.pos[1]] is b and a.level > b.category.top_level
+        return world.furn[a.pos[0]][a.pos[1]] is b and a.level >= b.category.top_level
     return a.pos == b.pos and a.level > b.level
 
 
@@ -190,7 +194,7 @@ def _item_and_furniture(name: str, level: int, piece: Obj, facts: set[Fact]) -> 
     facts.update((("atsamelocation", name, piece.name), ("atsamelocation", piece.name, name)))
     if level in category.contain_levels:
         facts.add(("inside", name, piece.name))
-    elif level > category.top_level:
+    if level >= category.top_level:  # inside at the top level is on top too (see ontop)
         facts.add(("ontop", name, piece.name))
     elif level < category.bottom_level:
         facts.add(("under", name, piece.name))

@@ -45,11 +45,32 @@ from minigrid.utils.rendering import (
 from minibehavior_abil.env.world import Obj, World
 
 RGB = tuple[int, int, int]
+#: One distinct colour per category the five added tasks introduce (tasks/_objects.yaml, end of the file).
+NEW_TASK_COLORS: dict[str, RGB] = {
+    "beige": (225, 205, 160),
+    "gold": (240, 190, 40),
+    "khaki": (175, 165, 80),
+    "lavender": (195, 165, 235),
+    "maroon": (115, 25, 45),
+    "olive": (110, 120, 30),
+    "teal": (0, 135, 135),
+    "cream": (255, 245, 200),
+    "lime": (170, 240, 30),
+    "crimson": (200, 15, 50),
+    "magenta": (225, 40, 160),
+    "navy": (25, 40, 125),
+    "coral": (255, 115, 85),
+    "indigo": (85, 45, 165),
+    "cyan": (0, 220, 235),
+    "plum": (130, 55, 110),
+    "slate": (95, 115, 140),
+}
 #: Render colours: minigrid's six plus the catalog's extra household colours.
 COLORS: MappingProxyType[str, RGB] = MappingProxyType(
     {name: (int(c[0]), int(c[1]), int(c[2])) for name, c in MINIGRID_COLORS.items()}
     | {"orange": (255, 140, 0), "white": (235, 235, 235), "brown": (140, 80, 35), "pink": (255, 150, 200),
        "tan": (210, 180, 140), "l_blue": (150, 205, 255), "l_green": (150, 230, 140), "black": (25, 25, 25)}
+    | NEW_TASK_COLORS
 )  # fmt: skip
 SHAPES = ("circle", "square", "triangle", "diamond")
 SUB = 3  # supersampling factor, as in minigrid

@@ -6,7 +6,6 @@ and their neighbours kept free. An invalid draw is resampled from the same gener
 
 from __future__ import annotations
 
-from collections import deque
 from dataclasses import dataclass
 from functools import partial
 
@@ -14,6 +13,7 @@ import numpy as np
 
 from minibehavior_abil.env.actions import drop_in_levels
 from minibehavior_abil.env.predicates import holds
+from minibehavior_abil.env.reachability import solvable
 from minibehavior_abil.env.world import DIR_TO_VEC, Obj, World
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog
@@ -164,7 +164,7 @@ class _Placer:
                     options.append((x, y, 0))
             elif relation == "inside":
                 levels = _inside_levels(world, x, y)
-                if levels:
+                if levels and all(item is None for item in cell):  # distinct cells, as the paper's copy
                     options.append((x, y, levels[0]))
         return options
 
@@ -224,47 +224,8 @@ def _target_ready(obj: Obj, plan: InitPlan, world: World, placed: set[str], pend
     return not any(o.category.name == target for o in pending if o is not obj)
 
 
-def reachable_cells(world: World) -> set[tuple[int, int]]:
-    """Cells the agent can walk to from where it stands (items and furniture block; beds do not)."""
-    start = world.agent_pos
-    seen = {start}
-    queue = deque([start])
-    while queue:
-        x, y = queue.popleft()
-        for dx, dy in DIR_TO_VEC:
-            nxt = (x + dx, y + dy)
-            if nxt not in seen and world.in_bounds(*nxt) and world.is_walkable(*nxt):
-                seen.add(nxt)
-                queue.append(nxt)
-    return seen
-
-
-def _faceable(cell: tuple[int, int], reach: set[tuple[int, int]]) -> bool:
-    return any((cell[0] + dx, cell[1] + dy) in reach for dx, dy in DIR_TO_VEC)
-
-
-def solvable(world: World, demands: tuple[tuple[str, str, int], ...] = ()) -> bool:
-    """Every object can be faced from a reachable cell, and the furniture the goal fills has room enough.
-
-    Room is counted over the furniture's faceable cells only: a cell holds ``len(contain_levels)`` items
-    inside it, and ``2 - top_level`` items stacked on top of it.
-    """
-    reach = reachable_cells(world)
-    for obj in world.objects:
-        if obj.pos is not None and not any(_faceable(cell, reach) for cell in obj.cells):
-            return False
-    for relation, name, needed in demands:
-        piece = world.by_name[name]
-        per_cell = (
-            len(piece.category.contain_levels) if relation == "inside" else 2 - piece.category.top_level
-        )
-        if per_cell * sum(1 for cell in piece.cells if _faceable(cell, reach)) < needed:
-            return False
-    return True
-
-
 def _draw(spec: TaskSpec, catalog: Catalog, plan: InitPlan, rng: np.random.Generator) -> World:
-    objects = [Obj(name, catalog[cat], i) for i, (name, cat) in enumerate(spec.instances())]
+    objects = [Obj(name, spec.category(cat, catalog), i) for i, (name, cat) in enumerate(spec.instances())]
     world = World(spec.width, spec.height, spec.room_size, objects)
     keep_free = _build_walls(world, spec, rng)
     placer = _Placer(world, spec, plan, rng, keep_free)

@@ -20,7 +20,8 @@ ObjectAction = Literal["pickup", "drop", "drop_in", "toggle", "open", "close", "
 Role = Literal["cleaner", "scrubber", "water_source", "slicer", "heat_source", "cold_source", "cookware"]
 Color = Literal[
     "red", "green", "blue", "purple", "yellow", "grey", "orange", "white", "brown", "pink", "tan", "l_blue",
-    "l_green", "black",
+    "l_green", "black", "beige", "gold", "khaki", "lavender", "maroon", "olive",
+    "teal", "cream", "lime", "crimson", "magenta", "navy", "coral", "indigo", "cyan", "plum", "slate",
 ]  # fmt: skip
 Level = Literal[0, 1, 2]
 

@@ -2,7 +2,7 @@
 
 The sampler makes the init atoms true and places everything else at random, so some tracked atoms are known at
 reset (``(inhand x)`` is false, ``(ontop book_3 shelf_0)`` true) and some are not (whether two boards lie side by
-side, or two items placed inside the same cabinet share a cell). Each item's *chain* of placements (``x ontop
+side, or an item inside a box also counts as on top of it). Each item's *chain* of placements (``x ontop
 plate_2``, ``plate_2 ontop countertop_0``) decides the spatial atoms; a category target (``(ontop ?h plate)``)
 stands for each of its instances in turn. An atom whose truth differs between the possibilities, or that the
 placement leaves open, is *free*: the initial states are every assignment of the free atoms (a symmetric
@@ -76,8 +76,8 @@ def _share(a: str, ca: Chain, b: str, cb: Chain, init: _Init) -> bool | None:
         return False
     root_a = ca[-2][1] if len(ca) > 1 else a
     root_b = cb[-2][1] if len(cb) > 1 else b
-    if root_a != root_b and ca[-1][0] == cb[-1][0] == "ontop":
-        return False  # different top slots of the same furniture
+    if root_a != root_b and ca[-1][0] == cb[-1][0] and ca[-1][0] in ("ontop", "inside"):
+        return False  # different top slots / distinct cells of the same furniture
     return None
 
 
@@ -102,8 +102,11 @@ def _spatial(fact: Fact, chains: dict[str, Chain], init: _Init) -> bool | None:
         return True if ca == ((pred, b),) else None
     if pred == "ontop":
         if init.furniture(b):
-            if _holder(ca) != b or ca in ((("inside", b),), (("under", b),)):
+            if _holder(ca) != b or ca == (("under", b),):
                 return False
+            if ca == (("inside", b),):  # inside at the top level is also on top (a box, a sink)
+                piece = init.catalog[init.category[b]]
+                return None if piece.top_level in piece.contain_levels else False
             return True if all(rel == "ontop" for rel, _ in ca) else None
         if b in (t for _, t in ca):
             return True

@@ -14,12 +14,13 @@ False
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
 Fact = tuple[str, ...]
 
-CONNECTIVES = ("and", "or", "not", "imply", "exists", "forall")
+CONNECTIVES = ("and", "or", "not", "imply", "exists", "forall", "forn")
 
 
 class LogicError(ValueError):
@@ -85,7 +86,17 @@ class Forall:
     body: Expr
 
 
-Expr = Atom | Not | And | Or | Imply | Exists | Forall
+@dataclass(frozen=True)
+class ForN:
+    """``(forn (n) (?v - cat1 cat2) body)``: the body holds for exactly ``n`` instances (BDDL's ``forn``)."""
+
+    count: int
+    var: str
+    types: tuple[str, ...]
+    body: Expr
+
+
+Expr = Atom | Not | And | Or | Imply | Exists | Forall | ForN
 
 
 # ----------------------------------------------------------------------------------------------- parsing
@@ -124,6 +135,17 @@ def _quantifier(head: str, items: list[object]) -> Expr:
     return Exists(var, types, body) if head == "exists" else Forall(var, types, body)
 
 
+def _counting(items: list[object]) -> Expr:
+    if len(items) != 4 or not isinstance(items[1], list) or len(items[1]) != 1:
+        raise LogicError("(forn (n) (?var - category ...) body) expects a count, a variable list and one body")
+    count = items[1][0]
+    if not isinstance(count, str) or not count.isdigit():
+        raise LogicError(f"forn: the count must be a non-negative integer, got {count!r}")
+    inner = _quantifier("forall", ["forall", items[2], items[3]])
+    assert isinstance(inner, Forall)
+    return ForN(int(count), inner.var, inner.types, inner.body)
+
+
 def _build(tree: object) -> Expr:
     if isinstance(tree, str):
         raise LogicError(f"expected a parenthesised formula, got the bare symbol {tree!r}")
@@ -145,6 +167,8 @@ def _build(tree: object) -> Expr:
         return Imply(_build(rest[0]), _build(rest[1]))
     if head in ("exists", "forall"):
         return _quantifier(head, tree)
+    if head == "forn":
+        return _counting(tree)
     if not all(isinstance(arg, str) for arg in rest):
         raise LogicError(f"arguments of predicate {head!r} must be names or ?variables")
     return Atom(head, tuple(rest))  # type: ignore[arg-type]
@@ -178,6 +202,8 @@ def to_text(expr: Expr) -> str:
         case Exists(var, types, body) | Forall(var, types, body):
             head = "exists" if isinstance(expr, Exists) else "forall"
             return f"({head} ({var} - {' '.join(types)}) {to_text(body)})"
+        case ForN(count, var, types, body):
+            return f"(forn ({count}) ({var} - {' '.join(types)}) {to_text(body)})"
     raise TypeError(f"not a formula: {expr!r}")
 
 
@@ -195,7 +221,7 @@ def iter_atoms(expr: Expr) -> Iterator[Atom]:
         case Imply(a, b):
             yield from iter_atoms(a)
             yield from iter_atoms(b)
-        case Exists(_, _, body) | Forall(_, _, body):
+        case Exists(_, _, body) | Forall(_, _, body) | ForN(_, _, _, body):
             yield from iter_atoms(body)
 
 
@@ -215,7 +241,7 @@ def free_variables(expr: Expr) -> set[str]:
             return set().union(*(free_variables(i) for i in items)) if items else set()
         case Imply(a, b):
             return free_variables(a) | free_variables(b)
-        case Exists(var, _, body) | Forall(var, _, body):
+        case Exists(var, _, body) | Forall(var, _, body) | ForN(_, var, _, body):
             return free_variables(body) - {var}
     raise TypeError(f"not a formula: {expr!r}")
 
@@ -229,7 +255,7 @@ def quantified_types(expr: Expr) -> set[str]:
             return set().union(*(quantified_types(i) for i in items)) if items else set()
         case Imply(a, b):
             return quantified_types(a) | quantified_types(b)
-        case Exists(_, types, body) | Forall(_, types, body):
+        case Exists(_, types, body) | Forall(_, types, body) | ForN(_, _, types, body):
             return set(types) | quantified_types(body)
     return set()
 
@@ -250,6 +276,9 @@ def substitute(expr: Expr, binding: Mapping[str, str]) -> Expr:
         case Exists(var, types, body) | Forall(var, types, body):
             inner = {k: v for k, v in binding.items() if k != var}
             return type(expr)(var, types, substitute(body, inner))
+        case ForN(count, var, types, body):
+            inner = {k: v for k, v in binding.items() if k != var}
+            return ForN(count, var, types, substitute(body, inner))
     raise TypeError(f"not a formula: {expr!r}")
 
 
@@ -270,7 +299,19 @@ def ground(expr: Expr, objects: Mapping[str, Sequence[str]]) -> Expr:
             names = [name for t in types for name in objects.get(t, ())]
             parts = tuple(ground(substitute(body, {var: name}), objects) for name in names)
             return Or(parts) if isinstance(expr, Exists) else And(parts)
+        case ForN(count, var, types, body):
+            names = [name for t in types for name in objects.get(t, ())]
+            parts = tuple(ground(substitute(body, {var: name}), objects) for name in names)
+            return _exactly(count, parts)
     raise TypeError(f"not a formula: {expr!r}")
+
+
+def _exactly(count: int, parts: tuple[Expr, ...]) -> Expr:
+    """Exactly ``count`` of ``parts`` hold: one disjunct per subset of that size (the rest negated)."""
+    chosen = itertools.combinations(range(len(parts)), count)
+    return Or(
+        tuple(And(tuple(p if i in subset else Not(p) for i, p in enumerate(parts))) for subset in chosen)
+    )
 
 
 def evaluate(expr: Expr, holds: Callable[[Fact], bool]) -> bool:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from pathlib import Path
 
@@ -10,14 +10,21 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from minibehavior_abil.resources import tasks_dir
 from minibehavior_abil.spec import logic
-from minibehavior_abil.spec.catalog import Catalog, load_catalog
+from minibehavior_abil.spec.catalog import Catalog, ObjectCategory, load_catalog
 from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.task_checks import (
+    check_footprints,
+    check_formula,
+    check_init_atom,
+    parse_formula,
+    resolve_objects,
+)
 from minibehavior_abil.spec.validation import validate_model
-from minibehavior_abil.spec.vocabulary import ABILITIES, INIT_PREDICATES, PREDICATE_ARITY
+from minibehavior_abil.spec.vocabulary import INIT_PREDICATES
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
 
 BASE = "base"
-DERIVED_STATES = ("frozen",)
+Footprint = tuple[int, int]
 
 
 class _RoomModel(BaseModel):
@@ -38,6 +45,7 @@ class _VariantModel(BaseModel):
     goal: str | None = None
     room: _RoomModel | None = None
     max_steps: int | None = Field(default=None, ge=1)
+    footprints: dict[str, Footprint] = Field(default_factory=dict)
 
 
 class _TaskModel(BaseModel):
@@ -54,6 +62,7 @@ class _TaskModel(BaseModel):
     objects: dict[str, int] = Field(min_length=1)
     init: list[str] = Field(default_factory=list)
     goal: str
+    footprints: dict[str, Footprint] = Field(default_factory=dict)
     variants: dict[str, _VariantModel] = Field(default_factory=dict)
 
 
@@ -77,6 +86,7 @@ class TaskSpec:
     goal_text: str
     path: str
     variants: tuple[str, ...] = field(default=())
+    footprints: tuple[tuple[str, Footprint], ...] = field(default=())
 
     @property
     def width(self) -> int:
@@ -101,6 +111,12 @@ class TaskSpec:
         """Category -> instance names."""
         return {cat: [f"{cat}_{i}" for i in range(count)] for cat, count in self.objects}
 
+    def category(self, name: str, catalog: Catalog) -> ObjectCategory:
+        """The catalog category ``name`` with this task's footprint override applied (if it has one)."""
+        base = catalog[name]
+        size = dict(self.footprints).get(name)
+        return base if size is None else replace(base, footprint=size)
+
     def grounded_goal(self) -> logic.Expr:
         """The goal with every quantifier expanded over this variant's instances."""
         return logic.ground(self.goal, self.objects_by_category())
@@ -117,133 +133,69 @@ def gym_id(key: str, variant: str = BASE, version: int = 0, name: str | None = N
     return f"MiniBehavior/{name or camel_name(key)}{suffix}-v{version}"
 
 
-# ----------------------------------------------------------------------------------------------- checks
-def _parse(text: str, file: str, key: str, lines: LineMap, path: tuple) -> logic.Expr:
-    try:
-        return logic.parse(text)
-    except logic.LogicError as exc:
-        raise SpecError(
-            file, f"malformed s-expression {text!r}: {exc}", key=key, line=lines.line(path)
-        ) from None
-
-
-def _check_formula(
-    expr: logic.Expr,
-    spec_objects: dict[str, list[str]],
-    catalog: Catalog,
-    where: tuple[str, str, int | None],
-    allowed_predicates: tuple[str, ...] | None = None,
-    category_args: bool = False,
-) -> None:
-    file, key, line = where
-    names = {n for group in spec_objects.values() for n in group}
-    for category in logic.quantified_types(expr):
-        if category not in spec_objects:
-            raise SpecError(file, f"quantifier over {category!r}, which this task has no instance of",
-                            key=key, line=line, choices=spec_objects)  # fmt: skip
-    bound = _bound_variables(expr)
-    for atom in logic.iter_atoms(expr):
-        predicates = allowed_predicates or tuple(PREDICATE_ARITY)
-        if atom.pred not in predicates:
-            raise SpecError(file, f"unknown predicate {atom.pred!r}", key=key, line=line, choices=predicates)
-        arity = 2 if atom.pred == "inroom" else PREDICATE_ARITY[atom.pred]
-        if len(atom.args) != arity:
-            raise SpecError(file, f"({atom.pred} ...) takes {arity} argument(s), got {len(atom.args)}",
-                            key=key, line=line)  # fmt: skip
-        for position, arg in enumerate(atom.args):
-            if arg.startswith("?"):
-                if arg not in bound:
-                    raise SpecError(file, f"variable {arg} is not bound by a quantifier", key=key, line=line)
-            elif atom.pred == "inroom" and position == 1:
-                if not arg.isdigit():
-                    raise SpecError(file, f"(inroom x i) needs a room index, got {arg!r}", key=key, line=line)
-            elif arg not in names and not (category_args and position == 1 and arg in spec_objects):
-                choices = sorted(names | (set(spec_objects) if category_args and position == 1 else set()))
-                raise SpecError(file, f"unknown object {arg!r}", key=key, line=line, choices=choices)
-
-
-def _bound_variables(expr: logic.Expr) -> set[str]:
-    out: set[str] = set()
-    stack = [expr]
-    while stack:
-        node = stack.pop()
-        if isinstance(node, logic.Exists | logic.Forall):
-            out.add(node.var)
-            stack.append(node.body)
-        elif isinstance(node, logic.Not):
-            stack.append(node.item)
-        elif isinstance(node, logic.And | logic.Or):
-            stack.extend(node.items)
-        elif isinstance(node, logic.Imply):
-            stack.extend((node.premise, node.conclusion))
-    return out
-
-
-def _resolve_objects(base: dict[str, int], override: dict[str, int], catalog: Catalog, file: str,
-                     key: str, lines: LineMap, path: tuple) -> dict[str, int]:  # fmt: skip
-    objects = dict(base)
-    for category, count in override.items():
-        objects[category] = count
-    for category, count in objects.items():
-        if category not in catalog:
-            raise SpecError(file, f"unknown category {category!r}", key=f"{key}.{category}",
-                            line=lines.line((*path, category)), choices=catalog.names())  # fmt: skip
-        if not 0 <= count <= 12:
-            raise SpecError(file, f"object count must be between 0 and 12, got {count}",
-                            key=f"{key}.{category}", line=lines.line((*path, category)))  # fmt: skip
-    return {c: n for c, n in objects.items() if n > 0}
-
-
-def _check_init_atom(expr: logic.Expr, file: str, key: str, line: int | None) -> None:
-    body = expr
-    while isinstance(body, logic.Forall):
-        body = body.body
-    negated = isinstance(body, logic.Not)
-    inner = body.item if negated else body
-    if not isinstance(inner, logic.Atom):
-        raise SpecError(
-            file, "an init entry is one atom, (not atom) or (forall (?x - c) atom)", key=key, line=line
-        )
-    if inner.pred in DERIVED_STATES:
-        raise SpecError(file, f"{inner.pred!r} is derived by the simulator (inside a cold source); it cannot be set in init",
-                        key=key, line=line)  # fmt: skip
-    if negated and inner.pred not in ABILITIES:
-        raise SpecError(
-            file, f"only ability states can be negated in init, not {inner.pred!r}", key=key, line=line
-        )
-
-
 def resolve_variant(model: _TaskModel, variant: str, catalog: Catalog, file: str, lines: LineMap) -> TaskSpec:
     """Apply a variant's overrides to the base task and validate every cross-reference."""
     if variant != BASE and variant not in model.variants:
         raise SpecError(file, f"unknown variant {variant!r}", key="variants", choices=[BASE, *model.variants])
     over = model.variants.get(variant, _VariantModel())
     vpath = ("variants", variant) if variant != BASE else ()
-    objects = _resolve_objects(model.objects, over.objects, catalog, file,
-                               f"{'variants.' + variant + '.' if vpath else ''}objects", lines, (*vpath, "objects"))  # fmt: skip
+    objects_key = f"variants.{variant}.objects" if vpath else "objects"
+    objects = resolve_objects(
+        model.objects, over.objects, catalog, (file, objects_key, lines, (*vpath, "objects"))
+    )
+    footprints = {**model.footprints, **over.footprints}
+    check_footprints(model.footprints, objects, catalog, (file, lines, ("footprints",)))
+    check_footprints(over.footprints, objects, catalog, (file, lines, (*vpath, "footprints")))
     by_category = {cat: [f"{cat}_{i}" for i in range(n)] for cat, n in objects.items()}
-    init_texts = [(t, ("init", i)) for i, t in enumerate(model.init)] if over.init is None else [
-        (t, (*vpath, "init", i)) for i, t in enumerate(over.init)]  # fmt: skip
-    init_texts += [(t, (*vpath, "init_add", i)) for i, t in enumerate(over.init_add)]
-    init = []
-    for text, path in init_texts:
-        key = ".".join(str(p) for p in path)
-        expr = _parse(text, file, key, lines, path)
-        _check_init_atom(expr, file, key, lines.line(path))
-        _check_formula(expr, by_category, catalog, (file, key, lines.line(path)), INIT_PREDICATES, True)
-        init.append(expr)
+    init = tuple(_init_atoms(model, over, vpath, by_category, file, lines))
     goal_text = over.goal or model.goal
     goal_path = (*vpath, "goal") if over.goal else ("goal",)
-    goal = _parse(goal_text, file, "goal", lines, goal_path)
-    _check_formula(goal, by_category, catalog, (file, "goal", lines.line(goal_path)))
+    goal = parse_formula(goal_text, file, "goal", lines, goal_path)
+    check_formula(goal, by_category, (file, "goal", lines.line(goal_path)))
     room = over.room or model.room
     return TaskSpec(
-        key=model.key, variant=variant, version=model.version, name=model.name or camel_name(model.key),
-        description=over.description or model.description, changes=model.changes, room_size=room.size,
-        rows=room.rows, cols=room.cols, max_steps=over.max_steps or model.max_steps,
-        objects=tuple(objects.items()), init=tuple(init), goal=goal, goal_text=goal_text, path=file,
+        key=model.key,
+        variant=variant,
+        version=model.version,
+        name=model.name or camel_name(model.key),
+        description=over.description or model.description,
+        changes=model.changes,
+        room_size=room.size,
+        rows=room.rows,
+        cols=room.cols,
+        max_steps=over.max_steps or model.max_steps,
+        objects=tuple(objects.items()),
+        init=init,
+        goal=goal,
+        goal_text=goal_text,
+        path=file,
         variants=(BASE, *model.variants),
-    )  # fmt: skip
+        footprints=tuple(sorted(footprints.items())),
+    )
+
+
+def _init_atoms(
+    model: _TaskModel,
+    over: _VariantModel,
+    vpath: tuple[str, ...],
+    by_category: dict[str, list[str]],
+    file: str,
+    lines: LineMap,
+) -> list[logic.Expr]:
+    """The variant's init entries (``init`` replaces the base list, ``init_add`` extends it), checked."""
+    if over.init is None:
+        texts = [(t, ("init", i)) for i, t in enumerate(model.init)]
+    else:
+        texts = [(t, (*vpath, "init", i)) for i, t in enumerate(over.init)]
+    texts += [(t, (*vpath, "init_add", i)) for i, t in enumerate(over.init_add)]
+    out = []
+    for text, path in texts:
+        key = ".".join(str(p) for p in path)
+        expr = parse_formula(text, file, key, lines, path)
+        check_init_atom(expr, file, key, lines.line(path))
+        check_formula(expr, by_category, (file, key, lines.line(path)), INIT_PREDICATES, True)
+        out.append(expr)
+    return out
 
 
 def parse_task_file(
@@ -259,8 +211,8 @@ def parse_task_file(
             path, f"key {model.key!r} must equal the file name {stem!r}", key="key", line=lines.line(("key",))
         )
     if BASE in model.variants:
-        raise SpecError(path, "'base' is implied; do not declare it", key="variants.base",
-                        line=lines.line(("variants", "base")))  # fmt: skip
+        line = lines.line(("variants", "base"))
+        raise SpecError(path, "'base' is implied; do not declare it", key="variants.base", line=line)
     return [resolve_variant(model, v, catalog, str(path), lines) for v in (BASE, *model.variants)]
 
 
@@ -291,8 +243,10 @@ def load_task(key: str, variant: str = BASE) -> TaskSpec:
     for spec in _load_all_variants(key):
         if spec.variant == variant:
             return spec
-    raise SpecError(tasks_dir() / f"{key}.yaml", f"unknown variant {variant!r}", key="variants",
-                    choices=[s.variant for s in _load_all_variants(key)])  # fmt: skip
+    choices = [s.variant for s in _load_all_variants(key)]
+    raise SpecError(
+        tasks_dir() / f"{key}.yaml", f"unknown variant {variant!r}", key="variants", choices=choices
+    )
 
 
 def variant_names(key: str) -> list[str]:

@@ -51,7 +51,8 @@ INIT_PREDICATES: tuple[str, ...] = ("onfloor", "ontop", "inside", "under", "inro
 #: Level names, bottom to top.
 LEVELS: tuple[int, ...] = (0, 1, 2)
 
-#: Colours the renderer knows (minigrid's six plus extra household ones).
+#: Colours the renderer knows (minigrid's six plus extra household ones; the last seventeen are the five added
+#: tasks' new categories, one each).
 COLORS: tuple[str, ...] = (
     "red",
     "green",
@@ -67,4 +68,21 @@ COLORS: tuple[str, ...] = (
     "l_blue",
     "l_green",
     "black",
+    "beige",
+    "gold",
+    "khaki",
+    "lavender",
+    "maroon",
+    "olive",
+    "teal",
+    "cream",
+    "lime",
+    "crimson",
+    "magenta",
+    "navy",
+    "coral",
+    "indigo",
+    "cyan",
+    "plum",
+    "slate",
 )
