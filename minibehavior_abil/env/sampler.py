@@ -13,7 +13,7 @@ import numpy as np
 
 from minibehavior_abil.env.actions import drop_in_levels
 from minibehavior_abil.env.predicates import holds
-from minibehavior_abil.env.reachability import solvable
+from minibehavior_abil.env.reachability import Demand, solvable
 from minibehavior_abil.env.world import DIR_TO_VEC, Obj, World
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog
@@ -21,6 +21,7 @@ from minibehavior_abil.spec.task import TaskSpec
 
 MAX_ATTEMPTS = 500
 PLACEMENTS = ("onfloor", "ontop", "inside", "under")
+Fact = tuple[str, ...]
 
 
 class SamplingError(RuntimeError):
@@ -34,7 +35,9 @@ class InitPlan:
     placement: dict[str, tuple[str, str | None]]  # object -> (predicate, target instance/category or None)
     rooms: dict[str, int]
     states: tuple[tuple[str, str, bool], ...]  # (state, object, value)
-    demands: tuple[tuple[str, str, int], ...] = ()  # (relation, furniture, items the goal puts there)
+    demands: tuple[
+        Demand, ...
+    ] = ()  # what the goal puts on top of / inside / next to each piece of furniture
     goal: logic.Expr | None = None  # the grounded goal: a layout where it already holds is resampled
 
 
@@ -58,14 +61,32 @@ def plan_init(spec: TaskSpec, catalog: Catalog) -> InitPlan:
     return InitPlan(placement, rooms, tuple(states), goal_demands(spec, catalog), spec.grounded_goal())
 
 
-def goal_demands(spec: TaskSpec, catalog: Catalog) -> tuple[tuple[str, str, int], ...]:
-    """How many items the goal's top-level conjuncts put on top of / inside each piece of furniture."""
-    counts: dict[tuple[str, str], set[str]] = {}
+def goal_demands(spec: TaskSpec, catalog: Catalog) -> tuple[Demand, ...]:
+    """The goal atoms (top-level conjuncts) that put items on top of / inside / next to each piece of furniture.
+
+    An item the goal puts next to an item of a ``nextto`` demand counts for that demand too: it may take a
+    cell of the ring around the furniture.
+    """
+    counts: dict[tuple[str, str], dict[str, Fact]] = {}
     furniture = {name for name, cat in spec.instances() if catalog[cat].furniture}
-    for part in logic.conjuncts(spec.grounded_goal()):
-        if isinstance(part, logic.Atom) and part.pred in ("ontop", "inside") and part.args[1] in furniture:
-            counts.setdefault((part.pred, part.args[1]), set()).add(part.args[0])
-    return tuple((rel, name, len(items)) for (rel, name), items in sorted(counts.items()))
+    atoms = [_single(part) for part in logic.conjuncts(spec.grounded_goal())]
+    relations = ("ontop", "inside", "nextto")
+    for part in atoms:
+        if isinstance(part, logic.Atom) and part.pred in relations and part.args[1] in furniture:
+            counts.setdefault((part.pred, part.args[1]), {})[part.args[0]] = part.fact()
+    for part in atoms:
+        if isinstance(part, logic.Atom) and part.pred == "nextto" and part.args[1] not in furniture:
+            for (relation, _), items in counts.items():
+                if relation == "nextto" and part.args[1] in items:
+                    items.setdefault(part.args[0], part.fact())
+    return tuple(
+        Demand(relation, name, tuple(items.values())) for (relation, name), items in sorted(counts.items())
+    )
+
+
+def _single(part: logic.Expr) -> logic.Expr:
+    """A one-way disjunction (``exists`` over a single instance) is its only disjunct."""
+    return part.items[0] if isinstance(part, logic.Or) and len(part.items) == 1 else part
 
 
 def room_rects(spec: TaskSpec) -> list[tuple[int, int, int, int]]:

@@ -7,7 +7,9 @@ order is the priority), it takes the first KB edge that can be realised. One bre
 serves all of that edge's bindings: the nearest target fixes the binding (what: the nearest object that still
 needs the operator), and among the binding's cells the one minimising its path plus the distance on to the next
 edge's target wins (where). A target counts only if simulating the effect primitive there yields exactly the
-edge's successor state. The plan is the path to face the target, then the effect primitive. No task-specific
+edge's successor state and leaves every object faceable (and room for what the goal still puts next to a piece
+of furniture: :func:`~minibehavior_abil.env.reachability.solvable`), so a drop never walls anything in. The plan
+is the path to face the target, then the effect primitive. No task-specific
 code: everything comes from ``knowledge/*.yaml``.
 
 >>> import numpy as np
@@ -30,10 +32,15 @@ from itertools import groupby
 
 import numpy as np
 
+from minibehavior_abil.env import predicates
 from minibehavior_abil.env.actions import Action
+from minibehavior_abil.env.reachability import solvable
+from minibehavior_abil.env.sampler import goal_demands
 from minibehavior_abil.env.world import DIR_TO_VEC, World
 from minibehavior_abil.experts import execute
 from minibehavior_abil.experts.navigation import FORWARD, LEFT, RIGHT, Navigator
+from minibehavior_abil.spec import logic
+from minibehavior_abil.spec.catalog import load_catalog
 from minibehavior_abil.spec.fsm import GroundFsm, ground_fsm, load_fsm
 from minibehavior_abil.spec.knowledge import KnowledgeBase, load_knowledge
 from minibehavior_abil.spec.task import BASE, TaskSpec, load_task, variant_names
@@ -65,8 +72,12 @@ class Decision:
 class KnowledgeExpert:
     """Generic expert for one (task, variant); :meth:`act` returns the next primitive action."""
 
-    def __init__(self, kb: KnowledgeBase, fsm: GroundFsm) -> None:
+    def __init__(self, kb: KnowledgeBase, fsm: GroundFsm, spec: TaskSpec | None = None) -> None:
         self.kb, self.fsm = kb, fsm
+        spec = spec or load_task(fsm.task, fsm.variant)
+        self._demands = goal_demands(spec, load_catalog())
+        self._goal_atoms = logic.atoms(spec.grounded_goal())
+        self._goal_names = {name for atom in self._goal_atoms for name in atom[1:]}
         self._edges = {edge.index: edge for edge in kb.edges}
         self._accepting = frozenset(fsm.accepting_states)
         self._rng = np.random.default_rng(0)  # drop_in has a single choice when containers fill bottom-up
@@ -85,7 +96,7 @@ class KnowledgeExpert:
         if spec.variant in variant_names(spec.key) and load_task(spec.key, spec.variant) == spec:
             return cls.for_task(spec.key, spec.variant)
         kb = load_knowledge(spec.key)  # a spec built outside the registry: ground it directly
-        return cls(kb, ground_fsm(kb, spec))
+        return cls(kb, ground_fsm(kb, spec), spec)
 
     def reset(self) -> None:
         """Forget the current plan (call at the start of every episode)."""
@@ -172,20 +183,35 @@ class KnowledgeExpert:
             if best is not None and len(path) + 1 >= best[0]:
                 break
             cell = nav.front(pose)
+            walled_in = False  # the outcome is right but the agent would wall itself in from this pose
             for e, action in options[cell]:
                 if best is not None and e != best[1]:
                     continue
                 twin = execute.simulate(world, nav.unpose(pose), action, self._rng)
                 dst = self.fsm.edges[e].dst
-                if twin is not None and execute.project(twin, self.fsm.atoms) == self.fsm.states[dst]:
-                    x, y = cell % nav.width, cell // nav.width
-                    after = nav.with_cell(x, y, twin.is_walkable(x, y))
-                    total = len(path) + 1 + self._next_cost(twin, after, pose, dst)
-                    if best is None or total < best[0]:
-                        best = (total, e, [*path, action])
-                    break
-            cells.discard(cell)
+                if twin is None or execute.project(twin, self.fsm.atoms) != self.fsm.states[dst]:
+                    continue
+                if not solvable(twin, self._demands, self._done_with(twin)):
+                    walled_in = True
+                    continue
+                x, y = cell % nav.width, cell // nav.width
+                after = nav.with_cell(x, y, twin.is_walkable(x, y))
+                total = len(path) + 1 + self._next_cost(twin, after, pose, dst)
+                if best is None or total < best[0]:
+                    best = (total, e, [*path, action])
+                walled_in = False
+                break
+            if not walled_in:  # try a cell again from another pose only when this pose walled the agent in
+                cells.discard(cell)
         return None if best is None else (best[1], best[2])
+
+    def _done_with(self, world: World) -> set[str]:
+        """Objects named by the goal that no pending goal atom needs to face: every atom naming them holds,
+        or they are only the second argument of pending ``nextto`` atoms (dropping next to a thing needs no
+        access to it). Objects the goal does not name (tools, distractors) are never exempt."""
+        pending = [atom for atom in self._goal_atoms if not predicates.holds(world, atom)]
+        busy = {name for atom in pending for name in (atom[1:2] if atom[0] == "nextto" else atom[1:])}
+        return self._goal_names - busy
 
     def _next_cost(self, world: World, nav: Navigator, start: int, state: int) -> int:
         """Steps from ``start`` to the nearest (unverified) target of the first edge group of ``state``."""

@@ -47,6 +47,10 @@ def check_condition(expr: logic.Expr, free: set[str], tracked: set[str], catalog
         if cat not in task_categories:
             return f"the task has no instance of category {cat!r}", task_categories
     for atom in logic.iter_atoms(expr):
+        if atom.pred == logic.EQUALS:
+            if len(atom.args) != 2:
+                return f"(= a b) takes 2 arguments, got {len(atom.args)}", None
+            continue
         if atom.pred not in PREDICATE_ARITY:
             return f"unknown predicate {atom.pred!r}", PREDICATE_ARITY
         if atom.pred not in tracked:

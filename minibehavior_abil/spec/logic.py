@@ -14,13 +14,14 @@ False
 
 from __future__ import annotations
 
-import itertools
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
 Fact = tuple[str, ...]
 
-CONNECTIVES = ("and", "or", "not", "imply", "exists", "forall", "forn")
+CONNECTIVES = ("and", "or", "not", "imply", "exists", "forall", "forn", "exactly")
+EQUALS = "="
+"""``(= a b)``: the two (ground) names are the same object; decided by the names, never asked of a state."""
 
 
 class LogicError(ValueError):
@@ -96,7 +97,15 @@ class ForN:
     body: Expr
 
 
-Expr = Atom | Not | And | Or | Imply | Exists | Forall | ForN
+@dataclass(frozen=True)
+class Exactly:
+    """``(exactly (n) f1 f2 ...)``: exactly ``n`` of the formulas hold (what a ground ``forn`` becomes)."""
+
+    count: int
+    items: tuple[Expr, ...]
+
+
+Expr = Atom | Not | And | Or | Imply | Exists | Forall | ForN | Exactly
 
 
 # ----------------------------------------------------------------------------------------------- parsing
@@ -137,7 +146,9 @@ def _quantifier(head: str, items: list[object]) -> Expr:
 
 def _counting(items: list[object]) -> Expr:
     if len(items) != 4 or not isinstance(items[1], list) or len(items[1]) != 1:
-        raise LogicError("(forn (n) (?var - category ...) body) expects a count, a variable list and one body")
+        raise LogicError(
+            "(forn (n) (?var - category ...) body) expects a count, a variable list and one body"
+        )
     count = items[1][0]
     if not isinstance(count, str) or not count.isdigit():
         raise LogicError(f"forn: the count must be a non-negative integer, got {count!r}")
@@ -169,6 +180,10 @@ def _build(tree: object) -> Expr:
         return _quantifier(head, tree)
     if head == "forn":
         return _counting(tree)
+    if head == "exactly":
+        if not rest or not isinstance(rest[0], list) or len(rest[0]) != 1 or not str(rest[0][0]).isdigit():
+            raise LogicError("(exactly (n) formula ...) expects a count and formulas")
+        return Exactly(int(rest[0][0]), tuple(_build(item) for item in rest[1:]))
     if not all(isinstance(arg, str) for arg in rest):
         raise LogicError(f"arguments of predicate {head!r} must be names or ?variables")
     return Atom(head, tuple(rest))  # type: ignore[arg-type]
@@ -204,6 +219,8 @@ def to_text(expr: Expr) -> str:
             return f"({head} ({var} - {' '.join(types)}) {to_text(body)})"
         case ForN(count, var, types, body):
             return f"(forn ({count}) ({var} - {' '.join(types)}) {to_text(body)})"
+        case Exactly(count, items):
+            return f"(exactly ({count})" + "".join(" " + to_text(i) for i in items) + ")"
     raise TypeError(f"not a formula: {expr!r}")
 
 
@@ -215,7 +232,7 @@ def iter_atoms(expr: Expr) -> Iterator[Atom]:
             yield expr
         case Not(item):
             yield from iter_atoms(item)
-        case And(items) | Or(items):
+        case And(items) | Or(items) | Exactly(_, items):
             for item in items:
                 yield from iter_atoms(item)
         case Imply(a, b):
@@ -237,7 +254,7 @@ def free_variables(expr: Expr) -> set[str]:
             return {a for a in args if a.startswith("?")}
         case Not(item):
             return free_variables(item)
-        case And(items) | Or(items):
+        case And(items) | Or(items) | Exactly(_, items):
             return set().union(*(free_variables(i) for i in items)) if items else set()
         case Imply(a, b):
             return free_variables(a) | free_variables(b)
@@ -251,7 +268,7 @@ def quantified_types(expr: Expr) -> set[str]:
     match expr:
         case Not(item):
             return quantified_types(item)
-        case And(items) | Or(items):
+        case And(items) | Or(items) | Exactly(_, items):
             return set().union(*(quantified_types(i) for i in items)) if items else set()
         case Imply(a, b):
             return quantified_types(a) | quantified_types(b)
@@ -271,6 +288,8 @@ def substitute(expr: Expr, binding: Mapping[str, str]) -> Expr:
             return And(tuple(substitute(i, binding) for i in items))
         case Or(items):
             return Or(tuple(substitute(i, binding) for i in items))
+        case Exactly(count, items):
+            return Exactly(count, tuple(substitute(i, binding) for i in items))
         case Imply(a, b):
             return Imply(substitute(a, binding), substitute(b, binding))
         case Exists(var, types, body) | Forall(var, types, body):
@@ -293,6 +312,8 @@ def ground(expr: Expr, objects: Mapping[str, Sequence[str]]) -> Expr:
             return And(tuple(ground(i, objects) for i in items))
         case Or(items):
             return Or(tuple(ground(i, objects) for i in items))
+        case Exactly(count, items):
+            return Exactly(count, tuple(ground(i, objects) for i in items))
         case Imply(a, b):
             return Imply(ground(a, objects), ground(b, objects))
         case Exists(var, types, body) | Forall(var, types, body):
@@ -302,21 +323,15 @@ def ground(expr: Expr, objects: Mapping[str, Sequence[str]]) -> Expr:
         case ForN(count, var, types, body):
             names = [name for t in types for name in objects.get(t, ())]
             parts = tuple(ground(substitute(body, {var: name}), objects) for name in names)
-            return _exactly(count, parts)
+            return Exactly(count, parts)
     raise TypeError(f"not a formula: {expr!r}")
-
-
-def _exactly(count: int, parts: tuple[Expr, ...]) -> Expr:
-    """Exactly ``count`` of ``parts`` hold: one disjunct per subset of that size (the rest negated)."""
-    chosen = itertools.combinations(range(len(parts)), count)
-    return Or(
-        tuple(And(tuple(p if i in subset else Not(p) for i, p in enumerate(parts))) for subset in chosen)
-    )
 
 
 def evaluate(expr: Expr, holds: Callable[[Fact], bool]) -> bool:
     """Truth of a ground formula, asking ``holds`` for each atom."""
     match expr:
+        case Atom(pred, (a, b)) if pred == EQUALS:
+            return a == b
         case Atom():
             return holds(expr.fact())
         case Not(item):
@@ -325,6 +340,8 @@ def evaluate(expr: Expr, holds: Callable[[Fact], bool]) -> bool:
             return all(evaluate(i, holds) for i in items)
         case Or(items):
             return any(evaluate(i, holds) for i in items)
+        case Exactly(count, items):
+            return sum(evaluate(i, holds) for i in items) == count
         case Imply(a, b):
             return (not evaluate(a, holds)) or evaluate(b, holds)
     raise LogicError(f"cannot evaluate a formula with quantifiers; ground it first: {to_text(expr)}")
@@ -340,6 +357,9 @@ def conjuncts(expr: Expr) -> list[Expr]:
 def compile_formula(expr: Expr) -> Callable[[Callable[[Fact], bool]], bool]:
     """Compile a ground formula into a closure, faster than :func:`evaluate` when called every step."""
     match expr:
+        case Atom(pred, (a, b)) if pred == EQUALS:
+            same = a == b
+            return lambda holds: same
         case Atom():
             fact = expr.fact()
             return lambda holds: holds(fact)
@@ -352,6 +372,9 @@ def compile_formula(expr: Expr) -> Callable[[Callable[[Fact], bool]], bool]:
         case Or(items):
             parts = tuple(compile_formula(i) for i in items)
             return lambda holds: any(p(holds) for p in parts)
+        case Exactly(count, items):
+            parts = tuple(compile_formula(i) for i in items)
+            return lambda holds: sum(1 for p in parts if p(holds)) == count
         case Imply(a, b):
             pa, pb = compile_formula(a), compile_formula(b)
             return lambda holds: (not pa(holds)) or pb(holds)

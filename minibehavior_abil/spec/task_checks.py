@@ -96,7 +96,7 @@ def bound_variables(expr: logic.Expr) -> set[str]:
             stack.append(node.body)
         elif isinstance(node, logic.Not):
             stack.append(node.item)
-        elif isinstance(node, logic.And | logic.Or):
+        elif isinstance(node, logic.And | logic.Or | logic.Exactly):
             stack.extend(node.items)
         elif isinstance(node, logic.Imply):
             stack.extend((node.premise, node.conclusion))
