@@ -50,3 +50,12 @@ edges:
     operator: place_next_to
     args: (?d - date ?f - fish)
     if: (= ?f fish_0)
+  - from: carry_date
+    to: [free, done]
+    operator: place_next_to
+    args: (?d - date ?f - fish ?g - fish)
+    if: (= ?f fish_0)
+    add: (nextto ?d ?g)
+    description: >-
+      fallback when every free cell next to fish_0 also touches another fish (still in a refrigerator cell);
+      ?g is an auxiliary variable of the extra effect

@@ -7,8 +7,9 @@ order is the priority), it takes the first KB edge that can be realised. One bre
 serves all of that edge's bindings: the nearest target fixes the binding (what: the nearest object that still
 needs the operator), and among the binding's cells the one minimising its path plus the distance on to the next
 edge's target wins (where). A target counts only if simulating the effect primitive there yields exactly the
-edge's successor state and leaves every object faceable (and room for what the goal still puts next to a piece
-of furniture: :func:`~minibehavior_abil.env.reachability.solvable`), so a drop never walls anything in. The plan
+edge's successor state and leaves every object a later edge may face faceable (and room for what the goal still
+puts next to a piece of furniture: :func:`~minibehavior_abil.env.reachability.solvable`), so a drop never walls
+in what the rest of the task needs. The plan
 is the path to face the target, then the effect primitive. No task-specific
 code: everything comes from ``knowledge/*.yaml``.
 
@@ -32,14 +33,13 @@ from itertools import groupby
 
 import numpy as np
 
-from minibehavior_abil.env import predicates
 from minibehavior_abil.env.actions import Action
-from minibehavior_abil.env.reachability import solvable
+from minibehavior_abil.env.reachability import reachable_cells, solvable
 from minibehavior_abil.env.sampler import goal_demands
 from minibehavior_abil.env.world import DIR_TO_VEC, World
 from minibehavior_abil.experts import execute
+from minibehavior_abil.experts.future import needed_objects
 from minibehavior_abil.experts.navigation import FORWARD, LEFT, RIGHT, Navigator
-from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import load_catalog
 from minibehavior_abil.spec.fsm import GroundFsm, ground_fsm, load_fsm
 from minibehavior_abil.spec.knowledge import KnowledgeBase, load_knowledge
@@ -76,8 +76,8 @@ class KnowledgeExpert:
         self.kb, self.fsm = kb, fsm
         spec = spec or load_task(fsm.task, fsm.variant)
         self._demands = goal_demands(spec, load_catalog())
-        self._goal_atoms = logic.atoms(spec.grounded_goal())
-        self._goal_names = {name for atom in self._goal_atoms for name in atom[1:]}
+        self._needed = needed_objects(kb, fsm)
+        self._names = frozenset(name for name, _ in spec.instances())
         self._edges = {edge.index: edge for edge in kb.edges}
         self._accepting = frozenset(fsm.accepting_states)
         self._rng = np.random.default_rng(0)  # drop_in has a single choice when containers fill bottom-up
@@ -150,7 +150,10 @@ class KnowledgeExpert:
         start = nav.pose(world.agent_pos, world.agent_dir)
         out = self.fsm.out_edge_indices(state)
         for _, group in groupby(out, key=lambda e: self.fsm.edges[e].lifted):
-            found = self._realise(world, nav, start, list(group))
+            group_edges = list(group)
+            found = self._realise(world, nav, start, group_edges, True)
+            if found is None:
+                found = self._realise(world, nav, start, group_edges, False)
             if found is not None:
                 edge_index, plan = found
                 edge = self.fsm.edges[edge_index]
@@ -162,9 +165,12 @@ class KnowledgeExpert:
                           f"(state {state}, {len(out)} enabled edges)")  # fmt: skip
 
     def _realise(
-        self, world: World, nav: Navigator, start: int, edges: list[int]
+        self, world: World, nav: Navigator, start: int, edges: list[int], keep_open: bool
     ) -> tuple[int, list[int]] | None:
         """The best realisable (edge, plan) among ``edges`` (bindings of one KB edge), or ``None``.
+
+        ``keep_open``: only steps that cut no free floor off from the agent (an item dropped on the floor
+        blocks its cell); the expert tries these first, then any step that still walls in nothing it needs.
 
         Targets come nearest first; a target counts only if simulating its effect primitive gives exactly the
         edge's successor state. The nearest valid target fixes the binding (which objects). Among the target
@@ -178,6 +184,7 @@ class KnowledgeExpert:
                 options.setdefault(nav.cell(x, y), []).append((e, action))
         cells = set(options)
         best: tuple[int, int, list[int]] | None = None
+        open_floor = len(reachable_cells(world)) if keep_open else 0
         for pose in nav.hits(start, cells):
             path = nav.path(pose)
             if best is not None and len(path) + 1 >= best[0]:
@@ -191,10 +198,12 @@ class KnowledgeExpert:
                 dst = self.fsm.edges[e].dst
                 if twin is None or execute.project(twin, self.fsm.atoms) != self.fsm.states[dst]:
                     continue
-                if not solvable(twin, self._demands, self._done_with(twin)):
+                x, y = cell % nav.width, cell // nav.width
+                if not solvable(twin, self._demands, self._names - self._needed[dst]) or (
+                    keep_open and _cuts_floor(world, twin, (x, y), open_floor)
+                ):
                     walled_in = True
                     continue
-                x, y = cell % nav.width, cell // nav.width
                 after = nav.with_cell(x, y, twin.is_walkable(x, y))
                 total = len(path) + 1 + self._next_cost(twin, after, pose, dst)
                 if best is None or total < best[0]:
@@ -204,14 +213,6 @@ class KnowledgeExpert:
             if not walled_in:  # try a cell again from another pose only when this pose walled the agent in
                 cells.discard(cell)
         return None if best is None else (best[1], best[2])
-
-    def _done_with(self, world: World) -> set[str]:
-        """Objects named by the goal that no pending goal atom needs to face: every atom naming them holds,
-        or they are only the second argument of pending ``nextto`` atoms (dropping next to a thing needs no
-        access to it). Objects the goal does not name (tools, distractors) are never exempt."""
-        pending = [atom for atom in self._goal_atoms if not predicates.holds(world, atom)]
-        busy = {name for atom in pending for name in (atom[1:2] if atom[0] == "nextto" else atom[1:])}
-        return self._goal_names - busy
 
     def _next_cost(self, world: World, nav: Navigator, start: int, state: int) -> int:
         """Steps from ``start`` to the nearest (unverified) target of the first edge group of ``state``."""
@@ -226,6 +227,13 @@ class KnowledgeExpert:
             for pose in nav.hits(start, cells):
                 return len(nav.path(pose)) + 1
         return UNREACHABLE
+
+
+def _cuts_floor(world: World, twin: World, cell: tuple[int, int], open_floor: int) -> bool:
+    """The step blocked ``cell`` and cut other free floor off from the agent too."""
+    if not world.is_walkable(*cell) or twin.is_walkable(*cell):
+        return False
+    return len(reachable_cells(twin)) < open_floor - 1
 
 
 def _after(pose: tuple[tuple[int, int], int], action: int) -> tuple[tuple[int, int], int]:

@@ -1,0 +1,46 @@
+key: preparing_salad
+version: 0
+description: >-
+  Prepare a salad on two plates. The lettuces, apples and radishes lie on the countertop, the tomatoes inside
+  the closed refrigerator, the plates and the carving knife inside the closed cabinet. Slice both apples and
+  both tomatoes with the knife; set the plates out on the floor and give each plate one sliced apple and one
+  sliced tomato on top of it. The lettuces and radishes stay where they are.
+bddl: preparing_salad/problem0
+room: {size: 12, rows: 1, cols: 1}
+max_steps: 500
+objects:
+  {countertop: 1, electric_refrigerator: 1, cabinet: 1, sink: 1, lettuce: 2, apple: 2, tomato: 2, radish: 2,
+   carving_knife: 1, plate: 2}
+init:
+  - (forall (?x - lettuce apple radish) (ontop ?x countertop_0))
+  - (forall (?t - tomato) (inside ?t electric_refrigerator_0))
+  - (forall (?p - plate) (inside ?p cabinet_0))
+  - (inside carving_knife_0 cabinet_0)
+goal: >-
+  (and (forall (?a - apple) (and (sliced ?a) (exists (?p - plate) (ontop ?a ?p))))
+       (forall (?p - plate) (exists (?a - apple) (ontop ?a ?p)))
+       (forall (?t - tomato) (and (sliced ?t) (exists (?p - plate) (ontop ?t ?p))))
+       (forall (?p - plate) (exists (?t - tomato) (ontop ?t ?p))))
+changes: >-
+  Not in the ABIL paper's copy; from the original Mini-BEHAVIOR (PreparingSalad-16x16-N2), which can never
+  succeed: its goal helper never returns true, it tests the plate instead of the vegetable for "sliced" under a
+  state key that does not exist, and even its BDDL goal (each plate carries a lettuce, a sliced apple, a sliced
+  tomato and a radish) is impossible, since a cell has three levels and at most two items fit above a plate.
+  Decision: fewer items per plate. The BDDL pairing (forpairs: every item of the kind on some plate, every
+  plate with one) is kept for the two kinds that must be sliced, stacked on top of the plate (a plate on the
+  floor holds exactly two above it); lettuce and radish are left out of the goal. So the task still asks for
+  slicing, which really matters here (our sliceables start whole; the original's start sliced by an engine
+  bug). A looser relation for lettuce and radish (next to the plate) was tried and dropped: four more items on
+  the floor around two plates walled the plates in, and the expert failed about one layout in three. The tomatoes, plates and knife start
+  inside their closed furniture, as the BDDL says (the original sets no inside flags, so they were reachable
+  through the closed doors). The room is 12x12 instead of 16x16, as the paper's copy shrank every room, and
+  max_steps is finite (the original's 1e5 is unbounded): over 2000 seeds per variant the knowledge expert needs
+  at most MAXB steps (mean MEANB), and the horizon is the next multiple of 10 above 1.1 x that worst case, as
+  for the fifteen paper tasks.
+variants:
+  gen:
+    description: >-
+      adds a lemon inside the refrigerator, a sliceable fruit never seen in training that belongs in no salad.
+    objects: {lemon: 1}
+    init_add:
+      - (inside lemon_0 electric_refrigerator_0)
