@@ -12,6 +12,7 @@ predicates:
   - (open ?c - cabinet electric_refrigerator)
   - (inhand ?x - carving_knife plate apple tomato)
   - (sliced ?x - apple tomato)
+  - (inside ?k - carving_knife ?c - cabinet electric_refrigerator)
   - (onfloor ?p - plate)
   - (ontop ?x - apple tomato ?p - plate)
 nodes:

@@ -88,7 +88,9 @@ def render(frame: pd.DataFrame, paper: pd.DataFrame, *, suite: str, source: str,
         f"Generated from `{source}`. " + " ".join(notes),
         "Success rate over evaluated episodes: mean ± sample std (n − 1) over seeds; one seed shows the mean alone;"
         f" {DASH} means no run. *(paper x)* is the ABIL paper's number (KDD 2025), *n/a* where its slides are"
-        " unreadable. The paper's PDSketch baseline is not re-run here.",
+        " unreadable. The paper's PDSketch baseline is not re-run here. The tables report the success rate only;"
+        " the CSV's `goal_fraction` is the share of the grounded goal's top-level conjuncts that hold at the end of"
+        " an episode, not the paper's per-task partial score (which differs in six tasks).",
         "## Summary",
         "Macro average over tasks of the per-task mean. The std is over seeds of the per-seed macro average, using"
         " the seeds that cover every task. Δ is ours minus the paper's, both averaged over the tasks both have.",

@@ -1,6 +1,8 @@
-# Object catalog: every category used by the fifteen Mini-BEHAVIOR tasks (the ABIL paper's copy) and by their
-# Gen distractors. Contract: docs/architecture.md section 2.1. Sources: minibehavior_original.md section 1.5
-# (StanfordVL mini_behavior/objects.py, utils/object_properties.json, utils/object_actions.json).
+# Object catalog: every category used by the twenty Mini-BEHAVIOR tasks (the ABIL paper's fifteen, then the
+# original's five others, appended at the end so category ids stay stable) and by their Gen distractors.
+# Contract: docs/architecture.md section 2.1. Sources: minibehavior_original.md section 1.5 and
+# minibehavior_more_tasks.md section 6 (StanfordVL mini_behavior/objects.py, utils/object_properties.json,
+# utils/object_actions.json).
 #
 # Fields of a category:
 #   furniture       true for furniture (multi-cell, fixed in place), false for items (1x1, can be carried).
@@ -14,7 +16,8 @@
 #                   always a subset of `levels`. Empty: not a container.
 #   walkable        furniture only: the agent may stand on an empty cell of it (only the bed).
 #   color           render colour: a minigrid colour (red, green, blue, purple, yellow, grey) or one of the extra
-#                   colours the renderer defines (orange, white, brown, pink, tan, l_blue, l_green, black).
+#                   colours the renderer defines (orange, white, brown, pink, tan, l_blue, l_green, black, and one
+#                   more per category of the five tasks appended at the end, so each of those looks distinct).
 #                   Colours are not part of the observation.
 #   abilities       the ability states (booleans, all false unless the task's init sets them) the category has,
 #                   a subset of: dusty, stained, soaked, open, toggled_on, sliced, cooked, frozen. Mapped from the
@@ -25,7 +28,7 @@
 #                   switched, opened, closed, sliced, cooked). Empty: a static object (e.g. the Gen basket).
 #   roles           what the category does in the generic dynamics (omitted for items without a role):
 #                     cleaner       at the same location as a dusty object, makes it not dusty (broom, rag,
-#                                   scrub_brush, towel; the broom is used by no task and is not listed);
+#                                   scrub_brush, towel);
 #                     scrubber      while soaked, at the same location as a stained object, makes it not stained;
 #                     water_source  while toggled on, soaks every object at its location;
 #                     slicer        carried, enables `slice` on a sliceable object in front;

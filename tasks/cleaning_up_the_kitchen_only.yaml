@@ -8,7 +8,7 @@ description: >-
   refrigerator, the broom and the blender on the floor.
 bddl: cleaning_up_the_kitchen_only/problem0
 room: {size: 12, rows: 1, cols: 1}
-max_steps: 500
+max_steps: 600
 objects:
   {cabinet: 2, electric_refrigerator: 1, bin: 1, sink: 1, countertop: 1, soap: 1, rag: 1, dustpan: 1, broom: 1,
    blender: 1, casserole: 1, plate: 1, vegetable_oil: 1, apple: 1}

@@ -1,5 +1,5 @@
 key: collect_misplaced_items
-version: 0
+version: 1
 description: >-
   Gather five misplaced items onto the table: a necklace and a sock from the floor, a sock from the sofa, a gym shoe
   from inside the closed cabinet and a notebook from under the table itself. The notebook must be lifted from level
@@ -24,6 +24,8 @@ changes: >-
   knowledge expert needs up to 152 steps (mean 79.0), and the horizon is the next multiple of 10 above 1.1 x
   that worst case, so that every sampled layout can be solved in time (the paper's scripted expert kept only
   the layouts it solved; here the gym shoe must also be taken out of the closed cabinet).
+  Version 1: items placed inside the same container at reset use distinct cells, as in the paper's copy
+  (version 0 could stack two in one cell: the gen variant's rag and the gym shoe).
 variants:
   gen:
     description: >-

@@ -16,7 +16,9 @@ goal: >-
     (and (onfloor ?p) (exists (?q - plywood) (nextto ?p ?q))))
 changes: >-
   onfloor now means really on the floor (level 0 of a cell without furniture there), not just "not carried": a
-  board stacked on another item does not count. As in the original, a random layout can satisfy the goal at reset.
+  board stacked on another item does not count. In the original a random layout can satisfy the goal at reset
+  (two pairs of boards happen to lie side by side); here, as in every task, such a layout is rejected and
+  resampled, since a success for free would inflate every method's score.
 variants:
   gen:
     description: adds a rag on the floor, a cleaning tool never seen in training.

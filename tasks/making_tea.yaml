@@ -1,5 +1,5 @@
 key: making_tea
-version: 0
+version: 1
 description: >-
   Make tea: slice the lemon (carry the knife from the cabinet to the lemon in the refrigerator), put the teapot on
   the stove, put the tea bag into the open stove under the teapot, and switch the stove on. Everything starts inside
@@ -29,6 +29,8 @@ changes: >-
   knowledge expert needs up to 136 steps (mean 62.5), and the horizon is the next multiple of 10 above 1.1 x
   that worst case, so that every sampled layout can be solved in time (the paper's scripted expert kept only
   the layouts it solved, and its plan had no knife).
+  Version 1: items placed inside the same container at reset use distinct cells, as in the paper's copy
+  (version 0 could stack two in one cell: the tea bag and the knife in 11 to 19 of 60 layouts).
 variants:
   gen:
     description: >-

@@ -1,5 +1,5 @@
 key: organizing_file_cabinet
-version: 0
+version: 1
 description: >-
   Put the marker from the chair on top of the table, and put all four documents and both folders into the cabinet
   (which starts closed). Two documents and a folder start on the table top, one folder on the floor, and two
@@ -25,6 +25,8 @@ changes: >-
   engine an item in a container's cell is inside it: both documents start inside the closed cabinet, their two
   goal atoms hold from reset, and the agent has four items to put away plus the marker (shorter than in the
   paper). The marker sits on top of the chair (level 2; the paper's dim 1 is the chair's own top dim).
+  Version 1: items placed inside the same container at reset use distinct cells, as in the paper's copy
+  (version 0 could stack two in one cell: the two documents in 12 of 60 layouts).
 variants:
   gen:
     description: adds a book on the floor, a document-like object never seen in training that stays out.

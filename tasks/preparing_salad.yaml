@@ -7,7 +7,7 @@ description: >-
   sliced tomato on top of it. The lettuces and radishes stay where they are.
 bddl: preparing_salad/problem0
 room: {size: 12, rows: 1, cols: 1}
-max_steps: 500
+max_steps: 600
 objects:
   {countertop: 1, electric_refrigerator: 1, cabinet: 1, sink: 1, lettuce: 2, apple: 2, tomato: 2, radish: 2,
    carving_knife: 1, plate: 2}

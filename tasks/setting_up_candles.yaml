@@ -5,7 +5,7 @@ description: >-
   three candles on top of the table in the first room and exactly three on the table in the second room.
 bddl: setting_up_candles/problem0
 room: {size: 10, rows: 1, cols: 2}
-max_steps: 400
+max_steps: 600
 footprints: {box: [2, 2]}
 objects: {table: 2, box: 2, candle: 6}
 init:
@@ -52,7 +52,7 @@ variants:
     goal: >-
       (and (forn (2) (?c - candle) (ontop ?c table_0))
            (forn (2) (?c - candle) (ontop ?c table_1)))
-    max_steps: 300
+    max_steps: 600
   gen:
     description: >-
       adds a book on top of the table in the second room, an object never seen in training that is no candle

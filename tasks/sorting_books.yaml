@@ -1,8 +1,8 @@
 key: sorting_books
-version: 0
+version: 1
 description: >-
-  Put the two books and the two hardbacks on top of the shelf (level 2; dropping them into the shelf does not
-  count). One of each starts on the floor, the other on the table top.
+  Put the two books and the two hardbacks on top of the shelf (level 2, or inside it at its top level 1; one
+  dropped into its bottom level 0 does not count). One of each starts on the floor, the other on the table top.
 bddl: sorting_books/problem0
 room: {size: 10, rows: 1, cols: 1}
 max_steps: 110
@@ -18,6 +18,10 @@ changes: >-
   knowledge expert needs up to 99 steps (mean 55.8), and the horizon is the next multiple of 10 above 1.1 x
   that worst case, so that every sampled layout can be solved in time (the paper's scripted expert kept only
   the layouts it solved).
+  Version 1: a book inside the shelf at its top level (level 1, by drop_in) now counts as on top of it, as in
+  the original, whose cell order puts an item at a furniture's own top level above it; version 0 required
+  level 2. The knowledge base keeps place_on (a drop at level 2), which satisfies both: drop_in fills a shelf
+  cell bottom-up, so only a second book dropped into the same cell reaches level 1.
 variants:
   gen:
     description: adds a marker on the floor, a small object never seen in training that stays off the shelf.

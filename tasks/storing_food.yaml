@@ -5,7 +5,7 @@ description: >-
   the countertop; put all eight into the cabinet, which starts closed.
 bddl: storing_food/problem0
 room: {size: 10, rows: 1, cols: 1}
-max_steps: 150
+max_steps: 600
 footprints: {countertop: [4, 3]}
 objects: {countertop: 1, cabinet: 1, oatmeal: 2, chip: 2, vegetable_oil: 2, sugar: 2}
 init:
@@ -23,7 +23,7 @@ variants:
   n1:
     description: one item of each kind (four to store).
     objects: {oatmeal: 1, chip: 1, vegetable_oil: 1, sugar: 1}
-    max_steps: 90
+    max_steps: 600
   gen:
     description: >-
       adds an apple on the countertop, a fresh fruit never seen in training that stays out of the cabinet.

@@ -6,7 +6,7 @@ description: >-
   the first fish.
 bddl: thawing_frozen_food/problem0
 room: {size: 12, rows: 1, cols: 1}
-max_steps: 400
+max_steps: 600
 objects: {electric_refrigerator: 1, sink: 1, date: 1, olive: 1, fish: 4}
 init:
   - (inside date_0 electric_refrigerator_0)
@@ -22,7 +22,8 @@ changes: >-
   Placement bug fixed: the original writes fish_3 into the slot of fish_0 (same refrigerator cell, level 2), so
   fish_0 vanished from the grid and only 5 of 300 layouts were solvable; here the six items go into six distinct
   refrigerator cells, all inside it (frozen at reset, thawed once out: frozen is derived from being inside the
-  cold source). The room is 10x10 instead of 16x16, as the paper's copy shrank every room, and max_steps is
+  cold source). The room is 12x12 instead of 16x16, as the paper's copy shrank every room (10x10 left too little
+  floor around the sink for five items, see below), and max_steps is
   finite (the original's 1e5 is unbounded): over 2000 seeds per variant the knowledge expert needs at most MAXB
   steps (mean MEANB), and the horizon is the next multiple of 10 above 1.1 x that worst case, as for the
   fifteen paper tasks. Items on the floor block movement, so the sampler keeps only layouts where the sink has

@@ -36,7 +36,7 @@ def _run(app: typer.Typer, *args: str):
 def test_list(app):
     result = _run(app, "list")
     assert result.exit_code == 0
-    for text in ("sorting_books", "MiniBehavior/SortingBooks-Gen-v0", "10x10", "max_steps"):
+    for text in ("sorting_books", "MiniBehavior/SortingBooks-Gen-v1", "10x10", "max_steps"):
         assert text in result.output
 
 
@@ -45,7 +45,7 @@ def test_list_json(app):
     assert result.exit_code == 0
     rows = json.loads(result.output)
     assert {row["gym_id"] for row in rows} == {k for k in gym.registry if k.startswith("MiniBehavior/")}
-    row = next(r for r in rows if r["gym_id"] == "MiniBehavior/SortingBooks-v0")
+    row = next(r for r in rows if r["gym_id"] == "MiniBehavior/SortingBooks-v1")
     assert (row["width"], row["height"], row["objects"]["book"]) == (10, 10, 2)
 
 
@@ -98,7 +98,7 @@ def test_render_png(app, tmp_path):
 def test_render_gif(app, tmp_path):
     out = tmp_path / "episode.gif"
     result = _run(
-        app, "render", "MiniBehavior/MakingTea-Gen-v0", "--actions", "left,forward,2,open", "--out", out
+        app, "render", "MiniBehavior/MakingTea-Gen-v1", "--actions", "left,forward,2,open", "--out", out
     )
     assert result.exit_code == 0, result.output
     frames = iio.imread(out, index=None)

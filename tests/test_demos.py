@@ -39,7 +39,7 @@ from minibehavior_abil.data.rollout import random_actor, record_episode
 CASES = [
     ("MiniBehavior/InstallingAPrinter-v0", "installing_a_printer", "base"),
     ("MiniBehavior/OpeningPackages-N1-v0", "opening_packages", "n1"),
-    ("MiniBehavior/SortingBooks-Gen-v0", "sorting_books", "gen"),
+    ("MiniBehavior/SortingBooks-Gen-v1", "sorting_books", "gen"),
 ]
 
 

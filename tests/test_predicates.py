@@ -83,7 +83,9 @@ def test_inside_cabinet_ontop_only_at_its_top_level():
     for i in range(3):
         place(world, f"plate_{i}", 4, 5, i)
     assert true_facts(world, "inside") == {("inside", f"plate_{i}", "cabinet_0") for i in range(3)}
-    assert {f for f in true_facts(world, "ontop") if f[2] == "cabinet_0"} == {("ontop", "plate_2", "cabinet_0")}
+    assert {f for f in true_facts(world, "ontop") if f[2] == "cabinet_0"} == {
+        ("ontop", "plate_2", "cabinet_0")
+    }
     world.by_name["cabinet_0"].states["open"] = False
     assert len(true_facts(world, "inside")) == 3  # closing does not change what is inside
 

@@ -43,14 +43,14 @@ def test_views_fit_their_space(env_id, view):
 
 
 def test_rgb_observation():
-    env = RGBObservation(gym.make("MiniBehavior/SortingBooks-v0"), tile_size=8)
+    env = RGBObservation(gym.make("MiniBehavior/SortingBooks-v1"), tile_size=8)
     obs, _ = env.reset(seed=0)
     assert obs.shape == (80, 80, 3) and env.observation_space.contains(obs)
 
 
 def test_unknown_view_is_rejected():
     with pytest.raises(ValueError, match="egocentric"):
-        GridImageObservation(gym.make("MiniBehavior/SortingBooks-v0"), view="side")
+        GridImageObservation(gym.make("MiniBehavior/SortingBooks-v1"), view="side")
 
 
 def test_item_in_a_closed_cabinet_is_not_encoded():
@@ -68,7 +68,7 @@ def test_item_in_a_closed_cabinet_is_not_encoded():
 
 
 def test_reset_hides_what_starts_in_closed_furniture():
-    env = GridImageObservation(gym.make("MiniBehavior/MakingTea-v0"), view="full")
+    env = GridImageObservation(gym.make("MiniBehavior/MakingTea-v1"), view="full")
     obs, _ = env.reset(seed=0)
     world = env.unwrapped.world
     hidden = [o for o in world.objects if not o.furniture and world.closed_container(o)]
