@@ -2,7 +2,7 @@ key: cleaning_up_the_kitchen_only
 version: 0
 description: >-
   Clean up the kitchen: put the blender on the countertop and the soap next to the sink; put the vegetable oil
-  and the plate away in the two cabinets, one in each; clean the dusty cabinets and the stained plate (a soaked
+  and the plate away in the two cabinets, one in each; clean the dusty second cabinet and the stained plate (a soaked
   rag scrubs, a broom or rag dusts); leave the rag in or next to the sink, and the casserole and the apple in the
   refrigerator. Soap, rag and dustpan start in the first cabinet, the plate, oil, casserole and apple in the
   refrigerator, the broom and the blender on the floor.
@@ -26,7 +26,7 @@ init:
   - (stained plate_0)
   - (inside vegetable_oil_0 electric_refrigerator_0)
   - (inside apple_0 electric_refrigerator_0)
-  - (forall (?c - cabinet) (dusty ?c))
+  - (dusty cabinet_1)
 goal: >-
   (and (ontop blender_0 countertop_0)
        (nextto soap_0 sink_0)
@@ -41,9 +41,10 @@ changes: >-
   Not in the ABIL paper's copy; from the original Mini-BEHAVIOR (CleaningUpTheKitchenOnly-16x16-N2). The goal is
   the BDDL one where this engine can state it: the oil and the plate must end in different cabinets (the
   original's Python never resets a flag, so its plate check always passes and the plate may stay in the
-  refrigerator); the BDDL's "floor not dusty" is dropped, as in the original, which has no floor object. As in
-  the original the rag shares a cell with the first cabinet at reset, so that cabinet's dust is gone after the
-  first state update and only the second needs a cleaning tool put in it; unlike the original the broom keeps
+  refrigerator); the BDDL's "floor not dusty" is dropped, as in the original, which has no floor object. The
+  original makes both cabinets dusty, but its rag shares a cell with the first cabinet at reset, so that
+  cabinet's dust is gone after the first state update; here the first cabinet simply starts clean (the same
+  state after reset) and only the second needs a cleaning tool put in it; unlike the original the broom keeps
   its own dust (a cleaner cleans other objects at its location, not itself), which no goal term reads. Items
   inside a container use distinct cells and fill it bottom-up (level 0 here, level 1 in the original). The room
   is 12x12 instead of 16x16, as the paper's copy shrank every room, and max_steps is finite (the original's 1e5

@@ -14,7 +14,9 @@ goal: (forall (?f - oatmeal chip vegetable_oil sugar) (inside ?f cabinet_0))
 changes: >-
   Not in the ABIL paper's copy; from the original Mini-BEHAVIOR (StoringFood-16x16-N2). The goal is the BDDL
   and Python one (they agree). As in the original the countertop is resized to 4x3 for this task (a footprint
-  override in this file) and the eight items stand on distinct countertop cells at level 1. The room is 10x10
+  override in this file) and the eight items stand on distinct countertop cells at level 1. The countertop's
+  two middle cells can never be faced, so, as for every task, the sampler keeps only the layouts in which
+  every item can be reached (here: all eight on the ten border cells). The room is 10x10
   instead of 16x16, as the paper's copy shrank every room, and max_steps is finite (the original's 1e5 is
   unbounded): over 2000 seeds per variant the knowledge expert needs at most MAXB steps (mean MEANB), and the
   horizon is the next multiple of 10 above 1.1 x the worst case over the variants with this horizon, as for the
@@ -26,7 +28,7 @@ variants:
     max_steps: 600
   gen:
     description: >-
-      adds an apple on the countertop, a fresh fruit never seen in training that stays out of the cabinet.
+      adds an apple on the floor, a fresh fruit never seen in training that stays out of the cabinet.
     objects: {apple: 1}
     init_add:
-      - (ontop apple_0 countertop_0)
+      - (onfloor apple_0)
