@@ -18,7 +18,10 @@ NEXTTO_SPARE = 1
 
 @dataclass(frozen=True)
 class Demand:
-    """Goal atoms that need room at one piece of furniture: ``relation`` is ontop, inside or nextto."""
+    """Goal atoms that need room at one piece of furniture: ``relation`` is ontop, inside or nextto.
+
+    For ontop and inside only their number counts (a ground ``forn`` keeps ``n`` of its atoms).
+    """
 
     relation: str
     furniture: str

@@ -79,9 +79,23 @@ def goal_demands(spec: TaskSpec, catalog: Catalog) -> tuple[Demand, ...]:
             for (relation, _), items in counts.items():
                 if relation == "nextto" and part.args[1] in items:
                     items.setdefault(part.args[0], part.fact())
-    return tuple(
-        Demand(relation, name, tuple(items.values())) for (relation, name), items in sorted(counts.items())
-    )
+    demands = [Demand(rel, name, tuple(items.values())) for (rel, name), items in sorted(counts.items())]
+    return tuple(demands) + _counted_demands(atoms, furniture)
+
+
+def _counted_demands(parts: list[logic.Expr], furniture: set[str]) -> tuple[Demand, ...]:
+    """``(exactly (n) (ontop x1 f) (ontop x2 f) ...)`` (a ground ``forn``) needs room for ``n`` items at ``f``."""
+    out = []
+    for part in parts:
+        if not isinstance(part, logic.Exactly) or not part.count:
+            continue
+        facts = {item.fact() for item in part.items if isinstance(item, logic.Atom)}
+        targets = {(fact[0], fact[2]) for fact in facts if len(fact) == 3}
+        if len(facts) == len(part.items) and len(targets) == 1:
+            relation, name = targets.pop()
+            if relation in ("ontop", "inside") and name in furniture:
+                out.append(Demand(relation, name, tuple(sorted(facts))[: part.count]))
+    return tuple(out)
 
 
 def _single(part: logic.Expr) -> logic.Expr:
