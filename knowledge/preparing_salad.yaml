@@ -1,12 +1,12 @@
 task: preparing_salad
 description: >-
   Take the knife from the cabinet (opened when needed), slice the apples and, with the refrigerator open, the
-  tomatoes; put the knife back into an open container. Set each plate out on a free floor cell next to the sink;
+  tomatoes; put the knife back into an open container. Set each plate out on a free floor cell next to the countertop;
   put one sliced apple and one sliced tomato on top of each plate (nearest first throughout).
 provenance: >-
   ABIL-style pick/place and slicing nodes (making_tea's knife handling, trainval-put-abil-bc.py); the paper has no
-  PreparingSalad task. The sink only marks where the plates are set out (the original places a sink the goal
-  does not use).
+  PreparingSalad task. The plates are set out next to the countertop, where the apples are (the sink, in a corner,
+  walled in the refrigerator's cells in one layout of 500).
 predicates:
   - (handsfree)
   - (open ?c - cabinet electric_refrigerator)
@@ -72,7 +72,7 @@ edges:
   - from: carry_plate
     to: free
     operator: place_next_to
-    args: (?p - plate ?s - sink)
+    args: (?p - plate ?t - countertop)
   - from: free
     to: carry_food
     operator: pick

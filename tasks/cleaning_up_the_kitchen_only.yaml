@@ -8,7 +8,7 @@ description: >-
   refrigerator, the broom and the blender on the floor.
 bddl: cleaning_up_the_kitchen_only/problem0
 room: {size: 12, rows: 1, cols: 1}
-max_steps: 600
+max_steps: 290
 objects:
   {cabinet: 2, electric_refrigerator: 1, bin: 1, sink: 1, countertop: 1, soap: 1, rag: 1, dustpan: 1, broom: 1,
    blender: 1, casserole: 1, plate: 1, vegetable_oil: 1, apple: 1}
@@ -42,14 +42,14 @@ changes: >-
   the BDDL one where this engine can state it: the oil and the plate must end in different cabinets (the
   original's Python never resets a flag, so its plate check always passes and the plate may stay in the
   refrigerator); the BDDL's "floor not dusty" is dropped, as in the original, which has no floor object. The
-  original makes both cabinets dusty, but its rag shares a cell with the first cabinet at reset, so that
-  cabinet's dust is gone after the first state update; here the first cabinet simply starts clean (the same
-  state after reset) and only the second needs a cleaning tool put in it; unlike the original the broom keeps
-  its own dust (a cleaner cleans other objects at its location, not itself), which no goal term reads. Items
-  inside a container use distinct cells and fill it bottom-up (level 0 here, level 1 in the original). The room
-  is 12x12 instead of 16x16, as the paper's copy shrank every room, and max_steps is finite (the original's 1e5
-  is unbounded): over 2000 seeds per variant the knowledge expert needs at most MAXB steps (mean MEANB), and
-  the horizon is the next multiple of 10 above 1.1 x that worst case, as for the fifteen paper tasks.
+  original makes both cabinets dusty, but its rag shares a cell with the first cabinet at reset, so that cabinet's
+  dust is gone after the first state update; here the first cabinet simply starts clean (the same state after
+  reset) and only the second needs a cleaning tool put in it; unlike the original the broom keeps its own dust (a
+  cleaner cleans other objects at its location, not itself), which no goal term reads. Items inside a container
+  use distinct cells and fill it bottom-up (level 0 here, level 1 in the original). The room is 12x12 instead of
+  16x16, as the paper's copy shrank every room, and max_steps is finite (the original's 1e5 is unbounded): over
+  500 seeds per variant (seeds 0-499) the knowledge expert needs at most 262 steps (mean 147.7 in base, 148.1 in
+  gen), and the horizon is the next multiple of 10 above 1.1 x that worst case, as for the fifteen paper tasks.
 variants:
   gen:
     description: >-

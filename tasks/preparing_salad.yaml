@@ -7,7 +7,7 @@ description: >-
   sliced tomato on top of it. The lettuces and radishes stay where they are.
 bddl: preparing_salad/problem0
 room: {size: 12, rows: 1, cols: 1}
-max_steps: 600
+max_steps: 300
 objects:
   {countertop: 1, electric_refrigerator: 1, cabinet: 1, sink: 1, lettuce: 2, apple: 2, tomato: 2, radish: 2,
    carving_knife: 1, plate: 2}
@@ -26,17 +26,17 @@ changes: >-
   succeed: its goal helper never returns true, it tests the plate instead of the vegetable for "sliced" under a
   state key that does not exist, and even its BDDL goal (each plate carries a lettuce, a sliced apple, a sliced
   tomato and a radish) is impossible, since a cell has three levels and at most two items fit above a plate.
-  Decision: fewer items per plate. The BDDL pairing (forpairs: every item of the kind on some plate, every
-  plate with one) is kept for the two kinds that must be sliced, stacked on top of the plate (a plate on the
-  floor holds exactly two above it); lettuce and radish are left out of the goal. So the task still asks for
-  slicing, which really matters here (our sliceables start whole; the original's start sliced by an engine
-  bug). A looser relation for lettuce and radish (next to the plate) was tried and dropped: four more items on
-  the floor around two plates walled the plates in, and the expert failed about one layout in three. The tomatoes, plates and knife start
-  inside their closed furniture, as the BDDL says (the original sets no inside flags, so they were reachable
+  Decision: fewer items per plate. The BDDL pairing (forpairs: every item of the kind on some plate, every plate
+  with one) is kept for the two kinds that must be sliced, stacked on top of the plate (a plate on the floor holds
+  exactly two above it); lettuce and radish are left out of the goal. So the task still asks for slicing, which
+  really matters here (our sliceables start whole; the original's start sliced by an engine bug). A looser
+  relation for lettuce and radish (next to the plate) was tried and dropped: four more items on the floor around
+  two plates walled the plates in, and the expert failed about one layout in three. The tomatoes, plates and knife
+  start inside their closed furniture, as the BDDL says (the original sets no inside flags, so they were reachable
   through the closed doors). The room is 12x12 instead of 16x16, as the paper's copy shrank every room, and
-  max_steps is finite (the original's 1e5 is unbounded): over 2000 seeds per variant the knowledge expert needs
-  at most MAXB steps (mean MEANB), and the horizon is the next multiple of 10 above 1.1 x that worst case, as
-  for the fifteen paper tasks.
+  max_steps is finite (the original's 1e5 is unbounded): over 500 seeds per variant (seeds 0-499) the knowledge
+  expert needs at most 269 steps (mean 156.3 in base, 157.1 in gen), and the horizon is the next multiple of 10
+  above 1.1 x that worst case, as for the fifteen paper tasks.
 variants:
   gen:
     description: >-
