@@ -17,17 +17,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from minibehavior_abil.leaderboard import (
+from minibehavior_abil.reporting.leaderboard import render_markdown, write_leaderboard
+from minibehavior_abil.reporting.paper import load_paper_results
+from minibehavior_abil.reporting.rows import (
     COLUMNS,
     KEY_COLUMNS,
     VALUE_COLUMNS,
     LeaderboardError,
     ResultRow,
-    load_paper_results,
     read_rows,
-    render_markdown,
     upsert_rows,
-    write_leaderboard,
 )
 
 GOLDEN = Path(__file__).parent / "golden" / "leaderboard_small.md"
@@ -342,7 +341,7 @@ def test_no_data_efficiency_rows_skips_that_figure(tmp_path: Path) -> None:
 
 def test_import_is_cheap() -> None:
     code = (
-        "import sys, minibehavior_abil.leaderboard; "
+        "import sys, minibehavior_abil.reporting.leaderboard; "
         "print(sorted(m for m in ('pandas', 'matplotlib', 'tabulate') if m in sys.modules))"
     )
     root = Path(__file__).resolve().parents[1]

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from collections import deque
 
-from minibehavior_abil.spec.fsm import GroundFsm
-from minibehavior_abil.spec.knowledge import KnowledgeBase
+from minibehavior_abil.spec.fsm.machine import GroundFsm
+from minibehavior_abil.spec.knowledge.parse import KnowledgeBase
 
 FACE = "face"
 

@@ -1,0 +1,72 @@
+"""The leaderboard report: ``<suite>.md`` and its figures, generated from the CSV beside the paper's numbers.
+
+Rows (schema, reading, upserts) are :mod:`rows`; the paper's numbers :mod:`paper`; the tables :mod:`markdown`
+and the figures :mod:`plots`. This module only puts them together. pandas and matplotlib are imported inside
+those modules' functions, so importing this one stays cheap.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from minibehavior_abil.reporting import plots
+from minibehavior_abil.reporting.markdown import data_efficiency_task, load_suite, ordered_methods, render
+from minibehavior_abil.reporting.paper import PAPER_METHODS, load_paper_results
+from minibehavior_abil.reporting.rows import atomic_write
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+
+def _paper_frame(paper: pd.DataFrame | str | os.PathLike[str] | None) -> pd.DataFrame:
+    if paper is None or isinstance(paper, (str, os.PathLike)):
+        return load_paper_results(paper)
+    return paper
+
+
+def render_markdown(
+    csv_path: str | os.PathLike[str], suite: str, paper: pd.DataFrame | str | os.PathLike[str] | None = None
+) -> str:
+    """The leaderboard markdown for ``suite``, generated from ``csv_path``; deterministic for a given CSV.
+
+    Args:
+        csv_path: the leaderboard CSV.
+        suite: the suite whose rows are shown (latest suite version; latest version of each task).
+        paper: the paper's numbers as returned by :func:`load_paper_results`, or a path to such a CSV;
+            by default the shipped copy.
+
+    Raises:
+        LeaderboardError: the CSV is malformed or has no rows for ``suite``.
+    """
+    frame, notes = load_suite(csv_path, suite)
+    return render(frame, _paper_frame(paper), suite=suite, source=Path(csv_path).name, notes=notes)
+
+
+def write_leaderboard(
+    csv_path: str | os.PathLike[str],
+    out_dir: str | os.PathLike[str],
+    suite: str,
+    paper: pd.DataFrame | str | os.PathLike[str] | None = None,
+) -> list[Path]:
+    """Write ``<suite>.md``, ``success_by_task.png`` and (if there are data-efficiency rows) ``data_efficiency.png``.
+
+    Every file is written atomically; the markdown last, so that the figures it links exist.
+
+    Returns:
+        The paths written, figures first.
+    """
+    frame, notes = load_suite(csv_path, suite)
+    reference = _paper_frame(paper)
+    methods = ordered_methods([*PAPER_METHODS, *frame["method"]])
+    out = Path(out_dir)
+    figures = {"success_by_task.png": plots.success_by_task(frame, reference, methods)}
+    task = data_efficiency_task(frame)
+    if task is not None:
+        figures["data_efficiency.png"] = plots.data_efficiency(frame, task, methods)
+    for name, png in figures.items():
+        atomic_write(out / name, png)
+    text = render(frame, reference, suite=suite, source=Path(csv_path).name, notes=notes)
+    atomic_write(out / f"{suite}.md", text.encode("utf-8"))
+    return [*(out / name for name in figures), out / f"{suite}.md"]
