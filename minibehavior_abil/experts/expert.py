@@ -183,14 +183,10 @@ class KnowledgeExpert:
         cells of that binding (e.g. the six cells of a cabinet), the one minimising its own cost plus the
         distance from there to the next edge's target wins (one step of lookahead over where, not what).
         """
-        options: dict[int, list[tuple[int, int]]] = {}
-        for e in edges:
-            ground = self.fsm.edges[e]
-            for (x, y), action in execute.targets(world, self._edges[ground.lifted], dict(ground.binding)):
-                options.setdefault(nav.cell(x, y), []).append((e, action))
+        options = self._options(world, nav, edges)
         cells = set(options)
         best: tuple[int, int, list[int]] | None = None
-        open_floor = len(reachable_cells(world)) if keep_open else 0
+        open_floor = len(reachable_cells(world)) if keep_open else 0  # 0: cutting floor off is allowed
         for pose in nav.hits(start, cells):
             path = nav.path(pose)
             if best is not None and len(path) + 1 >= best[0]:
@@ -200,16 +196,14 @@ class KnowledgeExpert:
             for e, action in options[cell]:
                 if best is not None and e != best[1]:
                     continue
-                twin = execute.simulate(world, nav.unpose(pose), action, self._rng)
                 dst = self.fsm.edges[e].dst
-                if twin is None or execute.project(twin, self.fsm.atoms) != self.fsm.states[dst]:
+                twin, safe = self._outcome(world, nav, pose, action, dst, open_floor)
+                if twin is None:
                     continue
-                x, y = cell % nav.width, cell // nav.width
-                if not solvable(twin, self._demands, self._names - self._needed[dst]) or (
-                    keep_open and _cuts_floor(world, twin, (x, y), open_floor)
-                ):
+                if not safe:
                     walled_in = True
                     continue
+                x, y = cell % nav.width, cell // nav.width
                 after = nav.with_cell(x, y, twin.is_walkable(x, y))
                 total = len(path) + 1 + self._next_cost(twin, after, pose, dst)
                 if best is None or total < best[0]:
@@ -219,6 +213,30 @@ class KnowledgeExpert:
             if not walled_in:  # try a cell again from another pose only when this pose walled the agent in
                 cells.discard(cell)
         return None if best is None else (best[1], best[2])
+
+    def _options(self, world: World, nav: Navigator, edges: list[int]) -> dict[int, list[tuple[int, int]]]:
+        """Target cell -> the (edge, effect primitive) pairs that might realise an edge there (unverified)."""
+        options: dict[int, list[tuple[int, int]]] = {}
+        for e in edges:
+            ground = self.fsm.edges[e]
+            for (x, y), action in execute.targets(world, self._edges[ground.lifted], dict(ground.binding)):
+                options.setdefault(nav.cell(x, y), []).append((e, action))
+        return options
+
+    def _outcome(
+        self, world: World, nav: Navigator, pose: int, action: int, dst: int, open_floor: int
+    ) -> tuple[World | None, bool]:
+        """The world after ``action`` from ``pose`` if it reaches exactly state ``dst`` (else ``None``), and
+        whether it is safe: every object a later edge faces stays faceable, the goal keeps its room, and (when
+        ``open_floor`` > 0) no free floor is cut off from the agent."""
+        twin = execute.simulate(world, nav.unpose(pose), action, self._rng)
+        if twin is None or execute.project(twin, self.fsm.atoms) != self.fsm.states[dst]:
+            return None, False
+        if not solvable(twin, self._demands, self._names - self._needed[dst]):
+            return twin, False
+        front = nav.front(pose)
+        cell = (front % nav.width, front // nav.width)
+        return twin, not (open_floor and _cuts_floor(world, twin, cell, open_floor))
 
     def _next_cost(self, world: World, nav: Navigator, start: int, state: int) -> int:
         """Steps from ``start`` to the nearest (unverified) target of the first edge group of ``state``."""
