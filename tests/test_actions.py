@@ -341,7 +341,9 @@ def test_drop_in_shelf_fills_level_0_then_1():
     world = make_world("shelf", *["book"] * 3, size=10)
     place(world, "shelf_0", 4, 3)
     assert _fill(world, "shelf_0", 4, 3, ["book_0", "book_1", "book_2"]) == [0, 1, None]
-    assert not predicates.holds(world, ("ontop", "book_1", "shelf_0"))
+    # at the shelf's own top level: on top of it too, as in the original; the bottom one is only inside
+    assert predicates.holds(world, ("ontop", "book_1", "shelf_0"))
+    assert not predicates.holds(world, ("ontop", "book_0", "shelf_0"))
 
 
 @pytest.mark.parametrize("furniture", ["table", "countertop", "sofa", "bed", "chair"])
