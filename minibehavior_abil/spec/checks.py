@@ -17,9 +17,12 @@ from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.fsm.machine import check_knowledge_file
 from minibehavior_abil.spec.suite import parse_suite_file
 from minibehavior_abil.spec.task import parse_task_file
+from minibehavior_abil.spec.yamlio import load_yaml
 
 #: Checks one task file against a catalog; returns its problems.
 TaskCheck = Callable[[Path, Catalog], list[SpecError]]
+#: Receives informational lines (e.g. which files a broken dependency held back).
+Note = Callable[[str], None]
 
 
 def default_paths() -> list[Path]:
@@ -68,11 +71,13 @@ def check_file(path: str | Path, task_check: TaskCheck = parse_task) -> list[Spe
     path = Path(path)
     if not path.is_file():
         return [SpecError(path, "no such file" if not path.exists() else "not a file")]
-    parsers = {"catalog": parse_catalog, "suite": parse_suite_file, "knowledge": check_knowledge_file}
+    parsers = {"catalog": parse_catalog, "knowledge": check_knowledge_file}
     try:
         kind = kind_of(path)
         if kind == "task":
             return task_check(path, _catalog_for(path))
+        if kind == "suite":
+            return check_suite(path)
         parsers[kind](path)
     except SpecError as exc:
         return [exc]
@@ -83,11 +88,59 @@ def check_file(path: str | Path, task_check: TaskCheck = parse_task) -> list[Spe
     return []
 
 
-def validate_paths(paths: Iterable[str | Path], task_check: TaskCheck = parse_task) -> list[SpecError]:
+def check_suite(path: Path) -> list[SpecError]:
+    """Parse a suite, then check that every task it names has a knowledge base that fits it.
+
+    A suite task without ``knowledge/<task>.yaml``, or whose knowledge base does not load and ground on every
+    variant of the task, would only fail once a run reaches it; here it is one error per task.
+    """
+    suite = parse_suite_file(path)
+    _, lines = load_yaml(path)
+    errors = []
+    for index, task in enumerate(suite.tasks):
+        where = {"key": f"tasks[{index}]", "line": lines.line(("tasks", index))}
+        kb_path = knowledge_dir() / f"{task}.yaml"
+        if not kb_path.is_file():
+            message = (
+                f"task {task!r} has no knowledge base: write {kb_path} (format: docs/knowledge.md) "
+                "or remove the task from the suite"
+            )
+            errors.append(SpecError(path, message, **where))
+            continue
+        try:
+            check_knowledge_file(kb_path)
+        except SpecError as exc:
+            errors.append(
+                SpecError(path, f"task {task!r}: its knowledge base does not fit it: {exc}", **where)
+            )
+    return errors
+
+
+def validate_paths(
+    paths: Iterable[str | Path], task_check: TaskCheck = parse_task, note: Note | None = None
+) -> list[SpecError]:
     """Validate files and folders (folders: every YAML below them); all problems, in file order.
+
+    Each problem is reported once: a file that fails only because a file it depends on is broken (every
+    knowledge base reads ``knowledge/_domain.yaml``, every task ``tasks/_objects.yaml``, a knowledge base its
+    task) adds no second copy of that error; one note names the files it held back.
 
     Args:
         paths: files or directories.
         task_check: what to do with a task file (default: parse it).
+        note: receives one line per broken file that held others back.
     """
-    return [error for path in expand_paths(paths) for error in check_file(path, task_check)]
+    errors: list[SpecError] = []
+    held_back: dict[str, list[str]] = {}
+    for path in expand_paths(paths):
+        for error in check_file(path, task_check):
+            if any(error.format() == known.format() for known in errors):
+                held_back.setdefault(error.file, []).append(path.name)
+                continue
+            errors.append(error)
+    for file, dependents in held_back.items():
+        if note is not None:
+            note(
+                f"{len(dependents)} file(s) not checked further because {file} has errors: {', '.join(dependents)}"
+            )
+    return errors

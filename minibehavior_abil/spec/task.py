@@ -147,11 +147,11 @@ def resolve_variant(model: _TaskModel, variant: str, catalog: Catalog, file: str
     check_footprints(model.footprints, objects, catalog, (file, lines, ("footprints",)))
     check_footprints(over.footprints, objects, catalog, (file, lines, (*vpath, "footprints")))
     by_category = {cat: [f"{cat}_{i}" for i in range(n)] for cat, n in objects.items()}
-    init = tuple(_init_atoms(model, over, vpath, by_category, file, lines))
+    init = tuple(_init_atoms(model, over, vpath, by_category, catalog, file, lines))
     goal_text = over.goal or model.goal
     goal_path = (*vpath, "goal") if over.goal else ("goal",)
     goal = parse_formula(goal_text, file, "goal", lines, goal_path)
-    check_formula(goal, by_category, (file, "goal", lines.line(goal_path)))
+    check_formula(goal, by_category, catalog, (file, "goal", lines.line(goal_path)))
     room = over.room or model.room
     return TaskSpec(
         key=model.key,
@@ -179,6 +179,7 @@ def _init_atoms(
     over: _VariantModel,
     vpath: tuple[str, ...],
     by_category: dict[str, list[str]],
+    catalog: Catalog,
     file: str,
     lines: LineMap,
 ) -> list[logic.Expr]:
@@ -193,7 +194,7 @@ def _init_atoms(
         key = ".".join(str(p) for p in path)
         expr = parse_formula(text, file, key, lines, path)
         check_init_atom(expr, file, key, lines.line(path))
-        check_formula(expr, by_category, (file, key, lines.line(path)), INIT_PREDICATES, True)
+        check_formula(expr, by_category, catalog, (file, key, lines.line(path)), INIT_PREDICATES, True)
         out.append(expr)
     return out
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog
 from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.relations import relation_problem
 from minibehavior_abil.spec.vocabulary import ABILITIES, PREDICATE_ARITY
 from minibehavior_abil.spec.yamlio import LineMap
 
@@ -32,11 +33,13 @@ def parse_formula(text: str, file: str, key: str, lines: LineMap, path: tuple) -
 def check_formula(
     expr: logic.Expr,
     spec_objects: dict[str, list[str]],
+    catalog: Catalog,
     where: Where,
     allowed_predicates: tuple[str, ...] | None = None,
     category_args: bool = False,
 ) -> None:
-    """Quantified categories exist, predicates and arities are known, every argument names an object.
+    """Quantified categories exist, predicates and arities are known, every argument names an object, and
+    every placement is possible for the categories it names (``spec.relations``).
 
     ``category_args``: the second argument may be a category (init placements: any free instance of it).
     """
@@ -61,6 +64,9 @@ def check_formula(
             raise SpecError(file, message, key=key, line=line)
         for position, arg in enumerate(atom.args):
             _check_argument(atom, position, arg, bound, spec_objects, where, category_args)
+    relation = relation_problem(expr, spec_objects, catalog)
+    if relation is not None:
+        raise SpecError(file, relation[0], key=key, line=line, choices=relation[1])
 
 
 def _check_argument(
