@@ -1,6 +1,8 @@
-# Object catalog: every category used by the fifteen Mini-BEHAVIOR tasks (the ABIL paper's copy) and by their
-# Gen distractors. Contract: docs/architecture.md section 2.1. Sources: minibehavior_original.md section 1.5
-# (StanfordVL mini_behavior/objects.py, utils/object_properties.json, utils/object_actions.json).
+# Object catalog: every category used by the twenty Mini-BEHAVIOR tasks (the ABIL paper's fifteen, then the
+# original's five others, appended at the end so category ids stay stable) and by their Gen distractors.
+# Contract: docs/architecture.md section 2.1. Sources: minibehavior_original.md section 1.5 and
+# minibehavior_more_tasks.md section 6 (StanfordVL mini_behavior/objects.py, utils/object_properties.json,
+# utils/object_actions.json).
 #
 # Fields of a category:
 #   id              the category's number in observations (the `category` column of the object rows and the type
@@ -18,7 +20,8 @@
 #                   always a subset of `levels`. Empty: not a container.
 #   walkable        furniture only: the agent may stand on an empty cell of it (only the bed).
 #   color           render colour: a minigrid colour (red, green, blue, purple, yellow, grey) or one of the extra
-#                   colours the renderer defines (orange, white, brown, pink, tan, l_blue, l_green, black).
+#                   colours the renderer defines (orange, white, brown, pink, tan, l_blue, l_green, black, and one
+#                   more per category of the five tasks appended at the end, so each of those looks distinct).
 #                   Colours are not part of the observation.
 #   abilities       the ability states (booleans, all false unless the task's init sets them) the category has,
 #                   a subset of: dusty, stained, soaked, open, toggled_on, sliced, cooked, frozen. Mapped from the
@@ -29,7 +32,7 @@
 #                   switched, opened, closed, sliced, cooked). Empty: a static object (e.g. the Gen basket).
 #   roles           what the category does in the generic dynamics (omitted for items without a role):
 #                     cleaner       at the same location as a dusty object, makes it not dusty (broom, rag,
-#                                   scrub_brush, towel; the broom is used by no task and is not listed);
+#                                   scrub_brush, towel);
 #                     scrubber      while soaked, at the same location as a stained object, makes it not stained;
 #                     water_source  while toggled on, soaks every object at its location;
 #                     slicer        carried, enables `slice` on a sliceable object in front;
@@ -389,3 +392,115 @@ categories:
     actions: [pickup, drop, drop_in]
     color: white
     roles: [cleaner, scrubber]
+
+  # ---------------------------------------------------- the five other Mini-BEHAVIOR tasks (appended: ids are stable)
+  # Sources: minibehavior_more_tasks.md section 6 (the original's object_properties.json / object_actions.json).
+  bin:
+    id: 46
+    furniture: true
+    footprint: [1, 1]
+    levels: [0, 1, 2]
+    contain_levels: [0, 1, 2]
+    walkable: false
+    color: slate
+    abilities: [dusty, stained]
+    actions: []
+    roles: []
+  oatmeal:
+    id: 47
+    furniture: false
+    abilities: [cooked, frozen]
+    actions: [pickup, drop, drop_in]
+    color: beige
+  chip:
+    id: 48
+    furniture: false
+    abilities: [cooked]
+    actions: [pickup, drop, drop_in, cook]
+    color: gold
+  vegetable_oil:
+    id: 49
+    furniture: false
+    abilities: [cooked, frozen]
+    actions: [pickup, drop, drop_in, cook]
+    color: khaki
+  sugar:
+    id: 50
+    furniture: false
+    abilities: [cooked]
+    actions: [pickup, drop, drop_in]
+    color: lavender
+  date:
+    id: 51
+    furniture: false
+    abilities: [cooked, frozen]
+    actions: [pickup, drop, drop_in, cook]
+    color: maroon
+  olive:
+    id: 52
+    furniture: false
+    abilities: [cooked, frozen]
+    actions: [pickup, drop, drop_in, cook]
+    color: olive
+  fish:
+    id: 53
+    furniture: false
+    abilities: [cooked, frozen]
+    actions: [pickup, drop, drop_in, cook]
+    color: teal
+  candle:
+    id: 54
+    furniture: false
+    abilities: [dusty]
+    actions: [pickup, drop, drop_in]
+    color: cream
+  lettuce:
+    id: 55
+    furniture: false
+    abilities: [frozen]
+    actions: [pickup, drop, drop_in]
+    color: lime
+  tomato:
+    id: 56
+    furniture: false
+    abilities: [cooked, frozen, sliced]
+    actions: [pickup, drop, drop_in, slice, cook]
+    color: crimson
+  radish:
+    id: 57
+    furniture: false
+    abilities: [cooked, frozen, stained]
+    actions: [pickup, drop, drop_in, cook]
+    color: magenta
+  carving_knife:
+    id: 58
+    furniture: false
+    abilities: [dusty, stained]
+    actions: [pickup, drop, drop_in]
+    color: navy
+    roles: [slicer]
+  broom:
+    id: 59
+    furniture: false
+    abilities: [dusty]
+    actions: [pickup, drop, drop_in]
+    color: coral
+    roles: [cleaner]
+  dustpan:
+    id: 60
+    furniture: false
+    abilities: [dusty, stained]
+    actions: [pickup, drop, drop_in]
+    color: indigo
+  blender:
+    id: 61
+    furniture: false
+    abilities: [dusty, stained, toggled_on]
+    actions: [pickup, drop, drop_in, toggle]
+    color: cyan
+  casserole:
+    id: 62
+    furniture: false
+    abilities: [cooked, frozen, stained]
+    actions: [pickup, drop, drop_in, cook]
+    color: plum

@@ -195,7 +195,7 @@ def test_a_new_category_changes_no_other_glyph():
 
 
 def test_legend_names_every_category_of_the_task():
-    env = gym.make("MiniBehavior/SortingBooks-Gen-v0")
+    env = gym.make("MiniBehavior/SortingBooks-Gen-v1")
     env.reset(seed=0)
     world = env.unwrapped.world
     entries = legend_entries(world)

@@ -38,6 +38,24 @@ COLORS: MappingProxyType[str, RGB] = MappingProxyType(
         "l_blue": (150, 205, 255),
         "l_green": (150, 230, 140),
         "black": (25, 25, 25),
+        # one per category of the five tasks appended to tasks/_objects.yaml, each distinct
+        "beige": (225, 205, 160),
+        "gold": (240, 190, 40),
+        "khaki": (175, 165, 80),
+        "lavender": (195, 165, 235),
+        "maroon": (115, 25, 45),
+        "olive": (110, 120, 30),
+        "teal": (0, 135, 135),
+        "cream": (255, 245, 200),
+        "lime": (170, 240, 30),
+        "crimson": (200, 15, 50),
+        "magenta": (225, 40, 160),
+        "navy": (25, 40, 125),
+        "coral": (255, 115, 85),
+        "indigo": (85, 45, 165),
+        "cyan": (0, 220, 235),
+        "plum": (130, 55, 110),
+        "slate": (95, 115, 140),
     }
 )
 #: Glyphs of the categories (items draw them, furniture stamps them in a corner). No triangle: that is the agent.

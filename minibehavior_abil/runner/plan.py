@@ -53,6 +53,7 @@ class RunOptions(BaseModel):
     overrides: tuple[tuple[str, str, Any], ...] = ()  # (method, field, value) from --set
     jobs: Annotated[int, Field(ge=1)] = 1
     executor: Literal["local", "ray"] = "local"
+    ray_address: str | None = None  # --ray-address; None: RAY_ADDRESS, else a local Ray instance
     out: Path = Path("leaderboard")
     cache: Path = Path(".abil-cache")
 

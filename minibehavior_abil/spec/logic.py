@@ -19,7 +19,9 @@ from dataclasses import dataclass
 
 Fact = tuple[str, ...]
 
-CONNECTIVES = ("and", "or", "not", "imply", "exists", "forall")
+CONNECTIVES = ("and", "or", "not", "imply", "exists", "forall", "forn", "exactly")
+EQUALS = "="
+"""``(= a b)``: the two (ground) names are the same object; decided by the names, never asked of a state."""
 
 
 class LogicError(ValueError):
@@ -85,7 +87,25 @@ class Forall:
     body: Expr
 
 
-Expr = Atom | Not | And | Or | Imply | Exists | Forall
+@dataclass(frozen=True)
+class ForN:
+    """``(forn (n) (?v - cat1 cat2) body)``: the body holds for exactly ``n`` instances (BDDL's ``forn``)."""
+
+    count: int
+    var: str
+    types: tuple[str, ...]
+    body: Expr
+
+
+@dataclass(frozen=True)
+class Exactly:
+    """``(exactly (n) f1 f2 ...)``: exactly ``n`` of the formulas hold (what a ground ``forn`` becomes)."""
+
+    count: int
+    items: tuple[Expr, ...]
+
+
+Expr = Atom | Not | And | Or | Imply | Exists | Forall | ForN | Exactly
 
 
 # ----------------------------------------------------------------------------------------------- parsing
@@ -124,6 +144,19 @@ def _quantifier(head: str, items: list[object]) -> Expr:
     return Exists(var, types, body) if head == "exists" else Forall(var, types, body)
 
 
+def _counting(items: list[object]) -> Expr:
+    if len(items) != 4 or not isinstance(items[1], list) or len(items[1]) != 1:
+        raise LogicError(
+            "(forn (n) (?var - category ...) body) expects a count, a variable list and one body"
+        )
+    count = items[1][0]
+    if not isinstance(count, str) or not count.isdigit():
+        raise LogicError(f"forn: the count must be a non-negative integer, got {count!r}")
+    inner = _quantifier("forall", ["forall", items[2], items[3]])
+    assert isinstance(inner, Forall)
+    return ForN(int(count), inner.var, inner.types, inner.body)
+
+
 def _build(tree: object) -> Expr:
     if isinstance(tree, str):
         raise LogicError(f"expected a parenthesised formula, got the bare symbol {tree!r}")
@@ -145,6 +178,12 @@ def _build(tree: object) -> Expr:
         return Imply(_build(rest[0]), _build(rest[1]))
     if head in ("exists", "forall"):
         return _quantifier(head, tree)
+    if head == "forn":
+        return _counting(tree)
+    if head == "exactly":
+        if not rest or not isinstance(rest[0], list) or len(rest[0]) != 1 or not str(rest[0][0]).isdigit():
+            raise LogicError("(exactly (n) formula ...) expects a count and formulas")
+        return Exactly(int(rest[0][0]), tuple(_build(item) for item in rest[1:]))
     if not all(isinstance(arg, str) for arg in rest):
         raise LogicError(f"arguments of predicate {head!r} must be names or ?variables")
     return Atom(head, tuple(rest))  # type: ignore[arg-type]
@@ -178,6 +217,10 @@ def to_text(expr: Expr) -> str:
         case Exists(var, types, body) | Forall(var, types, body):
             head = "exists" if isinstance(expr, Exists) else "forall"
             return f"({head} ({var} - {' '.join(types)}) {to_text(body)})"
+        case ForN(count, var, types, body):
+            return f"(forn ({count}) ({var} - {' '.join(types)}) {to_text(body)})"
+        case Exactly(count, items):
+            return f"(exactly ({count})" + "".join(" " + to_text(i) for i in items) + ")"
     raise TypeError(f"not a formula: {expr!r}")
 
 
@@ -189,13 +232,13 @@ def iter_atoms(expr: Expr) -> Iterator[Atom]:
             yield expr
         case Not(item):
             yield from iter_atoms(item)
-        case And(items) | Or(items):
+        case And(items) | Or(items) | Exactly(_, items):
             for item in items:
                 yield from iter_atoms(item)
         case Imply(a, b):
             yield from iter_atoms(a)
             yield from iter_atoms(b)
-        case Exists(_, _, body) | Forall(_, _, body):
+        case Exists(_, _, body) | Forall(_, _, body) | ForN(_, _, _, body):
             yield from iter_atoms(body)
 
 
@@ -211,11 +254,11 @@ def free_variables(expr: Expr) -> set[str]:
             return {a for a in args if a.startswith("?")}
         case Not(item):
             return free_variables(item)
-        case And(items) | Or(items):
+        case And(items) | Or(items) | Exactly(_, items):
             return set().union(*(free_variables(i) for i in items)) if items else set()
         case Imply(a, b):
             return free_variables(a) | free_variables(b)
-        case Exists(var, _, body) | Forall(var, _, body):
+        case Exists(var, _, body) | Forall(var, _, body) | ForN(_, var, _, body):
             return free_variables(body) - {var}
     raise TypeError(f"not a formula: {expr!r}")
 
@@ -225,11 +268,11 @@ def quantified_types(expr: Expr) -> set[str]:
     match expr:
         case Not(item):
             return quantified_types(item)
-        case And(items) | Or(items):
+        case And(items) | Or(items) | Exactly(_, items):
             return set().union(*(quantified_types(i) for i in items)) if items else set()
         case Imply(a, b):
             return quantified_types(a) | quantified_types(b)
-        case Exists(_, types, body) | Forall(_, types, body):
+        case Exists(_, types, body) | Forall(_, types, body) | ForN(_, _, types, body):
             return set(types) | quantified_types(body)
     return set()
 
@@ -245,11 +288,16 @@ def substitute(expr: Expr, binding: Mapping[str, str]) -> Expr:
             return And(tuple(substitute(i, binding) for i in items))
         case Or(items):
             return Or(tuple(substitute(i, binding) for i in items))
+        case Exactly(count, items):
+            return Exactly(count, tuple(substitute(i, binding) for i in items))
         case Imply(a, b):
             return Imply(substitute(a, binding), substitute(b, binding))
         case Exists(var, types, body) | Forall(var, types, body):
             inner = {k: v for k, v in binding.items() if k != var}
             return type(expr)(var, types, substitute(body, inner))
+        case ForN(count, var, types, body):
+            inner = {k: v for k, v in binding.items() if k != var}
+            return ForN(count, var, types, substitute(body, inner))
     raise TypeError(f"not a formula: {expr!r}")
 
 
@@ -264,18 +312,26 @@ def ground(expr: Expr, objects: Mapping[str, Sequence[str]]) -> Expr:
             return And(tuple(ground(i, objects) for i in items))
         case Or(items):
             return Or(tuple(ground(i, objects) for i in items))
+        case Exactly(count, items):
+            return Exactly(count, tuple(ground(i, objects) for i in items))
         case Imply(a, b):
             return Imply(ground(a, objects), ground(b, objects))
         case Exists(var, types, body) | Forall(var, types, body):
             names = [name for t in types for name in objects.get(t, ())]
             parts = tuple(ground(substitute(body, {var: name}), objects) for name in names)
             return Or(parts) if isinstance(expr, Exists) else And(parts)
+        case ForN(count, var, types, body):
+            names = [name for t in types for name in objects.get(t, ())]
+            parts = tuple(ground(substitute(body, {var: name}), objects) for name in names)
+            return Exactly(count, parts)
     raise TypeError(f"not a formula: {expr!r}")
 
 
 def evaluate(expr: Expr, holds: Callable[[Fact], bool]) -> bool:
     """Truth of a ground formula, asking ``holds`` for each atom."""
     match expr:
+        case Atom(pred, (a, b)) if pred == EQUALS:
+            return a == b
         case Atom():
             return holds(expr.fact())
         case Not(item):
@@ -284,6 +340,8 @@ def evaluate(expr: Expr, holds: Callable[[Fact], bool]) -> bool:
             return all(evaluate(i, holds) for i in items)
         case Or(items):
             return any(evaluate(i, holds) for i in items)
+        case Exactly(count, items):
+            return sum(evaluate(i, holds) for i in items) == count
         case Imply(a, b):
             return (not evaluate(a, holds)) or evaluate(b, holds)
     raise LogicError(f"cannot evaluate a formula with quantifiers; ground it first: {to_text(expr)}")
@@ -299,6 +357,9 @@ def conjuncts(expr: Expr) -> list[Expr]:
 def compile_formula(expr: Expr) -> Callable[[Callable[[Fact], bool]], bool]:
     """Compile a ground formula into a closure, faster than :func:`evaluate` when called every step."""
     match expr:
+        case Atom(pred, (a, b)) if pred == EQUALS:
+            same = a == b
+            return lambda holds: same
         case Atom():
             fact = expr.fact()
             return lambda holds: holds(fact)
@@ -311,6 +372,9 @@ def compile_formula(expr: Expr) -> Callable[[Callable[[Fact], bool]], bool]:
         case Or(items):
             parts = tuple(compile_formula(i) for i in items)
             return lambda holds: any(p(holds) for p in parts)
+        case Exactly(count, items):
+            parts = tuple(compile_formula(i) for i in items)
+            return lambda holds: sum(1 for p in parts if p(holds)) == count
         case Imply(a, b):
             pa, pb = compile_formula(a), compile_formula(b)
             return lambda holds: (not pa(holds)) or pb(holds)
