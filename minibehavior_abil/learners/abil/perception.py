@@ -1,10 +1,15 @@
 """Perception f: observation tensors -> probabilities of a list of ground atoms.
 
 An atom is an index triple ``(predicate, arg0 row, arg1 row)`` with -1 for unused arguments, so one network
-serves any number of objects. Predicates of arity 0 are read from the pooled encoding, arity 1 from the
-argument's contextual row embedding (plus the pooled context), arity 2 from both rows plus explicit pair
-geometry (offsets, footprint gaps, overlap, adjacency, level difference). Inputs are categories, geometry and
-state bits only: no object names or ids. f is trained without symbol labels on abduced targets
+serves any number of objects. Perception is *argument-local* (design D8'): an atom's probability is a function
+of its argument rows only, never of the other objects. Each row is embedded on its own (category embedding
+plus an MLP of its agent-relative geometry and state bits, :func:`~minibehavior_abil.learners.modules.row_features`);
+predicates of arity 0 (``handsfree``) read the agent token, arity 1 the argument's row embedding, arity 2 both
+rows plus explicit pair geometry (offsets, footprint gaps, overlap, adjacency, level difference). There is no
+attention across rows and no pooled context, so an object's atoms do not change when other objects are added
+or removed: a model trained with one package grounds three. Relations to the agent (``inreach``, ``inhand``)
+are read from the row, whose geometry is relative to the agent. Inputs are categories, geometry and state
+bits only: no object names or ids. f is trained without symbol labels on abduced targets
 (:mod:`.abduction`), through :func:`fit_perception`.
 """
 
@@ -18,7 +23,21 @@ import torch.nn.functional as F
 from torch import Tensor, nn
 
 from ..base import ProgressFn, init_parameters, train_loop
-from ..modules import CARRIED, HEIGHT, LEVEL, WIDTH, EncodedSet, ObjectSetEncoder, X, Y, index_obs, mlp
+from ..modules import (
+    AGENT_FEATURES,
+    CARRIED,
+    CAT,
+    HEIGHT,
+    LEVEL,
+    ROW_GEOMETRY_FEATURES,
+    WIDTH,
+    X,
+    Y,
+    agent_features,
+    index_obs,
+    mlp,
+    row_features,
+)
 
 PAIR_FEATURES = 10
 """Explicit geometry per (arg0, arg1) pair, see :func:`pair_features`."""
@@ -29,11 +48,7 @@ class PerceptionConfig:
     """Hyperparameters of the perception network and of one fitting phase."""
 
     d_model: int = 64
-    """Width of the encoder and the predicate heads."""
-    layers: int = 1
-    """Set-attention blocks in the encoder."""
-    n_head: int = 2
-    """Attention heads; must divide ``d_model``."""
+    """Width of the row and agent embeddings and of the predicate heads."""
     num_categories: int = 128
     """Size of the category embedding table; must exceed every catalog category index."""
     lr: float = 1e-3
@@ -88,23 +103,29 @@ def pair_features(
 
 
 class PerceptionNet(nn.Module):
-    """Probabilities of ground atoms from observation tensors.
+    """Probabilities of ground atoms from observation tensors, each from its own arguments only.
 
     Args:
         config: the hyperparameters.
         predicate_arity: arity (0, 1 or 2) of every predicate, indexed by predicate index.
-        num_roles: per-row role flags read from ``obs["roles"]`` (usually 0 for perception).
+        coord_scale: divisor of grid distances in the row and pair geometry.
     """
 
-    def __init__(self, config: PerceptionConfig, predicate_arity: Sequence[int], num_roles: int = 0) -> None:
+    def __init__(
+        self, config: PerceptionConfig, predicate_arity: Sequence[int], coord_scale: float = 8.0
+    ) -> None:
         super().__init__()
         if any(a not in (0, 1, 2) for a in predicate_arity):
             raise ValueError(f"predicate arities must be 0, 1 or 2, got {list(predicate_arity)}")
         self.config, self.predicate_arity = config, tuple(int(a) for a in predicate_arity)
+        self.coord_scale = coord_scale
         d = config.d_model
-        self.encoder = ObjectSetEncoder(
-            config.num_categories, d, num_roles=num_roles, layers=config.layers, n_head=config.n_head
-        )
+        self.category_emb = nn.Embedding(config.num_categories, d)
+        self.row_mlp = mlp([ROW_GEOMETRY_FEATURES, d, d])
+        self.direction_emb = nn.Embedding(4, d)
+        self.agent_in = nn.Linear(AGENT_FEATURES, d)
+        # per-token normalisation (each row and the agent on its own), so the heads see unit-scale inputs
+        self.row_norm, self.agent_norm = nn.LayerNorm(d), nn.LayerNorm(d)
         counts = [self.predicate_arity.count(k) for k in range(3)]
         # column of each predicate inside the head of its arity
         local = [self.predicate_arity[:p].count(a) for p, a in enumerate(self.predicate_arity)]
@@ -113,8 +134,8 @@ class PerceptionNet(nn.Module):
         self.heads = nn.ModuleList(
             [
                 mlp([d, d, max(counts[0], 1)]),
-                mlp([2 * d, d, max(counts[1], 1)]),
-                mlp([3 * d + PAIR_FEATURES, d, max(counts[2], 1)]),
+                mlp([d, d, max(counts[1], 1)]),
+                mlp([2 * d + PAIR_FEATURES, d, max(counts[2], 1)]),
             ]
         )
         init_parameters(self, config.seed)
@@ -133,34 +154,49 @@ class PerceptionNet(nn.Module):
                 f"atom arguments must be row indices in [0, {num_rows}) where used and -1 elsewhere"
             )
 
+    def embed_rows(self, obs: Mapping[str, Tensor]) -> Tensor:
+        """One embedding per row (B, N, D), each from that row's own features (no mixing across rows)."""
+        category = obs["objects"][..., CAT]
+        if category.numel() and int(category.max()) >= self.config.num_categories:
+            raise ValueError(
+                f"category index {int(category.max())} >= num_categories={self.config.num_categories}"
+            )
+        rows = self.category_emb(category) + self.row_mlp(row_features(obs, self.coord_scale))
+        return self.row_norm(rows)
+
+    def embed_agent(self, obs: Mapping[str, Tensor]) -> Tensor:
+        """The agent token (B, D): direction, hands free, walkable cells around, nearest doorway."""
+        features = agent_features(obs, self.coord_scale)
+        return self.agent_norm(self.direction_emb(obs["agent"][:, 2] % 4) + self.agent_in(features))
+
     def logits(self, obs: Mapping[str, Tensor], atoms: Tensor) -> Tensor:
         """Logits (B, A) of the atoms (see :meth:`forward`)."""
         atoms = atoms.to(obs["objects"].device).long()
         self.check_atoms(atoms, obs["objects"].shape[1])
-        enc = self.encoder.encode(obs)
-        b, a = enc.pooled.shape[0], atoms.shape[0]
+        b, a = obs["objects"].shape[0], atoms.shape[0]
         pred, arg0, arg1 = atoms[:, 0], atoms[:, 1].clamp(min=0), atoms[:, 2].clamp(min=0)
         arity, column = self.arity[pred], self.local_index[pred]
-        out = enc.pooled.new_zeros(b, a)
+        rows = self.embed_rows(obs) if bool((arity > 0).any()) else None
+        out = torch.zeros(b, a, device=obs["objects"].device)
         for k, head in enumerate(self.heads):
             sel = torch.nonzero(arity == k).squeeze(1)
             if len(sel) == 0:
                 continue
-            x = self._head_inputs(k, enc, obs, arg0[sel], arg1[sel])  # (B, A_k, in_k)
+            x = self._head_inputs(k, obs, rows, arg0[sel], arg1[sel])  # (B, A_k, in_k)
             out[:, sel] = head(x).gather(-1, column[sel][None, :, None].expand(b, -1, 1)).squeeze(-1)
         return out
 
     def _head_inputs(
-        self, k: int, enc: EncodedSet, obs: Mapping[str, Tensor], arg0: Tensor, arg1: Tensor
+        self, k: int, obs: Mapping[str, Tensor], rows: Tensor | None, arg0: Tensor, arg1: Tensor
     ) -> Tensor:
         """Inputs of the arity-``k`` head for atoms with argument rows ``arg0``, ``arg1`` (A_k,)."""
-        pooled = enc.pooled[:, None].expand(-1, len(arg0), -1)  # (B, A_k, D)
         if k == 0:
-            return pooled
+            return self.embed_agent(obs)[:, None].expand(-1, len(arg0), -1)  # (B, A_0, D)
+        assert rows is not None
         if k == 1:
-            return torch.cat([enc.rows[:, arg0], pooled], -1)
-        pair = pair_features(obs["objects"], obs["mask"], arg0, arg1, self.encoder.coord_scale)
-        return torch.cat([enc.rows[:, arg0], enc.rows[:, arg1], pooled, pair], -1)
+            return rows[:, arg0]
+        pair = pair_features(obs["objects"], obs["mask"], arg0, arg1, self.coord_scale)
+        return torch.cat([rows[:, arg0], rows[:, arg1], pair], -1)
 
     def forward(self, obs: Mapping[str, Tensor], atoms: Tensor) -> Tensor:
         """Probabilities (B, A) in [0, 1] of ``atoms`` (A, 3) = (predicate, arg0 row or -1, arg1 row or -1)."""

@@ -65,9 +65,14 @@ def stack_states(episodes: Sequence) -> dict[str, np.ndarray]:
 
 def make_perception(config, device: torch.device) -> PerceptionNet:
     """A perception net sized by the ABIL config."""
-    cfg = PerceptionConfig(d_model=config.d_model, layers=config.layers, n_head=config.n_head, lr=config.lr,
-                           steps=config.perception_steps, batch_size=config.batch_size, seed=config.seed,
-                           device=str(device))  # fmt: skip
+    cfg = PerceptionConfig(
+        d_model=config.d_model,
+        lr=config.lr,
+        steps=config.perception_steps,
+        batch_size=config.batch_size,
+        seed=config.seed,
+        device=str(device),
+    )
     return PerceptionNet(cfg, [PREDICATE_ARITY[p] for p in PREDICATES]).to(device)
 
 
