@@ -1,8 +1,9 @@
 """The ABIL agent and its learners: ``abil-bc``, ``abil-dt`` and the diagnostic ``abil-oracle``.
 
-At run time: f -> state filter (current FSM state) -> the enabled edge of highest knowledge-base priority, its
-arguments chosen by distance -> that operator's policy (BC or DT head, restricted to the operator's actions,
-conditioned on its argument objects) -> primitive action.
+At run time: f -> state filter (current FSM state) -> the edge the expert would take (the first knowledge-base
+edge whose objects are observable and whose precondition holds, its arguments the nearest; :mod:`.choice`) ->
+that operator's policy (BC or DT head, restricted to the operator's actions, conditioned on its argument
+objects, with a loop breaker that never forces an interaction away from the target) -> primitive action.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from typing import Any
 import numpy as np
 import torch
 
+from minibehavior_abil.learners.abil.choice import choose_edge, loop_breaker_mask, observable, target_in_front
 from minibehavior_abil.learners.abil.operators import OperatorPolicies, train_operator_policies
 from minibehavior_abil.learners.abil.symbolic import StateFilter, SymbolicModel, build_symbolic_model
 from minibehavior_abil.learners.abil.training import (
@@ -84,15 +86,6 @@ class AbilOracleConfig(AbilConfig):
     oracle: bool = True
 
 
-def _distance(obs: dict, rows: Sequence[int]) -> int:
-    ax, ay = int(obs["agent"][0]), int(obs["agent"][1])
-    total = 0
-    for row in rows:
-        x, y = int(obs["objects"][row, 1]), int(obs["objects"][row, 2])
-        total += 0 if x < 0 else abs(x - ax) + abs(y - ay)
-    return total
-
-
 @dataclass
 class EpisodeMemory:
     """What the agent remembers within one episode."""
@@ -151,12 +144,12 @@ class AbilPolicy:
         """One primitive action for each of the episodes ``slots``."""
         episodes = [self._episodes[i] for i in slots]
         infos = list(infos) if infos is not None else [None] * len(slots)
-        for episode, state, obs in zip(
-            episodes, self._states(episodes, observations, infos), observations, strict=True
-        ):
-            if state != episode.state or episode.edge < 0:
+        states, probs = self._states(episodes, observations, infos)
+        for episode, state, p, obs in zip(episodes, states, probs, observations, strict=True):
+            lost = episode.edge >= 0 and not observable(obs, self.model.edge_args[episode.edge])
+            if state != episode.state or episode.edge < 0 or lost:
                 episode.state, episode.tried, episode.heads = state, {}, {}
-                episode.edge = self._choose_edge(state, obs)
+                episode.edge = choose_edge(self.model, state, obs, p > 0.5)
         actions = [0] * len(episodes)  # an episode with no edge left (accepting, or stuck) turns left
         groups: dict[str, list[int]] = {}
         for i, episode in enumerate(episodes):
@@ -165,7 +158,10 @@ class AbilPolicy:
         for operator, members in groups.items():
             views = [with_roles(observations[i], self.model.edge_args[episodes[i].edge]) for i in members]
             keys = [_key(observations[i]) for i in members]
-            legal = [self._untried(episodes[i], operator, key) for i, key in zip(members, keys, strict=True)]
+            legal = [
+                self._untried(episodes[i], operator, key, observations[i])
+                for i, key in zip(members, keys, strict=True)
+            ]
             heads = [
                 episodes[i].heads.setdefault(operator, self.operators.new_state(operator)) for i in members
             ]
@@ -179,8 +175,9 @@ class AbilPolicy:
 
     def _states(
         self, episodes: Sequence[EpisodeMemory], observations: Sequence[dict], infos: Sequence
-    ) -> list[int]:
-        """The current FSM state of each episode: perception (one batched pass) then its state filter.
+    ) -> tuple[list[int], np.ndarray]:
+        """The current FSM state of each episode (perception, one batched pass, then its state filter) and the
+        atom probabilities (B, A) it was computed from.
 
         The oracle feeds the filter the true atoms instead of perception's probabilities, so a situation the
         knowledge base has no state for (say, a plate picked up by mistake) maps to the nearest state, as it
@@ -199,32 +196,15 @@ class AbilPolicy:
         for episode, p in zip(episodes, probs, strict=True):
             cost = ((p[None, :] - model.truth) ** 2).sum(axis=1)
             states.append(episode.filter.update(cost, episode.last_action, episode.previous_obs))
-        return states
+        return states, probs
 
-    def _choose_edge(self, state: int, obs: dict) -> int:
-        model = self.model
-        out = model.outgoing(state)
-        if len(out) == 0:
-            return -1
-        best = model.edge_priority[out].min()
-        candidates = [e for e in out if model.edge_priority[e] == best]
-        return min(candidates, key=lambda e: (_distance(obs, model.edge_args[e]), e))
-
-    def _untried(self, episode: EpisodeMemory, operator: str, key: bytes) -> np.ndarray | None:
-        """Within one operator segment, never repeat an action in an observation it was already taken in.
-
-        A repeated observation means the last attempt made no progress (a failed pickup, or turning back and
-        forth); a deterministic policy would repeat it forever. Returns the legal-action mask (None: all).
-        """
+    def _untried(self, episode: EpisodeMemory, operator: str, key: bytes, obs: dict) -> np.ndarray | None:
+        """The loop breaker's legal-action mask (None: all) in this observation (:mod:`.choice`)."""
         tried = episode.tried.setdefault(key, set())
-        allowed = self.operators.masks.get(operator)
-        if allowed is None or not tried:
-            return None
-        mask = allowed.copy()
-        mask[list(tried)] = False
-        if not mask.any():  # everything was tried here: start over rather than stall
+        in_front = target_in_front(self.model, episode.edge, obs)
+        mask = loop_breaker_mask(self.operators.masks.get(operator), tried, in_front)
+        if mask is None:  # nothing tried, or everything: start over rather than stall
             tried.clear()
-            return None
         return mask
 
     def _score(self, probs: np.ndarray, facts) -> None:

@@ -9,15 +9,21 @@ taken, with the same costs and transitions as abduction (a forward Viterbi pass)
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from minibehavior_abil.env.actions import Action
+from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
 
 PREDICATES: tuple[str, ...] = tuple(PREDICATE_ARITY)
 NUM_ACTIONS = len(Action)
+Check = Callable[[Callable[[tuple[str, ...]], bool]], bool]
+"""A compiled ground condition: ``check(holds) -> bool`` for ``holds(atom) -> bool``."""
+BESIDE = "face_free_floor_next_to"
+"""The ``execute`` mode whose operator faces a free floor cell next to its target (not the target itself)."""
 
 
 @dataclass(frozen=True)
@@ -33,6 +39,9 @@ class SymbolicModel:
     edge_args: tuple[tuple[int, ...], ...]  # row indices of the operator's arguments
     edge_priority: np.ndarray  # (E,) int: knowledge-base edge order (lower first)
     edge_face: np.ndarray  # (E,) int: row of the object the operator must face when it fires (-1: none)
+    edge_target: np.ndarray  # (E,) int: row of the operator's target (the object faced, or stood beside)
+    edge_beside: np.ndarray  # (E,) bool: the operator faces a free floor cell next to its target
+    edge_check: tuple[Check, ...]  # per edge: its ``if`` guard and its operator's precondition
     initial: tuple[int, ...]
     accepting: tuple[int, ...]
     operator_actions: dict[str, np.ndarray]  # operator -> (NUM_ACTIONS,) bool
@@ -51,6 +60,11 @@ class SymbolicModel:
     def atom_truth(self, facts) -> np.ndarray:
         """bool (A,): which of the model's atoms are in ``facts`` (privileged: oracle and diagnostics only)."""
         return np.array([atom in facts for atom in self.atoms], dtype=bool)
+
+    def applicable(self, edge: int, atoms: np.ndarray) -> bool:
+        """Whether ``edge``'s guard and precondition hold when exactly the ``atoms`` (bool (A,)) are true."""
+        true = {self.atoms[i] for i in np.flatnonzero(atoms)}
+        return bool(self.edge_check[edge](true.__contains__))
 
     def state_from_facts(self, facts) -> int | None:
         """The FSM state whose truth matches the true atoms (oracle use), if any."""
@@ -92,11 +106,27 @@ def build_symbolic_model(kb, spec) -> SymbolicModel:
         edge_args=tuple(tuple(rows[a] for a in e.args) for e in ground.edges),
         edge_priority=np.array([e.lifted for e in ground.edges], dtype=np.int64),
         edge_face=np.array([_faced_row(kb.edges[e.lifted], e, rows) for e in ground.edges], dtype=np.int64),
+        edge_target=np.array(
+            [rows[dict(e.binding)[kb.edges[e.lifted].execute.var]] for e in ground.edges], dtype=np.int64
+        ),
+        edge_beside=np.array([kb.edges[e.lifted].execute.mode == BESIDE for e in ground.edges], dtype=bool),
+        edge_check=tuple(_edge_check(kb.edges[e.lifted], e, spec) for e in ground.edges),
         initial=tuple(ground.initial_states),
         accepting=tuple(ground.accepting_states),
         operator_actions=operator_actions,
         state_of={frozenset(s): i for i, s in enumerate(ground.states)},
     )
+
+
+def _edge_check(lifted, edge, spec) -> Check:
+    """The grounded ``if`` guard and operator precondition of one grounded edge, compiled."""
+    binding, by_category = dict(edge.binding), spec.objects_by_category()
+    parts = [
+        logic.compile_formula(logic.ground(logic.substitute(expr, binding), by_category))
+        for expr in (lifted.guard, lifted.pre)
+        if expr is not None
+    ]
+    return lambda holds: all(part(holds) for part in parts)
 
 
 def _faced_row(lifted, edge, rows: dict[str, int]) -> int:
