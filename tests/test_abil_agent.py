@@ -24,7 +24,13 @@ from minibehavior_abil.learners.abil.choice import (
     realisable,
     target_in_front,
 )
-from minibehavior_abil.learners.abil.symbolic import NUM_ACTIONS, SymbolicModel, build_symbolic_model
+from minibehavior_abil.learners.abil.symbolic import (
+    NUM_ACTIONS,
+    StateFilter,
+    SymbolicModel,
+    build_symbolic_model,
+    descendants,
+)
 from minibehavior_abil.spec.knowledge import load_knowledge
 
 TASK = "collect_misplaced_items"
@@ -148,3 +154,31 @@ def test_the_loop_breaker_never_forces_an_interaction(world) -> None:
     assert not target_in_front(model, edge, obs), "the test needs the target away from the agent"
     again = policy.act(obs, info)  # the same observation: the forward step made no progress
     assert again == Action.left  # the old breaker chose pickup_0, a wrong-object interaction
+
+
+@pytest.mark.parametrize("forward_only", [False, True])
+def test_forward_filter_never_moves_back_past_an_observed_effect(forward_only: bool) -> None:
+    """Perception sees the package open right after ``open``, then doubts it: plain Viterbi falls back to
+    "nothing opened"; the forward-only filter stays in the opened state."""
+    env = HouseholdEnv("opening_packages", "n1")
+    model = build_symbolic_model(load_knowledge("opening_packages"), env.task)
+    closed, opened = model.initial[0], model.state_of[frozenset({("open", "package_0")})]
+
+    def cost(p_open: float) -> np.ndarray:
+        return ((np.array([p_open]) - model.truth) ** 2).sum(axis=1)
+
+    state_filter = StateFilter(model, forward_only=forward_only)
+    assert state_filter.update(cost(0.0), None) == closed
+    assert state_filter.update(cost(1.0), int(Action.open)) == opened
+    later = [state_filter.update(cost(0.0), int(Action.left)) for _ in range(3)]
+    assert later == ([opened] * 3 if forward_only else [closed] * 3)
+
+
+def test_descendants_follow_the_edges() -> None:
+    env = HouseholdEnv("opening_packages", "base")
+    model = build_symbolic_model(load_knowledge("opening_packages"), env.task)
+    start = model.initial[0]
+    assert descendants(model, start).all()  # every state is reachable from the start
+    for accepting in model.accepting:
+        reach = descendants(model, accepting)
+        assert reach[accepting] and not reach[start]

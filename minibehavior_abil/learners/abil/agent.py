@@ -44,6 +44,9 @@ class AbilConfig:
     """Abduction rounds (abduce, then refit perception)."""
     facing_weight: float = 1.0
     """Abduction evidence: cost of an edge firing while the agent does not face the operator's object."""
+    forward_filter: bool = False
+    """Run-time state filter never moves back past an observed effect (only descendants of its current best
+    state stay possible); off by default, see docs/learners.md for the measurement."""
     perception_steps: int = 300
     """Perception optimisation steps per round."""
     steps: int = 600
@@ -131,7 +134,8 @@ class AbilPolicy:
                 "AbilPolicy.reset(task) needs the episode's TaskSpec the first time (to ground the KB)"
             )
         self._episodes = [
-            EpisodeMemory(StateFilter(self.model, self.config.facing_weight)) for _ in range(count)
+            EpisodeMemory(StateFilter(self.model, self.config.facing_weight, self.config.forward_filter))
+            for _ in range(count)
         ]
 
     def act(self, obs: dict, info: dict | None = None) -> int:

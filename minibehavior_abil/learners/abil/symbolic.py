@@ -154,12 +154,30 @@ def facing_cost(model: SymbolicModel, facing: np.ndarray, weight: float) -> np.n
     return np.where(faced, 0.0, weight)
 
 
-class StateFilter:
-    """Online forward pass of the abduction DP: the cheapest FSM state given everything seen so far."""
+def descendants(model: SymbolicModel, state: int) -> np.ndarray:
+    """bool (S,): the states reachable from ``state`` along the FSM's edges (``state`` included)."""
+    seen = np.zeros(model.num_states, dtype=bool)
+    seen[state] = True
+    frontier = [state]
+    while frontier:
+        out = model.edges[np.isin(model.edges[:, 0], frontier), 1]
+        frontier = [int(s) for s in np.unique(out) if not seen[s]]
+        seen[frontier] = True
+    return seen
 
-    def __init__(self, model: SymbolicModel, facing_weight: float = 0.0) -> None:
-        self.model, self.facing_weight = model, facing_weight
+
+class StateFilter:
+    """Online forward pass of the abduction DP: the cheapest FSM state given everything seen so far.
+
+    With ``forward_only`` the filter never moves backwards past an observed effect: once its best state has
+    advanced, only that state's descendants remain possible. Plain Viterbi may instead jump back to a path on
+    which the effect never happened (say, "nothing opened") when perception later doubts it.
+    """
+
+    def __init__(self, model: SymbolicModel, facing_weight: float = 0.0, forward_only: bool = False) -> None:
+        self.model, self.facing_weight, self.forward_only = model, facing_weight, forward_only
         self.cost: np.ndarray | None = None  # one filter per episode: the agent makes a new one at reset
+        self._reach: dict[int, np.ndarray] = {}  # forward_only: state -> its descendants
 
     def update(self, state_cost: np.ndarray, last_action: int | None, obs: dict | None = None) -> int:
         """Add one step's per-state cost (S,) after taking ``last_action``; return the current best state.
@@ -183,4 +201,9 @@ class StateFilter:
         # Keep costs bounded: only differences matter.
         finite = np.isfinite(self.cost)
         self.cost[finite] -= self.cost[finite].min()
-        return int(np.argmin(self.cost))
+        best = int(np.argmin(self.cost))
+        if self.forward_only:
+            if best not in self._reach:
+                self._reach[best] = descendants(model, best)
+            self.cost[~self._reach[best]] = np.inf
+        return best
