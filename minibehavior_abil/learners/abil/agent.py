@@ -46,7 +46,7 @@ class AbilConfig:
     """Abduction evidence: cost of an edge firing while the agent does not face the operator's object."""
     forward_filter: bool = False
     """Run-time state filter never moves back past an observed effect (only descendants of its current best
-    state stay possible); off by default, see docs/learners.md for the measurement."""
+    state stay possible). Off by default: a wrong early commitment can then never be undone."""
     perception_steps: int = 300
     """Perception optimisation steps per round."""
     steps: int = 600
