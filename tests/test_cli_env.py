@@ -11,11 +11,13 @@ import pytest
 import typer
 from typer.testing import CliRunner
 
-from minibehavior_abil import cli_env
+from minibehavior_abil.cli import env as cli_env
+from minibehavior_abil.data import demos
 from minibehavior_abil.env.actions import Action
+from minibehavior_abil.env.checks import validate_paths
 from minibehavior_abil.env.household import HouseholdEnv
 from minibehavior_abil.resources import tasks_dir
-from minibehavior_abil.spec.checks import kind_of, validate_paths
+from minibehavior_abil.spec.checks import kind_of
 
 RUNNER = CliRunner()
 
@@ -66,7 +68,7 @@ def _task_text(key: str, init: str = "(onfloor printer_0)", objects: str = "{tab
         ("key: [unclosed\n", "invalid YAML"),
         (_task_text("wrong_key"), "must equal the file name"),
         (_task_text("broken", objects="{table: 1, printer: 1, spaceship: 1}"), "spaceship"),
-        (_task_text("broken", init="(inside printer_0 table_0)"), "impossible placement"),
+        (_task_text("broken", init="(inside printer_0 table_0)"), "table cannot contain anything"),
     ],
 )
 def test_validate_reports_broken_files(app, tmp_path, text, expected):
@@ -125,7 +127,6 @@ def test_bad_arguments_list_the_choices(app, tmp_path, args, expected):
 
 
 def test_render_replays_a_demo(app, tmp_path):
-    demos = pytest.importorskip("minibehavior_abil.data.demos")
     from minibehavior_abil.data.rollout import random_actor, record_episode
 
     env = gym.make("MiniBehavior/InstallingAPrinter-v0")

@@ -11,7 +11,7 @@ import pytest
 from typer.testing import CliRunner
 
 from minibehavior_abil import cli
-from minibehavior_abil.leaderboard import ResultRow, read_rows, upsert_rows
+from minibehavior_abil.reporting.rows import ResultRow, read_rows, upsert_rows
 
 SMOKE = ("--preset", "smoke", "--methods", "bc,abil-bc")
 
@@ -26,11 +26,11 @@ def invoke(*args: str | Path):
 
 def row(**overrides) -> ResultRow:
     values = {
-        "suite": "minibehavior", "suite_version": 0, "split": "basic", "task": "installing_a_printer",
-        "task_version": 0, "train_variant": "base", "eval_variant": "base", "method": "bc", "seed": 0, "demos": 4,
+        "suite": "minibehavior", "suite_version": 0, "preset": "smoke", "split": "basic", "task": "installing_a_printer",
+        "task_version": 0, "train_variant": "base", "eval_variant": "base", "method": "bc", "learner_config_hash": "lc0", "seed": 0, "demos": 4,
         "episodes": 3, "success_rate": 2 / 3, "goal_fraction": 0.75, "mean_steps": 21.0,
         "seconds_per_episode": 0.01, "train_seconds": 1.5, "grounding_accuracy": math.nan,
-        "config_hash": "0123456789abcdef", "package_version": "0.1.0", "git_commit": "abc", "date": "2026-01-01",
+        "config_hash": "0123456789abcdef", "code_hash": "fedcba9876543210", "package_version": "0.1.0", "git_commit": "abc", "date": "2026-01-01",
     }  # fmt: skip
     return ResultRow(**{**values, **overrides})
 
@@ -39,7 +39,7 @@ def row(**overrides) -> ResultRow:
 def out(tmp_path) -> Path:
     """A leaderboard directory that already holds a CSV (and a note) from an earlier run."""
     directory = tmp_path / "lb"
-    upsert_rows(directory / "minibehavior.csv", [row(), row(method="abil-bc", grounding_accuracy=0.9)])
+    upsert_rows(directory / "minibehavior-smoke.csv", [row(), row(method="abil-bc", grounding_accuracy=0.9)])
     (directory / "notes.txt").write_text("keep me")
     return directory
 
@@ -68,11 +68,27 @@ BAD_RUNS = {
     "unknown preset": (["--preset", "nosuch"], ["unknown preset 'nosuch'", "default, paper, smoke"]),
     "unknown split": ([*SMOKE, "--splits", "nosuch"], ["unknown split 'nosuch'", "basic, compositional, gen"]),
     "bad seeds": ([*SMOKE, "--seeds", "0,x"], ["--seeds", "int"]),
+    "no seeds": ([*SMOKE, "--seeds", ","], ["--seeds", "without empty entries"]),
+    "repeated seed": ([*SMOKE, "--seeds", "0,0"], ["--seeds: 0 given more than once"]),
+    "negative seed": ([*SMOKE, "--seeds", "-1"], ["--seeds", "greater than or equal to 0"]),
+    "empty tasks": ([*SMOKE, "--tasks", ""], ["--tasks", "without empty entries"]),
+    "empty entry in tasks": ([*SMOKE, "--tasks", "installing_a_printer,"], ["--tasks", "without empty entries"]),
+    "repeated task": ([*SMOKE, "--tasks", "sorting_books,sorting_books"], ["--tasks: sorting_books given more than once"]),
+    "repeated method": (["--preset", "smoke", "--methods", "bc,bc"], ["--methods: bc given more than once"]),
+    "repeated split": ([*SMOKE, "--splits", "gen,gen"], ["--splits: gen given more than once"]),
     "--set without =": ([*SMOKE, "--set", "bc.steps"], ["--set: expected METHOD.FIELD=VALUE, got 'bc.steps'"]),
     "--set without METHOD.": ([*SMOKE, "--set", "steps=5"], ["--set: expected METHOD.FIELD=VALUE, got 'steps=5'"]),
     "--set unknown field": ([*SMOKE, "--set", "bc.nosuch=5"],
                             ["--set", "bc", "nosuch", "valid: batch_size", "steps"]),
-    "--set wrong type": ([*SMOKE, "--set", "bc.steps=abc"], ["--set", "steps expects int, got 'abc'"]),
+    "--set wrong type": ([*SMOKE, "--set", "bc.steps=abc"], ["--set", "BCConfig.steps='abc'", "valid integer"]),
+    "--set steps 0": ([*SMOKE, "--set", "bc.steps=0"], ["--set", "BCConfig.steps=0", "greater than or equal to 1"]),
+    "--set float steps": ([*SMOKE, "--set", "bc.steps=1.5"], ["BCConfig.steps=1.5", "valid integer"]),
+    "--set batch size 0": ([*SMOKE, "--set", "abil-bc.batch_size=0"], ["AbilBCConfig.batch_size=0", "greater than or equal to 1"]),
+    "--set lr 0": ([*SMOKE, "--set", "bc.lr=0"], ["BCConfig.lr=0", "greater than 0"]),
+    "--set negative lr": ([*SMOKE, "--set", "bc.lr=-0.1"], ["BCConfig.lr=-0.1", "greater than 0"]),
+    "--set perception steps 0": ([*SMOKE, "--set", "abil-bc.perception_steps=0"],
+                                 ["AbilBCConfig.perception_steps=0", "greater than or equal to 1"]),
+    "--set unknown device": ([*SMOKE, "--set", "bc.device=gpu"], ["BCConfig.device='gpu'", "auto, cpu or cuda"]),
     "--set a method not run": ([*SMOKE, "--set", "dt.steps=5"],
                                ["--set", "'dt' is not a method of this run", "valid choices: abil-bc, bc"]),
     "unknown executor": ([*SMOKE, "--executor", "slurm"], ["unknown executor 'slurm'", "local, ray"]),
@@ -102,35 +118,50 @@ def test_unwritable_directory_is_one_line_exit_2(out, tmp_path, option):
 def test_damaged_leaderboard_csv_is_refused_before_any_work(tmp_path):
     out = tmp_path / "lb"
     out.mkdir()
-    (out / "minibehavior.csv").write_text("suite,task\nminibehavior,x\n")
+    (out / "minibehavior-smoke.csv").write_text("suite,task\nminibehavior,x\n")
     before = snapshot(out)
     result = invoke("run", *SMOKE, "--out", out, "--cache", tmp_path / "cache")
-    assert_one_line_error(result, "--out", "minibehavior.csv", "header")
+    assert_one_line_error(result, "--out", "minibehavior-smoke.csv", "header")
     assert snapshot(out) == before and not (tmp_path / "cache" / "checkpoints").exists()
 
 
 def test_leaderboard_regenerates_markdown_and_figure_from_the_csv(out):
-    (out / "minibehavior.md").write_text("stale")
+    (out / "minibehavior-smoke.md").write_text("stale")
     result = invoke("leaderboard", "--out", out)
     assert result.exit_code == 0, result.output
-    text = (out / "minibehavior.md").read_text(encoding="utf-8")
+    text = (out / "minibehavior-smoke.md").read_text(encoding="utf-8")
     assert text.startswith("<!-- generated by `abil-bench leaderboard")
     assert "installing_a_printer" in text and "0.667 *(paper 0.903)*" in text and "abil-bc" in text
-    assert (out / "success_by_task.png").read_bytes().startswith(b"\x89PNG")
-    assert len(read_rows(out / "minibehavior.csv")) == 2 and (out / "notes.txt").read_text() == "keep me"
+    assert (out / "minibehavior-smoke-success_by_task.png").read_bytes().startswith(b"\x89PNG")
+    assert (
+        len(read_rows(out / "minibehavior-smoke.csv")) == 2 and (out / "notes.txt").read_text() == "keep me"
+    )
 
 
 def test_leaderboard_without_csv_is_one_line_exit_2(tmp_path):
     result = invoke("leaderboard", "--out", tmp_path / "empty")
-    assert_one_line_error(result, "no such leaderboard CSV", "abil-bench run --suite minibehavior")
+    assert_one_line_error(
+        result, "no leaderboard CSV of suite 'minibehavior'", "abil-bench run --suite minibehavior"
+    )
     result = invoke("leaderboard", "--suite", "other", "--out", tmp_path)
-    assert_one_line_error(result, "other.csv")
+    assert_one_line_error(result, "suite 'other'")
 
 
 def test_leaderboard_with_damaged_csv_is_one_line_exit_2(out):
-    path = out / "minibehavior.csv"
+    path = out / "minibehavior-smoke.csv"
     path.write_text(path.read_text() + "minibehavior,0,basic\n")
     before = snapshot(out)
     result = invoke("leaderboard", "--out", out)
-    assert_one_line_error(result, "minibehavior.csv", "line 4")
+    assert_one_line_error(result, "minibehavior-smoke.csv", "line 4")
+    assert snapshot(out) == before
+
+
+def test_cuda_on_a_machine_without_it_is_refused_before_any_work(out, tmp_path):
+    import torch
+
+    if torch.cuda.is_available():
+        pytest.skip("this machine has CUDA")
+    before = snapshot(out)
+    result = invoke("run", *SMOKE, "--set", "bc.device=cuda", "--out", out, "--cache", tmp_path / "cache")
+    assert_one_line_error(result, "BCConfig.device='cuda'", "CUDA is not available")
     assert snapshot(out) == before
