@@ -31,7 +31,7 @@ from minibehavior_abil.learners.abil.symbolic import (
     build_symbolic_model,
     descendants,
 )
-from minibehavior_abil.spec.knowledge import load_knowledge
+from minibehavior_abil.spec.knowledge.parse import load_knowledge
 
 TASK = "collect_misplaced_items"
 ITEMS = ("necklace_0", "notebook_0", "sock_0", "sock_1")  # every misplaced item but the shoe

@@ -44,9 +44,11 @@ class AbilConfig:
     """Abduction rounds (abduce, then refit perception)."""
     facing_weight: float = 1.0
     """Abduction evidence: cost of an edge firing while the agent does not face the operator's object."""
-    forward_filter: bool = False
+    forward_filter: bool = True
     """Run-time state filter never moves back past an observed effect (only descendants of its current best
-    state stay possible). Off by default: a wrong early commitment can then never be undone."""
+    state stay possible). On by default: with 100 demonstrations it took Throw 1 -> 3 from 0.53 to 0.62 and
+    changed no other measured task (Open 1 -> 3, sorting_books, making_tea, installing_a_printer, the oracle on
+    collect_misplaced_items); off, a perception that later doubts an effect can send the agent back."""
     perception_steps: int = 300
     """Perception optimisation steps per round."""
     steps: int = 600
