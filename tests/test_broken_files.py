@@ -63,8 +63,8 @@ def test_gym_make_of_a_broken_task_raises_its_spec_error(root):
     edit(root / "tasks" / "making_tea.yaml", "\nmax_steps:", "\nmax_step:")
     code = (
         "import gymnasium as gym, minibehavior_abil\n"
-        "gym.make('MiniBehavior/SortingBooks-v0').reset(seed=0)\n"
-        "for env_id in ('MiniBehavior/MakingTea-v0', 'MiniBehavior/MakingTea-Gen-v0'):\n"
+        "gym.make('MiniBehavior/SortingBooks-v1').reset(seed=0)\n"
+        "for env_id in ('MiniBehavior/MakingTea-v1', 'MiniBehavior/MakingTea-Gen-v1'):\n"
         "    try:\n"
         "        gym.make(env_id)\n"
         "    except minibehavior_abil.spec.errors.SpecError as exc:\n"

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from minibehavior_abil.env.sampler import SamplingError, plan_init, sample_world
-from minibehavior_abil.spec import checks
+from minibehavior_abil.spec import babyai, checks
 from minibehavior_abil.spec.catalog import Catalog
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.task import parse_task_file
@@ -38,6 +38,25 @@ def check_sampling(path: Path, catalog: Catalog) -> list[SpecError]:
     return errors
 
 
+def check_babyai_layouts(path: Path) -> list[SpecError]:
+    """Parse a BabyAI task file, then lay out every variant with seeds 0..2 on minigrid's level."""
+    from minibehavior_abil.env.babyai.env import BabyAIEnv
+
+    errors = []
+    for spec in babyai.parse_task_file(path):
+        try:
+            env = BabyAIEnv(spec)
+            for seed in SAMPLE_SEEDS:
+                env.reset(seed=seed)
+        except Exception as exc:  # an engine failure on valid-looking data is still a problem of this file
+            errors.append(
+                SpecError(path, f"cannot build variant {spec.variant!r}: {type(exc).__name__}: {exc}")
+            )
+    return errors
+
+
 def validate_paths(paths: Iterable[str | Path], note: checks.Note | None = None) -> list[SpecError]:
     """Validate files and folders like :func:`minibehavior_abil.spec.checks.validate_paths`, sampling tasks."""
-    return checks.validate_paths(paths, task_check=check_sampling, note=note)
+    return checks.validate_paths(
+        paths, task_check=check_sampling, note=note, babyai_check=check_babyai_layouts
+    )

@@ -7,7 +7,10 @@ order is the priority), it takes the first KB edge that can be realised. One bre
 serves all of that edge's bindings: the nearest target fixes the binding (what: the nearest object that still
 needs the operator), and among the binding's cells the one minimising its path plus the distance on to the next
 edge's target wins (where). A target counts only if simulating the effect primitive there yields exactly the
-edge's successor state. The plan is the path to face the target, then the effect primitive. No task-specific
+edge's successor state and leaves every object a later edge may face faceable (and room for what the goal still
+puts next to a piece of furniture: :func:`~minibehavior_abil.env.reachability.solvable`), so a drop never walls
+in what the rest of the task needs. The plan
+is the path to face the target, then the effect primitive. No task-specific
 code: everything comes from ``knowledge/*.yaml``.
 
 >>> import numpy as np
@@ -31,9 +34,13 @@ from itertools import groupby
 import numpy as np
 
 from minibehavior_abil.env.actions import Action
+from minibehavior_abil.env.reachability import reachable_cells, solvable
+from minibehavior_abil.env.sampler import goal_demands
 from minibehavior_abil.env.world import DIR_TO_VEC, World
 from minibehavior_abil.experts import execute
+from minibehavior_abil.experts.future import needed_objects
 from minibehavior_abil.experts.navigation import FORWARD, LEFT, RIGHT, Navigator
+from minibehavior_abil.spec.catalog import load_catalog
 from minibehavior_abil.spec.fsm.machine import GroundFsm, ground_fsm, load_fsm
 from minibehavior_abil.spec.knowledge.parse import KnowledgeBase, load_knowledge
 from minibehavior_abil.spec.task import BASE, TaskSpec, load_task, variant_names
@@ -65,8 +72,12 @@ class Decision:
 class KnowledgeExpert:
     """Generic expert for one (task, variant); :meth:`act` returns the next primitive action."""
 
-    def __init__(self, kb: KnowledgeBase, fsm: GroundFsm) -> None:
+    def __init__(self, kb: KnowledgeBase, fsm: GroundFsm, spec: TaskSpec | None = None) -> None:
         self.kb, self.fsm = kb, fsm
+        spec = spec or load_task(fsm.task, fsm.variant)
+        self._demands = goal_demands(spec, load_catalog())
+        self._needed = needed_objects(kb, fsm)
+        self._names = frozenset(name for name, _ in spec.instances())
         self._edges = {edge.index: edge for edge in kb.edges}
         self._accepting = frozenset(fsm.accepting_states)
         self._rng = np.random.default_rng(0)  # drop_in has a single choice when containers fill bottom-up
@@ -85,7 +96,7 @@ class KnowledgeExpert:
         if spec.variant in variant_names(spec.key) and load_task(spec.key, spec.variant) == spec:
             return cls.for_task(spec.key, spec.variant)
         kb = load_knowledge(spec.key)  # a spec built outside the registry: ground it directly
-        return cls(kb, ground_fsm(kb, spec))
+        return cls(kb, ground_fsm(kb, spec), spec)
 
     def reset(self) -> None:
         """Forget the current plan (call at the start of every episode)."""
@@ -143,7 +154,10 @@ class KnowledgeExpert:
         start = nav.pose(world.agent_pos, world.agent_dir)
         out = self.fsm.out_edge_indices(state)
         for _, group in groupby(out, key=lambda e: self.fsm.edges[e].lifted):
-            found = self._realise(world, nav, start, list(group))
+            group_edges = list(group)
+            found = self._realise(world, nav, start, group_edges, True)
+            if found is None:
+                found = self._realise(world, nav, start, group_edges, False)
             if found is not None:
                 edge_index, plan = found
                 edge = self.fsm.edges[edge_index]
@@ -157,41 +171,72 @@ class KnowledgeExpert:
         )
 
     def _realise(
-        self, world: World, nav: Navigator, start: int, edges: list[int]
+        self, world: World, nav: Navigator, start: int, edges: list[int], keep_open: bool
     ) -> tuple[int, list[int]] | None:
         """The best realisable (edge, plan) among ``edges`` (bindings of one KB edge), or ``None``.
+
+        ``keep_open``: only steps that cut no free floor off from the agent (an item dropped on the floor
+        blocks its cell); the expert tries these first, then any step that still walls in nothing it needs.
 
         Targets come nearest first; a target counts only if simulating its effect primitive gives exactly the
         edge's successor state. The nearest valid target fixes the binding (which objects). Among the target
         cells of that binding (e.g. the six cells of a cabinet), the one minimising its own cost plus the
         distance from there to the next edge's target wins (one step of lookahead over where, not what).
         """
-        options: dict[int, list[tuple[int, int]]] = {}
-        for e in edges:
-            ground = self.fsm.edges[e]
-            for (x, y), action in execute.targets(world, self._edges[ground.lifted], dict(ground.binding)):
-                options.setdefault(nav.cell(x, y), []).append((e, action))
+        options = self._options(world, nav, edges)
         cells = set(options)
         best: tuple[int, int, list[int]] | None = None
+        open_floor = len(reachable_cells(world)) if keep_open else 0  # 0: cutting floor off is allowed
         for pose in nav.hits(start, cells):
             path = nav.path(pose)
             if best is not None and len(path) + 1 >= best[0]:
                 break
             cell = nav.front(pose)
+            walled_in = False  # the outcome is right but the agent would wall itself in from this pose
             for e, action in options[cell]:
                 if best is not None and e != best[1]:
                     continue
-                twin = execute.simulate(world, nav.unpose(pose), action, self._rng)
                 dst = self.fsm.edges[e].dst
-                if twin is not None and execute.project(twin, self.fsm.atoms) == self.fsm.states[dst]:
-                    x, y = cell % nav.width, cell // nav.width
-                    after = nav.with_cell(x, y, twin.is_walkable(x, y))
-                    total = len(path) + 1 + self._next_cost(twin, after, pose, dst)
-                    if best is None or total < best[0]:
-                        best = (total, e, [*path, action])
-                    break
-            cells.discard(cell)
+                twin, safe = self._outcome(world, nav, pose, action, dst, open_floor)
+                if twin is None:
+                    continue
+                if not safe:
+                    walled_in = True
+                    continue
+                x, y = cell % nav.width, cell // nav.width
+                after = nav.with_cell(x, y, twin.is_walkable(x, y))
+                total = len(path) + 1 + self._next_cost(twin, after, pose, dst)
+                if best is None or total < best[0]:
+                    best = (total, e, [*path, action])
+                walled_in = False
+                break
+            if not walled_in:  # try a cell again from another pose only when this pose walled the agent in
+                cells.discard(cell)
         return None if best is None else (best[1], best[2])
+
+    def _options(self, world: World, nav: Navigator, edges: list[int]) -> dict[int, list[tuple[int, int]]]:
+        """Target cell -> the (edge, effect primitive) pairs that might realise an edge there (unverified)."""
+        options: dict[int, list[tuple[int, int]]] = {}
+        for e in edges:
+            ground = self.fsm.edges[e]
+            for (x, y), action in execute.targets(world, self._edges[ground.lifted], dict(ground.binding)):
+                options.setdefault(nav.cell(x, y), []).append((e, action))
+        return options
+
+    def _outcome(
+        self, world: World, nav: Navigator, pose: int, action: int, dst: int, open_floor: int
+    ) -> tuple[World | None, bool]:
+        """The world after ``action`` from ``pose`` if it reaches exactly state ``dst`` (else ``None``), and
+        whether it is safe: every object a later edge faces stays faceable, the goal keeps its room, and (when
+        ``open_floor`` > 0) no free floor is cut off from the agent."""
+        twin = execute.simulate(world, nav.unpose(pose), action, self._rng)
+        if twin is None or execute.project(twin, self.fsm.atoms) != self.fsm.states[dst]:
+            return None, False
+        if not solvable(twin, self._demands, self._names - self._needed[dst]):
+            return twin, False
+        front = nav.front(pose)
+        cell = (front % nav.width, front // nav.width)
+        return twin, not (open_floor and _cuts_floor(world, twin, cell, open_floor))
 
     def _next_cost(self, world: World, nav: Navigator, start: int, state: int) -> int:
         """Steps from ``start`` to the nearest (unverified) target of the first edge group of ``state``."""
@@ -208,6 +253,13 @@ class KnowledgeExpert:
             for pose in nav.hits(start, cells):
                 return len(nav.path(pose)) + 1
         return UNREACHABLE
+
+
+def _cuts_floor(world: World, twin: World, cell: tuple[int, int], open_floor: int) -> bool:
+    """The step blocked ``cell`` and cut other free floor off from the agent too."""
+    if not world.is_walkable(*cell) or twin.is_walkable(*cell):
+        return False
+    return len(reachable_cells(twin)) < open_floor - 1
 
 
 def _after(pose: tuple[tuple[int, int], int], action: int) -> tuple[tuple[int, int], int]:

@@ -7,6 +7,7 @@ content hashes, so a killed run resumes where it stopped and a repeated run reco
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import json
 import math
 import time
@@ -18,7 +19,7 @@ from typing import Any
 from minibehavior_abil import __version__
 from minibehavior_abil.runner.cache import config_hash, read_record, seal_file, sealed_metadata, write_record
 from minibehavior_abil.runner.keys import code_hash, job_inputs
-from minibehavior_abil.spec.task import load_task
+from minibehavior_abil.spec.suite import Environment
 
 Report = Callable[[str, float], None]
 """``report(stage, fraction)``: progress of the running job (stage text, 0..1)."""
@@ -53,10 +54,16 @@ class Job:
     """The learner's effective config as canonical JSON, seed and device left out (see :func:`learner_config`)."""
     git_commit: str = "unknown"
     date: str = field(default="", compare=False)
+    environment: Environment = Environment()
+    """The suite's task module, env builder and expert (Mini-BEHAVIOR's by default)."""
     perturbation: str = ""
     """``KIND:SEVERITY:SEED``: the learner abduces and acts with the task's KB perturbed so (the demonstrations
     still come from the expert with the correct KB); empty: the KB as written. Set only for methods whose config
     has a ``kb_perturbation`` field."""
+
+    def spec(self, variant: str) -> Any:
+        """The resolved task spec of ``variant`` from the suite's task module."""
+        return self.environment.task_module().load_task(self.task, variant)
 
     @property
     def label(self) -> str:
@@ -107,13 +114,14 @@ class Job:
 
     def inputs(self) -> dict[str, Any]:
         """The data files the job reads (:func:`job_inputs`), plus the perturbation kinds file if it has one."""
+        inputs = job_inputs(self.task, self.environment.tasks)
         if not self.perturbation:
-            return job_inputs(self.task)
+            return inputs
         from minibehavior_abil.files import sha256_file
         from minibehavior_abil.resources import knowledge_dir
         from minibehavior_abil.spec.perturb.kinds import KINDS_FILE
 
-        return {**job_inputs(self.task), "perturbations": sha256_file(knowledge_dir() / KINDS_FILE)}
+        return {**inputs, "perturbations": sha256_file(knowledge_dir() / KINDS_FILE)}
 
     def train_key(self) -> str:
         """Cache key of the trained policy: its config, exactly the data files it reads, and the code."""
@@ -123,6 +131,12 @@ class Job:
         """Cache key of one evaluation."""
         inputs, code = self.inputs(), code_hash()
         return config_hash({"config": self.eval_config(target), "inputs": inputs, "code": code})
+
+
+def resolve(path: str) -> Any:
+    """The object an import path ``package.module:name`` names."""
+    module, _, name = path.partition(":")
+    return getattr(importlib.import_module(module), name)
 
 
 def make_config(config_cls: type, overrides: dict[str, Any], seed: int) -> Any:
@@ -144,9 +158,9 @@ def make_config(config_cls: type, overrides: dict[str, Any], seed: int) -> Any:
 
 def _demonstrations(job: Job, cache: Path, report: Report) -> list:
     from minibehavior_abil.data.demos import get_or_create_demos
-    from minibehavior_abil.data.expert_episodes import expert_episode
 
-    spec = load_task(job.task, job.train_variant)
+    spec = job.spec(job.train_variant)
+    expert_episode = resolve(job.environment.expert)
     made = [0]
 
     def generate(seed: int):
@@ -162,6 +176,7 @@ def _demonstrations(job: Job, cache: Path, report: Report) -> list:
         spec.version,
         root=cache / "datasets",
         generate=generate,
+        metadata={"gym_id": spec.gym_id},
     )
 
 
@@ -192,7 +207,7 @@ def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, 
         episodes,
         config,
         progress=_training_progress(config, report),
-        task=load_task(job.task, job.train_variant),
+        task=job.spec(job.train_variant),
     )
     seconds = time.perf_counter() - start
     diagnostics = dict(getattr(policy, "diagnostics", {}) or {})
@@ -218,10 +233,11 @@ def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Re
     seeds = range(job.eval_seed, job.eval_seed + job.eval_episodes)
     summary = evaluate(
         lambda env: policy,
-        job.task,
+        job.spec(target.variant),
         target.variant,
         seeds,
         progress=lambda done: report(f"eval {target.variant}", done / job.eval_episodes),
+        make_env=resolve(job.environment.builder),
     )
     record = {
         "git_commit": job.git_commit,
@@ -281,7 +297,7 @@ def _run_job(job: Job, cache: Path, report: Report) -> list[dict[str, Any]]:
                 "preset": job.preset,
                 "split": target.split,
                 "task": job.task,
-                "task_version": load_task(job.task, target.variant).version,
+                "task_version": job.spec(target.variant).version,
                 "train_variant": job.train_variant,
                 "eval_variant": target.variant,
                 "method": job.method,

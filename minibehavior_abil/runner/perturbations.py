@@ -18,7 +18,7 @@ from collections.abc import Iterable
 from functools import lru_cache
 from pathlib import Path
 
-from minibehavior_abil.spec.suite import SplitPlan
+from minibehavior_abil.spec.split_plan import SplitPlan
 
 LOG_COLUMNS = (
     "task",

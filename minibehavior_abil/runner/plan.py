@@ -160,6 +160,7 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
                 git_commit=commit,
                 date=date,
                 perturbation=perturbation,
+                environment=suite.environment,
             )
         )
     return jobs
@@ -168,7 +169,7 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
 def _choose_methods(options: RunOptions, suite: Suite, preset: Any, splits: Sequence[str]) -> tuple[str, ...]:
     """The run's methods (asked, else the preset's, else the suite's); every ``--set`` must name one of them
     or one that a chosen split brings (``kb_robustness`` brings abil-oracle)."""
-    from minibehavior_abil.learners import learner_names
+    from minibehavior_abil.learners import SUITE_ONLY, learner_names, serves
 
     valid_methods = [*suite.methods, *suite.diagnostics, *learner_names()]
     methods = tuple(options.methods or preset.methods or suite.methods)
@@ -179,6 +180,12 @@ def _choose_methods(options: RunOptions, suite: Suite, preset: Any, splits: Sequ
                 f"unknown method {method!r}",
                 key="--methods",
                 choices={*valid_methods, "package.module:factory"},
+            )
+        if not serves(method, suite.name):
+            raise SpecError(
+                suite.path,
+                f"method {method!r} serves only the suites {', '.join(SUITE_ONLY[method])}",
+                key="--methods",
             )
     running = {*methods, *(m for split in splits for m in suite.plan(split).methods or ())}
     not_run = sorted({m for m, _, _ in options.overrides} - running)

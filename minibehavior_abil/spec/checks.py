@@ -13,11 +13,12 @@ from collections.abc import Callable, Iterable
 from pathlib import Path
 
 from minibehavior_abil.resources import knowledge_dir, tasks_dir
+from minibehavior_abil.spec import babyai
 from minibehavior_abil.spec.catalog import Catalog, load_catalog, parse_catalog
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.fsm.machine import check_knowledge_file
 from minibehavior_abil.spec.perturb.kinds import KINDS_FILE, parse_kinds_file
-from minibehavior_abil.spec.suite import parse_suite_file
+from minibehavior_abil.spec.suite import Environment, parse_suite_file
 from minibehavior_abil.spec.task import parse_task_file
 from minibehavior_abil.spec.yamlio import load_yaml
 
@@ -25,6 +26,8 @@ from minibehavior_abil.spec.yamlio import load_yaml
 TaskCheck = Callable[[Path, Catalog], list[SpecError]]
 #: Receives informational lines (e.g. which files a broken dependency held back).
 Note = Callable[[str], None]
+#: Checks one BabyAI task file; returns its problems.
+BabyAICheck = Callable[[Path], list[SpecError]]
 
 
 def default_paths() -> list[Path]:
@@ -44,13 +47,18 @@ def expand_paths(paths: Iterable[str | Path]) -> list[Path]:
 
 
 def kind_of(path: Path) -> str:
-    """``"catalog"``, ``"perturbations"``, ``"suite"``, ``"knowledge"`` or ``"task"``, from the file's name and folder."""
+    """The file's kind from its name and folder.
+
+    One of ``"catalog"``, ``"perturbations"``, ``"suite"``, ``"babyai_task"``, ``"knowledge"`` or ``"task"``.
+    """
     if path.name == "_objects.yaml":
         return "catalog"
     if path.name == KINDS_FILE:
         return "perturbations"
     if path.parent.name == "suites":
         return "suite"
+    if path.parent.name == "babyai" and path.parent.parent.name == "tasks":
+        return "babyai_task"
     if path.parent.name == "knowledge":
         return "knowledge"
     return "task"
@@ -70,7 +78,9 @@ def parse_task(path: Path, catalog: Catalog) -> list[SpecError]:
     return []
 
 
-def check_file(path: str | Path, task_check: TaskCheck = parse_task) -> list[SpecError]:
+def check_file(
+    path: str | Path, task_check: TaskCheck = parse_task, babyai_check: BabyAICheck | None = None
+) -> list[SpecError]:
     """Validate one file; problems are returned, never raised."""
     path = Path(path)
     if not path.is_file():
@@ -80,6 +90,8 @@ def check_file(path: str | Path, task_check: TaskCheck = parse_task) -> list[Spe
         kind = kind_of(path)
         if kind == "task":
             return task_check(path, _catalog_for(path))
+        if kind == "babyai_task":
+            return (babyai_check or parse_babyai_task)(path)
         if kind == "suite":
             return check_suite(path)
         parsers[kind](path)
@@ -92,6 +104,12 @@ def check_file(path: str | Path, task_check: TaskCheck = parse_task) -> list[Spe
     return []
 
 
+def parse_babyai_task(path: Path) -> list[SpecError]:
+    """Parse a BabyAI task file and every variant of it (raises :class:`SpecError` on the first problem)."""
+    babyai.parse_task_file(path)
+    return []
+
+
 def check_suite(path: Path) -> list[SpecError]:
     """Parse a suite, then check that every task it names has a knowledge base that fits it.
 
@@ -99,6 +117,8 @@ def check_suite(path: Path) -> list[SpecError]:
     variant of the task, would only fail once a run reaches it; here it is one error per task.
     """
     suite = parse_suite_file(path)
+    if suite.environment.tasks != Environment().tasks:
+        return []  # another suite's tasks (BabyAI): its task module checked them; it has no knowledge bases yet
     _, lines = load_yaml(path)
     errors = []
     for index, task in enumerate(suite.tasks):
@@ -121,7 +141,10 @@ def check_suite(path: Path) -> list[SpecError]:
 
 
 def validate_paths(
-    paths: Iterable[str | Path], task_check: TaskCheck = parse_task, note: Note | None = None
+    paths: Iterable[str | Path],
+    task_check: TaskCheck = parse_task,
+    note: Note | None = None,
+    babyai_check: BabyAICheck | None = None,
 ) -> list[SpecError]:
     """Validate files and folders (folders: every YAML below them); all problems, in file order.
 
@@ -132,12 +155,13 @@ def validate_paths(
     Args:
         paths: files or directories.
         task_check: what to do with a task file (default: parse it).
+        babyai_check: what to do with a BabyAI task file (default: parse it).
         note: receives one line per broken file that held others back.
     """
     errors: list[SpecError] = []
     held_back: dict[str, list[str]] = {}
     for path in expand_paths(paths):
-        for error in check_file(path, task_check):
+        for error in check_file(path, task_check, babyai_check):
             if any(error.format() == known.format() for known in errors):
                 held_back.setdefault(error.file, []).append(path.name)
                 continue

@@ -15,16 +15,9 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from minibehavior_abil.resources import tasks_dir
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.task import task_keys, variant_names
+from minibehavior_abil.spec.split_plan import PerturbationsModel, SplitPlan, split_plan
 from minibehavior_abil.spec.validation import validate_model
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
-
-
-class _PerturbationsModel(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-    kinds: list[str] | None = None
-    severities: list[int] = Field(default_factory=lambda: [1], min_length=1)
 
 
 class _SplitModel(BaseModel):
@@ -35,7 +28,7 @@ class _SplitModel(BaseModel):
     train: str | dict[str, str]
     eval: list[str] | dict[str, list[str]]
     methods: list[str] | None = None
-    perturbations: _PerturbationsModel | None = None
+    perturbations: PerturbationsModel | None = None
     on_request: bool = False
 
 
@@ -61,10 +54,45 @@ class _PresetModel(BaseModel):
     minutes: float | None = Field(default=None, gt=0)
 
 
+class _EnvironmentModel(BaseModel):
+    """What a suite brings (design D12): where its tasks live and which code interprets them."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    tasks: str = Field(default="minibehavior_abil.spec.task", pattern=r"^[\w.]+$")
+    builder: str = Field(default="minibehavior_abil.env.household:HouseholdEnv", pattern=r"^[\w.]+:\w+$")
+    expert: str = Field(
+        default="minibehavior_abil.data.expert_episodes:expert_episode", pattern=r"^[\w.]+:\w+$"
+    )
+    adapter: str = Field(default="minibehavior_abil.env.observations", pattern=r"^[\w.]+$")
+
+
+@dataclass(frozen=True)
+class Environment:
+    """A suite's environment plumbing, as import paths (resolved by the runner, never by the spec layer).
+
+    ``tasks``: the spec module of its task files (``task_keys()``, ``variant_names(key)``,
+    ``load_task(key, variant)``); ``builder``: the gymnasium env class (``builder(spec)``); ``expert``:
+    ``expert(spec, seed) -> Episode``; ``adapter``: the module that writes the learners' object rows.
+    """
+
+    tasks: str = "minibehavior_abil.spec.task"
+    builder: str = "minibehavior_abil.env.household:HouseholdEnv"
+    expert: str = "minibehavior_abil.data.expert_episodes:expert_episode"
+    adapter: str = "minibehavior_abil.env.observations"
+
+    def task_module(self) -> Any:
+        """The spec module that loads this suite's task files (spec layer: safe to import here)."""
+        import importlib
+
+        return importlib.import_module(self.tasks)
+
+
 class _SuiteModel(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     suite: str
+    environment: _EnvironmentModel = Field(default_factory=_EnvironmentModel)
     version: int = Field(ge=0)
     description: str = ""
     tasks: list[str] = Field(min_length=1)
@@ -84,18 +112,6 @@ class SplitTask:
     task: str
     train_variant: str
     eval_variants: tuple[str, ...]
-
-
-@dataclass(frozen=True)
-class SplitPlan:
-    """How a split is run: its ``methods`` (``None``: the run's), the knowledge perturbations
-    (``kinds`` x ``severities``; each learner seed is also the perturbation seed) and whether it runs only
-    when named (``on_request``: ``--splits`` or the preset's ``splits``)."""
-
-    methods: tuple[str, ...] | None = None
-    kinds: tuple[str, ...] = ()
-    severities: tuple[int, ...] = ()
-    on_request: bool = False
 
 
 @dataclass(frozen=True)
@@ -135,7 +151,8 @@ class Suite:
     """The preset whose rows are ``<suite>.csv`` (the published protocol); others write ``<suite>-<preset>.csv``."""
     split_rules: dict[str, tuple[str | None, tuple[str, ...] | None]] = field(default_factory=dict)
     """Split -> (train variant, eval variants) when the split gives them for every task alike (else None)."""
-
+    environment: Environment = Environment()
+    """The suite's task module, env builder, expert and adapter (Mini-BEHAVIOR's by default)."""
     plans: dict[str, SplitPlan] = field(default_factory=dict)
     """Split -> how it is run (its methods, perturbations, on request)."""
 
@@ -161,7 +178,7 @@ class Suite:
         train, evals = self.split_rules.get(split, (None, None))
         if own is not None or train is None or not evals:
             return own
-        known = variant_names(task)
+        known = self.environment.task_module().variant_names(task)
         if train not in known or any(v not in known for v in evals):
             return None
         return SplitTask(split, task, train, evals)
@@ -182,7 +199,10 @@ class Suite:
         return self.presets[name]
 
 
-def _split_tasks(name: str, model: _SplitModel, suite_tasks: list[str], file: str, lines: LineMap) -> tuple:
+def _split_tasks(
+    name: str, model: _SplitModel, suite_tasks: list[str], file: str, lines: LineMap, registry: Any
+) -> tuple:
+    task_keys, variant_names = registry.task_keys, registry.variant_names
     tasks = model.tasks or suite_tasks
     out = []
     for task in tasks:
@@ -203,45 +223,6 @@ def _split_tasks(name: str, model: _SplitModel, suite_tasks: list[str], file: st
     return tuple(out)
 
 
-def _split_plan(name: str, model: _SplitModel, methods: list[str], file: str, lines: LineMap) -> SplitPlan:
-    """A split's methods and perturbations, checked against the suite's methods and the perturbation kinds."""
-    for method in model.methods or ():
-        if method not in methods:
-            raise SpecError(
-                file,
-                f"unknown method {method!r}",
-                key=f"splits.{name}.methods",
-                line=lines.line(("splits", name, "methods")),
-                choices=methods,
-            )
-    kinds: tuple[str, ...] = ()
-    severities: tuple[int, ...] = ()
-    if model.perturbations is not None:
-        from minibehavior_abil.spec.perturb.kinds import load_kinds
-
-        known = load_kinds().kinds
-        kinds = tuple(model.perturbations.kinds or known)
-        for kind in kinds:
-            if kind not in known:
-                raise SpecError(
-                    file,
-                    f"unknown perturbation kind {kind!r}",
-                    key=f"splits.{name}.perturbations",
-                    line=lines.line(("splits", name, "perturbations")),
-                    choices=known,
-                )
-        severities = tuple(model.perturbations.severities)
-        if min(severities) < 1:
-            raise SpecError(
-                file,
-                "perturbation severities are >= 1",
-                key=f"splits.{name}.perturbations",
-                line=lines.line(("splits", name, "perturbations")),
-            )
-    methods_of = tuple(model.methods) if model.methods else None
-    return SplitPlan(methods_of, kinds, severities, model.on_request)
-
-
 def _check_seed_ranges(model: _SuiteModel, file: str, lines: LineMap) -> None:
     """Demonstration seeds of every preset and learner seed never reach the evaluation seeds."""
     for name, preset in model.presets.items():
@@ -258,16 +239,24 @@ def parse_suite_file(path: str | Path, text: str | None = None) -> Suite:
     file = str(path)
     data, lines = load_yaml(path, text)
     model = validate_model(_SuiteModel, data, file, lines)
+    environment = Environment(**model.environment.model_dump())
+    try:
+        registry = environment.task_module()
+    except ImportError:
+        raise SpecError(file, f"no task module {environment.tasks!r}", key="environment.tasks",
+                        line=lines.line(("environment", "tasks"))) from None  # fmt: skip
+    task_keys = registry.task_keys
     for index, task in enumerate(model.tasks):
         if task not in task_keys():
             raise SpecError(file, f"unknown task {task!r}", key=f"tasks[{index}]",
                             line=lines.line(("tasks", index)), choices=task_keys())  # fmt: skip
     _check_seed_ranges(model, file, lines)
     splits = {
-        name: _split_tasks(name, split, model.tasks, file, lines) for name, split in model.splits.items()
+        name: _split_tasks(name, split, model.tasks, file, lines, registry)
+        for name, split in model.splits.items()
     }
     methods = model.methods + model.diagnostics
-    plans = {name: _split_plan(name, split, methods, file, lines) for name, split in model.splits.items()}
+    plans = {name: split_plan(name, split, methods, file, lines) for name, split in model.splits.items()}
     presets = {}
     for name, p in model.presets.items():
         for field_name, values, valid in (("tasks", p.tasks, model.tasks), ("splits", p.splits, list(splits)),
@@ -285,7 +274,7 @@ def parse_suite_file(path: str | Path, text: str | None = None) -> Suite:
     rules = {name: _split_rule(split) for name, split in model.splits.items()}
     return Suite(model.suite, model.version, model.description, file, tuple(model.tasks), splits,
                  tuple(model.methods), tuple(model.diagnostics), model.seeds.demos, model.seeds.stride,
-                 model.seeds.eval, presets, model.protocol, rules, plans)  # fmt: skip
+                 model.seeds.eval, presets, model.protocol, rules, environment, plans)  # fmt: skip
 
 
 def _split_rule(model: _SplitModel) -> tuple[str | None, tuple[str, ...] | None]:

@@ -1,0 +1,78 @@
+"""The BabyAI suite's expert: minigrid's ``BabyAIBot`` planning on the level, in the shared action indices.
+
+The bot is a subgoal-stack planner (go next to, pick up, open, drop); with the whole 7x7 room in view its
+paths are short (3 to 13 steps on these levels, ``docs/babyai.md``). It is privileged: it reads the level, not
+the observation. Its recorded episodes are :func:`minibehavior_abil.data.babyai_episodes.babyai_expert_episode`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from minigrid.utils.baby_ai_bot import BabyAIBot
+
+from minibehavior_abil.env.babyai.env import FROM_MINIGRID, BabyAIEnv
+from minibehavior_abil.experts.policy import ExpertConfig, ExpertLearner
+
+
+class BotExpert:
+    """Drives a :class:`BabyAIEnv` with ``BabyAIBot``; one instance per episode (the bot keeps a plan)."""
+
+    def __init__(self) -> None:
+        self.bot: BabyAIBot | None = None
+        self.last: int | None = None
+
+    def _bot(self, env: BabyAIEnv) -> BabyAIBot:
+        if self.bot is None:
+            self.bot = BabyAIBot(env.unwrapped.level)
+        return self.bot
+
+    def act(self, env: BabyAIEnv) -> int:
+        """The bot's next action as a shared primitive index (its ``done`` becomes the no-op ``open``)."""
+        native = self._bot(env).replan(self.last)
+        self.last = int(native)
+        return FROM_MINIGRID.get(int(native), 4)
+
+    def labels(self, env: BabyAIEnv) -> dict[str, str]:
+        """Privileged label of the current state: the bot's current subgoal (``done`` once its stack is empty)."""
+        stack = self._bot(env).stack
+        return {"subgoal": type(stack[-1]).__name__ if stack else "done"}
+
+
+class BotPolicy:
+    """The bot as an evaluated policy (the ``bot`` diagnostic row): it acts on the bound env's level."""
+
+    def __init__(self) -> None:
+        self._env: BabyAIEnv | None = None
+        self._expert = BotExpert()
+        self.diagnostics: dict[str, Any] = {}
+
+    def bind(self, env: BabyAIEnv) -> None:
+        """Attach the environment whose level the bot plans on (called by the evaluation)."""
+        self._env = env.unwrapped
+
+    def reset(self, task: Any = None) -> None:
+        """Start an episode: a fresh bot, created at the first action (after the env's reset)."""
+        self._expert = BotExpert()
+
+    def act(self, obs: dict, info: dict | None = None) -> int:
+        """The bot's next action."""
+        if self._env is None:
+            raise RuntimeError("BotPolicy.bind(env) must be called before act()")
+        return self._expert.act(self._env)
+
+
+class BotLearner(ExpertLearner):
+    """The ``bot`` learner: ``fit`` returns a :class:`BotPolicy` without reading any demonstration."""
+
+    name = "bot"
+
+    def fit(self, episodes: Sequence[Any], config: ExpertConfig, progress: Any = None, task: Any = None):
+        """No training."""
+        return BotPolicy()
+
+    def load(self, path: str | Path) -> BotPolicy:
+        """A fresh :class:`BotPolicy` (the file only marks that the row was run)."""
+        return BotPolicy()
