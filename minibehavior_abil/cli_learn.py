@@ -97,6 +97,7 @@ def train(
 
     from minibehavior_abil.jobs import make_config
     from minibehavior_abil.learners import UnknownLearnerError, get_learner
+    from minibehavior_abil.learners.base import needs_demos, policy_diagnostics
 
     spec = _spec(task, variant)
     try:
@@ -109,24 +110,52 @@ def train(
     from minibehavior_abil.spec.suite import load_suite
 
     first = load_suite(SUITE).demo_seeds(seed, demos_).start  # the suite's scheme: never an evaluation seed
-    episodes = _demos(spec, demos_, first, cache) if getattr(learner, "needs_demos", True) else []
+    episodes = _demos(spec, demos_, first, cache) if needs_demos(learner) else []
     out = out or Path("runs") / f"{method}-{task}-{variant}-s{seed}.pt"
-    with _progress() as bars:
-        bar = bars.add_task(f"training {method}", total=max(1, int(getattr(config, "steps", 1))))
-        start = time.perf_counter()
-        policy = learner.fit(
-            episodes, config, progress=lambda step, loss: bars.update(bar, completed=step), task=spec
-        )
-        seconds = time.perf_counter() - start
+    start = time.perf_counter()
+    policy = _fit_with_progress(learner, method, episodes, config, spec)
+    seconds = time.perf_counter() - start
     learner.save(
         policy, out, {"method": method, "task": task, "variant": variant, "seed": seed, "demos": demos_}
     )
-    diagnostics = getattr(policy, "diagnostics", {})
+    diagnostics = policy_diagnostics(policy)
     typer.echo(
         f"trained {method} on {len(episodes)} demonstrations of {task}/{variant} in {seconds:.1f} s -> {out}"
     )
+    for curve in diagnostics.pop("curves", []):
+        typer.echo(_curve_summary(curve))
     if diagnostics:
         typer.echo(f"diagnostics: {json.dumps(diagnostics)}")
+
+
+def _fit_with_progress(learner, method: str, episodes: list, config, spec):
+    """``learner.fit`` under a progress bar showing the stage, epoch, training and held-out loss."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    columns = (TextColumn("{task.description}"), BarColumn(), TextColumn("{task.fields[status]}"))
+    with Progress(*columns, TimeElapsedColumn()) as bars:
+        bar = bars.add_task(f"training {method}", total=1.0, status="")
+
+        def progress(state) -> None:
+            status = f"{state.stage} epoch {state.epoch}/{state.max_epochs} loss {state.loss:.4f}"
+            if not math.isnan(state.heldout_loss):
+                status += f" held-out {state.heldout_loss:.4f}"
+            bars.update(bar, completed=state.fraction, status=status)
+
+        policy = learner.fit(episodes, config, progress=progress, task=spec)
+        bars.update(bar, completed=1.0)
+    return policy
+
+
+def _curve_summary(curve: dict) -> str:
+    """One line per trained network: epochs run, the kept epoch and its losses."""
+    best = curve["best_epoch"]
+    train, held = curve["train_loss"][best - 1], curve["heldout_loss"][best - 1]
+    rate = curve["samples"] / max(curve["seconds"], 1e-9)
+    return (
+        f"  {curve['stage']}: {len(curve['train_loss'])} epochs, kept epoch {best} "
+        f"(loss {train:.4f}, held-out {held:.4f}), {rate:,.0f} samples/s"
+    )
 
 
 def eval_(
@@ -146,7 +175,8 @@ def eval_(
 
     from minibehavior_abil.evaluation import evaluate
     from minibehavior_abil.learners import UnknownLearnerError, get_learner
-    from minibehavior_abil.learners.base import load_checkpoint
+    from minibehavior_abil.learners.base import pop_grounding_accuracy
+    from minibehavior_abil.learners.checkpoints import load_checkpoint
     from minibehavior_abil.spec.suite import load_suite
 
     spec = _spec(task, variant)
@@ -160,14 +190,12 @@ def eval_(
     seeds = load_suite(SUITE).eval_seeds(episodes)
     with _progress() as bars:
         bar = bars.add_task(f"evaluating {method} on {task}/{variant}", total=episodes)
-        summary = evaluate(
-            lambda env: policy, spec, variant, seeds, progress=lambda k: bars.update(bar, completed=k)
-        )
+        summary = evaluate(policy, spec, variant, seeds, progress=lambda k: bars.update(bar, completed=k))
     table = Table(title=f"{method} on {task}/{variant}")
     for column in ("episodes", "success", "goal fraction", "mean steps", "s / episode", "grounding acc."):
         table.add_column(column, justify="right")
-    by_predicate = getattr(policy, "grounding_by_predicate", dict)()
-    grounding = getattr(policy, "grounding_accuracy", lambda: math.nan)()
+    by_predicate = getattr(policy, "pop_grounding_by_predicate", dict)()
+    grounding = pop_grounding_accuracy(policy)
     table.add_row(str(summary.episodes), f"{summary.success_rate:.3f}", f"{summary.goal_fraction:.3f}",
                   f"{summary.mean_steps:.1f}", f"{summary.seconds_per_episode:.4f}",
                   "—" if math.isnan(grounding) else f"{grounding:.3f}")  # fmt: skip

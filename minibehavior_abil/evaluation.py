@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from minibehavior_abil.env.household import HouseholdEnv
+from minibehavior_abil.learners.base import BatchPolicy, Policy, runs_in_lockstep
 from minibehavior_abil.spec.task import TaskSpec, load_task
 
 
@@ -57,7 +58,7 @@ class EvaluationSummary:
         )
 
 
-def run_episode(env: HouseholdEnv, policy, seed: int) -> EpisodeResult:
+def run_episode(env: HouseholdEnv, policy: Policy, seed: int) -> EpisodeResult:
     """Roll ``policy`` out greedily on one seeded layout until success or ``max_steps``.
 
     ``policy`` follows :class:`minibehavior_abil.learners.base.Policy`: ``reset(task)`` then ``act(obs, info)``;
@@ -77,7 +78,9 @@ def run_episode(env: HouseholdEnv, policy, seed: int) -> EpisodeResult:
     )
 
 
-def run_lockstep(spec: TaskSpec, policy, seeds: Sequence[int], progress=None) -> list[EpisodeResult]:
+def run_lockstep(
+    spec: TaskSpec, policy: BatchPolicy, seeds: Sequence[int], progress=None
+) -> list[EpisodeResult]:
     """Roll out one episode per seed in lockstep: the policy acts for all running episodes at once.
 
     For policies with ``reset_many(task, n)`` and ``act_many(slots, observations, infos)``, whose networks then
@@ -107,28 +110,27 @@ def run_lockstep(spec: TaskSpec, policy, seeds: Sequence[int], progress=None) ->
 
 
 def evaluate(
-    make_policy: Callable[[HouseholdEnv], object],
+    policy: Policy,
     task: str | TaskSpec,
     variant: str,
     seeds: Iterable[int],
     progress: Callable[[int], None] | None = None,
     batch: int = 50,
 ) -> EvaluationSummary:
-    """Evaluate on every seed. ``make_policy(env)`` builds the policy once for the env (experts need it).
+    """Evaluate ``policy`` (a :class:`~minibehavior_abil.learners.base.Policy`) on every seed.
 
-    Policies that can act for many episodes at once (``act_many``) run ``batch`` episodes in lockstep; the
-    others (and any policy that binds to one environment, like the expert) run them one after another. Both
-    give the same actions: a policy's episodes never share state.
+    Policies that can act for many episodes at once (:class:`~minibehavior_abil.learners.base.BatchPolicy`) run
+    ``batch`` episodes in lockstep; the others (and any policy that binds to one environment, like the expert,
+    which is bound to the evaluation env first) run them one after another. Both give the same actions: a
+    policy's episodes never share state.
     """
     spec = task if isinstance(task, TaskSpec) else load_task(task, variant)
     seeds = list(seeds)
     env = HouseholdEnv(spec)
-    policy = make_policy(env)
-    bind = getattr(policy, "bind", None)
-    if bind is not None:  # policies that act on the simulator itself (the expert) see this env
-        bind(env)
+    if hasattr(policy, "bind"):  # policies that act on the simulator itself (the expert) see this env
+        policy.bind(env)
     results: list[EpisodeResult] = []
-    if bind is None and hasattr(policy, "act_many") and hasattr(policy, "reset_many"):
+    if runs_in_lockstep(policy):
         for first in range(0, len(seeds), batch):
             chunk = seeds[first : first + batch]
             done_before = len(results)

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
-import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -146,6 +145,7 @@ def _demonstrations(job: Job, cache: Path, report: Report) -> list:
 
 def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, dict[str, Any]]:
     from minibehavior_abil.learners import get_learner
+    from minibehavior_abil.learners.base import needs_demos, policy_diagnostics
 
     learner = get_learner(job.method)
     path = cache / "checkpoints" / f"{config_hash(job.train_config())}.pt"
@@ -153,18 +153,17 @@ def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, 
     if meta is not None:
         return learner.load(path), float(meta["train_seconds"]), meta.get("diagnostics", {})
     config = make_config(learner.config_cls, dict(job.overrides), job.seed)
-    needs_demos = getattr(learner, "needs_demos", True)
-    episodes = _demonstrations(job, cache, report) if needs_demos else []
+    episodes = _demonstrations(job, cache, report) if needs_demos(learner) else []
     report("training", 0.0)
     start = time.perf_counter()
     policy = learner.fit(
         episodes,
         config,
-        progress=_training_progress(config, report),
+        progress=lambda state: report("training", min(1.0, state.fraction)),
         task=load_task(job.task, job.train_variant),
     )
     seconds = time.perf_counter() - start
-    diagnostics = dict(getattr(policy, "diagnostics", {}) or {})
+    diagnostics = policy_diagnostics(policy)
     learner.save(policy, path, {"job": job.train_config()})
     seal_file(
         path, {"train_seconds": seconds, "diagnostics": diagnostics, "config": dataclasses.asdict(config)}
@@ -172,26 +171,22 @@ def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, 
     return policy, seconds, diagnostics
 
 
-def _training_progress(config: Any, report: Report) -> Callable[[int, float], None]:
-    total = max(1, int(getattr(config, "steps", 1)))
-    return lambda step, loss: report("training", min(1.0, step / total))
-
-
 def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Report) -> dict[str, Any]:
     from minibehavior_abil.evaluation import evaluate
+    from minibehavior_abil.learners.base import pop_grounding_accuracy
 
     path = cache / "results" / f"{config_hash(job.eval_config(target))}.json"
     record = read_record(path)
     if record is not None:
         return record
     seeds = range(job.eval_seed, job.eval_seed + job.eval_episodes)
-    summary = evaluate(lambda env: policy, job.task, target.variant, seeds,
+    summary = evaluate(policy, job.task, target.variant, seeds,
                        progress=lambda done: report(f"eval {target.variant}", done / job.eval_episodes))  # fmt: skip
     record = {
         "git_commit": job.git_commit, "date": job.date,  # provenance of this number, kept when reused
         "episodes": summary.episodes, "success_rate": summary.success_rate, "goal_fraction": summary.goal_fraction,
         "mean_steps": summary.mean_steps, "seconds_per_episode": summary.seconds_per_episode,
-        "grounding_accuracy": getattr(policy, "grounding_accuracy", lambda: math.nan)(),
+        "grounding_accuracy": pop_grounding_accuracy(policy),
     }  # fmt: skip
     write_record(path, record)
     return record

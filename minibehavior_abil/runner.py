@@ -115,14 +115,14 @@ def check_overrides(jobs: Sequence[Job]) -> None:
     """
     from minibehavior_abil.jobs import make_config
     from minibehavior_abil.learners import UnknownLearnerError, get_learner, learner_names
+    from minibehavior_abil.learners.base import ContractError
 
     for method, overrides in sorted({(job.method, job.overrides) for job in jobs}):
         try:
             learner = get_learner(method)
-        except (UnknownLearnerError, ImportError, AttributeError) as exc:  # e.g. a broken entry point
-            text = (
-                str(exc) if isinstance(exc, UnknownLearnerError) else f"cannot load method {method!r}: {exc}"
-            )
+        except (UnknownLearnerError, ContractError, ImportError, AttributeError) as exc:  # a broken plug-in
+            named = isinstance(exc, (UnknownLearnerError, ContractError))
+            text = str(exc) if named else f"cannot load method {method!r}: {exc}"
             raise SpecError("--methods", text, choices=[*learner_names(), "package.module:factory"]) from None
         try:
             make_config(learner.config_cls, dict(overrides), 0)

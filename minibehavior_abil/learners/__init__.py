@@ -1,10 +1,11 @@
 """Learners by name: ``get_learner("bc")``. Imports are lazy, so listing names never imports torch.
 
-A learner is an object with ``name``, ``config_cls`` (a dataclass of documented hyperparameters),
-``fit(episodes, config, progress=None, task=None) -> Policy``, ``save(policy, path, meta)`` and
-``load(path) -> Policy``. Methods outside this package plug in as ``package.module:factory`` (a callable
-returning such an object) or through the ``minibehavior_abil.learners`` entry-point group; see
-docs/custom_method.md.
+A learner follows :class:`~minibehavior_abil.learners.base.Learner`: ``name``, ``config_cls`` (a dataclass of
+documented hyperparameters), ``fit(episodes, config, progress=None, task=None) -> Policy``,
+``save(policy, path, meta)`` and ``load(path) -> Policy``. Methods outside this package plug in as
+``package.module:factory`` (a callable returning such an object) or through the ``minibehavior_abil.learners``
+entry-point group; see docs/custom_method.md. Every learner is checked against the contract when it is loaded
+(:func:`~minibehavior_abil.learners.base.check_learner`), so a missing member is named up front.
 """
 
 from __future__ import annotations
@@ -12,6 +13,8 @@ from __future__ import annotations
 import importlib
 from importlib.metadata import entry_points
 from typing import Any
+
+from minibehavior_abil.learners.base import Learner, check_learner
 
 LEARNERS: dict[str, str] = {
     "bc": "minibehavior_abil.learners.bc:BCLearner",
@@ -43,12 +46,17 @@ def _load_target(target: str) -> Any:
     return getattr(module, attr)
 
 
-def get_learner(name: str) -> Any:
-    """The learner called ``name``, or built by the factory ``package.module:attr``.
+def get_learner(name: str) -> Learner:
+    """The learner called ``name``, or built by the factory ``package.module:attr``, checked against the contract.
 
     Raises:
         UnknownLearnerError: with the valid choices.
+        ContractError: the object lacks a member of :class:`~minibehavior_abil.learners.base.Learner` (named).
     """
+    return check_learner(_build_learner(name), name)
+
+
+def _build_learner(name: str) -> Any:
     if name in LEARNERS:
         return _load_target(LEARNERS[name])()
     for ep in entry_points(group=ENTRY_POINT_GROUP):

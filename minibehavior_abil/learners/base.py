@@ -1,29 +1,73 @@
-"""Shared learner plumbing: the Policy/Learner protocols, checkpoints, devices, seeding and one train loop.
+"""The learner contract (what the runner and the evaluation may call), the shared config base, devices, seeding.
 
-This file knows nothing about any particular model (the minGPT ``trainer.py`` idea): every learner builds its
-model, then hands :func:`train_loop` a batch sampler and a loss.
+A *learner* turns demonstrations into a *policy*. :class:`Learner` and :class:`Policy` list every member the
+runner (``jobs``), the evaluation and ``abil-bench train`` / ``eval`` use, required and optional; a plug-in is
+checked against them when it is loaded (:func:`check_learner`, :func:`check_policy`), so a missing member is a
+one-line error naming it instead of an ``AttributeError`` deep inside a run. :class:`LearnerConfig` holds the
+fields every built-in learner's hyperparameters share (optimiser and the epoch budget of
+:mod:`.fitting`). This module imports no torch: the evaluation and the runner read the contract cheaply.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import io
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import MISSING, dataclass, fields, is_dataclass
 from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
-import torch
-from torch import nn
 
-ProgressFn = Callable[[int, float], None]
-"""Called as ``progress(step, loss)`` after every optimisation step (``step`` counts from 1)."""
+
+@dataclass(frozen=True)
+class TrainingProgress:
+    """One progress report of a running ``fit`` (after every optimisation step)."""
+
+    stage: str
+    """What is being trained, e.g. ``bc``, ``perception round 2``, ``operator pickup``."""
+    epoch: int
+    """The current epoch (from 1)."""
+    max_epochs: int
+    """The epoch bound of this stage (early stopping usually ends sooner)."""
+    fraction: float
+    """Share of the whole fit's epoch budget done, 0..1 (an upper bound of the remaining work)."""
+    loss: float
+    """Mean training loss of the current epoch so far."""
+    heldout_loss: float
+    """Held-out loss after the last finished epoch (NaN before the first)."""
+
+
+ProgressFn = Callable[[TrainingProgress], None]
+"""Called as ``progress(report)`` during training; learners that do not report simply never call it."""
+
+
+class EpisodeLike(Protocol):
+    """What learners read from a demonstration (``data.episode.Episode`` satisfies it).
+
+    ``observations`` maps the observation keys (``objects``, ``mask``, ``agent``, ``carrying``, ``surroundings``,
+    ``doors`` and optionally ``roles``) to arrays with one leading row per state (T or T + 1 rows); ``actions`` and
+    ``rewards`` have T rows; ``seed`` is the environment seed the episode was recorded from.
+    """
+
+    observations: Mapping[str, np.ndarray]
+    actions: np.ndarray
+    rewards: np.ndarray
+    seed: int
 
 
 @runtime_checkable
 class Policy(Protocol):
-    """Acts in one episode at a time; ``reset`` starts a new episode."""
+    """Acts in evaluation episodes. Required: ``reset`` and ``act``.
+
+    Optional members (the evaluation and the runner use them when present, see :data:`OPTIONAL_POLICY_MEMBERS`):
+
+    * ``reset_many(task, count)`` and ``act_many(slots, observations, infos)``: ``count`` episodes in lockstep,
+      one batched forward pass per step for every running episode (both or neither).
+    * ``bind(env)``: the policy acts on the simulator itself (the expert); it is then run one episode at a time.
+    * ``pop_grounding_accuracy() -> float``: share of knowledge-base atoms perception got right since the last
+      call, which resets the count (ABIL; fills the CSV column ``grounding_accuracy``).
+    * ``pop_grounding_by_predicate() -> dict[str, float]``: the same per predicate (``abil-bench eval``).
+    * ``diagnostics``: a JSON-like dict (training curves, abduction agreement) stored with the checkpoint.
+    """
 
     def reset(self, task: Any | None = None) -> None:
         """Forget the episode history; ``task`` is the episode's TaskSpec (ABIL grounds its knowledge on it)."""
@@ -37,170 +81,149 @@ class Policy(Protocol):
         ...
 
 
-class EpisodeLike(Protocol):
-    """What learners read from a demonstration (``data.episode.Episode`` satisfies it).
+@runtime_checkable
+class BatchPolicy(Policy, Protocol):
+    """A :class:`Policy` that also runs many episodes in lockstep."""
 
-    ``observations`` maps the observation keys (``objects``, ``mask``, ``agent``, ``carrying`` and optionally
-    ``roles``) to arrays with one leading row per state (T or T + 1 rows); ``actions`` and ``rewards`` have T rows.
-    """
+    def reset_many(self, task: Any | None, count: int) -> None:
+        """Start ``count`` episodes of ``task`` (one task variant), evaluated together."""
+        ...
 
-    observations: Mapping[str, np.ndarray]
-    actions: np.ndarray
-    rewards: np.ndarray
-
-
-class Learner(Protocol):
-    """Turns demonstrations into a policy."""
-
-    def fit(self, episodes: Sequence[EpisodeLike], config: Any) -> Policy:
-        """Train on ``episodes`` with the learner's config dataclass and return the trained policy."""
+    def act_many(
+        self, slots: Sequence[int], observations: Sequence[dict], infos: Sequence[dict | None] | None
+    ) -> list[int]:
+        """One action for each running episode ``slots`` (indices into the ``reset_many`` episodes)."""
         ...
 
 
-def resolve_device(device: str | torch.device = "auto") -> torch.device:
-    """Map ``"auto"`` to CUDA when available, else CPU; pass anything else to :class:`torch.device`.
+@runtime_checkable
+class Learner(Protocol):
+    """Turns demonstrations into a policy. Required: ``name``, ``config_cls``, ``fit``, ``save``, ``load``.
 
-    >>> resolve_device("cpu")
-    device(type='cpu')
+    Optional: ``needs_demos`` (default True; False skips generating demonstrations and ``fit`` gets ``[]``).
     """
-    if isinstance(device, torch.device):
-        return device
-    if device == "auto":
-        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
-    return torch.device(device)
+
+    name: str
+    config_cls: type
+    """A dataclass of hyperparameters whose fields all have defaults (``--set`` overrides them)."""
+
+    def fit(
+        self,
+        episodes: Sequence[EpisodeLike],
+        config: Any,
+        progress: ProgressFn | None = None,
+        task: Any | None = None,
+    ) -> Policy:
+        """Train on ``episodes`` (of the TaskSpec ``task``) with a ``config_cls`` instance; return the policy."""
+        ...
+
+    def save(self, policy: Policy, path: str | Path, meta: Mapping[str, Any] | None = None) -> None:
+        """Write the policy to ``path`` (any format); ``meta`` is a JSON-like description of the job."""
+        ...
+
+    def load(self, path: str | Path) -> Policy:
+        """The policy :meth:`save` wrote."""
+        ...
 
 
-def init_parameters(module: nn.Module, seed: int) -> nn.Module:
-    """Re-initialise every parameter from an explicit seed (GPT-2 style), without the global torch RNG.
+REQUIRED_LEARNER_MEMBERS = ("name", "config_cls", "fit", "save", "load")
+REQUIRED_POLICY_MEMBERS = ("reset", "act")
+OPTIONAL_POLICY_MEMBERS = (
+    "reset_many",
+    "act_many",
+    "bind",
+    "pop_grounding_accuracy",
+    "pop_grounding_by_predicate",
+    "diagnostics",
+)
 
-    Linear and Embedding weights are N(0, 0.02), biases zero, LayerNorm weight one and bias zero. Parameters
-    are visited in ``named_parameters`` order, so the same architecture and seed give identical weights.
+
+class ContractError(TypeError):
+    """A learner or policy lacks a member of the contract (the message names it)."""
+
+
+def check_learner(learner: Any, label: str) -> Learner:
+    """Return ``learner`` if it provides every required member, else raise :class:`ContractError`.
+
+    ``label`` names it in the message (the ``--methods`` text). ``config_cls`` must be a dataclass whose fields
+    all have defaults, and ``fit``, ``save``, ``load`` must be callable.
     """
-    gen = torch.Generator().manual_seed(seed)
-    with torch.no_grad():
-        for name, param in module.named_parameters():
-            leaf = name.rsplit(".", 1)[-1]
-            owner = module.get_submodule(name.rsplit(".", 1)[0]) if "." in name else module
-            if isinstance(owner, nn.LayerNorm):
-                param.fill_(1.0 if leaf == "weight" else 0.0)
-            elif leaf == "bias":
-                param.zero_()
-            else:
-                noise = torch.randn(param.shape, generator=gen) * 0.02
-                param.copy_(noise.to(param.device, param.dtype))
-    return module
+    missing = [m for m in REQUIRED_LEARNER_MEMBERS if not hasattr(learner, m)]
+    if missing:
+        raise ContractError(
+            f"method {label!r} is not a learner: it has no {', '.join(missing)} (see docs/custom_method.md)"
+        )
+    for member in ("fit", "save", "load"):
+        if not callable(getattr(learner, member)):
+            raise ContractError(f"method {label!r}: {member} must be a method")
+    config_cls = learner.config_cls
+    if not (isinstance(config_cls, type) and is_dataclass(config_cls)):
+        raise ContractError(f"method {label!r}: config_cls must be a dataclass, got {config_cls!r}")
+    required = [f.name for f in fields(config_cls) if f.default is MISSING and f.default_factory is MISSING]
+    if required:
+        raise ContractError(f"method {label!r}: config field(s) {', '.join(required)} need a default")
+    return learner
 
 
-def train_loop(
-    model: nn.Module,
-    batches_fn: Callable[[torch.Generator], Any],
-    loss_fn: Callable[[nn.Module, Any], torch.Tensor],
-    steps: int,
-    lr: float,
-    weight_decay: float,
-    seed: int,
-    progress: ProgressFn | None = None,
-    grad_clip: float | None = 1.0,
-) -> list[float]:
-    """Optimise ``model`` with AdamW for ``steps`` steps and return the loss of every step.
+def check_policy(policy: Any, label: str) -> Policy:
+    """Return ``policy`` if it has ``reset`` and ``act`` (and both or neither of the lockstep pair)."""
+    missing = [m for m in REQUIRED_POLICY_MEMBERS if not callable(getattr(policy, m, None))]
+    if missing:
+        raise ContractError(f"method {label!r}: its policy has no {', '.join(missing)} method")
+    if hasattr(policy, "reset_many") != hasattr(policy, "act_many"):
+        raise ContractError(f"method {label!r}: a policy with reset_many or act_many needs both")
+    return policy
 
-    Args:
-        model: the module to train (already on its device); left in ``train()`` mode during, ``eval()`` after.
-        batches_fn: ``batches_fn(gen)`` draws one minibatch using the ``torch.Generator`` it is given.
-        loss_fn: ``loss_fn(model, batch)`` returns a scalar loss tensor.
-        steps: number of optimisation steps.
-        lr, weight_decay: AdamW settings (weight decay applies to Linear weights only).
-        seed: seeds the batch generator and, inside ``torch.random.fork_rng``, dropout; the caller's global
-            RNG state is restored afterwards.
-        progress: optional ``progress(step, loss)`` callback.
-        grad_clip: max gradient norm, or None for no clipping.
-    """
-    decay: list[nn.Parameter] = []
-    no_decay: list[nn.Parameter] = []
-    for module in model.modules():  # minGPT's rule: decay Linear weights only
-        for name, param in module.named_parameters(recurse=False):
-            if param.requires_grad:
-                (decay if isinstance(module, nn.Linear) and name == "weight" else no_decay).append(param)
-    groups = [{"params": decay, "weight_decay": weight_decay}, {"params": no_decay, "weight_decay": 0.0}]
-    optimizer = torch.optim.AdamW(groups, lr=lr)
-    gen = torch.Generator().manual_seed(seed)
-    device = next(model.parameters()).device
-    fork_devices = [device] if device.type == "cuda" else []
-    losses: list[float] = []
-    with torch.random.fork_rng(devices=fork_devices):
-        torch.manual_seed(seed)
-        model.train()
-        for step in range(1, steps + 1):
-            loss = loss_fn(model, batches_fn(gen))
-            optimizer.zero_grad(set_to_none=True)
-            loss.backward()
-            if grad_clip is not None:
-                nn.utils.clip_grad_norm_(model.parameters(), grad_clip)
-            optimizer.step()
-            losses.append(float(loss.detach()))
-            if progress is not None:
-                progress(step, losses[-1])
-    model.eval()
-    return losses
+
+def runs_in_lockstep(policy: Policy) -> bool:
+    """True if the evaluation may run the policy's episodes together (lockstep members, no ``bind``)."""
+    return isinstance(policy, BatchPolicy) and not hasattr(policy, "bind")
+
+
+def needs_demos(learner: Learner) -> bool:
+    """False for learners that declare ``needs_demos = False`` (the expert): no demonstrations are generated."""
+    return bool(getattr(learner, "needs_demos", True))
+
+
+def policy_diagnostics(policy: Policy) -> dict[str, Any]:
+    """The policy's ``diagnostics`` dict (empty when it has none)."""
+    return dict(getattr(policy, "diagnostics", None) or {})
+
+
+def pop_grounding_accuracy(policy: Policy) -> float:
+    """The policy's grounding accuracy since the last call (NaN for policies without perception)."""
+    pop = getattr(policy, "pop_grounding_accuracy", None)
+    return float(pop()) if pop is not None else float("nan")
 
 
 @dataclass(frozen=True)
-class Checkpoint:
-    """A loaded checkpoint: weights, the config as a plain dict (rebuild with ``Config(**config)``), metadata."""
+class LearnerConfig:
+    """Fields every built-in learner's hyperparameters share: widths, optimiser, the epoch budget, seed, device.
 
-    state_dict: dict[str, torch.Tensor]
-    config: dict[str, Any]
-    meta: dict[str, Any]
-
-
-def save_checkpoint(
-    path: str | Path, state_dict: Mapping[str, Any], config: Any, meta: Mapping[str, Any]
-) -> None:
-    """Write a checkpoint atomically (temporary file in the same directory, then ``os.replace``).
-
-    Args:
-        path: destination file; parent directories are created.
-        state_dict: ``model.state_dict()`` (tensors are copied to CPU).
-        config: a dataclass instance (stored as a dict) or a mapping.
-        meta: extra JSON-like information (e.g. ``num_roles``, task key); plain Python values only.
+    Training runs epochs over the demonstrations with early stopping on a held-out slice of them
+    (:func:`.fitting.fit_epochs`): after every epoch the loss on the held-out episodes is measured, the best
+    weights are kept, and training stops after ``patience`` epochs without improvement or at ``max_epochs``.
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    config_dict = dataclasses.asdict(config) if dataclasses.is_dataclass(config) else dict(config)
-    payload = {
-        "format": 1,
-        "state_dict": {k: v.detach().cpu() if torch.is_tensor(v) else v for k, v in state_dict.items()},
-        "config": config_dict,
-        "meta": dict(meta),
-    }
-    from minibehavior_abil.cache import atomic_write_bytes
 
-    buffer = io.BytesIO()
-    torch.save(payload, buffer)
-    atomic_write_bytes(path, buffer.getvalue())
-
-
-def load_checkpoint(path: str | Path, map_location: str | torch.device = "cpu") -> Checkpoint:
-    """Read a checkpoint written by :func:`save_checkpoint` (``weights_only`` loading: no pickled code)."""
-    payload = torch.load(Path(path), map_location=map_location, weights_only=True)
-    if not isinstance(payload, dict) or payload.get("format") != 1:
-        raise ValueError(f"{path}: not a minibehavior_abil checkpoint (format 1)")
-    return Checkpoint(state_dict=payload["state_dict"], config=payload["config"], meta=payload["meta"])
-
-
-def save_model(path: str | Path, model: nn.Module, meta: Mapping[str, Any] | None = None) -> None:
-    """Checkpoint a learner network built as ``cls(config, num_actions, num_roles)`` (BC, DT heads)."""
-    info = {"class": type(model).__name__, "num_actions": model.num_actions, "num_roles": model.num_roles}
-    save_checkpoint(path, model.state_dict(), model.config, {**info, **(meta or {})})
-
-
-def load_model(
-    path: str | Path, model_cls: type[nn.Module], config_cls: type, device: str = "cpu"
-) -> nn.Module:
-    """Rebuild (in eval mode, on ``device``) a network saved by :func:`save_model`."""
-    ckpt = load_checkpoint(path)
-    if ckpt.meta.get("class") != model_cls.__name__:
-        raise ValueError(f"{path} holds a {ckpt.meta.get('class')!r}, not a {model_cls.__name__}")
-    model = model_cls(config_cls(**ckpt.config), ckpt.meta["num_actions"], ckpt.meta["num_roles"])
-    model.load_state_dict(ckpt.state_dict)
-    return model.to(resolve_device(device)).eval()
+    d_model: int = 64
+    """Width of the encoders and heads."""
+    n_head: int = 2
+    """Attention heads; must divide ``d_model``."""
+    num_categories: int = 128
+    """Size of the category embedding table; must exceed every catalog category index."""
+    lr: float = 2e-3
+    """AdamW learning rate (suited to ``batch_size`` on CPU)."""
+    weight_decay: float = 5e-4
+    """AdamW weight decay on weight matrices."""
+    batch_size: int = 256
+    """Samples per minibatch (each epoch visits every training sample once, in a seeded random order)."""
+    max_epochs: int = 100
+    """Upper bound on epochs over the training demonstrations."""
+    patience: int = 6
+    """Stop after this many epochs without a new best held-out loss."""
+    holdout: float = 0.1
+    """Share of the demonstration episodes held out for early stopping (at least one when there are two)."""
+    seed: int = 0
+    """Seeds the weight initialisation, the held-out split, minibatch order and dropout."""
+    device: str = "auto"
+    """``auto`` (CUDA if available, else CPU), ``cpu`` or ``cuda[:i]``."""

@@ -1,7 +1,7 @@
 """Behaviour cloning: object-set encoder -> logits over the 15 primitive actions, trained by cross-entropy.
 
-Reads top to bottom: :class:`BCConfig`, the network :class:`BCNet`, data (:func:`transitions`), training
-(:func:`train_bc`), the greedy :class:`BCPolicy`, the :class:`BCLearner` entry point and checkpoints. ABIL-BC
+Reads top to bottom: :class:`BCConfig`, the network :class:`BCNet`, data (:func:`transitions`,
+:class:`Transitions`), training (:func:`train_bc`: epochs, early stopping on held-out demonstrations), the greedy :class:`BCPolicy`, the :class:`BCLearner` entry point and checkpoints. ABIL-BC
 reuses :class:`BCNet` as a per-operator head (``num_roles`` marks the operator's argument rows and
 ``action_mask`` restricts it to the operator's primitives).
 """
@@ -17,34 +17,28 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor, nn
 
-from .base import EpisodeLike, ProgressFn, init_parameters, load_model, resolve_device, save_model, train_loop
-from .modules import NUM_ACTIONS, ObjectSetEncoder, combine_masks, index_obs, mask_logits, mlp, obs_to_tensors
+from .base import EpisodeLike, LearnerConfig, ProgressFn
+from .checkpoints import load_checkpoint, load_model, save_model
+from .features import index_obs, obs_to_tensors
+from .fitting import TrainingCurve, fit_epochs, holdout_split
+from .modules import (
+    NUM_ACTIONS,
+    ObjectSetEncoder,
+    combine_masks,
+    init_parameters,
+    mask_logits,
+    mlp,
+    resolve_device,
+)
 
 
 @dataclass(frozen=True)
-class BCConfig:
-    """Hyperparameters of behaviour cloning (YAML keys match the field names)."""
+class BCConfig(LearnerConfig):
+    """Hyperparameters of behaviour cloning (YAML keys match the field names; the shared ones are
+    :class:`~.base.LearnerConfig`'s)."""
 
-    d_model: int = 64
-    """Width of the object-set encoder and the action head."""
     layers: int = 1
     """Set-attention blocks in the encoder (0: rows are pooled without interacting)."""
-    n_head: int = 2
-    """Attention heads in the encoder; must divide ``d_model``."""
-    num_categories: int = 128
-    """Size of the category embedding table; must exceed every catalog category index."""
-    lr: float = 1e-3
-    """AdamW learning rate."""
-    weight_decay: float = 5e-4
-    """AdamW weight decay on weight matrices."""
-    batch_size: int = 64
-    """Transitions per minibatch (sampled uniformly with replacement)."""
-    steps: int = 2000
-    """Optimisation steps (used instead of epochs so that cost does not grow with the dataset)."""
-    seed: int = 0
-    """Seeds the weight initialisation, minibatch sampling and dropout."""
-    device: str = "auto"
-    """``auto`` (CUDA if available, else CPU), ``cpu`` or ``cuda[:i]``."""
 
 
 class BCNet(nn.Module):
@@ -92,47 +86,70 @@ def transitions(
     return obs_to_tensors(obs, device), torch.from_numpy(np.concatenate(actions)).to(device)
 
 
+@dataclass(frozen=True)
+class Transitions:
+    """(state, action) samples with the encoder's features precomputed: a :class:`~.fitting.Samples`."""
+
+    features: dict[str, Tensor]
+    """:meth:`~.modules.ObjectSetEncoder.featurize` of every state, (M, ...)."""
+    actions: Tensor
+    """long (M,) demonstrated actions."""
+
+    def __len__(self) -> int:
+        return len(self.actions)
+
+    def batch(self, index: Tensor) -> tuple[dict[str, Tensor], Tensor]:
+        """Features and actions of samples ``index``."""
+        index = index.to(self.actions.device)
+        return index_obs(self.features, index), self.actions[index]
+
+
+def transition_set(net: BCNet, obs: Mapping[str, Tensor], actions: Tensor) -> Transitions:
+    """The samples of :func:`transitions` (or any obs tensors and actions) featurized for ``net``."""
+    device = next(net.parameters()).device
+    features = net.encoder.featurize({k: v.to(device) for k, v in obs.items()})
+    return Transitions(features, actions.to(device))
+
+
 def train_bc(
     net: BCNet,
-    obs: Mapping[str, Tensor],
-    actions: Tensor,
+    train: Transitions,
+    heldout: Transitions | None = None,
     action_mask: Tensor | None = None,
     progress: ProgressFn | None = None,
-) -> list[float]:
-    """Fit ``net`` to the transitions by cross-entropy with ``net.config``; returns the per-step losses.
+    stage: str = "bc",
+    span: tuple[float, float] = (0.0, 1.0),
+) -> TrainingCurve:
+    """Fit ``net`` by cross-entropy with ``net.config``'s epoch budget, early-stopped on ``heldout``.
 
     Args:
-        net: the network (its config gives steps, batch size, optimiser and seed).
-        obs: observation tensors (M, ...) from :func:`transitions` / :func:`~.modules.obs_to_tensors`.
-        actions: long (M,) demonstrated actions.
+        net: the network (its config gives the budget, batch size, optimiser and seed).
+        train, heldout: samples from :func:`transition_set`.
         action_mask: optional (A,) bool subset the net chooses from; every action must lie in it.
-        progress: optional ``progress(step, loss)`` callback.
+        progress, stage, span: reporting, see :func:`~.fitting.fit_epochs`.
     """
-    cfg = net.config
     device = next(net.parameters()).device
-    obs = {k: v.to(device) for k, v in obs.items()}
-    actions = actions.to(device)
-    if len(actions) == 0:
-        raise ValueError("no transitions to learn from")
-    if action_mask is not None and not bool(action_mask.to(device)[actions].all()):
-        raise ValueError("some demonstrated actions lie outside action_mask")
-
-    def batches(gen: torch.Generator) -> tuple[dict[str, Tensor], Tensor]:
-        idx = torch.randint(len(actions), (cfg.batch_size,), generator=gen).to(device)
-        return index_obs(obs, idx), actions[idx]
+    if action_mask is not None:
+        action_mask = action_mask.to(device)
+        for part in (train, heldout):
+            if part is not None and len(part) and not bool(action_mask[part.actions].all()):
+                raise ValueError("some demonstrated actions lie outside action_mask")
 
     def loss_fn(model: nn.Module, batch: tuple[dict[str, Tensor], Tensor]) -> Tensor:
         return F.cross_entropy(model(batch[0], action_mask), batch[1])
 
-    return train_loop(net, batches, loss_fn, cfg.steps, cfg.lr, cfg.weight_decay, cfg.seed, progress)
+    return fit_epochs(net, train, heldout, loss_fn, net.config, stage, progress, span=span)
 
 
 class BCPolicy:
     """Greedy policy: the arg-max action of :class:`BCNet` (within ``action_mask`` if given)."""
 
-    def __init__(self, net: BCNet, action_mask: Tensor | None = None) -> None:
+    def __init__(
+        self, net: BCNet, action_mask: Tensor | None = None, curves: Sequence[dict] | None = None
+    ) -> None:
         self.net, self.action_mask = net.eval(), action_mask
         self.device = next(net.parameters()).device
+        self.diagnostics: dict[str, object] = {"curves": list(curves)} if curves else {}
 
     def reset(self, task: object | None = None) -> None:
         """BC is memoryless: nothing to forget."""
@@ -180,20 +197,22 @@ class BCLearner:
         progress: ProgressFn | None = None,
         task: object | None = None,
     ) -> BCPolicy:
-        """Train on ``episodes`` and return the greedy policy."""
+        """Train on ``episodes`` (a held-out slice of them picks the epoch) and return the greedy policy."""
         device = resolve_device(config.device)
-        obs, actions = transitions(episodes, device)
+        train_episodes, heldout_episodes = holdout_split(episodes, config.holdout, config.seed)
+        obs, actions = transitions(train_episodes, device)
         net = BCNet(config, num_roles=obs["roles"].shape[-1] if "roles" in obs else 0).to(device)
-        train_bc(net, obs, actions, progress=progress)
-        return BCPolicy(net)
+        heldout = transition_set(net, *transitions(heldout_episodes, device)) if heldout_episodes else None
+        curve = train_bc(net, transition_set(net, obs, actions), heldout, progress=progress)
+        return BCPolicy(net, curves=[curve.to_dict()])
 
     def save(self, policy: BCPolicy, path: str | Path, meta: Mapping[str, object] | None = None) -> None:
-        """Write the policy's network and config atomically."""
-        save_bc(path, policy.net, meta)
+        """Write the policy's network, config and training curves atomically."""
+        save_bc(path, policy.net, {**(meta or {}), "curves": policy.diagnostics.get("curves", [])})
 
     def load(self, path: str | Path, device: str = "cpu") -> BCPolicy:
         """The policy saved by :meth:`save`."""
-        return BCPolicy(load_bc(path, device))
+        return BCPolicy(load_bc(path, device), curves=load_checkpoint(path).meta.get("curves", []))
 
 
 def save_bc(path: str | Path, net: BCNet, meta: Mapping[str, object] | None = None) -> None:

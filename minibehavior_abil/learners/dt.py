@@ -2,7 +2,8 @@
 
 Each timestep contributes three tokens, (return-to-go, state, action), each plus a timestep embedding; a causal
 GPT over the 3K tokens of a K-step context predicts a_t from the hidden state of the s_t token. States are
-encoded by the shared :class:`~.modules.ObjectSetEncoder`. The token layout follows kzl's
+encoded by the shared :class:`~.modules.ObjectSetEncoder`; the blocks are :class:`~.modules.TransformerBlock`
+(causal). Training data is in :mod:`.dt_data`, inference (rolling contexts) in :mod:`.dt_policy`. The token layout follows kzl's
 ``models/decision_transformer.py``; attention, MLP and Block follow nanoGPT's ``model.py``
 (https://github.com/karpathy/nanoGPT/blob/master/model.py). Windows shorter than K are padded on the
 *right*, so a causal mask alone keeps padding out of every real token's view and no attention mask is needed.
@@ -12,28 +13,34 @@ ABIL-DT reuses :class:`DecisionTransformer` as a per-operator head (``num_roles`
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 import torch
 import torch.nn.functional as F
 from torch import Tensor, nn
 
-from .base import EpisodeLike, ProgressFn, init_parameters, load_model, resolve_device, save_model, train_loop
-from .modules import NUM_ACTIONS, ObjectSetEncoder, combine_masks, index_obs, mask_logits, obs_to_tensors
+from .base import EpisodeLike, LearnerConfig, ProgressFn
+from .checkpoints import load_checkpoint, load_model, save_model
+from .dt_data import DTWindows, build_windows, featurized_windows
+from .dt_policy import DTContext
+from .fitting import TrainingCurve, fit_epochs, holdout_split
+from .modules import (
+    NUM_ACTIONS,
+    ObjectSetEncoder,
+    TransformerBlock,
+    init_parameters,
+    mask_logits,
+    resolve_device,
+)
 
 
 @dataclass(frozen=True)
-class DTConfig:
-    """Hyperparameters of the Decision Transformer (defaults train on a 2-core CPU in about a minute)."""
+class DTConfig(LearnerConfig):
+    """Hyperparameters of the Decision Transformer (the shared ones are :class:`~.base.LearnerConfig`'s)."""
 
-    d_model: int = 64
-    """Token width (also the state encoder's width)."""
     n_layer: int = 2
     """Transformer blocks."""
-    n_head: int = 2
-    """Attention heads; must divide ``d_model``."""
     context: int = 10
     """K, timesteps per context window (3K tokens)."""
     dropout: float = 0.1
@@ -42,72 +49,14 @@ class DTConfig:
     """Size of the timestep embedding table; later timesteps share the last entry."""
     encoder_layers: int = 1
     """Set-attention blocks in the state encoder."""
-    num_categories: int = 128
-    """Size of the category embedding table; must exceed every catalog category index."""
     target_return: float = 1.0
     """Return-to-go given at inference (1.0 = ask for success)."""
     lr: float = 1e-3
     """AdamW learning rate."""
     weight_decay: float = 1e-4
     """AdamW weight decay on weight matrices."""
-    batch_size: int = 32
-    """Context windows per minibatch (sampled uniformly with replacement)."""
-    steps: int = 1000
-    """Optimisation steps."""
-    seed: int = 0
-    """Seeds the weight initialisation, minibatch sampling and dropout."""
-    device: str = "auto"
-    """``auto`` (CUDA if available, else CPU), ``cpu`` or ``cuda[:i]``."""
-
-
-class CausalSelfAttention(nn.Module):
-    """Multi-head causal self-attention (flash path of ``F.scaled_dot_product_attention``)."""
-
-    def __init__(self, config: DTConfig) -> None:
-        super().__init__()
-        if config.d_model % config.n_head:
-            raise ValueError(f"d_model={config.d_model} is not divisible by n_head={config.n_head}")
-        self.n_head, self.dropout = config.n_head, config.dropout
-        self.c_attn = nn.Linear(config.d_model, 3 * config.d_model)
-        self.c_proj = nn.Linear(config.d_model, config.d_model)
-        self.resid_dropout = nn.Dropout(config.dropout)
-
-    def forward(self, x: Tensor) -> Tensor:
-        b, t, c = x.shape  # batch, tokens (3K), d_model
-        q, k, v = self.c_attn(x).split(c, dim=2)
-        q, k, v = (
-            z.view(b, t, self.n_head, c // self.n_head).transpose(1, 2) for z in (q, k, v)
-        )  # (B, nh, T, hs)
-        p = self.dropout if self.training else 0.0
-        y = F.scaled_dot_product_attention(q, k, v, dropout_p=p, is_causal=True)  # (B, nh, T, hs)
-        y = y.transpose(1, 2).contiguous().view(b, t, c)  # (B, T, C)
-        return self.resid_dropout(self.c_proj(y))
-
-
-class MLP(nn.Module):
-    """Position-wise feed-forward: Linear(C, 4C) -> GELU -> Linear(4C, C) -> dropout."""
-
-    def __init__(self, config: DTConfig) -> None:
-        super().__init__()
-        self.c_fc = nn.Linear(config.d_model, 4 * config.d_model)
-        self.c_proj = nn.Linear(4 * config.d_model, config.d_model)
-        self.dropout = nn.Dropout(config.dropout)
-
-    def forward(self, x: Tensor) -> Tensor:
-        return self.dropout(self.c_proj(F.gelu(self.c_fc(x))))
-
-
-class Block(nn.Module):
-    """Pre-LN transformer block: x + attn(ln(x)), then x + mlp(ln(x))."""
-
-    def __init__(self, config: DTConfig) -> None:
-        super().__init__()
-        self.ln_1, self.attn = nn.LayerNorm(config.d_model), CausalSelfAttention(config)
-        self.ln_2, self.mlp = nn.LayerNorm(config.d_model), MLP(config)
-
-    def forward(self, x: Tensor) -> Tensor:
-        x = x + self.attn(self.ln_1(x))
-        return x + self.mlp(self.ln_2(x))
+    batch_size: int = 64
+    """Context windows per minibatch."""
 
 
 class DecisionTransformer(nn.Module):
@@ -130,7 +79,9 @@ class DecisionTransformer(nn.Module):
         self.action_emb = nn.Embedding(num_actions, d)
         self.timestep_emb = nn.Embedding(config.max_timestep, d)
         self.ln_in, self.drop = nn.LayerNorm(d), nn.Dropout(config.dropout)
-        self.blocks = nn.ModuleList(Block(config) for _ in range(config.n_layer))
+        self.blocks = nn.ModuleList(
+            TransformerBlock(d, config.n_head, config.dropout, causal=True) for _ in range(config.n_layer)
+        )
         self.ln_f = nn.LayerNorm(d)
         self.action_head = nn.Linear(d, num_actions)
         init_parameters(self, config.seed)
@@ -179,190 +130,40 @@ class DecisionTransformer(nn.Module):
         return mask_logits(self.action_head(x[:, :, 1]), action_mask)  # (B, K, A) from the state tokens
 
 
-@dataclass(frozen=True)
-class DTWindows:
-    """Training windows: a flat state table and (W, K) indices into it; padding sits at the right end."""
-
-    obs: dict[str, Tensor]
-    """Observation tensors of every state of every episode, (M, ...)."""
-    state_index: Tensor
-    """long (W, K): row of ``obs`` per window step (0 on padding)."""
-    actions: Tensor
-    """long (W, K) demonstrated actions (0 on padding)."""
-    rtg: Tensor
-    """float (W, K) return-to-go: the episode's remaining (success) return from that step."""
-    timesteps: Tensor
-    """long (W, K) step number within the episode."""
-    mask: Tensor
-    """bool (W, K): True on real steps."""
-
-    def __len__(self) -> int:
-        return len(self.state_index)
-
-    def batch(self, index: Tensor) -> tuple[dict[str, Tensor], Tensor, Tensor, Tensor, Tensor]:
-        """``(obs (B, K, ...), rtg, actions, timesteps, mask)`` for windows ``index`` (B,)."""
-        pick = (self.rtg[index], self.actions[index], self.timesteps[index], self.mask[index])
-        return (index_obs(self.obs, self.state_index[index]), *pick)
-
-
-def build_windows(
-    episodes: Sequence[EpisodeLike], context: int, device: torch.device | str | None = None
-) -> DTWindows:
-    """Cut every episode into K-step windows starting at each step 0 .. max(0, T - K).
-
-    Each episode provides ``observations`` (T or T + 1 rows; the final observation is dropped), ``actions``
-    (T,) and ``rewards`` (T,); an optional ``timesteps`` attribute (T,) overrides ``arange(T)`` (ABIL
-    segments that start mid-episode). RTG at step t is ``rewards[t:].sum()``. Windows of episodes shorter
-    than K are right-padded with ``mask`` False.
-    """
-    obs, index, actions, rtg, steps, mask = [], [], [], [], [], []
-    offset, ramp = 0, np.arange(context)
-    for ep in episodes:
-        t = len(ep.actions)
-        if t == 0:
-            continue
-        obs.append({key: np.asarray(v)[:t] for key, v in ep.observations.items()})
-        ep_rtg = np.cumsum(np.asarray(ep.rewards, dtype=np.float32)[::-1])[::-1]
-        ep_steps = np.asarray(ep.timesteps) if hasattr(ep, "timesteps") else np.arange(t)
-        pos = np.arange(max(1, t - context + 1))[:, None] + ramp  # (W_ep, K) step within the episode
-        real = pos < t
-        pos = np.where(real, pos, 0)
-        index.append(np.where(real, offset + pos, 0))
-        actions.append(np.where(real, np.asarray(ep.actions, dtype=np.int64)[pos], 0))
-        rtg.append(np.where(real, ep_rtg[pos], 0.0).astype(np.float32))
-        steps.append(np.where(real, ep_steps[pos], 0).astype(np.int64))
-        mask.append(real)
-        offset += t
-    if not obs:
-        raise ValueError("no non-empty episodes to build windows from")
-
-    def cat(parts: list[np.ndarray]) -> Tensor:
-        return torch.from_numpy(np.concatenate(parts)).to(device)
-
-    return DTWindows(obs_to_tensors(obs, device), cat(index), cat(actions), cat(rtg), cat(steps), cat(mask))
-
-
 def train_dt(
     model: DecisionTransformer,
-    windows: DTWindows,
+    train: DTWindows,
+    heldout: DTWindows | None = None,
     action_mask: Tensor | None = None,
     progress: ProgressFn | None = None,
-) -> list[float]:
-    """Fit ``model`` by cross-entropy on every real window step, with ``model.config``; returns the losses."""
-    cfg = model.config
+    stage: str = "dt",
+    span: tuple[float, float] = (0.0, 1.0),
+) -> TrainingCurve:
+    """Fit ``model`` by cross-entropy on every real window step, with ``model.config``'s epoch budget.
+
+    The windows' states are featurized once here. Windows start at every step, so each state sits in K of
+    them: an epoch is ``len(train) / K`` random windows (about one visit per state, as for BC), and the held-out
+    loss is measured on every K-th held-out window. ``heldout`` windows come from held-out episodes.
+    """
     device = next(model.parameters()).device
     if action_mask is not None:
         action_mask = action_mask.to(device)
-        if not bool(action_mask[windows.actions[windows.mask].to(device)].all()):
-            raise ValueError("some demonstrated actions lie outside action_mask")
-
-    def batches(gen: torch.Generator) -> tuple[Tensor, ...]:
-        idx = torch.randint(len(windows), (cfg.batch_size,), generator=gen).to(windows.mask.device)
-        obs, *rest = windows.batch(idx)
-        return {k: v.to(device) for k, v in obs.items()}, *(v.to(device) for v in rest)
+        for part in (train, heldout):
+            if part is not None and not bool(action_mask[part.actions[part.mask].to(device)].all()):
+                raise ValueError("some demonstrated actions lie outside action_mask")
+    train = featurized_windows(train, model.state_emb)
+    context = model.config.context
+    heldout = featurized_windows(heldout.every(context), model.state_emb) if heldout is not None else None
 
     def loss_fn(net: nn.Module, batch: tuple) -> Tensor:
         obs, rtg, actions, steps, mask = batch
         logits = net(obs, rtg, actions, steps, action_mask)  # (B, K, A)
         return F.cross_entropy(logits[mask], actions[mask])
 
-    return train_loop(model, batches, loss_fn, cfg.steps, cfg.lr, cfg.weight_decay, cfg.seed, progress)
-
-
-class DTContext:
-    """Greedy inference for one episode with a rolling K-step context (a :class:`~.base.Policy`).
-
-    The return-to-go stays at ``target_return``: rewards are 0 until the episode succeeds and ends.
-
-    Args:
-        model: a trained :class:`DecisionTransformer`.
-        target_return: the RTG to condition on (default ``model.config.target_return``).
-        action_mask: optional bool (A,) subset always applied (ABIL operator heads).
-    """
-
-    def __init__(
-        self,
-        model: DecisionTransformer,
-        target_return: float | None = None,
-        action_mask: Tensor | None = None,
-    ) -> None:
-        self.model, self.action_mask = model.eval(), action_mask
-        self.device = next(model.parameters()).device
-        self.target_return = model.config.target_return if target_return is None else target_return
-        self.reset()
-
-    def reset(self, task: object | None = None) -> None:
-        """Start a new episode: clear the context and the step counter."""
-        self.reset_many(task, 1)
-
-    def reset_many(self, task: object | None, count: int) -> None:
-        """Start ``count`` episodes evaluated in lockstep (one context each)."""
-        self._slots = [DTState() for _ in range(count)]
-
-    @property
-    def _states(self) -> list[Tensor]:
-        return self._slots[0].states
-
-    @property
-    def _t(self) -> int:
-        return self._slots[0].t
-
-    def act(
-        self, obs: dict, info: dict | None = None, legal_action_mask: Tensor | np.ndarray | None = None
-    ) -> int:
-        """Append ``obs`` to the context and return the arg-max action (within the masks)."""
-        return self.step([self._slots[0]], [obs], [legal_action_mask])[0]
-
-    def act_many(
-        self, slots: Sequence[int], observations: Sequence[dict], infos: Sequence[dict] | None = None
-    ) -> list[int]:
-        """One step of several episodes (their contexts ``slots``), batched."""
-        return self.step([self._slots[i] for i in slots], observations)
-
-    @torch.no_grad()
-    def step(
-        self,
-        contexts: Sequence[DTState],
-        observations: Sequence[dict],
-        legal: Sequence[Tensor | np.ndarray | None] | None = None,
-    ) -> list[int]:
-        """Append each observation to its context and return the arg-max actions; contexts of equal length
-        share one forward pass."""
-        if not observations:
-            return []
-        k = self.model.config.context
-        encoded = self.model.state_emb(obs_to_tensors(list(observations), self.device))  # (B, C), once each
-        for i, ctx in enumerate(contexts):
-            ctx.states = [*ctx.states, encoded[i : i + 1]][-k:]
-        legal = legal or [None] * len(contexts)
-        actions: list[int] = [0] * len(contexts)
-        for length in sorted({len(ctx.states) for ctx in contexts}):
-            group = [i for i, ctx in enumerate(contexts) if len(ctx.states) == length]
-            logits = self._logits([contexts[i] for i in group], length)  # (G, A)
-            for row, i in zip(logits, group, strict=True):
-                mask = combine_masks(self.action_mask, legal[i], device=self.device)
-                actions[i] = int((row if mask is None else row.masked_fill(~mask, float("-inf"))).argmax())
-        for ctx, action in zip(contexts, actions, strict=True):
-            ctx.actions = [*ctx.actions, action][-k:]
-            ctx.t += 1
-        return actions
-
-    def _logits(self, contexts: Sequence[DTState], length: int) -> Tensor:
-        past = [ctx.actions[-(length - 1) :] if length > 1 else [] for ctx in contexts]
-        actions = torch.tensor([[*p, 0] for p in past], device=self.device)  # (G, L); last is a placeholder
-        steps = torch.stack([torch.arange(c.t - length + 1, c.t + 1, device=self.device) for c in contexts])
-        rtg = torch.full(actions.shape, self.target_return, device=self.device)
-        states = torch.stack([torch.cat(c.states) for c in contexts])  # (G, L, C)
-        return self.model.forward_embedded(states, rtg, actions, steps)[:, -1]
-
-
-@dataclass
-class DTState:
-    """The rolling context of one episode: encoded states (each (1, C)), past actions, step counter."""
-
-    states: list[Tensor] = field(default_factory=list)
-    actions: list[int] = field(default_factory=list)
-    t: int = 0
+    per_epoch = -(-len(train) // context)
+    return fit_epochs(
+        model, train, heldout, loss_fn, model.config, stage, progress, span=span, samples_per_epoch=per_epoch
+    )
 
 
 class DTLearner:
@@ -379,21 +180,23 @@ class DTLearner:
         progress: ProgressFn | None = None,
         task: object | None = None,
     ) -> DTContext:
-        """Train on ``episodes`` and return the rolling-context policy."""
+        """Train on ``episodes`` (a held-out slice of them picks the epoch); return the rolling-context policy."""
         device = resolve_device(config.device)
-        windows = build_windows(episodes, config.context, device)
+        train_episodes, heldout_episodes = holdout_split(episodes, config.holdout, config.seed)
+        windows = build_windows(train_episodes, config.context, device)
+        heldout = build_windows(heldout_episodes, config.context, device) if heldout_episodes else None
         num_roles = windows.obs["roles"].shape[-1] if "roles" in windows.obs else 0
         model = DecisionTransformer(config, num_roles=num_roles).to(device)
-        train_dt(model, windows, progress=progress)
-        return DTContext(model)
+        curve = train_dt(model, windows, heldout, progress=progress)
+        return DTContext(model, curves=[curve.to_dict()])
 
     def save(self, policy: DTContext, path: str | Path, meta: Mapping[str, object] | None = None) -> None:
-        """Write the policy's transformer and config atomically."""
-        save_dt(path, policy.model, meta)
+        """Write the policy's transformer, config and training curves atomically."""
+        save_dt(path, policy.model, {**(meta or {}), "curves": policy.diagnostics.get("curves", [])})
 
     def load(self, path: str | Path, device: str = "cpu") -> DTContext:
         """The policy saved by :meth:`save`."""
-        return DTContext(load_dt(path, device))
+        return DTContext(load_dt(path, device), curves=load_checkpoint(path).meta.get("curves", []))
 
 
 def save_dt(path: str | Path, model: DecisionTransformer, meta: Mapping[str, object] | None = None) -> None:

@@ -1,9 +1,8 @@
-"""Small shared torch blocks: observation batching and the permutation-invariant object-set encoder.
+"""Shared torch blocks: MLPs, the transformer block, the permutation-invariant object-set encoder, action masks.
 
-The encoder reads the observation dict of architecture.md section 3.2 (``objects`` rows with the 15
-``OBJECT_FEATURES`` columns, ``mask``, ``agent``, ``carrying``) plus optional per-row ``roles`` flags. Rows are
-described by their category and by geometry relative to the agent, never by object names or row ids, so a model
-trained with one package can be run with three.
+The encoder reads the features of :mod:`.features` (computed on the fly from an observation batch, or once for
+a whole training set); :class:`TransformerBlock` serves both the encoder (over a set, with a key mask) and the
+Decision Transformer (over a sequence, causal).
 """
 
 from __future__ import annotations
@@ -16,18 +15,44 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor, nn
 
+from .features import AGENT_FEATURES, ROW_GEOMETRY_FEATURES, featurize, is_featurized
+
 NUM_ACTIONS = 15
 """Primitive actions ``left=0 ... drop_2=14`` (architecture.md section 1)."""
-NUM_OBJECT_FEATURES = 15
-"""Columns of ``objects``: category, x, y, level, width, height, carried, then 8 state bits."""
-CAT, X, Y, LEVEL, WIDTH, HEIGHT, CARRIED = range(7)
-STATES = slice(7, 15)
-DIRECTION_VECTORS = ((1, 0), (0, 1), (-1, 0), (0, -1))
-"""Unit step of each direction index: 0 = +x, 1 = +y, 2 = -x, 3 = -y."""
-ROW_GEOMETRY_FEATURES = 24
-"""Numeric features per row before roles (see :func:`row_features`)."""
-AGENT_FEATURES = 10
-"""Agent token inputs: hands-free, 4 walkable flags, nearest doorway (dx, dy, forward, right), has a doorway."""
+
+
+def resolve_device(device: str | torch.device = "auto") -> torch.device:
+    """Map ``"auto"`` to CUDA when available, else CPU; pass anything else to :class:`torch.device`.
+
+    >>> resolve_device("cpu")
+    device(type='cpu')
+    """
+    if isinstance(device, torch.device):
+        return device
+    if device == "auto":
+        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    return torch.device(device)
+
+
+def init_parameters(module: nn.Module, seed: int) -> nn.Module:
+    """Re-initialise every parameter from an explicit seed (GPT-2 style), without the global torch RNG.
+
+    Linear and Embedding weights are N(0, 0.02), biases zero, LayerNorm weight one and bias zero. Parameters
+    are visited in ``named_parameters`` order, so the same architecture and seed give identical weights.
+    """
+    gen = torch.Generator().manual_seed(seed)
+    with torch.no_grad():
+        for name, param in module.named_parameters():
+            leaf = name.rsplit(".", 1)[-1]
+            owner = module.get_submodule(name.rsplit(".", 1)[0]) if "." in name else module
+            if isinstance(owner, nn.LayerNorm):
+                param.fill_(1.0 if leaf == "weight" else 0.0)
+            elif leaf == "bias":
+                param.zero_()
+            else:
+                noise = torch.randn(param.shape, generator=gen) * 0.02
+                param.copy_(noise.to(param.device, param.dtype))
+    return module
 
 
 def mlp(
@@ -52,172 +77,44 @@ def mlp(
     return nn.Sequential(*layers)
 
 
-def _as_batched(obs: Mapping[str, object]) -> dict[str, np.ndarray]:
-    """One observation dict (unbatched or batched) as numpy arrays with a leading batch axis."""
-    out = {k: np.asarray(v.detach().cpu() if torch.is_tensor(v) else v) for k, v in obs.items()}
-    if "objects" not in out:
-        raise KeyError(f"observation dict has no 'objects' key (keys: {sorted(out)})")
-    if out["objects"].ndim == 2:
-        out = {k: v[None] for k, v in out.items()}
-    return out
+class TransformerBlock(nn.Module):
+    """Pre-LN transformer block (nanoGPT's ``Block``): ``x + attn(ln(x))``, then ``x + mlp(ln(x))``.
 
-
-def obs_to_tensors(
-    obs: Mapping[str, object] | Sequence[Mapping[str, object]], device: torch.device | str | None = None
-) -> dict[str, Tensor]:
-    """Batch observations into tensors, padding object rows to the largest N in the batch.
-
-    Args:
-        obs: one observation dict (unbatched ``objects`` (N, F), or batched (B, N, F)) or a sequence of them;
-            N may differ between the items (e.g. 1 package in training, 3 in evaluation).
-        device: where to put the tensors.
-
-    Returns:
-        ``objects`` long (B, N, F), ``mask`` bool (B, N) (False on padding and unobservable rows), ``valid``
-        bool (B, N) (True on real rows, observable or not), ``agent`` long (B, 3), ``carrying`` long (B, 1),
-        ``surroundings`` long (B, 4) (walkable front, right, back, left; zeros when absent), ``doors`` long
-        (B, D, 2) (doorway cells, -1 padding), and ``roles`` float (B, N, R) when any input has roles.
-
-    >>> t = obs_to_tensors([{"objects": np.zeros((2, 15)), "mask": np.ones(2), "agent": np.zeros(3),
-    ...                      "carrying": np.array([-1])},
-    ...                     {"objects": np.zeros((3, 15)), "mask": np.ones(3), "agent": np.zeros(3),
-    ...                      "carrying": np.array([-1])}])
-    >>> tuple(t["objects"].shape), t["mask"].sum().item(), t["valid"].sum().item()
-    ((2, 3, 15), 5, 5)
+    Over a set (no positions) pass ``key_mask`` (B, L) to hide rows as keys; over a sequence build it with
+    ``causal=True``. ``dropout`` applies to the attention weights and to both residual branches. The MLP is
+    ``mlp_ratio * d_model`` wide with ``activation`` (nanoGPT: 4 and GELU; the object encoder uses 2 and ReLU,
+    a third of the compute of a CPU training step at the same accuracy).
     """
-    items = [_as_batched(obs)] if isinstance(obs, Mapping) else [_as_batched(o) for o in obs]
-    if not items:
-        raise ValueError("obs_to_tensors needs at least one observation")
-    n_max = max(it["objects"].shape[1] for it in items)
-    n_roles = max((it["roles"].shape[2] for it in items if "roles" in it), default=0)
-    d_max = max((it["doors"].shape[1] for it in items if "doors" in it), default=1)
-    objects, mask, valid, agent, carrying, roles, around, doors = [], [], [], [], [], [], [], []
-    for it in items:
-        b, n = it["objects"].shape[:2]
-        if it["objects"].shape[2] != NUM_OBJECT_FEATURES:
-            raise ValueError(f"objects must have {NUM_OBJECT_FEATURES} columns, got {it['objects'].shape}")
-        pad = n_max - n
-        objects.append(_pad_rows(it["objects"].astype(np.int64), pad))
-        mask.append(_pad_rows(it["mask"].astype(bool), pad))
-        valid.append(_pad_rows(np.ones((b, n), dtype=bool), pad))
-        agent.append(it["agent"].astype(np.int64).reshape(b, 3))
-        carrying.append(it["carrying"].astype(np.int64).reshape(b, 1))
-        r = it.get("roles", np.zeros((b, n, 0), dtype=np.float32)).astype(np.float32)
-        if pad or r.shape[2] != n_roles:
-            r = np.pad(r, ((0, 0), (0, pad), (0, n_roles - r.shape[2])))
-        roles.append(r)
-        around.append(it.get("surroundings", np.zeros((b, 4))).astype(np.int64).reshape(b, 4))
-        d = it.get("doors", np.full((b, 1, 2), -1)).astype(np.int64).reshape(b, -1, 2)
-        if d.shape[1] != d_max:
-            d = np.pad(d, ((0, 0), (0, d_max - d.shape[1]), (0, 0)), constant_values=-1)
-        doors.append(d)
 
-    def cat(parts: list[np.ndarray]) -> np.ndarray:
-        return parts[0] if len(parts) == 1 else np.concatenate(parts)
-
-    out = {
-        "objects": cat(objects),
-        "mask": cat(mask),
-        "valid": cat(valid),
-        "agent": cat(agent),
-        "carrying": cat(carrying),
-        "surroundings": cat(around),
-        "doors": cat(doors),
-    }
-    if n_roles:
-        out["roles"] = np.concatenate(roles)
-    return {k: torch.from_numpy(v).to(device) for k, v in out.items()}
-
-
-def _pad_rows(array: np.ndarray, pad: int) -> np.ndarray:
-    """Pad axis 1 (object rows) with zeros; a no-op (no copy) when ``pad`` is 0."""
-    if not pad:
-        return array
-    widths = [(0, 0)] * array.ndim
-    widths[1] = (0, pad)
-    return np.pad(array, widths)
-
-
-def index_obs(obs: Mapping[str, Tensor], index: Tensor) -> dict[str, Tensor]:
-    """Select batch rows ``index`` (any shape) of every tensor; the index shape replaces the batch axis."""
-    return {k: v[index] for k, v in obs.items()}
-
-
-def agent_features(obs: Mapping[str, Tensor], coord_scale: float = 8.0) -> Tensor:
-    """Agent token inputs, float (B, AGENT_FEATURES): hands free, walkable cells around, nearest doorway."""
-    b = obs["agent"].shape[0]
-    ax, ay, adir = (obs["agent"][:, i, None] for i in range(3))  # (B, 1) each
-    handsfree = (obs["carrying"][:, :1] < 0).float()
-    around = obs.get("surroundings", obs["agent"].new_zeros(b, 4)).float()
-    doors = obs.get("doors", obs["agent"].new_full((b, 1, 2), -1))
-    present = doors[..., 0] >= 0  # (B, D)
-    dx, dy = doors[..., 0] - ax, doors[..., 1] - ay
-    dist = (dx.abs() + dy.abs()).masked_fill(~present, 10**6)
-    nearest = dist.argmin(1, keepdim=True)  # (B, 1)
-    dx, dy = dx.gather(1, nearest), dy.gather(1, nearest)
-    dirs = torch.tensor(DIRECTION_VECTORS, device=dx.device)
-    fwd, right = dirs[adir.squeeze(1) % 4], dirs[(adir.squeeze(1) + 1) % 4]
-    ego = torch.cat([dx * fwd[:, :1] + dy * fwd[:, 1:], dx * right[:, :1] + dy * right[:, 1:]], -1)
-    has = present.any(1, keepdim=True)
-    door = torch.cat([dx, dy, ego], -1).float() / coord_scale * has
-    return torch.cat([handsfree, around, door, has.float()], -1)
-
-
-def row_features(obs: Mapping[str, Tensor], coord_scale: float = 8.0) -> Tensor:
-    """Numeric per-row features relative to the agent, float (B, N, ROW_GEOMETRY_FEATURES).
-
-    Columns: dx, dy to the top-left cell; dx, dy to the nearest covered cell; that offset in the agent's frame
-    (forward, right); faces-it and stands-on-it flags; level one-hot over -1 (furniture), 0, 1, 2; width,
-    height; carried; 8 state bits; observed (the ``mask``). Carried and unobservable rows have zero geometry
-    and level. Distances are divided by ``coord_scale``.
-    """
-    o = obs["objects"]
-    ax, ay, adir = (obs["agent"][:, i, None] for i in range(3))  # (B, 1) each
-    x, y, w, h = o[..., X], o[..., Y], o[..., WIDTH].clamp(min=1), o[..., HEIGHT].clamp(min=1)
-    placed = (o[..., CARRIED] == 0) & (x >= 0) & obs["mask"].bool()
-    dirs = torch.tensor(DIRECTION_VECTORS, device=o.device)
-    fwd, right = dirs[adir.squeeze(1) % 4], dirs[(adir.squeeze(1) + 1) % 4]  # (B, 2) each
-    nx = torch.maximum(torch.minimum(ax, x + w - 1), x) - ax  # (B, N)
-    ny = torch.maximum(torch.minimum(ay, y + h - 1), y) - ay
-    ego_f = nx * fwd[:, :1] + ny * fwd[:, 1:]
-    ego_r = nx * right[:, :1] + ny * right[:, 1:]
-    fx, fy = ax + fwd[:, :1], ay + fwd[:, 1:]
-
-    def covers(cx: Tensor, cy: Tensor) -> Tensor:
-        return (cx >= x) & (cx < x + w) & (cy >= y) & (cy < y + h)
-
-    geometry = torch.stack([x - ax, y - ay, nx, ny, ego_f, ego_r], -1).float() / coord_scale
-    flags = torch.stack([covers(fx, fy), covers(ax, ay)], -1).float()
-    geometry = torch.cat([geometry, flags], -1) * placed[..., None]
-    level = F.one_hot((o[..., LEVEL] + 1).clamp(0, 3), 4).float() * placed[..., None]
-    size = torch.stack([w, h], -1).float() / 4.0
-    bits = torch.cat([o[..., CARRIED : CARRIED + 1], o[..., STATES]], -1).float()
-    return torch.cat([geometry, level, size, bits, obs["mask"][..., None].float()], -1)
-
-
-class SetAttentionBlock(nn.Module):
-    """Pre-LN transformer block over a set (no positions); ``key_mask`` (B, L) hides rows as keys."""
-
-    def __init__(self, d_model: int, n_head: int, dropout: float = 0.0) -> None:
+    def __init__(
+        self,
+        d_model: int,
+        n_head: int,
+        dropout: float = 0.0,
+        causal: bool = False,
+        mlp_ratio: int = 4,
+        activation: type[nn.Module] = nn.GELU,
+    ) -> None:
         super().__init__()
         if d_model % n_head:
             raise ValueError(f"d_model={d_model} is not divisible by n_head={n_head}")
-        self.n_head, self.dropout = n_head, dropout
+        self.n_head, self.dropout, self.causal = n_head, dropout, causal
         self.ln_1, self.ln_2 = nn.LayerNorm(d_model), nn.LayerNorm(d_model)
         self.qkv = nn.Linear(d_model, 3 * d_model)
         self.proj = nn.Linear(d_model, d_model)
-        self.mlp = mlp([d_model, 4 * d_model, d_model], activation=nn.GELU)
+        self.mlp = mlp([d_model, mlp_ratio * d_model, d_model], activation=activation)
+        self.resid_dropout = nn.Dropout(dropout)
 
-    def forward(self, h: Tensor, key_mask: Tensor) -> Tensor:
-        b, n, c = h.shape  # batch, set size, d_model
-        q, k, v = self.qkv(self.ln_1(h)).split(c, dim=2)
-        q, k, v = (
-            t.view(b, n, self.n_head, c // self.n_head).transpose(1, 2) for t in (q, k, v)
-        )  # (B, nh, L, hs)
+    def forward(self, x: Tensor, key_mask: Tensor | None = None) -> Tensor:
+        """``x`` (B, L, C) -> (B, L, C); ``key_mask`` bool (B, L) (True: may be attended to)."""
+        b, n, c = x.shape
+        q, k, v = self.qkv(self.ln_1(x)).split(c, dim=2)
+        q, k, v = (t.view(b, n, self.n_head, c // self.n_head).transpose(1, 2) for t in (q, k, v))
+        mask = None if key_mask is None else key_mask[:, None, None, :]
         p = self.dropout if self.training else 0.0
-        att = F.scaled_dot_product_attention(q, k, v, attn_mask=key_mask[:, None, None, :], dropout_p=p)
-        h = h + self.proj(att.transpose(1, 2).reshape(b, n, c))
-        return h + self.mlp(self.ln_2(h))
+        y = F.scaled_dot_product_attention(q, k, v, attn_mask=mask, dropout_p=p, is_causal=self.causal)
+        x = x + self.resid_dropout(self.proj(y.transpose(1, 2).reshape(b, n, c)))
+        return x + self.resid_dropout(self.mlp(self.ln_2(x)))
 
 
 @dataclass(frozen=True)
@@ -232,11 +129,12 @@ class EncodedSet:
 class ObjectSetEncoder(nn.Module):
     """Permutation-invariant encoder of an observation batch into one vector per observation.
 
-    Each row is its category embedding plus an MLP of :func:`row_features` (and ``roles`` flags); the agent
-    token is a direction embedding plus a hands-free flag. ``layers`` set-attention blocks mix the agent and
-    the rows; then a masked attention pool (agent token as query) and a masked max over the observable rows
-    are combined with the agent token into the output. Rows with ``mask`` False (padding, unobservable items)
-    never act as keys, so they do not change the output; they still receive contextual embeddings.
+    Each row is its category embedding plus an MLP of :func:`~.features.row_features` (and ``roles`` flags); the
+    agent token is a direction embedding plus a linear map of :func:`~.features.agent_features`. ``layers``
+    set-attention blocks mix the agent and the rows; then a masked attention pool (agent token as query) and a
+    masked max over the observable rows are combined with the agent token into the output. Rows with ``mask``
+    False (padding, unobservable items) never act as keys, so they do not change the output; they still receive
+    contextual embeddings.
 
     Args:
         num_categories: size of the category table; every ``objects[..., 0]`` must be below it.
@@ -265,39 +163,42 @@ class ObjectSetEncoder(nn.Module):
         self.direction_emb = nn.Embedding(4, d_model)
         self.row_mlp = mlp([ROW_GEOMETRY_FEATURES + num_roles, d_model, d_model])
         self.agent_in = nn.Linear(AGENT_FEATURES, d_model)
-        self.blocks = nn.ModuleList(SetAttentionBlock(d_model, n_head, dropout) for _ in range(layers))
+        self.blocks = nn.ModuleList(
+            TransformerBlock(d_model, n_head, dropout, mlp_ratio=2, activation=nn.ReLU) for _ in range(layers)
+        )
         self.ln = nn.LayerNorm(d_model)
         self.pool_q, self.pool_kv = nn.Linear(d_model, d_model), nn.Linear(d_model, 2 * d_model)
         # The argument rows (ABIL operator roles) are read out directly as well: their contextual embedding and
         # their raw geometry (where the target is relative to the agent), so conditioning cannot be pooled away.
         self.out = mlp([(3 + num_roles) * d_model + num_roles * ROW_GEOMETRY_FEATURES, d_model, d_model])
 
-    def encode(self, obs: Mapping[str, Tensor]) -> EncodedSet:
-        """Encode a batch from :func:`obs_to_tensors`; see :class:`EncodedSet` for the shapes."""
-        o, mask = obs["objects"], obs["mask"].bool()
-        b, n, _ = o.shape
-        category = o[..., CAT]
-        if n and int(category.max()) >= self.num_categories:
+    def featurize(self, obs: Mapping[str, Tensor], keep_raw: bool = False) -> dict[str, Tensor]:
+        """:func:`~.features.featurize` with this encoder's scale, after checking the category indices."""
+        category = obs["objects"][..., 0]
+        if category.numel() and int(category.max()) >= self.num_categories:
             raise ValueError(f"category index {int(category.max())} >= num_categories={self.num_categories}")
-        geometry = row_features(obs, self.coord_scale)
-        feats = [geometry]
+        return featurize(obs, self.coord_scale, keep_raw)
+
+    def encode(self, obs: Mapping[str, Tensor]) -> EncodedSet:
+        """Encode a batch from :func:`~.features.obs_to_tensors` or its :meth:`featurize`d form."""
+        f = obs if is_featurized(obs) else self.featurize(obs)
+        mask, geometry = f["mask"], f["row_features"]
+        b, n = mask.shape
         roles = None
+        row_inputs = geometry
         if self.num_roles:
-            roles = obs.get("roles")
-            roles = o.new_zeros(b, n, self.num_roles, dtype=torch.float) if roles is None else roles.float()
-            feats.append(roles)
-        rows = self.category_emb(category) + self.row_mlp(torch.cat(feats, -1))  # (B, N, D)
-        agent = self.direction_emb(obs["agent"][:, 2] % 4) + self.agent_in(
-            agent_features(obs, self.coord_scale)
-        )
+            roles = f.get("roles")
+            roles = geometry.new_zeros(b, n, self.num_roles) if roles is None else roles
+            row_inputs = torch.cat([geometry, roles], -1)
+        rows = self.category_emb(f["category"]) + self.row_mlp(row_inputs)  # (B, N, D)
+        agent = self.direction_emb(f["direction"]) + self.agent_in(f["agent_features"])
         h = torch.cat([agent[:, None], rows], 1)  # (B, 1 + N, D); the agent token is always a valid key
         key_mask = torch.cat([mask.new_ones(b, 1), mask], 1)
         for block in self.blocks:
             h = block(h, key_mask)
         h = self.ln(h)
-        agent, rows = h[:, 0], h[:, 1:]
         pooled = self._pool(h, key_mask, roles, geometry)
-        return EncodedSet(rows=rows, agent=agent, pooled=pooled)
+        return EncodedSet(rows=h[:, 1:], agent=h[:, 0], pooled=pooled)
 
     def _pool(self, h: Tensor, key_mask: Tensor, roles: Tensor | None, geometry: Tensor) -> Tensor:
         b, n, c = h.shape

@@ -12,12 +12,12 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import torch
 
-from minibehavior_abil.learners.abil.operators import OperatorPolicies, train_operator_policies
+from minibehavior_abil.learners.abil.operators import HEADS, OperatorPolicies, train_operator_policies
 from minibehavior_abil.learners.abil.symbolic import StateFilter, SymbolicModel, build_symbolic_model
 from minibehavior_abil.learners.abil.training import (
     NUM_ROLES,
@@ -27,41 +27,39 @@ from minibehavior_abil.learners.abil.training import (
     segments,
     with_roles,
 )
-from minibehavior_abil.learners.base import load_checkpoint, resolve_device, save_checkpoint
+from minibehavior_abil.learners.base import LearnerConfig, ProgressFn
+from minibehavior_abil.learners.checkpoints import load_checkpoint, save_checkpoint
+from minibehavior_abil.learners.fitting import holdout_split
+from minibehavior_abil.learners.modules import resolve_device
+
+Head = Literal["bc", "dt"]
 
 
 @dataclass(frozen=True)
-class AbilConfig:
-    """Hyperparameters of ABIL (perception, abduction rounds, operator policies)."""
+class AbilConfig(LearnerConfig):
+    """Hyperparameters of ABIL (perception, abduction rounds, operator policies); the shared ones (widths,
+    optimiser, the epoch budget of every operator head) are :class:`~minibehavior_abil.learners.base.LearnerConfig`'s."""
 
-    head: str = "bc"
-    """Operator policy head: ``bc`` or ``dt``."""
+    head: Head = "bc"
+    """Operator policy head: ``bc`` or ``dt`` (see ``operators.HEADS``)."""
     oracle: bool = False
     """Use the true atoms instead of perception (the ``abil-oracle`` diagnostic row)."""
     rounds: int = 3
     """Abduction rounds (abduce, then refit perception)."""
     facing_weight: float = 1.0
     """Abduction evidence: cost of an edge firing while the agent does not face the operator's object."""
-    perception_steps: int = 300
-    """Perception optimisation steps per round."""
-    steps: int = 600
-    """Optimisation steps of each operator policy."""
-    d_model: int = 64
-    """Width of every encoder."""
+    perception_max_epochs: int = 30
+    """Epoch bound of each perception fit (one per round; early-stopped on the held-out demonstrations)."""
     layers: int = 1
     """Set-attention blocks in the encoders."""
-    n_head: int = 2
-    """Attention heads."""
     context: int = 10
     """DT head: timesteps per context window."""
-    lr: float = 1e-3
-    """AdamW learning rate."""
-    batch_size: int = 64
-    """Minibatch size (DT head: windows)."""
-    seed: int = 0
-    """Seeds every initialisation and minibatch."""
-    device: str = "auto"
-    """``auto`` (CUDA if available, else CPU), ``cpu`` or ``cuda[:i]``."""
+
+    def __post_init__(self) -> None:
+        if self.head not in HEADS:
+            raise ValueError(
+                f"{type(self).__name__}.head must be one of {', '.join(HEADS)}, got {self.head!r}"
+            )
 
 
 @dataclass(frozen=True)
@@ -73,8 +71,9 @@ class AbilBCConfig(AbilConfig):
 class AbilDTConfig(AbilConfig):
     """ABIL with Decision-Transformer operator heads (``abil-dt``)."""
 
-    head: str = "dt"
-    batch_size: int = 32
+    head: Head = "dt"
+    lr: float = 1e-3
+    batch_size: int = 64
 
 
 @dataclass(frozen=True)
@@ -121,6 +120,7 @@ class AbilPolicy:
         self._correct = self._total = 0
         self._by_predicate: dict[str, list[int]] = {}  # predicate -> [correct, total]
         self._episodes: list[EpisodeMemory] = []
+        self.diagnostics: dict[str, Any] = {}
 
     def reset(self, task: Any | None = None) -> None:
         """Ground the knowledge base on the episode's task variant (object counts may differ from training)."""
@@ -237,14 +237,14 @@ class AbilPolicy:
             counts[0] += int(ok)
             counts[1] += 1
 
-    def grounding_accuracy(self) -> float:
-        """Share of atoms f got right against the true atoms since the last call (NaN if none)."""
+    def pop_grounding_accuracy(self) -> float:
+        """Share of atoms f got right against the true atoms since the last call (NaN if none); resets the count."""
         value = self._correct / self._total if self._total else math.nan
         self._correct = self._total = 0
         return value
 
-    def grounding_by_predicate(self) -> dict[str, float]:
-        """Per predicate, the share of its atoms f got right since the last call (then reset)."""
+    def pop_grounding_by_predicate(self) -> dict[str, float]:
+        """Per predicate, the share of its atoms f got right since the last call; resets the counts."""
         out = {pred: right / total for pred, (right, total) in sorted(self._by_predicate.items()) if total}
         self._by_predicate = {}
         return out
@@ -258,31 +258,44 @@ class _AbilLearner:
     name = "abil"
     config_cls: type = AbilConfig
 
-    def fit(self, episodes: Sequence, config: AbilConfig, progress=None, task=None) -> AbilPolicy:
-        """Abduce, ground, segment and train the operator policies on the demonstrations of ``task``."""
+    def fit(
+        self, episodes: Sequence, config: AbilConfig, progress: ProgressFn | None = None, task: Any = None
+    ) -> AbilPolicy:
+        """Abduce, ground, segment and train the operator policies on the demonstrations of ``task``.
+
+        A held-out slice of the demonstrations picks every network's epoch: perception's by the abduced labels
+        of the held-out episodes, each operator head's by their abduced segments. Perception takes the first
+        40% of the progress, the operator heads the rest.
+        """
         from minibehavior_abil.spec.knowledge import load_knowledge
 
         if task is None:
             raise ValueError("ABIL needs the task spec to ground its knowledge base")
         device = resolve_device(config.device)
         model = build_symbolic_model(load_knowledge(task.key), task)
-        report = (
-            (lambda stage, frac: progress(int(frac * config.steps), math.nan))
-            if progress
-            else (lambda s, f: None)
+        train, heldout = holdout_split(episodes, config.holdout, config.seed)
+        split = 0.0 if config.oracle else 0.4
+        result = abduction_rounds(train, heldout, model, config, device, progress, (0.0, split))
+        parts, held_parts = (
+            segments(train, result.paths, model),
+            segments(heldout, result.heldout_paths, model),
         )
-        perception, paths, history = abduction_rounds(episodes, model, config, device, report)
-        parts = segments(episodes, paths, model)
-        operators = train_operator_policies(parts, model.operator_actions, config, device)
-        policy = AbilPolicy(task.key, config, perception, operators)
-        policy.diagnostics = {"abduction_agreement": history, "segments": len(parts)}
+        operators, curves = train_operator_policies(
+            parts, held_parts, model.operator_actions, config, device, progress, (split, 1.0)
+        )
+        policy = AbilPolicy(task.key, config, result.perception, operators)
+        policy.diagnostics = {
+            "abduction_agreement": result.agreement,
+            "segments": len(parts),
+            "curves": [c.to_dict() for c in [*result.curves, *curves]],
+        }
         return policy
 
     def save(self, policy: AbilPolicy, path: str | Path, meta: dict | None = None) -> None:
-        """Write perception and operator weights with the config."""
+        """Write perception and operator weights with the config and the diagnostics (training curves)."""
         state = {"perception": policy.perception.state_dict(), **policy.operators.state_dicts()}
         extra = {**(meta or {}), "kb": policy.kb_key, "operators": policy.operators.spec()}
-        save_checkpoint(path, state, policy.config, extra)
+        save_checkpoint(path, state, policy.config, {**extra, "diagnostics": policy.diagnostics})
 
     def load(self, path: str | Path, device: str = "cpu") -> AbilPolicy:
         """The policy saved by :meth:`save`."""
@@ -295,7 +308,9 @@ class _AbilLearner:
         operators = OperatorPolicies.from_state(
             ckpt.meta["operators"], ckpt.state_dict, config, torch.device(device)
         )
-        return AbilPolicy(ckpt.meta["kb"], config, perception.eval(), operators)
+        policy = AbilPolicy(ckpt.meta["kb"], config, perception.eval(), operators)
+        policy.diagnostics = ckpt.meta.get("diagnostics", {})
+        return policy
 
 
 class AbilBCLearner(_AbilLearner):

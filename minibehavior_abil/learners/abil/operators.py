@@ -1,40 +1,90 @@
 """One behaviour policy per knowledge-base operator, trained on the abduced segments.
 
 Each policy is restricted to its operator's primitive actions and sees the operator's argument objects through
-the ``roles`` observation. The head is behaviour cloning (``abil-bc``) or a Decision Transformer (``abil-dt``).
+the ``roles`` observation. The head is behaviour cloning (``abil-bc``) or a Decision Transformer (``abil-dt``);
+everything that differs between the two lives in one :class:`OperatorHead` each, in :data:`HEADS`. Every head
+trains with the epoch budget of :mod:`minibehavior_abil.learners.fitting`, early-stopped on the segments of the
+held-out demonstrations.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import dataclasses
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import torch
 
-from minibehavior_abil.learners.bc import BCConfig, BCNet, BCPolicy, train_bc
-from minibehavior_abil.learners.dt import (
-    DecisionTransformer,
-    DTConfig,
-    DTContext,
-    DTState,
-    build_windows,
-    train_dt,
-)
-from minibehavior_abil.learners.modules import obs_to_tensors
+from minibehavior_abil.learners.base import LearnerConfig, ProgressFn
+from minibehavior_abil.learners.bc import BCConfig, BCNet, BCPolicy, train_bc, transition_set, transitions
+from minibehavior_abil.learners.dt import DecisionTransformer, DTConfig, train_dt
+from minibehavior_abil.learners.dt_data import build_windows
+from minibehavior_abil.learners.dt_policy import DTContext, DTState
+from minibehavior_abil.learners.fitting import TrainingCurve
 
 NUM_ROLES = 2
+Span = tuple[float, float]
 
 
-def _bc_config(config: Any) -> BCConfig:
-    return BCConfig(d_model=config.d_model, layers=config.layers, n_head=config.n_head, lr=config.lr,
-                    batch_size=config.batch_size, steps=config.steps, seed=config.seed, device=config.device)  # fmt: skip
+def _shared(config: Any) -> dict[str, Any]:
+    """The :class:`LearnerConfig` fields of an ABIL config (widths, optimiser, budget, seed, device)."""
+    return {f.name: getattr(config, f.name) for f in dataclasses.fields(LearnerConfig)}
 
 
-def _dt_config(config: Any) -> DTConfig:
-    return DTConfig(d_model=config.d_model, n_head=config.n_head, context=config.context, lr=config.lr,
-                    batch_size=config.batch_size, steps=config.steps, seed=config.seed, device=config.device,
-                    encoder_layers=config.layers)  # fmt: skip
+def _train_bc_head(
+    net: BCNet, parts: Sequence, heldout: Sequence, mask: torch.Tensor, progress, stage: str, span: Span
+) -> TrainingCurve:
+    device = next(net.parameters()).device
+    held = transition_set(net, *transitions(heldout, device)) if heldout else None
+    train = transition_set(net, *transitions(parts, device))
+    return train_bc(net, train, held, mask, progress, stage, span)
+
+
+def _train_dt_head(
+    net: DecisionTransformer, parts: Sequence, heldout: Sequence, mask: torch.Tensor, progress, stage, span
+) -> TrainingCurve:
+    device, context = next(net.parameters()).device, net.config.context
+    held = build_windows(heldout, context, device) if heldout else None
+    return train_dt(net, build_windows(parts, context, device), held, mask, progress, stage, span)
+
+
+@dataclass(frozen=True)
+class OperatorHead:
+    """How one kind of operator head is built, trained and run."""
+
+    build: Callable[[Any], torch.nn.Module]
+    """``build(abil_config)``: a fresh network reading ``NUM_ROLES`` role flags."""
+    train: Callable[..., TrainingCurve]
+    """``train(net, segments, heldout_segments, action_mask, progress, stage, span)``."""
+    runner: Callable[[torch.nn.Module, torch.Tensor], Any]
+    """``runner(net, action_mask)``: the greedy policy of a trained network."""
+    new_state: Callable[[], Any]
+    """Fresh per-episode state (a DT context; nothing for BC)."""
+    act: Callable[[Any, Sequence[Any], Sequence[dict], Sequence[torch.Tensor | None]], list[int]]
+    """``act(runner, states, observations, legal)``: one batched step for several episodes."""
+
+
+HEADS: dict[str, OperatorHead] = {
+    "bc": OperatorHead(
+        build=lambda c: BCNet(BCConfig(**_shared(c), layers=c.layers), num_roles=NUM_ROLES),
+        train=_train_bc_head,
+        runner=lambda net, mask: BCPolicy(net, mask),
+        new_state=lambda: None,
+        act=lambda runner, states, obs, legal: runner.act_many(range(len(obs)), obs, None, legal),
+    ),
+    "dt": OperatorHead(
+        build=lambda c: DecisionTransformer(
+            DTConfig(**_shared(c), context=c.context, encoder_layers=c.layers), num_roles=NUM_ROLES
+        ),
+        train=_train_dt_head,
+        runner=lambda net, mask: DTContext(net, action_mask=mask),
+        new_state=DTState,
+        act=lambda runner, states, obs, legal: runner.step(states, obs, legal),
+    ),
+}
+"""The operator heads by ``AbilConfig.head``."""
 
 
 class OperatorPolicies:
@@ -44,26 +94,29 @@ class OperatorPolicies:
         self, head: str, nets: dict[str, torch.nn.Module], masks: dict[str, np.ndarray], device
     ) -> None:
         self.head, self.nets, self.masks, self.device = head, nets, masks, device
+        self.kind = HEADS[head]
         self.runners = {
-            name: (BCPolicy(net, torch.as_tensor(masks[name], device=device)) if head == "bc"
-                   else DTContext(net, action_mask=torch.as_tensor(masks[name], device=device)))
+            name: self.kind.runner(net, torch.as_tensor(masks[name], device=device))
             for name, net in nets.items()
-        }  # fmt: skip
+        }
 
     def new_state(self, operator: str) -> Any:
         """Fresh per-episode state of one operator's head (a DT context; nothing for BC)."""
-        return DTState() if self.head == "dt" else None
+        return self.kind.new_state()
 
-    def act_many(self, operator: str, states: Sequence[Any], observations: Sequence[dict],
-                 legal: Sequence[np.ndarray | None]) -> list[int]:  # fmt: skip
+    def act_many(
+        self,
+        operator: str,
+        states: Sequence[Any],
+        observations: Sequence[dict],
+        legal: Sequence[np.ndarray | None],
+    ) -> list[int]:
         """The operator head's actions for several episodes in one forward pass (within each ``legal``)."""
         runner = self.runners.get(operator)
         if runner is None:  # an operator never seen in the demonstrations: turn
             return [0] * len(observations)
         masks = [None if m is None else torch.as_tensor(m, device=self.device) for m in legal]
-        if self.head == "bc":
-            return runner.act_many(range(len(observations)), observations, None, masks)
-        return runner.step(states, observations, masks)
+        return self.kind.act(runner, states, observations, masks)
 
     def state_dicts(self) -> dict[str, Any]:
         """Weights of every head, keyed ``op/<name>``."""
@@ -78,40 +131,51 @@ class OperatorPolicies:
         """Rebuild from :meth:`spec` and :meth:`state_dicts`."""
         nets = {}
         for name in spec["masks"]:
-            net = _new_net(spec["head"], config).to(device)
+            net = HEADS[spec["head"]].build(config).to(device)
             net.load_state_dict(state[f"op/{name}"])
             nets[name] = net.eval()
         masks = {name: np.asarray(mask, dtype=bool) for name, mask in spec["masks"].items()}
         return cls(spec["head"], nets, masks, device)
 
 
-def _new_net(head: str, config: Any) -> torch.nn.Module:
-    if head == "bc":
-        return BCNet(_bc_config(config), num_roles=NUM_ROLES)
-    return DecisionTransformer(_dt_config(config), num_roles=NUM_ROLES)
+def _by_operator(segments: Sequence) -> dict[str, list]:
+    out: dict[str, list] = {}
+    for segment in segments:
+        out.setdefault(segment.operator, []).append(segment)
+    return out
 
 
 def train_operator_policies(
-    segments: Sequence, operator_actions: dict[str, np.ndarray], config: Any, device: torch.device
-) -> OperatorPolicies:
-    """Train one head per operator that occurs in the segments."""
-    by_operator: dict[str, list] = {}
-    for segment in segments:
-        by_operator.setdefault(segment.operator, []).append(segment)
-    nets, masks = {}, {}
+    segments: Sequence,
+    heldout_segments: Sequence,
+    operator_actions: dict[str, np.ndarray],
+    config: Any,
+    device: torch.device,
+    progress: ProgressFn | None = None,
+    span: Span = (0.0, 1.0),
+) -> tuple[OperatorPolicies, list[TrainingCurve]]:
+    """Train one head per operator that occurs in the segments; the held-out segments pick each one's epoch.
+
+    Returns the policies and one training curve per operator. ``span`` is this phase's share of the whole fit,
+    divided between the operators by their number of training steps.
+    """
+    kind = HEADS[config.head]
+    by_operator, held = _by_operator(segments), _by_operator(heldout_segments)
+    sizes = {name: sum(len(p.actions) for p in parts) for name, parts in by_operator.items()}
+    total, done = max(1, sum(sizes.values())), 0
+    nets, masks, curves = {}, {}, []
     for name, parts in sorted(by_operator.items()):
         mask = operator_actions[name].copy()
         for part in parts:  # a demonstration may use an action the schema lists elsewhere: keep it learnable
             mask[np.asarray(part.actions)] = True
-        torch_mask = torch.as_tensor(mask, device=device)
-        net = _new_net(config.head, config).to(device)
-        if config.head == "bc":
-            obs = obs_to_tensors([p.observations for p in parts], device)
-            actions = torch.as_tensor(
-                np.concatenate([p.actions for p in parts]), dtype=torch.long, device=device
-            )
-            train_bc(net, obs, actions, torch_mask)
-        else:
-            train_dt(net, build_windows(parts, config.context, device), torch_mask)
+        held_parts = [p for p in held.get(name, []) if mask[np.asarray(p.actions)].all()]
+        share = (
+            span[0] + (span[1] - span[0]) * done / total,
+            span[0] + (span[1] - span[0]) * (done + sizes[name]) / total,
+        )
+        net = kind.build(config).to(device)
+        mask_tensor = torch.as_tensor(mask, device=device)
+        curves.append(kind.train(net, parts, held_parts, mask_tensor, progress, f"operator {name}", share))
         nets[name], masks[name] = net.eval(), mask
-    return OperatorPolicies(config.head, nets, masks, device)
+        done += sizes[name]
+    return OperatorPolicies(config.head, nets, masks, device), curves

@@ -5,7 +5,7 @@ serves any number of objects. Predicates of arity 0 are read from the pooled enc
 argument's contextual row embedding (plus the pooled context), arity 2 from both rows plus explicit pair
 geometry (offsets, footprint gaps, overlap, adjacency, level difference). Inputs are categories, geometry and
 state bits only: no object names or ids. f is trained without symbol labels on abduced targets
-(:mod:`.abduction`), through :func:`fit_perception`.
+(:mod:`.abduction`), through :func:`fit_perception` (epochs with early stopping on held-out demonstrations).
 """
 
 from __future__ import annotations
@@ -17,39 +17,26 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor, nn
 
-from ..base import ProgressFn, init_parameters, train_loop
-from ..modules import CARRIED, HEIGHT, LEVEL, WIDTH, EncodedSet, ObjectSetEncoder, X, Y, index_obs, mlp
+from ..base import LearnerConfig, ProgressFn
+from ..features import CARRIED, HEIGHT, LEVEL, WIDTH, X, Y, index_obs
+from ..fitting import TrainingCurve, fit_epochs
+from ..modules import EncodedSet, ObjectSetEncoder, init_parameters, mlp
 
 PAIR_FEATURES = 10
 """Explicit geometry per (arg0, arg1) pair, see :func:`pair_features`."""
 
 
 @dataclass(frozen=True)
-class PerceptionConfig:
-    """Hyperparameters of the perception network and of one fitting phase."""
+class PerceptionConfig(LearnerConfig):
+    """Hyperparameters of the perception network and of one fitting phase (one abduction round); the shared
+    ones (widths, optimiser, the epoch budget) are :class:`~minibehavior_abil.learners.base.LearnerConfig`'s."""
 
-    d_model: int = 64
-    """Width of the encoder and the predicate heads."""
     layers: int = 1
     """Set-attention blocks in the encoder."""
-    n_head: int = 2
-    """Attention heads; must divide ``d_model``."""
-    num_categories: int = 128
-    """Size of the category embedding table; must exceed every catalog category index."""
-    lr: float = 1e-3
-    """AdamW learning rate."""
-    weight_decay: float = 5e-4
-    """AdamW weight decay on weight matrices."""
-    batch_size: int = 64
-    """States per minibatch (sampled uniformly with replacement)."""
-    steps: int = 300
-    """Optimisation steps per call of :func:`fit_perception` (one abduction round)."""
+    max_epochs: int = 30
+    """Epoch bound of one fitting phase (early stopping on held-out demonstrations usually ends it sooner)."""
     loss: str = "bce"
     """``bce`` (binary cross-entropy) or ``mse`` (squared error, the abduction objective itself)."""
-    seed: int = 0
-    """Seeds the weight initialisation, minibatch sampling and dropout."""
-    device: str = "auto"
-    """``auto`` (CUDA if available, else CPU), ``cpu`` or ``cuda[:i]``."""
 
 
 def pair_features(
@@ -188,39 +175,61 @@ def perception_loss(
     return (w * per_atom).sum() / w.sum().clamp(min=1e-8)
 
 
+@dataclass(frozen=True)
+class AtomTargets:
+    """Perception's samples: featurized states (``keep_raw``) and their atom targets (a ``Samples`` set)."""
+
+    features: dict[str, Tensor]
+    """``net.encoder.featurize(obs, keep_raw=True)`` of M states."""
+    targets: Tensor
+    """(M, A) labels in [0, 1] (e.g. the abduced truth values)."""
+    weights: Tensor | None = None
+    """Optional (M, A) per-atom weights (0 where the abduced state leaves the atom free)."""
+
+    def __len__(self) -> int:
+        return len(self.targets)
+
+    def batch(self, index: Tensor) -> tuple[dict[str, Tensor], Tensor, Tensor | None]:
+        """Features, targets and weights of states ``index``."""
+        index = index.to(self.targets.device)
+        weights = None if self.weights is None else self.weights[index]
+        return index_obs(self.features, index), self.targets[index], weights
+
+
+def atom_targets(
+    net: PerceptionNet, obs: Mapping[str, Tensor], targets: Tensor, weights: Tensor | None = None
+) -> AtomTargets:
+    """:class:`AtomTargets` of raw observation tensors (M, ...), featurized once for ``net``."""
+    device = next(net.parameters()).device
+    features = net.encoder.featurize({k: v.to(device) for k, v in obs.items()}, keep_raw=True)
+    weights = None if weights is None else weights.to(device).expand_as(targets)
+    return AtomTargets(features, targets.to(device), weights)
+
+
 def fit_perception(
     net: PerceptionNet,
-    obs: Mapping[str, Tensor],
+    train: AtomTargets,
+    heldout: AtomTargets | None,
     atoms: Tensor,
-    targets: Tensor,
-    weights: Tensor | None = None,
     progress: ProgressFn | None = None,
     seed: int | None = None,
-) -> list[float]:
-    """One fitting phase of f on (M states x A atoms) targets; returns the per-step losses.
+    stage: str = "perception",
+    span: tuple[float, float] = (0.0, 1.0),
+) -> TrainingCurve:
+    """One fitting phase of f with ``net.config``'s epoch budget, early-stopped on ``heldout``.
 
     Args:
-        net: the perception network (its config gives steps, batch size, optimiser and loss).
-        obs: observation tensors (M, ...).
+        net: the perception network (its config gives the budget, batch size, optimiser and loss).
+        train, heldout: samples from :func:`atom_targets` (held-out: the states of held-out demonstrations).
         atoms: (A, 3) atom index triples.
-        targets: (M, A) labels in [0, 1] (e.g. the abduced truth values).
-        weights: optional (M, A) or (A,) per-atom weights (0 where the abduced state leaves the atom free).
-        progress: optional ``progress(step, loss)`` callback.
-        seed: overrides ``net.config.seed`` for sampling (use a different seed per abduction round).
+        progress, stage, span: reporting, see :func:`~minibehavior_abil.learners.fitting.fit_epochs`.
+        seed: overrides ``net.config.seed`` for the sample order (use a different seed per abduction round).
     """
     cfg = net.config
-    device = next(net.parameters()).device
-    obs = {k: v.to(device) for k, v in obs.items()}
-    atoms, targets = atoms.to(device), targets.to(device)
-    weights = None if weights is None else weights.to(device).expand_as(targets)
-    net.check_atoms(atoms.long(), obs["objects"].shape[1])
-
-    def batches(gen: torch.Generator) -> tuple:
-        idx = torch.randint(len(targets), (cfg.batch_size,), generator=gen).to(device)
-        return index_obs(obs, idx), targets[idx], None if weights is None else weights[idx]
+    atoms = atoms.to(next(net.parameters()).device)
+    net.check_atoms(atoms.long(), train.features["objects"].shape[1])
 
     def loss_fn(model: nn.Module, batch: tuple) -> Tensor:
         return perception_loss(model, batch[0], atoms, batch[1], batch[2], cfg.loss)
 
-    run_seed = cfg.seed if seed is None else seed
-    return train_loop(net, batches, loss_fn, cfg.steps, cfg.lr, cfg.weight_decay, run_seed, progress)
+    return fit_epochs(net, train, heldout, loss_fn, cfg, stage, progress, seed=seed, span=span)

@@ -3,7 +3,8 @@
 1. Perception f (object rows -> atom probabilities) starts untrained.
 2. Each round: abduce, for every demonstration, the FSM state sequence minimising the squared distance to
    f's outputs, with the demonstrated actions as evidence for where edges may fire (exact Viterbi); refit f
-   to the abduced truth assignments. Repeat ``rounds`` times.
+   to the abduced truth assignments (epochs, early-stopped on the abduced labels of held-out demonstrations).
+   Repeat ``rounds`` times.
 3. Cut every demonstration at the abduced edge firings: the steps up to a firing belong to that edge's
    operator, with its argument objects marked in a ``roles`` observation; train one policy per operator.
 The oracle variant abduces with the true atoms in place of f (an upper bound of the symbolic route).
@@ -11,7 +12,8 @@ The oracle variant abduces with the true atoms in place of f (an upper bound of 
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,9 +24,16 @@ from minibehavior_abil.learners.abil.abduction import (
     cost_from_probabilities,
     edge_allowed_from_actions,
 )
-from minibehavior_abil.learners.abil.perception import PerceptionConfig, PerceptionNet, fit_perception
+from minibehavior_abil.learners.abil.perception import (
+    AtomTargets,
+    PerceptionConfig,
+    PerceptionNet,
+    fit_perception,
+)
 from minibehavior_abil.learners.abil.symbolic import PREDICATES, SymbolicModel, facing_cost, facing_rows
-from minibehavior_abil.learners.modules import obs_to_tensors
+from minibehavior_abil.learners.base import LearnerConfig, ProgressFn
+from minibehavior_abil.learners.features import index_obs, obs_to_tensors
+from minibehavior_abil.learners.fitting import TrainingCurve
 from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
 
 NUM_ROLES = 2
@@ -64,10 +73,11 @@ def stack_states(episodes: Sequence) -> dict[str, np.ndarray]:
 
 
 def make_perception(config, device: torch.device) -> PerceptionNet:
-    """A perception net sized by the ABIL config."""
-    cfg = PerceptionConfig(d_model=config.d_model, layers=config.layers, n_head=config.n_head, lr=config.lr,
-                           steps=config.perception_steps, batch_size=config.batch_size, seed=config.seed,
-                           device=str(device))  # fmt: skip
+    """A perception net sized by the ABIL config (its budget: ``perception_max_epochs`` per round)."""
+    shared = {f.name: getattr(config, f.name) for f in dataclasses.fields(LearnerConfig)}
+    cfg = PerceptionConfig(
+        **{**shared, "max_epochs": config.perception_max_epochs, "device": str(device)}, layers=config.layers
+    )
     return PerceptionNet(cfg, [PREDICATE_ARITY[p] for p in PREDICATES]).to(device)
 
 
@@ -83,6 +93,20 @@ def predict_atoms(
         chunk = {k: v[start : start + 512] for k, v in obs.items()}
         out.append(net(obs_to_tensors(chunk, device), atoms).cpu().numpy())
     return np.concatenate(out) if out else np.zeros((0, len(atom_index)))
+
+
+@torch.no_grad()
+def predict_featurized(
+    net: PerceptionNet, features: dict[str, torch.Tensor], atoms: torch.Tensor
+) -> np.ndarray:
+    """f's probabilities (M, A) for states already featurized by ``net.encoder.featurize`` (training)."""
+    net.eval()
+    n = len(features["mask"])
+    out = [
+        net(index_obs(features, torch.arange(i, min(n, i + 2048))), atoms).cpu().numpy()
+        for i in range(0, n, 2048)
+    ]
+    return np.concatenate(out) if out else np.zeros((0, len(atoms)))
 
 
 def true_atoms(episode, model: SymbolicModel) -> np.ndarray:
@@ -108,38 +132,97 @@ def abduce_episode(probs: np.ndarray, episode, model: SymbolicModel, facing_weig
     return result.states, result.fired
 
 
+@dataclass
+class Demonstrations:
+    """The states of some episodes, featurized once for perception, and where each episode's states start."""
+
+    episodes: Sequence
+    features: dict[str, torch.Tensor]
+    bounds: np.ndarray
+
+    @classmethod
+    def of(cls, episodes: Sequence, net: PerceptionNet, device: torch.device) -> Demonstrations:
+        """Stack and featurize every state (T + 1 per episode) of ``episodes``."""
+        if not episodes:
+            return cls([], {}, np.zeros(1, dtype=np.int64))
+        obs = obs_to_tensors(stack_states(episodes), device)
+        bounds = np.cumsum([0, *(len(ep.actions) + 1 for ep in episodes)])
+        return cls(list(episodes), net.encoder.featurize(obs, keep_raw=True), bounds)
+
+    def abduce(
+        self, probs: np.ndarray | None, model: SymbolicModel, config
+    ) -> list[tuple[np.ndarray, np.ndarray]]:
+        """Every episode's abduced (states, fired edges), from f's ``probs`` (M, A) or the true atoms (oracle)."""
+        paths = []
+        for i, ep in enumerate(self.episodes):
+            p = true_atoms(ep, model) if probs is None else probs[self.bounds[i] : self.bounds[i + 1]]
+            paths.append(abduce_episode(p, ep, model, config.facing_weight))
+        return paths
+
+    def targets(self, paths: Sequence[tuple[np.ndarray, np.ndarray]], model: SymbolicModel) -> AtomTargets:
+        """The abduced truth of every atom in every state, as perception's training samples."""
+        truth = np.concatenate([model.truth[states] for states, _ in paths]).astype(np.float32)
+        device = self.features["mask"].device
+        return AtomTargets(self.features, torch.as_tensor(truth, device=device))
+
+
+@dataclass
+class AbductionResult:
+    """What :func:`abduction_rounds` returns: f, the last abduction of both episode sets, diagnostics."""
+
+    perception: PerceptionNet
+    paths: list[tuple[np.ndarray, np.ndarray]]
+    heldout_paths: list[tuple[np.ndarray, np.ndarray]]
+    agreement: list[float]
+    """Per round, the share of atoms where f's thresholded output matched the abduced truth (training set)."""
+    curves: list[TrainingCurve]
+
+
 def abduction_rounds(
     episodes: Sequence,
+    heldout_episodes: Sequence,
     model: SymbolicModel,
     config,
     device: torch.device,
-    progress: Callable[[str, float], None],
-) -> tuple[PerceptionNet, list[tuple[np.ndarray, np.ndarray]], list[float]]:
-    """Algorithm 1: alternate exact abduction and fitting f. Returns f, the last abduction, per-round match."""
+    progress: ProgressFn | None = None,
+    span: tuple[float, float] = (0.0, 1.0),
+) -> AbductionResult:
+    """Algorithm 1: alternate exact abduction and fitting f, ``config.rounds`` times.
+
+    The held-out episodes are abduced with the same f each round; their abduced labels are the held-out
+    criterion of the perception fit (the loss of f against the labels the knowledge base and the demonstrated
+    actions imply). The oracle abduces once with the true atoms and trains no perception.
+    """
     net = make_perception(config, device)
-    obs = stack_states(episodes)
-    lengths = [len(ep.actions) + 1 for ep in episodes]
-    bounds = np.cumsum([0, *lengths])
+    train, held = Demonstrations.of(episodes, net, device), Demonstrations.of(heldout_episodes, net, device)
     atoms = torch.as_tensor(model.atom_index, device=device)
-    oracle = [true_atoms(ep, model) for ep in episodes] if config.oracle else None
+    rounds = 1 if config.oracle else max(1, config.rounds)
     history: list[float] = []
-    paths: list[tuple[np.ndarray, np.ndarray]] = []
-    for round_index in range(max(1, config.rounds)):
-        probs = None if oracle else predict_atoms(net, obs, model.atom_index, device)
-        paths = []
-        for i, ep in enumerate(episodes):
-            p = oracle[i] if oracle else probs[bounds[i] : bounds[i + 1]]
-            paths.append(abduce_episode(p, ep, model, config.facing_weight))
-        targets = np.concatenate([model.truth[states] for states, _ in paths]).astype(np.float32)
-        if probs is not None:
-            history.append(float(((probs > 0.5) == (targets > 0.5)).mean()))
+    curves: list[TrainingCurve] = []
+    for r in range(rounds):
+        probs = None if config.oracle else predict_featurized(net, train.features, atoms)
+        held_probs = (
+            None if config.oracle or not held.episodes else predict_featurized(net, held.features, atoms)
+        )
+        paths, held_paths = train.abduce(probs, model, config), held.abduce(held_probs, model, config)
         if config.oracle:
             break  # the oracle acts on the true atoms: perception is never used, so it is not trained
-        stage = f"abduction round {round_index + 1}"
-        fit_perception(net, obs_to_tensors(obs, device), atoms, torch.as_tensor(targets, device=device),
-                       progress=lambda step, loss, stage=stage: progress(stage, step / config.perception_steps),
-                       seed=config.seed + round_index)  # fmt: skip  # fresh minibatches every round
-    return net, paths, history
+        targets = train.targets(paths, model)
+        history.append(float(((probs > 0.5) == (targets.targets.cpu().numpy() > 0.5)).mean()))
+        width = (span[1] - span[0]) / rounds
+        curves.append(
+            fit_perception(
+                net,
+                targets,
+                held.targets(held_paths, model) if held.episodes else None,
+                atoms,
+                progress,
+                seed=config.seed + r,
+                stage=f"perception round {r + 1}",
+                span=(span[0] + r * width, span[0] + (r + 1) * width),
+            )
+        )
+    return AbductionResult(net, paths, held_paths, history, curves)
 
 
 def segments(
@@ -156,7 +239,8 @@ def segments(
             obs = with_roles({k: np.asarray(v)[start : t + 1] for k, v in ep.observations.items()}, args)
             rewards = np.zeros(t + 1 - start, dtype=np.float32)
             rewards[-1] = 1.0  # the operator's goal: its edge fires
-            out.append(Segment(obs, np.asarray(ep.actions[start : t + 1]), rewards, np.arange(start, t + 1),
-                               model.edge_operator[edge], args))  # fmt: skip
+            actions = np.asarray(ep.actions[start : t + 1])
+            steps = np.arange(start, t + 1)
+            out.append(Segment(obs, actions, rewards, steps, model.edge_operator[edge], args))
             start = t + 1
     return out

@@ -1,0 +1,249 @@
+"""Training budgets that follow the data: epochs with early stopping on held-out demonstrations.
+
+Every built-in learner trains through :func:`fit_epochs` (the minGPT ``trainer.py`` idea: it knows nothing about
+the model; it gets a training set, a held-out set and a loss). One epoch visits every training sample once in a
+seeded random order. After each epoch the loss on the held-out set is measured; the weights of the best epoch
+are kept, training stops after ``patience`` epochs without improvement or at ``max_epochs``, and the best weights
+are restored. :func:`holdout_split` picks the held-out episodes among the *training demonstrations* (their
+seeds are demonstration seeds, which the suite keeps apart from every evaluation seed), so nothing is ever
+tuned on an evaluation episode. The per-epoch losses are returned as a :class:`TrainingCurve`, stored with the
+checkpoint.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass, field
+from typing import Any, Protocol, TypeVar
+
+import numpy as np
+import torch
+from torch import Tensor, nn
+
+from .base import LearnerConfig, ProgressFn, TrainingProgress
+
+EpisodeT = TypeVar("EpisodeT")
+EVAL_CHUNK = 2048
+"""Samples per forward pass when measuring the held-out loss."""
+
+
+class Samples(Protocol):
+    """A training or held-out set: a length and minibatches by index."""
+
+    def __len__(self) -> int: ...
+
+    def batch(self, index: Tensor) -> Any:
+        """The minibatch of samples ``index`` (long (B,)), in whatever form the loss function reads."""
+        ...
+
+
+LossFn = Callable[[nn.Module, Any], Tensor]
+"""``loss_fn(model, batch)``: the mean loss of a minibatch (a scalar tensor)."""
+
+
+@dataclass
+class TrainingCurve:
+    """How one network was trained: losses per epoch and the epoch whose weights were kept."""
+
+    stage: str
+    train_loss: list[float] = field(default_factory=list)
+    """Mean training loss of every epoch."""
+    heldout_loss: list[float] = field(default_factory=list)
+    """Held-out loss after every epoch (the training loss when there is no held-out set)."""
+    best_epoch: int = 0
+    """The epoch (from 1) whose weights were kept."""
+    steps: int = 0
+    samples: int = 0
+    seconds: float = 0.0
+    heldout_samples: int = 0
+
+    @property
+    def best_heldout_loss(self) -> float:
+        """The held-out loss of the kept weights (NaN before any epoch)."""
+        return self.heldout_loss[self.best_epoch - 1] if self.best_epoch else math.nan
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-like dict (for checkpoint metadata)."""
+        return asdict(self)
+
+
+def holdout_split(
+    episodes: Sequence[EpisodeT], fraction: float, seed: int
+) -> tuple[list[EpisodeT], list[EpisodeT]]:
+    """(training, held-out) episodes: a seeded random ``fraction`` of them held out, rounded to nearest.
+
+    At least one episode is held out when there are two or more and ``fraction`` > 0; a single episode is never
+    held out (the criterion then falls back to the training loss). Order within each part is kept.
+    """
+    if not 0.0 <= fraction < 1.0:
+        raise ValueError(f"holdout must be in [0, 1), got {fraction}")
+    n = len(episodes)
+    count = 0 if n < 2 or fraction == 0 else min(n - 1, max(1, round(fraction * n)))
+    held = set(np.random.default_rng(seed).permutation(n)[:count].tolist())
+    train = [ep for i, ep in enumerate(episodes) if i not in held]
+    return train, [ep for i, ep in enumerate(episodes) if i in held]
+
+
+def make_optimizer(model: nn.Module, lr: float, weight_decay: float) -> torch.optim.Optimizer:
+    """AdamW with weight decay on Linear weights only (minGPT's rule), multi-tensor (``foreach``) updates."""
+    decay: list[nn.Parameter] = []
+    no_decay: list[nn.Parameter] = []
+    for module in model.modules():
+        for name, param in module.named_parameters(recurse=False):
+            if param.requires_grad:
+                (decay if isinstance(module, nn.Linear) and name == "weight" else no_decay).append(param)
+    groups = [{"params": decay, "weight_decay": weight_decay}, {"params": no_decay, "weight_decay": 0.0}]
+    return torch.optim.AdamW(groups, lr=lr, foreach=True)
+
+
+@torch.no_grad()
+def mean_loss(model: nn.Module, samples: Samples, loss_fn: LossFn) -> float:
+    """The loss over every sample of ``samples`` (chunks weighted by size), in eval mode."""
+    was_training = model.training
+    model.eval()
+    total, n = 0.0, len(samples)
+    for start in range(0, n, EVAL_CHUNK):
+        index = torch.arange(start, min(n, start + EVAL_CHUNK))
+        total += float(loss_fn(model, samples.batch(index))) * len(index)
+    model.train(was_training)
+    return total / max(1, n)
+
+
+@dataclass
+class _Run:
+    """The mutable state of one :func:`fit_epochs` call."""
+
+    curve: TrainingCurve
+    best_state: dict[str, Tensor] | None = None
+    stale: int = 0
+
+
+def fit_epochs(
+    model: nn.Module,
+    train: Samples,
+    heldout: Samples | None,
+    loss_fn: LossFn,
+    config: LearnerConfig,
+    stage: str,
+    progress: ProgressFn | None = None,
+    seed: int | None = None,
+    span: tuple[float, float] = (0.0, 1.0),
+    samples_per_epoch: int | None = None,
+) -> TrainingCurve:
+    """Train ``model`` by AdamW for up to ``config.max_epochs`` epochs, keep the best held-out weights.
+
+    Args:
+        model: the module (on its device); left in ``eval()`` mode with the best epoch's weights.
+        train, heldout: the samples to fit and the samples that pick the epoch (None or empty: the training
+            loss picks it).
+        loss_fn: ``loss_fn(model, batch)`` -> scalar mean loss.
+        config: ``lr``, ``weight_decay``, ``batch_size``, ``max_epochs``, ``patience`` (and ``seed``).
+        stage: the name reported to ``progress`` and stored in the curve.
+        progress: optional callback, called after every step.
+        seed: overrides ``config.seed`` for the sample order and dropout (e.g. one per abduction round).
+        span: the share (start, end) of the whole fit this call covers, for ``TrainingProgress.fraction``.
+        samples_per_epoch: visit only this many (a fresh random subset each epoch) instead of every sample
+            (the DT's overlapping windows hold each state K times).
+    """
+    if len(train) == 0:
+        raise ValueError(f"{stage}: no training samples")
+    seed = config.seed if seed is None else seed
+    run = _Run(TrainingCurve(stage, heldout_samples=len(heldout) if heldout is not None else 0))
+    optimizer = make_optimizer(model, config.lr, config.weight_decay)
+    gen = torch.Generator().manual_seed(seed)
+    device = next(model.parameters()).device
+    start = time.perf_counter()
+    with torch.random.fork_rng(devices=[device] if device.type == "cuda" else []):
+        torch.manual_seed(seed)
+        for epoch in range(1, config.max_epochs + 1):
+            model.train()
+            report = _reporter(progress, stage, epoch, config.max_epochs, span, run.curve)
+            order = torch.randperm(len(train), generator=gen)[:samples_per_epoch]
+            train_loss = _one_epoch(model, train, order, loss_fn, optimizer, config.batch_size, report, run)
+            has_heldout = heldout is not None and len(heldout) > 0
+            score = mean_loss(model, heldout, loss_fn) if has_heldout else train_loss
+            if _record_epoch(model, run, train_loss, score) >= config.patience:
+                break
+    if run.best_state is not None:
+        model.load_state_dict(run.best_state)
+    if progress is not None:  # the stage is over (early stopping usually ends it before max_epochs)
+        last = run.curve
+        progress(
+            TrainingProgress(
+                stage,
+                len(last.train_loss),
+                config.max_epochs,
+                span[1],
+                last.train_loss[-1],
+                last.best_heldout_loss,
+            )
+        )
+    run.curve.seconds = time.perf_counter() - start
+    model.eval()
+    return run.curve
+
+
+def _one_epoch(
+    model: nn.Module,
+    train: Samples,
+    order: Tensor,
+    loss_fn: LossFn,
+    optimizer: torch.optim.Optimizer,
+    batch_size: int,
+    report: Callable[[int, float], None],
+    run: _Run,
+) -> float:
+    """One pass over the samples ``order`` of ``train``; returns the mean training loss."""
+    total, seen = 0.0, 0
+    batches = math.ceil(len(order) / batch_size)
+    for step, first in enumerate(range(0, len(order), batch_size), start=1):
+        index = order[first : first + batch_size]
+        loss = loss_fn(model, train.batch(index))
+        optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        nn.utils.clip_grad_norm_(model.parameters(), 1.0, foreach=True)
+        optimizer.step()
+        total += float(loss.detach()) * len(index)
+        seen += len(index)
+        run.curve.steps += 1
+        report(step * 1_000_000 // batches, total / seen)
+    run.curve.samples += seen
+    return total / seen
+
+
+def _record_epoch(model: nn.Module, run: _Run, train_loss: float, score: float) -> int:
+    """Append the epoch to the curve, keep the weights if best; returns the epochs since the best."""
+    curve = run.curve
+    curve.train_loss.append(train_loss)
+    curve.heldout_loss.append(score)
+    if curve.best_epoch == 0 or score < curve.best_heldout_loss:
+        curve.best_epoch = len(curve.heldout_loss)
+        run.best_state = copy.deepcopy(model.state_dict())
+        run.stale = 0
+    else:
+        run.stale += 1
+    return run.stale
+
+
+def _reporter(
+    progress: ProgressFn | None,
+    stage: str,
+    epoch: int,
+    max_epochs: int,
+    span: tuple[float, float],
+    curve: TrainingCurve,
+) -> Callable[[int, float], None]:
+    """``report(parts_per_million_of_epoch, loss)`` -> ``progress(TrainingProgress)`` (or nothing)."""
+    if progress is None:
+        return lambda ppm, loss: None
+    heldout = curve.heldout_loss[-1] if curve.heldout_loss else math.nan
+
+    def report(ppm: int, loss: float) -> None:
+        done = (epoch - 1 + ppm / 1_000_000) / max_epochs
+        fraction = span[0] + (span[1] - span[0]) * done
+        progress(TrainingProgress(stage, epoch, max_epochs, fraction, loss, heldout))
+
+    return report
