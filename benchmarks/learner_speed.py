@@ -7,16 +7,22 @@
     evidence (the problem ABIL solves in training). Costs are the squared distance of noisy true atoms to each
     state's truth assignment. Brute force is skipped where it would explore more than ``--brute-limit``
     partial paths (counted beforehand).
-(b) Training seconds per method and task on ``--demos`` expert demonstrations (default configs).
+(b) Training seconds per method and task on ``--demos`` expert demonstrations (default configs: trained to
+    convergence, epochs with early stopping), for every ``--demos`` count given (e.g. 100 and 1000).
 (c) Evaluation seconds per episode per method (and the expert) on the suite's evaluation seeds: as
     ``evaluate`` runs them (episodes in lockstep for policies with ``act_many``) and one episode at a time
     (``ms/step`` is of the latter), beside the paper's 1.5 s (BC) to 3.0 s (ABIL-DT) per evaluation and this
     repo's target of 0.05 s per episode (``OK`` when both ways meet it).
 
+(d) Training throughput: samples per CPU second of today's training loop against the reference loop of the
+    code before issue 8 (batch 64, default AdamW, features built every step; kept in ``throughput.py``), for BC,
+    an ABIL operator head and ABIL perception on the same data, and their ratio (target: >= 5x).
+
 Times are CPU seconds of this process (``time.process_time``) with one torch thread.
 
-    python benchmarks/learner_speed.py [--demos 50] [--tasks installing_a_printer opening_packages]
+    python benchmarks/learner_speed.py [--demos 100 1000] [--tasks installing_a_printer opening_packages]
         [--methods bc dt abil-bc abil-dt] [--episodes 20] [--abduction-task making_tea ...] [--horizons 4 8 12]
+        [--sections a b d] [--throughput-task making_tea --throughput-demos 100 --throughput-seconds 5]
 """
 
 from __future__ import annotations
@@ -26,7 +32,9 @@ import time
 from collections.abc import Callable, Sequence
 
 import numpy as np
+import pandas as pd
 import torch
+from throughput import throughput_rows
 
 from minibehavior_abil.evaluation import evaluate
 from minibehavior_abil.experts.generate import expert_episode
@@ -192,14 +200,14 @@ class OneAtATime:
 
 
 def learner_rows(args: argparse.Namespace) -> list[tuple]:
-    """(task, method, train s, eval s/episode lockstep, one at a time, success, mean steps) per task, method."""
+    """(task, demos, method, train s, eval s/episode lockstep, one at a time, success, mean steps) per run."""
     suite = load_suite("minibehavior")
     rows = []
-    for key in args.tasks:
+    for key, demos in ((key, demos) for key in args.tasks for demos in args.demos):
         spec = load_task(key)
         start = time.process_time()
-        episodes = [expert_episode(spec, seed) for seed in suite.demo_seeds(0, args.demos)]
-        print(f"  {key}: {args.demos} demonstrations in {time.process_time() - start:.1f} s", flush=True)
+        episodes = [expert_episode(spec, seed) for seed in suite.demo_seeds(0, demos)]
+        print(f"  {key}: {demos} demonstrations in {time.process_time() - start:.1f} s", flush=True)
         for method in [*args.methods, "expert"]:
             learner = get_learner(method)
             config = make_config(learner.config_cls, {}, args.seed)
@@ -208,15 +216,15 @@ def learner_rows(args: argparse.Namespace) -> list[tuple]:
             train = time.process_time() - start
             seeds = suite.eval_seeds(args.episodes)
             start = time.process_time()
-            summary = evaluate(lambda env, p=policy: p, spec, spec.variant, seeds)
+            summary = evaluate(policy, spec, spec.variant, seeds)
             per_episode = (time.process_time() - start) / summary.episodes
             start = time.process_time()
-            evaluate(lambda env, p=policy: OneAtATime(p), spec, spec.variant, seeds)
+            evaluate(OneAtATime(policy), spec, spec.variant, seeds)
             sequential = (time.process_time() - start) / summary.episodes
             rows.append(
-                (key, method, train, per_episode, sequential, summary.success_rate, summary.mean_steps)
+                (key, demos, method, train, per_episode, sequential, summary.success_rate, summary.mean_steps)
             )
-            print(f"  {key} {method}: trained in {train:.1f} s, {per_episode * 1e3:.1f} ms/episode "
+            print(f"  {key} {demos} {method}: trained in {train:.1f} s, {per_episode * 1e3:.1f} ms/episode "
                   f"({sequential * 1e3:.1f} one at a time)", flush=True)  # fmt: skip
     return rows
 
@@ -225,7 +233,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("--demos", type=int, default=50, help="training demonstrations per task")
+    parser.add_argument("--demos", type=int, nargs="*", default=[100], help="training demonstration counts")
     parser.add_argument("--tasks", nargs="*", default=["installing_a_printer", "opening_packages"],
                         help="tasks to train and evaluate on (base variants)")  # fmt: skip
     parser.add_argument("--methods", nargs="*", default=["bc", "dt", "abil-bc", "abil-dt"])
@@ -246,10 +254,39 @@ def main() -> None:
         "--brute-limit", type=float, default=2e6, help="skip brute force beyond this many paths"
     )
     parser.add_argument("--min-seconds", type=float, default=1.0, help="minimum timing of the DP per set")
-    parser.add_argument("--skip-learners", action="store_true", help="only run the abduction benchmark")
+    parser.add_argument("--sections", nargs="*", default=["a", "b", "d"], choices=["a", "b", "d"],
+                        help="a: abduction, b: training and evaluation (with c), d: training throughput")  # fmt: skip
+    parser.add_argument("--costs-csv", help="also write (b)'s per-job costs here (input of suite_time.py)")
+    parser.add_argument("--throughput-task", default="making_tea", help="task of the throughput measurement")
+    parser.add_argument("--throughput-demos", type=int, default=100, help="demonstrations it trains on")
+    parser.add_argument("--throughput-seconds", type=float, default=5.0, help="CPU seconds per measurement")
     args = parser.parse_args()
     torch.set_num_threads(1)
+    if "d" in args.sections:
+        print_throughput(args)
+    if "a" in args.sections:
+        print_abduction(args)
+    if "b" in args.sections:
+        print_learners(args)
 
+
+def print_throughput(args: argparse.Namespace) -> None:
+    """Section (d)."""
+    spec = load_task(args.throughput_task)
+    seeds = load_suite("minibehavior").demo_seeds(0, args.throughput_demos)
+    episodes = [expert_episode(spec, seed) for seed in seeds]
+    print(f"(d) training throughput on {args.throughput_demos} demonstrations of {spec.key}: samples per CPU "
+          "second, one torch thread, reference loop vs today's (same run, same data)")  # fmt: skip
+    rows = throughput_rows(episodes, spec, args.throughput_seconds)
+    print(f"{'network':28s} {'samples':>8s} {'reference/s':>12s} {'new/s':>10s} {'ratio':>6s}  target >= 5x")
+    for label, size, reference, new in rows:
+        ok = "OK" if new / reference >= 5 else "below"
+        print(f"{label:28s} {size:8,d} {reference:12,.0f} {new:10,.0f} {new / reference:6.1f}  {ok}")
+    print()
+
+
+def print_abduction(args: argparse.Namespace) -> None:
+    """Section (a)."""
     print("(a) abduction: time steps per CPU second, exact DP vs brute-force enumeration (same problems)")
     rows = abduction_rows(args)
     print(f"{'problems':54s} {'S':>4s} {'E':>4s} {'T':>6s} {'DP steps/s':>11s} {'brute steps/s':>14s} "
@@ -258,21 +295,26 @@ def main() -> None:
         brute = f"{bf:14,.0f}" if bf is not None else f"{'-':>14s}"
         ratio = f"{dp / bf:8.1f}" if bf is not None else f"{'-':>8s}"
         print(f"{label:54s} {s:4d} {e:4d} {t:6.1f} {dp:11,.0f} {brute} {ratio}  {note}")
-    if args.skip_learners:
-        return
 
+
+def print_learners(args: argparse.Namespace) -> None:
+    """Sections (b) and (c)."""
     print(f"\n(b, c) training and evaluation ({args.demos} demos, {args.episodes} evaluation episodes, default "
           "configs, one torch thread)")  # fmt: skip
     rows = learner_rows(args)
-    print(f"\n{'task':24s} {'method':8s} {'train s':>8s} {'eval s/ep':>10s} {'1-by-1 s/ep':>12s} "
+    print(f"\n{'task':24s} {'demos':>5s} {'method':8s} {'train s':>8s} {'eval s/ep':>10s} {'1-by-1 s/ep':>12s} "
           f"{'ms/step':>8s} {'success':>8s} {'steps':>6s} {'paper s/eval':>13s} {'target':>7s}")  # fmt: skip
-    for key, method, train, per_episode, sequential, success, steps in rows:
+    for key, demos, method, train, per_episode, sequential, success, steps in rows:
         paper = f"{PAPER_SECONDS[method]:13.1f}" if method in PAPER_SECONDS else f"{'':13s}"
         ok = "OK" if max(per_episode, sequential) < TARGET_SECONDS else "SLOW"
-        print(f"{key:24s} {method:8s} {train:8.1f} {per_episode:10.4f} {sequential:12.4f} "
+        print(f"{key:24s} {demos:5d} {method:8s} {train:8.1f} {per_episode:10.4f} {sequential:12.4f} "
               f"{sequential / steps * 1e3:8.2f} {success:8.2f} {steps:6.1f} {paper} {ok:>7s}")  # fmt: skip
     print(f"\npaper: {PAPER_SECONDS['bc']} s (BC) to {PAPER_SECONDS['abil-dt']} s (ABIL-DT) per evaluation; "
           f"target here: < {TARGET_SECONDS} s per episode for every method")  # fmt: skip
+    if args.costs_csv:
+        columns = ["task", "demos", "method", "train_seconds", "eval_seconds_per_episode", "success_rate"]
+        records = [(r[0], r[1], r[2], r[3], r[4], r[6]) for r in rows]
+        pd.DataFrame(records, columns=columns).to_csv(args.costs_csv, index=False)
 
 
 if __name__ == "__main__":

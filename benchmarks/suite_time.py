@@ -1,45 +1,34 @@
-"""Where the time of a suite run goes, and a measured extrapolation to another preset.
+"""How long a preset takes: its planned jobs priced with measured per-job costs, broken down per method.
 
-Reads a finished run's leaderboard CSV (training seconds and evaluation seconds per episode of every row) and
-its wall time, measures the expert's demonstration cost per task in this process, and writes a markdown report:
+Per-job costs come from a CSV of measured training runs (``task, demos, method, train_seconds,
+eval_seconds_per_episode``; e.g. written by ``benchmarks/learner_speed.py --costs-csv``, or by hand from
+``abil-bench train`` / ``eval``). The preset's jobs are planned exactly as ``abil-bench run`` plans them
+(:func:`minibehavior_abil.runner.plan_jobs`); each is priced by the measurement of its (method, task, demos),
+else the mean over the measured tasks of that (method, demos), with training time scaled linearly in the
+number of demonstrations from the nearest measured count when that count was not measured. Demonstration
+generation is measured here per task. Jobs are CPU-bound and single-threaded, so the wall time is the total
+over the worker count.
 
-    python benchmarks/suite_time.py --csv leaderboard/minibehavior.csv --wall-minutes 52.3 \\
-        --preset default --extrapolate paper > benchmarks/suite_time.md
-
-Training and evaluation seconds are summed over distinct runs (CPU-bound single-thread work, so their sum over
-the worker count approximates the wall time); the demonstration share is measured here. The extrapolation
-scales each share by the preset's budget: demonstrations by their count, training by the learners' optimisation
-steps, evaluation by the episode count, everything by the number of seeds.
+    python benchmarks/suite_time.py --costs costs.csv --preset paper --workers 2 > benchmarks/suite_time.md
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+from collections import defaultdict
 
 import pandas as pd
 
 from minibehavior_abil.experts.generate import expert_episode
-from minibehavior_abil.learners import get_learner
-from minibehavior_abil.spec.suite import load_suite
+from minibehavior_abil.runner import RunOptions, plan_jobs
 from minibehavior_abil.spec.task import load_task
 
-STEP_FIELDS = ("steps", "perception_steps", "rounds")
 
-
-def learner_work(method: str, overrides: dict) -> float:
-    """Optimisation steps of one training run (ABIL: operator steps plus perception steps per round)."""
-    config = get_learner(method).config_cls(**overrides)
-    steps = float(getattr(config, "steps", 0))
-    if hasattr(config, "perception_steps"):
-        steps += config.perception_steps * config.rounds
-    return steps
-
-
-def demo_seconds(tasks: list[tuple[str, str]], probe: int = 20) -> dict[tuple[str, str], float]:
+def demo_seconds(pairs: set[tuple[str, str]], probe: int = 10) -> dict[tuple[str, str], float]:
     """CPU seconds per expert demonstration of each (task, variant), over ``probe`` seeds."""
     out = {}
-    for key, variant in tasks:
+    for key, variant in sorted(pairs):
         spec = load_task(key, variant)
         start = time.process_time()
         for seed in range(probe):
@@ -48,60 +37,78 @@ def demo_seconds(tasks: list[tuple[str, str]], probe: int = 20) -> dict[tuple[st
     return out
 
 
-def shares(frame: pd.DataFrame, suite, preset) -> dict[str, float]:
-    """CPU seconds of demonstrations, training and evaluation in the run."""
-    trainings = frame.drop_duplicates(["task", "train_variant", "method", "seed"])
-    train = float(trainings["train_seconds"].sum())
-    evaluation = float((frame["seconds_per_episode"] * frame["episodes"]).sum())
-    pairs = sorted(set(zip(trainings["task"], trainings["train_variant"], strict=True)))
-    per_demo = demo_seconds(pairs)
-    demos = sum(per_demo[p] * preset.demos * len(preset.seeds) for p in pairs)
-    return {"demonstrations": demos, "training": train, "evaluation": evaluation}
+def train_cost(costs: pd.DataFrame, method: str, task: str, demos: int) -> float:
+    """Measured training seconds of (method, task, demos), or its estimate (see the module docstring)."""
+    rows = costs.loc[costs["method"] == method]
+    if rows.empty:
+        raise SystemExit(f"no measured cost for method {method!r}; measured: {sorted(set(costs['method']))}")
+    exact = rows.loc[(rows["task"] == task) & (rows["demos"] == demos), "train_seconds"]
+    if len(exact):
+        return float(exact.mean())
+    by_demos = rows.groupby("demos")["train_seconds"].mean()
+    nearest = min(by_demos.index, key=lambda d: abs(d - demos))
+    return float(by_demos[nearest]) * demos / nearest
 
 
-def extrapolate(measured: dict[str, float], frame: pd.DataFrame, base, target) -> dict[str, float]:
-    """Scale each share from the ``base`` preset's budget to the ``target`` preset's."""
-    methods = sorted(frame["method"].unique())
-    work = {
-        name: sum(learner_work(m, preset.learners.get(m, {})) for m in methods) for name, preset in
-        (("base", base), ("target", target))
-    }  # fmt: skip
-    seeds = len(target.seeds) / len(base.seeds)
-    return {
-        "demonstrations": measured["demonstrations"] * target.demos / base.demos * seeds,
-        "training": measured["training"] * work["target"] / work["base"] * seeds,
-        "evaluation": measured["evaluation"] * target.eval_episodes / base.eval_episodes * seeds,
-    }
+def eval_cost(costs: pd.DataFrame, method: str) -> float:
+    """Mean measured evaluation seconds per episode of ``method``."""
+    return float(costs.loc[costs["method"] == method, "eval_seconds_per_episode"].mean())
 
 
-def report(csv: str, wall_minutes: float, preset: str, target: str, workers: int, methods: list[str]) -> str:
+def breakdown(preset: str, costs: pd.DataFrame) -> tuple[dict[str, dict[str, float]], float]:
+    """Per method: trainings, training and evaluation CPU seconds; plus demonstration CPU seconds."""
+    jobs = plan_jobs(RunOptions(preset=preset))
+    table: dict[str, dict[str, float]] = defaultdict(
+        lambda: {"trainings": 0, "training": 0.0, "evaluation": 0.0}
+    )
+    datasets = set()
+    for job in jobs:
+        row = table[job.method]
+        row["trainings"] += 1
+        row["training"] += train_cost(costs, job.method, job.task, job.demos)
+        evaluated = {target.variant for target in job.targets}  # a split sharing a variant reuses its result
+        row["evaluation"] += len(evaluated) * job.eval_episodes * eval_cost(costs, job.method)
+        datasets.add((job.task, job.train_variant, job.demos, job.seed))
+    per_demo = demo_seconds({(task, variant) for task, variant, _, _ in datasets})
+    demos = sum(per_demo[(task, variant)] * count for task, variant, count, _ in datasets)
+    return dict(table), demos
+
+
+HEADER = "| method | trainings | training CPU s | evaluation CPU s | total CPU s |"
+
+
+def report(presets: list[str], costs_path: str, workers: int) -> str:
     """The markdown report."""
-    suite = load_suite("minibehavior")
-    frame = pd.read_csv(csv)
-    frame = frame[frame["method"].isin(methods or suite.methods)]
-    base, other = suite.preset(preset), suite.preset(target)
-    measured = shares(frame, suite, base)
-    projected = extrapolate(measured, frame, base, other)
-    total, total_p = sum(measured.values()), sum(projected.values())
+    costs = pd.read_csv(costs_path)
+    source = f"`{costs_path}`, {len(costs)} measured training runs"
     lines = [
-        "# Suite time", "",
-        f"Measured: `abil-bench run --suite minibehavior --preset {preset} --jobs {workers}` on this project's "
-        f"2-core machine: **{wall_minutes:.1f} minutes** of wall time for {len(frame)} rows "
-        f"({frame.drop_duplicates(['task', 'train_variant', 'method', 'seed']).shape[0]} training runs). "
-        "Generated by `benchmarks/suite_time.py`.", "",
-        "| share | CPU seconds (measured) | % | CPU seconds (" + target + " preset, extrapolated) | % |",
-        "| --- | --- | --- | --- | --- |",
-    ]  # fmt: skip
-    for name in measured:
-        lines.append(f"| {name} | {measured[name]:,.0f} | {100 * measured[name] / total:.0f} | "
-                     f"{projected[name]:,.0f} | {100 * projected[name] / total_p:.0f} |")  # fmt: skip
-    lines += [
-        f"| total | {total:,.0f} | 100 | {total_p:,.0f} | 100 |", "",
-        f"Extrapolated wall time of the `{target}` preset on {workers} workers: about "
-        f"**{total_p / workers / 3600:.1f} hours** (the measured run's CPU total over {workers} workers is "
-        f"{total / workers / 60:.0f} minutes against {wall_minutes:.0f} measured: runs reused from the cache count "
-        "in the rows but not in the wall time, and contention from other work inflates both).", "",
-    ]  # fmt: skip
+        "# Suite time",
+        "",
+        f"Estimated from measured per-job costs ({source}) by `benchmarks/suite_time.py`.",
+        "",
+    ]
+    for preset in presets:
+        table, demos = breakdown(preset, costs)
+        lines += [f"## `{preset}` preset", "", HEADER, "| --- | ---: | ---: | ---: | ---: |"]
+        total = demos
+        for method, row in sorted(table.items()):
+            subtotal = row["training"] + row["evaluation"]
+            total += subtotal
+            cells = [
+                method,
+                f"{row['trainings']:.0f}",
+                f"{row['training']:,.0f}",
+                f"{row['evaluation']:,.0f}",
+            ]
+            lines.append("| " + " | ".join([*cells, f"{subtotal:,.0f}"]) + " |")
+        wall = f"Estimated wall time on {workers} workers: **{total / workers / 60:.0f} minutes**."
+        lines += [
+            f"| demonstrations | | | | {demos:,.0f} |",
+            f"| **total** | | | | **{total:,.0f}** |",
+            "",
+            wall,
+            "",
+        ]
     return "\n".join(lines)
 
 
@@ -109,14 +116,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("--csv", default="leaderboard/minibehavior.csv")
-    parser.add_argument("--wall-minutes", type=float, required=True, help="measured wall time of the run")
-    parser.add_argument("--preset", default="default", help="the preset the run used")
-    parser.add_argument("--extrapolate", default="paper", help="the preset to extrapolate to")
-    parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--methods", nargs="*", help="rows to count (default: the suite's methods)")
+    parser.add_argument("--costs", required=True, help="CSV of measured per-job costs")
+    parser.add_argument("--preset", nargs="*", default=["default", "paper"], help="presets to estimate")
+    parser.add_argument("--workers", type=int, default=2, help="parallel jobs (--jobs)")
     args = parser.parse_args()
-    print(report(args.csv, args.wall_minutes, args.preset, args.extrapolate, args.workers, args.methods))
+    print(report(args.preset, args.costs, args.workers))
 
 
 if __name__ == "__main__":

@@ -84,14 +84,14 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
         raise SpecError("--set", f"{not_run[0]!r} is not a method of this run", choices=methods)
     seeds = tuple(options.seeds or preset.seeds)
     commit, date = git_commit(), dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
-    grouped: dict[tuple[str, str], list[EvalTarget]] = {}
+    grouped: dict[tuple[str, str, int], list[EvalTarget]] = {}
     for split in splits:
-        for entry in suite.splits[split]:
-            if entry.task in tasks:
-                targets = grouped.setdefault((entry.task, entry.train_variant), [])
+        for entry in (e for e in suite.splits[split] if e.task in tasks):
+            for demos in entry.demos or (preset.demos,):  # the data-efficiency split trains at several counts
+                targets = grouped.setdefault((entry.task, entry.train_variant, demos), [])
                 targets.extend(EvalTarget(split, v) for v in entry.eval_variants)
     jobs = []
-    for (task, train_variant), targets in grouped.items():
+    for (task, train_variant, demos), targets in grouped.items():
         for method in methods:
             overrides = {
                 **preset.learners.get(method, {}),
@@ -100,7 +100,7 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
             for seed in seeds:
                 jobs.append(Job(
                     suite=suite.name, suite_version=suite.version, task=task, train_variant=train_variant,
-                    method=method, seed=seed, demos=preset.demos, demo_seed=suite.demo_seeds(seed, preset.demos).start,
+                    method=method, seed=seed, demos=demos, demo_seed=suite.demo_seeds(seed, demos).start,
                     eval_episodes=preset.eval_episodes, eval_seed=suite.eval_seeds(preset.eval_episodes).start,
                     targets=tuple(targets), overrides=tuple(sorted(overrides.items())), git_commit=commit, date=date,
                 ))  # fmt: skip

@@ -76,7 +76,7 @@ def test_expert_works_through_gymnasium_make_and_as_a_learner_row() -> None:
     learner = ExpertLearner()
     policy = learner.fit([], learner.config_cls())
     assert isinstance(policy, ExpertPolicy)
-    summary = evaluate(lambda env: policy, "installing_a_printer", "gen", range(3))
+    summary = evaluate(policy, "installing_a_printer", "gen", range(3))
     assert summary.success_rate == 1.0
 
 

@@ -8,8 +8,13 @@ import numpy as np
 import pytest
 import torch
 
-from minibehavior_abil.learners.abil.perception import PerceptionConfig, PerceptionNet, fit_perception
-from minibehavior_abil.learners.base import Policy, load_checkpoint, save_checkpoint, train_loop
+from minibehavior_abil.learners.abil.perception import (
+    PerceptionConfig,
+    PerceptionNet,
+    atom_targets,
+    fit_perception,
+)
+from minibehavior_abil.learners.base import Policy
 from minibehavior_abil.learners.bc import (
     BCConfig,
     BCLearner,
@@ -18,8 +23,10 @@ from minibehavior_abil.learners.bc import (
     load_bc,
     save_bc,
     train_bc,
+    transition_set,
     transitions,
 )
+from minibehavior_abil.learners.checkpoints import load_checkpoint, save_checkpoint
 from minibehavior_abil.learners.dt import (
     DecisionTransformer,
     DTConfig,
@@ -30,11 +37,24 @@ from minibehavior_abil.learners.dt import (
     save_dt,
     train_dt,
 )
-from minibehavior_abil.learners.modules import ObjectSetEncoder, obs_to_tensors
+from minibehavior_abil.learners.features import obs_to_tensors
+from minibehavior_abil.learners.modules import ObjectSetEncoder
 
 NUM_CAT = 12
-SMALL_BC = BCConfig(d_model=32, steps=150, batch_size=16, lr=3e-3, device="cpu")
-SMALL_DT = DTConfig(d_model=32, context=4, steps=150, batch_size=8, lr=3e-3, dropout=0.0, device="cpu")
+SMALL_BC = BCConfig(
+    d_model=32, max_epochs=150, patience=150, holdout=0.0, batch_size=16, lr=3e-3, device="cpu"
+)
+SMALL_DT = DTConfig(
+    d_model=32,
+    context=4,
+    max_epochs=150,
+    patience=150,
+    holdout=0.0,
+    batch_size=8,
+    lr=3e-3,
+    dropout=0.0,
+    device="cpu",
+)
 
 
 @pytest.fixture(autouse=True, scope="module")
@@ -156,9 +176,9 @@ def test_same_seed_gives_identical_weights_and_training() -> None:
     assert not torch.equal(a.head[0].weight, c.head[0].weight)
     rng = np.random.default_rng(5)
     obs, actions = transitions([random_episode(rng, 3, 6)])
-    cfg = BCConfig(d_model=32, steps=5, batch_size=4, device="cpu")
+    cfg = BCConfig(d_model=32, max_epochs=2, batch_size=4, device="cpu")
     nets = [BCNet(cfg), BCNet(cfg)]
-    losses = [train_bc(net, obs, actions) for net in nets]
+    losses = [train_bc(net, transition_set(net, obs, actions)).train_loss for net in nets]
     assert losses[0] == losses[1]
     assert all(torch.equal(x, y) for x, y in zip(*(n.state_dict().values() for n in nets), strict=True))
 
@@ -169,9 +189,9 @@ def test_bc_overfits_two_episodes_and_policy_acts() -> None:
     obs, actions = transitions(episodes)
     assert obs["objects"].shape == (16, 4, 15)
     net = BCNet(SMALL_BC)
-    losses = train_bc(net, obs, actions)
+    losses = train_bc(net, transition_set(net, obs, actions)).train_loss
     assert np.mean(losses[-10:]) < 0.5 * np.mean(losses[:10])
-    policy = BCLearner().fit(episodes, BCConfig(d_model=16, steps=3, batch_size=4, device="cpu"))
+    policy = BCLearner().fit(episodes, BCConfig(d_model=16, max_epochs=1, batch_size=4, device="cpu"))
     assert isinstance(policy, Policy)
     policy.reset()
     assert 0 <= policy.act(random_obs(rng, 9)) < 15  # trained on 3-4 rows, run on 9
@@ -185,7 +205,7 @@ def test_dt_overfits_two_episodes() -> None:
     assert windows.mask[-1].tolist() == [True, True, True, False]
     assert torch.all(windows.rtg[windows.mask] == 1.0)
     model = DecisionTransformer(SMALL_DT)
-    losses = train_dt(model, windows)
+    losses = train_dt(model, windows).train_loss
     assert np.mean(losses[-10:]) < 0.5 * np.mean(losses[:10])
 
 
@@ -206,7 +226,7 @@ def test_dt_is_causal() -> None:
 def test_dt_context_rolls_and_resets() -> None:
     rng = np.random.default_rng(8)
     policy = DTLearner().fit(
-        [random_episode(rng, 3, 5)], DTConfig(d_model=16, context=3, steps=2, device="cpu")
+        [random_episode(rng, 3, 5)], DTConfig(d_model=16, context=3, max_epochs=1, device="cpu")
     )
     assert isinstance(policy, DTContext) and isinstance(policy, Policy)
     legal = np.zeros(15, dtype=bool)
@@ -222,7 +242,7 @@ def test_dt_context_cached_states_match_full_forward() -> None:
     """Inference encodes each state once; the logits equal a full forward pass over the window."""
     rng = np.random.default_rng(11)
     policy = DTLearner().fit(
-        [random_episode(rng, 3, 6)], DTConfig(d_model=16, context=4, steps=2, device="cpu")
+        [random_episode(rng, 3, 6)], DTConfig(d_model=16, context=4, max_epochs=1, device="cpu")
     )
     observations = [random_obs(rng, 3) for _ in range(6)]
     chosen = [policy.act(obs) for obs in observations]
@@ -248,7 +268,8 @@ def test_action_subset_mask() -> None:
     dt = DTContext(DecisionTransformer(SMALL_DT), action_mask=subset)
     assert all(subset[dt.act(random_obs(rng, 3))] for _ in range(6))
     with pytest.raises(ValueError, match="outside action_mask"):
-        train_bc(BCNet(SMALL_BC), obs, torch.full((5,), 3), action_mask=subset)
+        net = BCNet(SMALL_BC)
+        train_bc(net, transition_set(net, obs, torch.full((5,), 3)), action_mask=subset)
 
 
 def test_roles_change_the_output() -> None:
@@ -284,18 +305,12 @@ def test_checkpoint_round_trip(tmp_path) -> None:
     assert load_checkpoint(tmp_path / "plain.pt").config == {"a": 1}
 
 
-def test_train_loop_restores_global_rng() -> None:
-    model = torch.nn.Linear(2, 1)
-    state = torch.get_rng_state()
-    train_loop(
-        model, lambda g: torch.randn(4, 2, generator=g), lambda m, x: m(x).pow(2).mean(), 3, 1e-2, 0.0, 0
-    )
-    assert torch.equal(state, torch.get_rng_state())
-
-
 def perception_setup() -> tuple[PerceptionNet, dict, torch.Tensor]:
     # predicates: 0 handsfree (0-ary), 1 open (1-ary), 2 ontop (2-ary), 3 dusty (1-ary)
-    net = PerceptionNet(PerceptionConfig(d_model=32, steps=100, lr=3e-3, device="cpu"), [0, 1, 2, 1])
+    net = PerceptionNet(
+        PerceptionConfig(d_model=32, max_epochs=100, patience=100, batch_size=64, lr=3e-3, device="cpu"),
+        [0, 1, 2, 1],
+    )
     rng = np.random.default_rng(12)
     obs = obs_to_tensors([random_obs(rng, 4, carrying=c) for c in (-1, 0, -1, 2, -1, -1)])
     atoms = torch.tensor([[0, -1, -1], [1, 0, -1], [2, 0, 1], [2, 3, 2], [3, 1, -1], [1, 3, -1]])
@@ -319,7 +334,7 @@ def test_perception_probabilities_and_fit() -> None:
         1,
     )
     weights = torch.tensor([1.0, 1.0, 0.0, 0.0, 1.0, 1.0])
-    losses = fit_perception(net, obs, atoms, targets, weights)
+    losses = fit_perception(net, atom_targets(net, obs, targets, weights), None, atoms).train_loss
     assert np.mean(losses[-10:]) < 0.5 * np.mean(losses[:10])
     # a masked padding row changes no probability
     padded = obs_to_tensors(

@@ -35,7 +35,7 @@ from minibehavior_abil.spec.task import TaskSpec, load_task
 
 NAMES = list(LEARNERS)
 TASK = "installing_a_printer"
-TINY = {"steps": 5, "perception_steps": 5, "rounds": 1, "device": "cpu"}
+TINY = {"max_epochs": 1, "perception_max_epochs": 1, "rounds": 1, "device": "cpu"}
 """Overrides applied where the learner's config has the field (``make_config`` rejects unknown ones)."""
 NUM_ACTIONS = 15
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
@@ -160,7 +160,7 @@ def rollout(policy, spec: TaskSpec, seed: int) -> list[int]:
 @pytest.mark.parametrize("name", NAMES)
 def test_learner_trains_and_acts_legally(name: str) -> None:
     recorder = Recorder(trained(name))
-    summary = evaluate(lambda env: recorder, TASK, "base", SUITE.eval_seeds(2))
+    summary = evaluate(recorder, TASK, "base", SUITE.eval_seeds(2))
     assert summary.episodes == 2 and 0.0 <= summary.success_rate <= 1.0
     assert len(recorder.actions) == sum(r.steps for r in summary.results)
     assert_legal(recorder.actions)
@@ -172,7 +172,7 @@ def test_learner_trains_and_acts_legally(name: str) -> None:
 def test_compositional_train_on_one_package_act_on_three(name: str) -> None:
     policy = trained(name, "opening_packages", "n1")
     recorder = Recorder(policy)
-    summary = evaluate(lambda env: recorder, load_task("opening_packages", "n3"), "n3", SUITE.eval_seeds(2))
+    summary = evaluate(recorder, load_task("opening_packages", "n3"), "n3", SUITE.eval_seeds(2))
     assert summary.episodes == 2 and summary.variant == "n3"
     assert_legal(recorder.actions)
 
@@ -186,9 +186,9 @@ def test_lockstep_evaluation_matches_one_episode_at_a_time(name: str) -> None:
         seeds = SUITE.eval_seeds(5)
         lockstep, sequential = Recorder(policy), Recorder(policy, lockstep=False)
         batched = evaluate(
-            lambda env, r=lockstep: r, TASK, variant, seeds, batch=3
+            lockstep, TASK, variant, seeds, batch=3
         )  # a batch and a remainder
-        single = evaluate(lambda env, r=sequential: r, TASK, variant, seeds)
+        single = evaluate(sequential, TASK, variant, seeds)
         assert lockstep.episodes == sequential.episodes
         assert [(r.seed, r.success, r.steps, r.goal_fraction) for r in batched.results] == [
             (r.seed, r.success, r.steps, r.goal_fraction) for r in single.results
@@ -246,7 +246,7 @@ def test_module_factory_names_resolve(monkeypatch: pytest.MonkeyPatch, tmp_path:
     assert learner.name == "frequency"
     policy = learner.fit(list(demos()), make_config(learner.config_cls, {}, 0), task=load_task(TASK))
     recorder = Recorder(policy)
-    evaluate(lambda env: recorder, TASK, "base", SUITE.eval_seeds(2))
+    evaluate(recorder, TASK, "base", SUITE.eval_seeds(2))
     assert_legal(recorder.actions)
     learner.save(policy, tmp_path / "freq.json", {"task": TASK})
     loaded = learner.load(tmp_path / "freq.json")
@@ -257,19 +257,19 @@ def test_module_factory_names_resolve(monkeypatch: pytest.MonkeyPatch, tmp_path:
 # ------------------------------------------------------------------------------------------- ABIL diagnostics
 def test_grounding_accuracy_after_an_evaluation_with_facts() -> None:
     policy = trained("abil-bc")
-    policy.grounding_accuracy()  # forget anything earlier tests accumulated
-    evaluate(lambda env: policy, TASK, "base", SUITE.eval_seeds(2))
-    value = policy.grounding_accuracy()
+    policy.pop_grounding_accuracy()  # forget anything earlier tests accumulated
+    evaluate(policy, TASK, "base", SUITE.eval_seeds(2))
+    value = policy.pop_grounding_accuracy()
     assert isinstance(value, float) and 0.0 <= value <= 1.0
-    assert np.isnan(policy.grounding_accuracy())  # the counters restart after each call
+    assert np.isnan(policy.pop_grounding_accuracy())  # the counters restart after each call
 
 
 def _oracle_abduction(task: str, variant: str, count: int = 3):
     spec = load_task(task, variant)
     episodes = list(demos(task, variant, count))
     model = build_symbolic_model(load_knowledge(task), spec)
-    config = AbilOracleConfig(perception_steps=1, device="cpu")
-    _, paths, _ = abduction_rounds(episodes, model, config, torch.device("cpu"), lambda stage, frac: None)
+    config = AbilOracleConfig(perception_max_epochs=1, device="cpu")
+    paths = abduction_rounds(episodes, [], model, config, torch.device("cpu")).paths
     return spec, episodes, model, paths
 
 

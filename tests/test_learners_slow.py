@@ -17,6 +17,7 @@ from minibehavior_abil.evaluation import evaluate
 from minibehavior_abil.experts.generate import expert_episode
 from minibehavior_abil.jobs import make_config
 from minibehavior_abil.learners import get_learner
+from minibehavior_abil.learners.base import pop_grounding_accuracy
 from minibehavior_abil.spec.suite import load_suite
 from minibehavior_abil.spec.task import load_task
 
@@ -43,9 +44,9 @@ def test_abil_bc_generalises_where_bc_does_not() -> None:
         policy = learner.fit(episodes, config, task=spec)
         train_seconds = time.perf_counter() - start
         for variant in ("base", "gen"):
-            summary = evaluate(lambda env, p=policy: p, TASK, variant, suite.eval_seeds(EPISODES))
+            summary = evaluate(policy, TASK, variant, suite.eval_seeds(EPISODES))
             success[name, variant] = summary.success_rate
-            grounding = getattr(policy, "grounding_accuracy", lambda: float("nan"))()
+            grounding = pop_grounding_accuracy(policy)
             print(f"{name:8s} {variant:5s} success {summary.success_rate:.2f}  goal {summary.goal_fraction:.2f}  "
                   f"steps {summary.mean_steps:5.1f}  {summary.seconds_per_episode * 1e3:6.1f} ms/episode  "
                   f"grounding {grounding:.3f}  (trained in {train_seconds:.0f} s)")  # fmt: skip

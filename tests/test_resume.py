@@ -24,7 +24,7 @@ from minibehavior_abil.leaderboard import KEY_COLUMNS, read_rows
 from minibehavior_abil.runner import RunOptions, plan_jobs
 
 REPO = Path(__file__).resolve().parents[1]
-TINY = ("bc.steps=5", "abil-bc.steps=5", "abil-bc.perception_steps=5", "abil-bc.rounds=1")
+TINY = ("bc.max_epochs=1", "abil-bc.max_epochs=1", "abil-bc.perception_max_epochs=1", "abil-bc.rounds=1")
 ROWS = 12  # smoke preset, bc + abil-bc: 6 jobs, 12 (split, task, eval variant, method, seed) rows
 
 

@@ -24,7 +24,7 @@ from minibehavior_abil.spec.suite import load_suite
 from minibehavior_abil.spec.task import load_task
 
 METHODS = ("bc", "abil-bc")
-TINY = ("bc.steps=5", "abil-bc.steps=5", "abil-bc.perception_steps=5", "abil-bc.rounds=1")
+TINY = ("bc.max_epochs=1", "abil-bc.max_epochs=1", "abil-bc.perception_max_epochs=1", "abil-bc.rounds=1")
 SUITE = load_suite("minibehavior")
 PRESET = SUITE.preset("smoke")
 TASKS = PRESET.tasks
@@ -50,8 +50,8 @@ def invoke(args: list[str]):
 def expected_keys() -> set[tuple]:
     """(split, task, eval variant, method, seed) of every row the tiny suite must produce."""
     keys = set()
-    for split, entries in SUITE.splits.items():
-        for entry in entries:
+    for split in PRESET.splits:
+        for entry in SUITE.splits[split]:
             if entry.task in TASKS:
                 keys |= {
                     (split, entry.task, v, m, s)

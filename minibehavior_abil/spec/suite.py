@@ -26,6 +26,7 @@ class _SplitModel(BaseModel):
     tasks: list[str] | None = None
     train: str | dict[str, str]
     eval: list[str] | dict[str, list[str]]
+    demos: list[int] | None = Field(default=None, min_length=1)
 
 
 class _SeedsModel(BaseModel):
@@ -71,6 +72,9 @@ class SplitTask:
     task: str
     train_variant: str
     eval_variants: tuple[str, ...]
+    demos: tuple[int, ...] | None = None
+    """Demonstration counts this split trains with, one run each (the data-efficiency split); None: the
+    preset's count."""
 
 
 @dataclass(frozen=True)
@@ -138,17 +142,23 @@ def _split_tasks(name: str, model: _SplitModel, suite_tasks: list[str], file: st
             if variant not in known:
                 raise SpecError(file, f"task {task!r} has no variant {variant!r}", key=f"splits.{name}",
                                 line=lines.line(("splits", name)), choices=known)  # fmt: skip
-        out.append(SplitTask(name, task, train, tuple(evals)))
+        if model.demos is not None and min(model.demos) < 1:
+            raise SpecError(file, f"split {name!r}: demos must be positive counts, got {model.demos}",
+                            key=f"splits.{name}.demos", line=lines.line(("splits", name)))  # fmt: skip
+        demos = tuple(sorted(set(model.demos))) if model.demos else None
+        out.append(SplitTask(name, task, train, tuple(evals), demos))
     return tuple(out)
 
 
 def _check_seed_ranges(model: _SuiteModel, file: str, lines: LineMap) -> None:
     """Demonstration seeds of every preset and learner seed never reach the evaluation seeds."""
+    split_demos = [max(split.demos) for split in model.splits.values() if split.demos]
     for name, preset in model.presets.items():
-        top = model.seeds.demos + max(preset.seeds) * model.seeds.stride + preset.demos
+        most = max([preset.demos, *split_demos])
+        top = model.seeds.demos + max(preset.seeds) * model.seeds.stride + most
         low = model.seeds.demos + min(preset.seeds) * model.seeds.stride
         evals = range(model.seeds.eval, model.seeds.eval + preset.eval_episodes)
-        if preset.demos > model.seeds.stride or (low < evals.stop and evals.start < top):
+        if most > model.seeds.stride or (low < evals.stop and evals.start < top):
             raise SpecError(file, f"preset {name!r}: demonstration seeds overlap evaluation seeds or each other",
                             key="seeds", line=lines.line(("seeds",)))  # fmt: skip
 

@@ -28,6 +28,13 @@ splits:
     tasks: [opening_packages, throwing_away_leftovers]
     train: {opening_packages: n1, throwing_away_leftovers: n1}
     eval: {opening_packages: [base, n3], throwing_away_leftovers: [n2, base]}
+  data_efficiency:
+    # success against the number of demonstrations (the paper's data-efficiency figure); the 1000-demonstration
+    # runs are the paper preset's basic runs (same jobs, reused from the cache)
+    tasks: [making_tea, sorting_books, putting_away_dishes_after_cleaning]
+    train: base
+    eval: [base]
+    demos: [50, 100, 300, 1000]
 methods: [bc, dt, abil-bc, abil-dt]
 diagnostics: [abil-oracle, expert]
 seeds:
@@ -39,18 +46,17 @@ seeds:
 presets:
   default:
     description: >-
-      sized to finish in about 30 minutes on a 2-core CPU: 100 demonstrations, 20 evaluation episodes per
-      variant, 2 seeds, and shortened training (the learners' own defaults are the paper preset's)
+      a quick, honest approximation of the paper protocol, sized to finish in about 30 minutes on a 2-core CPU:
+      100 demonstrations, 20 evaluation episodes per variant, 1 seed, learners trained to convergence (epochs
+      with early stopping on held-out demonstrations, the learners' defaults); no data-efficiency split
     demos: 100
     eval_episodes: 20
-    seeds: [0, 1]
-    learners:
-      bc: {steps: 1000}
-      dt: {steps: 300}
-      abil-bc: {steps: 600, perception_steps: 200, rounds: 2}
-      abil-dt: {steps: 300, perception_steps: 200, rounds: 2}
+    seeds: [0]
+    splits: [basic, gen, compositional]
   paper:
-    description: the paper's protocol (1,000 demonstrations, 100 evaluation episodes, 3 seeds)
+    description: >-
+      the paper's protocol: 1,000 demonstrations, 100 evaluation episodes, 3 seeds, learners trained to
+      convergence, plus the data-efficiency split (50, 100, 300 and 1,000 demonstrations on three tasks)
     demos: 1000
     eval_episodes: 100
     seeds: [0, 1, 2]
@@ -60,8 +66,9 @@ presets:
     eval_episodes: 3
     seeds: [0]
     tasks: [installing_a_printer, opening_packages]
+    splits: [basic, gen, compositional]
     learners:
-      bc: {steps: 20}
-      dt: {steps: 20}
-      abil-bc: {steps: 20, rounds: 1}
-      abil-dt: {steps: 20, rounds: 1}
+      bc: {max_epochs: 2}
+      dt: {max_epochs: 2}
+      abil-bc: {max_epochs: 2, perception_max_epochs: 2, rounds: 1}
+      abil-dt: {max_epochs: 2, perception_max_epochs: 2, rounds: 1}
