@@ -145,13 +145,14 @@ def _demonstrations(job: Job, cache: Path, report: Report) -> list:
 
 def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, dict[str, Any]]:
     from minibehavior_abil.learners import get_learner
-    from minibehavior_abil.learners.base import needs_demos, policy_diagnostics
+    from minibehavior_abil.learners.base import check_policy, needs_demos, policy_diagnostics
 
     learner = get_learner(job.method)
     path = cache / "checkpoints" / f"{config_hash(job.train_config())}.pt"
     meta = sealed_metadata(path)
     if meta is not None:
-        return learner.load(path), float(meta["train_seconds"]), meta.get("diagnostics", {})
+        policy = check_policy(learner.load(path), job.method)
+        return policy, float(meta["train_seconds"]), meta.get("diagnostics", {})
     config = make_config(learner.config_cls, dict(job.overrides), job.seed)
     episodes = _demonstrations(job, cache, report) if needs_demos(learner) else []
     report("training", 0.0)
@@ -163,6 +164,7 @@ def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, 
         task=load_task(job.task, job.train_variant),
     )
     seconds = time.perf_counter() - start
+    check_policy(policy, job.method)
     diagnostics = policy_diagnostics(policy)
     learner.save(policy, path, {"job": job.train_config()})
     seal_file(

@@ -332,7 +332,7 @@ def write_leaderboard(
     """
     from minibehavior_abil import leaderboard_plots
     from minibehavior_abil.leaderboard_markdown import (
-        data_efficiency_task,
+        data_efficiency_tasks,
         load_suite,
         ordered_methods,
         render,
@@ -343,9 +343,9 @@ def write_leaderboard(
     methods = ordered_methods([*PAPER_METHODS, *frame["method"]])
     out = Path(out_dir)
     figures = {"success_by_task.png": leaderboard_plots.success_by_task(frame, reference, methods)}
-    task = data_efficiency_task(frame)
-    if task is not None:
-        figures["data_efficiency.png"] = leaderboard_plots.data_efficiency(frame, task, methods)
+    efficiency_tasks = data_efficiency_tasks(frame)
+    if efficiency_tasks:
+        figures["data_efficiency.png"] = leaderboard_plots.data_efficiency(frame, efficiency_tasks, methods)
     for name, png in figures.items():
         atomic_write(out / name, png)
     text = render(frame, reference, suite=suite, source=Path(csv_path).name, notes=notes)

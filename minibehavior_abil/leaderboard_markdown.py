@@ -36,10 +36,9 @@ def ordered_methods(methods: Iterable[str]) -> list[str]:
     return [m for m in METHOD_ORDER if m in unique] + sorted(unique - set(METHOD_ORDER))
 
 
-def data_efficiency_task(frame: pd.DataFrame) -> str | None:
-    """The task drawn in ``data_efficiency.png``: most demonstration budgets, ties alphabetical; None if no rows."""
-    budgets = frame.loc[frame["split"] == DATA_EFFICIENCY_SPLIT].groupby("task")["demos"].nunique()
-    return min(budgets.index, key=lambda task: (-budgets[task], task)) if len(budgets) else None
+def data_efficiency_tasks(frame: pd.DataFrame) -> list[str]:
+    """The tasks drawn in ``data_efficiency.png`` (one panel each): those with data-efficiency rows, sorted."""
+    return sorted(set(frame.loc[frame["split"] == DATA_EFFICIENCY_SPLIT, "task"]))
 
 
 def load_suite(csv_path: str | os.PathLike[str], suite: str) -> tuple[pd.DataFrame, list[str]]:
@@ -237,8 +236,8 @@ def _compositional(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str])
 
 def _data_efficiency(frame: pd.DataFrame, methods: list[str]) -> list[str]:
     rows_of_split = frame.loc[frame["split"] == DATA_EFFICIENCY_SPLIT]
-    task = data_efficiency_task(frame)
-    if task is None:
+    tasks = data_efficiency_tasks(frame)
+    if not tasks:
         return [
             f"No rows with split `{DATA_EFFICIENCY_SPLIT}`, so the figure `data_efficiency.png` is not drawn."
         ]
@@ -247,7 +246,8 @@ def _data_efficiency(frame: pd.DataFrame, methods: list[str]) -> list[str]:
     shown = ordered_methods(rows_of_split["method"])
     keys = sorted({key[:3] for key in ours})
     rows = [[t, v, str(d), *(_cell(ours.get((t, v, d, m)), None) for m in shown)] for t, v, d in keys]
-    figure = f"![Success rate against demonstrations per task, `{task}`](data_efficiency.png)"
+    names = ", ".join(f"`{task}`" for task in tasks)
+    figure = f"![Success rate against demonstrations per task, {names}](data_efficiency.png)"
     return [_table(["task", "eval", "demos", *shown], rows), figure]
 
 

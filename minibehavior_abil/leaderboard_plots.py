@@ -76,30 +76,33 @@ def success_by_task(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]
     return _png(figure)
 
 
-def data_efficiency(frame: pd.DataFrame, task: str, methods: list[str]) -> bytes:
-    """Mean success (± std over seeds) against demonstrations per task, one line per method (and eval variant)."""
+def data_efficiency(frame: pd.DataFrame, tasks: list[str], methods: list[str]) -> bytes:
+    """Mean success (± std over seeds) against demonstrations, one panel per task, one line per method."""
     from matplotlib.figure import Figure
 
-    rows = frame.loc[(frame["split"] == DATA_EFFICIENCY_SPLIT) & (frame["task"] == task)]
+    figure = Figure(figsize=(4.2 * len(tasks), 4.2), layout="constrained")
+    axes = figure.subplots(1, len(tasks), squeeze=False, sharey=True)[0]
+    for ax, task in zip(axes, tasks, strict=True):
+        rows = frame.loc[(frame["split"] == DATA_EFFICIENCY_SPLIT) & (frame["task"] == task)]
+        _efficiency_panel(ax, rows, methods)
+        ax.set_title(task.replace("_", " "))
+    axes[0].set_ylabel("success rate")
+    axes[-1].legend(fontsize="small")
+    return _png(figure)
+
+
+def _efficiency_panel(ax, rows: pd.DataFrame, methods: list[str]) -> None:
+    """One task's success against demonstrations (log x axis when the budgets span 10x or more)."""
     variants = sorted(set(rows["eval_variant"]))
-    figure = Figure(figsize=(6.5, 4.5), layout="constrained")
-    ax = figure.subplots()
     for index, method in enumerate(methods):
         for style, variant in zip(LINESTYLES * len(variants), variants, strict=False):
             ours = rows.loc[(rows["method"] == method) & (rows["eval_variant"] == variant)]
             if ours.empty:
                 continue
             stats = ours.groupby("demos")["success_rate"].agg(["mean", "std"]).sort_index()
-            ax.errorbar(
-                stats.index,
-                stats["mean"],
-                yerr=stats["std"].fillna(0.0),
-                color=f"C{index}",
-                linestyle=style,
-                marker="o",
-                capsize=3,
-                label=method if len(variants) == 1 else f"{method} ({variant})",
-            )
+            label = method if len(variants) == 1 else f"{method} ({variant})"
+            ax.errorbar(stats.index, stats["mean"], yerr=stats["std"].fillna(0.0), color=f"C{index}",
+                        linestyle=style, marker="o", capsize=3, label=label)  # fmt: skip
     budgets = sorted(set(rows["demos"]))
     if budgets and budgets[0] > 0 and budgets[-1] >= 10 * budgets[0]:
         ax.set_xscale("log")
@@ -107,8 +110,4 @@ def data_efficiency(frame: pd.DataFrame, task: str, methods: list[str]) -> bytes
     ax.set_xticks(budgets, [str(budget) for budget in budgets])
     ax.set_ylim(0.0, 1.05)
     ax.set_xlabel("demonstrations per task")
-    ax.set_ylabel("success rate")
-    ax.set_title(task.replace("_", " "))
     ax.grid(alpha=0.3)
-    ax.legend(fontsize="small")
-    return _png(figure)

@@ -41,7 +41,10 @@ def render(csv_path: str) -> str:
         f"Success rate (mean ± std over seeds {', '.join(map(str, seeds))}) on Basic (train and evaluate on the "
         "base layouts) and Gen (train on base, evaluate with the unseen distractor), from the committed "
         "leaderboard run; grounding accuracy is the share of knowledge-base atoms ABIL's perception gets right "
-        "against the true atoms during evaluation (Basic and Gen pooled).",
+        "against the true atoms during evaluation (Basic and Gen pooled). Every learner trains to convergence: "
+        "epochs over its demonstrations with early stopping on a held-out tenth of them (training "
+        "demonstrations, never evaluation episodes), keeping the best epoch; each checkpoint stores its "
+        "training curves. The rows' preset (see the leaderboard) sets how many demonstrations they had.",
         "",
         "| " + " | ".join(header) + " |",
         "|" + "---|" * len(header),
