@@ -2,8 +2,8 @@
 
 The reference is the training loop of the code before issue 8, kept here: minibatches of 64 drawn uniformly
 with replacement, ``torch.optim.AdamW`` with its defaults (the per-parameter for-loop on CPU), gradient clipping
-at 1.0, and the encoder's features (row geometry, agent features) built from the raw observation tensors inside
-every forward pass. The new loop is :func:`minibehavior_abil.learners.fitting.fit_epochs` with the learners'
+at 1.0, the encoder's features (row geometry, agent features) built from the raw observation tensors inside
+every forward pass, and the encoder's set-attention MLP as it was (4x wide, GELU; today 2x, ReLU). The new loop is :func:`minibehavior_abil.learners.fitting.fit_epochs` with the learners'
 default configs: features precomputed once per dataset, ``foreach`` AdamW, epochs of shuffled minibatches of
 the default batch size. Both train the same network on the same samples, for BC, one ABIL operator head (BC
 head, its argument roles and action mask) and ABIL perception.
@@ -21,13 +21,14 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor, nn
 
-from minibehavior_abil.learners.abil.agent import AbilBCConfig
+from minibehavior_abil.learners.abil.config import AbilBCConfig
 from minibehavior_abil.learners.abil.operators import HEADS
 from minibehavior_abil.learners.abil.perception import atom_targets, fit_perception, perception_loss
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
 from minibehavior_abil.learners.abil.training import abduction_rounds, make_perception, segments, stack_states
 from minibehavior_abil.learners.bc import BCConfig, BCNet, train_bc, transition_set, transitions
 from minibehavior_abil.learners.features import index_obs, obs_to_tensors
+from minibehavior_abil.learners.modules import ObjectSetEncoder, mlp
 from minibehavior_abil.spec.knowledge import load_knowledge
 
 REFERENCE_BATCH = 64
@@ -37,10 +38,21 @@ Problem = tuple[
 """(fresh network, raw observation tensors, loss(net, obs, index), new-loop trainer(net, epochs) -> samples)."""
 
 
+def as_before(net: nn.Module) -> nn.Module:
+    """``net`` with the object encoders' attention-block MLPs as before issue 8 (4 x d_model, GELU)."""
+    for module in net.modules():
+        if isinstance(module, ObjectSetEncoder):
+            for block in module.blocks:
+                width = block.proj.in_features
+                block.mlp = mlp([width, 4 * width, width], activation=nn.GELU)
+    return net
+
+
 def reference_samples_per_second(
     net: nn.Module, obs: dict[str, Tensor], loss_at: Callable, seconds: float
 ) -> float:
     """Samples per CPU second of the reference loop, run for at least ``seconds``."""
+    net = as_before(net)
     optimizer = torch.optim.AdamW(net.parameters(), lr=1e-3)
     gen = torch.Generator().manual_seed(0)
     size = len(obs["objects"])

@@ -8,7 +8,7 @@ import pytest
 
 from minibehavior_abil.jobs import make_config
 from minibehavior_abil.learners import LEARNERS, get_learner
-from minibehavior_abil.learners.abil.agent import AbilConfig, AbilDTConfig
+from minibehavior_abil.learners.abil.config import AbilConfig, AbilDTConfig
 from minibehavior_abil.learners.base import ContractError, Learner, check_learner, check_policy
 
 PLUGIN = """

@@ -24,7 +24,7 @@ from minibehavior_abil.evaluation import evaluate
 from minibehavior_abil.experts.generate import expert_episode
 from minibehavior_abil.jobs import make_config
 from minibehavior_abil.learners import LEARNERS, UnknownLearnerError, get_learner, learner_names
-from minibehavior_abil.learners.abil.agent import AbilOracleConfig
+from minibehavior_abil.learners.abil.config import AbilOracleConfig
 from minibehavior_abil.learners.abil.diagnostics import abduction_accuracy, true_path
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
 from minibehavior_abil.learners.abil.training import abduction_rounds

@@ -167,23 +167,23 @@ def fit_epochs(
             score = mean_loss(model, heldout, loss_fn) if has_heldout else train_loss
             if _record_epoch(model, run, train_loss, score) >= config.patience:
                 break
+    _finish(model, run, time.perf_counter() - start)
+    if progress is not None:  # the stage is over (early stopping usually ends it before max_epochs)
+        _report_end(progress, run.curve, config.max_epochs, span[1])
+    return run.curve
+
+
+def _finish(model: nn.Module, run: _Run, seconds: float) -> None:
+    """Restore the best epoch's weights, record the time, leave the model in eval mode."""
     if run.best_state is not None:
         model.load_state_dict(run.best_state)
-    if progress is not None:  # the stage is over (early stopping usually ends it before max_epochs)
-        last = run.curve
-        progress(
-            TrainingProgress(
-                stage,
-                len(last.train_loss),
-                config.max_epochs,
-                span[1],
-                last.train_loss[-1],
-                last.best_heldout_loss,
-            )
-        )
-    run.curve.seconds = time.perf_counter() - start
+    run.curve.seconds = seconds
     model.eval()
-    return run.curve
+
+
+def _report_end(progress: ProgressFn, curve: TrainingCurve, max_epochs: int, fraction: float) -> None:
+    epochs, last = len(curve.train_loss), curve.train_loss[-1]
+    progress(TrainingProgress(curve.stage, epochs, max_epochs, fraction, last, curve.best_heldout_loss))
 
 
 def _one_epoch(

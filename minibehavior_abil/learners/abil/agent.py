@@ -12,12 +12,13 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 import torch
 
-from minibehavior_abil.learners.abil.operators import HEADS, OperatorPolicies, train_operator_policies
+from minibehavior_abil.learners.abil.config import AbilBCConfig, AbilConfig, AbilDTConfig, AbilOracleConfig
+from minibehavior_abil.learners.abil.operators import OperatorPolicies, train_operator_policies
 from minibehavior_abil.learners.abil.symbolic import StateFilter, SymbolicModel, build_symbolic_model
 from minibehavior_abil.learners.abil.training import (
     NUM_ROLES,
@@ -27,60 +28,10 @@ from minibehavior_abil.learners.abil.training import (
     segments,
     with_roles,
 )
-from minibehavior_abil.learners.base import LearnerConfig, ProgressFn
+from minibehavior_abil.learners.base import ProgressFn
 from minibehavior_abil.learners.checkpoints import load_checkpoint, save_checkpoint
 from minibehavior_abil.learners.fitting import holdout_split
 from minibehavior_abil.learners.modules import resolve_device
-
-Head = Literal["bc", "dt"]
-
-
-@dataclass(frozen=True)
-class AbilConfig(LearnerConfig):
-    """Hyperparameters of ABIL (perception, abduction rounds, operator policies); the shared ones (widths,
-    optimiser, the epoch budget of every operator head) are :class:`~minibehavior_abil.learners.base.LearnerConfig`'s."""
-
-    head: Head = "bc"
-    """Operator policy head: ``bc`` or ``dt`` (see ``operators.HEADS``)."""
-    oracle: bool = False
-    """Use the true atoms instead of perception (the ``abil-oracle`` diagnostic row)."""
-    rounds: int = 3
-    """Abduction rounds (abduce, then refit perception)."""
-    facing_weight: float = 1.0
-    """Abduction evidence: cost of an edge firing while the agent does not face the operator's object."""
-    perception_max_epochs: int = 30
-    """Epoch bound of each perception fit (one per round; early-stopped on the held-out demonstrations)."""
-    layers: int = 1
-    """Set-attention blocks in the encoders."""
-    context: int = 10
-    """DT head: timesteps per context window."""
-
-    def __post_init__(self) -> None:
-        if self.head not in HEADS:
-            raise ValueError(
-                f"{type(self).__name__}.head must be one of {', '.join(HEADS)}, got {self.head!r}"
-            )
-
-
-@dataclass(frozen=True)
-class AbilBCConfig(AbilConfig):
-    """ABIL with behaviour-cloning operator heads (``abil-bc``)."""
-
-
-@dataclass(frozen=True)
-class AbilDTConfig(AbilConfig):
-    """ABIL with Decision-Transformer operator heads (``abil-dt``)."""
-
-    head: Head = "dt"
-    lr: float = 1e-3
-    batch_size: int = 64
-
-
-@dataclass(frozen=True)
-class AbilOracleConfig(AbilConfig):
-    """ABIL with the true atoms in place of perception (diagnostic upper bound)."""
-
-    oracle: bool = True
 
 
 def _distance(obs: dict, rows: Sequence[int]) -> int:
@@ -334,4 +285,14 @@ class AbilOracleLearner(_AbilLearner):
     config_cls = AbilOracleConfig
 
 
-__all__ = ["NUM_ROLES", "AbilBCLearner", "AbilDTLearner", "AbilOracleLearner", "AbilPolicy"]
+__all__ = [
+    "NUM_ROLES",
+    "AbilBCConfig",
+    "AbilBCLearner",
+    "AbilConfig",
+    "AbilDTConfig",
+    "AbilDTLearner",
+    "AbilOracleConfig",
+    "AbilOracleLearner",
+    "AbilPolicy",
+]

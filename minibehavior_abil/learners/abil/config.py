@@ -1,0 +1,59 @@
+"""ABIL's hyperparameters: one config per learner row, the operator head a validated ``Literal``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+from minibehavior_abil.learners.abil.operators import HEADS
+from minibehavior_abil.learners.base import LearnerConfig
+
+Head = Literal["bc", "dt"]
+
+
+@dataclass(frozen=True)
+class AbilConfig(LearnerConfig):
+    """Hyperparameters of ABIL (perception, abduction rounds, operator policies); the shared ones (widths,
+    optimiser, the epoch budget of every operator head) are :class:`~minibehavior_abil.learners.base.LearnerConfig`'s."""
+
+    head: Head = "bc"
+    """Operator policy head: ``bc`` or ``dt`` (see ``operators.HEADS``)."""
+    oracle: bool = False
+    """Use the true atoms instead of perception (the ``abil-oracle`` diagnostic row)."""
+    rounds: int = 3
+    """Abduction rounds (abduce, then refit perception)."""
+    facing_weight: float = 1.0
+    """Abduction evidence: cost of an edge firing while the agent does not face the operator's object."""
+    perception_max_epochs: int = 30
+    """Epoch bound of each perception fit (one per round; early-stopped on the held-out demonstrations)."""
+    layers: int = 1
+    """Set-attention blocks in the encoders."""
+    context: int = 10
+    """DT head: timesteps per context window."""
+
+    def __post_init__(self) -> None:
+        if self.head not in HEADS:
+            raise ValueError(
+                f"{type(self).__name__}.head must be one of {', '.join(HEADS)}, got {self.head!r}"
+            )
+
+
+@dataclass(frozen=True)
+class AbilBCConfig(AbilConfig):
+    """ABIL with behaviour-cloning operator heads (``abil-bc``)."""
+
+
+@dataclass(frozen=True)
+class AbilDTConfig(AbilConfig):
+    """ABIL with Decision-Transformer operator heads (``abil-dt``)."""
+
+    head: Head = "dt"
+    lr: float = 1e-3
+    batch_size: int = 64
+
+
+@dataclass(frozen=True)
+class AbilOracleConfig(AbilConfig):
+    """ABIL with the true atoms in place of perception (diagnostic upper bound)."""
+
+    oracle: bool = True
