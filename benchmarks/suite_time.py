@@ -20,8 +20,8 @@ from collections import defaultdict
 
 import pandas as pd
 
-from minibehavior_abil.experts.generate import expert_episode
-from minibehavior_abil.runner import RunOptions, plan_jobs
+from minibehavior_abil.data.expert_episodes import expert_episode
+from minibehavior_abil.runner.plan import RunOptions, plan_jobs
 from minibehavior_abil.spec.task import load_task
 
 

@@ -29,7 +29,7 @@ from minibehavior_abil.learners.abil.training import abduction_rounds, make_perc
 from minibehavior_abil.learners.bc import BCConfig, BCNet, train_bc, transition_set, transitions
 from minibehavior_abil.learners.features import index_obs, obs_to_tensors
 from minibehavior_abil.learners.modules import ObjectSetEncoder, mlp
-from minibehavior_abil.spec.knowledge import load_knowledge
+from minibehavior_abil.spec.knowledge.parse import load_knowledge
 
 REFERENCE_BATCH = 64
 Problem = tuple[

@@ -9,7 +9,7 @@ import pytest
 import torch
 from torch import Tensor, nn
 
-from minibehavior_abil.experts.generate import expert_episode
+from minibehavior_abil.data.expert_episodes import expert_episode
 from minibehavior_abil.learners.base import LearnerConfig, TrainingProgress
 from minibehavior_abil.learners.bc import BCConfig, BCLearner
 from minibehavior_abil.learners.fitting import fit_epochs, holdout_split

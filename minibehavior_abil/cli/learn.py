@@ -9,7 +9,7 @@ from typing import Annotated
 
 import typer
 
-from minibehavior_abil.cli_common import fail, parse_set_options
+from minibehavior_abil.cli.common import fail, parse_set_options
 
 SUITE = "minibehavior"
 
@@ -32,7 +32,7 @@ def _progress():
 
 def _demos(spec, n: int, seed: int, cache: Path):
     from minibehavior_abil.data.demos import get_or_create_demos
-    from minibehavior_abil.experts.generate import expert_episode
+    from minibehavior_abil.data.expert_episodes import expert_episode
 
     with _progress() as bars:
         bar = bars.add_task(f"expert demonstrations {spec.key}/{spec.variant}", total=n)
@@ -41,8 +41,9 @@ def _demos(spec, n: int, seed: int, cache: Path):
             bars.advance(bar)
             return expert_episode(spec, s)
 
-        episodes = get_or_create_demos(spec.key, spec.variant, n, seed, spec.version, root=cache / "datasets",
-                                       generate=generate)  # fmt: skip
+        episodes = get_or_create_demos(
+            spec.key, spec.variant, n, seed, spec.version, root=cache / "datasets", generate=generate
+        )
         bars.update(bar, completed=n)
     return episodes
 
@@ -66,9 +67,11 @@ def demos(
     episodes = _demos(spec, n, seed, out)
     lengths = [len(ep) for ep in episodes]
     did = dataset_id(task, variant, n, seed, spec.version)
-    typer.echo(f"{did}: {len(episodes)} episodes, success {sum(ep.success for ep in episodes)}/{len(episodes)}, "
-               f"length mean {sum(lengths) / len(lengths):.1f} (min {min(lengths)}, max {max(lengths)}) "
-               f"in {out / 'datasets'}")  # fmt: skip
+    typer.echo(
+        f"{did}: {len(episodes)} episodes, success {sum(ep.success for ep in episodes)}/{len(episodes)}, "
+        f"length mean {sum(lengths) / len(lengths):.1f} (min {min(lengths)}, max {max(lengths)}) "
+        f"in {out / 'datasets'}"
+    )
 
 
 def train(
@@ -95,9 +98,9 @@ def train(
     """
     import time
 
-    from minibehavior_abil.jobs import make_config
     from minibehavior_abil.learners import UnknownLearnerError, get_learner
     from minibehavior_abil.learners.base import needs_demos, policy_diagnostics
+    from minibehavior_abil.runner.jobs import make_config
 
     spec = _spec(task, variant)
     try:
@@ -196,9 +199,14 @@ def eval_(
         table.add_column(column, justify="right")
     by_predicate = getattr(policy, "pop_grounding_by_predicate", dict)()
     grounding = pop_grounding_accuracy(policy)
-    table.add_row(str(summary.episodes), f"{summary.success_rate:.3f}", f"{summary.goal_fraction:.3f}",
-                  f"{summary.mean_steps:.1f}", f"{summary.seconds_per_episode:.4f}",
-                  "—" if math.isnan(grounding) else f"{grounding:.3f}")  # fmt: skip
+    table.add_row(
+        str(summary.episodes),
+        f"{summary.success_rate:.3f}",
+        f"{summary.goal_fraction:.3f}",
+        f"{summary.mean_steps:.1f}",
+        f"{summary.seconds_per_episode:.4f}",
+        "—" if math.isnan(grounding) else f"{grounding:.3f}",
+    )
     Console().print(table)
     if by_predicate:
         typer.echo(

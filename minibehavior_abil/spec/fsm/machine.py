@@ -1,7 +1,7 @@
 """Grounding a knowledge base for one (task, variant): the finite symbolic state space and its edges.
 
 A *symbolic state* is the set of tracked ground atoms that are true (the projection of the world's facts onto
-the KB's atoms). Starting from every initial state (:mod:`minibehavior_abil.spec.fsm_init`), breadth-first
+the KB's atoms). Starting from every initial state (:mod:`minibehavior_abil.spec.fsm.initial`), breadth-first
 search applies every grounded edge whose source node, ``if`` guard and operator precondition hold, giving
 ``states``, ``edges`` (``src -> dst``; edges that change nothing are dropped) and the truth matrix. Grounding
 also checks the KB: every reached state belongs to a node, each edge lands in one of its ``to`` nodes, an
@@ -26,15 +26,17 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 
-from minibehavior_abil.spec import fsm_ground, logic
+from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog, load_catalog
-from minibehavior_abil.spec.fsm_init import InitialStateError, initial_states
-from minibehavior_abil.spec.knowledge import KnowledgeBase, load_knowledge
-from minibehavior_abil.spec.knowledge_domain import ACTION_NAMES
-from minibehavior_abil.spec.task import BASE, TaskSpec, load_task
+from minibehavior_abil.spec.fsm import ground as fsm_ground
+from minibehavior_abil.spec.fsm.initial import InitialStateError, initial_states
+from minibehavior_abil.spec.knowledge.domain import ACTION_NAMES, Domain
+from minibehavior_abil.spec.knowledge.parse import KnowledgeBase, load_knowledge, parse_knowledge_file
+from minibehavior_abil.spec.task import BASE, TaskSpec, load_task, variant_names
 
 Fact = tuple[str, ...]
 State = frozenset[Fact]
@@ -88,9 +90,13 @@ class GroundFsm:
         for e, edge in enumerate(self.edges):
             out[edge.src].append(e)
             between.setdefault((edge.src, edge.dst), []).append(e)
-        for name, value in (("truth", truth), ("_atomset", frozenset(self.atoms)),
-                            ("_index", {s: i for i, s in enumerate(self.states)}),
-                            ("_out", tuple(map(tuple, out))), ("_between", {k: tuple(v) for k, v in between.items()})):  # fmt: skip
+        for name, value in (
+            ("truth", truth),
+            ("_atomset", frozenset(self.atoms)),
+            ("_index", {s: i for i, s in enumerate(self.states)}),
+            ("_out", tuple(map(tuple, out))),
+            ("_between", {k: tuple(v) for k, v in between.items()}),
+        ):
             object.__setattr__(self, name, value)
 
     # ------------------------------------------------------------------------------------------ queries
@@ -164,14 +170,50 @@ def ground_fsm(kb: KnowledgeBase, spec: TaskSpec, catalog: Catalog | None = None
     index = {state: i for i, state in enumerate(found.states)}
     initial = list(dict.fromkeys(index[s] for s in starts))
     accepting = fsm_ground.check_search(kb, spec, found, initial)
-    edges = tuple(
-        GroundEdge(src, dst, rule.edge.operator, rule.objects[: rule.edge.arity],
-                   frozenset(rule.edge.effect_actions), rule.edge.index,
-                   tuple((var, obj) for (var, _), obj in zip(rule.edge.args, rule.objects, strict=True)))
+    return GroundFsm(
+        spec.key,
+        spec.variant,
+        atoms,
+        tuple(found.states),
+        kb.node_names,
+        tuple(found.nodes),
+        _ground_edges(found),
+        tuple(initial),
+        tuple(accepting),
+        classify,
+    )
+
+
+def _ground_edges(found: fsm_ground.Search) -> tuple[GroundEdge, ...]:
+    """The search's transitions as edges between state indices, with the operator's objects."""
+    return tuple(
+        GroundEdge(
+            src,
+            dst,
+            rule.edge.operator,
+            rule.objects[: rule.edge.arity],
+            frozenset(rule.edge.effect_actions),
+            rule.edge.index,
+            tuple((var, obj) for (var, _), obj in zip(rule.edge.args, rule.objects, strict=True)),
+        )
         for src, dst, rule in found.transitions
-    )  # fmt: skip
-    return GroundFsm(spec.key, spec.variant, atoms, tuple(found.states), kb.node_names, tuple(found.nodes),
-                     edges, tuple(initial), tuple(accepting), classify)  # fmt: skip
+    )
+
+
+def check_knowledge_file(
+    path: str | Path, text: str | None = None, catalog: Catalog | None = None
+) -> KnowledgeBase | Domain:
+    """Parse a knowledge file (see ``parse_knowledge_file``) and ground it on every variant of its task.
+
+    Raises:
+        SpecError: a parse problem, or a grounding check that fails on some variant.
+    """
+    catalog = catalog or load_catalog()
+    kb = parse_knowledge_file(path, text, catalog)
+    if isinstance(kb, KnowledgeBase):
+        for variant in variant_names(kb.task):
+            ground_fsm(kb, load_task(kb.task, variant), catalog)
+    return kb
 
 
 @lru_cache(maxsize=128)
@@ -231,8 +273,14 @@ def follow(
             bindings.append(None if edge < 0 else fsm.edges[edge].args)
         states.append(s)
     accepting = bool(states) and states[-1] in set(fsm.accepting_states)
-    return Trace(tuple(states), tuple(fsm.node_of_state[s] for s in states), tuple(fired), tuple(bindings),
-                 left_at, accepting)  # fmt: skip
+    return Trace(
+        tuple(states),
+        tuple(fsm.node_of_state[s] for s in states),
+        tuple(fired),
+        tuple(bindings),
+        left_at,
+        accepting,
+    )
 
 
 def _explain(fsm: GroundFsm, src: int, dst: int, action: int | None) -> int | None:
