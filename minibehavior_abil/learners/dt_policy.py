@@ -4,17 +4,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 import numpy as np
 import torch
-from torch import Tensor
+from torch import Tensor, nn
 
 from .features import obs_to_tensors
 from .modules import combine_masks
-
-if TYPE_CHECKING:
-    from .dt import DecisionTransformer
 
 
 class DTContext:
@@ -23,7 +19,7 @@ class DTContext:
     The return-to-go stays at ``target_return``: rewards are 0 until the episode succeeds and ends.
 
     Args:
-        model: a trained :class:`DecisionTransformer`.
+        model: a trained :class:`~.dt.DecisionTransformer` (not imported here: it imports this module).
         target_return: the RTG to condition on (default ``model.config.target_return``).
         action_mask: optional bool (A,) subset always applied (ABIL operator heads).
         curves: the training curves (``diagnostics["curves"]``).
@@ -31,7 +27,7 @@ class DTContext:
 
     def __init__(
         self,
-        model: DecisionTransformer,
+        model: nn.Module,
         target_return: float | None = None,
         action_mask: Tensor | None = None,
         curves: Sequence[dict] | None = None,
