@@ -15,6 +15,7 @@ over the worker count.
 from __future__ import annotations
 
 import argparse
+import math
 import time
 from collections import defaultdict
 
@@ -41,7 +42,7 @@ def train_cost(costs: pd.DataFrame, method: str, task: str, demos: int) -> float
     """Measured training seconds of (method, task, demos), or its estimate (see the module docstring)."""
     rows = costs.loc[costs["method"] == method]
     if rows.empty:
-        raise SystemExit(f"no measured cost for method {method!r}; measured: {sorted(set(costs['method']))}")
+        return math.nan  # not measured: the report says so
     exact = rows.loc[(rows["task"] == task) & (rows["demos"] == demos), "train_seconds"]
     if len(exact):
         return float(exact.mean())
@@ -52,7 +53,8 @@ def train_cost(costs: pd.DataFrame, method: str, task: str, demos: int) -> float
 
 def eval_cost(costs: pd.DataFrame, method: str) -> float:
     """Mean measured evaluation seconds per episode of ``method``."""
-    return float(costs.loc[costs["method"] == method, "eval_seconds_per_episode"].mean())
+    rows = costs.loc[costs["method"] == method, "eval_seconds_per_episode"]
+    return float(rows.mean()) if len(rows) else math.nan
 
 
 def breakdown(preset: str, costs: pd.DataFrame) -> tuple[dict[str, dict[str, float]], float]:
@@ -90,10 +92,13 @@ def report(presets: list[str], costs_path: str, workers: int) -> str:
     for preset in presets:
         table, demos = breakdown(preset, costs)
         lines += [f"## `{preset}` preset", "", HEADER, "| --- | ---: | ---: | ---: | ---: |"]
-        total = demos
+        total, missing = demos, []
         for method, row in sorted(table.items()):
             subtotal = row["training"] + row["evaluation"]
-            total += subtotal
+            if math.isnan(subtotal):
+                missing.append(method)
+            else:
+                total += subtotal
             cells = [
                 method,
                 f"{row['trainings']:.0f}",
@@ -101,7 +106,8 @@ def report(presets: list[str], costs_path: str, workers: int) -> str:
                 f"{row['evaluation']:,.0f}",
             ]
             lines.append("| " + " | ".join([*cells, f"{subtotal:,.0f}"]) + " |")
-        wall = f"Estimated wall time on {workers} workers: **{total / workers / 60:.0f} minutes**."
+        wall = f"Estimated wall time on {workers} workers: **{total / workers / 60:.0f} minutes**"
+        wall += f", without {', '.join(missing)} (no measured cost)." if missing else "."
         lines += [
             f"| demonstrations | | | | {demos:,.0f} |",
             f"| **total** | | | | **{total:,.0f}** |",
