@@ -24,8 +24,9 @@ class AbilConfig(LearnerConfig):
     """Abduction rounds (abduce, then refit perception)."""
     facing_weight: float = 1.0
     """Abduction evidence: cost of an edge firing while the agent does not face the operator's object."""
-    perception_max_epochs: int = 30
-    """Epoch bound of each perception fit (one per round; early-stopped on the held-out demonstrations)."""
+    perception_max_epochs: int = 100
+    """Epoch bound of each perception fit (one per round; early-stopped on the held-out demonstrations). At 30,
+    perception still improved at the bound on 100 demonstrations (making_tea, sorting_books)."""
     layers: int = 1
     """Set-attention blocks in the encoders."""
     context: int = 10

@@ -33,8 +33,6 @@ class PerceptionConfig(LearnerConfig):
 
     layers: int = 1
     """Set-attention blocks in the encoder."""
-    max_epochs: int = 30
-    """Epoch bound of one fitting phase (early stopping on held-out demonstrations usually ends it sooner)."""
     loss: str = "bce"
     """``bce`` (binary cross-entropy) or ``mse`` (squared error, the abduction objective itself)."""
 
