@@ -89,6 +89,6 @@ def test_the_abil_head_is_validated_when_the_config_is_built() -> None:
     assert AbilDTConfig().head == "dt" and AbilConfig().head == "bc"
     with pytest.raises(ValueError, match="head must be one of bc, dt, got 'gpt'"):
         AbilConfig(head="gpt")
-    with pytest.raises(ValueError, match="head must be one of"):
-        make_config(AbilConfig, {"head": "transformer"}, 0)
+    with pytest.raises(ValueError, match=r"AbilConfig.head='transformer': Input should be 'bc' or 'dt'"):
+        make_config(AbilConfig, {"head": "transformer"}, 0)  # --set abil-bc.head=transformer
     assert dataclasses.replace(AbilConfig(), head="dt").head == "dt"

@@ -38,6 +38,6 @@ def check_sampling(path: Path, catalog: Catalog) -> list[SpecError]:
     return errors
 
 
-def validate_paths(paths: Iterable[str | Path]) -> list[SpecError]:
+def validate_paths(paths: Iterable[str | Path], note: checks.Note | None = None) -> list[SpecError]:
     """Validate files and folders like :func:`minibehavior_abil.spec.checks.validate_paths`, sampling tasks."""
-    return checks.validate_paths(paths, task_check=check_sampling)
+    return checks.validate_paths(paths, task_check=check_sampling, note=note)

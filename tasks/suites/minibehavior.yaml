@@ -36,6 +36,9 @@ splits:
     eval: [base]
     demos: [50, 100, 300, 1000]
 methods: [bc, dt, abil-bc, abil-dt]
+# The preset whose rows are leaderboard/minibehavior.csv (the paper's protocol); every other preset writes its own
+# leaderboard/minibehavior-<preset>.csv, so a smoke or default run never changes a protocol number.
+protocol: paper
 diagnostics: [abil-oracle, expert]
 seeds:
   # Demonstration episode i of learner seed s uses env seed demos + s * stride + i; evaluation episode j
@@ -52,6 +55,7 @@ presets:
     demos: 100
     eval_episodes: 20
     seeds: [0]
+    minutes: 30  # the target; not yet measured with converged training (benchmarks/suite_time.md)
     splits: [basic, gen, compositional]
   paper:
     description: >-
@@ -60,11 +64,13 @@ presets:
     demos: 1000
     eval_episodes: 100
     seeds: [0, 1, 2]
+    minutes: 140  # extrapolated from the default run, 2 workers (benchmarks/suite_time.md)
   smoke:
     description: a seconds-long end-to-end check (CI)
     demos: 4
     eval_episodes: 3
     seeds: [0]
+    minutes: 3  # measured with --jobs 2 on the shared 2-core machine (one run)
     tasks: [installing_a_printer, opening_packages]
     splits: [basic, gen, compositional]
     learners:
