@@ -22,7 +22,7 @@ from minibehavior_abil.runner.failures import read_failures
 from minibehavior_abil.spec.catalog import load_catalog
 
 REPO = Path(minibehavior_abil.__file__).resolve().parents[1]
-TINY = ("--set", "bc.steps=3")
+TINY = ("--set", "bc.max_epochs=1")
 FAILING = "failing_method:FailingLearner"
 
 
@@ -185,7 +185,7 @@ def _job_markers(cache: Path, args: tuple) -> list[str]:
         "from minibehavior_abil.runner.plan import RunOptions, plan_jobs\n"
         "from minibehavior_abil.runner.jobs import running_marker\n"
         "opts = RunOptions(preset='smoke', methods=('bc',), tasks=('installing_a_printer',), splits=('basic',),"
-        " overrides=(('bc', 'steps', 3),))\n"
+        " overrides=(('bc', 'max_epochs', 1),))\n"
         f"print(*(running_marker(j, {str(cache)!r}).name for j in plan_jobs(opts)))\n"
     )
     return abil_bench(code=code).stdout.split()
