@@ -55,7 +55,7 @@ presets:
     demos: 100
     eval_episodes: 20
     seeds: [0]
-    minutes: 30  # the target; not yet measured with converged training (benchmarks/suite_time.md)
+    minutes: 45  # estimated from measured per-job costs (benchmarks/suite_time.md); the target is 30
     splits: [basic, gen, compositional]
   paper:
     description: >-
