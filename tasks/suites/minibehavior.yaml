@@ -49,7 +49,7 @@ seeds:
 presets:
   default:
     description: >-
-      a quick, honest approximation of the paper protocol, sized to finish in about 30 minutes on a 2-core CPU:
+      a quick, honest approximation of the paper protocol, aiming at 30 minutes on a 2-core CPU (estimated 45):
       100 demonstrations, 20 evaluation episodes per variant, 1 seed, learners trained to convergence (epochs
       with early stopping on held-out demonstrations, the learners' defaults); no data-efficiency split
     demos: 100
@@ -64,7 +64,7 @@ presets:
     demos: 1000
     eval_episodes: 100
     seeds: [0, 1, 2]
-    minutes: 140  # extrapolated from the default run, 2 workers (benchmarks/suite_time.md)
+    minutes: 1470  # estimated from measured per-job costs, 2 workers (benchmarks/suite_time.md); target 120
   smoke:
     description: a seconds-long end-to-end check (CI)
     demos: 4
