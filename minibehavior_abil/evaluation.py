@@ -9,6 +9,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -79,7 +80,11 @@ def run_episode(env: HouseholdEnv, policy: Policy, seed: int) -> EpisodeResult:
 
 
 def run_lockstep(
-    spec: TaskSpec, policy: BatchPolicy, seeds: Sequence[int], progress=None
+    spec: TaskSpec,
+    policy: BatchPolicy,
+    seeds: Sequence[int],
+    progress=None,
+    make_env: Callable = HouseholdEnv,
 ) -> list[EpisodeResult]:
     """Roll out one episode per seed in lockstep: the policy acts for all running episodes at once.
 
@@ -88,7 +93,7 @@ def run_lockstep(
     the whole batch divided by its size (the cost per evaluated episode).
     """
     start = time.perf_counter()
-    envs = [HouseholdEnv(spec) for _ in seeds]
+    envs = [make_env(spec) for _ in seeds]
     observations, infos = map(
         list, zip(*(env.reset(seed=s) for env, s in zip(envs, seeds, strict=True)), strict=True)
     )
@@ -113,22 +118,24 @@ def run_lockstep(
 
 def evaluate(
     policy: Policy,
-    task: str | TaskSpec,
+    task: str | TaskSpec | Any,
     variant: str,
     seeds: Iterable[int],
     progress: Callable[[int], None] | None = None,
     batch: int = 50,
+    make_env: Callable = HouseholdEnv,
 ) -> EvaluationSummary:
     """Evaluate ``policy`` (a :class:`~minibehavior_abil.learners.base.Policy`) on every seed.
 
     Policies that can act for many episodes at once (:class:`~minibehavior_abil.learners.base.BatchPolicy`) run
     ``batch`` episodes in lockstep; the others (and any policy that binds to one environment, like the expert,
     which is bound to the evaluation env first) run them one after another. Both give the same actions: a
-    policy's episodes never share state.
+    policy's episodes never share state. ``make_env(spec)`` builds the suite's environment (``HouseholdEnv``
+    for Mini-BEHAVIOR; a task spec of another suite comes with its builder).
     """
-    spec = task if isinstance(task, TaskSpec) else load_task(task, variant)
+    spec = load_task(task, variant) if isinstance(task, str) else task
     seeds = list(seeds)
-    env = HouseholdEnv(spec)
+    env = make_env(spec)
     if hasattr(policy, "bind"):  # policies that act on the simulator itself (the expert) see this env
         policy.bind(env)
     results: list[EpisodeResult] = []
@@ -137,7 +144,7 @@ def evaluate(
             chunk = seeds[first : first + batch]
             done_before = len(results)
             report = (lambda k, base=done_before: progress(base + k)) if progress is not None else None
-            results.extend(run_lockstep(spec, policy, chunk, report))
+            results.extend(run_lockstep(spec, policy, chunk, report, make_env))
     else:
         for index, seed in enumerate(seeds):
             results.append(run_episode(env, policy, seed))

@@ -76,22 +76,16 @@ def list_command(
     as_json: Annotated[
         bool, typer.Option("--json", help="Print one JSON object per (task, variant).")
     ] = False,
+    suite: Annotated[
+        str, typer.Option(help="List this suite's tasks (tasks/suites/<name>.yaml), e.g. babyai.")
+    ] = "minibehavior",
 ) -> None:
     """List every task with its variants, gym ids, grid size, objects and horizon.
 
     Task files that do not load are named on stderr (exit code 0: the healthy tasks are listed).
-    Examples: `abil-bench list`, `abil-bench list --json | jq '.[].gym_id'`.
+    Examples: `abil-bench list`, `abil-bench list --suite babyai`, `abil-bench list --json | jq '.[].gym_id'`.
     """
-    from minibehavior_abil.spec.registry import scan_tasks
-
-    scan = scan_tasks()
-    specs = scan.specs
-    for broken in scan.broken:
-        typer.echo(f"broken task file: {broken.error.format()}", err=True)
-    if scan.broken:
-        typer.echo(
-            f"{len(scan.broken)} task file(s) not loaded; `abil-bench validate` lists every problem", err=True
-        )
+    specs = _suite_specs(suite)
     if as_json:
         rows = [
             {
@@ -100,9 +94,9 @@ def list_command(
                 "gym_id": s.gym_id,
                 "width": s.width,
                 "height": s.height,
-                "rooms": [s.rows, s.cols],
+                "rooms": [getattr(s, "rows", 1), getattr(s, "cols", 1)],
                 "max_steps": s.max_steps,
-                "objects": dict(s.objects),
+                "objects": getattr(s, "layout_summary", None) or dict(s.objects),
                 "description": s.description,
             }
             for s in specs
@@ -112,24 +106,56 @@ def list_command(
     from rich.console import Console
     from rich.table import Table
 
-    table = Table(title=f"{len({s.key for s in specs})} tasks, {len(specs)} environments")
+    table = Table(title=f"{suite}: {len({s.key for s in specs})} tasks, {len(specs)} environments")
     for column in ("task", "variants", "gym ids", "grid", "objects (base)", "max_steps"):
         table.add_column(column, overflow="fold")
     for key in dict.fromkeys(s.key for s in specs):
         group = [s for s in specs if s.key == key]
-        base = group[0]
         grids = dict.fromkeys(f"{s.width}x{s.height}" for s in group)
         steps = dict.fromkeys(str(s.max_steps) for s in group)
-        objects = " ".join(f"{cat}×{n}" if n > 1 else cat for cat, n in base.objects)
         table.add_row(
             key,
             ", ".join(s.variant for s in group),
             "\n".join(s.gym_id for s in group),
             " / ".join(grids),
-            objects,
+            _objects_text(group[0]),
             " / ".join(steps),
         )
     Console(width=None if sys.stdout.isatty() else 200).print(table)
+
+
+def _suite_specs(suite: str) -> list:
+    """The specs to list: every Mini-BEHAVIOR task file (broken ones named on stderr), or the suite's tasks."""
+    from minibehavior_abil.spec.errors import SpecError
+    from minibehavior_abil.spec.registry import scan_tasks
+    from minibehavior_abil.spec.suite import Environment, load_suite
+
+    try:
+        loaded = load_suite(suite)
+    except SpecError as error:
+        if suite != "minibehavior":  # the default listing survives a broken task file (it names it below)
+            raise _fail(str(error)) from None
+        loaded = None
+    if loaded is None or loaded.environment.tasks == Environment().tasks:  # every task file of the module
+        scan = scan_tasks()
+        for broken in scan.broken:
+            typer.echo(f"broken task file: {broken.error.format()}", err=True)
+        if scan.broken:
+            typer.echo(
+                f"{len(scan.broken)} task file(s) not loaded; `abil-bench validate` lists every problem",
+                err=True,
+            )
+        return scan.specs
+    tasks = loaded.environment.task_module()
+    return [tasks.load_task(key, variant) for key in loaded.tasks for variant in tasks.variant_names(key)]
+
+
+def _objects_text(spec: Any) -> str:
+    """What a spec places: its own ``layout_summary`` (BabyAI), else the category counts (Mini-BEHAVIOR)."""
+    summary = getattr(spec, "layout_summary", None)
+    if summary is not None:
+        return summary
+    return " ".join(f"{cat}×{n}" if n > 1 else cat for cat, n in spec.objects)
 
 
 # ------------------------------------------------------------------------------------------------ validate

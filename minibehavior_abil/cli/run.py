@@ -42,6 +42,13 @@ def run(
         int, typer.Option(help="Parallel worker processes (default: CPU count).", min=1)
     ] = os.cpu_count() or 1,
     executor: Annotated[str, typer.Option(help="local (process pool) or ray (optional extra).")] = "local",
+    ray_address: Annotated[
+        str | None,
+        typer.Option(
+            help="Ray cluster to join with --executor ray: auto, host:port, ray://host:port "
+            "(default: $RAY_ADDRESS, else start a local instance)."
+        ),
+    ] = None,
     out: Annotated[Path, typer.Option(help="Leaderboard directory (CSV, markdown, figures).")] = Path(
         "leaderboard"
     ),
@@ -58,10 +65,7 @@ def run(
     """
     from minibehavior_abil.runner.plan import InvalidOptions, RunOptions
 
-    if executor not in ("local", "ray"):
-        fail(f"--executor: unknown executor {executor!r} (valid choices: local, ray)")
-    if executor == "ray" and importlib.util.find_spec("ray") is None:
-        fail("--executor ray needs the optional extra: pip install 'minibehavior-abil[ray]'")
+    _check_executor(executor, ray_address)
     try:
         options = RunOptions(
             suite=suite,
@@ -73,6 +77,7 @@ def run(
             overrides=parse_set_options(set_),
             jobs=jobs,
             executor=executor,
+            ray_address=ray_address,
             out=out,
             cache=cache,
         )
@@ -81,8 +86,12 @@ def run(
     planned = _checked_plan(options)
     csv_path = leaderboard_csv(options)
     _announce(options, planned)
+    from minibehavior_abil.runner.ray_cluster import ClusterError
+
     try:
         rows, failures = run_suite(options, planned)
+    except ClusterError as exc:  # the cluster went away between the check and the connection
+        fail(str(exc))
     except KeyboardInterrupt:
         message = f"interrupted: finished jobs are cached and their rows are in {csv_path}"
         typer.echo(f"{message}; rerun the same command to resume", err=True)
@@ -208,10 +217,29 @@ def run_suite(options: RunOptions, jobs: list[Job]) -> tuple[list[dict[str, Any]
         on_rows=on_rows,
         on_failure=on_failure,
         title=f"{options.suite} ({options.preset})",
+        ray_address=options.ray_address,
     )
     if csv_path.exists():
         write_leaderboard(csv_path, Path(options.out), options.suite)
     return rows, failures
+
+
+def _check_executor(executor: str, ray_address: str | None) -> None:
+    """The executor exists, Ray is installed for it and its cluster answers; else one line and exit 2."""
+    if executor not in ("local", "ray"):
+        fail(f"--executor: unknown executor {executor!r} (valid choices: local, ray)")
+    if ray_address is not None and executor != "ray":
+        fail("--ray-address: only used with --executor ray")
+    if executor != "ray":
+        return
+    if importlib.util.find_spec("ray") is None:
+        fail("--executor ray needs the optional extra: pip install 'minibehavior-abil[ray]'")
+    from minibehavior_abil.runner.ray_cluster import ClusterError, check_address
+
+    try:  # before planning: an unreachable cluster is one line, not a progress bar
+        check_address(ray_address)
+    except ClusterError as exc:
+        fail(str(exc))
 
 
 def _check_writable(path: Path, option: str) -> None:

@@ -6,7 +6,6 @@ and their neighbours kept free. An invalid draw is resampled from the same gener
 
 from __future__ import annotations
 
-from collections import deque
 from dataclasses import dataclass
 from functools import partial
 
@@ -14,6 +13,7 @@ import numpy as np
 
 from minibehavior_abil.env.actions import drop_in_levels
 from minibehavior_abil.env.predicates import holds
+from minibehavior_abil.env.reachability import Demand, solvable
 from minibehavior_abil.env.world import DIR_TO_VEC, Obj, World
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog
@@ -21,6 +21,7 @@ from minibehavior_abil.spec.task import TaskSpec
 
 MAX_ATTEMPTS = 500
 PLACEMENTS = ("onfloor", "ontop", "inside", "under")
+Fact = tuple[str, ...]
 
 
 class SamplingError(RuntimeError):
@@ -34,7 +35,9 @@ class InitPlan:
     placement: dict[str, tuple[str, str | None]]  # object -> (predicate, target instance/category or None)
     rooms: dict[str, int]
     states: tuple[tuple[str, str, bool], ...]  # (state, object, value)
-    demands: tuple[tuple[str, str, int], ...] = ()  # (relation, furniture, items the goal puts there)
+    demands: tuple[
+        Demand, ...
+    ] = ()  # what the goal puts on top of / inside / next to each piece of furniture
     goal: logic.Expr | None = None  # the grounded goal: a layout where it already holds is resampled
 
 
@@ -58,14 +61,46 @@ def plan_init(spec: TaskSpec, catalog: Catalog) -> InitPlan:
     return InitPlan(placement, rooms, tuple(states), goal_demands(spec, catalog), spec.grounded_goal())
 
 
-def goal_demands(spec: TaskSpec, catalog: Catalog) -> tuple[tuple[str, str, int], ...]:
-    """How many items the goal's top-level conjuncts put on top of / inside each piece of furniture."""
-    counts: dict[tuple[str, str], set[str]] = {}
+def goal_demands(spec: TaskSpec, catalog: Catalog) -> tuple[Demand, ...]:
+    """The goal atoms (top-level conjuncts) that put items on top of / inside / next to each piece of furniture.
+
+    An item the goal puts next to an item of a ``nextto`` demand counts for that demand too: it may take a
+    cell of the ring around the furniture.
+    """
+    counts: dict[tuple[str, str], dict[str, Fact]] = {}
     furniture = {name for name, cat in spec.instances() if catalog[cat].furniture}
-    for part in logic.conjuncts(spec.grounded_goal()):
-        if isinstance(part, logic.Atom) and part.pred in ("ontop", "inside") and part.args[1] in furniture:
-            counts.setdefault((part.pred, part.args[1]), set()).add(part.args[0])
-    return tuple((rel, name, len(items)) for (rel, name), items in sorted(counts.items()))
+    atoms = [_single(part) for part in logic.conjuncts(spec.grounded_goal())]
+    relations = ("ontop", "inside", "nextto")
+    for part in atoms:
+        if isinstance(part, logic.Atom) and part.pred in relations and part.args[1] in furniture:
+            counts.setdefault((part.pred, part.args[1]), {})[part.args[0]] = part.fact()
+    for part in atoms:
+        if isinstance(part, logic.Atom) and part.pred == "nextto" and part.args[1] not in furniture:
+            for (relation, _), items in counts.items():
+                if relation == "nextto" and part.args[1] in items:
+                    items.setdefault(part.args[0], part.fact())
+    demands = [Demand(rel, name, tuple(items.values())) for (rel, name), items in sorted(counts.items())]
+    return tuple(demands) + _counted_demands(atoms, furniture)
+
+
+def _counted_demands(parts: list[logic.Expr], furniture: set[str]) -> tuple[Demand, ...]:
+    """``(exactly (n) (ontop x1 f) (ontop x2 f) ...)`` (a ground ``forn``) needs room for ``n`` items at ``f``."""
+    out = []
+    for part in parts:
+        if not isinstance(part, logic.Exactly) or not part.count:
+            continue
+        facts = {item.fact() for item in part.items if isinstance(item, logic.Atom)}
+        targets = {(fact[0], fact[2]) for fact in facts if len(fact) == 3}
+        if len(facts) == len(part.items) and len(targets) == 1:
+            relation, name = targets.pop()
+            if relation in ("ontop", "inside") and name in furniture:
+                out.append(Demand(relation, name, tuple(sorted(facts))[: part.count]))
+    return tuple(out)
+
+
+def _single(part: logic.Expr) -> logic.Expr:
+    """A one-way disjunction (``exists`` over a single instance) is its only disjunct."""
+    return part.items[0] if isinstance(part, logic.Or) and len(part.items) == 1 else part
 
 
 def room_rects(spec: TaskSpec) -> list[tuple[int, int, int, int]]:
@@ -164,7 +199,7 @@ class _Placer:
                     options.append((x, y, 0))
             elif relation == "inside":
                 levels = _inside_levels(world, x, y)
-                if levels:
+                if levels and all(item is None for item in cell):  # distinct cells, as the paper's copy
                     options.append((x, y, levels[0]))
         return options
 
@@ -224,47 +259,8 @@ def _target_ready(obj: Obj, plan: InitPlan, world: World, placed: set[str], pend
     return not any(o.category.name == target for o in pending if o is not obj)
 
 
-def reachable_cells(world: World) -> set[tuple[int, int]]:
-    """Cells the agent can walk to from where it stands (items and furniture block; beds do not)."""
-    start = world.agent_pos
-    seen = {start}
-    queue = deque([start])
-    while queue:
-        x, y = queue.popleft()
-        for dx, dy in DIR_TO_VEC:
-            nxt = (x + dx, y + dy)
-            if nxt not in seen and world.in_bounds(*nxt) and world.is_walkable(*nxt):
-                seen.add(nxt)
-                queue.append(nxt)
-    return seen
-
-
-def _faceable(cell: tuple[int, int], reach: set[tuple[int, int]]) -> bool:
-    return any((cell[0] + dx, cell[1] + dy) in reach for dx, dy in DIR_TO_VEC)
-
-
-def solvable(world: World, demands: tuple[tuple[str, str, int], ...] = ()) -> bool:
-    """Every object can be faced from a reachable cell, and the furniture the goal fills has room enough.
-
-    Room is counted over the furniture's faceable cells only: a cell holds ``len(contain_levels)`` items
-    inside it, and ``2 - top_level`` items stacked on top of it.
-    """
-    reach = reachable_cells(world)
-    for obj in world.objects:
-        if obj.pos is not None and not any(_faceable(cell, reach) for cell in obj.cells):
-            return False
-    for relation, name, needed in demands:
-        piece = world.by_name[name]
-        per_cell = (
-            len(piece.category.contain_levels) if relation == "inside" else 2 - piece.category.top_level
-        )
-        if per_cell * sum(1 for cell in piece.cells if _faceable(cell, reach)) < needed:
-            return False
-    return True
-
-
 def _draw(spec: TaskSpec, catalog: Catalog, plan: InitPlan, rng: np.random.Generator) -> World:
-    objects = [Obj(name, catalog[cat], i) for i, (name, cat) in enumerate(spec.instances())]
+    objects = [Obj(name, spec.category(cat, catalog), i) for i, (name, cat) in enumerate(spec.instances())]
     world = World(spec.width, spec.height, spec.room_size, objects)
     keep_free = _build_walls(world, spec, rng)
     placer = _Placer(world, spec, plan, rng, keep_free)

@@ -20,9 +20,9 @@ if TYPE_CHECKING:
     import pandas as pd
 
 
-def _paper_frame(paper: pd.DataFrame | str | os.PathLike[str] | None) -> pd.DataFrame:
+def _paper_frame(paper: pd.DataFrame | str | os.PathLike[str] | None, suite: str) -> pd.DataFrame:
     if paper is None or isinstance(paper, (str, os.PathLike)):
-        return load_paper_results(paper)
+        return load_paper_results(paper, suite)
     return paper
 
 
@@ -43,7 +43,7 @@ def render_markdown(
     frame, notes = load_suite(csv_path, suite)
     figure = f"{Path(csv_path).stem}-success_by_task.png"
     return render(
-        frame, _paper_frame(paper), suite=suite, source=Path(csv_path).name, notes=notes, figure=figure
+        frame, _paper_frame(paper, suite), suite=suite, source=Path(csv_path).name, notes=notes, figure=figure
     )
 
 
@@ -62,7 +62,7 @@ def write_leaderboard(
         The paths written, figures first.
     """
     frame, notes = load_suite(csv_path, suite)
-    reference = _paper_frame(paper)
+    reference = _paper_frame(paper, suite)
     methods = ordered_methods([*PAPER_METHODS, *frame["method"]])
     out, stem = Path(out_dir), Path(csv_path).stem
     figures = {f"{stem}-success_by_task.png": plots.success_by_task(frame, reference, methods)}

@@ -7,6 +7,7 @@ content hashes, so a killed run resumes where it stopped and a repeated run reco
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import json
 import time
 from collections.abc import Callable
@@ -17,7 +18,7 @@ from typing import Any
 from minibehavior_abil import __version__
 from minibehavior_abil.runner.cache import config_hash, read_record, seal_file, sealed_metadata, write_record
 from minibehavior_abil.runner.keys import code_hash, job_inputs
-from minibehavior_abil.spec.task import load_task
+from minibehavior_abil.spec.suite import Environment
 
 Report = Callable[[str, float], None]
 """``report(stage, fraction)``: progress of the running job (stage text, 0..1)."""
@@ -52,6 +53,12 @@ class Job:
     """The learner's effective config as canonical JSON, seed and device left out (see :func:`learner_config`)."""
     git_commit: str = "unknown"
     date: str = field(default="", compare=False)
+    environment: Environment = Environment()
+    """The suite's task module, env builder and expert (Mini-BEHAVIOR's by default)."""
+
+    def spec(self, variant: str) -> Any:
+        """The resolved task spec of ``variant`` from the suite's task module."""
+        return self.environment.task_module().load_task(self.task, variant)
 
     @property
     def label(self) -> str:
@@ -87,13 +94,23 @@ class Job:
     def train_key(self) -> str:
         """Cache key of the trained policy: its config, exactly the data files it reads, and the code."""
         return config_hash(
-            {"config": self.train_config(), "inputs": job_inputs(self.task), "code": code_hash()}
+            {
+                "config": self.train_config(),
+                "inputs": job_inputs(self.task, self.environment.tasks),
+                "code": code_hash(),
+            }
         )
 
     def eval_key(self, target: EvalTarget) -> str:
         """Cache key of one evaluation."""
-        inputs, code = job_inputs(self.task), code_hash()
+        inputs, code = job_inputs(self.task, self.environment.tasks), code_hash()
         return config_hash({"config": self.eval_config(target), "inputs": inputs, "code": code})
+
+
+def resolve(path: str) -> Any:
+    """The object an import path ``package.module:name`` names."""
+    module, _, name = path.partition(":")
+    return getattr(importlib.import_module(module), name)
 
 
 def make_config(config_cls: type, overrides: dict[str, Any], seed: int) -> Any:
@@ -115,9 +132,9 @@ def make_config(config_cls: type, overrides: dict[str, Any], seed: int) -> Any:
 
 def _demonstrations(job: Job, cache: Path, report: Report) -> list:
     from minibehavior_abil.data.demos import get_or_create_demos
-    from minibehavior_abil.data.expert_episodes import expert_episode
 
-    spec = load_task(job.task, job.train_variant)
+    spec = job.spec(job.train_variant)
+    expert_episode = resolve(job.environment.expert)
     made = [0]
 
     def generate(seed: int):
@@ -133,7 +150,18 @@ def _demonstrations(job: Job, cache: Path, report: Report) -> list:
         spec.version,
         root=cache / "datasets",
         generate=generate,
+        metadata={"gym_id": spec.gym_id},
     )
+
+
+def checkpoint_path(job: Job, cache: str | Path) -> Path:
+    """Where ``job``'s trained policy is cached (its digest sidecar sits beside it)."""
+    return Path(cache) / "checkpoints" / f"{job.train_key()}.pt"
+
+
+def result_path(job: Job, target: EvalTarget, cache: str | Path) -> Path:
+    """Where ``job``'s evaluation on ``target`` is cached."""
+    return Path(cache) / "results" / f"{job.eval_key(target)}.json"
 
 
 def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, dict[str, Any]]:
@@ -141,7 +169,7 @@ def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, 
     from minibehavior_abil.learners.base import check_policy, needs_demos, policy_diagnostics
 
     learner = get_learner(job.method)
-    path = cache / "checkpoints" / f"{job.train_key()}.pt"
+    path = checkpoint_path(job, cache)
     meta = sealed_metadata(path)
     if meta is not None:
         policy = check_policy(learner.load(path), job.method)
@@ -154,7 +182,7 @@ def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, 
         episodes,
         config,
         progress=lambda state: report("training", min(1.0, state.fraction)),
-        task=load_task(job.task, job.train_variant),
+        task=job.spec(job.train_variant),
     )
     seconds = time.perf_counter() - start
     check_policy(policy, job.method)
@@ -170,17 +198,18 @@ def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Re
     from minibehavior_abil.evaluation import evaluate
     from minibehavior_abil.learners.base import pop_grounding_accuracy
 
-    path = cache / "results" / f"{job.eval_key(target)}.json"
+    path = result_path(job, target, cache)
     record = read_record(path)
     if record is not None:
         return record
     seeds = range(job.eval_seed, job.eval_seed + job.eval_episodes)
     summary = evaluate(
         policy,
-        job.task,
+        job.spec(target.variant),
         target.variant,
         seeds,
         progress=lambda done: report(f"eval {target.variant}", done / job.eval_episodes),
+        make_env=resolve(job.environment.builder),
     )
     record = {
         "git_commit": job.git_commit,
@@ -235,7 +264,7 @@ def _run_job(job: Job, cache: Path, report: Report) -> list[dict[str, Any]]:
                 "preset": job.preset,
                 "split": target.split,
                 "task": job.task,
-                "task_version": load_task(job.task, target.variant).version,
+                "task_version": job.spec(target.variant).version,
                 "train_variant": job.train_variant,
                 "eval_variant": target.variant,
                 "method": job.method,

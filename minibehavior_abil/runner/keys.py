@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
+import importlib
 import json
 from functools import lru_cache
 from pathlib import Path
@@ -25,14 +26,22 @@ def learner_config(config: Any) -> str:
     return json.dumps(values, sort_keys=True, default=str)
 
 
+MINIBEHAVIOR_TASKS = "minibehavior_abil.spec.task"
+
+
 @lru_cache(maxsize=256)
-def job_inputs(task: str) -> dict[str, Any]:
+def job_inputs(task: str, tasks_module: str = MINIBEHAVIOR_TASKS) -> dict[str, Any]:
     """The data a job of ``task`` reads: its task file, its knowledge base (and the shared domain), and the
     catalog entries of the categories its variants use; nothing of any other task.
 
-    Adding a task or a category changes no other task's inputs (category ids are append-only).
+    Adding a task or a category changes no other task's inputs (category ids are append-only). A task of
+    another suite's task module (``tasks_module``, e.g. BabyAI's, which has no catalog or knowledge bases yet)
+    reads its task file, ``tasks_module.task_path(task)``.
     """
     from minibehavior_abil.files import sha256_file
+
+    if tasks_module != MINIBEHAVIOR_TASKS:
+        return {"task": sha256_file(importlib.import_module(tasks_module).task_path(task))}
     from minibehavior_abil.spec.catalog import load_catalog
     from minibehavior_abil.spec.task import variant_names
 

@@ -21,12 +21,12 @@ def _variable_types(expr: logic.Expr) -> dict[str, tuple[str, ...]]:
     stack = [expr]
     while stack:
         node = stack.pop()
-        if isinstance(node, logic.Exists | logic.Forall):
+        if isinstance(node, logic.Exists | logic.Forall | logic.ForN):
             out[node.var] = node.types
             stack.append(node.body)
         elif isinstance(node, logic.Not):
             stack.append(node.item)
-        elif isinstance(node, logic.And | logic.Or):
+        elif isinstance(node, logic.And | logic.Or | logic.Exactly):
             stack.extend(node.items)
         elif isinstance(node, logic.Imply):
             stack.extend((node.premise, node.conclusion))

@@ -75,9 +75,7 @@ def stack_states(episodes: Sequence) -> dict[str, np.ndarray]:
 def make_perception(config, device: torch.device) -> PerceptionNet:
     """A perception net sized by the ABIL config (its budget: ``perception_max_epochs`` per round)."""
     shared = {f.name: getattr(config, f.name) for f in dataclasses.fields(LearnerConfig)}
-    cfg = PerceptionConfig(
-        **{**shared, "max_epochs": config.perception_max_epochs, "device": str(device)}, layers=config.layers
-    )
+    cfg = PerceptionConfig(**{**shared, "max_epochs": config.perception_max_epochs, "device": str(device)})
     return PerceptionNet(cfg, [PREDICATE_ARITY[p] for p in PREDICATES]).to(device)
 
 
@@ -99,7 +97,7 @@ def predict_atoms(
 def predict_featurized(
     net: PerceptionNet, features: dict[str, torch.Tensor], atoms: torch.Tensor
 ) -> np.ndarray:
-    """f's probabilities (M, A) for states already featurized by ``net.encoder.featurize`` (training)."""
+    """f's probabilities (M, A) for states already featurized by ``net.featurize`` (training)."""
     net.eval()
     n = len(features["mask"])
     out = [
@@ -147,7 +145,7 @@ class Demonstrations:
             return cls([], {}, np.zeros(1, dtype=np.int64))
         obs = obs_to_tensors(stack_states(episodes), device)
         bounds = np.cumsum([0, *(len(ep.actions) + 1 for ep in episodes)])
-        return cls(list(episodes), net.encoder.featurize(obs, keep_raw=True), bounds)
+        return cls(list(episodes), net.featurize(obs), bounds)
 
     def abduce(
         self, probs: np.ndarray | None, model: SymbolicModel, config
