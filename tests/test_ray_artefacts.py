@@ -37,7 +37,7 @@ def keep_torch_threads():
 def job_and_cache(tmp_path_factory):
     """A cheap job (bc on installing_a_printer, smoke budget) run once into a driver cache."""
     (job,) = plan_jobs(RunOptions(preset="smoke", tasks=("installing_a_printer",), methods=("bc",),
-                                  seeds=(0,), overrides=(("bc", "steps", 5),)))  # fmt: skip
+                                  seeds=(0,), overrides=(("bc", "max_epochs", 1),)))  # fmt: skip
     cache = tmp_path_factory.mktemp("driver-cache")
     rows = run_job(job, cache)
     return job, cache, rows

@@ -2,7 +2,7 @@
 
 Each node is a separate set of processes with its own temporary directory and no ``PYTHONPATH``, so the jobs
 run the package the driver ships. The run is the smoke preset cut to two cheap jobs (bc on
-installing_a_printer, seeds 0 and 1, 30 optimisation steps), so that both nodes of a head + worker cluster
+installing_a_printer, seeds 0 and 1, 2 epochs), so that both nodes of a head + worker cluster
 are busy at once; its rows are compared with a run of the local process pool.
 """
 
@@ -32,7 +32,7 @@ from minibehavior_abil.runner.ray_local_cluster import local_cluster
 ray = pytest.importorskip("ray")
 
 RUN = ("--preset", "smoke", "--tasks", "installing_a_printer", "--methods", "bc", "--seeds", "0,1",
-       "--set", "bc.steps=30", "--jobs", "2")  # fmt: skip
+       "--set", "bc.max_epochs=2", "--jobs", "2")  # fmt: skip
 METRICS = ("config_hash", "episodes", "success_rate", "goal_fraction", "mean_steps", "grounding_accuracy")
 
 
@@ -125,7 +125,7 @@ def test_smoke_run_on_a_two_node_cluster_matches_a_local_run(cluster, cluster_ru
 
 def test_a_job_that_raises_is_recorded_once_and_the_others_finish(cluster, tmp_path):
     good, bad = plan_jobs(RunOptions(preset="smoke", tasks=("installing_a_printer",), methods=("bc",),
-                                     seeds=(0, 1), overrides=(("bc", "steps", 30),)))  # fmt: skip
+                                     seeds=(0, 1), overrides=(("bc", "max_epochs", 2),)))  # fmt: skip
     bad = dataclasses.replace(bad, overrides=(("no_such_field", 1),))  # passes planning, fails in the job
     rows, failures = [], []
     run_on_ray([good, bad], tmp_path, 2, lambda job, r: rows.append((job, r)),
@@ -161,8 +161,8 @@ def test_a_lost_node_is_retried_and_the_rows_match_a_local_run(cluster, referenc
 
 def test_interrupting_the_driver_cancels_the_clusters_jobs(cluster, tmp_path):
     env = {**os.environ, "RAY_ADDRESS": cluster.address}
-    args = ["run", *RUN, "--set", "bc.steps=5000", "--executor", "ray", "--out", str(tmp_path / "lb"),
-            "--cache", str(tmp_path / "cache")]  # fmt: skip
+    args = ["run", *RUN, "--set", "bc.max_epochs=100000", "--set", "bc.patience=100000", "--executor", "ray",
+            "--out", str(tmp_path / "lb"), "--cache", str(tmp_path / "cache")]  # fmt: skip
     driver = subprocess.Popen([sys.executable, "-m", "minibehavior_abil", *args], env=env,
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)  # fmt: skip
     try:
