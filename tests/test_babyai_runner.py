@@ -55,7 +55,7 @@ def test_one_job_end_to_end(tmp_path, method: str) -> None:
         preset="smoke",
         tasks=("pickup_open",),
         methods=(method,),
-        overrides=((method, "steps", 5),) if method == "bc" else (),
+        overrides=((method, "max_epochs", 1),) if method == "bc" else (),
     )
     (job,) = plan_jobs(options)
     rows = run_job(job, tmp_path)

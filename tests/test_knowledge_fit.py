@@ -99,13 +99,13 @@ def test_abil_trains_on_a_kb_that_explains_nothing_and_reports_the_fit() -> None
     learner = get_learner("abil-oracle")
     spec = load_task("making_tea")
     config = make_config(
-        learner.config_cls, {"steps": 2, "kb_perturbation": "drop_edge:1:0", "device": "cpu"}, 0
+        learner.config_cls, {"max_epochs": 2, "kb_perturbation": "drop_edge:1:0", "device": "cpu"}, 0
     )
     policy = learner.fit(list(demos("making_tea")), config, task=spec)
     assert policy.diagnostics["demos_used"] == 0 and policy.diagnostics["kb_fit_explained"] == 0.0
     correct = learner.fit(
         list(demos("installing_a_printer")),
-        make_config(learner.config_cls, {"steps": 2}, 0),
+        make_config(learner.config_cls, {"max_epochs": 2}, 0),
         task=load_task("installing_a_printer"),
     )
     assert correct.diagnostics["kb_fit_explained"] == 1.0 and correct.diagnostics["kb_fit_mean_cost"] == 0.0

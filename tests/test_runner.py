@@ -25,7 +25,7 @@ from minibehavior_abil.spec.suite import load_suite
 from minibehavior_abil.spec.task import load_task
 
 METHODS = ("bc", "abil-bc")
-TINY = ("bc.steps=5", "abil-bc.steps=5", "abil-bc.perception_steps=5", "abil-bc.rounds=1")
+TINY = ("bc.max_epochs=1", "abil-bc.max_epochs=1", "abil-bc.perception_max_epochs=1", "abil-bc.rounds=1")
 SUITE = load_suite("minibehavior")
 PRESET = SUITE.preset("smoke")
 TASKS = PRESET.tasks
@@ -49,10 +49,10 @@ def invoke(args: list[str]):
 
 
 def expected_keys() -> set[tuple]:
-    """(split, task, eval variant, method, seed) of every row the tiny suite must produce (on-request splits
-    such as kb_robustness run only when named)."""
+    """(split, task, eval variant, method, seed) of every row the tiny suite must produce (the preset's splits;
+    on-request splits such as kb_robustness run only when named)."""
     keys = set()
-    for split in SUITE.default_splits():
+    for split in PRESET.splits or SUITE.default_splits():
         for entry in SUITE.splits[split]:
             if entry.task in TASKS:
                 keys |= {

@@ -29,6 +29,7 @@ POSITIVE = (
     "steps",
     "epochs",
     "max_epochs",
+    "patience",
     "batch_size",
     "rounds",
     "d_model",
@@ -60,6 +61,8 @@ def _bounds(name: str) -> dict[str, Any]:
         return {"ge": 0, "lt": 1}
     if name.endswith("_fraction"):
         return {"ge": 0, "le": 1}
+    if name == "holdout":  # the held-out share of the demonstrations: some must be left to train on
+        return {"ge": 0, "lt": 1}
     if name == "num_categories":
         return {"gt": MAX_CATEGORY_ID}
     return {}

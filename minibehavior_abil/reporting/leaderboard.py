@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from minibehavior_abil.reporting import plots, robustness
-from minibehavior_abil.reporting.markdown import data_efficiency_task, load_suite, ordered_methods, render
+from minibehavior_abil.reporting.markdown import data_efficiency_tasks, load_suite, ordered_methods, render
 from minibehavior_abil.reporting.paper import PAPER_METHODS, load_paper_results
 from minibehavior_abil.reporting.rows import atomic_write
 from minibehavior_abil.spec.perturb.kinds import PERTURBATION_LOG
@@ -80,9 +80,9 @@ def write_leaderboard(
     methods = ordered_methods([*PAPER_METHODS, *frame["method"]])
     out, stem = Path(out_dir), Path(csv_path).stem
     figures = {f"{stem}-success_by_task.png": plots.success_by_task(frame, reference, methods)}
-    task = data_efficiency_task(frame)
-    if task is not None:
-        figures[f"{stem}-data_efficiency.png"] = plots.data_efficiency(frame, task, methods)
+    efficiency_tasks = data_efficiency_tasks(frame)
+    if efficiency_tasks:
+        figures[f"{stem}-data_efficiency.png"] = plots.data_efficiency(frame, efficiency_tasks, methods)
     kb_figure = robustness.figure(frame, methods)
     if kb_figure is not None:
         figures[f"{stem}-{robustness.FIGURE}"] = kb_figure

@@ -192,25 +192,27 @@ def result_path(job: Job, target: EvalTarget, cache: str | Path) -> Path:
 
 def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, dict[str, Any]]:
     from minibehavior_abil.learners import get_learner
+    from minibehavior_abil.learners.base import check_policy, needs_demos, policy_diagnostics
 
     learner = get_learner(job.method)
     path = checkpoint_path(job, cache)
     meta = sealed_metadata(path)
     if meta is not None:
-        return learner.load(path), float(meta["train_seconds"]), meta.get("diagnostics", {})
+        policy = check_policy(learner.load(path), job.method)
+        return policy, float(meta["train_seconds"]), meta.get("diagnostics", {})
     config = make_config(learner.config_cls, job.learner_overrides(), job.seed)
-    needs_demos = getattr(learner, "needs_demos", True)
-    episodes = _demonstrations(job, cache, report) if needs_demos else []
+    episodes = _demonstrations(job, cache, report) if needs_demos(learner) else []
     report("training", 0.0)
     start = time.perf_counter()
     policy = learner.fit(
         episodes,
         config,
-        progress=_training_progress(config, report),
+        progress=lambda state: report("training", min(1.0, state.fraction)),
         task=job.spec(job.train_variant),
     )
     seconds = time.perf_counter() - start
-    diagnostics = dict(getattr(policy, "diagnostics", {}) or {})
+    check_policy(policy, job.method)
+    diagnostics = policy_diagnostics(policy)
     learner.save(policy, path, {"job": job.train_config(), "code": code_hash()})
     seal_file(
         path, {"train_seconds": seconds, "diagnostics": diagnostics, "config": dataclasses.asdict(config)}
@@ -218,13 +220,9 @@ def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, 
     return policy, seconds, diagnostics
 
 
-def _training_progress(config: Any, report: Report) -> Callable[[int, float], None]:
-    total = max(1, int(getattr(config, "steps", 1)))
-    return lambda step, loss: report("training", min(1.0, step / total))
-
-
 def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Report) -> dict[str, Any]:
     from minibehavior_abil.evaluation import evaluate
+    from minibehavior_abil.learners.base import pop_grounding_accuracy
 
     path = result_path(job, target, cache)
     record = read_record(path)
@@ -232,7 +230,7 @@ def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Re
         return record
     seeds = range(job.eval_seed, job.eval_seed + job.eval_episodes)
     summary = evaluate(
-        lambda env: policy,
+        policy,
         job.spec(target.variant),
         target.variant,
         seeds,
@@ -247,7 +245,7 @@ def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Re
         "goal_fraction": summary.goal_fraction,
         "mean_steps": summary.mean_steps,
         "seconds_per_episode": summary.seconds_per_episode,
-        "grounding_accuracy": getattr(policy, "grounding_accuracy", lambda: math.nan)(),
+        "grounding_accuracy": pop_grounding_accuracy(policy),
     }
     write_record(path, record)
     return record

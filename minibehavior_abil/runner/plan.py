@@ -135,8 +135,10 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
     restricted = options.methods or preset.methods
     commit, date = git_commit(), dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
     jobs = []
-    trainings = _targets_by_training(suite, splits, tasks, methods, restricted, seeds, options.tasks or ())
-    for (task, train_variant, method, seed, perturbation), targets in trainings.items():
+    trainings = _targets_by_training(
+        suite, splits, tasks, methods, restricted, seeds, preset.demos, options.tasks or ()
+    )
+    for (task, train_variant, demos, method, seed, perturbation), targets in trainings.items():
         overrides = {
             **preset.learners.get(method, {}),
             **{f: v for m, f, v in options.overrides if m == method},
@@ -150,8 +152,8 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
                 train_variant=train_variant,
                 method=method,
                 seed=seed,
-                demos=preset.demos,
-                demo_seed=suite.demo_seeds(seed, preset.demos).start,
+                demos=demos,
+                demo_seed=suite.demo_seeds(seed, demos).start,
                 eval_episodes=preset.eval_episodes,
                 eval_seed=suite.eval_seeds(preset.eval_episodes).start,
                 targets=tuple(targets),
@@ -201,14 +203,17 @@ def _targets_by_training(
     methods: Sequence[str],
     restricted: Sequence[str] | None,
     seeds: Sequence[int],
+    demos: int,
     asked: Sequence[str] = (),
 ) -> dict[tuple, list[EvalTarget]]:
-    """``(task, train_variant, method, seed, perturbation) -> evaluation targets``: one job per distinct training,
-    which serves every split that shares it.
+    """``(task, train_variant, demos, method, seed, perturbation) -> evaluation targets``: one job per distinct
+    training, which serves every split that shares it.
 
-    A split with its own ``methods`` runs those (intersected with the methods the run names, if it names any);
-    its perturbations apply to the methods that read a knowledge base, and only where a valid draw exists. A
-    task in ``asked`` (named by ``--tasks``) that fits none of the splits is an error; others are skipped.
+    ``demos`` is the preset's count; a split with its own counts (the data-efficiency split) trains once per
+    count, and its run at the preset's count is the same training as the other splits'. A split with its own
+    ``methods`` runs those (intersected with the methods the run names, if it names any); its perturbations
+    apply to the methods that read a knowledge base, and only where a valid draw exists. A task in ``asked``
+    (named by ``--tasks``) that fits none of the splits is an error; others are skipped.
     """
     grouped: dict[tuple, list[EvalTarget]] = {}
     for task in tasks:
@@ -221,15 +226,24 @@ def _targets_by_training(
                 key="--tasks",
             )
         for entry in entries:
-            for key in _trainings(suite, entry, methods, restricted, seeds):
-                grouped.setdefault(key, []).extend(EvalTarget(entry.split, v) for v in entry.eval_variants)
+            for count in entry.demos or (demos,):
+                for key in _trainings(suite, entry, count, methods, restricted, seeds):
+                    grouped.setdefault(key, []).extend(
+                        EvalTarget(entry.split, v) for v in entry.eval_variants
+                    )
     return grouped
 
 
 def _trainings(
-    suite: Suite, entry: Any, methods: Sequence[str], restricted: Sequence[str] | None, seeds: Sequence[int]
+    suite: Suite,
+    entry: Any,
+    demos: int,
+    methods: Sequence[str],
+    restricted: Sequence[str] | None,
+    seeds: Sequence[int],
 ) -> list[tuple]:
-    """The trainings one split entry needs: per method and seed, unperturbed and each applicable perturbation."""
+    """The trainings one split entry needs at ``demos`` demonstrations: per method and seed, unperturbed and
+    each applicable perturbation."""
     from minibehavior_abil.runner.perturbations import applicable, planned_labels, reads_knowledge
 
     plan = suite.plan(entry.split)
@@ -241,7 +255,7 @@ def _trainings(
         for seed in seeds:
             labels = planned_labels(entry.task, plan, seed) if plan.kinds and reads_knowledge(method) else []
             for label in ["", *(x for x in labels if applicable(entry.task, x))]:
-                out.append((entry.task, entry.train_variant, method, seed, label))
+                out.append((entry.task, entry.train_variant, demos, method, seed, label))
     return out
 
 
@@ -293,13 +307,15 @@ def _choose_tasks(options: RunOptions, suite: Suite, preset: Any) -> tuple[str, 
 def _learner_config(method: str, overrides: dict[str, Any]) -> str:
     """The method's effective learner config (canonical JSON), checked; a bad method or value is a SpecError."""
     from minibehavior_abil.learners import UnknownLearnerError, get_learner, learner_names
+    from minibehavior_abil.learners.base import ContractError
     from minibehavior_abil.runner.jobs import make_config
     from minibehavior_abil.runner.keys import learner_config
 
     try:
         learner = get_learner(method)
-    except (UnknownLearnerError, ImportError, AttributeError) as exc:  # e.g. a broken entry point
-        text = str(exc) if isinstance(exc, UnknownLearnerError) else f"cannot load method {method!r}: {exc}"
+    except (UnknownLearnerError, ContractError, ImportError, AttributeError) as exc:  # a broken plug-in
+        named = isinstance(exc, (UnknownLearnerError, ContractError))
+        text = str(exc) if named else f"cannot load method {method!r}: {exc}"
         raise SpecError("--methods", text, choices=[*learner_names(), "package.module:factory"]) from None
     try:
         return learner_config(make_config(learner.config_cls, dict(overrides), 0))

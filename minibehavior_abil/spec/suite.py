@@ -30,6 +30,7 @@ class _SplitModel(BaseModel):
     methods: list[str] | None = None
     perturbations: PerturbationsModel | None = None
     on_request: bool = False
+    demos: list[int] | None = Field(default=None, min_length=1)
 
 
 class _SeedsModel(BaseModel):
@@ -112,6 +113,9 @@ class SplitTask:
     task: str
     train_variant: str
     eval_variants: tuple[str, ...]
+    demos: tuple[int, ...] | None = None
+    """Demonstration counts this split trains with, one run each (the data-efficiency split); None: the
+    preset's count."""
 
 
 @dataclass(frozen=True)
@@ -219,17 +223,23 @@ def _split_tasks(
             if variant not in known:
                 raise SpecError(file, f"task {task!r} has no variant {variant!r}", key=f"splits.{name}",
                                 line=lines.line(("splits", name)), choices=known)  # fmt: skip
-        out.append(SplitTask(name, task, train, tuple(evals)))
+        if model.demos is not None and min(model.demos) < 1:
+            raise SpecError(file, f"split {name!r}: demos must be positive counts, got {model.demos}",
+                            key=f"splits.{name}.demos", line=lines.line(("splits", name)))  # fmt: skip
+        demos = tuple(sorted(set(model.demos))) if model.demos else None
+        out.append(SplitTask(name, task, train, tuple(evals), demos))
     return tuple(out)
 
 
 def _check_seed_ranges(model: _SuiteModel, file: str, lines: LineMap) -> None:
     """Demonstration seeds of every preset and learner seed never reach the evaluation seeds."""
+    split_demos = [max(split.demos) for split in model.splits.values() if split.demos]
     for name, preset in model.presets.items():
-        top = model.seeds.demos + max(preset.seeds) * model.seeds.stride + preset.demos
+        most = max([preset.demos, *split_demos])
+        top = model.seeds.demos + max(preset.seeds) * model.seeds.stride + most
         low = model.seeds.demos + min(preset.seeds) * model.seeds.stride
         evals = range(model.seeds.eval, model.seeds.eval + preset.eval_episodes)
-        if preset.demos > model.seeds.stride or (low < evals.stop and evals.start < top):
+        if most > model.seeds.stride or (low < evals.stop and evals.start < top):
             raise SpecError(file, f"preset {name!r}: demonstration seeds overlap evaluation seeds or each other",
                             key="seeds", line=lines.line(("seeds",)))  # fmt: skip
 
@@ -271,7 +281,8 @@ def parse_suite_file(path: str | Path, text: str | None = None) -> Suite:
     if model.protocol is not None and model.protocol not in presets:
         raise SpecError(file, f"unknown preset {model.protocol!r}", key="protocol",
                         line=lines.line(("protocol",)), choices=presets)  # fmt: skip
-    rules = {name: _split_rule(split) for name, split in model.splits.items()}
+    # a split with its own demonstration counts (data efficiency) covers only the tasks it lists
+    rules = {name: _split_rule(split) for name, split in model.splits.items() if not split.demos}
     return Suite(model.suite, model.version, model.description, file, tuple(model.tasks), splits,
                  tuple(model.methods), tuple(model.diagnostics), model.seeds.demos, model.seeds.stride,
                  model.seeds.eval, presets, model.protocol, rules, environment, plans)  # fmt: skip

@@ -38,9 +38,9 @@ seeds:
 presets:
   default:
     description: >-
-      200 demonstrations, 50 evaluation episodes per variant, 2 seeds, the learners' own training budgets;
-      28 trainings of about 30 s of CPU each (BC, 2000 steps, measured) plus demonstrations and evaluation,
-      sized for 10 minutes on an idle 2-core CPU
+      200 demonstrations, 50 evaluation episodes per variant, 2 seeds, the learners' own training budgets
+      (epochs to convergence); 28 trainings plus demonstrations and evaluation, sized for 10 minutes on an idle
+      2-core CPU when BC trained 2000 steps (about 30 s of CPU each, measured before epoch-based training)
     demos: 200
     eval_episodes: 50
     seeds: [0, 1]
@@ -56,5 +56,5 @@ presets:
     seeds: [0]
     tasks: [goto, pickup_open]
     learners:
-      bc: {steps: 20}
-      dt: {steps: 20}
+      bc: {max_epochs: 2}
+      dt: {max_epochs: 2}

@@ -28,6 +28,13 @@ splits:
     tasks: [opening_packages, throwing_away_leftovers]
     train: {opening_packages: n1, throwing_away_leftovers: n1}
     eval: {opening_packages: [base, n3], throwing_away_leftovers: [n2, base]}
+  data_efficiency:
+    # success against the number of demonstrations (the paper's data-efficiency figure); the 1000-demonstration
+    # runs are the paper preset's basic runs (same jobs, reused from the cache)
+    tasks: [making_tea, sorting_books, putting_away_dishes_after_cleaning]
+    train: base
+    eval: [base]
+    demos: [50, 100, 300, 1000]
   kb_robustness:
     description: >-
       how much ABIL loses when its knowledge base is wrong: the learners abduce and act with a perturbed KB
@@ -55,30 +62,24 @@ seeds:
 presets:
   default:
     description: >-
-      sized to finish in about 30 minutes on a 2-core CPU: 100 demonstrations, 20 evaluation episodes per
-      variant, 2 seeds, and shortened training (the learners' own defaults are the paper preset's)
+      a quick, honest approximation of the paper protocol, aiming at 30 minutes on a 2-core CPU (estimated 45):
+      100 demonstrations, 20 evaluation episodes per variant, 1 seed, learners trained to convergence (epochs
+      with early stopping on held-out demonstrations, the learners' defaults); no data-efficiency split
     demos: 100
     eval_episodes: 20
-    seeds: [0, 1]
-    minutes: 31  # measured with --jobs 2 (benchmarks/suite_time.md)
-    learners:
-      bc: {steps: 1000}
-      dt: {steps: 300}
-      abil-bc: {steps: 600, perception_steps: 200, rounds: 2}
-      abil-dt: {steps: 300, perception_steps: 200, rounds: 2}
+    seeds: [0]
+    minutes: 45  # estimated from measured per-job costs (benchmarks/suite_time.md); the target is 30
+    splits: [basic, gen, compositional]
   robustness:
     description: >-
-      the kb_robustness split at the default preset's budget with 3 seeds (hours on a 2-core CPU: about 300
-      ABIL trainings)
+      the kb_robustness split at the default preset's budget (learners trained to convergence, their defaults)
+      with 3 seeds (hours on a 2-core CPU: about 300 ABIL trainings)
     demos: 100
     eval_episodes: 20
     seeds: [0, 1, 2]
     splits: [kb_robustness]
     learners:
-      bc: {steps: 1000}
-      abil-bc: {steps: 600, perception_steps: 200, rounds: 2}
-      abil-dt: {steps: 300, perception_steps: 200, rounds: 2}
-      abil-oracle: {steps: 600, rounds: 1}
+      abil-oracle: {rounds: 1}
   robustness_check:
     description: >-
       a bounded end-to-end check of kb_robustness (preliminary: 2 tasks, 1 seed, 20 demonstrations, 10
@@ -90,15 +91,17 @@ presets:
     methods: [abil-bc, abil-oracle, bc]
     splits: [kb_robustness]
     learners:
-      bc: {steps: 500}
-      abil-bc: {steps: 300, perception_steps: 150, rounds: 2}
-      abil-oracle: {steps: 300, rounds: 1}
+      bc: {max_epochs: 20}
+      abil-bc: {max_epochs: 20, perception_max_epochs: 20, rounds: 2}
+      abil-oracle: {max_epochs: 20, rounds: 1}
   paper:
-    description: the paper's protocol (1,000 demonstrations, 100 evaluation episodes, 3 seeds)
+    description: >-
+      the paper's protocol: 1,000 demonstrations, 100 evaluation episodes, 3 seeds, learners trained to
+      convergence, plus the data-efficiency split (50, 100, 300 and 1,000 demonstrations on three tasks)
     demos: 1000
     eval_episodes: 100
     seeds: [0, 1, 2]
-    minutes: 140  # extrapolated from the default run, 2 workers (benchmarks/suite_time.md)
+    minutes: 1470  # estimated from measured per-job costs, 2 workers (benchmarks/suite_time.md); target 120
   smoke:
     description: a seconds-long end-to-end check (CI)
     demos: 4
@@ -106,8 +109,9 @@ presets:
     seeds: [0]
     minutes: 3  # measured with --jobs 2 on the shared 2-core machine (one run)
     tasks: [installing_a_printer, opening_packages]
+    splits: [basic, gen, compositional]
     learners:
-      bc: {steps: 20}
-      dt: {steps: 20}
-      abil-bc: {steps: 20, rounds: 1}
-      abil-dt: {steps: 20, rounds: 1}
+      bc: {max_epochs: 2}
+      dt: {max_epochs: 2}
+      abil-bc: {max_epochs: 2, perception_max_epochs: 2, rounds: 1}
+      abil-dt: {max_epochs: 2, perception_max_epochs: 2, rounds: 1}

@@ -50,16 +50,11 @@ seeds:
 presets:
   default:
     description: >-
-      sized to finish in about 30 minutes on a 2-core CPU: 100 demonstrations, 20 evaluation episodes per
-      variant, 2 seeds, and shortened training (the learners' own defaults are the paper preset's)
+      100 demonstrations, 20 evaluation episodes per variant, 2 seeds, learners trained to convergence (epochs
+      with early stopping on held-out demonstrations, the learners' defaults, as in the paper preset)
     demos: 100
     eval_episodes: 20
     seeds: [0, 1]
-    learners:
-      bc: {steps: 1000}
-      dt: {steps: 300}
-      abil-bc: {steps: 600, perception_steps: 200, rounds: 2}
-      abil-dt: {steps: 300, perception_steps: 200, rounds: 2}
   paper:
     description: the paper's protocol (1,000 demonstrations, 100 evaluation episodes, 3 seeds)
     demos: 1000
@@ -72,7 +67,7 @@ presets:
     seeds: [0]
     tasks: [installing_a_printer, opening_packages]
     learners:
-      bc: {steps: 20}
-      dt: {steps: 20}
-      abil-bc: {steps: 20, rounds: 1}
-      abil-dt: {steps: 20, rounds: 1}
+      bc: {max_epochs: 2}
+      dt: {max_epochs: 2}
+      abil-bc: {max_epochs: 2, perception_max_epochs: 2, rounds: 1}
+      abil-dt: {max_epochs: 2, perception_max_epochs: 2, rounds: 1}

@@ -19,6 +19,7 @@ import numpy as np
 import torch
 
 from minibehavior_abil.learners.abil.choice import choose_edge, loop_breaker_mask, observable, target_in_front
+from minibehavior_abil.learners.abil.config import AbilBCConfig, AbilConfig, AbilDTConfig, AbilOracleConfig
 from minibehavior_abil.learners.abil.operators import OperatorPolicies, train_operator_policies
 from minibehavior_abil.learners.abil.symbolic import StateFilter, SymbolicModel, build_symbolic_model
 from minibehavior_abil.learners.abil.training import (
@@ -29,69 +30,10 @@ from minibehavior_abil.learners.abil.training import (
     segments,
     with_roles,
 )
-from minibehavior_abil.learners.base import load_checkpoint, resolve_device, save_checkpoint
-
-
-@dataclass(frozen=True)
-class AbilConfig:
-    """Hyperparameters of ABIL (perception, abduction rounds, operator policies)."""
-
-    head: str = "bc"
-    """Operator policy head: ``bc`` or ``dt``."""
-    oracle: bool = False
-    """Use the true atoms instead of perception (the ``abil-oracle`` diagnostic row)."""
-    rounds: int = 3
-    """Abduction rounds (abduce, then refit perception)."""
-    facing_weight: float = 1.0
-    """Abduction evidence: cost of an edge firing while the agent does not face the operator's object."""
-    forward_filter: bool = True
-    """Run-time state filter never moves back past an observed effect (only descendants of its current best
-    state stay possible). On by default: with 100 demonstrations it took Throw 1 -> 3 from 0.53 to 0.62 and
-    changed no other measured task (Open 1 -> 3, sorting_books, making_tea, installing_a_printer, the oracle on
-    collect_misplaced_items); off, a perception that later doubts an effect can send the agent back."""
-    perception_steps: int = 300
-    """Perception optimisation steps per round."""
-    steps: int = 600
-    """Optimisation steps of each operator policy."""
-    d_model: int = 64
-    """Width of every encoder."""
-    layers: int = 1
-    """Set-attention blocks in the encoders."""
-    n_head: int = 2
-    """Attention heads."""
-    context: int = 10
-    """DT head: timesteps per context window."""
-    lr: float = 1e-3
-    """AdamW learning rate."""
-    batch_size: int = 64
-    """Minibatch size (DT head: windows)."""
-    seed: int = 0
-    """Seeds every initialisation and minibatch."""
-    device: str = "auto"
-    """``auto`` (CUDA if available, else CPU), ``cpu`` or ``cuda[:i]``."""
-    kb_perturbation: str = ""
-    """Abduce and act with the task's KB perturbed by ``KIND:SEVERITY:SEED`` (``knowledge/_perturbations.yaml``;
-    empty: the KB as written). The demonstrations still come from the expert with the correct KB."""
-
-
-@dataclass(frozen=True)
-class AbilBCConfig(AbilConfig):
-    """ABIL with behaviour-cloning operator heads (``abil-bc``)."""
-
-
-@dataclass(frozen=True)
-class AbilDTConfig(AbilConfig):
-    """ABIL with Decision-Transformer operator heads (``abil-dt``)."""
-
-    head: str = "dt"
-    batch_size: int = 32
-
-
-@dataclass(frozen=True)
-class AbilOracleConfig(AbilConfig):
-    """ABIL with the true atoms in place of perception (diagnostic upper bound)."""
-
-    oracle: bool = True
+from minibehavior_abil.learners.base import ProgressFn
+from minibehavior_abil.learners.checkpoints import load_checkpoint, save_checkpoint
+from minibehavior_abil.learners.fitting import holdout_split
+from minibehavior_abil.learners.modules import resolve_device
 
 
 @dataclass
@@ -122,6 +64,7 @@ class AbilPolicy:
         self._correct = self._total = 0
         self._by_predicate: dict[str, list[int]] = {}  # predicate -> [correct, total]
         self._episodes: list[EpisodeMemory] = []
+        self.diagnostics: dict[str, Any] = {}
 
     def reset(self, task: Any | None = None) -> None:
         """Ground the knowledge base on the episode's task variant (object counts may differ from training)."""
@@ -226,14 +169,14 @@ class AbilPolicy:
             counts[0] += int(ok)
             counts[1] += 1
 
-    def grounding_accuracy(self) -> float:
-        """Share of atoms f got right against the true atoms since the last call (NaN if none)."""
+    def pop_grounding_accuracy(self) -> float:
+        """Share of atoms f got right against the true atoms since the last call (NaN if none); resets the count."""
         value = self._correct / self._total if self._total else math.nan
         self._correct = self._total = 0
         return value
 
-    def grounding_by_predicate(self) -> dict[str, float]:
-        """Per predicate, the share of its atoms f got right since the last call (then reset)."""
+    def pop_grounding_by_predicate(self) -> dict[str, float]:
+        """Per predicate, the share of its atoms f got right since the last call; resets the counts."""
         out = {pred: right / total for pred, (right, total) in sorted(self._by_predicate.items()) if total}
         self._by_predicate = {}
         return out
@@ -247,8 +190,16 @@ class _AbilLearner:
     name = "abil"
     config_cls: type = AbilConfig
 
-    def fit(self, episodes: Sequence, config: AbilConfig, progress=None, task=None) -> AbilPolicy:
-        """Abduce, ground, segment and train the operator policies on the demonstrations of ``task``."""
+    def fit(
+        self, episodes: Sequence, config: AbilConfig, progress: ProgressFn | None = None, task: Any = None
+    ) -> AbilPolicy:
+        """Abduce, ground, segment and train the operator policies on the demonstrations of ``task``.
+
+        A held-out slice of the demonstrations picks every network's epoch: perception's by the abduced labels
+        of the held-out episodes, each operator head's by their abduced segments. Perception takes the first
+        40% of the progress, the operator heads the rest. Demonstrations the (possibly perturbed) knowledge
+        base cannot explain are dropped; the fit diagnostics say how many and why.
+        """
         from minibehavior_abil.learners.abil.fit import fit_diagnostics, usable_demonstrations
         from minibehavior_abil.spec.perturb.apply import knowledge_for
 
@@ -258,31 +209,34 @@ class _AbilLearner:
         model = build_symbolic_model(knowledge_for(task.key, config.kb_perturbation), task)
         fit = fit_diagnostics(episodes, model, config.facing_weight)  # privileged: reported, never trained on
         episodes = usable_demonstrations(episodes, model)
-        report = (
-            (lambda stage, frac: progress(int(frac * config.steps), math.nan))
-            if progress
-            else (lambda s, f: None)
-        )
+        split = 0.0 if config.oracle else 0.4
         if episodes:
-            perception, paths, history = abduction_rounds(episodes, model, config, device, report)
-            parts = segments(episodes, paths, model)
+            train, heldout = holdout_split(episodes, config.holdout, config.seed)
+            result = abduction_rounds(train, heldout, model, config, device, progress, (0.0, split))
+            perception, agreement, perception_curves = result.perception, result.agreement, result.curves
+            parts = segments(train, result.paths, model)
+            held_parts = segments(heldout, result.heldout_paths, model)
         else:  # the KB explains no demonstration: nothing to learn from (the policy only turns)
-            perception, parts, history = make_perception(config, device), [], []
-        operators = train_operator_policies(parts, model.operator_actions, config, device)
+            perception, agreement, perception_curves = make_perception(config, device), [], []
+            parts, held_parts = [], []
+        operators, curves = train_operator_policies(
+            parts, held_parts, model.operator_actions, config, device, progress, (split, 1.0)
+        )
         policy = AbilPolicy(task.key, config, perception, operators)
         policy.diagnostics = {
-            "abduction_agreement": history,
+            "abduction_agreement": agreement,
             "segments": len(parts),
+            "curves": [c.to_dict() for c in [*perception_curves, *curves]],
             "demos_used": len(episodes),
             **fit,
         }
         return policy
 
     def save(self, policy: AbilPolicy, path: str | Path, meta: dict | None = None) -> None:
-        """Write perception and operator weights with the config."""
+        """Write perception and operator weights with the config and the diagnostics (training curves)."""
         state = {"perception": policy.perception.state_dict(), **policy.operators.state_dicts()}
         extra = {**(meta or {}), "kb": policy.kb_key, "operators": policy.operators.spec()}
-        save_checkpoint(path, state, policy.config, extra)
+        save_checkpoint(path, state, policy.config, {**extra, "diagnostics": policy.diagnostics})
 
     def load(self, path: str | Path, device: str = "cpu") -> AbilPolicy:
         """The policy saved by :meth:`save`."""
@@ -295,7 +249,9 @@ class _AbilLearner:
         operators = OperatorPolicies.from_state(
             ckpt.meta["operators"], ckpt.state_dict, config, torch.device(device)
         )
-        return AbilPolicy(ckpt.meta["kb"], config, perception.eval(), operators)
+        policy = AbilPolicy(ckpt.meta["kb"], config, perception.eval(), operators)
+        policy.diagnostics = ckpt.meta.get("diagnostics", {})
+        return policy
 
 
 class AbilBCLearner(_AbilLearner):
@@ -319,4 +275,14 @@ class AbilOracleLearner(_AbilLearner):
     config_cls = AbilOracleConfig
 
 
-__all__ = ["NUM_ROLES", "AbilBCLearner", "AbilDTLearner", "AbilOracleLearner", "AbilPolicy"]
+__all__ = [
+    "NUM_ROLES",
+    "AbilBCConfig",
+    "AbilBCLearner",
+    "AbilConfig",
+    "AbilDTConfig",
+    "AbilDTLearner",
+    "AbilOracleConfig",
+    "AbilOracleLearner",
+    "AbilPolicy",
+]

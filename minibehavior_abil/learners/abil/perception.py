@@ -10,7 +10,7 @@ attention across rows and no pooled context, so an object's atoms do not change 
 or removed: a model trained with one package grounds three. Relations to the agent (``inreach``, ``inhand``)
 are read from the row, whose geometry is relative to the agent. Inputs are categories, geometry and state
 bits only: no object names or ids. f is trained without symbol labels on abduced targets
-(:mod:`.abduction`), through :func:`fit_perception`.
+(:mod:`.abduction`), through :func:`fit_perception` (epochs with early stopping on held-out demonstrations).
 """
 
 from __future__ import annotations
@@ -22,8 +22,8 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor, nn
 
-from ..base import ProgressFn, init_parameters, train_loop
-from ..modules import (
+from ..base import LearnerConfig, ProgressFn
+from ..features import (
     AGENT_FEATURES,
     CARRIED,
     CAT,
@@ -33,38 +33,24 @@ from ..modules import (
     WIDTH,
     X,
     Y,
-    agent_features,
+    featurize,
     index_obs,
-    mlp,
-    row_features,
+    is_featurized,
 )
+from ..fitting import TrainingCurve, fit_epochs
+from ..modules import init_parameters, mlp
 
 PAIR_FEATURES = 10
 """Explicit geometry per (arg0, arg1) pair, see :func:`pair_features`."""
 
 
 @dataclass(frozen=True)
-class PerceptionConfig:
-    """Hyperparameters of the perception network and of one fitting phase."""
+class PerceptionConfig(LearnerConfig):
+    """Hyperparameters of the perception network and of one fitting phase (one abduction round); the shared
+    ones (widths, optimiser, the epoch budget) are :class:`~minibehavior_abil.learners.base.LearnerConfig`'s."""
 
-    d_model: int = 64
-    """Width of the row and agent embeddings and of the predicate heads."""
-    num_categories: int = 128
-    """Size of the category embedding table; must exceed every catalog category index."""
-    lr: float = 1e-3
-    """AdamW learning rate."""
-    weight_decay: float = 5e-4
-    """AdamW weight decay on weight matrices."""
-    batch_size: int = 64
-    """States per minibatch (sampled uniformly with replacement)."""
-    steps: int = 300
-    """Optimisation steps per call of :func:`fit_perception` (one abduction round)."""
     loss: str = "bce"
     """``bce`` (binary cross-entropy) or ``mse`` (squared error, the abduction objective itself)."""
-    seed: int = 0
-    """Seeds the weight initialisation, minibatch sampling and dropout."""
-    device: str = "auto"
-    """``auto`` (CUDA if available, else CPU), ``cpu`` or ``cuda[:i]``."""
 
 
 def pair_features(
@@ -154,23 +140,31 @@ class PerceptionNet(nn.Module):
                 f"atom arguments must be row indices in [0, {num_rows}) where used and -1 elsewhere"
             )
 
-    def embed_rows(self, obs: Mapping[str, Tensor]) -> Tensor:
-        """One embedding per row (B, N, D), each from that row's own features (no mixing across rows)."""
+    def featurize(self, obs: Mapping[str, Tensor]) -> dict[str, Tensor]:
+        """The raw tensors plus their :func:`~..features.featurize`d form, after checking the categories."""
         category = obs["objects"][..., CAT]
         if category.numel() and int(category.max()) >= self.config.num_categories:
             raise ValueError(
                 f"category index {int(category.max())} >= num_categories={self.config.num_categories}"
             )
-        rows = self.category_emb(category) + self.row_mlp(row_features(obs, self.coord_scale))
-        return self.row_norm(rows)
+        return featurize(obs, self.coord_scale, keep_raw=True)
+
+    def _features(self, obs: Mapping[str, Tensor]) -> Mapping[str, Tensor]:
+        return obs if is_featurized(obs) else self.featurize(obs)
+
+    def embed_rows(self, obs: Mapping[str, Tensor]) -> Tensor:
+        """One embedding per row (B, N, D), each from that row's own features (no mixing across rows)."""
+        f = self._features(obs)
+        return self.row_norm(self.category_emb(f["category"]) + self.row_mlp(f["row_features"]))
 
     def embed_agent(self, obs: Mapping[str, Tensor]) -> Tensor:
         """The agent token (B, D): direction, hands free, walkable cells around, nearest doorway."""
-        features = agent_features(obs, self.coord_scale)
-        return self.agent_norm(self.direction_emb(obs["agent"][:, 2] % 4) + self.agent_in(features))
+        f = self._features(obs)
+        return self.agent_norm(self.direction_emb(f["direction"]) + self.agent_in(f["agent_features"]))
 
     def logits(self, obs: Mapping[str, Tensor], atoms: Tensor) -> Tensor:
         """Logits (B, A) of the atoms (see :meth:`forward`)."""
+        obs = self._features(obs)
         atoms = atoms.to(obs["objects"].device).long()
         self.check_atoms(atoms, obs["objects"].shape[1])
         b, a = obs["objects"].shape[0], atoms.shape[0]
@@ -224,39 +218,61 @@ def perception_loss(
     return (w * per_atom).sum() / w.sum().clamp(min=1e-8)
 
 
+@dataclass(frozen=True)
+class AtomTargets:
+    """Perception's samples: featurized states (``keep_raw``) and their atom targets (a ``Samples`` set)."""
+
+    features: dict[str, Tensor]
+    """``net.featurize(obs)`` of M states (raw tensors and features)."""
+    targets: Tensor
+    """(M, A) labels in [0, 1] (e.g. the abduced truth values)."""
+    weights: Tensor | None = None
+    """Optional (M, A) per-atom weights (0 where the abduced state leaves the atom free)."""
+
+    def __len__(self) -> int:
+        return len(self.targets)
+
+    def batch(self, index: Tensor) -> tuple[dict[str, Tensor], Tensor, Tensor | None]:
+        """Features, targets and weights of states ``index``."""
+        index = index.to(self.targets.device)
+        weights = None if self.weights is None else self.weights[index]
+        return index_obs(self.features, index), self.targets[index], weights
+
+
+def atom_targets(
+    net: PerceptionNet, obs: Mapping[str, Tensor], targets: Tensor, weights: Tensor | None = None
+) -> AtomTargets:
+    """:class:`AtomTargets` of raw observation tensors (M, ...), featurized once for ``net``."""
+    device = next(net.parameters()).device
+    features = net.featurize({k: v.to(device) for k, v in obs.items()})
+    weights = None if weights is None else weights.to(device).expand_as(targets)
+    return AtomTargets(features, targets.to(device), weights)
+
+
 def fit_perception(
     net: PerceptionNet,
-    obs: Mapping[str, Tensor],
+    train: AtomTargets,
+    heldout: AtomTargets | None,
     atoms: Tensor,
-    targets: Tensor,
-    weights: Tensor | None = None,
     progress: ProgressFn | None = None,
     seed: int | None = None,
-) -> list[float]:
-    """One fitting phase of f on (M states x A atoms) targets; returns the per-step losses.
+    stage: str = "perception",
+    span: tuple[float, float] = (0.0, 1.0),
+) -> TrainingCurve:
+    """One fitting phase of f with ``net.config``'s epoch budget, early-stopped on ``heldout``.
 
     Args:
-        net: the perception network (its config gives steps, batch size, optimiser and loss).
-        obs: observation tensors (M, ...).
+        net: the perception network (its config gives the budget, batch size, optimiser and loss).
+        train, heldout: samples from :func:`atom_targets` (held-out: the states of held-out demonstrations).
         atoms: (A, 3) atom index triples.
-        targets: (M, A) labels in [0, 1] (e.g. the abduced truth values).
-        weights: optional (M, A) or (A,) per-atom weights (0 where the abduced state leaves the atom free).
-        progress: optional ``progress(step, loss)`` callback.
-        seed: overrides ``net.config.seed`` for sampling (use a different seed per abduction round).
+        progress, stage, span: reporting, see :func:`~minibehavior_abil.learners.fitting.fit_epochs`.
+        seed: overrides ``net.config.seed`` for the sample order (use a different seed per abduction round).
     """
     cfg = net.config
-    device = next(net.parameters()).device
-    obs = {k: v.to(device) for k, v in obs.items()}
-    atoms, targets = atoms.to(device), targets.to(device)
-    weights = None if weights is None else weights.to(device).expand_as(targets)
-    net.check_atoms(atoms.long(), obs["objects"].shape[1])
-
-    def batches(gen: torch.Generator) -> tuple:
-        idx = torch.randint(len(targets), (cfg.batch_size,), generator=gen).to(device)
-        return index_obs(obs, idx), targets[idx], None if weights is None else weights[idx]
+    atoms = atoms.to(next(net.parameters()).device)
+    net.check_atoms(atoms.long(), train.features["objects"].shape[1])
 
     def loss_fn(model: nn.Module, batch: tuple) -> Tensor:
         return perception_loss(model, batch[0], atoms, batch[1], batch[2], cfg.loss)
 
-    run_seed = cfg.seed if seed is None else seed
-    return train_loop(net, batches, loss_fn, cfg.steps, cfg.lr, cfg.weight_decay, run_seed, progress)
+    return fit_epochs(net, train, heldout, loss_fn, cfg, stage, progress, seed=seed, span=span)
