@@ -11,7 +11,8 @@ import pytest
 import typer
 from typer.testing import CliRunner
 
-from minibehavior_abil.cli import env as cli_env
+from minibehavior_abil.cli import tasks as cli_tasks
+from minibehavior_abil.cli import view as cli_view
 from minibehavior_abil.data import demos
 from minibehavior_abil.env.actions import Action
 from minibehavior_abil.env.checks import validate_paths
@@ -25,7 +26,8 @@ RUNNER = CliRunner()
 @pytest.fixture(scope="module")
 def app() -> typer.Typer:
     app = typer.Typer()
-    cli_env.register(app)
+    cli_tasks.register(app)
+    cli_view.register(app)
     return app
 
 
@@ -176,9 +178,9 @@ class ScriptedWindow:
 def test_play_loop_maps_the_keys(capsys):
     env = HouseholdEnv("sorting_books")
     window = ScriptedWindow(["up", "left", "0", "q", "r", "escape", "up"])
-    cli_env.play_loop(env, window, seed=0)
+    cli_view.play_loop(env, window, seed=0)
     out = capsys.readouterr().out
     assert "step 1: forward" in out and "step 2: left" in out and "step 3: pickup_0" in out
     assert "goal_fraction=" in out and "'q' does nothing" in out and "reset" in out
     assert len(window.shown) == 5 and window.keys == ["up"]  # reset, 3 steps, reset; Esc stopped it
-    assert set(cli_env.KEYS.values()) == set(Action.__members__)  # every action has a key
+    assert set(cli_view.KEYS.values()) == set(Action.__members__)  # every action has a key

@@ -1,7 +1,7 @@
 """``abil-bench``: the command line. Thin: parse arguments, call one function, print the result.
 
-Each group of commands lives in its own module (``cli.env``: list, validate, render, play; ``cli.learn``:
-demos, train, eval; ``cli.run``: run, leaderboard). Heavy imports stay inside the commands.
+Each group of commands lives in its own module (``cli.tasks``: list, validate; ``cli.view``: render, play;
+``cli.learn``: demos, train, eval; ``cli.run``: run, leaderboard). Heavy imports stay inside the commands.
 """
 
 from __future__ import annotations
@@ -20,9 +20,9 @@ app = typer.Typer(
 
 
 def _register_commands() -> None:
-    from minibehavior_abil.cli import env, learn, run
+    from minibehavior_abil.cli import learn, run, tasks, view
 
-    for group in (env, learn, run):
+    for group in (tasks, view, learn, run):
         group.register(app)
 
 

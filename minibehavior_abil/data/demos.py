@@ -30,15 +30,13 @@ import numpy as np
 from minari.dataset.minari_dataset import parse_dataset_id
 
 from minibehavior_abil.data.episode import Episode
+from minibehavior_abil.data.reading import load_demos, read_dataset, verify_demos
 from minibehavior_abil.data.storage import (
     MANIFEST,
     CorruptDatasetError,
     dataset_dir,
     default_root,
-    load_demos,
     minari_root,
-    read_dataset,
-    verify_demos,
     write_demos,
 )
 

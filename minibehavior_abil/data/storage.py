@@ -1,4 +1,4 @@
-"""Minari storage of episodes: atomic writes, checksummed manifests, verified reads.
+"""Minari storage of episodes: atomic writes and checksummed manifests (verified reads: ``data.reading``).
 
 Layout of one dataset under a dataset root (default :func:`default_root`; never a hub, never ``~/.minari``)::
 
@@ -15,7 +15,7 @@ carries its reset seed in Minari's episode metadata.
 **Atomicity.** A dataset is built in ``<root>/.staging/<random>/`` (hidden, so Minari ignores it) and moved
 into place with one ``rename``: a dataset directory either is complete or does not exist (a killed writer
 leaves only a hidden staging folder, safe to delete). ``manifest.json`` records the size and SHA-256 of every
-file; :func:`verify_demos` rechecks them, so a truncated, edited or half-deleted dataset raises
+file; :func:`~minibehavior_abil.data.reading.verify_demos` rechecks them, so a truncated, edited or half-deleted dataset raises
 :class:`CorruptDatasetError` instead of being used.
 
 Minari 0.5.4 finds datasets through ``MINARI_DATASETS_PATH`` only; :func:`minari_root` sets it for the
@@ -36,15 +36,14 @@ from typing import Any
 
 import gymnasium as gym
 import minari
-import numpy as np
 from minari.data_collector import EpisodeBuffer
 from minari.dataset.minari_dataset import parse_dataset_id
 from minari.namespace import NAMESPACE_METADATA_FILENAME, create_namespace
 
 from minibehavior_abil import __version__
 from minibehavior_abil.data.digest import describe_files
-from minibehavior_abil.data.episode import OBSERVATION_KEYS, Episode
-from minibehavior_abil.data.privileged import read_privileged, write_privileged
+from minibehavior_abil.data.episode import Episode
+from minibehavior_abil.data.privileged import write_privileged
 from minibehavior_abil.spec.task import load_task
 
 MANIFEST = "manifest.json"
@@ -80,14 +79,15 @@ def default_root() -> Path:
     return Path(os.environ.get(CACHE_ENV_VAR) or ".abil-cache") / "datasets"
 
 
-def _root(root: str | Path | None) -> Path:
+def resolve_root(root: str | Path | None) -> Path:
+    """``root`` as a path, or :func:`default_root` when it is ``None``."""
     return Path(root) if root is not None else default_root()
 
 
 @contextmanager
 def minari_root(root: str | Path | None) -> Iterator[Path]:
     """Point Minari at ``root`` (``MINARI_DATASETS_PATH``) inside the ``with`` block, then restore it."""
-    path = _root(root).resolve()
+    path = resolve_root(root).resolve()
     previous = os.environ.get("MINARI_DATASETS_PATH")
     os.environ["MINARI_DATASETS_PATH"] = str(path)
     try:
@@ -102,7 +102,7 @@ def minari_root(root: str | Path | None) -> Iterator[Path]:
 def dataset_dir(dataset_id: str, root: str | Path | None = None) -> Path:
     """Where dataset ``dataset_id`` lives under ``root``."""
     parse_dataset_id(dataset_id)
-    return _root(root) / dataset_id
+    return resolve_root(root) / dataset_id
 
 
 # ------------------------------------------------------------------------------------------------ writing
@@ -187,7 +187,7 @@ def write_demos(
     task, variant = episodes[0].task, episodes[0].variant
     if any((ep.task, ep.variant) != (task, variant) for ep in episodes):
         raise ValueError("all episodes of a dataset must share one (task, variant)")
-    root_path = _root(root)
+    root_path = resolve_root(root)
     final = dataset_dir(dataset_id, root_path)
     if final.exists() and not overwrite:
         raise FileExistsError(f"dataset {dataset_id} already exists at {final}")
@@ -197,19 +197,7 @@ def write_demos(
         _create_minari(episodes, dataset_id, staging, meta)
         built = staging / dataset_id
         write_privileged(built / PRIVILEGED, episodes)
-        manifest = {
-            "format": MANIFEST_FORMAT,
-            "dataset_id": dataset_id,
-            "task": task,
-            "variant": variant,
-            "num_episodes": len(episodes),
-            "total_steps": int(sum(len(ep) for ep in episodes)),
-            "episode_seeds": [ep.seed for ep in episodes],
-            "package_version": __version__,
-            "minari_version": minari.__version__,
-            "metadata": meta,
-            "files": describe_files(built, FILES),
-        }
+        manifest = _manifest(episodes, dataset_id, meta, built)
         (built / MANIFEST).write_text(json.dumps(manifest, indent=1, sort_keys=True))
         _ensure_namespace(root_path, dataset_id)
         _publish(built, final, root_path)
@@ -231,82 +219,20 @@ def _publish(built: Path, final: Path, root: Path) -> None:
         shutil.rmtree(trash, ignore_errors=True)
 
 
-# ------------------------------------------------------------------------------------------------ reading
-def verify_demos(dataset_id: str, root: str | Path | None = None) -> dict[str, Any]:
-    """Check a dataset's files against its manifest and Minari metadata; return the manifest.
-
-    Raises:
-        FileNotFoundError: no dataset directory.
-        CorruptDatasetError: anything missing, altered or inconsistent.
-    """
-    directory = dataset_dir(dataset_id, root)
-    if not directory.is_dir():
-        raise FileNotFoundError(f"no dataset {dataset_id} under {_root(root)}")
-    try:
-        manifest = json.loads((directory / MANIFEST).read_text())
-        info = json.loads((directory / "data" / "metadata.json").read_text())
-    except (OSError, ValueError) as error:
-        raise CorruptDatasetError(f"{directory}: unreadable manifest or metadata ({error})") from error
-    missing = MANIFEST_KEYS - manifest.keys() if isinstance(manifest, dict) else MANIFEST_KEYS
-    if missing or not isinstance(manifest["metadata"], dict):
-        raise CorruptDatasetError(f"{directory}: malformed manifest (missing {sorted(missing)})")
-    problems = []
-    if manifest.get("format") != MANIFEST_FORMAT or manifest.get("dataset_id") != dataset_id:
-        problems.append("manifest format or id")
-    if describe_files(directory, FILES) != manifest.get("files"):
-        problems.append("file sizes or checksums differ from the manifest")
-    expected = {
+def _manifest(
+    episodes: Sequence[Episode], dataset_id: str, meta: Mapping[str, Any], built: Path
+) -> dict[str, Any]:
+    """What ``manifest.json`` records of the dataset built in ``built``, file checksums included."""
+    return {
+        "format": MANIFEST_FORMAT,
         "dataset_id": dataset_id,
-        "total_episodes": manifest.get("num_episodes"),
-        "total_steps": manifest.get("total_steps"),
-        "jpeg_encoding": False,
+        "task": episodes[0].task,
+        "variant": episodes[0].variant,
+        "num_episodes": len(episodes),
+        "total_steps": int(sum(len(ep) for ep in episodes)),
+        "episode_seeds": [ep.seed for ep in episodes],
+        "package_version": __version__,
+        "minari_version": minari.__version__,
+        "metadata": meta,
+        "files": describe_files(built, FILES),
     }
-    if any(info.get(k) != v for k, v in expected.items()):
-        problems.append("Minari metadata does not match the manifest")
-    if len(manifest.get("episode_seeds", [])) != manifest.get("num_episodes"):
-        problems.append("episode count")
-    if problems:
-        raise CorruptDatasetError(f"{directory}: " + "; ".join(problems))
-    return manifest
-
-
-def _ordered(observations: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """Minari returns keys alphabetically; put the contract's keys first, in the contract's order."""
-    rest = sorted(k for k in observations if k not in OBSERVATION_KEYS)
-    return {k: observations[k] for k in (*OBSERVATION_KEYS, *rest) if k in observations}
-
-
-def read_dataset(dataset_id: str, root: str | Path | None, manifest: Mapping[str, Any]) -> list[Episode]:
-    """Read a dataset already checked by :func:`verify_demos` (whose ``manifest`` is passed in)."""
-    directory = dataset_dir(dataset_id, root)
-    try:
-        with minari_root(root):
-            dataset = minari.load_dataset(dataset_id)
-        records = list(dataset.iterate_episodes())
-        seeds = [int(m["seed"]) for m in dataset.storage.get_episode_metadata(range(dataset.total_episodes))]
-        labels = read_privileged(directory / PRIVILEGED)
-        if not (seeds == [s for s, _ in labels] == list(manifest["episode_seeds"])):
-            raise ValueError("episode seeds differ between Minari, labels and manifest")
-        return [
-            Episode(
-                task=manifest["task"],
-                variant=manifest["variant"],
-                seed=seed,
-                observations=_ordered(record.observations),
-                actions=record.actions,
-                rewards=record.rewards,
-                terminations=record.terminations,
-                truncations=record.truncations,
-                success=bool(record.infos["success"][-1]),
-                goal_fraction=record.infos["goal_fraction"],
-                privileged=privileged,
-            )
-            for record, seed, (_, privileged) in zip(records, seeds, labels, strict=True)
-        ]
-    except (OSError, KeyError, TypeError, ValueError) as error:
-        raise CorruptDatasetError(f"{directory}: cannot read ({error})") from error
-
-
-def load_demos(dataset_id: str, root: str | Path | None = None) -> list[Episode]:
-    """Load (and verify) dataset ``dataset_id`` from ``root`` as :class:`Episode` records, labels attached."""
-    return read_dataset(dataset_id, root, verify_demos(dataset_id, root))

@@ -1,18 +1,19 @@
-"""``abil-bench list | validate | render | play``: browse, check, draw and play the household tasks.
+"""``abil-bench render | play``: draw and play the household tasks.
 
-None of these commands imports torch; ``list`` and ``validate`` only read the YAML files (``validate`` also
-samples layouts with the engine).
+Neither command imports torch.
 """
 
 from __future__ import annotations
 
-import json
 import os
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
+
+from minibehavior_abil.cli.common import fail
 
 #: Keyboard of ``play`` (as in Mini-BEHAVIOR's manual_control.py), pygame key name -> action name.
 KEYS: dict[str, str] = {
@@ -20,11 +21,6 @@ KEYS: dict[str, str] = {
     "3": "drop_0", "4": "drop_1", "5": "drop_2", "i": "drop_in", "t": "toggle", "o": "open", "c": "close",
     "k": "cook", "s": "slice",
 }  # fmt: skip
-
-
-def _fail(message: str, code: int = 2) -> typer.Exit:
-    typer.echo(f"error: {message}", err=True)
-    return typer.Exit(code)
 
 
 def resolve_task(task: str, variant: str | None) -> tuple[str, str]:
@@ -42,17 +38,17 @@ def resolve_task(task: str, variant: str | None) -> tuple[str, str]:
     by_name = {spec.name: spec.key for spec in specs if spec.variant == BASE}
     broken = next((b for b in scan.broken if task in (b.key, *(i for i, _ in b.gym_ids))), None)
     if broken is not None:
-        raise _fail(broken.error.format())
+        fail(broken.error.format())
     if task in by_id:
         key, variant = by_id[task].key, variant or by_id[task].variant
     elif task in scan.task_keys() or task in by_name:
         key = by_name.get(task, task)
     else:
-        raise _fail(f"unknown task {task!r} (valid choices: {', '.join(scan.task_keys())})")
+        fail(f"unknown task {task!r} (valid choices: {', '.join(scan.task_keys())})")
     variants = [spec.variant for spec in specs if spec.key == key]
     variant = variant or BASE
     if variant not in variants:
-        raise _fail(f"unknown variant {variant!r} of {key} (valid choices: {', '.join(variants)})")
+        fail(f"unknown variant {variant!r} of {key} (valid choices: {', '.join(variants)})")
     return key, variant
 
 
@@ -67,120 +63,8 @@ def parse_actions(text: str) -> list[int]:
         elif token in Action.__members__:
             out.append(int(Action[token]))
         else:
-            raise _fail(f"unknown action {token!r} (valid choices: {', '.join(Action.__members__)})")
+            fail(f"unknown action {token!r} (valid choices: {', '.join(Action.__members__)})")
     return out
-
-
-# ------------------------------------------------------------------------------------------------ list
-def list_command(
-    as_json: Annotated[
-        bool, typer.Option("--json", help="Print one JSON object per (task, variant).")
-    ] = False,
-    suite: Annotated[
-        str, typer.Option(help="List this suite's tasks (tasks/suites/<name>.yaml), e.g. babyai.")
-    ] = "minibehavior",
-) -> None:
-    """List every task with its variants, gym ids, grid size, objects and horizon.
-
-    Task files that do not load are named on stderr (exit code 0: the healthy tasks are listed).
-    Examples: `abil-bench list`, `abil-bench list --suite babyai`, `abil-bench list --json | jq '.[].gym_id'`.
-    """
-    specs = _suite_specs(suite)
-    if as_json:
-        rows = [
-            {
-                "task": s.key,
-                "variant": s.variant,
-                "gym_id": s.gym_id,
-                "width": s.width,
-                "height": s.height,
-                "rooms": [getattr(s, "rows", 1), getattr(s, "cols", 1)],
-                "max_steps": s.max_steps,
-                "objects": getattr(s, "layout_summary", None) or dict(s.objects),
-                "description": s.description,
-            }
-            for s in specs
-        ]
-        typer.echo(json.dumps(rows, indent=2))
-        return
-    from rich.console import Console
-    from rich.table import Table
-
-    table = Table(title=f"{suite}: {len({s.key for s in specs})} tasks, {len(specs)} environments")
-    for column in ("task", "variants", "gym ids", "grid", "objects (base)", "max_steps"):
-        table.add_column(column, overflow="fold")
-    for key in dict.fromkeys(s.key for s in specs):
-        group = [s for s in specs if s.key == key]
-        grids = dict.fromkeys(f"{s.width}x{s.height}" for s in group)
-        steps = dict.fromkeys(str(s.max_steps) for s in group)
-        table.add_row(
-            key,
-            ", ".join(s.variant for s in group),
-            "\n".join(s.gym_id for s in group),
-            " / ".join(grids),
-            _objects_text(group[0]),
-            " / ".join(steps),
-        )
-    Console(width=None if sys.stdout.isatty() else 200).print(table)
-
-
-def _suite_specs(suite: str) -> list:
-    """The specs to list: every Mini-BEHAVIOR task file (broken ones named on stderr), or the suite's tasks."""
-    from minibehavior_abil.spec.errors import SpecError
-    from minibehavior_abil.spec.registry import scan_tasks
-    from minibehavior_abil.spec.suite import Environment, load_suite
-
-    try:
-        loaded = load_suite(suite)
-    except SpecError as error:
-        if suite != "minibehavior":  # the default listing survives a broken task file (it names it below)
-            raise _fail(str(error)) from None
-        loaded = None
-    if loaded is None or loaded.environment.tasks == Environment().tasks:  # every task file of the module
-        scan = scan_tasks()
-        for broken in scan.broken:
-            typer.echo(f"broken task file: {broken.error.format()}", err=True)
-        if scan.broken:
-            typer.echo(
-                f"{len(scan.broken)} task file(s) not loaded; `abil-bench validate` lists every problem",
-                err=True,
-            )
-        return scan.specs
-    tasks = loaded.environment.task_module()
-    return [tasks.load_task(key, variant) for key in loaded.tasks for variant in tasks.variant_names(key)]
-
-
-def _objects_text(spec: Any) -> str:
-    """What a spec places: its own ``layout_summary`` (BabyAI), else the category counts (Mini-BEHAVIOR)."""
-    summary = getattr(spec, "layout_summary", None)
-    if summary is not None:
-        return summary
-    return " ".join(f"{cat}×{n}" if n > 1 else cat for cat, n in spec.objects)
-
-
-# ------------------------------------------------------------------------------------------------ validate
-def validate_command(
-    paths: Annotated[
-        list[Path] | None,
-        typer.Argument(help="Files or folders to check (default: all of tasks/ and knowledge/)."),
-    ] = None,
-) -> None:
-    """Check task, catalog, suite and knowledge YAML files; print one line per error.
-
-    Task files are also sampled (seeds 0-2 for every variant) to catch impossible placements. Exit code 2 when
-    any file has errors, 0 otherwise.
-
-    Examples: `abil-bench validate`, `abil-bench validate tasks/making_tea.yaml`, `abil-bench validate knowledge/`.
-    """
-    from minibehavior_abil.env.checks import validate_paths
-    from minibehavior_abil.spec.checks import default_paths, expand_paths
-
-    files = expand_paths(paths) if paths else default_paths()
-    errors = validate_paths(files, note=lambda line: typer.echo(f"note: {line}"))
-    for error in errors:
-        typer.echo(error.format().replace("\n", " "))
-    typer.echo(f"{len(files)} files checked, {len(errors)} errors")
-    raise typer.Exit(2 if errors else 0)
 
 
 # ------------------------------------------------------------------------------------------------ render
@@ -190,7 +74,7 @@ def _demo_episode(path: str, index: int) -> tuple[str, str, int, list[int]]:
     try:
         task, variant, seed, actions = demos.load_episode_actions(path, index)
     except Exception as exc:  # any unreadable or foreign file: one line, no traceback
-        raise _fail(f"cannot read episode {index} of {path}: {type(exc).__name__}: {exc}") from None
+        fail(f"cannot read episode {index} of {path}: {type(exc).__name__}: {exc}")
     return task, variant, int(seed), [int(a) for a in actions]
 
 
@@ -231,7 +115,6 @@ def render_command(
     `abil-bench render --demo <dataset dir or id> --index 2 --out replay.gif` (task, variant, seed and actions
     come from the demonstration; needs minibehavior_abil.data.demos).
     """
-    import imageio.v3 as iio
     import numpy as np
 
     from minibehavior_abil.env.household import HouseholdEnv
@@ -240,19 +123,19 @@ def render_command(
     from minibehavior_abil.env.sampler import SamplingError
 
     if out.suffix.lower() not in (".png", ".gif"):
-        raise _fail(f"--out must end in .png or .gif, got {out.name!r}")
+        fail(f"--out must end in .png or .gif, got {out.name!r}")
     if demo is not None:
         task, variant, seed, steps = _demo_episode(demo, index)
     else:
         steps = parse_actions(actions) if actions else []
     if task is None:
-        raise _fail("give a TASK (or --demo); `abil-bench list` shows the tasks")
+        fail("give a TASK (or --demo); `abil-bench list` shows the tasks")
     key, variant = resolve_task(task, variant)
     env = HouseholdEnv(key, variant)
     try:
         _, info = env.reset(seed=seed)
     except SamplingError as exc:
-        raise _fail(str(exc)) from None
+        fail(str(exc))
     if random is not None:
         steps += [int(a) for a in np.random.default_rng(seed).integers(env.action_space.n, size=random)]
 
@@ -260,12 +143,30 @@ def render_command(
         frame = render_frame(env.world, tile_size, highlight)
         return with_legend(frame, env.world, max(16, tile_size * 3 // 4)) if legend else frame
 
+    frames, info = _record(env, steps, draw, info)
+    _write_frames(out, frames, fps)
+    typer.echo(
+        f"wrote {out} ({len(frames)} frame(s) of {env.task.gym_id}, seed {seed}; "
+        f"success={info['success']}, goal_fraction={info['goal_fraction']:.2f})"
+    )
+
+
+def _record(env: Any, steps: list[int], draw: Callable[[], Any], info: dict) -> tuple[list, dict]:
+    """The frame after reset and after each action until the episode ends, and the last step's info."""
     frames = [draw()]
     for action in steps:
         _, _, terminated, truncated, info = env.step(action)
         frames.append(draw())
         if terminated or truncated:
             break
+    return frames, info
+
+
+def _write_frames(out: Path, frames: list, fps: float) -> None:
+    """The last frame as a PNG, or every frame as a looping GIF."""
+    import imageio.v3 as iio
+    import numpy as np
+
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
         if out.suffix.lower() == ".png":
@@ -273,11 +174,7 @@ def render_command(
         else:
             iio.imwrite(out, np.stack(frames), duration=1000.0 / fps, loop=0)
     except OSError as exc:
-        raise _fail(f"cannot write {out}: {exc}") from None
-    typer.echo(
-        f"wrote {out} ({len(frames)} frame(s) of {env.task.gym_id}, seed {seed}; "
-        f"success={info['success']}, goal_fraction={info['goal_fraction']:.2f})"
-    )
+        fail(f"cannot write {out}: {exc}")
 
 
 # ------------------------------------------------------------------------------------------------ play
@@ -326,6 +223,24 @@ def play_loop(env: Any, window: Any, seed: int, tile_size: int = 32) -> None:
         show(line)
 
 
+def _start_display() -> Any:
+    """Initialise pygame's display and return the module; exit 1 when no real window can be opened."""
+    os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+    try:
+        import pygame
+    except ImportError as exc:
+        fail(f"play needs pygame (pip install pygame-ce): {exc}", 1)
+    try:  # SDL silently falls back to an invisible "offscreen" driver when the display cannot be reached
+        pygame.display.init()
+        driver = pygame.display.get_driver()
+    except pygame.error as exc:
+        fail(f"no display available for a window ({exc})", 1)
+    if driver in ("offscreen", "dummy"):
+        pygame.display.quit()
+        fail(f"no display available for a window (SDL chose the {driver!r} video driver)", 1)
+    return pygame
+
+
 def play_command(
     task: Annotated[str, typer.Argument(help="Task key (sorting_books), gym name or gym id.")],
     variant: Annotated[str | None, typer.Option(help="Variant (base, gen, n3, ...).")] = None,
@@ -342,36 +257,22 @@ def play_command(
     key, variant = resolve_task(task, variant)
     problem = display_problem()
     if problem is not None:
-        raise _fail(f"no display available for a window ({problem}); try `abil-bench render` instead", 1)
+        fail(f"no display available for a window ({problem}); try `abil-bench render` instead", 1)
     from minibehavior_abil.env.household import HouseholdEnv
     from minibehavior_abil.env.render import HumanWindow
 
-    os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
-    try:
-        import pygame
-    except ImportError as exc:
-        raise _fail(f"play needs pygame (pip install pygame-ce): {exc}", 1) from None
-    try:  # SDL silently falls back to an invisible "offscreen" driver when the display cannot be reached
-        pygame.display.init()
-        driver = pygame.display.get_driver()
-    except pygame.error as exc:
-        raise _fail(f"no display available for a window ({exc})", 1) from None
-    if driver in ("offscreen", "dummy"):
-        pygame.display.quit()
-        raise _fail(f"no display available for a window (SDL chose the {driver!r} video driver)", 1)
+    pygame = _start_display()
     env = HouseholdEnv(key, variant)
     window = HumanWindow(f"{env.task.gym_id} (seed {seed})")
     try:
         play_loop(env, window, seed, tile_size)
     except pygame.error as exc:
-        raise _fail(f"cannot open a window: {exc}", 1) from None
+        fail(f"cannot open a window: {exc}", 1)
     finally:
         window.close()
 
 
 def register(app: typer.Typer) -> None:
-    """Add ``list``, ``validate``, ``render`` and ``play`` to the ``abil-bench`` app."""
-    app.command("list")(list_command)
-    app.command("validate")(validate_command)
+    """Add ``render`` and ``play`` to the ``abil-bench`` app."""
     app.command("render")(render_command)
     app.command("play")(play_command)
