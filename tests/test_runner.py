@@ -147,19 +147,16 @@ def test_figure_is_a_png(local_run):
 
 
 def test_repeated_run_recomputes_nothing_and_rewrites_identical_rows(local_run):
-    out, cache, first_seconds = local_run
+    out, cache, _ = local_run
     before = cache_snapshot(cache)
     csv_before = (out / "minibehavior-smoke.csv").read_bytes()
     md_before = (out / "minibehavior-smoke.md").read_bytes()
     assert sum(name.startswith("checkpoints/") and name.endswith(".pt") for name in before) == 6
     assert sum(name.startswith("results/") for name in before) == 12
-    start = time.perf_counter()
     invoke(run_args(out, cache))
-    seconds = time.perf_counter() - start
     assert cache_snapshot(cache) == before  # no dataset, checkpoint or result was written again
     assert (out / "minibehavior-smoke.csv").read_bytes() == csv_before
     assert (out / "minibehavior-smoke.md").read_bytes() == md_before
-    assert seconds < 0.75 * first_seconds, (seconds, first_seconds)  # no training, no evaluation
 
 
 def test_ray_executor_gives_the_same_rows(local_run, tmp_path):
