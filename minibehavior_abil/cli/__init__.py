@@ -1,8 +1,8 @@
 """``abil-bench``: the command line. Thin: parse arguments, call one function, print the result.
 
-Each group of commands lives in its own module (``cli.env``: list, validate, render, play; ``cli.learn``:
-demos, train, eval; ``cli.run``: run, leaderboard; ``cli.knowledge``: check-knowledge). Heavy imports stay
-inside the commands.
+Each group of commands lives in its own module (``cli.tasks``: list, validate; ``cli.view``: render, play;
+``cli.learn``: demos, train, eval; ``cli.run``: run, leaderboard; ``cli.knowledge``: check-knowledge). Heavy
+imports stay inside the commands.
 """
 
 from __future__ import annotations
@@ -21,9 +21,9 @@ app = typer.Typer(
 
 
 def _register_commands() -> None:
-    from minibehavior_abil.cli import env, knowledge, learn, run
+    from minibehavior_abil.cli import knowledge, learn, run, tasks, view
 
-    for group in (env, knowledge, learn, run):
+    for group in (tasks, view, knowledge, learn, run):
         group.register(app)
 
 

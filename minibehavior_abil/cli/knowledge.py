@@ -63,7 +63,7 @@ def check_knowledge(
     The share explained at zero cost is 1.0 for a correct knowledge base; a perturbation that removes what the
     expert does lowers it. Example: `abil-bench check-knowledge making_tea --demos 20 --perturb drop_edge`.
     """
-    from minibehavior_abil.cli.env import resolve_task
+    from minibehavior_abil.cli.view import resolve_task
     from minibehavior_abil.data.expert_episodes import expert_episode
     from minibehavior_abil.learners.abil.fit import knowledge_fit
     from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
