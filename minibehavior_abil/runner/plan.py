@@ -78,27 +78,19 @@ def _shown(value: Any) -> str:
 
 def git_commit() -> str:
     """The checkout's commit (with ``-dirty`` when it has uncommitted changes), or ``unknown``."""
-    here = Path(__file__).resolve().parent
     try:
-        commit = subprocess.run(
-            ["git", "rev-parse", "--short=12", "HEAD"],
-            cwd=here,
-            capture_output=True,
-            text=True,
-            timeout=5,
-            check=True,
-        ).stdout.strip()
-        dirty = subprocess.run(
-            ["git", "status", "--porcelain", "--untracked-files=no"],
-            cwd=here,
-            capture_output=True,
-            text=True,
-            timeout=5,
-            check=True,
-        ).stdout.strip()
+        commit = _git("rev-parse", "--short=12", "HEAD")
+        dirty = _git("status", "--porcelain", "--untracked-files=no")
     except (OSError, subprocess.SubprocessError):
         return "unknown"
     return commit + ("-dirty" if dirty else "")
+
+
+def _git(*args: str) -> str:
+    """The stripped output of ``git ARGS`` run in this package's folder (raises when git fails)."""
+    here = Path(__file__).resolve().parent
+    result = subprocess.run(["git", *args], cwd=here, capture_output=True, text=True, timeout=5, check=True)
+    return result.stdout.strip()
 
 
 def _choose(

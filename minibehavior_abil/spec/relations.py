@@ -15,7 +15,7 @@ from minibehavior_abil.spec.catalog import Catalog, ObjectCategory
 PLACEMENTS = ("ontop", "inside", "under")
 
 
-def _variable_types(expr: logic.Expr) -> dict[str, tuple[str, ...]]:
+def variable_types(expr: logic.Expr) -> dict[str, tuple[str, ...]]:
     """Quantified variable -> the categories it ranges over."""
     out: dict[str, tuple[str, ...]] = {}
     stack = [expr]
@@ -60,7 +60,7 @@ def relation_problem(
         by_category: the task's instances per category.
         catalog: the object catalog.
     """
-    variables = _variable_types(expr)
+    variables = variable_types(expr)
     for atom in logic.iter_atoms(expr):
         if atom.pred not in PLACEMENTS or len(atom.args) != 2:
             continue

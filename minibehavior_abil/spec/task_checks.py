@@ -9,7 +9,7 @@ from __future__ import annotations
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.relations import relation_problem
+from minibehavior_abil.spec.relations import relation_problem, variable_types
 from minibehavior_abil.spec.vocabulary import ABILITIES, PREDICATE_ARITY
 from minibehavior_abil.spec.yamlio import LineMap
 
@@ -93,20 +93,7 @@ def _check_argument(
 
 def bound_variables(expr: logic.Expr) -> set[str]:
     """Every variable some quantifier of ``expr`` binds."""
-    out: set[str] = set()
-    stack = [expr]
-    while stack:
-        node = stack.pop()
-        if isinstance(node, logic.Exists | logic.Forall | logic.ForN):
-            out.add(node.var)
-            stack.append(node.body)
-        elif isinstance(node, logic.Not):
-            stack.append(node.item)
-        elif isinstance(node, logic.And | logic.Or | logic.Exactly):
-            stack.extend(node.items)
-        elif isinstance(node, logic.Imply):
-            stack.extend((node.premise, node.conclusion))
-    return out
+    return set(variable_types(expr))
 
 
 def resolve_objects(
