@@ -37,16 +37,28 @@ def observation_space(
     high[:, COLUMN["height"]] = 5
     low = np.zeros_like(high)
     low[:, [COLUMN["x"], COLUMN["y"], COLUMN["level"]]] = -1
+    return row_observation_space(low, high, width, height, num_doors)
+
+
+def row_observation_space(
+    low: np.ndarray, high: np.ndarray, width: int, height: int, num_doors: int = 0
+) -> spaces.Dict:
+    """The object-row ``Dict`` space every suite's observation shares, given the bounds of its ``objects`` rows.
+
+    Suites differ only in what their rows hold (``low`` and ``high``, shape (rows, features)); the agent pose,
+    carried row, surroundings and doorways keys are the same for all, so the learners read every suite alike.
+    """
+    rows = high.shape[0]
     return spaces.Dict(
         {
             "objects": spaces.Box(low=low, high=high, dtype=np.int16),
-            "mask": spaces.Box(0, 1, shape=(num_objects,), dtype=np.int8),
+            "mask": spaces.Box(0, 1, shape=(rows,), dtype=np.int8),
             "agent": spaces.Box(
                 low=np.zeros(3, dtype=np.int16),
                 high=np.array([width - 1, height - 1, 3], dtype=np.int16),
                 dtype=np.int16,
             ),
-            "carrying": spaces.Box(-1, num_objects - 1, shape=(1,), dtype=np.int16),
+            "carrying": spaces.Box(-1, rows - 1, shape=(1,), dtype=np.int16),
             "surroundings": spaces.Box(0, 1, shape=(4,), dtype=np.int8),
             "doors": spaces.Box(-1, max(width, height) - 1, shape=(max(1, num_doors), 2), dtype=np.int16),
         }

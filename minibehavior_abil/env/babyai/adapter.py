@@ -21,6 +21,7 @@ from gymnasium import spaces
 from minigrid.core.world_object import WorldObj
 
 from minibehavior_abil.env.babyai.level import STEPS, DataLevel
+from minibehavior_abil.env.observations import row_observation_space
 from minibehavior_abil.spec.babyai import COLORS, KINDS, VERBS, BabyTaskSpec
 
 THING_KINDS = (*KINDS, "door")
@@ -82,20 +83,7 @@ def observation_space(spec: BabyTaskSpec) -> spaces.Dict:
     high[:, 1:3] = size - 1
     low = np.zeros_like(high)
     low[:, 1:4] = -1
-    return spaces.Dict(
-        {
-            "objects": spaces.Box(low=low, high=high, dtype=np.int16),
-            "mask": spaces.Box(0, 1, shape=(rows,), dtype=np.int8),
-            "agent": spaces.Box(
-                low=np.zeros(3, dtype=np.int16),
-                high=np.array([size - 1, size - 1, 3], dtype=np.int16),
-                dtype=np.int16,
-            ),
-            "carrying": spaces.Box(-1, rows - 1, shape=(1,), dtype=np.int16),
-            "surroundings": spaces.Box(0, 1, shape=(4,), dtype=np.int8),
-            "doors": spaces.Box(-1, size - 1, shape=(1, 2), dtype=np.int16),
-        }
-    )
+    return row_observation_space(low, high, size, size)
 
 
 def _thing_row(obj: WorldObj, carried: bool) -> list[int]:
