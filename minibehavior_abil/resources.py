@@ -32,3 +32,17 @@ def tasks_dir() -> Path:
 def knowledge_dir() -> Path:
     """``<root>/knowledge``."""
     return data_root() / "knowledge"
+
+
+def knowledge_file(key: str) -> Path:
+    """The knowledge base of task ``key``: ``knowledge/<key>.yaml``, else the one ``knowledge/<suite>/<key>.yaml``.
+
+    Each suite whose tasks are not Mini-BEHAVIOR's keeps its knowledge in its own folder (``knowledge/babyai/``)
+    with its own ``_domain.yaml``. Without any match (or with several) the top-level path is returned, so a
+    caller's "no knowledge base" message names where to write it.
+    """
+    top = knowledge_dir() / f"{key}.yaml"
+    if top.is_file():
+        return top
+    found = sorted(knowledge_dir().glob(f"*/{key}.yaml"))
+    return found[0] if len(found) == 1 else top

@@ -248,6 +248,18 @@ def check_search(kb: KnowledgeBase, spec: TaskSpec, found: Search, initial: list
     return accepting
 
 
+def satisfying(kb: KnowledgeBase, spec: TaskSpec, states: list[State]) -> list[State]:
+    """The states that satisfy every ``init`` condition of the KB (all of them without conditions)."""
+    if not kb.init:
+        return states
+    by_category = spec.objects_by_category()
+    tests = [logic.compile_formula(logic.ground(expr, by_category)) for expr in kb.init]
+    kept = [state for state in states if all(test(state.__contains__) for test in tests)]
+    if not kept:
+        raise kb.fail(f"variant {spec.variant!r}: no initial state satisfies the init conditions", ("init",))
+    return kept
+
+
 def check_goal_tracked(kb: KnowledgeBase, spec: TaskSpec, tracked: frozenset[Fact]) -> None:
     """Every atom of the grounded goal must be tracked, so accepting states can be checked against it.
 

@@ -31,12 +31,12 @@ from pathlib import Path
 import numpy as np
 
 from minibehavior_abil.spec import logic
-from minibehavior_abil.spec.catalog import Catalog, load_catalog
+from minibehavior_abil.spec.catalog import Catalog
 from minibehavior_abil.spec.fsm import ground as fsm_ground
-from minibehavior_abil.spec.fsm.initial import InitialStateError, initial_states
+from minibehavior_abil.spec.fsm.initial import InitialStateError
 from minibehavior_abil.spec.knowledge.domain import ACTION_NAMES, Domain
 from minibehavior_abil.spec.knowledge.parse import KnowledgeBase, load_knowledge, parse_knowledge_file
-from minibehavior_abil.spec.task import BASE, TaskSpec, load_task, variant_names
+from minibehavior_abil.spec.task import BASE, TaskSpec
 
 Fact = tuple[str, ...]
 State = frozenset[Fact]
@@ -73,6 +73,10 @@ class GroundFsm:
     initial_states: tuple[int, ...]
     accepting_states: tuple[int, ...]
     classifier: Callable[[State], str | None] | None = field(default=None, repr=False)
+    prior_costs: dict[str, float] = field(default_factory=dict, repr=False)
+    state_prior: np.ndarray = field(init=False, repr=False)
+    """(S,) abduction's prior cost of each state: the domain's ``static`` cost of every true atom (zeros when
+    the domain declares none)."""
     truth: np.ndarray = field(init=False, repr=False)
     _atomset: frozenset[Fact] = field(init=False, repr=False)
     _index: dict[State, int] = field(init=False, repr=False)
@@ -90,7 +94,11 @@ class GroundFsm:
         for e, edge in enumerate(self.edges):
             out[edge.src].append(e)
             between.setdefault((edge.src, edge.dst), []).append(e)
+        static = np.array([self.prior_costs.get(a[0], 0.0) for a in self.atoms], dtype=np.float64)
+        prior = truth.astype(np.float64) @ static if len(self.atoms) else np.zeros(len(self.states))
+        prior.setflags(write=False)
         for name, value in (
+            ("state_prior", prior),
             ("truth", truth),
             ("_atomset", frozenset(self.atoms)),
             ("_index", {s: i for i, s in enumerate(self.states)}),
@@ -150,19 +158,23 @@ class GroundFsm:
 
 
 def ground_fsm(kb: KnowledgeBase, spec: TaskSpec, catalog: Catalog | None = None) -> GroundFsm:
-    """Ground ``kb`` for the variant ``spec`` and check it (raises SpecError naming the KB file and key)."""
+    """Ground ``kb`` for the variant ``spec`` and check it (raises SpecError naming the KB file and key).
+
+    The initial states come from the KB's suite symbols (``kb.domain.symbols``, built with the catalog the KB
+    was parsed with; ``catalog`` is accepted for compatibility), filtered by the KB's ``init`` conditions.
+    """
     if spec.key != kb.task:
         raise kb.fail(f"this knowledge base is for {kb.task!r}, not {spec.key!r}", ("task",))
-    catalog = catalog or load_catalog()
     atoms = fsm_ground.ground_atoms(kb, spec)
     tracked = frozenset(atoms)
     fsm_ground.check_goal_tracked(kb, spec, tracked)
     try:
-        starts = initial_states(spec, catalog, atoms)
+        starts = kb.domain.symbols.initial_states(spec, atoms)
     except InitialStateError as exc:
         raise kb.fail(f"variant {spec.variant!r}: {exc}", ("predicates",)) from None
     goal = logic.compile_formula(spec.grounded_goal())
     starts = [state for state in starts if not goal(state.__contains__)]  # the sampler resamples those
+    starts = fsm_ground.satisfying(kb, spec, starts)
     if not starts:
         raise kb.fail(f"variant {spec.variant!r}: the goal holds in every initial state", ("predicates",))
     classify = fsm_ground.classifier(kb, spec)
@@ -181,6 +193,7 @@ def ground_fsm(kb: KnowledgeBase, spec: TaskSpec, catalog: Catalog | None = None
         tuple(initial),
         tuple(accepting),
         classify,
+        dict(kb.domain.static),
     )
 
 
@@ -208,18 +221,19 @@ def check_knowledge_file(
     Raises:
         SpecError: a parse problem, or a grounding check that fails on some variant.
     """
-    catalog = catalog or load_catalog()
     kb = parse_knowledge_file(path, text, catalog)
     if isinstance(kb, KnowledgeBase):
-        for variant in variant_names(kb.task):
-            ground_fsm(kb, load_task(kb.task, variant), catalog)
+        symbols = kb.domain.symbols
+        for variant in symbols.variant_names(kb.task):
+            ground_fsm(kb, symbols.load_task(kb.task, variant))
     return kb
 
 
 @lru_cache(maxsize=128)
 def load_fsm(key: str, variant: str = BASE) -> GroundFsm:
-    """The grounded FSM of ``(key, variant)`` from ``knowledge/<key>.yaml`` (cached)."""
-    return ground_fsm(load_knowledge(key), load_task(key, variant))
+    """The grounded FSM of ``(key, variant)`` from the task's knowledge base (cached)."""
+    kb = load_knowledge(key)
+    return ground_fsm(kb, kb.domain.symbols.load_task(key, variant))
 
 
 # ---------------------------------------------------------------------------------------------- traces

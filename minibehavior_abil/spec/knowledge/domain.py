@@ -9,6 +9,7 @@ cell (``face: ?x`` or ``face_free_floor_next_to: ?q``), then emit one effect pri
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
@@ -20,6 +21,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from minibehavior_abil.resources import knowledge_dir
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.knowledge.symbols import MINIBEHAVIOR_SYMBOLS, Symbols, load_symbols
 from minibehavior_abil.spec.knowledge.syntax import (
     Param,
     SyntaxProblem,
@@ -29,7 +31,6 @@ from minibehavior_abil.spec.knowledge.syntax import (
     parse_params,
 )
 from minibehavior_abil.spec.validation import validate_model
-from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
 
 #: The primitive actions by index (``minibehavior_abil.env.actions.Action``; a test checks they agree).
@@ -39,9 +40,6 @@ ACTION_NAMES: tuple[str, ...] = (
 )  # fmt: skip
 ACTION_INDEX: dict[str, int] = {name: i for i, name in enumerate(ACTION_NAMES)}
 NAVIGATION: tuple[str, ...] = ("left", "right", "forward")
-
-#: Argument types of predicates and operator parameters; a category matches ``object`` and its own kind.
-ARG_TYPES: tuple[str, ...] = ("item", "furniture", "object")
 
 #: ``execute.then`` kinds and the primitives each may emit (the expert picks one from the world's state).
 EFFECT_KINDS: dict[str, tuple[str, ...]] = {
@@ -55,9 +53,12 @@ EFFECT_KINDS: dict[str, tuple[str, ...]] = {
     "toggle": ("toggle",),
     "slice": ("slice",),
     "cook": ("cook",),
+    "arrive": ("left", "right", "forward"),
 }
-#: ``execute`` face modes: the cells of the object, or the free floor cells next to it.
-FACE_MODES: tuple[str, ...] = ("face", "face_free_floor_next_to")
+#: ``execute`` face modes: the cells of the object, the free floor cells next to it, arriving in front of it
+#: (the effect appears with the move that makes the agent face it: going to an object), or the free cell ahead
+#: of the agent (dropping the carried object wherever it stands).
+FACE_MODES: tuple[str, ...] = ("face", "face_free_floor_next_to", "reach", "free_cell_ahead")
 
 
 class _ExecuteModel(BaseModel):
@@ -65,6 +66,8 @@ class _ExecuteModel(BaseModel):
 
     face: str | None = None
     face_free_floor_next_to: str | None = None
+    reach: str | None = None
+    free_cell_ahead: str | None = None
     then: str
 
 
@@ -85,7 +88,9 @@ class _DomainModel(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     description: str = ""
+    symbols: str = MINIBEHAVIOR_SYMBOLS
     predicates: dict[str, list[str]]
+    static: dict[str, float] = Field(default_factory=dict)
     operators: dict[str, _OperatorModel] = Field(min_length=1)
 
 
@@ -115,11 +120,17 @@ class OperatorSchema:
 
 @dataclass(frozen=True)
 class Domain:
-    """Predicate signatures (name -> argument types) and operator schemas."""
+    """Predicate signatures (name -> argument types), operator schemas and the suite's :class:`Symbols`.
+
+    ``static`` maps predicates whose atoms hold for a whole episode (what the mission describes) to
+    abduction's prior cost of each true atom: with no evidence either way, such an atom is taken to be false.
+    """
 
     path: str
     predicates: dict[str, tuple[str, ...]]
     operators: dict[str, OperatorSchema]
+    symbols: Symbols = dataclasses.field(repr=False, compare=False, default=None)  # type: ignore[assignment]
+    static: dict[str, float] = dataclasses.field(default_factory=dict)
 
 
 def _fail(file: Path, lines: LineMap, path: tuple, message: str, choices=None) -> SpecError:
@@ -127,8 +138,11 @@ def _fail(file: Path, lines: LineMap, path: tuple, message: str, choices=None) -
     return SpecError(file, message, key=key, line=lines.line(path), choices=choices)
 
 
-def _check_predicates(model: _DomainModel, file: Path, lines: LineMap) -> dict[str, tuple[str, ...]]:
-    missing = sorted(set(PREDICATE_ARITY) - set(model.predicates))
+def _check_predicates(
+    model: _DomainModel, symbols: Symbols, file: Path, lines: LineMap
+) -> dict[str, tuple[str, ...]]:
+    vocabulary = symbols.predicate_arity
+    missing = sorted(set(vocabulary) - set(model.predicates))
     if missing:
         raise _fail(
             file, lines, ("predicates",), f"missing predicate(s) of the vocabulary: {', '.join(missing)}"
@@ -136,21 +150,22 @@ def _check_predicates(model: _DomainModel, file: Path, lines: LineMap) -> dict[s
     out = {}
     for name, types in model.predicates.items():
         where = ("predicates", name)
-        if name not in PREDICATE_ARITY:
-            raise _fail(file, lines, where, f"unknown predicate {name!r}", PREDICATE_ARITY)
-        if len(types) != PREDICATE_ARITY[name]:
-            raise _fail(
-                file, lines, where, f"{name} takes {PREDICATE_ARITY[name]} argument(s), got {len(types)}"
-            )
+        if name not in vocabulary:
+            raise _fail(file, lines, where, f"unknown predicate {name!r}", vocabulary)
+        if len(types) != vocabulary[name]:
+            raise _fail(file, lines, where, f"{name} takes {vocabulary[name]} argument(s), got {len(types)}")
         for t in types:
-            if t not in ARG_TYPES:
-                raise _fail(file, lines, where, f"unknown argument type {t!r}", ARG_TYPES)
+            if t not in symbols.arg_types:
+                raise _fail(file, lines, where, f"unknown argument type {t!r}", symbols.arg_types)
         out[name] = tuple(types)
+    for name in model.static:
+        if name not in out:
+            raise _fail(file, lines, ("static", name), f"unknown predicate {name!r}", out)
     return out
 
 
 def type_accepts(declared: str, actual: str) -> bool:
-    """Whether an argument of type ``actual`` (item, furniture, object) fits a slot of type ``declared``."""
+    """Whether an argument of type ``actual`` (item, furniture, ...) fits a slot of type ``declared``."""
     return declared == "object" or declared == actual
 
 
@@ -174,7 +189,7 @@ def check_atom(
 
 
 def _build_operator(
-    name: str, op: _OperatorModel, signatures: dict, file: Path, lines: LineMap
+    name: str, op: _OperatorModel, signatures: dict, arg_types: Sequence[str], file: Path, lines: LineMap
 ) -> OperatorSchema:
     where = ("operators", name)
     try:
@@ -183,7 +198,7 @@ def _build_operator(
         add, delete = parse_atoms(op.add), parse_atoms(op.del_)
     except SyntaxProblem as exc:
         raise _fail(file, lines, where, str(exc)) from None
-    types = _param_types(params, file, lines, where)
+    types = _param_types(params, arg_types, file, lines, where)
     _check_effects(add, delete, pre, signatures, types, file, lines, where)
     _check_actions(op, file, lines, where)
     return OperatorSchema(
@@ -199,12 +214,14 @@ def _build_operator(
     )
 
 
-def _param_types(params: Sequence[Param], file: Path, lines: LineMap, where: tuple) -> dict[str, str]:
-    """``variable -> item | furniture | object`` of an operator's parameters (one type each)."""
+def _param_types(
+    params: Sequence[Param], arg_types: Sequence[str], file: Path, lines: LineMap, where: tuple
+) -> dict[str, str]:
+    """``variable -> type`` of an operator's parameters (one of the suite's argument types each)."""
     types: dict[str, str] = {}
     for var, kinds in params:
-        if len(kinds) != 1 or kinds[0] not in ARG_TYPES:
-            message = f"{var}: type must be one of item, furniture, object"
+        if len(kinds) != 1 or kinds[0] not in arg_types:
+            message = f"{var}: type must be one of {', '.join(arg_types)}"
             raise _fail(file, lines, (*where, "parameters"), message)
         types[var] = kinds[0]
     return types
@@ -255,7 +272,7 @@ def _build_execute(
     ex = op.execute
     modes = [(m, getattr(ex, m)) for m in FACE_MODES if getattr(ex, m) is not None]
     if len(modes) != 1:
-        raise _fail(file, lines, (*where, "execute"), "give exactly one of face, face_free_floor_next_to")
+        raise _fail(file, lines, (*where, "execute"), f"give exactly one of {', '.join(FACE_MODES)}")
     mode, var = modes[0]
     if var not in types:
         raise _fail(file, lines, (*where, "execute", mode), f"{var!r} is not a parameter", types)
@@ -273,19 +290,24 @@ def _build_execute(
     return Execute(mode, var, ex.then)
 
 
-def parse_domain_file(path: str | Path, text: str | None = None) -> Domain:
-    """Parse and validate a domain file (or ``text`` standing for it)."""
+def parse_domain_file(path: str | Path, text: str | None = None, catalog: Any = None) -> Domain:
+    """Parse and validate a domain file (or ``text`` standing for it); ``catalog`` goes to its symbols."""
     path = Path(path)
     data, lines = load_yaml(path, text)
     model = validate_model(_DomainModel, data, path, lines)
-    signatures = _check_predicates(model, path, lines)
+    try:
+        symbols = load_symbols(model.symbols, catalog)
+    except ValueError as exc:
+        raise _fail(path, lines, ("symbols",), str(exc)) from None
+    signatures = _check_predicates(model, symbols, path, lines)
     operators = {
-        name: _build_operator(name, op, signatures, path, lines) for name, op in model.operators.items()
+        name: _build_operator(name, op, signatures, symbols.arg_types, path, lines)
+        for name, op in model.operators.items()
     }
-    return Domain(str(path), signatures, operators)
+    return Domain(str(path), signatures, operators, symbols, dict(model.static))
 
 
 @lru_cache(maxsize=8)
 def load_domain(path: str | None = None) -> Domain:
-    """Load ``knowledge/_domain.yaml`` (cached)."""
+    """Load a domain file, by default ``knowledge/_domain.yaml`` (cached)."""
     return parse_domain_file(Path(path) if path else knowledge_dir() / "_domain.yaml")

@@ -7,9 +7,9 @@ atoms, and resolved into an :class:`Edge` (operator effects renamed onto the edg
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from minibehavior_abil.spec import logic
-from minibehavior_abil.spec.catalog import Catalog
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.knowledge.domain import ACTION_INDEX, Domain, Execute, OperatorSchema
 from minibehavior_abil.spec.knowledge.model import Edge, EdgeModel
@@ -22,16 +22,17 @@ from minibehavior_abil.spec.knowledge.syntax import (
     parse_params,
 )
 from minibehavior_abil.spec.knowledge.terms import check_categories, check_condition, rename
-from minibehavior_abil.spec.task import TaskSpec
 from minibehavior_abil.spec.yamlio import LineMap
 
 
 class ParseContext:
-    """What a KB file is checked against: the domain, the catalog, the task's categories, the file's lines."""
+    """What a KB file is checked against: the domain and its suite's symbols, the task's categories (over
+    every variant), the file's lines."""
 
-    def __init__(self, path: Path, lines: LineMap, domain: Domain, catalog: Catalog, specs: list[TaskSpec]):
-        self.path, self.lines, self.domain, self.catalog, self.specs = path, lines, domain, catalog, specs
-        self.task_categories = sorted({cat for spec in specs for cat, _ in spec.objects})
+    def __init__(self, path: Path, lines: LineMap, domain: Domain, specs: list[Any]):
+        self.path, self.lines, self.domain, self.specs = path, lines, domain, specs
+        self.symbols = domain.symbols
+        self.task_categories = sorted({cat for spec in specs for cat in spec.objects_by_category()})
         self.tracked: set[str] = set()
 
     def fail(self, where: tuple, message: str, choices=None) -> SpecError:
@@ -117,7 +118,7 @@ def _check_args(args: tuple[Param, ...], op: OperatorSchema, ctx: ParseContext, 
         if is_wildcard(var):
             raise ctx.fail((*where, "args"), f"{var}: names starting with ?_ are reserved for del wildcards")
         slot = op.parameters[position][1][0] if position < len(op.parameters) else "object"
-        problem = check_categories(cats, slot, ctx.catalog, ctx.task_categories, op.name)
+        problem = check_categories(cats, slot, ctx.symbols, ctx.task_categories, op.name)
         if problem:
             raise ctx.fail((*where, "args"), f"{var}: {problem[0]}", problem[1])
 
@@ -131,7 +132,7 @@ def _check_guard_and_effects(
     where: tuple,
 ) -> None:
     if guard is not None:
-        problem = check_condition(guard, variables, ctx.tracked, ctx.catalog, ctx.task_categories)
+        problem = check_condition(guard, variables, ctx.tracked, ctx.symbols, ctx.task_categories)
         if problem:
             raise ctx.fail((*where, "if"), problem[0], problem[1])
     for field, atoms in (("add", add), ("del", delete)):

@@ -50,6 +50,7 @@ class KnowledgeModel(BaseModel):
     predicates: list[str] = Field(min_length=1)
     operators: dict[str, OperatorUseModel] = Field(default_factory=dict)
     nodes: dict[str, str] = Field(min_length=1)
+    init: list[str] = Field(default_factory=list)
     initial: str
     accepting: list[str] = Field(min_length=1)
     edges: list[EdgeModel] = Field(min_length=1)
@@ -102,6 +103,8 @@ class KnowledgeBase:
     edges: tuple[Edge, ...]
     domain: Domain
     lines: LineMap
+    init: tuple[logic.Expr, ...] = ()
+    """Conditions every initial state satisfies (``init:`` formulas); states violating one are not initial."""
 
     @property
     def node_names(self) -> tuple[str, ...]:

@@ -19,9 +19,9 @@ from __future__ import annotations
 from functools import lru_cache
 from pathlib import Path
 
-from minibehavior_abil.resources import knowledge_dir
+from minibehavior_abil.resources import knowledge_dir, knowledge_file
 from minibehavior_abil.spec import logic
-from minibehavior_abil.spec.catalog import Catalog, load_catalog
+from minibehavior_abil.spec.catalog import Catalog
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.knowledge.domain import (
     ACTION_INDEX,
@@ -38,13 +38,10 @@ from minibehavior_abil.spec.knowledge.syntax import (
     parse_template,
 )
 from minibehavior_abil.spec.knowledge.terms import check_categories, check_condition
-from minibehavior_abil.spec.task import TaskSpec, load_task, task_keys, variant_names
 from minibehavior_abil.spec.validation import validate_model
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
 
 __all__ = ["Edge", "KnowledgeBase", "Template", "knowledge_files", "load_knowledge", "parse_knowledge_file"]
-
-UNTRACKABLE = ("inreach",)  # changes with every turn of the agent: no FSM edge could explain it
 
 
 def _templates(model: KnowledgeModel, ctx: ParseContext) -> tuple[Template, ...]:
@@ -57,13 +54,13 @@ def _templates(model: KnowledgeModel, ctx: ParseContext) -> tuple[Template, ...]
             raise ctx.fail(where, str(exc)) from None
         if pred not in ctx.domain.predicates:
             raise ctx.fail(where, f"unknown predicate {pred!r}", ctx.domain.predicates)
-        if pred in UNTRACKABLE:
+        if pred in ctx.symbols.untrackable:  # no FSM edge could explain a change at every turn
             raise ctx.fail(where, f"{pred} changes with every move of the agent and cannot be tracked")
         slots = ctx.domain.predicates[pred]
         if len(params) != len(slots):
             raise ctx.fail(where, f"({pred} ...) takes {len(slots)} argument(s), got {len(params)}")
         for (var, cats), slot in zip(params, slots, strict=True):
-            problem = check_categories(cats, slot, ctx.catalog, ctx.task_categories, pred)
+            problem = check_categories(cats, slot, ctx.symbols, ctx.task_categories, pred)
             if problem:
                 raise ctx.fail(where, f"{var}: {problem[0]}", problem[1])
         out.append(Template(pred, params, text))
@@ -81,7 +78,7 @@ def _nodes(model: KnowledgeModel, ctx: ParseContext) -> tuple[tuple[str, logic.E
             raise ctx.fail(where, str(exc)) from None
         if expr is None:
             raise ctx.fail(where, "a node needs a condition")
-        problem = check_condition(expr, set(), ctx.tracked, ctx.catalog, ctx.task_categories)
+        problem = check_condition(expr, set(), ctx.tracked, ctx.symbols, ctx.task_categories)
         if problem:
             raise ctx.fail(where, problem[0], problem[1])
         out.append((name, expr))
@@ -132,12 +129,35 @@ def _check_reachable(
             raise ctx.fail(("nodes", name), f"node {name!r} is unreachable from the initial node {initial!r}")
 
 
-def _specs_for(task: str, path: Path, lines: LineMap) -> list[TaskSpec]:
-    if task not in task_keys():
+def _specs_for(task: str, domain: Domain, path: Path, lines: LineMap) -> list:
+    symbols = domain.symbols
+    if task not in symbols.task_keys():
         raise SpecError(
-            path, f"unknown task {task!r}", key="task", line=lines.line(("task",)), choices=task_keys()
+            path,
+            f"unknown task {task!r}",
+            key="task",
+            line=lines.line(("task",)),
+            choices=symbols.task_keys(),
         )
-    return [load_task(task, variant) for variant in variant_names(task)]
+    return [symbols.load_task(task, variant) for variant in symbols.variant_names(task)]
+
+
+def _init_conditions(model: KnowledgeModel, ctx: ParseContext) -> tuple[logic.Expr, ...]:
+    """The ``init`` formulas: conditions every initial state satisfies, over tracked atoms."""
+    out = []
+    for i, text in enumerate(model.init):
+        where = ("init", i)
+        try:
+            expr = parse_formula(text)
+        except SyntaxProblem as exc:
+            raise ctx.fail(where, str(exc)) from None
+        if expr is None:
+            raise ctx.fail(where, "an init condition needs a formula")
+        problem = check_condition(expr, set(), ctx.tracked, ctx.symbols, ctx.task_categories)
+        if problem:
+            raise ctx.fail(where, problem[0], problem[1])
+        out.append(expr)
+    return tuple(out)
 
 
 def parse_knowledge_file(
@@ -146,24 +166,31 @@ def parse_knowledge_file(
     """Parse and validate a knowledge file (or ``text`` standing for it), without grounding it.
 
     A file whose name starts with ``_`` is the domain (returns a :class:`Domain`). Otherwise the KB is
-    checked against ``_domain.yaml`` (the one next to the file, else the package's), the catalog and every
-    variant of its task. Grounding every variant (the search and its checks) is
-    :func:`minibehavior_abil.spec.fsm.machine.check_knowledge_file`.
+    checked against ``_domain.yaml`` (the one next to the file, else the package's), its suite's symbols
+    (Mini-BEHAVIOR's: the catalog, given or the package's) and every variant of its task. Grounding every
+    variant (the search and its checks) is :func:`minibehavior_abil.spec.fsm.machine.check_knowledge_file`.
     """
     path = Path(path)
     if path.name.startswith("_"):
-        return parse_domain_file(path, text)
-    catalog = catalog or load_catalog()
+        return parse_domain_file(path, text, catalog)
     local = path.parent / "_domain.yaml"
-    domain = parse_domain_file(local) if text is None and local.is_file() else load_domain()
+    if text is None and local.is_file():
+        domain = parse_domain_file(local, None, catalog)
+    else:
+        domain = (
+            load_domain()
+            if catalog is None
+            else parse_domain_file(knowledge_dir() / "_domain.yaml", None, catalog)
+        )
     data, lines = load_yaml(path, text)
     model = validate_model(KnowledgeModel, data, path, lines)
     if text is None and model.task != path.stem:
         message = f"task {model.task!r} must equal the file name {path.stem!r}"
         raise SpecError(path, message, key="task", line=lines.line(("task",)))
-    specs = _specs_for(model.task, path, lines)
-    ctx = ParseContext(path, lines, domain, catalog, specs)
+    specs = _specs_for(model.task, domain, path, lines)
+    ctx = ParseContext(path, lines, domain, specs)
     templates, nodes = _templates(model, ctx), _nodes(model, ctx)
+    init = _init_conditions(model, ctx)
     restrict = _operator_actions(model, ctx)
     names = [n for n, _ in nodes]
     edges = [build_edge(i, em, names, restrict, ctx) for i, em in enumerate(model.edges)]
@@ -179,11 +206,13 @@ def parse_knowledge_file(
         tuple(edges),
         domain,
         lines,
+        init,
     )
 
 
 def knowledge_files() -> list[Path]:
-    """Every task knowledge file (``_domain.yaml`` excluded), sorted."""
+    """Every Mini-BEHAVIOR task knowledge file (``_domain.yaml`` excluded), sorted (other suites keep theirs in
+    ``knowledge/<suite>/``)."""
     return sorted(p for p in knowledge_dir().glob("*.yaml") if not p.name.startswith("_"))
 
 
@@ -194,7 +223,7 @@ def load_knowledge(key: str) -> KnowledgeBase:
     Raises:
         SpecError: the file is missing or invalid.
     """
-    path = knowledge_dir() / f"{key}.yaml"
+    path = knowledge_file(key)
     if not path.is_file():
         raise SpecError(
             path, f"no knowledge base for task {key!r}", choices=[p.stem for p in knowledge_files()]

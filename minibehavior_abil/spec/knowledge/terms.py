@@ -9,35 +9,38 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 
 from minibehavior_abil.spec import logic
-from minibehavior_abil.spec.catalog import Catalog
-from minibehavior_abil.spec.vocabulary import ABILITIES, PREDICATE_ARITY
+from minibehavior_abil.spec.knowledge.symbols import Symbols
 
 Problem = tuple[str, Iterable[str] | None] | None
 
 
+def _article(kind: str) -> str:
+    """``an item``, ``furniture``, ``a door``: a type as the messages name it."""
+    if kind == "furniture":
+        return kind
+    return f"{'an' if kind[:1] in 'aeiou' else 'a'} {kind}"
+
+
 def check_categories(
-    categories: Iterable[str], slot: str, catalog: Catalog, task_categories: list[str], context: str
+    categories: Iterable[str], slot: str, symbols: Symbols, task_categories: list[str], context: str
 ) -> Problem:
-    """Categories of one variable: known to the catalog and the task, of the slot's kind, with the ability."""
+    """Categories of one variable: known to the suite and the task, of the slot's type, allowed by ``context``."""
     for cat in categories:
-        if cat not in catalog:
-            return f"unknown category {cat!r}", catalog.names()
+        kind = symbols.category_type(cat)
+        if kind is None:
+            return f"unknown category {cat!r}", symbols.category_names()
         if cat not in task_categories:
             return f"the task has no instance of category {cat!r}", task_categories
-        kind = "furniture" if catalog[cat].furniture else "item"
         if slot != "object" and kind != slot:
-            return (
-                f"category {cat!r} is {'furniture' if kind == 'furniture' else 'an item'}, but {context} "
-                f"expects {'an item' if slot == 'item' else 'furniture'} there",
-                None,
-            )
-        if context in ABILITIES and context not in catalog[cat].abilities:
-            return f"category {cat!r} has no ability {context!r}", catalog[cat].abilities
+            return f"category {cat!r} is {_article(kind)}, but {context} expects {_article(slot)} there", None
+        problem = symbols.category_problem(cat, context)
+        if problem:
+            return problem
     return None
 
 
 def check_condition(
-    expr: logic.Expr, free: set[str], tracked: set[str], catalog: Catalog, task_categories: list[str]
+    expr: logic.Expr, free: set[str], tracked: set[str], symbols: Symbols, task_categories: list[str]
 ) -> Problem:
     """A node condition or edge guard: bound variables, known categories, tracked predicates, arities."""
     unbound = sorted(logic.free_variables(expr) - free)
@@ -46,9 +49,10 @@ def check_condition(
             f"variable {unbound[0]} is not bound by a quantifier{' or the edge args' if free else ''}",
             None,
         )
+    vocabulary = symbols.predicate_arity
     for cat in sorted(logic.quantified_types(expr)):
-        if cat not in catalog:
-            return f"unknown category {cat!r}", catalog.names()
+        if symbols.category_type(cat) is None:
+            return f"unknown category {cat!r}", symbols.category_names()
         if cat not in task_categories:
             return f"the task has no instance of category {cat!r}", task_categories
     for atom in logic.iter_atoms(expr):
@@ -56,17 +60,14 @@ def check_condition(
             if len(atom.args) != 2:
                 return f"(= a b) takes 2 arguments, got {len(atom.args)}", None
             continue
-        if atom.pred not in PREDICATE_ARITY:
-            return f"unknown predicate {atom.pred!r}", PREDICATE_ARITY
+        if atom.pred not in vocabulary:
+            return f"unknown predicate {atom.pred!r}", vocabulary
         if atom.pred not in tracked:
             return f"predicate {atom.pred!r} is not tracked: add a template for it to predicates", sorted(
                 tracked
             )
-        if len(atom.args) != PREDICATE_ARITY[atom.pred]:
-            return (
-                f"({atom.pred} ...) takes {PREDICATE_ARITY[atom.pred]} argument(s), got {len(atom.args)}",
-                None,
-            )
+        if len(atom.args) != vocabulary[atom.pred]:
+            return f"({atom.pred} ...) takes {vocabulary[atom.pred]} argument(s), got {len(atom.args)}", None
     return None
 
 

@@ -1,0 +1,96 @@
+"""What a knowledge domain is grounded against: a suite's predicate vocabulary, categories and task specs.
+
+A knowledge domain (``_domain.yaml``) names, under ``symbols:``, the import path of a factory returning
+:class:`Symbols`; without it the domain is Mini-BEHAVIOR's (:func:`minibehavior_symbols`: the engine's
+vocabulary, the object catalog, ``tasks/*.yaml``). Another suite (BabyAI: ``knowledge/babyai/_domain.yaml``)
+names its own, so its knowledge bases are checked against its vocabulary, its row slots and its initial states,
+with no suite-specific code in the loader or the grounding.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+Fact = tuple[str, ...]
+MINIBEHAVIOR_SYMBOLS = "minibehavior_abil.spec.knowledge.symbols:minibehavior_symbols"
+"""The factory a domain without ``symbols:`` uses."""
+
+
+@dataclass(frozen=True)
+class Symbols:
+    """A suite's symbols, as the knowledge loader and the FSM grounding need them.
+
+    ``predicate_arity`` is the vocabulary a domain must declare exactly; ``arg_types`` the argument types
+    predicates and operator parameters may use (``object`` accepts every type); ``category_type(cat)`` the
+    type of a category (``None``: unknown); ``category_problem(cat, pred)`` why a category may not be an
+    argument of ``pred`` (``None``: it may); ``untrackable`` predicates change with every move of the agent.
+    ``task_keys``, ``variant_names`` and ``load_task`` give the task specs (with ``key``, ``variant``,
+    ``instances()``, ``objects_by_category()``, ``grounded_goal()`` and ``goal_text``), and
+    ``initial_states(spec, atoms)`` the symbolic states a variant can start in.
+    """
+
+    name: str
+    predicate_arity: Mapping[str, int]
+    arg_types: tuple[str, ...]
+    category_names: Callable[[], Sequence[str]]
+    category_type: Callable[[str], str | None]
+    category_problem: Callable[[str, str], tuple[str, Sequence[str] | None] | None]
+    untrackable: tuple[str, ...]
+    task_keys: Callable[[], list[str]]
+    variant_names: Callable[[str], list[str]]
+    load_task: Callable[[str, str], Any]
+    initial_states: Callable[[Any, Sequence[Fact]], list[frozenset[Fact]]]
+
+
+def minibehavior_symbols(catalog: Any = None) -> Symbols:
+    """Mini-BEHAVIOR's symbols: ``spec/vocabulary.py``, the object catalog and ``tasks/*.yaml``."""
+    from minibehavior_abil.spec.catalog import load_catalog
+    from minibehavior_abil.spec.fsm.initial import initial_states
+    from minibehavior_abil.spec.task import load_task, task_keys, variant_names
+    from minibehavior_abil.spec.vocabulary import ABILITIES, PREDICATE_ARITY
+
+    catalog = catalog or load_catalog()
+
+    def category_type(cat: str) -> str | None:
+        if cat not in catalog:
+            return None
+        return "furniture" if catalog[cat].furniture else "item"
+
+    def category_problem(cat: str, pred: str) -> tuple[str, Sequence[str]] | None:
+        if pred in ABILITIES and pred not in catalog[cat].abilities:
+            return f"category {cat!r} has no ability {pred!r}", catalog[cat].abilities
+        return None
+
+    return Symbols(
+        name="minibehavior",
+        predicate_arity=PREDICATE_ARITY,
+        arg_types=("item", "furniture", "object"),
+        category_names=catalog.names,
+        category_type=category_type,
+        category_problem=category_problem,
+        untrackable=("inreach",),
+        task_keys=task_keys,
+        variant_names=variant_names,
+        load_task=load_task,
+        initial_states=lambda spec, atoms: initial_states(spec, catalog, atoms),
+    )
+
+
+def load_symbols(path: str, catalog: Any = None) -> Symbols:
+    """The :class:`Symbols` of the factory at ``module:function`` (called with ``catalog``).
+
+    Raises:
+        ValueError: the path does not name a factory returning :class:`Symbols`.
+    """
+    module_name, _, attr = path.partition(":")
+    try:
+        factory = getattr(importlib.import_module(module_name), attr)
+    except (ImportError, AttributeError, ValueError) as exc:
+        raise ValueError(f"cannot import {path!r}: {exc}") from None
+    symbols = factory(catalog)
+    if not isinstance(symbols, Symbols):
+        raise ValueError(f"{path!r} returned {type(symbols).__name__}, not Symbols")
+    return symbols
