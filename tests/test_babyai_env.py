@@ -81,11 +81,13 @@ def test_layout_follows_the_spec(baby: BabyTaskSpec) -> None:
 
 def test_mission_tokens_are_rows_that_name_the_target() -> None:
     env = BabyAIEnv(load_babyai_task("pickup"))
-    obs, _ = env.reset(seed=3)
+    obs, info = env.reset(seed=3)
     target = env.level.target
-    tokens = [adapter.CATEGORIES[c - 1] for c in obs["objects"][-3:, 0]]
-    assert tokens == ["word_pickup", f"word_{target.type}", f"word_{target.color}"]
-    assert (obs["objects"][-3:, 1:4] == -1).all()
+    tokens = [adapter.CATEGORIES[c - 1] for c in obs["objects"][-2:, 0]]
+    assert tokens == [f"{target.color}_{target.type}", "word_pickup"]
+    assert (obs["objects"][-2:, 1:4] == -1).all()
+    row = env.level.things.index(target)
+    assert ("matches", f"o{row}", "m0") in info["facts"]
 
 
 def test_mixture_draws_both_parts_and_pads_rows() -> None:
@@ -95,7 +97,7 @@ def test_mixture_draws_both_parts_and_pads_rows() -> None:
     for seed in range(20):
         obs, _ = env.reset(seed=seed)
         seen.add(env.level.layout.variant)
-        assert obs["objects"].shape == (spec.num_rows + 3, 15) and env.observation_space.contains(obs)
+        assert obs["objects"].shape == (spec.num_rows + 2, 15) and env.observation_space.contains(obs)
         assert (obs["objects"][obs["mask"] == 0] == 0).all()
     assert seen == {"pickup", "open"}
 

@@ -14,6 +14,7 @@ from functools import cache
 from pathlib import Path
 
 from minibehavior_abil.resources import tasks_dir
+from minibehavior_abil.spec import babyai_slots, logic
 from minibehavior_abil.spec.babyai_schema import (
     COLORS,
     DEFAULTS,
@@ -109,6 +110,23 @@ class BabyTaskSpec:
             )
         start = "random start" if self.agent.random else f"start {self.agent.pos} dir {self.agent.dir}"
         return f"{', '.join(parts)}; {start}; {self.mission.verb}"
+
+    def instances(self) -> list[tuple[str, str]]:
+        """Row slots ``(name, category)`` in observation-row order, for knowledge bases (``babyai_slots``)."""
+        return babyai_slots.instances(self)
+
+    def objects_by_category(self) -> dict[str, list[str]]:
+        """Slot category -> slot names."""
+        return babyai_slots.objects_by_category(self)
+
+    def grounded_goal(self) -> logic.Expr:
+        """The mission's success over the slots."""
+        return babyai_slots.grounded_goal(self)
+
+    @property
+    def goal_text(self) -> str:
+        """:meth:`grounded_goal` as text."""
+        return babyai_slots.goal_text(self)
 
     @property
     def num_objects(self) -> int:

@@ -5,10 +5,13 @@ int columns, ``mask``, ``agent``, ``carrying``, ``surroundings``, ``doors``. Thi
 :class:`~minibehavior_abil.env.babyai.level.DataLevel`, so no learner has per-suite code:
 
 * one row per world object (interior objects, keys, doors; walls are not objects, ``surroundings`` shows them),
-  then one row per **mission token** (the paper feeds its goal predicates' names as tokens): a row whose
-  category is the word (``word_red``, ``word_key``, ``word_goto``) and whose position is -1 (not in the grid);
+  then the **mission** as token rows (the paper feeds its goal predicates' names as tokens): one row per
+  object the mission describes (the description ``red key`` has the category of a red key, ``key`` alone is
+  ``any_key``; put describes the kind to move and the kind to reach), then the verb (``word_pickup``); token
+  rows are at position -1 (not in the grid). The knowledge bases name the description rows ``m0``, ``m1``;
 * ``category`` indexes :data:`CATEGORIES` (1-based; 0 stays free, "some other object" for ABIL's focus): one
-  category per (colour, kind) pair, as the paper embeds the (type, colour) encoding, then the words;
+  category per (colour, kind) pair, as the paper embeds the (type, colour) encoding, then the words, then the
+  kind-only descriptions;
 * the 8 state columns keep their Mini-BEHAVIOR positions; BabyAI uses two of them: ``open`` (a door is open)
   and the first state column, named ``locked`` here (:data:`OBJECT_FEATURES`); the others are always 0;
 * ``level`` is 0 for a placed object (one level per cell) and -1 for a carried one or a token row.
@@ -23,12 +26,14 @@ from minigrid.core.world_object import WorldObj
 from minibehavior_abil.env.babyai.level import STEPS, DataLevel
 from minibehavior_abil.env.observations import row_observation_space
 from minibehavior_abil.spec.babyai import COLORS, KINDS, VERBS, BabyTaskSpec
+from minibehavior_abil.spec.babyai_slots import num_descriptions
 
 THING_KINDS = (*KINDS, "door")
 WORDS = (*VERBS, *THING_KINDS, *COLORS)
 CATEGORIES: tuple[str, ...] = (
     *(f"{color}_{kind}" for kind in THING_KINDS for color in COLORS),
     *(f"word_{word}" for word in WORDS),
+    *(f"any_{kind}" for kind in THING_KINDS),
 )
 """Category names in index order (index = position + 1)."""
 CATEGORY_INDEX = {name: i + 1 for i, name in enumerate(CATEGORIES)}
@@ -54,24 +59,30 @@ LOCKED, OPEN = 7, 10
 NUM_FEATURES = len(OBJECT_FEATURES)
 
 
-def mission_words(spec: BabyTaskSpec, level: DataLevel) -> tuple[str, ...]:
-    """The mission as words: the verb, then the described kind(s) and colour (``goto key red``)."""
+def descriptions(level: DataLevel) -> tuple[tuple[str, str | None], ...]:
+    """What the mission describes, as ``(kind, colour or None)``: its object (open: a door of the colour);
+    put: the kind to move, then the kind to reach."""
     mission = level.layout.mission
     if mission.verb == "put":
-        return ("put", mission.move, mission.fixed)
+        return ((mission.move, None), (mission.fixed, None))
     target = level.target
-    words = [mission.verb, target.type]
-    if "color" in mission.describe:
-        words.append(target.color)
-    return tuple(words)
+    return ((target.type, target.color if "color" in mission.describe else None),)
+
+
+def description_category(kind: str, color: str | None) -> str:
+    """The category of a description row: the described object's own category, or ``any_<kind>``."""
+    return f"{color}_{kind}" if color else f"any_{kind}"
+
+
+def mission_words(spec: BabyTaskSpec, level: DataLevel) -> tuple[str, ...]:
+    """The mission's token rows by category: the descriptions, then the verb (``red_key word_pickup``)."""
+    rows = [description_category(kind, color) for kind, color in descriptions(level)]
+    return (*rows, f"word_{level.layout.mission.verb}")
 
 
 def num_tokens(spec: BabyTaskSpec) -> int:
     """Mission rows of a task (fixed per task, so the observation shape is fixed; a mixture: the most)."""
-    if spec.parts:
-        return max(num_tokens(part) for part in spec.parts)
-    mission = spec.mission
-    return 3 if mission.verb == "put" else 2 + ("color" in mission.describe)
+    return num_descriptions(spec) + 1
 
 
 def observation_space(spec: BabyTaskSpec) -> spaces.Dict:
@@ -125,20 +136,19 @@ def observe(spec: BabyTaskSpec, level: DataLevel) -> dict[str, np.ndarray]:
     ``mask`` 0), after the object rows and before the mission rows.
     """
     rows = [_thing_row(obj, obj is level.carrying) for obj in level.things]
-    padding = spec.num_rows - len(rows)
-    rows += [[0] * NUM_FEATURES] * padding
+    rows += [[0] * NUM_FEATURES] * (spec.num_rows - len(rows))
     words = mission_words(spec, level)
-    for word in words:
+    described = len(words) - 1
+    mask = np.ones(spec.num_rows + num_tokens(spec), dtype=np.int8)
+    mask[len(level.things) : spec.num_rows] = 0
+    for i, word in enumerate(words):
+        if i == described:  # the verb row comes after the (padded) description rows
+            rows += [[0] * NUM_FEATURES] * (num_descriptions(spec) - described)
+            mask[spec.num_rows + described : spec.num_rows + num_descriptions(spec)] = 0
         token = [0] * NUM_FEATURES
-        token[0], token[4], token[5] = CATEGORY_INDEX[f"word_{word}"], 1, 1
+        token[0], token[4], token[5] = CATEGORY_INDEX[word], 1, 1
         token[1] = token[2] = token[3] = -1
         rows.append(token)
-    token_padding = num_tokens(spec) - len(words)
-    rows += [[0] * NUM_FEATURES] * token_padding
-    mask = np.ones(len(rows), dtype=np.int8)
-    mask[len(level.things) : spec.num_rows] = 0
-    if token_padding:
-        mask[-token_padding:] = 0
     carrying = next((i for i, obj in enumerate(level.things) if obj is level.carrying), -1)
     return {
         "surroundings": surroundings(level),
@@ -151,8 +161,26 @@ def observe(spec: BabyTaskSpec, level: DataLevel) -> dict[str, np.ndarray]:
 
 
 def row_names(level: DataLevel) -> list[str]:
-    """Stable names of the world-object rows (``o0``, ``o1``, ...), used in the privileged facts."""
+    """Stable names of the world-object rows (``o0``, ``o1``, ...), used in the privileged facts; the
+    description rows are ``m0``, ``m1`` (``spec.babyai_slots``)."""
     return [f"o{i}" for i in range(len(level.things))]
+
+
+def _mission_facts(
+    name: str, obj: WorldObj, level: DataLevel, front: tuple[int, int]
+) -> set[tuple[str, ...]]:
+    """``(matches o m)``: o fits description m; ``(reached o m)``: and the agent faces it; ``(fits k m)``: k is
+    a key of the colour of the door m describes (it opens that door)."""
+    out: set[tuple[str, ...]] = set()
+    for j, (kind, color) in enumerate(descriptions(level)):
+        row = f"m{j}"
+        if obj.type == kind and color in (None, obj.color):
+            out.add(("matches", name, row))
+            if obj is not level.carrying and tuple(int(v) for v in obj.cur_pos) == front:
+                out.add(("reached", name, row))
+        if kind == "door" and obj.type == "key" and obj.color == color:
+            out.add(("fits", name, row))
+    return out
 
 
 def facts(spec: BabyTaskSpec, level: DataLevel) -> frozenset[tuple[str, ...]]:
@@ -165,8 +193,7 @@ def facts(spec: BabyTaskSpec, level: DataLevel) -> frozenset[tuple[str, ...]]:
     placed = []
     for name, obj in zip(names, level.things, strict=True):
         out |= {("kind", name, obj.type), ("color", name, obj.color)}
-        if _matches(spec, level, obj):
-            out.add(("matches", name))
+        out |= _mission_facts(name, obj, level, front)
         if obj is level.carrying:
             out.add(("inhand", name))
             continue
@@ -180,12 +207,3 @@ def facts(spec: BabyTaskSpec, level: DataLevel) -> frozenset[tuple[str, ...]]:
     for a, pa in placed:
         out |= {("nextto", a, b) for b, pb in placed if abs(pa[0] - pb[0]) + abs(pa[1] - pb[1]) == 1}
     return frozenset(out)
-
-
-def _matches(spec: BabyTaskSpec, level: DataLevel, obj: WorldObj) -> bool:
-    """Whether ``obj`` fits the mission's description (for put: the kind to move or the kind to reach)."""
-    mission = level.layout.mission
-    if mission.verb == "put":
-        return obj.type in (mission.move, mission.fixed)
-    target = level.target
-    return obj.type == target.type and ("color" not in mission.describe or obj.color == target.color)
