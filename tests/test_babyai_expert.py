@@ -51,5 +51,5 @@ def test_demonstrations_round_trip_through_minari(tmp_path) -> None:
     )
     loaded = load_demos("minibehavior/unlock-base-n5-s0-v0", root=tmp_path)
     assert loaded == episodes
-    assert loaded[0].observations["objects"].shape[1:] == (spec.num_rows + 3, 15)
+    assert loaded[0].observations["objects"].shape[1:] == (spec.num_rows + 2, 15)
     assert loaded[0].privileged["subgoal"][0] == "GoNextToSubgoal"
