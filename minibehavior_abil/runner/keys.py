@@ -35,13 +35,17 @@ def job_inputs(task: str, tasks_module: str = MINIBEHAVIOR_TASKS) -> dict[str, A
     catalog entries of the categories its variants use; nothing of any other task.
 
     Adding a task or a category changes no other task's inputs (category ids are append-only). A task of
-    another suite's task module (``tasks_module``, e.g. BabyAI's, which has no catalog or knowledge bases yet)
-    reads its task file, ``tasks_module.task_path(task)``.
+    another suite's task module (``tasks_module``, e.g. BabyAI's, which has no catalog) reads its task file,
+    ``tasks_module.task_path(task)``, and its knowledge base and domain (``knowledge/<suite>/``), if any.
     """
     from minibehavior_abil.files import sha256_file
+    from minibehavior_abil.resources import knowledge_file
 
     if tasks_module != MINIBEHAVIOR_TASKS:
-        return {"task": sha256_file(importlib.import_module(tasks_module).task_path(task))}
+        kb = knowledge_file(task)
+        files = {"knowledge": kb, "domain": kb.parent / "_domain.yaml"}
+        digests = {name: sha256_file(path) if path.is_file() else "" for name, path in files.items()}
+        return {"task": sha256_file(importlib.import_module(tasks_module).task_path(task)), **digests}
     from minibehavior_abil.spec.catalog import load_catalog
     from minibehavior_abil.spec.task import variant_names
 

@@ -29,8 +29,8 @@ splits:
 # The preset whose rows are leaderboard/babyai.csv (the paper's protocol); every other preset writes its own
 # leaderboard/babyai-<preset>.csv.
 protocol: paper
-methods: [bc, dt]
-diagnostics: [bot]
+methods: [bc, dt, abil-bc, abil-dt]
+diagnostics: [bot, abil-oracle]
 seeds:
   demos: 0
   stride: 1000000
@@ -58,3 +58,6 @@ presets:
     learners:
       bc: {max_epochs: 2}
       dt: {max_epochs: 2}
+      abil-bc: {max_epochs: 2, perception_max_epochs: 2, rounds: 1}
+      abil-dt: {max_epochs: 2, perception_max_epochs: 2, rounds: 1}
+      abil-oracle: {max_epochs: 2}

@@ -65,6 +65,7 @@ class AbilPolicy:
         self._by_predicate: dict[str, list[int]] = {}  # predicate -> [correct, total]
         self._episodes: list[EpisodeMemory] = []
         self.diagnostics: dict[str, Any] = {}
+        self.predicate_arity: tuple[int, ...] = ()  # perception's vocabulary (empty: Mini-BEHAVIOR's)
 
     def reset(self, task: Any | None = None) -> None:
         """Ground the knowledge base on the episode's task variant (object counts may differ from training)."""
@@ -146,7 +147,7 @@ class AbilPolicy:
                     self._score(p, info["facts"])
         states = []
         for episode, p in zip(episodes, probs, strict=True):
-            cost = ((p[None, :] - model.truth) ** 2).sum(axis=1)
+            cost = ((p[None, :] - model.truth) ** 2).sum(axis=1) + model.prior()
             states.append(episode.filter.update(cost, episode.last_action, episode.previous_obs))
         return states, probs
 
@@ -217,12 +218,17 @@ class _AbilLearner:
             parts = segments(train, result.paths, model)
             held_parts = segments(heldout, result.heldout_paths, model)
         else:  # the KB explains no demonstration: nothing to learn from (the policy only turns)
-            perception, agreement, perception_curves = make_perception(config, device), [], []
+            perception, agreement, perception_curves = (
+                make_perception(config, device, model.predicate_arity),
+                [],
+                [],
+            )
             parts, held_parts = [], []
         operators, curves = train_operator_policies(
             parts, held_parts, model.operator_actions, config, device, progress, (split, 1.0)
         )
         policy = AbilPolicy(task.key, config, perception, operators)
+        policy.predicate_arity = model.predicate_arity
         policy.diagnostics = {
             "abduction_agreement": agreement,
             "segments": len(parts),
@@ -236,6 +242,7 @@ class _AbilLearner:
         """Write perception and operator weights with the config and the diagnostics (training curves)."""
         state = {"perception": policy.perception.state_dict(), **policy.operators.state_dicts()}
         extra = {**(meta or {}), "kb": policy.kb_key, "operators": policy.operators.spec()}
+        extra["predicate_arity"] = list(policy.predicate_arity) if policy.predicate_arity else None
         save_checkpoint(path, state, policy.config, {**extra, "diagnostics": policy.diagnostics})
 
     def load(self, path: str | Path, device: str = "cpu") -> AbilPolicy:
@@ -244,12 +251,13 @@ class _AbilLearner:
         fields = {f.name for f in dataclasses.fields(self.config_cls)}
         config = self.config_cls(**{k: v for k, v in ckpt.config.items() if k in fields})
         config = dataclasses.replace(config, device=device)
-        perception = make_perception(config, torch.device(device))
+        perception = make_perception(config, torch.device(device), ckpt.meta.get("predicate_arity"))
         perception.load_state_dict(ckpt.state_dict["perception"])
         operators = OperatorPolicies.from_state(
             ckpt.meta["operators"], ckpt.state_dict, config, torch.device(device)
         )
         policy = AbilPolicy(ckpt.meta["kb"], config, perception.eval(), operators)
+        policy.predicate_arity = tuple(ckpt.meta.get("predicate_arity") or ())
         policy.diagnostics = ckpt.meta.get("diagnostics", {})
         return policy
 

@@ -74,7 +74,7 @@ class KnowledgeFit:
 def abduction_cost(probs: np.ndarray, episode: Any, model: SymbolicModel, facing_weight: float) -> float:
     """The cost of the best FSM path for ``episode`` given atom values ``probs`` (T + 1, A); inf if none."""
     actions = np.asarray(episode.actions)
-    cost = cost_from_probabilities(probs, model.truth, np.ones_like(model.truth))
+    cost = cost_from_probabilities(probs, model.truth, np.ones_like(model.truth)) + model.prior()[None, :]
     allowed = edge_allowed_from_actions(actions, model.edge_actions)
     obs = {k: np.asarray(episode.observations[k])[: len(actions)] for k in ("objects", "mask", "agent")}
     edge_cost = facing_cost(model, facing_rows(obs), facing_weight) if facing_weight else None

@@ -19,6 +19,7 @@ from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
 
 PREDICATES: tuple[str, ...] = tuple(PREDICATE_ARITY)
+"""Mini-BEHAVIOR's predicates in perception-head order (a model's own are ``SymbolicModel.predicates``)."""
 NUM_ACTIONS = len(Action)
 Check = Callable[[Callable[[tuple[str, ...]], bool]], bool]
 """A compiled ground condition: ``check(holds) -> bool`` for ``holds(atom) -> bool``."""
@@ -46,6 +47,13 @@ class SymbolicModel:
     accepting: tuple[int, ...]
     operator_actions: dict[str, np.ndarray]  # operator -> (NUM_ACTIONS,) bool
     state_of: dict[frozenset, int]
+    predicates: tuple[str, ...] = PREDICATES  # the KB domain's vocabulary, in perception-head order
+    predicate_arity: tuple[int, ...] = tuple(PREDICATE_ARITY.values())
+    state_prior: np.ndarray | None = None  # (S,) abduction's prior cost per state (static atoms; None: zeros)
+
+    def prior(self) -> np.ndarray:
+        """(S,) the prior cost of every state (zeros unless the domain declares static predicates)."""
+        return np.zeros(self.num_states) if self.state_prior is None else self.state_prior
 
     @property
     def num_states(self) -> int:
@@ -78,9 +86,10 @@ def build_symbolic_model(kb, spec) -> SymbolicModel:
     ground = ground_fsm(kb, spec)
     rows = {name: i for i, (name, _) in enumerate(spec.instances())}
     atoms = tuple(tuple(a) for a in ground.atoms)
+    predicates = tuple(kb.domain.predicates)
     atom_index = np.array(
         [
-            [PREDICATES.index(a[0]), rows[a[1]] if len(a) > 1 else -1, rows[a[2]] if len(a) > 2 else -1]
+            [predicates.index(a[0]), rows[a[1]] if len(a) > 1 else -1, rows[a[2]] if len(a) > 2 else -1]
             for a in atoms
         ],
         dtype=np.int64,
@@ -115,6 +124,9 @@ def build_symbolic_model(kb, spec) -> SymbolicModel:
         accepting=tuple(ground.accepting_states),
         operator_actions=operator_actions,
         state_of={frozenset(s): i for i, s in enumerate(ground.states)},
+        predicates=predicates,
+        predicate_arity=tuple(len(kb.domain.predicates[p]) for p in predicates),
+        state_prior=np.asarray(ground.state_prior, dtype=np.float64),
     )
 
 

@@ -72,11 +72,13 @@ def stack_states(episodes: Sequence) -> dict[str, np.ndarray]:
     return {k: np.concatenate([np.asarray(ep.observations[k]) for ep in episodes]) for k in keys}
 
 
-def make_perception(config, device: torch.device) -> PerceptionNet:
-    """A perception net sized by the ABIL config (its budget: ``perception_max_epochs`` per round)."""
+def make_perception(config, device: torch.device, arity: Sequence[int] | None = None) -> PerceptionNet:
+    """A perception net sized by the ABIL config (its budget: ``perception_max_epochs`` per round), with one
+    head column per predicate of arity ``arity`` (the model's vocabulary; default Mini-BEHAVIOR's)."""
     shared = {f.name: getattr(config, f.name) for f in dataclasses.fields(LearnerConfig)}
     cfg = PerceptionConfig(**{**shared, "max_epochs": config.perception_max_epochs, "device": str(device)})
-    return PerceptionNet(cfg, [PREDICATE_ARITY[p] for p in PREDICATES]).to(device)
+    arity = [PREDICATE_ARITY[p] for p in PREDICATES] if arity is None else list(arity)
+    return PerceptionNet(cfg, arity).to(device)
 
 
 @torch.no_grad()
@@ -122,7 +124,7 @@ def abduce_episode(probs: np.ndarray, episode, model: SymbolicModel, facing_weig
     (softly, ``facing_weight``) the agent must face the operator's object in the observation it acted in.
     """
     actions = np.asarray(episode.actions)
-    cost = cost_from_probabilities(probs, model.truth, np.ones_like(model.truth))
+    cost = cost_from_probabilities(probs, model.truth, np.ones_like(model.truth)) + model.prior()[None, :]
     allowed = edge_allowed_from_actions(actions, model.edge_actions)
     obs = {k: np.asarray(episode.observations[k])[: len(actions)] for k in ("objects", "mask", "agent")}
     edge_cost = facing_cost(model, facing_rows(obs), facing_weight) if facing_weight else None
@@ -191,7 +193,7 @@ def abduction_rounds(
     criterion of the perception fit (the loss of f against the labels the knowledge base and the demonstrated
     actions imply). The oracle abduces once with the true atoms and trains no perception.
     """
-    net = make_perception(config, device)
+    net = make_perception(config, device, model.predicate_arity)
     train, held = Demonstrations.of(episodes, net, device), Demonstrations.of(heldout_episodes, net, device)
     atoms = torch.as_tensor(model.atom_index, device=device)
     rounds = 1 if config.oracle else max(1, config.rounds)
