@@ -59,7 +59,7 @@ def kind_of(path: Path) -> str:
         return "suite"
     if path.parent.name == "babyai" and path.parent.parent.name == "tasks":
         return "babyai_task"
-    if path.parent.name == "knowledge":
+    if "knowledge" in (path.parent.name, path.parent.parent.name):  # knowledge/ or knowledge/<suite>/
         return "knowledge"
     return "task"
 

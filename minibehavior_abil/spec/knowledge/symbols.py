@@ -52,30 +52,31 @@ def minibehavior_symbols(catalog: Any = None) -> Symbols:
     from minibehavior_abil.spec.task import load_task, task_keys, variant_names
     from minibehavior_abil.spec.vocabulary import ABILITIES, PREDICATE_ARITY
 
-    catalog = catalog or load_catalog()
+    def current() -> Any:  # the catalog is read when a knowledge base needs it, not when the domain loads
+        return catalog or load_catalog()
 
     def category_type(cat: str) -> str | None:
-        if cat not in catalog:
+        if cat not in current():
             return None
-        return "furniture" if catalog[cat].furniture else "item"
+        return "furniture" if current()[cat].furniture else "item"
 
     def category_problem(cat: str, pred: str) -> tuple[str, Sequence[str]] | None:
-        if pred in ABILITIES and pred not in catalog[cat].abilities:
-            return f"category {cat!r} has no ability {pred!r}", catalog[cat].abilities
+        if pred in ABILITIES and pred not in current()[cat].abilities:
+            return f"category {cat!r} has no ability {pred!r}", current()[cat].abilities
         return None
 
     return Symbols(
         name="minibehavior",
         predicate_arity=PREDICATE_ARITY,
         arg_types=("item", "furniture", "object"),
-        category_names=catalog.names,
+        category_names=lambda: current().names(),
         category_type=category_type,
         category_problem=category_problem,
         untrackable=("inreach",),
         task_keys=task_keys,
         variant_names=variant_names,
         load_task=load_task,
-        initial_states=lambda spec, atoms: initial_states(spec, catalog, atoms),
+        initial_states=lambda spec, atoms: initial_states(spec, current(), atoms),
     )
 
 
