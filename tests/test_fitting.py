@@ -78,7 +78,15 @@ def test_heldout_episodes_are_demonstrations_never_evaluation_episodes(learner_s
 
 
 def test_early_stopping_keeps_the_best_epoch_and_restores_its_weights() -> None:
-    config = LearnerConfig(lr=0.05, weight_decay=0.0, batch_size=1, max_epochs=200, patience=4)
+    config = LearnerConfig(
+        lr=0.05,
+        weight_decay=0.0,
+        batch_size=1,
+        max_epochs=200,
+        patience=4,
+        min_epoch_steps=1,
+        min_improvement=0.0,
+    )
     model = Weight()
     seen: list[float] = []
 
@@ -97,15 +105,48 @@ def test_early_stopping_keeps_the_best_epoch_and_restores_its_weights() -> None:
     assert curve.steps == 4 * len(curve.train_loss) and curve.samples == curve.steps
 
 
+def test_small_sets_get_at_least_min_epoch_steps_updates_per_epoch() -> None:
+    config = LearnerConfig(
+        lr=0.01, weight_decay=0.0, batch_size=2, max_epochs=3, patience=9, min_epoch_steps=10
+    )
+    curve = fit_epochs(Weight(), Scalars(4, "train"), None, drifting_loss, config, "toy")
+    assert curve.steps == 3 * 10 and curve.samples == 3 * 20  # 4 samples, 5 passes per epoch
+    large = fit_epochs(Weight(), Scalars(40, "train"), None, drifting_loss, config, "toy")
+    assert large.steps == 3 * 20  # 40 samples exceed 10 minibatches of 2: one pass
+
+
+@pytest.mark.parametrize("tolerance, stops_early", [(0.0, False), (0.5, True)])
+def test_improvements_below_min_improvement_do_not_reset_the_patience(
+    tolerance: float, stops_early: bool
+) -> None:
+    """The held-out loss keeps falling (towards 0.5 from 0), but by ever smaller shares."""
+    config = LearnerConfig(
+        lr=0.01,
+        weight_decay=0.0,
+        batch_size=1,
+        max_epochs=30,
+        patience=2,
+        min_epoch_steps=1,
+        min_improvement=tolerance,
+    )
+    curve = fit_epochs(Weight(), Scalars(1, "held"), Scalars(1, "held"), drifting_loss, config, "toy")
+    assert (len(curve.heldout_loss) < 30) == stops_early
+    assert curve.best_epoch == int(np.argmin(curve.heldout_loss)) + 1  # the best weights are kept either way
+
+
 def test_max_epochs_bounds_training_without_a_heldout_set() -> None:
-    config = LearnerConfig(lr=0.01, weight_decay=0.0, batch_size=2, max_epochs=7, patience=3)
+    config = LearnerConfig(
+        lr=0.01, weight_decay=0.0, batch_size=2, max_epochs=7, patience=3, min_epoch_steps=1
+    )
     curve = fit_epochs(Weight(), Scalars(4, "train"), None, drifting_loss, config, "toy")
     assert len(curve.train_loss) == 7 and curve.best_epoch == 7  # the training loss picks the epoch
     assert curve.heldout_loss == curve.train_loss
 
 
 def test_progress_reports_epochs_losses_and_fractions_within_the_span() -> None:
-    config = LearnerConfig(lr=0.05, weight_decay=0.0, batch_size=1, max_epochs=50, patience=2)
+    config = LearnerConfig(
+        lr=0.05, weight_decay=0.0, batch_size=1, max_epochs=50, patience=2, min_epoch_steps=1
+    )
     reports: list[TrainingProgress] = []
     fit_epochs(Weight(), Scalars(3, "train"), Scalars(1, "held"), drifting_loss, config, "toy",
                progress=reports.append, span=(0.2, 0.6))  # fmt: skip

@@ -35,7 +35,7 @@ from minibehavior_abil.spec.task import TaskSpec, load_task
 
 NAMES = [name for name in LEARNERS if serves(name, "minibehavior")]  # the bot plans on BabyAI levels only
 TASK = "installing_a_printer"
-TINY = {"max_epochs": 1, "perception_max_epochs": 1, "rounds": 1, "device": "cpu"}
+TINY = {"max_epochs": 1, "min_epoch_steps": 1, "perception_max_epochs": 1, "rounds": 1, "device": "cpu"}
 """Overrides applied where the learner's config has the field (``make_config`` rejects unknown ones)."""
 NUM_ACTIONS = 15
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"

@@ -219,8 +219,15 @@ class LearnerConfig:
     """Samples per minibatch (each epoch visits every training sample once, in a seeded random order)."""
     max_epochs: int = 100
     """Upper bound on epochs over the training demonstrations."""
+    min_epoch_steps: int = 40
+    """An epoch is at least this many minibatches (reshuffled passes over the samples until reached), so that a
+    small training set (a rare operator, 50 demonstrations) gets enough updates between two held-out checks; a
+    set of more than ``min_epoch_steps * batch_size`` samples is visited exactly once per epoch."""
     patience: int = 6
-    """Stop after this many epochs without a new best held-out loss."""
+    """Stop after this many epochs without a significant new best held-out loss (see ``min_improvement``)."""
+    min_improvement: float = 0.01
+    """A new best held-out loss resets the patience only if it improves on the last such loss by this share of
+    it: a loss creeping from 1e-4 to 0.9e-4 is converged (the best weights are still the ones kept)."""
     holdout: float = 0.1
     """Share of the demonstration episodes held out for early stopping (at least one when there are two)."""
     seed: int = 0

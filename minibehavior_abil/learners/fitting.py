@@ -12,10 +12,11 @@ checkpoint.
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any, Protocol, TypeVar
 
@@ -99,6 +100,33 @@ def make_optimizer(model: nn.Module, lr: float, weight_decay: float) -> torch.op
     return torch.optim.AdamW(groups, lr=lr, foreach=True)
 
 
+@contextlib.contextmanager
+def flush_denormals() -> Iterator[None]:
+    """Flush denormal floats to zero while training, then restore the setting.
+
+    Why: once an easy head's loss is near zero (a one-action operator), its gradients and Adam moments become
+    denormal, and CPU matrix products on denormals run 10-100x slower (measured: an operator head at 130 ms per
+    step instead of 10). Flushing changes no result that matters (values below 1e-38).
+    """
+    was = torch.set_flush_denormal(True)  # returns whether the CPU supports it
+    try:
+        yield
+    finally:
+        if was:
+            torch.set_flush_denormal(False)
+
+
+def epoch_order(n: int, gen: torch.Generator, subset: int | None, at_least: int) -> Tensor:
+    """The sample indices of one epoch: a seeded permutation of ``n`` (cut to ``subset`` if given), followed by
+    fresh permutations until the epoch holds ``at_least`` indices (every sample equally often, up to one pass)."""
+    first = torch.randperm(n, generator=gen)[:subset]
+    parts, total = [first], len(first)
+    while total < at_least:
+        parts.append(torch.randperm(n, generator=gen))
+        total += n
+    return torch.cat(parts)[: max(len(first), at_least)]
+
+
 @torch.no_grad()
 def mean_loss(model: nn.Module, samples: Samples, loss_fn: LossFn) -> float:
     """The loss over every sample of ``samples`` (chunks weighted by size), in eval mode."""
@@ -119,6 +147,8 @@ class _Run:
     curve: TrainingCurve
     best_state: dict[str, Tensor] | None = None
     stale: int = 0
+    reference: float = math.inf
+    """The held-out loss that the next epoch must beat by ``min_improvement`` to reset the patience."""
 
 
 def fit_epochs(
@@ -140,7 +170,8 @@ def fit_epochs(
         train, heldout: the samples to fit and the samples that pick the epoch (None or empty: the training
             loss picks it).
         loss_fn: ``loss_fn(model, batch)`` -> scalar mean loss.
-        config: ``lr``, ``weight_decay``, ``batch_size``, ``max_epochs``, ``patience`` (and ``seed``).
+        config: ``lr``, ``weight_decay``, ``batch_size``, ``max_epochs``, ``min_epoch_steps``, ``patience`` (and
+            ``seed``).
         stage: the name reported to ``progress`` and stored in the curve.
         progress: optional callback, called after every step.
         seed: overrides ``config.seed`` for the sample order and dropout (e.g. one per abduction round).
@@ -156,16 +187,18 @@ def fit_epochs(
     gen = torch.Generator().manual_seed(seed)
     device = next(model.parameters()).device
     start = time.perf_counter()
-    with torch.random.fork_rng(devices=[device] if device.type == "cuda" else []):
+    with torch.random.fork_rng(devices=[device] if device.type == "cuda" else []), flush_denormals():
         torch.manual_seed(seed)
         for epoch in range(1, config.max_epochs + 1):
             model.train()
             report = _reporter(progress, stage, epoch, config.max_epochs, span, run.curve)
-            order = torch.randperm(len(train), generator=gen)[:samples_per_epoch]
+            order = epoch_order(
+                len(train), gen, samples_per_epoch, config.min_epoch_steps * config.batch_size
+            )
             train_loss = _one_epoch(model, train, order, loss_fn, optimizer, config.batch_size, report, run)
             has_heldout = heldout is not None and len(heldout) > 0
             score = mean_loss(model, heldout, loss_fn) if has_heldout else train_loss
-            if _record_epoch(model, run, train_loss, score) >= config.patience:
+            if _record_epoch(model, run, train_loss, score, config.min_improvement) >= config.patience:
                 break
     _finish(model, run, time.perf_counter() - start)
     if progress is not None:  # the stage is over (early stopping usually ends it before max_epochs)
@@ -214,15 +247,17 @@ def _one_epoch(
     return total / seen
 
 
-def _record_epoch(model: nn.Module, run: _Run, train_loss: float, score: float) -> int:
-    """Append the epoch to the curve, keep the weights if best; returns the epochs since the best."""
+def _record_epoch(model: nn.Module, run: _Run, train_loss: float, score: float, tolerance: float) -> int:
+    """Append the epoch to the curve, keep the weights if best; returns the epochs since the last significant
+    improvement (a new best by more than ``tolerance`` times the reference loss, or 1e-6 absolute)."""
     curve = run.curve
     curve.train_loss.append(train_loss)
     curve.heldout_loss.append(score)
     if curve.best_epoch == 0 or score < curve.best_heldout_loss:
         curve.best_epoch = len(curve.heldout_loss)
         run.best_state = copy.deepcopy(model.state_dict())
-        run.stale = 0
+    if math.isinf(run.reference) or score < run.reference - max(1e-6, tolerance * run.reference):
+        run.reference, run.stale = score, 0
     else:
         run.stale += 1
     return run.stale

@@ -61,6 +61,8 @@ def _bounds(name: str) -> dict[str, Any]:
         return {"ge": 0, "lt": 1}
     if name.endswith("_fraction"):
         return {"ge": 0, "le": 1}
+    if name == "min_improvement":  # a share of the held-out loss
+        return {"ge": 0, "lt": 1}
     if name == "holdout":  # the held-out share of the demonstrations: some must be left to train on
         return {"ge": 0, "lt": 1}
     if name == "num_categories":
