@@ -77,7 +77,8 @@ def _suite_specs(suite: str) -> list:
     """The specs to list: every Mini-BEHAVIOR task file (broken ones named on stderr), or the suite's tasks."""
     from minibehavior_abil.spec.errors import SpecError
     from minibehavior_abil.spec.registry import scan_tasks
-    from minibehavior_abil.spec.suite import Environment, load_suite
+    from minibehavior_abil.spec.suite import load_suite
+    from minibehavior_abil.spec.suite_model import Environment
 
     try:
         loaded = load_suite(suite)

@@ -1,7 +1,7 @@
 """Leaderboard rows: the CSV schema, reading it, atomic upserts, and the constants every report shares.
 
 ``leaderboard/<suite>.csv`` (the suite's protocol preset) and ``leaderboard/<suite>-<preset>.csv`` (every other
-preset, see :meth:`minibehavior_abil.spec.suite.Suite.leaderboard_stem`) hold one :class:`ResultRow` per key
+preset, see :meth:`minibehavior_abil.spec.suite_model.Suite.leaderboard_stem`) hold one :class:`ResultRow` per key
 (:data:`KEY_COLUMNS`). A rerun replaces its own
 rows (:func:`upsert_rows`). The markdown (``markdown.py``) and figures (``plots.py``) read rows through here;
 ``leaderboard.py`` puts them together.

@@ -19,7 +19,7 @@ from typing import Any
 from minibehavior_abil import __version__
 from minibehavior_abil.runner.cache import config_hash, read_record, seal_file, sealed_metadata, write_record
 from minibehavior_abil.runner.keys import code_hash, job_inputs
-from minibehavior_abil.spec.suite import Environment
+from minibehavior_abil.spec.suite_model import Environment
 
 Report = Callable[[str, float], None]
 """``report(stage, fraction)``: progress of the running job (stage text, 0..1)."""

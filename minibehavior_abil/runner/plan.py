@@ -16,7 +16,8 @@ from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationErr
 
 from minibehavior_abil.runner.jobs import EvalTarget, Job
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.suite import Suite, load_suite
+from minibehavior_abil.spec.suite import load_suite
+from minibehavior_abil.spec.suite_model import Suite
 
 
 def _unique(values: tuple | None) -> tuple | None:

@@ -18,7 +18,8 @@ from minibehavior_abil.spec.catalog import Catalog, load_catalog, parse_catalog
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.fsm.machine import check_knowledge_file
 from minibehavior_abil.spec.perturb.kinds import KINDS_FILE, parse_kinds_file
-from minibehavior_abil.spec.suite import Environment, parse_suite_file
+from minibehavior_abil.spec.suite import parse_suite_file
+from minibehavior_abil.spec.suite_model import Environment
 from minibehavior_abil.spec.task import parse_task_file
 from minibehavior_abil.spec.yamlio import load_yaml
 
