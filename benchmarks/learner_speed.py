@@ -48,7 +48,7 @@ from minibehavior_abil.learners.abil.abduction import (
 )
 from minibehavior_abil.learners.abil.symbolic import SymbolicModel, build_symbolic_model
 from minibehavior_abil.learners.abil.training import true_atoms
-from minibehavior_abil.runner.jobs import make_config
+from minibehavior_abil.runner.configs import make_config
 from minibehavior_abil.spec.knowledge.parse import load_knowledge
 from minibehavior_abil.spec.suite import load_suite
 from minibehavior_abil.spec.task import load_task

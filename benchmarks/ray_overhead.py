@@ -25,11 +25,12 @@ import tempfile
 import time
 from pathlib import Path
 
-from minibehavior_abil.runner.jobs import run_job
-from minibehavior_abil.runner.plan import RunOptions, plan_jobs
+from minibehavior_abil.runner.options import RunOptions
+from minibehavior_abil.runner.plan import plan_jobs
 from minibehavior_abil.runner.ray_cluster import ray_session
 from minibehavior_abil.runner.ray_executor import NODE_FAILURE_RETRIES, remote_job, store_artefacts
 from minibehavior_abil.runner.ray_local_cluster import local_cluster
+from minibehavior_abil.runner.stages import run_job
 
 
 def probe_jobs(seeds: int, steps: int) -> list:

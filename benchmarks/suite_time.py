@@ -22,7 +22,8 @@ from collections import defaultdict
 import pandas as pd
 
 from minibehavior_abil.data.expert_episodes import expert_episode
-from minibehavior_abil.runner.plan import RunOptions, plan_jobs
+from minibehavior_abil.runner.options import RunOptions
+from minibehavior_abil.runner.plan import plan_jobs
 from minibehavior_abil.spec.task import load_task
 
 

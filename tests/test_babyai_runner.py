@@ -10,8 +10,9 @@ import pytest
 
 from minibehavior_abil.reporting.paper import load_paper_results
 from minibehavior_abil.reporting.rows import ResultRow
-from minibehavior_abil.runner.jobs import run_job
-from minibehavior_abil.runner.plan import RunOptions, plan_jobs
+from minibehavior_abil.runner.options import RunOptions
+from minibehavior_abil.runner.plan import plan_jobs
+from minibehavior_abil.runner.stages import run_job
 from minibehavior_abil.spec.babyai import BabyTaskSpec
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.suite import load_suite

@@ -11,8 +11,9 @@ import pytest
 from minibehavior_abil.reporting.leaderboard import render_markdown, write_leaderboard
 from minibehavior_abil.reporting.rows import ResultRow, read_rows, upsert_rows
 from minibehavior_abil.runner.jobs import Job
+from minibehavior_abil.runner.options import RunOptions
 from minibehavior_abil.runner.perturbations import applicable, perturbation_records, reads_knowledge
-from minibehavior_abil.runner.plan import RunOptions, plan_jobs, planned_perturbations
+from minibehavior_abil.runner.plan import plan_jobs, planned_perturbations
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.perturb.kinds import PERTURBATION_LOG as LOG_NAME
 from minibehavior_abil.spec.perturb.kinds import Perturbation

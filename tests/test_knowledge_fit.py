@@ -94,7 +94,7 @@ def test_the_shipped_drop_edge_kind_is_noticed_on_making_tea() -> None:
 
 def test_abil_trains_on_a_kb_that_explains_nothing_and_reports_the_fit() -> None:
     from minibehavior_abil.learners import get_learner
-    from minibehavior_abil.runner.jobs import make_config
+    from minibehavior_abil.runner.configs import make_config
 
     learner = get_learner("abil-oracle")
     spec = load_task("making_tea")

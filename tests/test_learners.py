@@ -27,7 +27,7 @@ from minibehavior_abil.learners.abil.config import AbilOracleConfig
 from minibehavior_abil.learners.abil.diagnostics import abduction_accuracy, true_path
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
 from minibehavior_abil.learners.abil.training import abduction_rounds
-from minibehavior_abil.runner.jobs import make_config
+from minibehavior_abil.runner.configs import make_config
 from minibehavior_abil.spec.fsm.machine import follow, load_fsm
 from minibehavior_abil.spec.knowledge.parse import load_knowledge
 from minibehavior_abil.spec.suite import load_suite

@@ -17,7 +17,7 @@ from minibehavior_abil.data.expert_episodes import expert_episode
 from minibehavior_abil.evaluation import evaluate
 from minibehavior_abil.learners import get_learner
 from minibehavior_abil.learners.base import pop_grounding_accuracy
-from minibehavior_abil.runner.jobs import make_config
+from minibehavior_abil.runner.configs import make_config
 from minibehavior_abil.spec.suite import load_suite
 from minibehavior_abil.spec.task import load_task
 

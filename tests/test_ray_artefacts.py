@@ -6,14 +6,16 @@ from __future__ import annotations
 import pytest
 
 from minibehavior_abil.runner.cache import verified_file
-from minibehavior_abil.runner.jobs import checkpoint_path, result_path, run_job
-from minibehavior_abil.runner.plan import RunOptions, plan_jobs
+from minibehavior_abil.runner.jobs import checkpoint_path, result_path
+from minibehavior_abil.runner.options import RunOptions
+from minibehavior_abil.runner.plan import plan_jobs
 from minibehavior_abil.runner.ray_executor import (
     collect_artefacts,
     driver_inputs,
     remote_job,
     store_artefacts,
 )
+from minibehavior_abil.runner.stages import run_job
 
 
 def same_numbers(rows: list[dict], reference: list[dict], *extra: str) -> bool:

@@ -21,7 +21,8 @@ import pytest
 from minibehavior_abil.cli.common import parse_set_options
 from minibehavior_abil.reporting.rows import KEY_COLUMNS, read_rows
 from minibehavior_abil.runner.cache import read_record, verified_file
-from minibehavior_abil.runner.plan import RunOptions, plan_jobs
+from minibehavior_abil.runner.options import RunOptions
+from minibehavior_abil.runner.plan import plan_jobs
 
 REPO = Path(__file__).resolve().parents[1]
 TINY = ("bc.max_epochs=1", "abil-bc.max_epochs=1", "abil-bc.perception_max_epochs=1", "abil-bc.rounds=1")

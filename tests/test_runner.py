@@ -20,7 +20,7 @@ from typer.testing import CliRunner
 from minibehavior_abil import __version__, cli
 from minibehavior_abil.reporting.paper import load_paper_results
 from minibehavior_abil.reporting.rows import read_rows
-from minibehavior_abil.runner.plan import git_commit
+from minibehavior_abil.runner.provenance import git_commit
 from minibehavior_abil.spec.suite import load_suite
 from minibehavior_abil.spec.task import load_task
 

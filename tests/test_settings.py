@@ -8,7 +8,7 @@ import pytest
 
 from minibehavior_abil.learners import get_learner, learner_names
 from minibehavior_abil.learners.settings import validated_config
-from minibehavior_abil.runner.jobs import make_config
+from minibehavior_abil.runner.configs import make_config
 from minibehavior_abil.spec.suite import load_suite, suite_names
 
 BAD_VALUES = [

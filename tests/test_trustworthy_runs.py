@@ -99,7 +99,8 @@ def test_a_method_that_raises_on_one_task_is_recorded_and_the_run_goes_on(tmp_pa
 
 # ----------------------------------------------------------------------------------------------- 9.4 cache keys
 KEYS = """
-from minibehavior_abil.runner.plan import RunOptions, plan_jobs
+from minibehavior_abil.runner.options import RunOptions
+from minibehavior_abil.runner.plan import plan_jobs
 for job in plan_jobs(RunOptions(preset="smoke")):
     print(job.label, job.train_key(), *(job.eval_key(t) for t in job.targets))
 """
@@ -182,7 +183,8 @@ def test_the_run_announces_its_size_and_time_then_its_cache_hits(tmp_path):
 
 def _job_markers(cache: Path, args: tuple) -> list[str]:
     code = (
-        "from minibehavior_abil.runner.plan import RunOptions, plan_jobs\n"
+        "from minibehavior_abil.runner.options import RunOptions\n"
+        "from minibehavior_abil.runner.plan import plan_jobs\n"
         "from minibehavior_abil.runner.jobs import running_marker\n"
         "opts = RunOptions(preset='smoke', methods=('bc',), tasks=('installing_a_printer',), splits=('basic',),"
         " overrides=(('bc', 'max_epochs', 1),))\n"

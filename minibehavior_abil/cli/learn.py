@@ -100,7 +100,7 @@ def train(
 
     from minibehavior_abil.learners import UnknownLearnerError, get_learner
     from minibehavior_abil.learners.base import needs_demos, policy_diagnostics
-    from minibehavior_abil.runner.jobs import make_config
+    from minibehavior_abil.runner.configs import make_config
 
     spec = _spec(task, variant)
     try:

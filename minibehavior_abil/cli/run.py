@@ -14,7 +14,7 @@ from minibehavior_abil.cli.common import fail, parse_set_options, split_list
 if TYPE_CHECKING:
     from minibehavior_abil.runner.failures import JobFailure
     from minibehavior_abil.runner.jobs import Job
-    from minibehavior_abil.runner.plan import RunOptions
+    from minibehavior_abil.runner.options import RunOptions
 
 
 def run(
@@ -63,7 +63,7 @@ def run(
 
         abil-bench run --suite minibehavior --preset smoke --jobs 2
     """
-    from minibehavior_abil.runner.plan import InvalidOptions, RunOptions
+    from minibehavior_abil.runner.options import InvalidOptions, RunOptions
 
     _check_executor(executor, ray_address)
     try:
@@ -146,7 +146,8 @@ def _announce(options: RunOptions, planned: list[Job]) -> None:
 
 def _estimate(options: RunOptions, suite: Any, to_run: int) -> str:
     """Rough wall time from the preset's measured minutes, scaled by the share of its jobs left and the workers."""
-    from minibehavior_abil.runner.plan import RunOptions, plan_jobs
+    from minibehavior_abil.runner.options import RunOptions
+    from minibehavior_abil.runner.plan import plan_jobs
 
     minutes = suite.preset(options.preset).minutes
     if to_run == 0:
@@ -166,7 +167,8 @@ def _estimate(options: RunOptions, suite: Any, to_run: int) -> str:
 def _checked_plan(options: RunOptions) -> list[Job]:
     """Plan the jobs and check every choice, the folders and the existing CSV; one line and exit 2 if bad."""
     from minibehavior_abil.reporting.rows import LeaderboardError, read_rows
-    from minibehavior_abil.runner.plan import check_overrides, plan_jobs
+    from minibehavior_abil.runner.configs import check_overrides
+    from minibehavior_abil.runner.plan import plan_jobs
     from minibehavior_abil.spec.errors import SpecError
 
     _check_writable(options.out, "--out")

@@ -1,6 +1,6 @@
 """Executors for benchmark jobs: a local process pool (default) or Ray, with rich progress bars.
 
-Both run :func:`minibehavior_abil.runner.jobs.run_job` in worker processes set up here (one torch thread each).
+Both run :func:`minibehavior_abil.runner.stages.run_job` in worker processes set up here (one torch thread each).
 The parent receives each finished job's rows and hands them to the caller's ``on_rows`` callback at once (the
 command line upserts them into the leaderboard CSV), so an interrupted run loses nothing. A job that raises
 becomes a :class:`~minibehavior_abil.runner.failures.JobFailure` handed to ``on_failure``, and the other jobs go
@@ -34,7 +34,8 @@ from rich.progress import (
 )
 
 from minibehavior_abil.runner.failures import JobFailure
-from minibehavior_abil.runner.jobs import Job, run_job
+from minibehavior_abil.runner.jobs import Job
+from minibehavior_abil.runner.stages import run_job
 
 EXECUTORS = ("local", "ray")
 Rows = list[dict[str, Any]]

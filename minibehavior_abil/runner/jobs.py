@@ -1,28 +1,19 @@
 """One benchmark job: train one method on one (task, variant, seed), evaluate it on every target variant.
 
-A job is a pure function of its config. Demonstrations, checkpoints and evaluation results are cached under
-content hashes, so a killed run resumes where it stopped and a repeated run recomputes nothing.
+A job is a pure function of its config (:class:`Job`): its cache keys and the cache files of its checkpoint
+and results follow from it. :mod:`minibehavior_abil.runner.stages` runs it.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import importlib
 import json
-import math
-import time
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from minibehavior_abil import __version__
-from minibehavior_abil.runner.cache import config_hash, read_record, seal_file, sealed_metadata, write_record
+from minibehavior_abil.runner.cache import config_hash, read_record, sealed_metadata
 from minibehavior_abil.runner.keys import code_hash, job_inputs
 from minibehavior_abil.spec.suite_model import Environment
-
-Report = Callable[[str, float], None]
-"""``report(stage, fraction)``: progress of the running job (stage text, 0..1)."""
 
 
 @dataclass(frozen=True)
@@ -133,53 +124,6 @@ class Job:
         return config_hash({"config": self.eval_config(target), "inputs": inputs, "code": code})
 
 
-def resolve(path: str) -> Any:
-    """The object an import path ``package.module:name`` names."""
-    module, _, name = path.partition(":")
-    return getattr(importlib.import_module(module), name)
-
-
-def make_config(config_cls: type, overrides: dict[str, Any], seed: int) -> Any:
-    """The learner's dataclass config with overrides applied, every value checked (type and range).
-
-    Unknown fields, values of the wrong type or out of range (:mod:`minibehavior_abil.learners.settings`) and
-    a ``seed`` override (the learner seed also picks the demonstrations, so it comes from ``seed``) raise
-    ``ValueError``.
-    """
-    from minibehavior_abil.learners.settings import validated_config
-
-    if "seed" in overrides:
-        raise ValueError("seed is the learner seed (abil-bench run --seeds, train --seed), not a --set field")
-    values = dict(overrides)
-    if "seed" in {f.name for f in dataclasses.fields(config_cls)}:
-        values["seed"] = seed
-    return validated_config(config_cls, values)
-
-
-def _demonstrations(job: Job, cache: Path, report: Report) -> list:
-    from minibehavior_abil.data.demos import get_or_create_demos
-
-    spec = job.spec(job.train_variant)
-    expert_episode = resolve(job.environment.expert)
-    made = [0]
-
-    def generate(seed: int):
-        made[0] += 1
-        report("demonstrations", made[0] / job.demos)
-        return expert_episode(spec, seed)
-
-    return get_or_create_demos(
-        job.task,
-        job.train_variant,
-        job.demos,
-        job.demo_seed,
-        spec.version,
-        root=cache / "datasets",
-        generate=generate,
-        metadata={"gym_id": spec.gym_id},
-    )
-
-
 def checkpoint_path(job: Job, cache: str | Path) -> Path:
     """Where ``job``'s trained policy is cached (its digest sidecar sits beside it)."""
     return Path(cache) / "checkpoints" / f"{job.train_key()}.pt"
@@ -190,128 +134,13 @@ def result_path(job: Job, target: EvalTarget, cache: str | Path) -> Path:
     return Path(cache) / "results" / f"{job.eval_key(target)}.json"
 
 
-def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, dict[str, Any]]:
-    from minibehavior_abil.learners import get_learner
-    from minibehavior_abil.learners.base import check_policy, needs_demos, policy_diagnostics
-
-    learner = get_learner(job.method)
-    path = checkpoint_path(job, cache)
-    meta = sealed_metadata(path)
-    if meta is not None:
-        policy = check_policy(learner.load(path), job.method)
-        return policy, float(meta["train_seconds"]), meta.get("diagnostics", {})
-    config = make_config(learner.config_cls, job.learner_overrides(), job.seed)
-    episodes = _demonstrations(job, cache, report) if needs_demos(learner) else []
-    report("training", 0.0)
-    start = time.perf_counter()
-    policy = learner.fit(
-        episodes,
-        config,
-        progress=lambda state: report("training", min(1.0, state.fraction)),
-        task=job.spec(job.train_variant),
-    )
-    seconds = time.perf_counter() - start
-    check_policy(policy, job.method)
-    diagnostics = policy_diagnostics(policy)
-    learner.save(policy, path, {"job": job.train_config(), "code": code_hash()})
-    seal_file(
-        path, {"train_seconds": seconds, "diagnostics": diagnostics, "config": dataclasses.asdict(config)}
-    )
-    return policy, seconds, diagnostics
-
-
-def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Report) -> dict[str, Any]:
-    from minibehavior_abil.evaluation import evaluate
-    from minibehavior_abil.learners.base import pop_grounding_accuracy
-
-    path = result_path(job, target, cache)
-    record = read_record(path)
-    if record is not None:
-        return record
-    seeds = range(job.eval_seed, job.eval_seed + job.eval_episodes)
-    summary = evaluate(
-        policy,
-        job.spec(target.variant),
-        target.variant,
-        seeds,
-        progress=lambda done: report(f"eval {target.variant}", done / job.eval_episodes),
-        make_env=resolve(job.environment.builder),
-    )
-    record = {
-        "git_commit": job.git_commit,
-        "date": job.date,  # provenance of this number, kept when reused
-        "episodes": summary.episodes,
-        "success_rate": summary.success_rate,
-        "goal_fraction": summary.goal_fraction,
-        "mean_steps": summary.mean_steps,
-        "seconds_per_episode": summary.seconds_per_episode,
-        "grounding_accuracy": pop_grounding_accuracy(policy),
-    }
-    write_record(path, record)
-    return record
-
-
-def _fit_columns(diagnostics: dict[str, Any]) -> dict[str, float]:
-    """The knowledge-fit cells of a row from the trained model's diagnostics (NaN where it has none)."""
-    return {name: float(diagnostics.get(name, math.nan)) for name in ("kb_fit_explained", "kb_fit_mean_cost")}
-
-
 def is_cached(job: Job, cache: str | Path) -> bool:
     """Whether the job's checkpoint and every evaluation are in the cache (a rerun costs nothing)."""
-    cache = Path(cache)
-    if sealed_metadata(cache / "checkpoints" / f"{job.train_key()}.pt") is None:
+    if sealed_metadata(checkpoint_path(job, cache)) is None:
         return False
-    return all(read_record(cache / "results" / f"{job.eval_key(t)}.json") is not None for t in job.targets)
+    return all(read_record(result_path(job, target, cache)) is not None for target in job.targets)
 
 
 def running_marker(job: Job, cache: str | Path) -> Path:
     """A file that exists while the job runs; one left behind means the job was interrupted."""
     return Path(cache) / "running" / f"{job.train_key()}-{config_hash(job.eval_config(job.targets[0]))}"
-
-
-def run_job(job: Job, cache: str | Path, report: Report | None = None) -> list[dict[str, Any]]:
-    """Run (or reuse) the job; return one leaderboard row (as a dict) per evaluation target."""
-    cache = Path(cache)
-    report = report or (lambda stage, fraction: None)
-    marker = running_marker(job, cache)
-    marker.parent.mkdir(parents=True, exist_ok=True)
-    marker.write_text(job.label)
-    try:
-        rows = _run_job(job, cache, report)
-    finally:
-        marker.unlink(missing_ok=True)
-    return rows
-
-
-def _run_job(job: Job, cache: Path, report: Report) -> list[dict[str, Any]]:
-    policy, train_seconds, diagnostics = _trained_policy(job, cache, report)
-    rows = []
-    for target in job.targets:
-        record = _evaluate(job, target, policy, cache, report)
-        rows.append(
-            {
-                "suite": job.suite,
-                "suite_version": job.suite_version,
-                "preset": job.preset,
-                "split": target.split,
-                "task": job.task,
-                "task_version": job.spec(target.variant).version,
-                "train_variant": job.train_variant,
-                "eval_variant": target.variant,
-                "method": job.method,
-                "learner_config_hash": job.learner_config_hash,
-                "seed": job.seed,
-                "demos": job.demos,
-                "git_commit": job.git_commit,
-                "date": job.date,
-                **record,
-                "train_seconds": train_seconds,
-                "config_hash": config_hash(job.eval_config(target)),
-                "code_hash": code_hash(),
-                "package_version": __version__,
-                **job.perturbation_columns(),
-                **_fit_columns(diagnostics),
-            }
-        )
-    report("done", 1.0)
-    return rows

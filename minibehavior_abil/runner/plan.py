@@ -6,92 +6,16 @@ their rows into the leaderboard as each job finishes.
 
 from __future__ import annotations
 
-import datetime as dt
-import subprocess
 from collections.abc import Sequence
-from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Any
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError
-
+from minibehavior_abil.runner.configs import checked_learner_config
 from minibehavior_abil.runner.jobs import EvalTarget, Job
+from minibehavior_abil.runner.options import RunOptions
+from minibehavior_abil.runner.provenance import git_commit, run_date
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.suite import load_suite
 from minibehavior_abil.spec.suite_model import Suite
-
-
-def _unique(values: tuple | None) -> tuple | None:
-    if values is not None:
-        repeated = sorted({str(v) for v in values if values.count(v) > 1})
-        if repeated:
-            raise ValueError(f"{', '.join(repeated)} given more than once")
-    return values
-
-
-Names = Annotated[
-    tuple[Annotated[str, Field(min_length=1)], ...] | None, Field(min_length=1), AfterValidator(_unique)
-]
-Seeds = Annotated[
-    tuple[Annotated[int, Field(ge=0)], ...] | None, Field(min_length=1), AfterValidator(_unique)
-]
-
-
-class RunOptions(BaseModel):
-    """What ``abil-bench run`` was asked to do, checked on construction (pydantic).
-
-    Lists are ``None`` for "the preset's"; when given they are non-empty, without repeats (``--seeds 0,0``
-    would run one seed twice) and seeds are at least 0. A bad value raises :class:`InvalidOptions`.
-    """
-
-    model_config = ConfigDict(frozen=True, extra="forbid", arbitrary_types_allowed=True)
-
-    suite: Annotated[str, Field(min_length=1)] = "minibehavior"
-    preset: Annotated[str, Field(min_length=1)] = "default"
-    tasks: Names = None
-    methods: Names = None
-    splits: Names = None
-    seeds: Seeds = None
-    overrides: tuple[tuple[str, str, Any], ...] = ()  # (method, field, value) from --set
-    jobs: Annotated[int, Field(ge=1)] = 1
-    executor: Literal["local", "ray"] = "local"
-    ray_address: str | None = None  # --ray-address; None: RAY_ADDRESS, else a local Ray instance
-    out: Path = Path("leaderboard")
-    cache: Path = Path(".abil-cache")
-
-    def __init__(self, **values: Any) -> None:
-        try:
-            super().__init__(**values)
-        except ValidationError as exc:
-            error = exc.errors()[0]
-            option = "--" + str(error["loc"][0]) if error["loc"] else "options"
-            value = values.get(str(error["loc"][0])) if error["loc"] else None
-            message = error["msg"].removeprefix("Value error, ")
-            raise InvalidOptions(f"{option}: {message} (got {_shown(value)})") from None
-
-
-class InvalidOptions(ValueError):
-    """A run option is out of range; the message is one line naming the option."""
-
-
-def _shown(value: Any) -> str:
-    return ",".join(map(str, value)) if isinstance(value, tuple) else repr(value)
-
-
-def git_commit() -> str:
-    """The checkout's commit (with ``-dirty`` when it has uncommitted changes), or ``unknown``."""
-    try:
-        commit = _git("rev-parse", "--short=12", "HEAD")
-        dirty = _git("status", "--porcelain", "--untracked-files=no")
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
-    return commit + ("-dirty" if dirty else "")
-
-
-def _git(*args: str) -> str:
-    """The stripped output of ``git ARGS`` run in this package's folder (raises when git fails)."""
-    here = Path(__file__).resolve().parent
-    result = subprocess.run(["git", *args], cwd=here, capture_output=True, text=True, timeout=5, check=True)
-    return result.stdout.strip()
 
 
 def _choose(
@@ -126,39 +50,41 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
     methods = _choose_methods(options, suite, preset, splits)
     seeds = tuple(options.seeds or preset.seeds)
     restricted = options.methods or preset.methods
-    commit, date = git_commit(), dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
-    jobs = []
+    stamp = {"git_commit": git_commit(), "date": run_date()}
     trainings = _targets_by_training(
         suite, splits, tasks, methods, restricted, seeds, preset.demos, options.tasks or ()
     )
-    for (task, train_variant, demos, method, seed, perturbation), targets in trainings.items():
-        overrides = {
-            **preset.learners.get(method, {}),
-            **{f: v for m, f, v in options.overrides if m == method},
-        }
-        jobs.append(
-            Job(
-                suite=suite.name,
-                suite_version=suite.version,
-                preset=preset.name,
-                task=task,
-                train_variant=train_variant,
-                method=method,
-                seed=seed,
-                demos=demos,
-                demo_seed=suite.demo_seeds(seed, demos).start,
-                eval_episodes=preset.eval_episodes,
-                eval_seed=suite.eval_seeds(preset.eval_episodes).start,
-                targets=tuple(targets),
-                overrides=tuple(sorted(overrides.items())),
-                learner_config=_learner_config(method, overrides),  # the perturbation is a column of its own
-                git_commit=commit,
-                date=date,
-                perturbation=perturbation,
-                environment=suite.environment,
-            )
-        )
-    return jobs
+    return [_job(suite, preset, options, training, targets, stamp) for training, targets in trainings.items()]
+
+
+def _job(
+    suite: Suite, preset: Any, options: RunOptions, training: tuple, targets: list[EvalTarget], stamp: dict
+) -> Job:
+    """The job of one training ``(task, train_variant, demos, method, seed, perturbation)`` and its targets."""
+    task, train_variant, demos, method, seed, perturbation = training
+    overrides = {
+        **preset.learners.get(method, {}),
+        **{f: v for m, f, v in options.overrides if m == method},
+    }
+    return Job(
+        suite=suite.name,
+        suite_version=suite.version,
+        preset=preset.name,
+        task=task,
+        train_variant=train_variant,
+        method=method,
+        seed=seed,
+        demos=demos,
+        demo_seed=suite.demo_seeds(seed, demos).start,
+        eval_episodes=preset.eval_episodes,
+        eval_seed=suite.eval_seeds(preset.eval_episodes).start,
+        targets=tuple(targets),
+        overrides=tuple(sorted(overrides.items())),
+        learner_config=checked_learner_config(method, overrides),  # the perturbation is a column of its own
+        perturbation=perturbation,
+        environment=suite.environment,
+        **stamp,
+    )
 
 
 def _choose_methods(options: RunOptions, suite: Suite, preset: Any, splits: Sequence[str]) -> tuple[str, ...]:
@@ -295,36 +221,3 @@ def _choose_tasks(options: RunOptions, suite: Suite, preset: Any) -> tuple[str, 
             )
             raise SpecError(suite.path, message, key="--tasks")
     return tuple(options.tasks)
-
-
-def _learner_config(method: str, overrides: dict[str, Any]) -> str:
-    """The method's effective learner config (canonical JSON), checked; a bad method or value is a SpecError."""
-    from minibehavior_abil.learners import UnknownLearnerError, get_learner, learner_names
-    from minibehavior_abil.learners.base import ContractError
-    from minibehavior_abil.runner.jobs import make_config
-    from minibehavior_abil.runner.keys import learner_config
-
-    try:
-        learner = get_learner(method)
-    except (UnknownLearnerError, ContractError, ImportError, AttributeError) as exc:  # a broken plug-in
-        named = isinstance(exc, (UnknownLearnerError, ContractError))
-        text = str(exc) if named else f"cannot load method {method!r}: {exc}"
-        raise SpecError("--methods", text, choices=[*learner_names(), "package.module:factory"]) from None
-    try:
-        return learner_config(make_config(learner.config_cls, dict(overrides), 0))
-    except (ValueError, TypeError) as exc:
-        raise SpecError("--set", f"{method}: {exc}") from None
-
-
-def check_overrides(jobs: Sequence[Job]) -> None:
-    """Build every job's learner config once in the parent, so a bad ``--set`` fails before any work starts.
-
-    :func:`plan_jobs` already does this for the jobs it plans; this checks jobs built some other way.
-
-    Raises:
-        SpecError: an unknown method or config field, naming the valid choices.
-    """
-    for method, overrides in sorted(
-        {(job.method, tuple(sorted(job.learner_overrides().items()))) for job in jobs}
-    ):
-        _learner_config(method, dict(overrides))

@@ -25,8 +25,9 @@ from pathlib import Path
 from typing import Any
 
 from minibehavior_abil.runner.cache import atomic_write_bytes, read_record, verified_file
-from minibehavior_abil.runner.jobs import Job, checkpoint_path, result_path, run_job
+from minibehavior_abil.runner.jobs import Job, checkpoint_path, result_path
 from minibehavior_abil.runner.ray_cluster import ray_session
+from minibehavior_abil.runner.stages import run_job
 
 NODE_FAILURE_RETRIES = 3
 """Ray retries of a job whose node or worker process died (system failures only, never the job's errors)."""
