@@ -1,12 +1,28 @@
-"""Helpers shared by the command modules: one-line errors with exit code 2, option parsing."""
+"""Helpers shared by the command modules: one-line errors with exit code 2, option parsing, shared options.
+
+The options and arguments that several commands take are ``Annotated`` aliases here, so each command's
+signature stays one line per parameter and one help text serves them all.
+"""
 
 from __future__ import annotations
 
 import json
 from collections.abc import Callable
-from typing import Any, NoReturn
+from pathlib import Path
+from typing import Annotated, Any, NoReturn
 
 import typer
+
+TaskKey = Annotated[str, typer.Argument(help="Task key, e.g. installing_a_printer (see `abil-bench list`).")]
+"""A task's key (``demos``, ``train``, ``eval``)."""
+TaskName = Annotated[str, typer.Argument(help="Task key (sorting_books), gym name or gym id.")]
+"""A task's key, gym name or gym id (``play``, ``check-knowledge``)."""
+VariantOption = Annotated[str | None, typer.Option(help="Variant (base, gen, n3, ...).")]
+"""A task variant; ``None``: the one a gym id names, else ``base`` (``render``, ``play``)."""
+TileSize = Annotated[int, typer.Option(help="Pixels per cell.")]
+"""Pixels per grid cell of a drawn frame (``render``, ``play``)."""
+CACHE = Path(".abil-cache")
+"""The default cache root of datasets, checkpoints and results."""
 
 
 def fail(message: str, code: int = 2) -> NoReturn:
@@ -50,3 +66,32 @@ def parse_set_options(items: list[str] | None, methods: bool = True) -> tuple[tu
             fail(f"--set: expected {form}, got {item!r}")
         out.append((method, field, parse_value(value)))
     return tuple(out)
+
+
+def resolve_task(task: str, variant: str | None) -> tuple[str, str]:
+    """A task key, gym name (``SortingBooks``) or gym id plus an optional variant -> ``(key, variant)``.
+
+    Raises:
+        typer.Exit: (code 2) unknown task or variant, after printing the valid choices.
+    """
+    from minibehavior_abil.spec.registry import scan_tasks
+    from minibehavior_abil.spec.task import BASE
+
+    scan = scan_tasks()
+    specs = scan.specs
+    by_id = {spec.gym_id: spec for spec in specs}
+    by_name = {spec.name: spec.key for spec in specs if spec.variant == BASE}
+    broken = next((b for b in scan.broken if task in (b.key, *(i for i, _ in b.gym_ids))), None)
+    if broken is not None:
+        fail(broken.error.format())
+    if task in by_id:
+        key, variant = by_id[task].key, variant or by_id[task].variant
+    elif task in scan.task_keys() or task in by_name:
+        key = by_name.get(task, task)
+    else:
+        fail(f"unknown task {task!r} (valid choices: {', '.join(scan.task_keys())})")
+    variants = [spec.variant for spec in specs if spec.key == key]
+    variant = variant or BASE
+    if variant not in variants:
+        fail(f"unknown variant {variant!r} of {key} (valid choices: {', '.join(variants)})")
+    return key, variant

@@ -11,7 +11,7 @@ from typing import Annotated
 
 import typer
 
-from minibehavior_abil.cli.common import fail
+from minibehavior_abil.cli.common import TaskName, fail, resolve_task
 
 
 def _kb_for(task: str, perturb: str | None, severity: int, seed: int):
@@ -44,26 +44,28 @@ def _kb_for(task: str, perturb: str | None, severity: int, seed: int):
     return result.kb, lines
 
 
+DemoVariant = Annotated[str | None, typer.Option(help="Task variant of the demonstrations (default: base).")]
+DemoCount = Annotated[int, typer.Option(help="Expert demonstrations to explain (env seeds 0..N-1).", min=1)]
+PerturbKind = Annotated[
+    str | None, typer.Option(help="Perturbation kind of knowledge/_perturbations.yaml (default: none).")
+]
+Severity = Annotated[int, typer.Option(help="With --perturb: how many operations are applied.")]
+PerturbSeed = Annotated[int, typer.Option(help="With --perturb: the seed the operations are drawn from.")]
+
+
 def check_knowledge(
-    task: Annotated[str, typer.Argument(help="Task key, gym name or gym id.")],
-    variant: Annotated[
-        str | None, typer.Option(help="Task variant of the demonstrations (default: base).")
-    ] = None,
-    demos: Annotated[
-        int, typer.Option(help="Expert demonstrations to explain (env seeds 0..N-1).", min=1)
-    ] = 20,
-    perturb: Annotated[
-        str | None, typer.Option(help="Perturbation kind of knowledge/_perturbations.yaml (default: none).")
-    ] = None,
-    severity: Annotated[int, typer.Option(help="With --perturb: how many operations are applied.")] = 1,
-    seed: Annotated[int, typer.Option(help="With --perturb: the seed the operations are drawn from.")] = 0,
+    task: TaskName,
+    variant: DemoVariant = None,
+    demos: DemoCount = 20,
+    perturb: PerturbKind = None,
+    severity: Severity = 1,
+    seed: PerturbSeed = 0,
 ) -> None:
     """Print the abduction's fit of a task's knowledge base on N expert demonstrations.
 
     The share explained at zero cost is 1.0 for a correct knowledge base; a perturbation that removes what the
     expert does lowers it. Example: `abil-bench check-knowledge making_tea --demos 20 --perturb drop_edge`.
     """
-    from minibehavior_abil.cli.view import resolve_task
     from minibehavior_abil.data.expert_episodes import expert_episode
     from minibehavior_abil.learners.abil.fit import knowledge_fit
     from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
@@ -77,8 +79,7 @@ def check_knowledge(
         model = build_symbolic_model(kb, spec)
     except SpecError as exc:
         fail(exc.format())
-    episodes = [expert_episode(spec, s) for s in range(demos)]
-    fit = knowledge_fit(episodes, model)
+    fit = knowledge_fit([expert_episode(spec, s) for s in range(demos)], model)
     for line in lines:
         typer.echo(line)
     typer.echo(

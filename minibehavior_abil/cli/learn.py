@@ -5,11 +5,11 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
-from minibehavior_abil.cli.common import fail, parse_set_options
+from minibehavior_abil.cli.common import CACHE, TaskKey, fail, parse_set_options
 
 SUITE = "minibehavior"
 
@@ -48,14 +48,27 @@ def _demos(spec, n: int, seed: int, cache: Path):
     return episodes
 
 
+MethodArgument = Annotated[
+    str, typer.Argument(help="bc, dt, abil-bc, abil-dt, abil-oracle, expert, or pkg.module:factory.")
+]
+LearnerSeed = Annotated[
+    int, typer.Option(help="Learner seed; it also picks the demonstrations (the suite's seed scheme).")
+]
+FieldSetOption = Annotated[
+    list[str] | None, typer.Option("--set", help="Config override FIELD=VALUE (repeatable).")
+]
+CheckpointOut = Annotated[
+    Path | None, typer.Option(help="Checkpoint path (default runs/<method>-<task>-<variant>-s<seed>.pt).")
+]
+EvalVariant = Annotated[str, typer.Option(help="Variant to evaluate on (e.g. gen for out-of-distribution).")]
+
+
 def demos(
-    task: Annotated[str, typer.Argument(help="Task key, e.g. installing_a_printer (see `abil-bench list`).")],
+    task: TaskKey,
     variant: Annotated[str, typer.Option(help="Variant: base, gen, n1, ...")] = "base",
     n: Annotated[int, typer.Option("-n", help="Number of demonstrations.", min=1)] = 100,
     seed: Annotated[int, typer.Option(help="Seed of the first episode (episode i uses seed + i).")] = 0,
-    out: Annotated[Path, typer.Option(help="Cache root; datasets go to <out>/datasets.")] = Path(
-        ".abil-cache"
-    ),
+    out: Annotated[Path, typer.Option(help="Cache root; datasets go to <out>/datasets.")] = CACHE,
 ) -> None:
     """Generate (or reuse) expert demonstrations as a local Minari dataset. Example:
 
@@ -75,22 +88,14 @@ def demos(
 
 
 def train(
-    method: Annotated[
-        str, typer.Argument(help="bc, dt, abil-bc, abil-dt, abil-oracle, expert, or pkg.module:factory.")
-    ],
-    task: Annotated[str, typer.Argument(help="Task key.")],
+    method: MethodArgument,
+    task: TaskKey,
     variant: Annotated[str, typer.Option(help="Variant to train on.")] = "base",
     demos_: Annotated[int, typer.Option("--demos", help="Number of expert demonstrations.", min=1)] = 100,
-    seed: Annotated[
-        int, typer.Option(help="Learner seed; it also picks the demonstrations (the suite's seed scheme).")
-    ] = 0,
-    set_: Annotated[
-        list[str] | None, typer.Option("--set", help="Config override FIELD=VALUE (repeatable).")
-    ] = None,
-    out: Annotated[
-        Path | None, typer.Option(help="Checkpoint path (default runs/<method>-<task>-<variant>-s<seed>.pt).")
-    ] = None,
-    cache: Annotated[Path, typer.Option(help="Cache root for demonstrations.")] = Path(".abil-cache"),
+    seed: LearnerSeed = 0,
+    set_: FieldSetOption = None,
+    out: CheckpointOut = None,
+    cache: Annotated[Path, typer.Option(help="Cache root for demonstrations.")] = CACHE,
 ) -> None:
     """Train one method on expert demonstrations of one task and save a checkpoint. Example:
 
@@ -98,20 +103,11 @@ def train(
     """
     import time
 
-    from minibehavior_abil.learners import UnknownLearnerError, get_learner
     from minibehavior_abil.learners.base import needs_demos, policy_diagnostics
-    from minibehavior_abil.runner.configs import make_config
-
-    spec = _spec(task, variant)
-    try:
-        learner = get_learner(method)
-        config = make_config(
-            learner.config_cls, {f: v for _, f, v in parse_set_options(set_, methods=False)}, seed
-        )
-    except (UnknownLearnerError, ValueError, TypeError) as exc:
-        fail(str(exc))
     from minibehavior_abil.spec.suite import load_suite
 
+    spec = _spec(task, variant)
+    learner, config = _learner_and_config(method, set_, seed)
     first = load_suite(SUITE).demo_seeds(seed, demos_).start  # the suite's scheme: never an evaluation seed
     episodes = _demos(spec, demos_, first, cache) if needs_demos(learner) else []
     out = out or Path("runs") / f"{method}-{task}-{variant}-s{seed}.pt"
@@ -125,6 +121,24 @@ def train(
     typer.echo(
         f"trained {method} on {len(episodes)} demonstrations of {task}/{variant} in {seconds:.1f} s -> {out}"
     )
+    _print_diagnostics(diagnostics)
+
+
+def _learner_and_config(method: str, set_: list[str] | None, seed: int) -> tuple[Any, Any]:
+    """The method's learner and its config with the ``--set`` overrides; a bad method or value exits 2."""
+    from minibehavior_abil.learners import UnknownLearnerError, get_learner
+    from minibehavior_abil.runner.configs import make_config
+
+    try:
+        learner = get_learner(method)
+        overrides = {field: value for _, field, value in parse_set_options(set_, methods=False)}
+        return learner, make_config(learner.config_cls, overrides, seed)
+    except (UnknownLearnerError, ValueError, TypeError) as exc:
+        fail(str(exc))
+
+
+def _print_diagnostics(diagnostics: dict[str, Any]) -> None:
+    """The training curves, one line per network, then the other diagnostics as JSON."""
     for curve in diagnostics.pop("curves", []):
         typer.echo(_curve_summary(curve))
     if diagnostics:
@@ -163,38 +177,48 @@ def _curve_summary(curve: dict) -> str:
 
 def eval_(
     checkpoint: Annotated[Path, typer.Argument(help="Checkpoint written by `abil-bench train`.")],
-    task: Annotated[str, typer.Argument(help="Task key.")],
-    variant: Annotated[
-        str, typer.Option(help="Variant to evaluate on (e.g. gen for out-of-distribution).")
-    ] = "base",
+    task: TaskKey,
+    variant: EvalVariant = "base",
     episodes: Annotated[int, typer.Option(help="Evaluation episodes.", min=1)] = 100,
 ) -> None:
     """Evaluate a checkpoint on the suite's evaluation seeds and print a summary table. Example:
 
     abil-bench eval runs/abil-bc-installing_a_printer-base-s0.pt installing_a_printer --variant gen
     """
-    from rich.console import Console
-    from rich.table import Table
-
     from minibehavior_abil.evaluation import evaluate
-    from minibehavior_abil.learners import UnknownLearnerError, get_learner
-    from minibehavior_abil.learners.base import pop_grounding_accuracy
-    from minibehavior_abil.learners.checkpoints import load_checkpoint
     from minibehavior_abil.spec.suite import load_suite
 
     spec = _spec(task, variant)
-    if not checkpoint.is_file():
-        fail(f"{checkpoint}: no such checkpoint")
-    try:
-        method = load_checkpoint(checkpoint).meta["method"]
-        policy = get_learner(method).load(checkpoint)
-    except (KeyError, UnknownLearnerError, RuntimeError, OSError) as exc:
-        fail(f"{checkpoint}: not a checkpoint written by abil-bench train ({exc})")
+    method, policy = _load_policy(checkpoint)
     seeds = load_suite(SUITE).eval_seeds(episodes)
     with _progress() as bars:
         bar = bars.add_task(f"evaluating {method} on {task}/{variant}", total=episodes)
         summary = evaluate(policy, spec, variant, seeds, progress=lambda k: bars.update(bar, completed=k))
-    table = Table(title=f"{method} on {task}/{variant}")
+    _print_summary(f"{method} on {task}/{variant}", summary, policy)
+
+
+def _load_policy(checkpoint: Path) -> tuple[str, Any]:
+    """The method that wrote ``checkpoint`` and its policy; a missing or foreign file exits 2."""
+    from minibehavior_abil.learners import UnknownLearnerError, get_learner
+    from minibehavior_abil.learners.checkpoints import load_checkpoint
+
+    if not checkpoint.is_file():
+        fail(f"{checkpoint}: no such checkpoint")
+    try:
+        method = load_checkpoint(checkpoint).meta["method"]
+        return method, get_learner(method).load(checkpoint)
+    except (KeyError, UnknownLearnerError, RuntimeError, OSError) as exc:
+        fail(f"{checkpoint}: not a checkpoint written by abil-bench train ({exc})")
+
+
+def _print_summary(title: str, summary: Any, policy: Any) -> None:
+    """The evaluation's table, then the grounding accuracy per predicate when the policy keeps it."""
+    from rich.console import Console
+    from rich.table import Table
+
+    from minibehavior_abil.learners.base import pop_grounding_accuracy
+
+    table = Table(title=title)
     for column in ("episodes", "success", "goal fraction", "mean steps", "s / episode", "grounding acc."):
         table.add_column(column, justify="right")
     by_predicate = getattr(policy, "pop_grounding_by_predicate", dict)()

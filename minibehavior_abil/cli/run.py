@@ -9,52 +9,56 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from minibehavior_abil.cli.common import fail, parse_set_options, split_list
+from minibehavior_abil.cli.common import CACHE, fail, parse_set_options, split_list
+from minibehavior_abil.cli.suite_run import announce, leaderboard_csv, run_suite
 
 if TYPE_CHECKING:
-    from minibehavior_abil.runner.failures import JobFailure
     from minibehavior_abil.runner.jobs import Job
     from minibehavior_abil.runner.options import RunOptions
 
 
+SuiteOption = Annotated[str, typer.Option(help="Suite name: tasks/suites/<name>.yaml.")]
+PresetOption = Annotated[
+    str, typer.Option(help="Budget preset of the suite: default (~30 min), paper, smoke.")
+]
+TasksOption = Annotated[str | None, typer.Option(help="Comma-separated task keys (default: the preset's).")]
+MethodsOption = Annotated[
+    str | None, typer.Option(help="Comma-separated methods, e.g. bc,abil-bc or pkg.mod:factory.")
+]
+SplitsOption = Annotated[str | None, typer.Option(help="Comma-separated splits: basic, gen, compositional.")]
+SeedsOption = Annotated[
+    str | None, typer.Option(help="Comma-separated learner seeds (default: the preset's).")
+]
+MethodSetOption = Annotated[
+    list[str] | None, typer.Option("--set", help="Override a learner field: METHOD.FIELD=VALUE (repeatable).")
+]
+JobsOption = Annotated[int, typer.Option(help="Parallel worker processes (default: CPU count).", min=1)]
+ExecutorOption = Annotated[str, typer.Option(help="local (process pool) or ray (optional extra).")]
+RayAddressOption = Annotated[
+    str | None,
+    typer.Option(
+        help="Ray cluster to join with --executor ray: auto, host:port, ray://host:port "
+        "(default: $RAY_ADDRESS, else start a local instance)."
+    ),
+]
+LeaderboardOut = Annotated[Path, typer.Option(help="Leaderboard directory (CSV, markdown, figures).")]
+RunCache = Annotated[Path, typer.Option(help="Cache for datasets, checkpoints and results.")]
+CPU_COUNT = os.cpu_count() or 1
+
+
 def run(
-    suite: Annotated[str, typer.Option(help="Suite name: tasks/suites/<name>.yaml.")] = "minibehavior",
-    preset: Annotated[
-        str, typer.Option(help="Budget preset of the suite: default (~30 min), paper, smoke.")
-    ] = "default",
-    tasks: Annotated[
-        str | None, typer.Option(help="Comma-separated task keys (default: the preset's).")
-    ] = None,
-    methods: Annotated[
-        str | None, typer.Option(help="Comma-separated methods, e.g. bc,abil-bc or pkg.mod:factory.")
-    ] = None,
-    splits: Annotated[
-        str | None, typer.Option(help="Comma-separated splits: basic, gen, compositional.")
-    ] = None,
-    seeds: Annotated[
-        str | None, typer.Option(help="Comma-separated learner seeds (default: the preset's).")
-    ] = None,
-    set_: Annotated[
-        list[str] | None,
-        typer.Option("--set", help="Override a learner field: METHOD.FIELD=VALUE (repeatable)."),
-    ] = None,
-    jobs: Annotated[
-        int, typer.Option(help="Parallel worker processes (default: CPU count).", min=1)
-    ] = os.cpu_count() or 1,
-    executor: Annotated[str, typer.Option(help="local (process pool) or ray (optional extra).")] = "local",
-    ray_address: Annotated[
-        str | None,
-        typer.Option(
-            help="Ray cluster to join with --executor ray: auto, host:port, ray://host:port "
-            "(default: $RAY_ADDRESS, else start a local instance)."
-        ),
-    ] = None,
-    out: Annotated[Path, typer.Option(help="Leaderboard directory (CSV, markdown, figures).")] = Path(
-        "leaderboard"
-    ),
-    cache: Annotated[Path, typer.Option(help="Cache for datasets, checkpoints and results.")] = Path(
-        ".abil-cache"
-    ),
+    suite: SuiteOption = "minibehavior",
+    preset: PresetOption = "default",
+    tasks: TasksOption = None,
+    methods: MethodsOption = None,
+    splits: SplitsOption = None,
+    seeds: SeedsOption = None,
+    set_: MethodSetOption = None,
+    jobs: JobsOption = CPU_COUNT,
+    executor: ExecutorOption = "local",
+    ray_address: RayAddressOption = None,
+    out: LeaderboardOut = Path("leaderboard"),
+    cache: RunCache = CACHE,
 ) -> None:
     """Run a benchmark suite end to end: demonstrations, training, evaluation, leaderboard.
 
@@ -63,29 +67,39 @@ def run(
 
         abil-bench run --suite minibehavior --preset smoke --jobs 2
     """
+    _check_executor(executor, ray_address)
+    lists = {"tasks": tasks, "methods": methods, "splits": splits, "seeds": seeds}
+    options = _run_options(
+        lists,
+        set_,
+        suite=suite,
+        preset=preset,
+        jobs=jobs,
+        executor=executor,
+        ray_address=ray_address,
+        out=out,
+        cache=cache,
+    )
+    _run_planned(options, _checked_plan(options))
+
+
+def _run_options(lists: dict[str, str | None], set_: list[str] | None, **values: Any) -> RunOptions:
+    """The run's options from the command line: comma-separated lists and ``--set`` parsed, all checked."""
     from minibehavior_abil.runner.options import InvalidOptions, RunOptions
 
-    _check_executor(executor, ray_address)
+    parsed = {
+        name: split_list(text, f"--{name}", int if name == "seeds" else str) for name, text in lists.items()
+    }
     try:
-        options = RunOptions(
-            suite=suite,
-            preset=preset,
-            tasks=split_list(tasks, "--tasks"),
-            methods=split_list(methods, "--methods"),
-            splits=split_list(splits, "--splits"),
-            seeds=split_list(seeds, "--seeds", int),
-            overrides=parse_set_options(set_),
-            jobs=jobs,
-            executor=executor,
-            ray_address=ray_address,
-            out=out,
-            cache=cache,
-        )
+        return RunOptions(**parsed, overrides=parse_set_options(set_), **values)
     except InvalidOptions as exc:
         fail(str(exc))
-    planned = _checked_plan(options)
+
+
+def _run_planned(options: RunOptions, planned: list[Job]) -> None:
+    """Announce, run and report the planned jobs; exit 130 when interrupted, 1 when a job failed."""
     csv_path = leaderboard_csv(options)
-    _announce(options, planned)
+    announce(options, planned)
     from minibehavior_abil.runner.ray_cluster import ClusterError
 
     try:
@@ -109,61 +123,6 @@ def run(
         raise typer.Exit(1)
 
 
-def leaderboard_csv(options: RunOptions) -> Path:
-    """``<out>/<suite>.csv`` for the suite's protocol preset, ``<out>/<suite>-<preset>.csv`` for the others."""
-    from minibehavior_abil.spec.suite import load_suite
-
-    return Path(options.out) / f"{load_suite(options.suite).leaderboard_stem(options.preset)}.csv"
-
-
-def _announce(options: RunOptions, planned: list[Job]) -> None:
-    """Before any work: how many jobs, how many are cached or restart, roughly how long, tasks outside the suite."""
-    from minibehavior_abil.runner.jobs import is_cached, running_marker
-    from minibehavior_abil.runner.plan import outside_suite
-    from minibehavior_abil.spec.suite import load_suite
-
-    suite = load_suite(options.suite)
-    for task in outside_suite(sorted({job.task for job in planned}), suite):
-        typer.echo(
-            f"note: {task} is not part of suite {suite.name}; it runs with the splits' common train/eval variants"
-            f" (list it under tasks: in {suite.path} to make it part of the suite)",
-            err=True,
-        )
-    cached = sum(is_cached(job, options.cache) for job in planned)
-    restarted = sum(running_marker(job, options.cache).exists() for job in planned)
-    parts = [f"{len(planned)} jobs ({suite.name}, preset {options.preset})"]
-    if cached:
-        parts.append(f"{cached} found in the cache")
-    parts.append(_estimate(options, suite, len(planned) - cached))
-    typer.echo("; ".join(parts) + f"; results in {leaderboard_csv(options)}", err=True)
-    if restarted:
-        typer.echo(
-            f"{restarted} job(s) were running when the last run was interrupted; they restart (their finished"
-            " steps, such as demonstrations and checkpoints, are reused)",
-            err=True,
-        )
-
-
-def _estimate(options: RunOptions, suite: Any, to_run: int) -> str:
-    """Rough wall time from the preset's measured minutes, scaled by the share of its jobs left and the workers."""
-    from minibehavior_abil.runner.options import RunOptions
-    from minibehavior_abil.runner.plan import plan_jobs
-
-    minutes = suite.preset(options.preset).minutes
-    if to_run == 0:
-        return "nothing to run"
-    if minutes is None:
-        return "no time estimate for this preset"
-    full = len(plan_jobs(RunOptions(suite=options.suite, preset=options.preset)))
-    workers = max(1, min(options.jobs, to_run))
-    left = minutes * to_run / max(1, full) * 2 / workers
-    return (
-        f"roughly {left:.0f} min on {workers} worker(s)"
-        if left >= 1
-        else f"under a minute on {workers} worker(s)"
-    )
-
-
 def _checked_plan(options: RunOptions) -> list[Job]:
     """Plan the jobs and check every choice, the folders and the existing CSV; one line and exit 2 if bad."""
     from minibehavior_abil.reporting.rows import LeaderboardError, read_rows
@@ -185,49 +144,6 @@ def _checked_plan(options: RunOptions) -> list[Job]:
         except LeaderboardError as exc:
             fail(f"--out: {exc}")
     return planned
-
-
-def run_suite(options: RunOptions, jobs: list[Job]) -> tuple[list[dict[str, Any]], list[JobFailure]]:
-    """Run ``jobs`` (cached ones cost nothing) and write the preset's leaderboard CSV, markdown and figures, and
-    ``<stem>-kb_perturbations.csv`` beside the CSV (the record of every knowledge perturbation the splits ask for).
-
-    Rows are upserted into the CSV as each job finishes, so an interrupted run loses nothing; a job that raises
-    is recorded in ``<csv stem>-failures.csv`` and the others go on. The markdown and figures are regenerated
-    at the end. Returns the rows and the failures.
-    """
-    from minibehavior_abil.reporting.leaderboard import perturbation_log_path, write_leaderboard
-    from minibehavior_abil.reporting.rows import ResultRow, upsert_rows
-    from minibehavior_abil.runner.executors import execute
-    from minibehavior_abil.runner.failures import failures_path, update_failures
-    from minibehavior_abil.runner.perturbations import write_perturbation_log
-    from minibehavior_abil.runner.plan import planned_perturbations
-
-    csv_path = leaderboard_csv(options)
-    write_perturbation_log(perturbation_log_path(csv_path), planned_perturbations(options))
-    failed_file = failures_path(csv_path)
-    failures: list[JobFailure] = []
-
-    def on_rows(job: Job, job_rows: list[dict[str, Any]]) -> None:
-        upsert_rows(csv_path, [ResultRow(**row) for row in job_rows])
-        update_failures(failed_file, succeeded=[job])
-
-    def on_failure(failure: JobFailure) -> None:
-        failures.append(failure)
-        update_failures(failed_file, failed=[failure])
-
-    rows = execute(
-        jobs,
-        executor=options.executor,
-        workers=options.jobs,
-        cache=options.cache,
-        on_rows=on_rows,
-        on_failure=on_failure,
-        title=f"{options.suite} ({options.preset})",
-        ray_address=options.ray_address,
-    )
-    if csv_path.exists():
-        write_leaderboard(csv_path, Path(options.out), options.suite)
-    return rows, failures
 
 
 def _check_executor(executor: str, ray_address: str | None) -> None:

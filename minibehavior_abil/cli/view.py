@@ -13,7 +13,7 @@ from typing import Annotated, Any
 
 import typer
 
-from minibehavior_abil.cli.common import fail
+from minibehavior_abil.cli.common import TaskName, TileSize, VariantOption, fail, resolve_task
 
 #: Keyboard of ``play`` (as in Mini-BEHAVIOR's manual_control.py), pygame key name -> action name.
 KEYS: dict[str, str] = {
@@ -21,35 +21,6 @@ KEYS: dict[str, str] = {
     "3": "drop_0", "4": "drop_1", "5": "drop_2", "i": "drop_in", "t": "toggle", "o": "open", "c": "close",
     "k": "cook", "s": "slice",
 }  # fmt: skip
-
-
-def resolve_task(task: str, variant: str | None) -> tuple[str, str]:
-    """A task key, gym name (``SortingBooks``) or gym id plus an optional variant -> ``(key, variant)``.
-
-    Raises:
-        typer.Exit: (code 2) unknown task or variant, after printing the valid choices.
-    """
-    from minibehavior_abil.spec.registry import scan_tasks
-    from minibehavior_abil.spec.task import BASE
-
-    scan = scan_tasks()
-    specs = scan.specs
-    by_id = {spec.gym_id: spec for spec in specs}
-    by_name = {spec.name: spec.key for spec in specs if spec.variant == BASE}
-    broken = next((b for b in scan.broken if task in (b.key, *(i for i, _ in b.gym_ids))), None)
-    if broken is not None:
-        fail(broken.error.format())
-    if task in by_id:
-        key, variant = by_id[task].key, variant or by_id[task].variant
-    elif task in scan.task_keys() or task in by_name:
-        key = by_name.get(task, task)
-    else:
-        fail(f"unknown task {task!r} (valid choices: {', '.join(scan.task_keys())})")
-    variants = [spec.variant for spec in specs if spec.key == key]
-    variant = variant or BASE
-    if variant not in variants:
-        fail(f"unknown variant {variant!r} of {key} (valid choices: {', '.join(variants)})")
-    return key, variant
 
 
 def parse_actions(text: str) -> list[int]:
@@ -78,31 +49,37 @@ def _demo_episode(path: str, index: int) -> tuple[str, str, int, list[int]]:
     return task, variant, int(seed), [int(a) for a in actions]
 
 
+RenderTask = Annotated[
+    str | None, typer.Argument(help="Task key (sorting_books), gym name or gym id; omit with --demo.")
+]
+FrameFile = Annotated[
+    Path, typer.Option("--out", "-o", help="Output file: .png (one frame) or .gif (the sequence).")
+]
+ActionsOption = Annotated[str | None, typer.Option(help='Actions to play, e.g. "forward,left,pickup_0".')]
+RandomActions = Annotated[int | None, typer.Option("--random", help="Play N uniformly random actions.")]
+DemoOption = Annotated[
+    str | None,
+    typer.Option(help="Replay an episode of a demonstration dataset (its directory or dataset id)."),
+]
+LegendFlag = Annotated[
+    bool, typer.Option("--legend", help="Add a strip naming the agent and every category with its look.")
+]
+
+
 def render_command(
-    task: Annotated[
-        str | None, typer.Argument(help="Task key (sorting_books), gym name or gym id; omit with --demo.")
-    ] = None,
+    task: RenderTask = None,
     *,
-    out: Annotated[
-        Path, typer.Option("--out", "-o", help="Output file: .png (one frame) or .gif (the sequence).")
-    ],
-    variant: Annotated[str | None, typer.Option(help="Variant (base, gen, n3, ...).")] = None,
+    out: FrameFile,
+    variant: VariantOption = None,
     seed: Annotated[int, typer.Option(help="Layout seed of reset().")] = 0,
-    actions: Annotated[
-        str | None, typer.Option(help='Actions to play, e.g. "forward,left,pickup_0".')
-    ] = None,
-    random: Annotated[int | None, typer.Option("--random", help="Play N uniformly random actions.")] = None,
-    demo: Annotated[
-        str | None,
-        typer.Option(help="Replay an episode of a demonstration dataset (its directory or dataset id)."),
-    ] = None,
+    actions: ActionsOption = None,
+    random: RandomActions = None,
+    demo: DemoOption = None,
     index: Annotated[int, typer.Option(help="Episode index in the --demo file.")] = 0,
-    tile_size: Annotated[int, typer.Option(help="Pixels per cell.")] = 32,
+    tile_size: TileSize = 32,
     fps: Annotated[float, typer.Option(help="GIF frames per second.")] = 4.0,
     highlight: Annotated[bool, typer.Option(help="Lighten the agent's 7x7 view.")] = False,
-    legend: Annotated[
-        bool, typer.Option("--legend", help="Add a strip naming the agent and every category with its look.")
-    ] = False,
+    legend: LegendFlag = False,
 ) -> None:
     """Draw a task: a PNG of the reset frame, or a GIF of an action sequence.
 
@@ -115,40 +92,64 @@ def render_command(
     `abil-bench render --demo <dataset dir or id> --index 2 --out replay.gif` (task, variant, seed and actions
     come from the demonstration; needs minibehavior_abil.data.demos).
     """
-    import numpy as np
-
-    from minibehavior_abil.env.household import HouseholdEnv
-    from minibehavior_abil.env.legend import with_legend
-    from minibehavior_abil.env.render import render_frame
-    from minibehavior_abil.env.sampler import SamplingError
-
     if out.suffix.lower() not in (".png", ".gif"):
         fail(f"--out must end in .png or .gif, got {out.name!r}")
+    task, variant, seed, steps = _requested_episode(task, variant, seed, actions, demo, index)
+    env, info = _reset(task, variant, seed)
+    if random is not None:
+        steps += _random_actions(env, seed, random)
+    frames, info = _record(env, steps, _drawer(env, tile_size, highlight, legend), info)
+    _write_frames(out, frames, fps)
+    typer.echo(
+        f"wrote {out} ({len(frames)} frame(s) of {env.task.gym_id}, seed {seed}; "
+        f"success={info['success']}, goal_fraction={info['goal_fraction']:.2f})"
+    )
+
+
+def _requested_episode(
+    task: str | None, variant: str | None, seed: int, actions: str | None, demo: str | None, index: int
+) -> tuple[str, str | None, int, list[int]]:
+    """``(task, variant, seed, actions)``: those of the ``--demo`` episode, else the ones given."""
     if demo is not None:
         task, variant, seed, steps = _demo_episode(demo, index)
     else:
         steps = parse_actions(actions) if actions else []
     if task is None:
         fail("give a TASK (or --demo); `abil-bench list` shows the tasks")
+    return task, variant, seed, steps
+
+
+def _reset(task: str, variant: str | None, seed: int) -> tuple[Any, dict]:
+    """The task's environment reset with ``seed``, and the reset's info; a layout that cannot be sampled exits 2."""
+    from minibehavior_abil.env.household import HouseholdEnv
+    from minibehavior_abil.env.sampler import SamplingError
+
     key, variant = resolve_task(task, variant)
     env = HouseholdEnv(key, variant)
     try:
         _, info = env.reset(seed=seed)
     except SamplingError as exc:
         fail(str(exc))
-    if random is not None:
-        steps += [int(a) for a in np.random.default_rng(seed).integers(env.action_space.n, size=random)]
+    return env, info
 
-    def draw() -> np.ndarray:
+
+def _random_actions(env: Any, seed: int, count: int) -> list[int]:
+    """``count`` uniformly random actions, drawn from ``seed``."""
+    import numpy as np
+
+    return [int(a) for a in np.random.default_rng(seed).integers(env.action_space.n, size=count)]
+
+
+def _drawer(env: Any, tile_size: int, highlight: bool, legend: bool) -> Callable[[], Any]:
+    """A function drawing the environment's current frame (with the legend strip when asked)."""
+    from minibehavior_abil.env.legend import with_legend
+    from minibehavior_abil.env.render import render_frame
+
+    def draw() -> Any:
         frame = render_frame(env.world, tile_size, highlight)
         return with_legend(frame, env.world, max(16, tile_size * 3 // 4)) if legend else frame
 
-    frames, info = _record(env, steps, draw, info)
-    _write_frames(out, frames, fps)
-    typer.echo(
-        f"wrote {out} ({len(frames)} frame(s) of {env.task.gym_id}, seed {seed}; "
-        f"success={info['success']}, goal_fraction={info['goal_fraction']:.2f})"
-    )
+    return draw
 
 
 def _record(env: Any, steps: list[int], draw: Callable[[], Any], info: dict) -> tuple[list, dict]:
@@ -242,10 +243,10 @@ def _start_display() -> Any:
 
 
 def play_command(
-    task: Annotated[str, typer.Argument(help="Task key (sorting_books), gym name or gym id.")],
-    variant: Annotated[str | None, typer.Option(help="Variant (base, gen, n3, ...).")] = None,
+    task: TaskName,
+    variant: VariantOption = None,
     seed: Annotated[int, typer.Option(help="Layout seed (r resets to it).")] = 0,
-    tile_size: Annotated[int, typer.Option(help="Pixels per cell.")] = 32,
+    tile_size: TileSize = 32,
 ) -> None:
     """Play a task with the keyboard in a window; prints each action, success and goal_fraction.
 

@@ -1,0 +1,129 @@
+"""Running planned jobs for ``abil-bench run``: the announcement before any work, and :func:`run_suite`.
+
+This is the only place that joins the runner and reporting: it executes the jobs, upserts each job's rows
+into the preset's CSV, records failed jobs and writes the markdown and figures.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import typer
+
+if TYPE_CHECKING:
+    from minibehavior_abil.runner.failures import JobFailure
+    from minibehavior_abil.runner.jobs import Job
+    from minibehavior_abil.runner.options import RunOptions
+
+
+def leaderboard_csv(options: RunOptions) -> Path:
+    """``<out>/<suite>.csv`` for the suite's protocol preset, ``<out>/<suite>-<preset>.csv`` for the others."""
+    from minibehavior_abil.spec.suite import load_suite
+
+    return Path(options.out) / f"{load_suite(options.suite).leaderboard_stem(options.preset)}.csv"
+
+
+def announce(options: RunOptions, planned: list[Job]) -> None:
+    """Before any work: how many jobs, how many are cached or restart, roughly how long, tasks outside the suite."""
+    from minibehavior_abil.runner.jobs import is_cached, running_marker
+    from minibehavior_abil.runner.plan import outside_suite
+    from minibehavior_abil.spec.suite import load_suite
+
+    suite = load_suite(options.suite)
+    for task in outside_suite(sorted({job.task for job in planned}), suite):
+        typer.echo(
+            f"note: {task} is not part of suite {suite.name}; it runs with the splits' common train/eval variants"
+            f" (list it under tasks: in {suite.path} to make it part of the suite)",
+            err=True,
+        )
+    cached = sum(is_cached(job, options.cache) for job in planned)
+    restarted = sum(running_marker(job, options.cache).exists() for job in planned)
+    parts = [f"{len(planned)} jobs ({suite.name}, preset {options.preset})"]
+    if cached:
+        parts.append(f"{cached} found in the cache")
+    parts.append(_estimate(options, suite, len(planned) - cached))
+    typer.echo("; ".join(parts) + f"; results in {leaderboard_csv(options)}", err=True)
+    if restarted:
+        typer.echo(
+            f"{restarted} job(s) were running when the last run was interrupted; they restart (their finished"
+            " steps, such as demonstrations and checkpoints, are reused)",
+            err=True,
+        )
+
+
+def _estimate(options: RunOptions, suite: Any, to_run: int) -> str:
+    """Rough wall time from the preset's measured minutes, scaled by the share of its jobs left and the workers."""
+    from minibehavior_abil.runner.options import RunOptions
+    from minibehavior_abil.runner.plan import plan_jobs
+
+    minutes = suite.preset(options.preset).minutes
+    if to_run == 0:
+        return "nothing to run"
+    if minutes is None:
+        return "no time estimate for this preset"
+    full = len(plan_jobs(RunOptions(suite=options.suite, preset=options.preset)))
+    workers = max(1, min(options.jobs, to_run))
+    left = minutes * to_run / max(1, full) * 2 / workers
+    return (
+        f"roughly {left:.0f} min on {workers} worker(s)"
+        if left >= 1
+        else f"under a minute on {workers} worker(s)"
+    )
+
+
+def run_suite(options: RunOptions, jobs: list[Job]) -> tuple[list[dict[str, Any]], list[JobFailure]]:
+    """Run ``jobs`` (cached ones cost nothing) and write the preset's leaderboard CSV, markdown and figures, and
+    ``<stem>-kb_perturbations.csv`` beside the CSV (the record of every knowledge perturbation the splits ask for).
+
+    Rows are upserted into the CSV as each job finishes, so an interrupted run loses nothing; a job that raises
+    is recorded in ``<csv stem>-failures.csv`` and the others go on. The markdown and figures are regenerated
+    at the end. Returns the rows and the failures.
+    """
+    from minibehavior_abil.reporting.leaderboard import perturbation_log_path, write_leaderboard
+    from minibehavior_abil.runner.executors import execute
+    from minibehavior_abil.runner.perturbations import write_perturbation_log
+    from minibehavior_abil.runner.plan import planned_perturbations
+
+    csv_path = leaderboard_csv(options)
+    write_perturbation_log(perturbation_log_path(csv_path), planned_perturbations(options))
+    recorder = _Recorder(csv_path)
+    rows = execute(
+        jobs,
+        executor=options.executor,
+        workers=options.jobs,
+        cache=options.cache,
+        on_rows=recorder.on_rows,
+        on_failure=recorder.on_failure,
+        title=f"{options.suite} ({options.preset})",
+        ray_address=options.ray_address,
+    )
+    if csv_path.exists():
+        write_leaderboard(csv_path, Path(options.out), options.suite)
+    return rows, recorder.failures
+
+
+class _Recorder:
+    """Files each finished job as it comes: its rows upserted into the CSV, its failure (or success) recorded."""
+
+    def __init__(self, csv_path: Path) -> None:
+        from minibehavior_abil.runner.failures import failures_path
+
+        self.csv_path = csv_path
+        self.failed_file = failures_path(csv_path)
+        self.failures: list[JobFailure] = []
+
+    def on_rows(self, job: Job, job_rows: list[dict[str, Any]]) -> None:
+        """Upsert the job's rows and clear an earlier failure of it."""
+        from minibehavior_abil.reporting.rows import ResultRow, upsert_rows
+        from minibehavior_abil.runner.failures import update_failures
+
+        upsert_rows(self.csv_path, [ResultRow(**row) for row in job_rows])
+        update_failures(self.failed_file, succeeded=[job])
+
+    def on_failure(self, failure: JobFailure) -> None:
+        """Keep the failure for the report and record it beside the CSV."""
+        from minibehavior_abil.runner.failures import update_failures
+
+        self.failures.append(failure)
+        update_failures(self.failed_file, failed=[failure])
