@@ -11,7 +11,7 @@ from minibehavior_abil.resources import knowledge_dir
 from minibehavior_abil.spec.checks import validate_paths
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.fsm.machine import check_knowledge_file
-from minibehavior_abil.spec.knowledge.domain import ACTION_NAMES, load_domain, parse_domain_file
+from minibehavior_abil.spec.knowledge.domain import load_domain, parse_domain_file
 from minibehavior_abil.spec.knowledge.parse import (
     KnowledgeBase,
     knowledge_files,
@@ -19,7 +19,7 @@ from minibehavior_abil.spec.knowledge.parse import (
     parse_knowledge_file,
 )
 from minibehavior_abil.spec.task import task_keys
-from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
+from minibehavior_abil.spec.vocabulary import ACTION_NAMES, PREDICATE_ARITY
 
 KB_FILES = knowledge_files()
 SORTING = (knowledge_dir() / "sorting_books.yaml").read_text(encoding="utf-8")

@@ -17,10 +17,22 @@ from minibehavior_abil.cli.common import TaskName, TileSize, VariantOption, fail
 
 #: Keyboard of ``play`` (as in Mini-BEHAVIOR's manual_control.py), pygame key name -> action name.
 KEYS: dict[str, str] = {
-    "left": "left", "right": "right", "up": "forward", "0": "pickup_0", "1": "pickup_1", "2": "pickup_2",
-    "3": "drop_0", "4": "drop_1", "5": "drop_2", "i": "drop_in", "t": "toggle", "o": "open", "c": "close",
-    "k": "cook", "s": "slice",
-}  # fmt: skip
+    "left": "left",
+    "right": "right",
+    "up": "forward",
+    "0": "pickup_0",
+    "1": "pickup_1",
+    "2": "pickup_2",
+    "3": "drop_0",
+    "4": "drop_1",
+    "5": "drop_2",
+    "i": "drop_in",
+    "t": "toggle",
+    "o": "open",
+    "c": "close",
+    "k": "cook",
+    "s": "slice",
+}
 
 
 def parse_actions(text: str) -> list[int]:

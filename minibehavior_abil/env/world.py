@@ -104,8 +104,8 @@ class World:
     def is_empty(self, x: int, y: int) -> bool:
         """No wall, door, furniture or item in the cell."""
         cell = self.items[x][y]
-        return not (self.wall[x][y] or self.door[x][y] or self.furn[x][y] is not None
-                    or cell[0] is not None or cell[1] is not None or cell[2] is not None)  # fmt: skip
+        built = self.wall[x][y] or self.door[x][y] or self.furn[x][y] is not None
+        return not (built or cell[0] is not None or cell[1] is not None or cell[2] is not None)
 
     def room_of(self, x: int, y: int) -> int:
         """Row-major index of the room containing ``(x, y)`` (interior cells)."""

@@ -101,8 +101,16 @@ def _efficiency_panel(ax, rows: pd.DataFrame, methods: list[str]) -> None:
                 continue
             stats = ours.groupby("demos")["success_rate"].agg(["mean", "std"]).sort_index()
             label = method if len(variants) == 1 else f"{method} ({variant})"
-            ax.errorbar(stats.index, stats["mean"], yerr=stats["std"].fillna(0.0), color=f"C{index}",
-                        linestyle=style, marker="o", capsize=3, label=label)  # fmt: skip
+            ax.errorbar(
+                stats.index,
+                stats["mean"],
+                yerr=stats["std"].fillna(0.0),
+                color=f"C{index}",
+                linestyle=style,
+                marker="o",
+                capsize=3,
+                label=label,
+            )
     budgets = sorted(set(rows["demos"]))
     if budgets and budgets[0] > 0 and budgets[-1] >= 10 * budgets[0]:
         ax.set_xscale("log")

@@ -19,10 +19,38 @@ Ability = Literal["dusty", "stained", "soaked", "open", "toggled_on", "sliced", 
 ObjectAction = Literal["pickup", "drop", "drop_in", "toggle", "open", "close", "slice", "cook"]
 Role = Literal["cleaner", "scrubber", "water_source", "slicer", "heat_source", "cold_source", "cookware"]
 Color = Literal[
-    "red", "green", "blue", "purple", "yellow", "grey", "orange", "white", "brown", "pink", "tan", "l_blue",
-    "l_green", "black", "beige", "gold", "khaki", "lavender", "maroon", "olive",
-    "teal", "cream", "lime", "crimson", "magenta", "navy", "coral", "indigo", "cyan", "plum", "slate",
-]  # fmt: skip
+    "red",
+    "green",
+    "blue",
+    "purple",
+    "yellow",
+    "grey",
+    "orange",
+    "white",
+    "brown",
+    "pink",
+    "tan",
+    "l_blue",
+    "l_green",
+    "black",
+    "beige",
+    "gold",
+    "khaki",
+    "lavender",
+    "maroon",
+    "olive",
+    "teal",
+    "cream",
+    "lime",
+    "crimson",
+    "magenta",
+    "navy",
+    "coral",
+    "indigo",
+    "cyan",
+    "plum",
+    "slate",
+]
 Level = Literal[0, 1, 2]
 MAX_CATEGORY_ID = 127
 """Largest category id: observation spaces use it as the bound, so adding a category never changes them."""

@@ -86,3 +86,26 @@ COLORS: tuple[str, ...] = (
     "plum",
     "slate",
 )
+
+#: The primitive actions by index (``minibehavior_abil.env.actions.Action``; a test checks they agree).
+ACTION_NAMES: tuple[str, ...] = (
+    "left",
+    "right",
+    "forward",
+    "toggle",
+    "open",
+    "close",
+    "slice",
+    "cook",
+    "drop_in",
+    "pickup_0",
+    "pickup_1",
+    "pickup_2",
+    "drop_0",
+    "drop_1",
+    "drop_2",
+)
+#: Action name -> index.
+ACTION_INDEX: dict[str, int] = {name: i for i, name in enumerate(ACTION_NAMES)}
+#: The navigation actions: every operator of a domain must list them (an operator may always navigate).
+NAVIGATION: tuple[str, ...] = ("left", "right", "forward")

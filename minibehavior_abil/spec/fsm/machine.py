@@ -34,9 +34,10 @@ from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog, load_catalog
 from minibehavior_abil.spec.fsm import ground as fsm_ground
 from minibehavior_abil.spec.fsm.initial import InitialStateError, initial_states
-from minibehavior_abil.spec.knowledge.domain import ACTION_NAMES, Domain
+from minibehavior_abil.spec.knowledge.domain import Domain
 from minibehavior_abil.spec.knowledge.parse import KnowledgeBase, load_knowledge, parse_knowledge_file
 from minibehavior_abil.spec.task import BASE, TaskSpec, load_task, variant_names
+from minibehavior_abil.spec.vocabulary import ACTION_NAMES
 
 Fact = tuple[str, ...]
 State = frozenset[Fact]

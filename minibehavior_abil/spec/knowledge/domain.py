@@ -29,16 +29,8 @@ from minibehavior_abil.spec.knowledge.syntax import (
     parse_params,
 )
 from minibehavior_abil.spec.validation import validate_model
-from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
+from minibehavior_abil.spec.vocabulary import ACTION_INDEX, ACTION_NAMES, NAVIGATION, PREDICATE_ARITY
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
-
-#: The primitive actions by index (``minibehavior_abil.env.actions.Action``; a test checks they agree).
-ACTION_NAMES: tuple[str, ...] = (
-    "left", "right", "forward", "toggle", "open", "close", "slice", "cook", "drop_in",
-    "pickup_0", "pickup_1", "pickup_2", "drop_0", "drop_1", "drop_2",
-)  # fmt: skip
-ACTION_INDEX: dict[str, int] = {name: i for i, name in enumerate(ACTION_NAMES)}
-NAVIGATION: tuple[str, ...] = ("left", "right", "forward")
 
 #: Argument types of predicates and operator parameters; a category matches ``object`` and its own kind.
 ARG_TYPES: tuple[str, ...] = ("item", "furniture", "object")

@@ -11,7 +11,7 @@ from pathlib import Path
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.knowledge.domain import ACTION_INDEX, Domain, Execute, OperatorSchema
+from minibehavior_abil.spec.knowledge.domain import Domain, Execute, OperatorSchema
 from minibehavior_abil.spec.knowledge.model import Edge, EdgeModel
 from minibehavior_abil.spec.knowledge.syntax import (
     Param,
@@ -23,6 +23,7 @@ from minibehavior_abil.spec.knowledge.syntax import (
 )
 from minibehavior_abil.spec.knowledge.terms import check_categories, check_condition, rename
 from minibehavior_abil.spec.task import TaskSpec
+from minibehavior_abil.spec.vocabulary import ACTION_INDEX
 from minibehavior_abil.spec.yamlio import LineMap
 
 

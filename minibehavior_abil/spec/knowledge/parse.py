@@ -23,13 +23,7 @@ from minibehavior_abil.resources import knowledge_dir
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog, load_catalog
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.knowledge.domain import (
-    ACTION_INDEX,
-    ACTION_NAMES,
-    Domain,
-    load_domain,
-    parse_domain_file,
-)
+from minibehavior_abil.spec.knowledge.domain import Domain, load_domain, parse_domain_file
 from minibehavior_abil.spec.knowledge.edges import ParseContext, build_edge
 from minibehavior_abil.spec.knowledge.model import Edge, KnowledgeBase, KnowledgeModel, Template
 from minibehavior_abil.spec.knowledge.syntax import (
@@ -40,6 +34,7 @@ from minibehavior_abil.spec.knowledge.syntax import (
 from minibehavior_abil.spec.knowledge.terms import check_categories, check_condition
 from minibehavior_abil.spec.task import TaskSpec, load_task, task_keys, variant_names
 from minibehavior_abil.spec.validation import validate_model
+from minibehavior_abil.spec.vocabulary import ACTION_INDEX, ACTION_NAMES
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
 
 __all__ = ["Edge", "KnowledgeBase", "Template", "knowledge_files", "load_knowledge", "parse_knowledge_file"]
