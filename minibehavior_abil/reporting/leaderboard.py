@@ -12,9 +12,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from minibehavior_abil.reporting import plots, robustness
-from minibehavior_abil.reporting.markdown import data_efficiency_tasks, load_suite, ordered_methods, render
+from minibehavior_abil.reporting.markdown import render
 from minibehavior_abil.reporting.paper import PAPER_METHODS, load_paper_results
 from minibehavior_abil.reporting.rows import atomic_write
+from minibehavior_abil.reporting.suite_rows import data_efficiency_tasks, load_suite_rows, ordered_methods
 from minibehavior_abil.spec.perturb.kinds import PERTURBATION_LOG
 
 if TYPE_CHECKING:
@@ -47,7 +48,7 @@ def render_markdown(
     Raises:
         LeaderboardError: the CSV is malformed or has no rows for ``suite``.
     """
-    frame, notes = load_suite(csv_path, suite)
+    frame, notes = load_suite_rows(csv_path, suite)
     figure = f"{Path(csv_path).stem}-success_by_task.png"
     return render(
         frame,
@@ -75,7 +76,7 @@ def write_leaderboard(
     Returns:
         The paths written, figures first.
     """
-    frame, notes = load_suite(csv_path, suite)
+    frame, notes = load_suite_rows(csv_path, suite)
     reference = _paper_frame(paper, suite)
     methods = ordered_methods([*PAPER_METHODS, *frame["method"]])
     out, stem = Path(out_dir), Path(csv_path).stem

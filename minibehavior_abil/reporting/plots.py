@@ -7,7 +7,7 @@ saved without the software-version metadata, so the same rows give the same byte
 from __future__ import annotations
 
 import io
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from minibehavior_abil.reporting.rows import DATA_EFFICIENCY_SPLIT, MAIN_SPLITS
 
@@ -42,29 +42,9 @@ def success_by_task(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]
     tasks = sorted(set(frame.loc[frame["split"].isin(splits), "task"]) | set(main["task"]))
     figure = Figure(figsize=(13, 1.5 + 0.55 * len(tasks)), layout="constrained")
     axes = figure.subplots(1, len(MAIN_SPLITS), sharey=True, squeeze=False)[0]
-    height = 0.8 / len(methods)
     for ax, (split, label) in zip(axes, MAIN_SPLITS, strict=True):
-        for index, method in enumerate(methods):
-            y = np.arange(len(tasks)) + (index - (len(methods) - 1) / 2) * height
-            ours = frame.loc[(frame["split"] == split) & (frame["method"] == method)]
-            stats = ours.groupby("task")["success_rate"].agg(["mean", "std"]).reindex(tasks)
-            shown = stats["mean"].notna().to_numpy()
-            ax.barh(
-                y[shown],
-                stats["mean"][shown],
-                height,
-                xerr=stats["std"][shown].fillna(0.0),
-                color=f"C{index}",
-                error_kw={"elinewidth": 0.8, "capsize": 1.5},
-            )
-            ref = main.loc[(main["split"] == split) & (main["method"] == method)].set_index("task")
-            ref = ref["success_mean"].reindex(tasks)
-            known = ref.notna().to_numpy()
-            ax.plot(ref[known], y[known], "D", color=f"C{index}", markeredgecolor="black", markersize=4)
+        _split_panel(ax, frame.loc[frame["split"] == split], main.loc[main["split"] == split], tasks, methods)
         ax.set_title(label)
-        ax.set_xlim(0.0, 1.0)
-        ax.set_xlabel("success rate")
-        ax.grid(axis="x", alpha=0.3)
     axes[0].set_yticks(np.arange(len(tasks)), [task.replace("_", " ") for task in tasks])
     axes[0].invert_yaxis()
     # Handles are built by hand: a method without bars would otherwise get a default colour in the legend.
@@ -74,6 +54,34 @@ def success_by_task(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]
     )
     axes[-1].legend(handles=handles, loc="lower right", fontsize="small")
     return _png(figure)
+
+
+def _split_panel(
+    ax: Any, ours: pd.DataFrame, paper: pd.DataFrame, tasks: list[str], methods: list[str]
+) -> None:
+    """One split's panel: a bar per (task, method) of our rows, a diamond per paper value."""
+    import numpy as np
+
+    height = 0.8 / len(methods)
+    for index, method in enumerate(methods):
+        y = np.arange(len(tasks)) + (index - (len(methods) - 1) / 2) * height
+        mine = ours.loc[ours["method"] == method]
+        stats = mine.groupby("task")["success_rate"].agg(["mean", "std"]).reindex(tasks)
+        shown = stats["mean"].notna().to_numpy()
+        ax.barh(
+            y[shown],
+            stats["mean"][shown],
+            height,
+            xerr=stats["std"][shown].fillna(0.0),
+            color=f"C{index}",
+            error_kw={"elinewidth": 0.8, "capsize": 1.5},
+        )
+        ref = paper.loc[paper["method"] == method].set_index("task")["success_mean"].reindex(tasks)
+        known = ref.notna().to_numpy()
+        ax.plot(ref[known], y[known], "D", color=f"C{index}", markeredgecolor="black", markersize=4)
+    ax.set_xlim(0.0, 1.0)
+    ax.set_xlabel("success rate")
+    ax.grid(axis="x", alpha=0.3)
 
 
 def data_efficiency(frame: pd.DataFrame, tasks: list[str], methods: list[str]) -> bytes:
