@@ -106,32 +106,51 @@ def get_or_create_demos(
     """
     did = dataset_id(task, variant, n, seed, version)
     request = {"task": task, "variant": variant, "episode_seeds": demo_seeds(seed, n), "version": version}
-    try:
-        cached = _cached(did, root, request)
-    except CorruptDatasetError as error:
-        if generate is None:
-            raise
-        log.warning("regenerating corrupt demonstrations: %s", error)
-        cached = None
+    cached = _reusable(did, root, request, regenerable=generate is not None)
     if cached is not None:
         return cached
     if generate is None:
         where = root if root is not None else default_root()
         raise FileNotFoundError(f"no dataset {did} under {where} and no generator given")
-    episodes = []
-    for i, episode_seed in enumerate(request["episode_seeds"]):
-        ep = generate(episode_seed)
-        if (ep.task, ep.variant, ep.seed) != (task, variant, episode_seed):
-            raise ValueError(f"generate({episode_seed}) returned {ep.task}/{ep.variant} seed {ep.seed}")
-        episodes.append(ep)
-        if progress is not None:
-            progress(i + 1, n)
+    episodes = _generated(generate, task, variant, request["episode_seeds"], progress)
     with suppress(CorruptDatasetError):
         if _cached(did, root, request) is not None:  # another process published it meanwhile
             return episodes
     meta = {**(metadata or {}), "task": task, "variant": variant, "n": n, "seed": seed, "version": version}
     meta["seed_scheme"] = "episode i uses reset seed `seed + i`"
     write_demos(episodes, did, root, meta, overwrite=True)
+    return episodes
+
+
+def _reusable(
+    did: str, root: str | Path | None, request: Mapping[str, Any], *, regenerable: bool
+) -> list[Episode] | None:
+    """The cached episodes of ``did``, ``None`` if absent or (when ``regenerable``) damaged."""
+    try:
+        return _cached(did, root, request)
+    except CorruptDatasetError as error:
+        if not regenerable:
+            raise
+        log.warning("regenerating corrupt demonstrations: %s", error)
+        return None
+
+
+def _generated(
+    generate: Callable[[int], Episode],
+    task: str,
+    variant: str,
+    seeds: list[int],
+    progress: Callable[[int, int], None] | None,
+) -> list[Episode]:
+    """One generated episode per reset seed, each checked to be of (task, variant) and that seed."""
+    episodes = []
+    for i, episode_seed in enumerate(seeds):
+        ep = generate(episode_seed)
+        if (ep.task, ep.variant, ep.seed) != (task, variant, episode_seed):
+            raise ValueError(f"generate({episode_seed}) returned {ep.task}/{ep.variant} seed {ep.seed}")
+        episodes.append(ep)
+        if progress is not None:
+            progress(i + 1, len(seeds))
     return episodes
 
 

@@ -59,25 +59,25 @@ def record_episode(env: gym.Env, actor: Actor, seed: int, label_fn: LabelFn | No
     """
     task, variant = _task_of(env)
     obs, info = env.reset(seed=seed)
-    observations = [obs]
-    goal_fraction = [info["goal_fraction"]]
-    labels = [_state_labels(env, info, label_fn)]
-    actions: list[int] = []
-    rewards: list[float] = []
-    terminations: list[bool] = []
-    truncations: list[bool] = []
+    states = [(obs, info["goal_fraction"], _state_labels(env, info, label_fn))]
+    steps: list[tuple[int, float, bool, bool]] = []  # (action, reward, terminated, truncated)
     done = False
     while not done:
         action = int(actor(env))
         obs, reward, terminated, truncated, info = env.step(action)
-        actions.append(action)
-        rewards.append(float(reward))
-        terminations.append(bool(terminated))
-        truncations.append(bool(truncated))
-        observations.append(obs)
-        goal_fraction.append(info["goal_fraction"])
-        labels.append(_state_labels(env, info, label_fn))
+        steps.append((action, float(reward), bool(terminated), bool(truncated)))
+        states.append((obs, info["goal_fraction"], _state_labels(env, info, label_fn)))
         done = terminated or truncated
+    return _episode(task, variant, seed, states, steps, bool(info["success"]))
+
+
+def _episode(
+    task: str, variant: str, seed: int, states: list[tuple], steps: list[tuple], success: bool
+) -> Episode:
+    """The :class:`Episode` of ``T + 1`` states ``(observation, goal_fraction, labels)`` and ``T`` steps
+    ``(action, reward, terminated, truncated)``; an episode has at least one step."""
+    observations, goal_fraction, labels = zip(*states, strict=True)
+    actions, rewards, terminations, truncations = zip(*steps, strict=True)
     return Episode(
         task=task,
         variant=variant,
@@ -87,9 +87,9 @@ def record_episode(env: gym.Env, actor: Actor, seed: int, label_fn: LabelFn | No
         rewards=np.array(rewards, dtype=np.float32),
         terminations=np.array(terminations, dtype=bool),
         truncations=np.array(truncations, dtype=bool),
-        success=bool(info["success"]),
+        success=success,
         goal_fraction=np.array(goal_fraction, dtype=np.float32),
-        privileged=labels_from_steps(labels),
+        privileged=labels_from_steps(list(labels)),
     )
 
 

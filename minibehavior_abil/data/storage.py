@@ -182,11 +182,7 @@ def write_demos(
     Returns:
         The dataset directory.
     """
-    if not episodes:
-        raise ValueError("write_demos needs at least one episode")
-    task, variant = episodes[0].task, episodes[0].variant
-    if any((ep.task, ep.variant) != (task, variant) for ep in episodes):
-        raise ValueError("all episodes of a dataset must share one (task, variant)")
+    _check_one_setting(episodes)
     root_path = resolve_root(root)
     final = dataset_dir(dataset_id, root_path)
     if final.exists() and not overwrite:
@@ -204,6 +200,15 @@ def write_demos(
     finally:
         shutil.rmtree(staging, ignore_errors=True)
     return final
+
+
+def _check_one_setting(episodes: Sequence[Episode]) -> None:
+    """At least one episode, all of one (task, variant); else ``ValueError``."""
+    if not episodes:
+        raise ValueError("write_demos needs at least one episode")
+    task, variant = episodes[0].task, episodes[0].variant
+    if any((ep.task, ep.variant) != (task, variant) for ep in episodes):
+        raise ValueError("all episodes of a dataset must share one (task, variant)")
 
 
 def _publish(built: Path, final: Path, root: Path) -> None:

@@ -157,36 +157,40 @@ def all_facts(world: World, static: frozenset[Fact] | None = None) -> frozenset[
     front = world.front_pos()
     if world.in_bounds(*front) and world.furn[front[0]][front[1]] is not None:
         facts.add(("inreach", world.furn[front[0]][front[1]].name))
-    furn, items = world.furn, world.items
     for obj in world.objects:
         for state, value in obj.states.items():
             if value:
                 facts.add((state, obj.name))
-        if obj.pos is None or obj.furniture:
-            continue
-        x, y = obj.pos
-        name, level, cell = obj.name, obj.level, items[x][y]
-        piece = furn[x][y]
-        if piece is not None:
-            _item_and_furniture(name, level, piece, facts)
-        if level == 0 and (piece is None or 0 not in piece.category.levels):
-            facts.add(("onfloor", name))
-        if obj.pos == front and not world.closed_container(obj):
-            facts.add(("inreach", name))
-        for other in cell:
-            if other is not None and other is not obj:
-                facts.add(("atsamelocation", name, other.name))
-                if level > other.level:
-                    facts.add(("ontop", name, other.name))
-        for dx, dy in ((1, 0), (0, 1), (-1, 0), (0, -1)):
-            nx, ny = x + dx, y + dy
-            neighbour = furn[nx][ny]
-            if neighbour is not None and neighbour is not piece:
-                facts.update((("nextto", name, neighbour.name), ("nextto", neighbour.name, name)))
-            for other in items[nx][ny]:
-                if other is not None:
-                    facts.add(("nextto", name, other.name))
+        if obj.pos is not None and not obj.furniture:
+            _placed_item_facts(world, obj, front, facts)
     return frozenset(facts)
+
+
+def _placed_item_facts(world: World, obj: Obj, front: tuple[int, int], facts: set[Fact]) -> None:
+    """Add the relations of an item lying in the grid: to its cell's furniture and items, and its neighbours."""
+    furn, items = world.furn, world.items
+    x, y = obj.pos
+    name, level, cell = obj.name, obj.level, items[x][y]
+    piece = furn[x][y]
+    if piece is not None:
+        _item_and_furniture(name, level, piece, facts)
+    if level == 0 and (piece is None or 0 not in piece.category.levels):
+        facts.add(("onfloor", name))
+    if obj.pos == front and not world.closed_container(obj):
+        facts.add(("inreach", name))
+    for other in cell:
+        if other is not None and other is not obj:
+            facts.add(("atsamelocation", name, other.name))
+            if level > other.level:
+                facts.add(("ontop", name, other.name))
+    for dx, dy in ((1, 0), (0, 1), (-1, 0), (0, -1)):
+        nx, ny = x + dx, y + dy
+        neighbour = furn[nx][ny]
+        if neighbour is not None and neighbour is not piece:
+            facts.update((("nextto", name, neighbour.name), ("nextto", neighbour.name, name)))
+        for other in items[nx][ny]:
+            if other is not None:
+                facts.add(("nextto", name, other.name))
 
 
 def _item_and_furniture(name: str, level: int, piece: Obj, facts: set[Fact]) -> None:

@@ -192,27 +192,41 @@ class KnowledgeExpert:
             if best is not None and len(path) + 1 >= best[0]:
                 break
             cell = nav.front(pose)
-            walled_in = False  # the outcome is right but the agent would wall itself in from this pose
-            for e, action in options[cell]:
-                if best is not None and e != best[1]:
-                    continue
-                dst = self.fsm.edges[e].dst
-                twin, safe = self._outcome(world, nav, pose, action, dst, open_floor)
-                if twin is None:
-                    continue
-                if not safe:
-                    walled_in = True
-                    continue
-                x, y = cell % nav.width, cell // nav.width
-                after = nav.with_cell(x, y, twin.is_walkable(x, y))
-                total = len(path) + 1 + self._next_cost(twin, after, pose, dst)
-                if best is None or total < best[0]:
-                    best = (total, e, [*path, action])
-                walled_in = False
-                break
+            better, walled_in = self._at_pose(world, nav, pose, path, options[cell], best, open_floor)
+            best = better or best
             if not walled_in:  # try a cell again from another pose only when this pose walled the agent in
                 cells.discard(cell)
         return None if best is None else (best[1], best[2])
+
+    def _at_pose(
+        self,
+        world: World,
+        nav: Navigator,
+        pose: int,
+        path: list[int],
+        options: list[tuple[int, int]],
+        best: tuple[int, int, list[int]] | None,
+        open_floor: int,
+    ) -> tuple[tuple[int, int, list[int]] | None, bool]:
+        """The first option realised from ``pose`` (its cost, edge and plan when it beats ``best``, else
+        ``None``), and whether the outcome was right but the agent would wall itself in from this pose."""
+        cell = nav.front(pose)
+        walled_in = False
+        for e, action in options:
+            if best is not None and e != best[1]:
+                continue
+            dst = self.fsm.edges[e].dst
+            twin, safe = self._outcome(world, nav, pose, action, dst, open_floor)
+            if twin is None:
+                continue
+            if not safe:
+                walled_in = True
+                continue
+            x, y = cell % nav.width, cell // nav.width
+            after = nav.with_cell(x, y, twin.is_walkable(x, y))
+            total = len(path) + 1 + self._next_cost(twin, after, pose, dst)
+            return ((total, e, [*path, action]) if best is None or total < best[0] else None), False
+        return None, walled_in
 
     def _options(self, world: World, nav: Navigator, edges: list[int]) -> dict[int, list[tuple[int, int]]]:
         """Target cell -> the (edge, effect primitive) pairs that might realise an edge there (unverified)."""

@@ -224,15 +224,9 @@ def execute(
     if executor not in EXECUTORS:
         raise ValueError(f"unknown executor {executor!r}; valid choices: {', '.join(EXECUTORS)}")
     failures: list[JobFailure] = []
+    report = on_failure or failures.append
     run = _Run(
-        jobs,
-        workers,
-        str(cache),
-        on_rows,
-        on_failure or failures.append,
-        console or Console(stderr=True),
-        title,
-        ray_address,
+        jobs, workers, str(cache), on_rows, report, console or Console(stderr=True), title, ray_address
     )
     with _sigterm_as_interrupt():
         rows = _run_ray(run) if executor == "ray" else _run_local(run)

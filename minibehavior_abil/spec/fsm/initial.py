@@ -81,21 +81,26 @@ def _share(a: str, ca: Chain, b: str, cb: Chain, init: _Init) -> bool | None:
     return None
 
 
+def _onfloor(a: str, ca: Chain, init: _Init) -> bool | None:
+    """Whether ``(onfloor a)`` holds for ``a`` placed by the chain ``ca`` (``None``: it depends on the draw)."""
+    if init.furniture(a):
+        return False
+    if not ca:
+        return True
+    if ca[0][0] == "ontop":
+        return False
+    if len(ca) == 1:
+        zero = 0 in init.catalog[init.category[ca[0][1]]].levels
+        return (not zero) if ca[0][0] == "under" else (False if zero else None)
+    return None
+
+
 def _spatial(fact: Fact, chains: dict[str, Chain], init: _Init) -> bool | None:
     pred, a = fact[0], fact[1]
     b = fact[2] if len(fact) > 2 else ""
     ca = chains.get(a, ())
     if pred == "onfloor":
-        if init.furniture(a):
-            return False
-        if not ca:
-            return True
-        if ca[0][0] == "ontop":
-            return False
-        if len(ca) == 1:
-            zero = 0 in init.catalog[init.category[ca[0][1]]].levels
-            return (not zero) if ca[0][0] == "under" else (False if zero else None)
-        return None
+        return _onfloor(a, ca, init)
     if pred in ("inside", "under"):
         if _holder(ca) != b:
             return False
