@@ -6,8 +6,10 @@ Tests that take an ``env_id``, ``task_key`` or ``spec`` argument are parameteris
 
 from __future__ import annotations
 
+import shutil
 from collections import deque
 from collections.abc import Iterable
+from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
@@ -19,6 +21,7 @@ from minibehavior_abil.env.actions import Action
 from minibehavior_abil.env.household import HouseholdEnv
 from minibehavior_abil.env.registration import register_envs
 from minibehavior_abil.env.world import DIR_TO_VEC, NUM_LEVELS, Obj, World
+from minibehavior_abil.resources import knowledge_dir, tasks_dir
 from minibehavior_abil.spec.catalog import load_catalog
 from minibehavior_abil.spec.task import all_specs, task_keys
 
@@ -41,6 +44,35 @@ def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
 def make_env(env_id: str) -> HouseholdEnv:
     """The unwrapped environment of a registered id."""
     return gym.make(env_id).unwrapped  # type: ignore[return-value]
+
+
+# ----------------------------------------------------------------------------------------------- data copies
+LAMP_CATEGORY = (
+    "  aardvark_lamp:\n    id: {id}\n    abilities: [toggled_on]\n    actions: [pickup, drop, toggle]\n"
+)
+"""A catalog entry of a new category (fill in ``id``); its name sorts before every existing category."""
+LAMP_TASK = (
+    "key: lighting_a_lamp\nversion: 0\ndescription: switch the lamp on\nroom: {size: 6}\nmax_steps: 40\n"
+    "objects: {aardvark_lamp: 1}\ninit: [(onfloor aardvark_lamp_0)]\ngoal: (toggled_on aardvark_lamp_0)\n"
+)
+"""``tasks/lighting_a_lamp.yaml``: a task that uses the new category."""
+
+
+@pytest.fixture
+def data_copy(tmp_path: Path) -> Path:
+    """A copy of ``tasks/`` and ``knowledge/`` under ``tmp_path / "data"``: set ``ABIL_BENCH_ROOT`` to it."""
+    shutil.copytree(tasks_dir(), tmp_path / "data" / "tasks")
+    shutil.copytree(knowledge_dir(), tmp_path / "data" / "knowledge")
+    return tmp_path / "data"
+
+
+def add_lamp_task(root: Path) -> None:
+    """Add the category ``aardvark_lamp`` (the next free id) and the task ``lighting_a_lamp`` to a data copy."""
+    catalog = root / "tasks" / "_objects.yaml"
+    new_id = max(c.index for c in CATALOG.categories.values()) + 1
+    entry = LAMP_CATEGORY.format(id=new_id)
+    catalog.write_text(catalog.read_text().replace("categories:\n", "categories:\n" + entry, 1))
+    (root / "tasks" / "lighting_a_lamp.yaml").write_text(LAMP_TASK)
 
 
 # ----------------------------------------------------------------------------------------------- hand-built worlds

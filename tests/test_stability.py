@@ -16,7 +16,6 @@ import os
 import pickle
 import pkgutil
 import re
-import shutil
 import subprocess
 import sys
 import tomllib
@@ -25,17 +24,14 @@ from pathlib import Path
 
 import gymnasium as gym
 import pytest
+from conftest import LAMP_CATEGORY, add_lamp_task
 
 import minibehavior_abil
-from minibehavior_abil.resources import knowledge_dir, tasks_dir
 from minibehavior_abil.spec.catalog import MAX_CATEGORY_ID, load_catalog, parse_catalog
 from minibehavior_abil.spec.errors import SpecError
 
 PACKAGE = Path(minibehavior_abil.__file__).resolve().parent
 REPO = PACKAGE.parent
-NEW_CATEGORY = (
-    "  aardvark_lamp:\n    id: {id}\n    abilities: [toggled_on]\n    actions: [pickup, drop, toggle]\n"
-)
 
 
 # ----------------------------------------------------------------------------------------------- 9.4 stable ids
@@ -45,7 +41,7 @@ def test_category_ids_do_not_move_when_a_category_is_added():
     first = catalog.names()[0]
     new_id = max(c.index for c in catalog.categories.values()) + 1
     grown = parse_catalog(
-        "grown.yaml", text=text.replace(f"  {first}:\n", NEW_CATEGORY.format(id=new_id) + f"  {first}:\n", 1)
+        "grown.yaml", text=text.replace(f"  {first}:\n", LAMP_CATEGORY.format(id=new_id) + f"  {first}:\n", 1)
     )
     assert grown.names()[0] == "aardvark_lamp" and grown["aardvark_lamp"].index == new_id
     assert all(grown[name].index == catalog[name].index for name in catalog.names())
@@ -54,9 +50,9 @@ def test_category_ids_do_not_move_when_a_category_is_added():
 def test_a_missing_or_reused_id_is_an_error():
     text = Path(load_catalog().path).read_text()
     with pytest.raises(SpecError, match="has no id; ids are append-only, so give it the next free one: id: "):
-        parse_catalog("c.yaml", text=text + NEW_CATEGORY.replace("    id: {id}\n", ""))
+        parse_catalog("c.yaml", text=text + LAMP_CATEGORY.replace("    id: {id}\n", ""))
     with pytest.raises(SpecError, match=r"id 1 is already the id of 'ashcan'"):
-        parse_catalog("c.yaml", text=text + NEW_CATEGORY.format(id=1))
+        parse_catalog("c.yaml", text=text + LAMP_CATEGORY.format(id=1))
 
 
 def test_observation_space_does_not_depend_on_the_catalog_size(env_id):
@@ -74,7 +70,7 @@ for env_id in sorted(i for i in gym.registry if i.startswith('MiniBehavior/') an
 """
 
 
-def test_a_new_category_and_task_leave_other_tasks_observations_unchanged(tmp_path):
+def test_a_new_category_and_task_leave_other_tasks_observations_unchanged(data_copy):
     def snapshot(root: Path) -> str:
         env = {**os.environ, "ABIL_BENCH_ROOT": str(root), "PYTHONPATH": str(REPO)}
         result = subprocess.run(
@@ -83,19 +79,9 @@ def test_a_new_category_and_task_leave_other_tasks_observations_unchanged(tmp_pa
         assert result.returncode == 0, result.stderr
         return result.stdout
 
-    shutil.copytree(tasks_dir(), tmp_path / "tasks")
-    shutil.copytree(knowledge_dir(), tmp_path / "knowledge")
-    before = snapshot(tmp_path)
-    catalog = tmp_path / "tasks" / "_objects.yaml"
-    new_id = max(c.index for c in load_catalog().categories.values()) + 1
-    catalog.write_text(
-        catalog.read_text().replace("categories:\n", "categories:\n" + NEW_CATEGORY.format(id=new_id), 1)
-    )
-    (tmp_path / "tasks" / "lighting_a_lamp.yaml").write_text(
-        "key: lighting_a_lamp\nversion: 0\ndescription: switch the lamp on\nroom: {size: 6}\nmax_steps: 40\n"
-        "objects: {aardvark_lamp: 1}\ninit: [(onfloor aardvark_lamp_0)]\ngoal: (toggled_on aardvark_lamp_0)\n"
-    )
-    assert before and snapshot(tmp_path) == before
+    before = snapshot(data_copy)
+    add_lamp_task(data_copy)
+    assert before and snapshot(data_copy) == before
 
 
 # ----------------------------------------------------------------------------------------------- 9.3 pickling
@@ -118,12 +104,17 @@ EXCEPTIONS = _project_exceptions()
 
 
 def test_spec_error_survives_pickling_with_every_field():
-    error = SpecError("tasks/x.yaml", "unknown category 'spaceship'", key="objects.spaceship", line=6,
-                      choices=["table", "printer"])  # fmt: skip
+    error = SpecError(
+        "tasks/x.yaml",
+        "unknown category 'spaceship'",
+        key="objects.spaceship",
+        line=6,
+        choices=["table", "printer"],
+    )
     copy = pickle.loads(pickle.dumps(error))
     assert type(copy) is SpecError and str(copy) == str(error) and copy.format() == error.format()
-    assert (copy.file, copy.key, copy.line, copy.choices, copy.message) == (
-        error.file, error.key, error.line, error.choices, error.message)  # fmt: skip
+    fields = ("file", "key", "line", "choices", "message")
+    assert [getattr(copy, name) for name in fields] == [getattr(error, name) for name in fields]
 
 
 @pytest.mark.parametrize("cls", EXCEPTIONS, ids=[c.__name__ for c in EXCEPTIONS])

@@ -13,16 +13,17 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
+from conftest import add_lamp_task
 
 import minibehavior_abil
 from minibehavior_abil.reporting.rows import read_rows
-from minibehavior_abil.resources import knowledge_dir, tasks_dir
 from minibehavior_abil.runner.failures import read_failures
-from minibehavior_abil.spec.catalog import load_catalog
 
 REPO = Path(minibehavior_abil.__file__).resolve().parents[1]
 TINY = ("--set", "bc.max_epochs=1")
+SMOKE = ("run", "--preset", "smoke")
+SMOKE_BC = (*SMOKE, "--methods", "bc", *TINY)
+"""A smoke run of bc trained for one epoch: the cheapest run that writes rows."""
 FAILING = "failing_method:FailingLearner"
 
 
@@ -39,13 +40,6 @@ def abil_bench(*args: str | Path, root: Path | None = None, code: str | None = N
     return result
 
 
-@pytest.fixture
-def data_copy(tmp_path: Path) -> Path:
-    shutil.copytree(tasks_dir(), tmp_path / "data" / "tasks")
-    shutil.copytree(knowledge_dir(), tmp_path / "data" / "knowledge")
-    return tmp_path / "data"
-
-
 def _files(folder: Path) -> dict[str, bytes]:
     return {p.name: p.read_bytes() for p in folder.iterdir() if p.is_file()}
 
@@ -55,8 +49,10 @@ def test_a_smoke_run_into_the_committed_leaderboard_changes_no_committed_number(
     out = tmp_path / "leaderboard"
     shutil.copytree(REPO / "leaderboard", out)
     before = _files(out)
-    result = abil_bench("run", "--preset", "smoke", "--methods", "bc", "--tasks", "installing_a_printer",
-                        "--splits", "basic", *TINY, "--jobs", "1", "--out", out, "--cache", tmp_path / "cache")  # fmt: skip
+    where = ("--out", out, "--cache", tmp_path / "cache")
+    result = abil_bench(
+        *SMOKE_BC, "--tasks", "installing_a_printer", "--splits", "basic", "--jobs", "1", *where
+    )
     assert result.returncode == 0, result.stderr[-3000:]
     after = _files(out)
     assert {name: after[name] for name in before} == before  # every committed file byte for byte
@@ -104,21 +100,12 @@ from minibehavior_abil.runner.plan import plan_jobs
 for job in plan_jobs(RunOptions(preset="smoke")):
     print(job.label, job.train_key(), *(job.eval_key(t) for t in job.targets))
 """
-LAMP = "  aardvark_lamp:\n    id: {id}\n    abilities: [toggled_on]\n    actions: [pickup, drop, toggle]\n"
 
 
 def test_a_new_task_and_category_leave_every_other_jobs_cache_key_unchanged(data_copy):
     before = abil_bench(root=data_copy, code=KEYS)
     assert before.returncode == 0 and len(before.stdout.splitlines()) == 12, before.stderr
-    catalog = data_copy / "tasks" / "_objects.yaml"
-    new_id = max(c.index for c in load_catalog().categories.values()) + 1
-    catalog.write_text(
-        catalog.read_text().replace("categories:\n", "categories:\n" + LAMP.format(id=new_id), 1)
-    )
-    (data_copy / "tasks" / "lighting_a_lamp.yaml").write_text(
-        "key: lighting_a_lamp\nversion: 0\ndescription: switch the lamp on\nroom: {size: 6}\nmax_steps: 40\n"
-        "objects: {aardvark_lamp: 1}\ninit: [(onfloor aardvark_lamp_0)]\ngoal: (toggled_on aardvark_lamp_0)\n"
-    )
+    add_lamp_task(data_copy)
     assert abil_bench(root=data_copy, code=KEYS).stdout == before.stdout
     edit = data_copy / "knowledge" / "opening_packages.yaml"
     edit.write_text(edit.read_text() + "\n# an edit of this task's knowledge base\n")
@@ -146,9 +133,9 @@ def _add_task_outside_the_suite(root: Path, with_knowledge: bool) -> None:
 
 def test_a_registered_task_outside_the_suite_can_be_run(data_copy, tmp_path):
     _add_task_outside_the_suite(data_copy, with_knowledge=True)
-    result = abil_bench("run", "--preset", "smoke", "--methods", "bc", "--tasks", "shelving_books", "--splits",
-                        "basic,gen", *TINY, "--jobs", "1", "--out", tmp_path / "lb", "--cache", tmp_path / "c",
-                        root=data_copy)  # fmt: skip
+    where = ("--out", tmp_path / "lb", "--cache", tmp_path / "c")
+    chosen = ("--tasks", "shelving_books", "--splits", "basic,gen", "--jobs", "1")
+    result = abil_bench(*SMOKE_BC, *chosen, *where, root=data_copy)
     assert result.returncode == 0, result.stderr[-3000:]
     assert "note: shelving_books is not part of suite minibehavior" in result.stderr
     rows = read_rows(tmp_path / "lb" / "minibehavior-smoke.csv")
@@ -157,8 +144,8 @@ def test_a_registered_task_outside_the_suite_can_be_run(data_copy, tmp_path):
 
 def test_a_task_without_knowledge_says_how_to_add_it(data_copy, tmp_path):
     _add_task_outside_the_suite(data_copy, with_knowledge=False)
-    result = abil_bench("run", "--preset", "smoke", "--tasks", "shelving_books", "--out", tmp_path / "lb",
-                        "--cache", tmp_path / "c", root=data_copy)  # fmt: skip
+    where = ("--out", tmp_path / "lb", "--cache", tmp_path / "c")
+    result = abil_bench(*SMOKE, "--tasks", "shelving_books", *where, root=data_copy)
     assert result.returncode == 2
     line = result.stderr.strip()
     assert "\n" not in line and "task 'shelving_books' has no knowledge base: write" in line
@@ -167,8 +154,8 @@ def test_a_task_without_knowledge_says_how_to_add_it(data_copy, tmp_path):
 
 # ----------------------------------------------------------------------------------------------- 9.7 newcomer
 def test_the_run_announces_its_size_and_time_then_its_cache_hits(tmp_path):
-    args = ("run", "--preset", "smoke", "--methods", "bc", "--tasks", "installing_a_printer", "--splits", "basic",
-            *TINY, "--jobs", "1", "--out", tmp_path / "lb", "--cache", tmp_path / "c")  # fmt: skip
+    where = ("--out", tmp_path / "lb", "--cache", tmp_path / "c")
+    args = (*SMOKE_BC, "--tasks", "installing_a_printer", "--splits", "basic", "--jobs", "1", *where)
     first = abil_bench(*args)
     assert first.returncode == 0, first.stderr[-3000:]
     assert "1 jobs (minibehavior, preset smoke)" in first.stderr and "on 1 worker(s)" in first.stderr
@@ -196,14 +183,14 @@ def _job_markers(cache: Path, args: tuple) -> list[str]:
 def test_demos_and_render_demo_share_one_cache_root(tmp_path):
     env_free = {k: v for k, v in os.environ.items() if k != "ABIL_BENCH_CACHE"}
     pythonpath = os.pathsep.join([str(REPO)])
-    common = {"cwd": tmp_path, "capture_output": True, "text": True, "timeout": 300,
-              "env": {**env_free, "PYTHONPATH": pythonpath}}  # fmt: skip
+    env = {**env_free, "PYTHONPATH": pythonpath}
+    common = {"cwd": tmp_path, "capture_output": True, "text": True, "timeout": 300, "env": env}
     made = subprocess.run(
         [sys.executable, "-m", "minibehavior_abil", "demos", "installing_a_printer", "-n", "2"], **common
     )
     assert made.returncode == 0, made.stderr
-    replay = [sys.executable, "-m", "minibehavior_abil", "render", "--demo",
-              "minibehavior/installing_a_printer-base-n2-s0-v0", "--out", "replay.gif"]  # fmt: skip
+    dataset = "minibehavior/installing_a_printer-base-n2-s0-v0"
+    replay = [sys.executable, "-m", "minibehavior_abil", "render", "--demo", dataset, "--out", "replay.gif"]
     shown = subprocess.run(replay, **common)
     assert shown.returncode == 0, shown.stderr
     assert (tmp_path / "replay.gif").stat().st_size > 0 and (tmp_path / ".abil-cache" / "datasets").is_dir()
