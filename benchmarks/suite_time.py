@@ -3,7 +3,7 @@
 Per-job costs come from a CSV of measured training runs (``task, demos, method, train_seconds,
 eval_seconds_per_episode``; e.g. written by ``benchmarks/learner_speed.py --costs-csv``, or by hand from
 ``abil-bench train`` / ``eval``). The preset's jobs are planned exactly as ``abil-bench run`` plans them
-(:func:`minibehavior_abil.runner.plan_jobs`); each is priced by the measurement of its (method, task, demos),
+(:func:`minibehavior_abil.runner.plan.plan_jobs`); each is priced by the measurement of its (method, task, demos),
 else the mean over the measured tasks of that (method, demos), with training time scaled linearly in the
 number of demonstrations from the nearest measured count when that count was not measured. Demonstration
 generation is measured here per task. Jobs are CPU-bound and single-threaded, so the wall time is the total
