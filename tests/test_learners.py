@@ -27,7 +27,7 @@ from minibehavior_abil.learners.abil.config import AbilOracleConfig
 from minibehavior_abil.learners.abil.diagnostics import abduction_accuracy, true_path
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
 from minibehavior_abil.learners.abil.training import abduction_rounds
-from minibehavior_abil.runner.jobs import make_config
+from minibehavior_abil.runner.configs import make_config
 from minibehavior_abil.spec.fsm.machine import follow, load_fsm
 from minibehavior_abil.spec.knowledge.parse import load_knowledge
 from minibehavior_abil.spec.suite import load_suite
@@ -35,7 +35,7 @@ from minibehavior_abil.spec.task import TaskSpec, load_task
 
 NAMES = [name for name in LEARNERS if serves(name, "minibehavior")]  # the bot plans on BabyAI levels only
 TASK = "installing_a_printer"
-TINY = {"max_epochs": 1, "perception_max_epochs": 1, "rounds": 1, "device": "cpu"}
+TINY = {"max_epochs": 1, "min_epoch_steps": 1, "perception_max_epochs": 1, "rounds": 1, "device": "cpu"}
 """Overrides applied where the learner's config has the field (``make_config`` rejects unknown ones)."""
 NUM_ACTIONS = 15
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"

@@ -34,9 +34,10 @@ from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog
 from minibehavior_abil.spec.fsm import ground as fsm_ground
 from minibehavior_abil.spec.fsm.initial import InitialStateError
-from minibehavior_abil.spec.knowledge.domain import ACTION_NAMES, Domain
+from minibehavior_abil.spec.knowledge.domain import Domain
 from minibehavior_abil.spec.knowledge.parse import KnowledgeBase, load_knowledge, parse_knowledge_file
 from minibehavior_abil.spec.task import BASE, TaskSpec
+from minibehavior_abil.spec.vocabulary import ACTION_NAMES
 
 Fact = tuple[str, ...]
 State = frozenset[Fact]

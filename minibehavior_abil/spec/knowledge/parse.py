@@ -23,13 +23,7 @@ from minibehavior_abil.resources import knowledge_dir, knowledge_file
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.knowledge.domain import (
-    ACTION_INDEX,
-    ACTION_NAMES,
-    Domain,
-    load_domain,
-    parse_domain_file,
-)
+from minibehavior_abil.spec.knowledge.domain import Domain, load_domain, parse_domain_file
 from minibehavior_abil.spec.knowledge.edges import ParseContext, build_edge
 from minibehavior_abil.spec.knowledge.model import Edge, KnowledgeBase, KnowledgeModel, Template
 from minibehavior_abil.spec.knowledge.syntax import (
@@ -39,6 +33,7 @@ from minibehavior_abil.spec.knowledge.syntax import (
 )
 from minibehavior_abil.spec.knowledge.terms import check_categories, check_condition
 from minibehavior_abil.spec.validation import validate_model
+from minibehavior_abil.spec.vocabulary import ACTION_INDEX, ACTION_NAMES
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
 
 __all__ = ["Edge", "KnowledgeBase", "Template", "knowledge_files", "load_knowledge", "parse_knowledge_file"]
@@ -160,6 +155,16 @@ def _init_conditions(model: KnowledgeModel, ctx: ParseContext) -> tuple[logic.Ex
     return tuple(out)
 
 
+def _domain_for(path: Path, text: str | None, catalog: Catalog | None) -> Domain:
+    """The domain a knowledge file is checked against: the ``_domain.yaml`` beside it, else the package's."""
+    local = path.parent / "_domain.yaml"
+    if text is None and local.is_file():
+        return parse_domain_file(local, None, catalog)
+    if catalog is None:
+        return load_domain()
+    return parse_domain_file(knowledge_dir() / "_domain.yaml", None, catalog)
+
+
 def parse_knowledge_file(
     path: str | Path, text: str | None = None, catalog: Catalog | None = None
 ) -> KnowledgeBase | Domain:
@@ -173,15 +178,7 @@ def parse_knowledge_file(
     path = Path(path)
     if path.name.startswith("_"):
         return parse_domain_file(path, text, catalog)
-    local = path.parent / "_domain.yaml"
-    if text is None and local.is_file():
-        domain = parse_domain_file(local, None, catalog)
-    else:
-        domain = (
-            load_domain()
-            if catalog is None
-            else parse_domain_file(knowledge_dir() / "_domain.yaml", None, catalog)
-        )
+    domain = _domain_for(path, text, catalog)
     data, lines = load_yaml(path, text)
     model = validate_model(KnowledgeModel, data, path, lines)
     if text is None and model.task != path.stem:

@@ -1,10 +1,10 @@
 """What a knowledge domain is grounded against: a suite's predicate vocabulary, categories and task specs.
 
 A knowledge domain (``_domain.yaml``) names, under ``symbols:``, the import path of a factory returning
-:class:`Symbols`; without it the domain is Mini-BEHAVIOR's (:func:`minibehavior_symbols`: the engine's
-vocabulary, the object catalog, ``tasks/*.yaml``). Another suite (BabyAI: ``knowledge/babyai/_domain.yaml``)
-names its own, so its knowledge bases are checked against its vocabulary, its row slots and its initial states,
-with no suite-specific code in the loader or the grounding.
+:class:`Symbols`; without it the domain is Mini-BEHAVIOR's (:mod:`minibehavior_abil.spec.minibehavior_symbols`:
+the engine's vocabulary, the object catalog, ``tasks/*.yaml``). Another suite (BabyAI:
+``knowledge/babyai/_domain.yaml``) names its own, so its knowledge bases are checked against its vocabulary,
+its row slots and its initial states, with no suite-specific code in the loader or the grounding.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from typing import Any
 
 Fact = tuple[str, ...]
-MINIBEHAVIOR_SYMBOLS = "minibehavior_abil.spec.knowledge.symbols:minibehavior_symbols"
+MINIBEHAVIOR_SYMBOLS = "minibehavior_abil.spec.minibehavior_symbols:minibehavior_symbols"
 """The factory a domain without ``symbols:`` uses."""
 
 
@@ -43,41 +43,6 @@ class Symbols:
     variant_names: Callable[[str], list[str]]
     load_task: Callable[[str, str], Any]
     initial_states: Callable[[Any, Sequence[Fact]], list[frozenset[Fact]]]
-
-
-def minibehavior_symbols(catalog: Any = None) -> Symbols:
-    """Mini-BEHAVIOR's symbols: ``spec/vocabulary.py``, the object catalog and ``tasks/*.yaml``."""
-    from minibehavior_abil.spec.catalog import load_catalog
-    from minibehavior_abil.spec.fsm.initial import initial_states
-    from minibehavior_abil.spec.task import load_task, task_keys, variant_names
-    from minibehavior_abil.spec.vocabulary import ABILITIES, PREDICATE_ARITY
-
-    def current() -> Any:  # the catalog is read when a knowledge base needs it, not when the domain loads
-        return catalog or load_catalog()
-
-    def category_type(cat: str) -> str | None:
-        if cat not in current():
-            return None
-        return "furniture" if current()[cat].furniture else "item"
-
-    def category_problem(cat: str, pred: str) -> tuple[str, Sequence[str]] | None:
-        if pred in ABILITIES and pred not in current()[cat].abilities:
-            return f"category {cat!r} has no ability {pred!r}", current()[cat].abilities
-        return None
-
-    return Symbols(
-        name="minibehavior",
-        predicate_arity=PREDICATE_ARITY,
-        arg_types=("item", "furniture", "object"),
-        category_names=lambda: current().names(),
-        category_type=category_type,
-        category_problem=category_problem,
-        untrackable=("inreach",),
-        task_keys=task_keys,
-        variant_names=variant_names,
-        load_task=load_task,
-        initial_states=lambda spec, atoms: initial_states(spec, current(), atoms),
-    )
 
 
 def load_symbols(path: str, catalog: Any = None) -> Symbols:
