@@ -1,14 +1,21 @@
-"""ABIL-BC against BC on installing_a_printer at a realistic budget (minutes; ``pytest -m slow ... -s``).
+"""The learners' targets at a realistic budget (minutes; ``pytest -m slow tests/test_learners_slow.py -s``).
 
-Both train with their default configs on the same 200 Basic demonstrations (the suite's demonstration seeds of
-learner seed 0) and are evaluated on the same 100 episodes (the suite's evaluation seeds) of Basic and Gen
-(one distractor object never seen in training). Goal (issue 4): ABIL-BC >= 0.9 on Basic and >= 0.8 on Gen;
-BC clearly lower on Gen.
+Every case trains with the default configs (converged training: epochs with early stopping on held-out
+demonstrations) on the suite's demonstration seeds of learner seed 0 and is evaluated on the suite's evaluation
+seeds (the same episodes for every method). Three cases, each a claim of the issues:
+
+* installing_a_printer (short task), 200 demonstrations: ABIL-BC >= 0.9 on Basic and >= 0.8 on Gen (one
+  distractor object never seen in training), BC clearly lower on Gen (issue 4);
+* making_tea (the longest chain of operators: open, pick, place, slice, toggle), 100 demonstrations:
+  ABIL-BC >= 0.6 on Basic, above BC by a margin (issue 8; BC needs far more data on long tasks);
+* the compositional split, opening_packages trained with 1 package, 100 demonstrations: ABIL-BC >= 0.8
+  with 2 packages and >= 0.6 with 3 (issue 8's default-preset target for Open 1 -> 2).
 """
 
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass, field
 
 import pytest
 import torch
@@ -21,35 +28,76 @@ from minibehavior_abil.runner.configs import make_config
 from minibehavior_abil.spec.suite import load_suite
 from minibehavior_abil.spec.task import load_task
 
-TASK = "installing_a_printer"
-DEMOS = 200
 EPISODES = 100
-MARGIN = 0.2
-"""How much lower than ABIL-BC "clearly lower" means for BC on Gen."""
 
 
-@pytest.mark.slow
-def test_abil_bc_generalises_where_bc_does_not() -> None:
-    torch.set_num_threads(1)
+@dataclass(frozen=True)
+class Case:
+    """Train ``methods`` on ``demos`` demonstrations of (task, train variant); evaluate on ``evaluate``."""
+
+    task: str
+    train: str
+    demos: int
+    evaluate: tuple[str, ...]
+    methods: tuple[str, ...] = ("abil-bc", "bc")
+    floors: dict[tuple[str, str], float] = field(default_factory=dict)
+    """(method, variant) -> the least success rate."""
+    margins: dict[str, float] = field(default_factory=dict)
+    """variant -> how much lower than ABIL-BC BC must be."""
+
+
+CASES = {
+    "printer": Case(
+        "installing_a_printer",
+        "base",
+        200,
+        ("base", "gen"),
+        floors={("abil-bc", "base"): 0.9, ("abil-bc", "gen"): 0.8},
+        margins={"gen": 0.2},
+    ),
+    "making_tea": Case(
+        "making_tea", "base", 100, ("base",), floors={("abil-bc", "base"): 0.6}, margins={"base": 0.3}
+    ),
+    "compositional_open": Case(
+        "opening_packages",
+        "n1",
+        100,
+        ("base", "n3"),
+        methods=("abil-bc",),
+        floors={("abil-bc", "base"): 0.8, ("abil-bc", "n3"): 0.6},
+    ),
+}
+
+
+def _success(case: Case) -> dict[tuple[str, str], float]:
     suite = load_suite("minibehavior")
-    spec = load_task(TASK, "base")
-    start = time.perf_counter()
-    episodes = [expert_episode(spec, seed) for seed in suite.demo_seeds(0, DEMOS)]
-    print(f"\n{DEMOS} demonstrations of {TASK}: {time.perf_counter() - start:.1f} s")
+    spec = load_task(case.task, case.train)
+    episodes = [expert_episode(spec, seed) for seed in suite.demo_seeds(0, case.demos)]
     success: dict[tuple[str, str], float] = {}
-    for name in ("abil-bc", "bc"):
+    for name in case.methods:
         learner = get_learner(name)
         config = make_config(learner.config_cls, {"device": "cpu"}, 0)
         start = time.perf_counter()
         policy = learner.fit(episodes, config, task=spec)
         train_seconds = time.perf_counter() - start
-        for variant in ("base", "gen"):
-            summary = evaluate(policy, TASK, variant, suite.eval_seeds(EPISODES))
+        for variant in case.evaluate:
+            summary = evaluate(policy, case.task, variant, suite.eval_seeds(EPISODES))
             success[name, variant] = summary.success_rate
-            grounding = pop_grounding_accuracy(policy)
-            print(f"{name:8s} {variant:5s} success {summary.success_rate:.2f}  goal {summary.goal_fraction:.2f}  "
-                  f"steps {summary.mean_steps:5.1f}  {summary.seconds_per_episode * 1e3:6.1f} ms/episode  "
-                  f"grounding {grounding:.3f}  (trained in {train_seconds:.0f} s)")  # fmt: skip
-    assert success["abil-bc", "base"] >= 0.9
-    assert success["abil-bc", "gen"] >= 0.8
-    assert success["bc", "gen"] <= success["abil-bc", "gen"] - MARGIN
+            print(
+                f"{case.task} {name:8s} {case.train}->{variant:5s} success {summary.success_rate:.2f}  "
+                f"goal {summary.goal_fraction:.2f}  steps {summary.mean_steps:5.1f}  "
+                f"grounding {pop_grounding_accuracy(policy):.3f}  (trained in {train_seconds:.0f} s)"
+            )
+    return success
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_learner_targets(name: str) -> None:
+    torch.set_num_threads(1)
+    case = CASES[name]
+    success = _success(case)
+    for (method, variant), floor in case.floors.items():
+        assert success[method, variant] >= floor, f"{method} on {variant}"
+    for variant, margin in case.margins.items():
+        assert success["bc", variant] <= success["abil-bc", variant] - margin, f"bc on {variant}"

@@ -91,9 +91,9 @@ presets:
     methods: [abil-bc, abil-oracle, bc]
     splits: [kb_robustness]
     learners:
-      bc: {max_epochs: 20}
-      abil-bc: {max_epochs: 20, perception_max_epochs: 20, rounds: 2}
-      abil-oracle: {max_epochs: 20, rounds: 1}
+      bc: {max_epochs: 20, min_epoch_steps: 5}
+      abil-bc: {max_epochs: 20, perception_max_epochs: 20, rounds: 2, min_epoch_steps: 5}
+      abil-oracle: {max_epochs: 20, rounds: 1, min_epoch_steps: 5}
   paper:
     description: >-
       the paper's protocol: 1,000 demonstrations, 100 evaluation episodes, 3 seeds, learners trained to
@@ -111,7 +111,7 @@ presets:
     tasks: [installing_a_printer, opening_packages]
     splits: [basic, gen, compositional]
     learners:
-      bc: {max_epochs: 2}
-      dt: {max_epochs: 2}
-      abil-bc: {max_epochs: 2, perception_max_epochs: 2, rounds: 1}
-      abil-dt: {max_epochs: 2, perception_max_epochs: 2, rounds: 1}
+      bc: {max_epochs: 2, min_epoch_steps: 1}
+      dt: {max_epochs: 2, min_epoch_steps: 1}
+      abil-bc: {max_epochs: 2, perception_max_epochs: 2, rounds: 1, min_epoch_steps: 1}
+      abil-dt: {max_epochs: 2, perception_max_epochs: 2, rounds: 1, min_epoch_steps: 1}
