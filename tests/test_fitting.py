@@ -168,3 +168,14 @@ def test_bc_holds_out_demonstrations_and_stores_its_curve(tmp_path) -> None:
     assert len(curve["train_loss"]) == len(curve["heldout_loss"]) == 3
     learner.save(policy, tmp_path / "bc.pt")
     assert learner.load(tmp_path / "bc.pt").diagnostics["curves"] == [curve]
+
+
+def test_training_flushes_denormals_and_restores_the_setting() -> None:
+    from minibehavior_abil.learners.fitting import flush_denormals
+
+    tiny = torch.tensor([1e-40], dtype=torch.float32)  # a denormal float32
+    assert float(tiny * 1.0) != 0.0
+    with flush_denormals():
+        if torch.set_flush_denormal(True):  # the CPU supports flushing
+            assert float(tiny * 1.0) == 0.0
+    assert float(tiny * 1.0) != 0.0
