@@ -62,13 +62,14 @@ seeds:
 presets:
   default:
     description: >-
-      a quick, honest approximation of the paper protocol, aiming at 30 minutes on a 2-core CPU (estimated 45):
+      a quick, honest approximation of the paper protocol, aiming at 30 minutes on a 2-core CPU (measured: far
+      over it, about 8 of its 68 jobs per 10 minutes with --jobs 2 on a shared machine):
       100 demonstrations, 20 evaluation episodes per variant, 1 seed, learners trained to convergence (epochs
       with early stopping on held-out demonstrations, the learners' defaults); no data-efficiency split
     demos: 100
     eval_episodes: 20
     seeds: [0]
-    minutes: 45  # estimated from measured per-job costs (benchmarks/suite_time.md); the target is 30
+    minutes: 85  # 68 jobs at about 8 per 10 minutes (two interrupted runs at db19ef0, a shared machine); target 30
     splits: [basic, gen, compositional]
   robustness:
     description: >-
