@@ -5,6 +5,8 @@ The engine implements exactly these names; ``tests/test_vocabulary.py`` checks b
 
 from __future__ import annotations
 
+from typing import Literal, get_args
+
 #: Ability states, in observation column order.
 ABILITIES: tuple[str, ...] = (
     "dusty",
@@ -53,7 +55,7 @@ LEVELS: tuple[int, ...] = (0, 1, 2)
 
 #: Colours the renderer knows (minigrid's six plus extra household ones; the last seventeen are the five added
 #: tasks' new categories, one each).
-COLORS: tuple[str, ...] = (
+Color = Literal[
     "red",
     "green",
     "blue",
@@ -85,7 +87,8 @@ COLORS: tuple[str, ...] = (
     "cyan",
     "plum",
     "slate",
-)
+]
+COLORS: tuple[str, ...] = get_args(Color)
 
 #: The primitive actions by index (``minibehavior_abil.env.actions.Action``; a test checks they agree).
 ACTION_NAMES: tuple[str, ...] = (
