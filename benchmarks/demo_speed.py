@@ -46,9 +46,11 @@ def main() -> None:
         seconds, steps = demo_seconds(key, args.demos)
         total += seconds * PER_TASK
         print(f"{key:36s} {1 / seconds:8.1f} {seconds * 1e3:8.2f} {steps:6.1f} {seconds * PER_TASK:15.1f}")
-    print(f"\n{PER_TASK} demonstrations of each of {len(keys)} tasks: {total:.0f} CPU s in one process, "
-          f"{total / WORKERS:.0f} s on {WORKERS} workers (target {TARGET_SECONDS:.0f} s for 15 tasks): "
-          f"{'OK' if total / WORKERS * 15 / len(keys) < TARGET_SECONDS else 'TOO SLOW'}")  # fmt: skip
+    print(
+        f"\n{PER_TASK} demonstrations of each of {len(keys)} tasks: {total:.0f} CPU s in one process, "
+        f"{total / WORKERS:.0f} s on {WORKERS} workers (target {TARGET_SECONDS:.0f} s for 15 tasks): "
+        f"{'OK' if total / WORKERS * 15 / len(keys) < TARGET_SECONDS else 'TOO SLOW'}"
+    )
 
 
 if __name__ == "__main__":

@@ -68,13 +68,15 @@ def random_problems(count: int, states: int, edges: int, horizon: int, seed: int
     out = []
     for _ in range(count):
         chosen = [pairs[i] for i in rng.integers(len(pairs), size=edges)]
-        out.append({
-            "cost": rng.random((horizon, states)),
-            "edges": chosen,
-            "edge_allowed": rng.random((horizon - 1, edges)) < 0.7,
-            "initial": [0],
-            "accepting": sorted({int(s) for s in rng.integers(states, size=2)}),
-        })  # fmt: skip
+        out.append(
+            {
+                "cost": rng.random((horizon, states)),
+                "edges": chosen,
+                "edge_allowed": rng.random((horizon - 1, edges)) < 0.7,
+                "initial": [0],
+                "accepting": sorted({int(s) for s in rng.integers(states, size=2)}),
+            }
+        )
     return out
 
 
@@ -101,8 +103,15 @@ def demo_problems(
         else:
             allowed = np.ones((len(probs) - 1, len(edges)), dtype=bool)
             accepting = list(range(model.num_states))
-        out.append({"cost": cost, "edges": edges, "edge_allowed": allowed, "initial": list(model.initial),
-                    "accepting": accepting})  # fmt: skip
+        out.append(
+            {
+                "cost": cost,
+                "edges": edges,
+                "edge_allowed": allowed,
+                "initial": list(model.initial),
+                "accepting": accepting,
+            }
+        )
     return out
 
 
@@ -161,10 +170,18 @@ def abduction_rows(args: argparse.Namespace) -> list[tuple]:
         spec = load_task(key)
         model = build_symbolic_model(load_knowledge(key), spec)
         episodes = [expert_episode(spec, seed) for seed in suite.demo_seeds(0, args.abduction_demos)]
-        sets.append((f"{key}, first {args.horizon} steps, no evidence",
-                     demo_problems(model, episodes, args.horizon, args.noise, args.seed)))  # fmt: skip
-        sets.append((f"{key}, full demos, action evidence",
-                     demo_problems(model, episodes, None, args.noise, args.seed)))  # fmt: skip
+        sets.append(
+            (
+                f"{key}, first {args.horizon} steps, no evidence",
+                demo_problems(model, episodes, args.horizon, args.noise, args.seed),
+            )
+        )
+        sets.append(
+            (
+                f"{key}, full demos, action evidence",
+                demo_problems(model, episodes, None, args.noise, args.seed),
+            )
+        )
     for label, problems in sets:
         states = len(problems[0]["cost"][0])
         edges = len(problems[0]["edges"])
@@ -178,8 +195,17 @@ def abduction_rows(args: argparse.Namespace) -> list[tuple]:
             continue
         bf_rate, bf_costs = steps_per_second(brute_force_abduce, problems, 0.0)
         same = np.allclose(dp_costs, bf_costs, rtol=1e-9, atol=1e-9)
-        rows.append((label, states, edges, mean_t, dp_rate, bf_rate,
-                     f"max {nodes:.0f} paths; optima {'agree' if same else 'DIFFER'}"))  # fmt: skip
+        rows.append(
+            (
+                label,
+                states,
+                edges,
+                mean_t,
+                dp_rate,
+                bf_rate,
+                f"max {nodes:.0f} paths; optima {'agree' if same else 'DIFFER'}",
+            )
+        )
     return rows
 
 
@@ -224,8 +250,11 @@ def learner_rows(args: argparse.Namespace) -> list[tuple]:
             rows.append(
                 (key, demos, method, train, per_episode, sequential, summary.success_rate, summary.mean_steps)
             )
-            print(f"  {key} {demos} {method}: trained in {train:.1f} s, {per_episode * 1e3:.1f} ms/episode "
-                  f"({sequential * 1e3:.1f} one at a time)", flush=True)  # fmt: skip
+            print(
+                f"  {key} {demos} {method}: trained in {train:.1f} s, {per_episode * 1e3:.1f} ms/episode "
+                f"({sequential * 1e3:.1f} one at a time)",
+                flush=True,
+            )
     return rows
 
 
@@ -234,13 +263,21 @@ def main() -> None:
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("--demos", type=int, nargs="*", default=[100], help="training demonstration counts")
-    parser.add_argument("--tasks", nargs="*", default=["installing_a_printer", "opening_packages"],
-                        help="tasks to train and evaluate on (base variants)")  # fmt: skip
+    parser.add_argument(
+        "--tasks",
+        nargs="*",
+        default=["installing_a_printer", "opening_packages"],
+        help="tasks to train and evaluate on (base variants)",
+    )
     parser.add_argument("--methods", nargs="*", default=["bc", "dt", "abil-bc", "abil-dt"])
     parser.add_argument("--episodes", type=int, default=20, help="evaluation episodes per method and task")
     parser.add_argument("--seed", type=int, default=0, help="learner seed")
-    parser.add_argument("--abduction-task", nargs="*", default=["making_tea", "collect_misplaced_items"],
-                        help="tasks whose grounded FSM the abduction benchmark uses")  # fmt: skip
+    parser.add_argument(
+        "--abduction-task",
+        nargs="*",
+        default=["making_tea", "collect_misplaced_items"],
+        help="tasks whose grounded FSM the abduction benchmark uses",
+    )
     parser.add_argument("--abduction-demos", type=int, default=20, help="demonstrations per abduction task")
     parser.add_argument("--problems", type=int, default=100, help="random FSM problems")
     parser.add_argument("--states", type=int, default=5, help="states of each random FSM")
@@ -254,8 +291,13 @@ def main() -> None:
         "--brute-limit", type=float, default=2e6, help="skip brute force beyond this many paths"
     )
     parser.add_argument("--min-seconds", type=float, default=1.0, help="minimum timing of the DP per set")
-    parser.add_argument("--sections", nargs="*", default=["a", "b", "d"], choices=["a", "b", "d"],
-                        help="a: abduction, b: training and evaluation (with c), d: training throughput")  # fmt: skip
+    parser.add_argument(
+        "--sections",
+        nargs="*",
+        default=["a", "b", "d"],
+        choices=["a", "b", "d"],
+        help="a: abduction, b: training and evaluation (with c), d: training throughput",
+    )
     parser.add_argument("--costs-csv", help="also write (b)'s per-job costs here (input of suite_time.py)")
     parser.add_argument("--throughput-task", default="making_tea", help="task of the throughput measurement")
     parser.add_argument("--throughput-demos", type=int, default=100, help="demonstrations it trains on")
@@ -275,8 +317,10 @@ def print_throughput(args: argparse.Namespace) -> None:
     spec = load_task(args.throughput_task)
     seeds = load_suite("minibehavior").demo_seeds(0, args.throughput_demos)
     episodes = [expert_episode(spec, seed) for seed in seeds]
-    print(f"(d) training throughput on {args.throughput_demos} demonstrations of {spec.key}: samples per CPU "
-          "second, one torch thread, reference loop vs today's (same run, same data)")  # fmt: skip
+    print(
+        f"(d) training throughput on {args.throughput_demos} demonstrations of {spec.key}: samples per CPU "
+        "second, one torch thread, reference loop vs today's (same run, same data)"
+    )
     rows = throughput_rows(episodes, spec, args.throughput_seconds)
     print(f"{'network':28s} {'samples':>8s} {'reference/s':>12s} {'new/s':>10s} {'ratio':>6s}  target >= 5x")
     for label, size, reference, new in rows:
@@ -289,8 +333,10 @@ def print_abduction(args: argparse.Namespace) -> None:
     """Section (a)."""
     print("(a) abduction: time steps per CPU second, exact DP vs brute-force enumeration (same problems)")
     rows = abduction_rows(args)
-    print(f"{'problems':54s} {'S':>4s} {'E':>4s} {'T':>6s} {'DP steps/s':>11s} {'brute steps/s':>14s} "
-          f"{'ratio':>8s}  note")  # fmt: skip
+    print(
+        f"{'problems':54s} {'S':>4s} {'E':>4s} {'T':>6s} {'DP steps/s':>11s} {'brute steps/s':>14s} "
+        f"{'ratio':>8s}  note"
+    )
     for label, s, e, t, dp, bf, note in rows:
         brute = f"{bf:14,.0f}" if bf is not None else f"{'-':>14s}"
         ratio = f"{dp / bf:8.1f}" if bf is not None else f"{'-':>8s}"
@@ -299,18 +345,26 @@ def print_abduction(args: argparse.Namespace) -> None:
 
 def print_learners(args: argparse.Namespace) -> None:
     """Sections (b) and (c)."""
-    print(f"\n(b, c) training and evaluation ({args.demos} demos, {args.episodes} evaluation episodes, default "
-          "configs, one torch thread)")  # fmt: skip
+    print(
+        f"\n(b, c) training and evaluation ({args.demos} demos, {args.episodes} evaluation episodes, default "
+        "configs, one torch thread)"
+    )
     rows = learner_rows(args)
-    print(f"\n{'task':24s} {'demos':>5s} {'method':8s} {'train s':>8s} {'eval s/ep':>10s} {'1-by-1 s/ep':>12s} "
-          f"{'ms/step':>8s} {'success':>8s} {'steps':>6s} {'paper s/eval':>13s} {'target':>7s}")  # fmt: skip
+    print(
+        f"\n{'task':24s} {'demos':>5s} {'method':8s} {'train s':>8s} {'eval s/ep':>10s} {'1-by-1 s/ep':>12s} "
+        f"{'ms/step':>8s} {'success':>8s} {'steps':>6s} {'paper s/eval':>13s} {'target':>7s}"
+    )
     for key, demos, method, train, per_episode, sequential, success, steps in rows:
         paper = f"{PAPER_SECONDS[method]:13.1f}" if method in PAPER_SECONDS else f"{'':13s}"
         ok = "OK" if max(per_episode, sequential) < TARGET_SECONDS else "SLOW"
-        print(f"{key:24s} {demos:5d} {method:8s} {train:8.1f} {per_episode:10.4f} {sequential:12.4f} "
-              f"{sequential / steps * 1e3:8.2f} {success:8.2f} {steps:6.1f} {paper} {ok:>7s}")  # fmt: skip
-    print(f"\npaper: {PAPER_SECONDS['bc']} s (BC) to {PAPER_SECONDS['abil-dt']} s (ABIL-DT) per evaluation; "
-          f"target here: < {TARGET_SECONDS} s per episode for every method")  # fmt: skip
+        print(
+            f"{key:24s} {demos:5d} {method:8s} {train:8.1f} {per_episode:10.4f} {sequential:12.4f} "
+            f"{sequential / steps * 1e3:8.2f} {success:8.2f} {steps:6.1f} {paper} {ok:>7s}"
+        )
+    print(
+        f"\npaper: {PAPER_SECONDS['bc']} s (BC) to {PAPER_SECONDS['abil-dt']} s (ABIL-DT) per evaluation; "
+        f"target here: < {TARGET_SECONDS} s per episode for every method"
+    )
     if args.costs_csv:
         columns = ["task", "demos", "method", "train_seconds", "eval_seconds_per_episode", "success_rate"]
         records = [(r[0], r[1], r[2], r[3], r[4], r[6]) for r in rows]

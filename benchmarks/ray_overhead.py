@@ -35,8 +35,13 @@ from minibehavior_abil.runner.stages import run_job
 
 def probe_jobs(seeds: int, steps: int) -> list:
     """Small real jobs: bc on installing_a_printer (smoke preset budget), one per seed."""
-    options = RunOptions(preset="smoke", tasks=("installing_a_printer",), methods=("bc",),
-                         seeds=tuple(range(seeds)), overrides=(("bc", "steps", steps),))  # fmt: skip
+    options = RunOptions(
+        preset="smoke",
+        tasks=("installing_a_printer",),
+        methods=("bc",),
+        seeds=tuple(range(seeds)),
+        overrides=(("bc", "steps", steps),),
+    )
     return plan_jobs(options)
 
 
@@ -124,26 +129,31 @@ def measure(seeds: int, steps: int, payload_mb: float) -> dict[str, float]:
             pairs = [(timed_local(job), timed_remote(task, job)) for job in jobs]
     baseline, remote = [p[0] for p in pairs], [p[1] for p in pairs]
     return {
-        "connect_and_ship_seconds": connect, **timings, "payload_mb": payload_mb,
-        "baseline_job_seconds": statistics.median(baseline), "cluster_job_seconds": statistics.median(remote),
+        "connect_and_ship_seconds": connect,
+        **timings,
+        "payload_mb": payload_mb,
+        "baseline_job_seconds": statistics.median(baseline),
+        "cluster_job_seconds": statistics.median(remote),
         "per_job_overhead_seconds": statistics.median(r - b for b, r in pairs),
         "jobs": len(jobs),
-    }  # fmt: skip
+    }
 
 
 def report(figures: dict[str, float]) -> str:
     """The printed table."""
     ratio = figures["cluster_job_seconds"] / figures["baseline_job_seconds"]
-    return "\n".join([
-        f"baseline: {figures['jobs']} bc jobs run in this process: median {figures['baseline_job_seconds']:.2f} s per job",
-        f"the same jobs through a 2-node local Ray cluster: median {figures['cluster_job_seconds']:.2f} s per job "
-        f"(ratio {ratio:.2f})",
-        f"  per-job overhead, warm worker (median): {figures['per_job_overhead_seconds']:+.2f} s",
-        f"once per run: join and ship package:  {figures['connect_and_ship_seconds']:.2f} s",
-        f"once per worker: cold start + import: {figures['cold_worker_seconds']:.2f} s",
-        f"empty task round trip (warm):         {1000 * figures['task_round_trip_seconds']:.1f} ms",
-        f"{figures['payload_mb']:.1f} MB result to the driver:       {1000 * figures['transfer_seconds']:.1f} ms",
-    ])  # fmt: skip
+    return "\n".join(
+        [
+            f"baseline: {figures['jobs']} bc jobs run in this process: median {figures['baseline_job_seconds']:.2f} s per job",
+            f"the same jobs through a 2-node local Ray cluster: median {figures['cluster_job_seconds']:.2f} s per job "
+            f"(ratio {ratio:.2f})",
+            f"  per-job overhead, warm worker (median): {figures['per_job_overhead_seconds']:+.2f} s",
+            f"once per run: join and ship package:  {figures['connect_and_ship_seconds']:.2f} s",
+            f"once per worker: cold start + import: {figures['cold_worker_seconds']:.2f} s",
+            f"empty task round trip (warm):         {1000 * figures['task_round_trip_seconds']:.1f} ms",
+            f"{figures['payload_mb']:.1f} MB result to the driver:       {1000 * figures['transfer_seconds']:.1f} ms",
+        ]
+    )
 
 
 def main() -> None:

@@ -149,22 +149,46 @@ goal: (and (ontop printer_0 table_0) (toggled_on printer_0))
     [
         (TASK + "max_steps: 40\n", ["max_steps", "duplicate key 'max_steps' (first given at line 5)"], 10),
         (TASK.replace("room: {size: 8, rows: 1", "room: {size: 8, size: 9"), ["room.size", "duplicate"], 4),
-        (TASK.replace("max_steps:", "max_step:"), ["max_step:", "did you mean the required key 'max_steps'?"], 5),
+        (
+            TASK.replace("max_steps:", "max_step:"),
+            ["max_step:", "did you mean the required key 'max_steps'?"],
+            5,
+        ),
         (TASK.replace("goal:", "gaol:"), ["gaol", "did you mean the required key 'goal'?"], 9),
         (TASK + "descripton: x\n", ["descripton", "did you mean 'description'?", "valid choices"], 10),
-        (TASK.replace("(ontop printer_0 table_0)", "(inside printer_0 table_0)"),
-         ["goal", "(inside printer_0 table_0): table cannot contain anything", "valid choices: cabinet"], 9),
-        (TASK.replace("(onfloor printer_0)", "(inside printer_0 table)"),
-         ["init.0", "(inside printer_0 table): table cannot contain anything"], 8),
-        (TASK.replace("(ontop printer_0 table_0)", "(forall (?t - table) (inside printer_0 ?t))"),
-         ["goal", "table cannot contain anything"], 9),
-        (TASK.replace("(ontop printer_0 table_0)", "(ontop cabinet_0 table_0)"),
-         ["goal", "cabinet is furniture; only items are ontop something"], 9),
+        (
+            TASK.replace("(ontop printer_0 table_0)", "(inside printer_0 table_0)"),
+            ["goal", "(inside printer_0 table_0): table cannot contain anything", "valid choices: cabinet"],
+            9,
+        ),
+        (
+            TASK.replace("(onfloor printer_0)", "(inside printer_0 table)"),
+            ["init.0", "(inside printer_0 table): table cannot contain anything"],
+            8,
+        ),
+        (
+            TASK.replace("(ontop printer_0 table_0)", "(forall (?t - table) (inside printer_0 ?t))"),
+            ["goal", "table cannot contain anything"],
+            9,
+        ),
+        (
+            TASK.replace("(ontop printer_0 table_0)", "(ontop cabinet_0 table_0)"),
+            ["goal", "cabinet is furniture; only items are ontop something"],
+            9,
+        ),
     ],
-    ids=["duplicate top key", "duplicate nested key", "misspelt required key", "misspelt goal",
-         "misspelt optional key", "inside a table", "inside a category", "inside a quantified table",
-         "furniture on top"],
-)  # fmt: skip
+    ids=[
+        "duplicate top key",
+        "duplicate nested key",
+        "misspelt required key",
+        "misspelt goal",
+        "misspelt optional key",
+        "inside a table",
+        "inside a category",
+        "inside a quantified table",
+        "furniture on top",
+    ],
+)
 def test_file_problems_are_named(tmp_path, text, needles, line):
     with pytest.raises(SpecError) as info:
         parse_task_file(tmp_path / "demo.yaml", text=text)

@@ -60,8 +60,10 @@ def test_validate_the_repository(app):
 
 
 def _task_text(key: str, init: str = "(onfloor printer_0)", objects: str = "{table: 1, printer: 1}") -> str:
-    return (f"key: {key}\nversion: 0\ndescription: test\nroom: {{size: 8}}\nmax_steps: 30\n"
-            f"objects: {objects}\ninit:\n  - {init}\ngoal: (ontop printer_0 table_0)\n")  # fmt: skip
+    return (
+        f"key: {key}\nversion: 0\ndescription: test\nroom: {{size: 8}}\nmax_steps: 30\n"
+        f"objects: {objects}\ninit:\n  - {init}\ngoal: (ontop printer_0 table_0)\n"
+    )
 
 
 @pytest.mark.parametrize(

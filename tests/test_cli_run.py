@@ -26,12 +26,31 @@ def invoke(*args: str | Path):
 
 def row(**overrides) -> ResultRow:
     values = {
-        "suite": "minibehavior", "suite_version": 0, "preset": "smoke", "split": "basic", "task": "installing_a_printer",
-        "task_version": 0, "train_variant": "base", "eval_variant": "base", "method": "bc", "learner_config_hash": "lc0", "seed": 0, "demos": 4,
-        "episodes": 3, "success_rate": 2 / 3, "goal_fraction": 0.75, "mean_steps": 21.0,
-        "seconds_per_episode": 0.01, "train_seconds": 1.5, "grounding_accuracy": math.nan,
-        "config_hash": "0123456789abcdef", "code_hash": "fedcba9876543210", "package_version": "0.1.0", "git_commit": "abc", "date": "2026-01-01",
-    }  # fmt: skip
+        "suite": "minibehavior",
+        "suite_version": 0,
+        "preset": "smoke",
+        "split": "basic",
+        "task": "installing_a_printer",
+        "task_version": 0,
+        "train_variant": "base",
+        "eval_variant": "base",
+        "method": "bc",
+        "learner_config_hash": "lc0",
+        "seed": 0,
+        "demos": 4,
+        "episodes": 3,
+        "success_rate": 2 / 3,
+        "goal_fraction": 0.75,
+        "mean_steps": 21.0,
+        "seconds_per_episode": 0.01,
+        "train_seconds": 1.5,
+        "grounding_accuracy": math.nan,
+        "config_hash": "0123456789abcdef",
+        "code_hash": "fedcba9876543210",
+        "package_version": "0.1.0",
+        "git_commit": "abc",
+        "date": "2026-01-01",
+    }
     return ResultRow(**{**values, **overrides})
 
 
@@ -58,41 +77,89 @@ def assert_one_line_error(result, *fragments: str) -> str:
 
 
 BAD_RUNS = {
-    "unknown suite": (["--suite", "nosuch"], ["unknown suite 'nosuch'", "valid choices: babyai, minibehavior"]),
-    "unknown task": ([*SMOKE, "--tasks", "installing_a_printer,nosuch"],
-                     ["unknown task 'nosuch'", "valid choices:", "opening_packages", "sorting_books"]),
-    "unknown method": (["--preset", "smoke", "--methods", "bc,nosuch"],
-                       ["unknown method 'nosuch'", "abil-bc", "abil-dt", "dt", "package.module:factory"]),
-    "unimportable method": (["--preset", "smoke", "--methods", "no_such_module:Factory"],
-                            ["--methods", "cannot load method 'no_such_module:Factory'", "valid choices:", "abil-bc"]),
-    "unknown preset": (["--preset", "nosuch"], ["unknown preset 'nosuch'", "default, paper, robustness, robustness_check, smoke"]),
-    "unknown split": ([*SMOKE, "--splits", "nosuch"], ["unknown split 'nosuch'", "basic, compositional, data_efficiency, gen, kb_robustness"]),
+    "unknown suite": (
+        ["--suite", "nosuch"],
+        ["unknown suite 'nosuch'", "valid choices: babyai, minibehavior"],
+    ),
+    "unknown task": (
+        [*SMOKE, "--tasks", "installing_a_printer,nosuch"],
+        ["unknown task 'nosuch'", "valid choices:", "opening_packages", "sorting_books"],
+    ),
+    "unknown method": (
+        ["--preset", "smoke", "--methods", "bc,nosuch"],
+        ["unknown method 'nosuch'", "abil-bc", "abil-dt", "dt", "package.module:factory"],
+    ),
+    "unimportable method": (
+        ["--preset", "smoke", "--methods", "no_such_module:Factory"],
+        ["--methods", "cannot load method 'no_such_module:Factory'", "valid choices:", "abil-bc"],
+    ),
+    "unknown preset": (
+        ["--preset", "nosuch"],
+        ["unknown preset 'nosuch'", "default, paper, robustness, robustness_check, smoke"],
+    ),
+    "unknown split": (
+        [*SMOKE, "--splits", "nosuch"],
+        ["unknown split 'nosuch'", "basic, compositional, data_efficiency, gen, kb_robustness"],
+    ),
     "bad seeds": ([*SMOKE, "--seeds", "0,x"], ["--seeds", "int"]),
     "no seeds": ([*SMOKE, "--seeds", ","], ["--seeds", "without empty entries"]),
     "repeated seed": ([*SMOKE, "--seeds", "0,0"], ["--seeds: 0 given more than once"]),
     "negative seed": ([*SMOKE, "--seeds", "-1"], ["--seeds", "greater than or equal to 0"]),
     "empty tasks": ([*SMOKE, "--tasks", ""], ["--tasks", "without empty entries"]),
-    "empty entry in tasks": ([*SMOKE, "--tasks", "installing_a_printer,"], ["--tasks", "without empty entries"]),
-    "repeated task": ([*SMOKE, "--tasks", "sorting_books,sorting_books"], ["--tasks: sorting_books given more than once"]),
+    "empty entry in tasks": (
+        [*SMOKE, "--tasks", "installing_a_printer,"],
+        ["--tasks", "without empty entries"],
+    ),
+    "repeated task": (
+        [*SMOKE, "--tasks", "sorting_books,sorting_books"],
+        ["--tasks: sorting_books given more than once"],
+    ),
     "repeated method": (["--preset", "smoke", "--methods", "bc,bc"], ["--methods: bc given more than once"]),
     "repeated split": ([*SMOKE, "--splits", "gen,gen"], ["--splits: gen given more than once"]),
-    "--set without =": ([*SMOKE, "--set", "bc.max_epochs"], ["--set: expected METHOD.FIELD=VALUE, got 'bc.max_epochs'"]),
-    "--set without METHOD.": ([*SMOKE, "--set", "max_epochs=5"], ["--set: expected METHOD.FIELD=VALUE, got 'max_epochs=5'"]),
-    "--set unknown field": ([*SMOKE, "--set", "bc.nosuch=5"],
-                            ["--set", "bc", "nosuch", "valid: batch_size", "max_epochs"]),
-    "--set wrong type": ([*SMOKE, "--set", "bc.max_epochs=abc"], ["--set", "BCConfig.max_epochs='abc'", "valid integer"]),
-    "--set max_epochs 0": ([*SMOKE, "--set", "bc.max_epochs=0"], ["--set", "BCConfig.max_epochs=0", "greater than or equal to 1"]),
-    "--set float max_epochs": ([*SMOKE, "--set", "bc.max_epochs=1.5"], ["BCConfig.max_epochs=1.5", "valid integer"]),
-    "--set batch size 0": ([*SMOKE, "--set", "abil-bc.batch_size=0"], ["AbilBCConfig.batch_size=0", "greater than or equal to 1"]),
+    "--set without =": (
+        [*SMOKE, "--set", "bc.max_epochs"],
+        ["--set: expected METHOD.FIELD=VALUE, got 'bc.max_epochs'"],
+    ),
+    "--set without METHOD.": (
+        [*SMOKE, "--set", "max_epochs=5"],
+        ["--set: expected METHOD.FIELD=VALUE, got 'max_epochs=5'"],
+    ),
+    "--set unknown field": (
+        [*SMOKE, "--set", "bc.nosuch=5"],
+        ["--set", "bc", "nosuch", "valid: batch_size", "max_epochs"],
+    ),
+    "--set wrong type": (
+        [*SMOKE, "--set", "bc.max_epochs=abc"],
+        ["--set", "BCConfig.max_epochs='abc'", "valid integer"],
+    ),
+    "--set max_epochs 0": (
+        [*SMOKE, "--set", "bc.max_epochs=0"],
+        ["--set", "BCConfig.max_epochs=0", "greater than or equal to 1"],
+    ),
+    "--set float max_epochs": (
+        [*SMOKE, "--set", "bc.max_epochs=1.5"],
+        ["BCConfig.max_epochs=1.5", "valid integer"],
+    ),
+    "--set batch size 0": (
+        [*SMOKE, "--set", "abil-bc.batch_size=0"],
+        ["AbilBCConfig.batch_size=0", "greater than or equal to 1"],
+    ),
     "--set lr 0": ([*SMOKE, "--set", "bc.lr=0"], ["BCConfig.lr=0", "greater than 0"]),
     "--set negative lr": ([*SMOKE, "--set", "bc.lr=-0.1"], ["BCConfig.lr=-0.1", "greater than 0"]),
-    "--set perception max_epochs 0": ([*SMOKE, "--set", "abil-bc.perception_max_epochs=0"],
-                                 ["AbilBCConfig.perception_max_epochs=0", "greater than or equal to 1"]),
-    "--set unknown device": ([*SMOKE, "--set", "bc.device=gpu"], ["BCConfig.device='gpu'", "auto, cpu or cuda"]),
-    "--set a method not run": ([*SMOKE, "--set", "dt.max_epochs=5"],
-                               ["--set", "'dt' is not a method of this run", "valid choices: abil-bc, bc"]),
+    "--set perception max_epochs 0": (
+        [*SMOKE, "--set", "abil-bc.perception_max_epochs=0"],
+        ["AbilBCConfig.perception_max_epochs=0", "greater than or equal to 1"],
+    ),
+    "--set unknown device": (
+        [*SMOKE, "--set", "bc.device=gpu"],
+        ["BCConfig.device='gpu'", "auto, cpu or cuda"],
+    ),
+    "--set a method not run": (
+        [*SMOKE, "--set", "dt.max_epochs=5"],
+        ["--set", "'dt' is not a method of this run", "valid choices: abil-bc, bc"],
+    ),
     "unknown executor": ([*SMOKE, "--executor", "slurm"], ["unknown executor 'slurm'", "local, ray"]),
-}  # fmt: skip
+}
 
 
 @pytest.mark.parametrize("args, fragments", list(BAD_RUNS.values()), ids=list(BAD_RUNS))

@@ -32,8 +32,14 @@ def documented_command() -> tuple[dict[str, str], list[str]]:
 def abil_bench(args: list[str], tmp_path: Path, pythonpath: list[str]) -> subprocess.CompletedProcess:
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([*pythonpath, os.environ.get("PYTHONPATH", "")])}
     where = ["--out", str(tmp_path / "lb"), "--cache", str(tmp_path / "cache"), "--jobs", "2"]
-    result = subprocess.run([sys.executable, "-m", "minibehavior_abil", *args, *where], cwd=REPO, env=env,
-                            capture_output=True, text=True, timeout=300)  # fmt: skip
+    result = subprocess.run(
+        [sys.executable, "-m", "minibehavior_abil", *args, *where],
+        cwd=REPO,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert result.returncode == 0, result.stderr[-3000:]
     assert "Traceback" not in result.stderr, result.stderr[-3000:]
     return result
@@ -46,10 +52,13 @@ def test_the_documented_command_scores_the_example(tmp_path):
     rows = read_rows(tmp_path / "lb" / "minibehavior-smoke.csv")
     assert {row.method for row in rows} == {METHOD}
     assert {(row.split, row.task, row.eval_variant) for row in rows} == {
-        ("basic", "installing_a_printer", "base"), ("gen", "installing_a_printer", "gen"),
-        ("basic", "opening_packages", "base"), ("gen", "opening_packages", "gen"),
-        ("compositional", "opening_packages", "base"), ("compositional", "opening_packages", "n3"),
-    }  # fmt: skip
+        ("basic", "installing_a_printer", "base"),
+        ("gen", "installing_a_printer", "gen"),
+        ("basic", "opening_packages", "base"),
+        ("gen", "opening_packages", "gen"),
+        ("compositional", "opening_packages", "base"),
+        ("compositional", "opening_packages", "n3"),
+    }
     assert all(row.episodes == 3 and row.demos == 4 and 0 <= row.success_rate <= 1 for row in rows)
     text = (tmp_path / "lb" / "minibehavior-smoke.md").read_text(encoding="utf-8")
     assert re.search(rf"^\| {re.escape(METHOD)} +\| Basic +\| 0\.\d{{3}} ", text, re.M)  # summary row
@@ -64,8 +73,19 @@ def test_an_entry_point_registers_a_short_name(tmp_path):
     (dist / "METADATA").write_text("Metadata-Version: 2.1\nName: frequency-plugin\nVersion: 0.1\n")
     (dist / "entry_points.txt").write_text(f"[minibehavior_abil.learners]\nfrequency = {METHOD}\n")
     assert '[project.entry-points."minibehavior_abil.learners"]' in DOC.read_text(encoding="utf-8")
-    args = ["run", "--preset", "smoke", "--methods", "frequency", "--tasks", "installing_a_printer",
-            "--splits", "basic", "--set", "frequency.smoothing=1"]  # fmt: skip
+    args = [
+        "run",
+        "--preset",
+        "smoke",
+        "--methods",
+        "frequency",
+        "--tasks",
+        "installing_a_printer",
+        "--splits",
+        "basic",
+        "--set",
+        "frequency.smoothing=1",
+    ]
     abil_bench(args, tmp_path, [str(REPO / "examples"), str(tmp_path / "site")])
     (row,) = read_rows(tmp_path / "lb" / "minibehavior-smoke.csv")
     assert (row.method, row.task, row.split) == ("frequency", "installing_a_printer", "basic")

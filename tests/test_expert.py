@@ -82,8 +82,16 @@ def test_expert_works_through_gymnasium_make_and_as_a_learner_row() -> None:
 
 def test_report_table_has_a_row_per_variant() -> None:
     rows = [expert_lengths(load_task("opening_packages", v), range(3)) for v in ("base", "n1")]
-    text = markdown(rows, {("opening_packages", "base"): {"paper_max_steps": "60", "paper_expert_ok": "100",
-                                                        "paper_expert_mean": "19.4"}})  # fmt: skip
+    text = markdown(
+        rows,
+        {
+            ("opening_packages", "base"): {
+                "paper_max_steps": "60",
+                "paper_expert_ok": "100",
+                "paper_expert_mean": "19.4",
+            }
+        },
+    )
     assert "| opening_packages | base | 3/3 |" in text and "| 60 | 100 | 19.4 |" in text
     assert "| opening_packages | n1 | 3/3 |" in text
 

@@ -148,8 +148,16 @@ def test_progress_reports_epochs_losses_and_fractions_within_the_span() -> None:
         lr=0.05, weight_decay=0.0, batch_size=1, max_epochs=50, patience=2, min_epoch_steps=1
     )
     reports: list[TrainingProgress] = []
-    fit_epochs(Weight(), Scalars(3, "train"), Scalars(1, "held"), drifting_loss, config, "toy",
-               progress=reports.append, span=(0.2, 0.6))  # fmt: skip
+    fit_epochs(
+        Weight(),
+        Scalars(3, "train"),
+        Scalars(1, "held"),
+        drifting_loss,
+        config,
+        "toy",
+        progress=reports.append,
+        span=(0.2, 0.6),
+    )
     fractions = [r.fraction for r in reports]
     assert fractions == sorted(fractions) and fractions[0] > 0.2 and fractions[-1] == 0.6
     assert {r.stage for r in reports} == {"toy"} and reports[0].epoch == 1

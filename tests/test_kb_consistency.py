@@ -96,10 +96,18 @@ def _walks(draw: st.DrawFn) -> tuple[GroundFsm, list[int], list[int], list[int]]
     atoms = tuple(("p", f"o{i}") for i in range(num_atoms))
     size = draw(st.integers(2, min(2**num_atoms, 8)))
     states = tuple(frozenset(atoms[j] for j in range(num_atoms) if i >> j & 1) for i in range(size))
-    pairs = draw(st.lists(st.tuples(st.integers(0, size - 1), st.integers(0, size - 1)).filter(lambda p: p[0] != p[1]),
-                          min_size=1, max_size=12, unique=True))  # fmt: skip
-    edges = tuple(GroundEdge(a, b, f"op{e}", (f"o{e}",), frozenset(draw(st.sets(st.integers(3, 14), min_size=1))))
-                  for e, (a, b) in enumerate(pairs))  # fmt: skip
+    pairs = draw(
+        st.lists(
+            st.tuples(st.integers(0, size - 1), st.integers(0, size - 1)).filter(lambda p: p[0] != p[1]),
+            min_size=1,
+            max_size=12,
+            unique=True,
+        )
+    )
+    edges = tuple(
+        GroundEdge(a, b, f"op{e}", (f"o{e}",), frozenset(draw(st.sets(st.integers(3, 14), min_size=1))))
+        for e, (a, b) in enumerate(pairs)
+    )
     tracked = (*atoms, ("q", "never"))  # a tracked atom that no state contains
     fsm = GroundFsm("synthetic", "base", tracked, states, ("n",), ("n",) * size, edges, (0,), (size - 1,))
     walk, fired, actions = [0], [], []

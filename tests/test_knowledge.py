@@ -63,46 +63,81 @@ def _replace(old: str, new: str, text: str = SORTING) -> str:
 
 
 MALFORMED = {
-    "unknown predicate": (_replace("(inhand ?b - book hardback)", "(holding ?b - book hardback)"),
-                          "unknown predicate 'holding'"),
-    "wrong arity": (_replace("(inhand ?b - book hardback)", "(inhand ?b - book ?s - shelf)"),
-                    "(inhand ...) takes 1 argument(s), got 2"),
+    "unknown predicate": (
+        _replace("(inhand ?b - book hardback)", "(holding ?b - book hardback)"),
+        "unknown predicate 'holding'",
+    ),
+    "wrong arity": (
+        _replace("(inhand ?b - book hardback)", "(inhand ?b - book ?s - shelf)"),
+        "(inhand ...) takes 1 argument(s), got 2",
+    ),
     "unknown operator": (_replace("operator: pick", "operator: grab"), "unknown operator 'grab'"),
-    "unreachable node": (_replace("  free: (handsfree)\n", "  free: (handsfree)\n  lost: (handsfree)\n"),
-                         "node 'lost' is unreachable"),
-    "no reachable accepting node": (_replace("to: [free, done]", "to: free"),
-                                    "no accepting node is reachable from the initial node 'free'"),
-    "action forbidden by the domain": (_replace("initial: free", "operators:\n  pick:\n    actions: [left, right, "
-                                                "forward, pickup_0, drop_in]\ninitial: free"),
-                                       "action 'drop_in' is not allowed for operator 'pick' by the domain"),
+    "unreachable node": (
+        _replace("  free: (handsfree)\n", "  free: (handsfree)\n  lost: (handsfree)\n"),
+        "node 'lost' is unreachable",
+    ),
+    "no reachable accepting node": (
+        _replace("to: [free, done]", "to: free"),
+        "no accepting node is reachable from the initial node 'free'",
+    ),
+    "action forbidden by the domain": (
+        _replace(
+            "initial: free",
+            "operators:\n  pick:\n    actions: [left, right, forward, pickup_0, drop_in]\ninitial: free",
+        ),
+        "action 'drop_in' is not allowed for operator 'pick' by the domain",
+    ),
     "accepting does not imply the goal": (
-        _replace("done: (forall (?b - book hardback) (exists (?s - shelf) (ontop ?b ?s)))",
-                 "done: (exists (?b - book hardback) (exists (?s - shelf) (ontop ?b ?s)))"),
-        "accepting node 'done' does not imply the task goal"),
-    "unknown category": (_replace("(inhand ?b - book hardback)", "(inhand ?b - book hardbak)"),
-                         "unknown category 'hardbak'"),
+        _replace(
+            "done: (forall (?b - book hardback) (exists (?s - shelf) (ontop ?b ?s)))",
+            "done: (exists (?b - book hardback) (exists (?s - shelf) (ontop ?b ?s)))",
+        ),
+        "accepting node 'done' does not imply the task goal",
+    ),
+    "unknown category": (
+        _replace("(inhand ?b - book hardback)", "(inhand ?b - book hardbak)"),
+        "unknown category 'hardbak'",
+    ),
     "unknown key": (SORTING + "colour: red\n", "unknown key"),
-    "edge lands in the wrong node": (_replace("to: [free, done]", "to: [holding, done]"),
-                                     "leads from node 'holding' to node 'free', not 'holding' or 'done'"),
-    "goal atom not tracked": (_replace("(ontop ?b - book hardback ?s - shelf)", "(ontop ?b - book ?s - shelf)"),
-                              "the goal atom (ontop hardback_0 shelf_0) is not tracked"),
-    "furniture where an item is expected": (_replace("(inhand ?b - book hardback)", "(inhand ?b - shelf)"),
-                                            "category 'shelf' is furniture, but inhand expects an item"),
-    "missing ability": (_replace("- (handsfree)", "- (handsfree)\n  - (open ?b - book)"),
-                        "category 'book' has no ability 'open'"),
-    "untracked predicate in a node": (_replace("free: (handsfree)", "free: (onfloor book_0)"),
-                                      "predicate 'onfloor' is not tracked"),
-    "unbound variable in a guard": (_replace("if: (not (exists (?s - shelf) (ontop ?b ?s)))",
-                                             "if: (not (ontop ?b ?s))"), "variable ?s is not bound"),
-    "too few operator arguments": (_replace("args: (?b - book hardback ?s - shelf)", "args: (?b - book)"),
-                                   "operator 'place_on' takes 2 argument(s)"),
-    "effect on an untracked predicate": (_replace("operator: place_on\n", "operator: place_on\n    add: (onfloor ?b)\n"),
-                                         "effect on 'onfloor', which this knowledge base does not track"),
+    "edge lands in the wrong node": (
+        _replace("to: [free, done]", "to: [holding, done]"),
+        "leads from node 'holding' to node 'free', not 'holding' or 'done'",
+    ),
+    "goal atom not tracked": (
+        _replace("(ontop ?b - book hardback ?s - shelf)", "(ontop ?b - book ?s - shelf)"),
+        "the goal atom (ontop hardback_0 shelf_0) is not tracked",
+    ),
+    "furniture where an item is expected": (
+        _replace("(inhand ?b - book hardback)", "(inhand ?b - shelf)"),
+        "category 'shelf' is furniture, but inhand expects an item",
+    ),
+    "missing ability": (
+        _replace("- (handsfree)", "- (handsfree)\n  - (open ?b - book)"),
+        "category 'book' has no ability 'open'",
+    ),
+    "untracked predicate in a node": (
+        _replace("free: (handsfree)", "free: (onfloor book_0)"),
+        "predicate 'onfloor' is not tracked",
+    ),
+    "unbound variable in a guard": (
+        _replace("if: (not (exists (?s - shelf) (ontop ?b ?s)))", "if: (not (ontop ?b ?s))"),
+        "variable ?s is not bound",
+    ),
+    "too few operator arguments": (
+        _replace("args: (?b - book hardback ?s - shelf)", "args: (?b - book)"),
+        "operator 'place_on' takes 2 argument(s)",
+    ),
+    "effect on an untracked predicate": (
+        _replace("operator: place_on\n", "operator: place_on\n    add: (onfloor ?b)\n"),
+        "effect on 'onfloor', which this knowledge base does not track",
+    ),
     "unknown task": (_replace("task: sorting_books", "task: sorting_bookz"), "unknown task 'sorting_bookz'"),
     "malformed s-expression": (_replace("free: (handsfree)", "free: (handsfree"), "malformed s-expression"),
-    "inreach cannot be tracked": (_replace("- (handsfree)", "- (handsfree)\n  - (inreach ?b - book)"),
-                                  "inreach changes with every move"),
-}  # fmt: skip
+    "inreach cannot be tracked": (
+        _replace("- (handsfree)", "- (handsfree)\n  - (inreach ?b - book)"),
+        "inreach changes with every move",
+    ),
+}
 
 
 @pytest.mark.parametrize("case", sorted(MALFORMED))
@@ -149,17 +184,28 @@ def test_operator_preconditions_must_be_tracked() -> None:
 
 
 MALFORMED_DOMAIN = {
-    "unknown action": (DOMAIN.replace("actions: [left, right, forward, drop_in]", "actions: [left, right, forward, dropin]"),
-                       "unknown action 'dropin'"),
-    "effect action not allowed": (DOMAIN.replace("effect_actions: [drop_in]", "effect_actions: [drop_0]"),
-                                  "effect action(s) drop_0 not in actions"),
-    "no navigation": (DOMAIN.replace("actions: [left, right, forward, open]", "actions: [open]"),
-                      "include left, right, forward"),
+    "unknown action": (
+        DOMAIN.replace("actions: [left, right, forward, drop_in]", "actions: [left, right, forward, dropin]"),
+        "unknown action 'dropin'",
+    ),
+    "effect action not allowed": (
+        DOMAIN.replace("effect_actions: [drop_in]", "effect_actions: [drop_0]"),
+        "effect action(s) drop_0 not in actions",
+    ),
+    "no navigation": (
+        DOMAIN.replace("actions: [left, right, forward, open]", "actions: [open]"),
+        "include left, right, forward",
+    ),
     "unknown effect kind": (DOMAIN.replace("then: drop_in", "then: throw"), "unknown effect kind 'throw'"),
-    "missing vocabulary predicate": (DOMAIN.replace("  frozen: [object]\n", ""), "missing predicate(s) of the vocabulary: frozen"),
-    "bad parameter type": (DOMAIN.replace("parameters: (?x - object)", "parameters: (?x - thing)", 1),
-                           "type must be one of item, furniture, object"),
-}  # fmt: skip
+    "missing vocabulary predicate": (
+        DOMAIN.replace("  frozen: [object]\n", ""),
+        "missing predicate(s) of the vocabulary: frozen",
+    ),
+    "bad parameter type": (
+        DOMAIN.replace("parameters: (?x - object)", "parameters: (?x - thing)", 1),
+        "type must be one of item, furniture, object",
+    ),
+}
 
 
 @pytest.mark.parametrize("case", sorted(MALFORMED_DOMAIN))

@@ -81,8 +81,9 @@ def test_policies_need_reset_act_and_both_lockstep_members() -> None:
     with pytest.raises(ContractError, match="needs both"):
         check_policy(HalfLockstep(), "x")
     with pytest.raises(ContractError, match="dataclass"):
-        check_learner(type("L", (), {"name": "l", "config_cls": int, "fit": print, "save": print,
-                                     "load": print})(), "l")  # fmt: skip
+        check_learner(
+            type("L", (), {"name": "l", "config_cls": int, "fit": print, "save": print, "load": print})(), "l"
+        )
 
 
 def test_the_abil_head_is_validated_when_the_config_is_built() -> None:

@@ -20,8 +20,16 @@ from minibehavior_abil.runner.stages import run_job
 
 def same_numbers(rows: list[dict], reference: list[dict], *extra: str) -> bool:
     """The same rows up to timings (a job is a pure function of its config), and the ``extra`` fields."""
-    fields = ("split", "eval_variant", "config_hash", "episodes", "success_rate", "goal_fraction", "mean_steps",
-              *extra)  # fmt: skip
+    fields = (
+        "split",
+        "eval_variant",
+        "config_hash",
+        "episodes",
+        "success_rate",
+        "goal_fraction",
+        "mean_steps",
+        *extra,
+    )
     return [[r[f] for f in fields] for r in rows] == [[r[f] for f in fields] for r in reference]
 
 
@@ -38,8 +46,15 @@ def keep_torch_threads():
 @pytest.fixture(scope="module")
 def job_and_cache(tmp_path_factory):
     """A cheap job (bc on installing_a_printer, smoke budget) run once into a driver cache."""
-    (job,) = plan_jobs(RunOptions(preset="smoke", tasks=("installing_a_printer",), methods=("bc",),
-                                  seeds=(0,), overrides=(("bc", "max_epochs", 1),)))  # fmt: skip
+    (job,) = plan_jobs(
+        RunOptions(
+            preset="smoke",
+            tasks=("installing_a_printer",),
+            methods=("bc",),
+            seeds=(0,),
+            overrides=(("bc", "max_epochs", 1),),
+        )
+    )
     cache = tmp_path_factory.mktemp("driver-cache")
     rows = run_job(job, cache)
     return job, cache, rows
@@ -87,18 +102,24 @@ def test_a_fresh_node_returns_checkpoint_digest_and_results_but_no_demonstration
 
 def test_store_writes_sidecars_last_and_stays_inside_the_cache(tmp_path, monkeypatch):
     order = []
-    monkeypatch.setattr("minibehavior_abil.runner.ray_executor.atomic_write_bytes",
-                        lambda path, data: order.append(path.name))  # fmt: skip
-    store_artefacts(tmp_path, {"checkpoints/a.pt.sha256.json": b"{}", "checkpoints/a.pt": b"x",
-                               "results/r.json": b"{}"})  # fmt: skip
+    monkeypatch.setattr(
+        "minibehavior_abil.runner.ray_executor.atomic_write_bytes", lambda path, data: order.append(path.name)
+    )
+    store_artefacts(
+        tmp_path, {"checkpoints/a.pt.sha256.json": b"{}", "checkpoints/a.pt": b"x", "results/r.json": b"{}"}
+    )
     assert order[-1] == "a.pt.sha256.json"
     with pytest.raises(ValueError, match="outside the cache"):
         store_artefacts(tmp_path, {"../escape.json": b"{}"})
 
 
 def test_collect_skips_demonstrations_temporary_files_and_unchanged_inputs(tmp_path):
-    for name, data in {"datasets/d/data.h5": b"d", "checkpoints/.a.pt.123.tmp": b"t",
-                       "checkpoints/a.pt": b"a", "results/r.json": b"r"}.items():  # fmt: skip
+    for name, data in {
+        "datasets/d/data.h5": b"d",
+        "checkpoints/.a.pt.123.tmp": b"t",
+        "checkpoints/a.pt": b"a",
+        "results/r.json": b"r",
+    }.items():
         (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
         (tmp_path / name).write_bytes(data)
     assert collect_artefacts(tmp_path) == {"checkpoints/a.pt": b"a", "results/r.json": b"r"}

@@ -32,8 +32,20 @@ from minibehavior_abil.runner.ray_local_cluster import local_cluster
 
 ray = pytest.importorskip("ray")
 
-RUN = ("--preset", "smoke", "--tasks", "installing_a_printer", "--methods", "bc", "--seeds", "0,1",
-       "--set", "bc.max_epochs=2", "--jobs", "2")  # fmt: skip
+RUN = (
+    "--preset",
+    "smoke",
+    "--tasks",
+    "installing_a_printer",
+    "--methods",
+    "bc",
+    "--seeds",
+    "0,1",
+    "--set",
+    "bc.max_epochs=2",
+    "--jobs",
+    "2",
+)
 METRICS = ("config_hash", "episodes", "success_rate", "goal_fraction", "mean_steps", "grounding_accuracy")
 
 
@@ -63,8 +75,11 @@ def assert_same_rows(out: Path, reference: Path) -> None:
 
 
 def snapshot(cache: Path) -> dict[str, tuple[int, int]]:
-    return {str(p.relative_to(cache)): (p.stat().st_mtime_ns, p.stat().st_size) for p in cache.rglob("*")
-            if p.is_file()}  # fmt: skip
+    return {
+        str(p.relative_to(cache)): (p.stat().st_mtime_ns, p.stat().st_size)
+        for p in cache.rglob("*")
+        if p.is_file()
+    }
 
 
 @pytest.fixture(scope="module")
@@ -125,13 +140,25 @@ def test_smoke_run_on_a_two_node_cluster_matches_a_local_run(cluster, cluster_ru
 
 
 def test_a_job_that_raises_is_recorded_once_and_the_others_finish(cluster, tmp_path):
-    good, bad = plan_jobs(RunOptions(preset="smoke", tasks=("installing_a_printer",), methods=("bc",),
-                                     seeds=(0, 1), overrides=(("bc", "max_epochs", 2),)))  # fmt: skip
+    good, bad = plan_jobs(
+        RunOptions(
+            preset="smoke",
+            tasks=("installing_a_printer",),
+            methods=("bc",),
+            seeds=(0, 1),
+            overrides=(("bc", "max_epochs", 2),),
+        )
+    )
     bad = dataclasses.replace(bad, overrides=(("no_such_field", 1),))  # passes planning, fails in the job
     rows, failures = [], []
-    run_on_ray([good, bad], tmp_path, 2, lambda job, r: rows.append((job, r)),
-               lambda job, error, details: failures.append((job, error, details)),
-               address=cluster.address)  # fmt: skip
+    run_on_ray(
+        [good, bad],
+        tmp_path,
+        2,
+        lambda job, r: rows.append((job, r)),
+        lambda job, error, details: failures.append((job, error, details)),
+        address=cluster.address,
+    )
     assert [job for job, _ in rows] == [good] and len(rows[0][1]) == 2
     assert len(failures) == 1 and failures[0][0] == bad
     assert isinstance(failures[0][1], ValueError) and "no_such_field" in str(failures[0][1])
@@ -162,10 +189,27 @@ def test_a_lost_node_is_retried_and_the_rows_match_a_local_run(cluster, referenc
 
 def test_interrupting_the_driver_cancels_the_clusters_jobs(cluster, tmp_path):
     env = {**os.environ, "RAY_ADDRESS": cluster.address}
-    args = ["run", *RUN, "--set", "bc.max_epochs=100000", "--set", "bc.patience=100000", "--executor", "ray",
-            "--out", str(tmp_path / "lb"), "--cache", str(tmp_path / "cache")]  # fmt: skip
-    driver = subprocess.Popen([sys.executable, "-m", "minibehavior_abil", *args], env=env,
-                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)  # fmt: skip
+    args = [
+        "run",
+        *RUN,
+        "--set",
+        "bc.max_epochs=100000",
+        "--set",
+        "bc.patience=100000",
+        "--executor",
+        "ray",
+        "--out",
+        str(tmp_path / "lb"),
+        "--cache",
+        str(tmp_path / "cache"),
+    ]
+    driver = subprocess.Popen(
+        [sys.executable, "-m", "minibehavior_abil", *args],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
     try:
         deadline = time.monotonic() + 120
         while not cluster.busy_nodes():
@@ -215,8 +259,9 @@ def test_the_whole_smoke_preset_on_a_three_node_cluster_matches_the_local_pool(t
         args = [*smoke, "--out", str(out), "--cache", str(cache)]
         if env is None:
             with local_cluster(workers=2) as three_nodes:
-                result = CliRunner().invoke(cli.app, [*args, "--executor", "ray"],
-                                            env={"RAY_ADDRESS": three_nodes.address})  # fmt: skip
+                result = CliRunner().invoke(
+                    cli.app, [*args, "--executor", "ray"], env={"RAY_ADDRESS": three_nodes.address}
+                )
                 assert not three_nodes.busy_nodes()
         else:
             result = CliRunner().invoke(cli.app, args, env=env)

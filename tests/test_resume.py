@@ -31,8 +31,24 @@ ROWS = 12  # smoke preset, bc + abil-bc: 6 jobs, 12 (split, task, eval variant, 
 
 def command(out: Path, cache: Path, *extra: str, jobs: int = 1) -> list[str]:
     sets = [arg for item in TINY for arg in ("--set", item)]
-    return [sys.executable, "-m", "minibehavior_abil", "run", "--preset", "smoke", "--methods", "bc,abil-bc",
-            "--jobs", str(jobs), *sets, "--out", str(out), "--cache", str(cache), *extra]  # fmt: skip
+    return [
+        sys.executable,
+        "-m",
+        "minibehavior_abil",
+        "run",
+        "--preset",
+        "smoke",
+        "--methods",
+        "bc,abil-bc",
+        "--jobs",
+        str(jobs),
+        *sets,
+        "--out",
+        str(out),
+        "--cache",
+        str(cache),
+        *extra,
+    ]
 
 
 def run(cmd: list[str]) -> subprocess.CompletedProcess:
@@ -87,8 +103,14 @@ def alive(pid: int) -> bool:
 def test_killed_run_resumes_without_recomputing_or_losing_rows(tmp_path, sig, target):
     out, cache = tmp_path / "lb", tmp_path / "cache"
     csv_path = out / "minibehavior-smoke.csv"
-    process = subprocess.Popen(command(out, cache), cwd=REPO, start_new_session=True,
-                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)  # fmt: skip
+    process = subprocess.Popen(
+        command(out, cache),
+        cwd=REPO,
+        start_new_session=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     deadline = time.monotonic() + 180
     try:
         while not (csv_path.exists() and len(csv_path.read_text().splitlines()) > 1):
@@ -138,10 +160,18 @@ def test_corrupted_cache_files_are_detected_and_recomputed(tmp_path):
     selection = ("--tasks", "installing_a_printer", "--splits", "basic")  # 2 jobs: bc, abil-bc
     cmd = command(out, cache, *selection, jobs=2)
     run(cmd)
-    jobs = {job.method: job for job in plan_jobs(RunOptions(
-        preset="smoke", tasks=("installing_a_printer",), methods=("bc", "abil-bc"), splits=("basic",),
-        overrides=parse_set_options(list(TINY)),
-    ))}  # fmt: skip
+    jobs = {
+        job.method: job
+        for job in plan_jobs(
+            RunOptions(
+                preset="smoke",
+                tasks=("installing_a_printer",),
+                methods=("bc", "abil-bc"),
+                splits=("basic",),
+                overrides=parse_set_options(list(TINY)),
+            )
+        )
+    }
     checkpoint = {m: cache / "checkpoints" / f"{job.train_key()}.pt" for m, job in jobs.items()}
     result = {m: cache / "results" / f"{job.eval_key(job.targets[0])}.json" for m, job in jobs.items()}
     assert all(p.is_file() for p in [*checkpoint.values(), *result.values()])

@@ -34,8 +34,21 @@ TASKS = PRESET.tasks
 def run_args(out: Path, cache: Path, *extra: str) -> list[str]:
     """The ``abil-bench run`` arguments of the tiny suite."""
     sets = [arg for item in TINY for arg in ("--set", item)]
-    return ["run", "--preset", "smoke", "--methods", ",".join(METHODS), "--jobs", "2", *sets,
-            "--out", str(out), "--cache", str(cache), *extra]  # fmt: skip
+    return [
+        "run",
+        "--preset",
+        "smoke",
+        "--methods",
+        ",".join(METHODS),
+        "--jobs",
+        "2",
+        *sets,
+        "--out",
+        str(out),
+        "--cache",
+        str(cache),
+        *extra,
+    ]
 
 
 def invoke(args: list[str]):
@@ -131,8 +144,12 @@ def test_markdown_shows_tasks_methods_and_the_papers_numbers(local_run):
     paper = load_paper_results()
     for method in METHODS:
         for task in TASKS:
-            cell = paper[(paper.table == "main") & (paper.task == task) & (paper.split == "basic")
-                         & (paper.method == method)]  # fmt: skip
+            cell = paper[
+                (paper.table == "main")
+                & (paper.task == task)
+                & (paper.split == "basic")
+                & (paper.method == method)
+            ]
             assert f"*(paper {cell.success_mean.iloc[0]:.3f})*" in text
     assert f"`{git_commit()}`" in text
 

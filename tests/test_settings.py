@@ -12,12 +12,31 @@ from minibehavior_abil.runner.configs import make_config
 from minibehavior_abil.spec.suite import load_suite, suite_names
 
 BAD_VALUES = [
-    ("steps", 0), ("steps", -3), ("steps", 2.5), ("epochs", 0), ("batch_size", 0), ("rounds", 0),
-    ("perception_steps", 0), ("lr", 0), ("lr", -1e-3), ("lr", "fast"), ("weight_decay", -0.1),
-    ("dropout", 1.0), ("dropout", -0.5), ("d_model", 0), ("n_head", 0), ("num_categories", 10),
-    ("device", "gpu"), ("device", "cuda:x"), ("layers", -1), ("max_epochs", 0), ("patience", 0),
-    ("perception_max_epochs", 0), ("holdout", 1.0), ("holdout", -0.1),
-]  # fmt: skip
+    ("steps", 0),
+    ("steps", -3),
+    ("steps", 2.5),
+    ("epochs", 0),
+    ("batch_size", 0),
+    ("rounds", 0),
+    ("perception_steps", 0),
+    ("lr", 0),
+    ("lr", -1e-3),
+    ("lr", "fast"),
+    ("weight_decay", -0.1),
+    ("dropout", 1.0),
+    ("dropout", -0.5),
+    ("d_model", 0),
+    ("n_head", 0),
+    ("num_categories", 10),
+    ("device", "gpu"),
+    ("device", "cuda:x"),
+    ("layers", -1),
+    ("max_epochs", 0),
+    ("patience", 0),
+    ("perception_max_epochs", 0),
+    ("holdout", 1.0),
+    ("holdout", -0.1),
+]
 CONFIGS = {name: get_learner(name).config_cls for name in learner_names()}
 CASES = [
     (name, field, value)

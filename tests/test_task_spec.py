@@ -131,54 +131,148 @@ def _edit(old: str, new: str, text: str = TASK) -> str:
 
 # (case id, file text, substrings the message must contain, expected line or None)
 BAD_TASKS = [
-    ("unknown top-level key", TASK + "colour: red\n",
-     ["colour", "unknown key", "valid choices", "description", "max_steps", "variants"], 10),
-    ("unknown category", _edit("printer: 1}", "printer: 1, spaceship: 1}"),
-     ["objects.spaceship", "unknown category 'spaceship'", "valid choices", "apple", "cabinet"], 6),
-    ("unknown predicate in goal", _edit("(toggled_on printer_0))", "(flying printer_0))"),
-     ["goal", "unknown predicate 'flying'", "ontop", "toggled_on"], 9),
-    ("wrong arity", _edit("(toggled_on printer_0))", "(toggled_on printer_0 table_0))"),
-     ["goal", "(toggled_on ...) takes 1 argument(s), got 2"], 9),
-    ("wrong arity in init", _edit("(onfloor printer_0)", "(ontop printer_0)"),
-     ["init.0", "(ontop ...) takes 2 argument(s), got 1"], 8),
-    ("unbalanced parentheses", _edit("(toggled_on printer_0))", "(toggled_on printer_0)"),
-     ["goal", "malformed s-expression", "not closed"], 9),
-    ("unbound variable", _edit("(toggled_on printer_0))", "(toggled_on ?x))"),
-     ["goal", "variable ?x is not bound"], 9),
-    ("unknown object in init", _edit("(onfloor printer_0)", "(onfloor printer_7)"),
-     ["init.0", "unknown object 'printer_7'", "printer_0", "table_0"], 8),
-    ("unknown object in goal", _edit("(ontop printer_0 table_0)", "(ontop printer_0 table_1)"),
-     ["goal", "unknown object 'table_1'"], 9),
-    ("quantifier over a missing category", _edit("(toggled_on printer_0))", "(forall (?b - book) (open ?b)))"),
-     ["goal", "quantifier over 'book'", "no instance", "printer", "table"], 9),
-    ("negative object count", _edit("printer: 1}", "printer: -1}"),
-     ["objects.printer", "object count must be between 0 and 12, got -1"], 6),
-    ("too many objects", _edit("printer: 1}", "printer: 40}"),
-     ["objects.printer", "between 0 and 12, got 40"], 6),
-    ("non-integer object count", _edit("printer: 1}", "printer: many}"),
-     ["objects.printer", "valid integer"], 6),
-    ("invalid YAML syntax", TASK + "  extra: : here\n", ["invalid YAML", "mapping values are not allowed"], 10),
-    ("variant named base", TASK + "variants:\n  base:\n    description: x\n",
-     ["variants.base", "'base' is implied"], None),
-    ("unknown variant override key", TASK + GEN + "    objectz: {book: 1}\n",
-     ["variants.gen.objectz", "unknown key"], 15),
-    ("unknown category in variant", TASK + GEN.replace("basket: 1", "spaceship: 1"),
-     ["variants.gen.objects.spaceship", "unknown category 'spaceship'"], 13),
-    ("unknown object in variant init_add", TASK + GEN.replace("(onfloor basket_0)", "(onfloor basket_3)"),
-     ["variants.gen.init_add.0", "unknown object 'basket_3'"], 14),
-    ("unknown predicate in variant goal", TASK + GEN + "    goal: (gone printer_0)\n",
-     ["goal", "unknown predicate 'gone'"], 15),
+    (
+        "unknown top-level key",
+        TASK + "colour: red\n",
+        ["colour", "unknown key", "valid choices", "description", "max_steps", "variants"],
+        10,
+    ),
+    (
+        "unknown category",
+        _edit("printer: 1}", "printer: 1, spaceship: 1}"),
+        ["objects.spaceship", "unknown category 'spaceship'", "valid choices", "apple", "cabinet"],
+        6,
+    ),
+    (
+        "unknown predicate in goal",
+        _edit("(toggled_on printer_0))", "(flying printer_0))"),
+        ["goal", "unknown predicate 'flying'", "ontop", "toggled_on"],
+        9,
+    ),
+    (
+        "wrong arity",
+        _edit("(toggled_on printer_0))", "(toggled_on printer_0 table_0))"),
+        ["goal", "(toggled_on ...) takes 1 argument(s), got 2"],
+        9,
+    ),
+    (
+        "wrong arity in init",
+        _edit("(onfloor printer_0)", "(ontop printer_0)"),
+        ["init.0", "(ontop ...) takes 2 argument(s), got 1"],
+        8,
+    ),
+    (
+        "unbalanced parentheses",
+        _edit("(toggled_on printer_0))", "(toggled_on printer_0)"),
+        ["goal", "malformed s-expression", "not closed"],
+        9,
+    ),
+    (
+        "unbound variable",
+        _edit("(toggled_on printer_0))", "(toggled_on ?x))"),
+        ["goal", "variable ?x is not bound"],
+        9,
+    ),
+    (
+        "unknown object in init",
+        _edit("(onfloor printer_0)", "(onfloor printer_7)"),
+        ["init.0", "unknown object 'printer_7'", "printer_0", "table_0"],
+        8,
+    ),
+    (
+        "unknown object in goal",
+        _edit("(ontop printer_0 table_0)", "(ontop printer_0 table_1)"),
+        ["goal", "unknown object 'table_1'"],
+        9,
+    ),
+    (
+        "quantifier over a missing category",
+        _edit("(toggled_on printer_0))", "(forall (?b - book) (open ?b)))"),
+        ["goal", "quantifier over 'book'", "no instance", "printer", "table"],
+        9,
+    ),
+    (
+        "negative object count",
+        _edit("printer: 1}", "printer: -1}"),
+        ["objects.printer", "object count must be between 0 and 12, got -1"],
+        6,
+    ),
+    (
+        "too many objects",
+        _edit("printer: 1}", "printer: 40}"),
+        ["objects.printer", "between 0 and 12, got 40"],
+        6,
+    ),
+    (
+        "non-integer object count",
+        _edit("printer: 1}", "printer: many}"),
+        ["objects.printer", "valid integer"],
+        6,
+    ),
+    (
+        "invalid YAML syntax",
+        TASK + "  extra: : here\n",
+        ["invalid YAML", "mapping values are not allowed"],
+        10,
+    ),
+    (
+        "variant named base",
+        TASK + "variants:\n  base:\n    description: x\n",
+        ["variants.base", "'base' is implied"],
+        None,
+    ),
+    (
+        "unknown variant override key",
+        TASK + GEN + "    objectz: {book: 1}\n",
+        ["variants.gen.objectz", "unknown key"],
+        15,
+    ),
+    (
+        "unknown category in variant",
+        TASK + GEN.replace("basket: 1", "spaceship: 1"),
+        ["variants.gen.objects.spaceship", "unknown category 'spaceship'"],
+        13,
+    ),
+    (
+        "unknown object in variant init_add",
+        TASK + GEN.replace("(onfloor basket_0)", "(onfloor basket_3)"),
+        ["variants.gen.init_add.0", "unknown object 'basket_3'"],
+        14,
+    ),
+    (
+        "unknown predicate in variant goal",
+        TASK + GEN + "    goal: (gone printer_0)\n",
+        ["goal", "unknown predicate 'gone'"],
+        15,
+    ),
     ("missing required key", _edit("max_steps: 30\n", ""), ["max_steps", "required key is missing"], None),
     ("top level not a mapping", "- key: demo\n", ["expected a mapping at the top level"], None),
-    ("init not one atom", _edit("(onfloor printer_0)", "(or (onfloor printer_0) (onfloor table_0))"),
-     ["init.0", "an init entry is one atom"], 8),
-    ("negated placement in init", _edit("(onfloor printer_0)", "(not (onfloor printer_0))"),
-     ["init.0", "only ability states can be negated in init, not 'onfloor'"], 8),
-    ("goal predicate used in init", _edit("(onfloor printer_0)", "(nextto printer_0 table_0)"),
-     ["init.0", "unknown predicate 'nextto'"], 8),
+    (
+        "init not one atom",
+        _edit("(onfloor printer_0)", "(or (onfloor printer_0) (onfloor table_0))"),
+        ["init.0", "an init entry is one atom"],
+        8,
+    ),
+    (
+        "negated placement in init",
+        _edit("(onfloor printer_0)", "(not (onfloor printer_0))"),
+        ["init.0", "only ability states can be negated in init, not 'onfloor'"],
+        8,
+    ),
+    (
+        "goal predicate used in init",
+        _edit("(onfloor printer_0)", "(nextto printer_0 table_0)"),
+        ["init.0", "unknown predicate 'nextto'"],
+        8,
+    ),
     ("room too small", _edit("size: 8", "size: 2"), ["room.size", "greater than or equal to 4"], 4),
-    ("max_steps not positive", _edit("max_steps: 30", "max_steps: 0"), ["max_steps", "greater than or equal to 1"], 5),
-]  # fmt: skip
+    (
+        "max_steps not positive",
+        _edit("max_steps: 30", "max_steps: 0"),
+        ["max_steps", "greater than or equal to 1"],
+        5,
+    ),
+]
 
 
 @pytest.mark.parametrize(
@@ -212,8 +306,11 @@ def test_valid_demo_task_parses():
     specs = parse_task_file("demo.yaml", text=TASK + GEN)
     assert [s.variant for s in specs] == ["base", "gen"]
     assert dict(specs[1].objects) == {"table": 1, "printer": 1, "basket": 1}
-    removed = parse_task_file("demo.yaml", text=TASK + "variants:\n  none:\n    objects: {printer: 0}\n"
-                              "    init: []\n    goal: (dusty table_0)\n")  # fmt: skip
+    removed = parse_task_file(
+        "demo.yaml",
+        text=TASK + "variants:\n  none:\n    objects: {printer: 0}\n"
+        "    init: []\n    goal: (dusty table_0)\n",
+    )
     assert dict(removed[1].objects) == {"table": 1}
 
 
@@ -264,25 +361,55 @@ categories:
 """
 
 BAD_CATALOGS = [
-    ("contain_levels not subset of levels", CATALOG.replace("contain_levels: []", "contain_levels: [0]"),
-     ["categories.table", "contain_levels must be a subset of levels"], 2),
-    ("bad colour", CATALOG.replace("color: tan", "color: mauve"),
-     ["categories.table.color", "'tan'", "'l_blue'"], 7),
-    ("unknown ability", CATALOG + "    abilities: [sparkly]\n",
-     ["categories.table.abilities[0]", "'dusty'", "'frozen'"], 9),
+    (
+        "contain_levels not subset of levels",
+        CATALOG.replace("contain_levels: []", "contain_levels: [0]"),
+        ["categories.table", "contain_levels must be a subset of levels"],
+        2,
+    ),
+    (
+        "bad colour",
+        CATALOG.replace("color: tan", "color: mauve"),
+        ["categories.table.color", "'tan'", "'l_blue'"],
+        7,
+    ),
+    (
+        "unknown ability",
+        CATALOG + "    abilities: [sparkly]\n",
+        ["categories.table.abilities[0]", "'dusty'", "'frozen'"],
+        9,
+    ),
     ("unknown role", CATALOG + "    roles: [wizard]\n", ["categories.table.roles[0]", "'cleaner'"], 9),
     ("unknown field", CATALOG + "    size: 3\n", ["categories.table.size", "unknown key"], 9),
-    ("furniture without levels", CATALOG.replace("levels: [1]", "levels: []"),
-     ["categories.table", "at least one level"], 2),
-    ("footprint too large", CATALOG.replace("[3, 2]", "[9, 2]"), ["footprint sides must be between 1 and 5"], 2),
+    (
+        "furniture without levels",
+        CATALOG.replace("levels: [1]", "levels: []"),
+        ["categories.table", "at least one level"],
+        2,
+    ),
+    (
+        "footprint too large",
+        CATALOG.replace("[3, 2]", "[9, 2]"),
+        ["footprint sides must be between 1 and 5"],
+        2,
+    ),
     ("pickable furniture", CATALOG + "    actions: [pickup]\n", ["furniture cannot be picked up"], 2),
-    ("item with a footprint", "categories:\n  book:\n    id: 1\n    footprint: [2, 1]\n",
-     ["categories.book", "items are 1x1"], 2),
+    (
+        "item with a footprint",
+        "categories:\n  book:\n    id: 1\n    footprint: [2, 1]\n",
+        ["categories.book", "items are 1x1"],
+        2,
+    ),
     ("level out of range", CATALOG.replace("levels: [1]", "levels: [3]"), ["categories.table.levels[0]"], 5),
     ("empty catalog", "categories: {}\n", ["categories", "at least 1 item"], 1),
-    ("category name case", CATALOG.replace("table:", "Table:"), ["categories.Table", "lower_snake_case"], None),
+    (
+        "category name case",
+        CATALOG.replace("table:", "Table:"),
+        ["categories.Table", "lower_snake_case"],
+        None,
+    ),
     ("invalid YAML syntax", CATALOG.replace("levels: [1]\n", "levels: [1\n"), ["invalid YAML"], 6),
-]  # fmt: skip
+]
 
 
 @pytest.mark.parametrize(
