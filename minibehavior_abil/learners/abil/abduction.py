@@ -44,42 +44,65 @@ def _validate(
     accepting: Sequence[int],
     edge_cost: np.ndarray | None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Check shapes and indices; return (cost, src, dst, step_cost, initial) as arrays."""
+    """Check shapes and indices; return (cost, src, dst, step_cost, initial) as arrays.
+
+    ``step_cost`` is ``edge_cost`` (zeros if None) with +inf where ``edge_allowed`` forbids the edge, so that
+    the DP needs no separate mask.
+    """
+    cost = _checked_cost(cost)
+    t, s = cost.shape
+    src, dst = _checked_edges(edges, s)
+    step_cost = _checked_step_cost(edge_allowed, edge_cost, (t - 1, len(src)))
+    _check_states("initial", initial, s)
+    _check_states("accepting", accepting, s)
+    return cost, src, dst, step_cost, np.unique(np.asarray(initial, dtype=np.int64))
+
+
+def _checked_cost(cost: np.ndarray) -> np.ndarray:
+    """``cost`` as float64 (T, S), T and S >= 1, without NaN or -inf (+inf forbids a state)."""
     cost = np.asarray(cost, dtype=np.float64)
     if cost.ndim != 2 or cost.shape[0] < 1 or cost.shape[1] < 1:
         raise ValueError(f"cost must be (T, S) with T, S >= 1, got shape {cost.shape}")
     if np.isnan(cost).any() or (cost == -np.inf).any():
         raise ValueError("cost contains NaN or -inf")
-    t, s = cost.shape
+    return cost
+
+
+def _checked_edges(edges: Sequence[tuple[int, int]], states: int) -> tuple[np.ndarray, np.ndarray]:
+    """The (src, dst) index arrays of ``edges``: state indices, no self-loops (staying is implicit)."""
     edge_arr = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
     src, dst = edge_arr[:, 0], edge_arr[:, 1]
-    if ((edge_arr < 0) | (edge_arr >= s)).any():
-        raise ValueError(f"edge endpoints must be state indices in [0, {s})")
+    if ((edge_arr < 0) | (edge_arr >= states)).any():
+        raise ValueError(f"edge endpoints must be state indices in [0, {states})")
     if (src == dst).any():
         raise ValueError(
             f"self-loop edges are not allowed (staying is implicit): {np.flatnonzero(src == dst)}"
         )
+    return src, dst
+
+
+def _checked_step_cost(
+    edge_allowed: np.ndarray, edge_cost: np.ndarray | None, shape: tuple[int, int]
+) -> np.ndarray:
+    """(T-1, E) cost of firing each edge at each step: ``edge_cost`` (or 0) where allowed, +inf elsewhere."""
     allowed = np.asarray(edge_allowed, dtype=bool)
-    if allowed.shape != (t - 1, len(edge_arr)):
-        raise ValueError(
-            f"edge_allowed must have shape (T-1, E) = {(t - 1, len(edge_arr))}, got {allowed.shape}"
-        )
+    if allowed.shape != shape:
+        raise ValueError(f"edge_allowed must have shape (T-1, E) = {shape}, got {allowed.shape}")
     step_cost = np.zeros(allowed.shape) if edge_cost is None else np.asarray(edge_cost, dtype=np.float64)
     if step_cost.shape != allowed.shape or np.isnan(step_cost).any() or (step_cost == -np.inf).any():
         raise ValueError(
             f"edge_cost must be finite-or-+inf with shape {allowed.shape}, got {step_cost.shape}"
         )
-    for name, idx in (("initial", initial), ("accepting", accepting)):
-        arr = np.asarray(idx, dtype=np.int64)
-        if arr.size == 0 or ((arr < 0) | (arr >= s)).any():
-            raise ValueError(f"{name} must be a non-empty list of state indices in [0, {s}), got {list(idx)}")
-    return (
-        cost,
-        src,
-        dst,
-        np.where(allowed, step_cost, np.inf),
-        np.unique(np.asarray(initial, dtype=np.int64)),
-    )
+    return np.where(allowed, step_cost, np.inf)
+
+
+def _check_states(name: str, indices: Sequence[int], states: int) -> None:
+    """``indices`` (the initial or accepting states) must be a non-empty list of state indices."""
+    arr = np.asarray(indices, dtype=np.int64)
+    if arr.size == 0 or ((arr < 0) | (arr >= states)).any():
+        raise ValueError(
+            f"{name} must be a non-empty list of state indices in [0, {states}), got {list(indices)}"
+        )
 
 
 def abduce(
@@ -112,23 +135,48 @@ def abduce(
     ([0, 1, 1], [0, -1], 0.0)
     """
     cost, src, dst, step_cost, init = _validate(cost, edges, edge_allowed, initial, accepting, edge_cost)
+    best, back = _forward(cost, src, dst, step_cost, init)
+    end = _best_end(best, accepting, init, len(cost))
+    states, fired = _backtrack(back, src, end)
+    return AbductionResult(states=states, fired=fired, total_cost=float(best[end]))
+
+
+def _forward(
+    cost: np.ndarray, src: np.ndarray, dst: np.ndarray, step_cost: np.ndarray, init: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The Viterbi forward pass: the (S,) cost of the best path ending in each state at the last step, and
+    ``back`` (T-1, S): the edge used to enter each state at step t + 1 on its best path (-1: stayed)."""
     t_len, s_len = cost.shape
-    e_len = len(src)
     best = np.full(s_len, np.inf)
     best[init] = cost[0, init]
-    back = np.full((t_len - 1, s_len), -1, dtype=np.int64)  # edge used to enter s at t + 1, -1 = stayed
+    back = np.full((t_len - 1, s_len), -1, dtype=np.int64)
     for t in range(t_len - 1):
         if not np.isfinite(best).any():
             raise AbductionError(f"no consistent path: no state is reachable at step {t} of {t_len}")
-        cand = best[src] + step_cost[t]  # (E,) cost of arriving at dst[e] via e
-        arrive = np.full(s_len, np.inf)
-        np.minimum.at(arrive, dst, cand)
-        hit = np.isfinite(cand) & (cand == arrive[dst])
-        first = np.full(s_len, e_len, dtype=np.int64)
-        np.minimum.at(first, dst[hit], np.flatnonzero(hit))  # lowest edge index among the best
+        arrive, first = _best_arrivals(best, src, dst, step_cost[t])
         fire = arrive < best  # strict: staying wins ties
         back[t] = np.where(fire, first, -1)
         best = np.where(fire, arrive, best) + cost[t + 1]
+    return best, back
+
+
+def _best_arrivals(
+    best: np.ndarray, src: np.ndarray, dst: np.ndarray, step_cost: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Per state, the cheapest cost of arriving by an edge this step and the lowest edge index achieving it
+    (E where no edge arrives), vectorised over edges."""
+    s_len, e_len = len(best), len(src)
+    cand = best[src] + step_cost  # (E,) cost of arriving at dst[e] via e
+    arrive = np.full(s_len, np.inf)
+    np.minimum.at(arrive, dst, cand)
+    hit = np.isfinite(cand) & (cand == arrive[dst])
+    first = np.full(s_len, e_len, dtype=np.int64)
+    np.minimum.at(first, dst[hit], np.flatnonzero(hit))  # lowest edge index among the best
+    return arrive, first
+
+
+def _best_end(best: np.ndarray, accepting: Sequence[int], init: np.ndarray, t_len: int) -> int:
+    """The cheapest accepting state at the last step (lowest index on ties); raises if none is reachable."""
     acc = np.unique(np.asarray(accepting, dtype=np.int64))
     end = int(acc[np.argmin(best[acc])])
     if not np.isfinite(best[end]):
@@ -136,13 +184,19 @@ def abduce(
             f"no consistent path from initial states {init.tolist()} to accepting states {acc.tolist()} "
             f"over {t_len} steps with the allowed edges"
         )
+    return end
+
+
+def _backtrack(back: np.ndarray, src: np.ndarray, end: int) -> tuple[np.ndarray, np.ndarray]:
+    """The optimal (states (T,), fired (T-1,)) ending in ``end``, followed back through ``back``."""
+    t_len = len(back) + 1
     states = np.empty(t_len, dtype=np.int64)
     fired = np.full(t_len - 1, -1, dtype=np.int64)
     states[-1] = end
     for t in range(t_len - 2, -1, -1):
         fired[t] = back[t, states[t + 1]]
         states[t] = src[fired[t]] if fired[t] >= 0 else states[t + 1]
-    return AbductionResult(states=states, fired=fired, total_cost=float(best[end]))
+    return states, fired
 
 
 def path_cost(
