@@ -12,11 +12,10 @@ checkpoint.
 
 from __future__ import annotations
 
-import contextlib
 import copy
 import math
 import time
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any, Protocol, TypeVar
 
@@ -25,6 +24,7 @@ import torch
 from torch import Tensor, nn
 
 from .base import LearnerConfig, ProgressFn, TrainingProgress
+from .optim import flush_denormals, make_optimizer
 
 EpisodeT = TypeVar("EpisodeT")
 EVAL_CHUNK = 2048
@@ -86,34 +86,6 @@ def holdout_split(
     held = set(np.random.default_rng(seed).permutation(n)[:count].tolist())
     train = [ep for i, ep in enumerate(episodes) if i not in held]
     return train, [ep for i, ep in enumerate(episodes) if i in held]
-
-
-def make_optimizer(model: nn.Module, lr: float, weight_decay: float) -> torch.optim.Optimizer:
-    """AdamW with weight decay on Linear weights only (minGPT's rule), multi-tensor (``foreach``) updates."""
-    decay: list[nn.Parameter] = []
-    no_decay: list[nn.Parameter] = []
-    for module in model.modules():
-        for name, param in module.named_parameters(recurse=False):
-            if param.requires_grad:
-                (decay if isinstance(module, nn.Linear) and name == "weight" else no_decay).append(param)
-    groups = [{"params": decay, "weight_decay": weight_decay}, {"params": no_decay, "weight_decay": 0.0}]
-    return torch.optim.AdamW(groups, lr=lr, foreach=True)
-
-
-@contextlib.contextmanager
-def flush_denormals() -> Iterator[None]:
-    """Flush denormal floats to zero while training, then restore the setting.
-
-    Why: once an easy head's loss is near zero (a one-action operator), its gradients and Adam moments become
-    denormal, and CPU matrix products on denormals run 10-100x slower (measured: an operator head at 130 ms per
-    step instead of 10). Flushing changes no result that matters (values below 1e-38).
-    """
-    was = torch.set_flush_denormal(True)  # returns whether the CPU supports it
-    try:
-        yield
-    finally:
-        if was:
-            torch.set_flush_denormal(False)
 
 
 def epoch_order(n: int, gen: torch.Generator, subset: int | None, at_least: int) -> Tensor:
@@ -181,29 +153,55 @@ def fit_epochs(
     """
     if len(train) == 0:
         raise ValueError(f"{stage}: no training samples")
-    seed = config.seed if seed is None else seed
+    fit = _Fit(model, train, heldout, loss_fn, config, progress, span, samples_per_epoch)
     run = _Run(TrainingCurve(stage, heldout_samples=len(heldout) if heldout is not None else 0))
-    optimizer = make_optimizer(model, config.lr, config.weight_decay)
-    gen = torch.Generator().manual_seed(seed)
-    device = next(model.parameters()).device
-    start = time.perf_counter()
-    with torch.random.fork_rng(devices=[device] if device.type == "cuda" else []), flush_denormals():
-        torch.manual_seed(seed)
-        for epoch in range(1, config.max_epochs + 1):
-            model.train()
-            report = _reporter(progress, stage, epoch, config.max_epochs, span, run.curve)
-            order = epoch_order(
-                len(train), gen, samples_per_epoch, config.min_epoch_steps * config.batch_size
-            )
-            train_loss = _one_epoch(model, train, order, loss_fn, optimizer, config.batch_size, report, run)
-            has_heldout = heldout is not None and len(heldout) > 0
-            score = mean_loss(model, heldout, loss_fn) if has_heldout else train_loss
-            if _record_epoch(model, run, train_loss, score, config.min_improvement) >= config.patience:
-                break
-    _finish(model, run, time.perf_counter() - start)
+    _train_epochs(fit, run, config.seed if seed is None else seed)
     if progress is not None:  # the stage is over (early stopping usually ends it before max_epochs)
         _report_end(progress, run.curve, config.max_epochs, span[1])
     return run.curve
+
+
+@dataclass(frozen=True)
+class _Fit:
+    """The inputs of one :func:`fit_epochs` call that every epoch reads (see its arguments)."""
+
+    model: nn.Module
+    train: Samples
+    heldout: Samples | None
+    loss_fn: LossFn
+    config: LearnerConfig
+    progress: ProgressFn | None
+    span: tuple[float, float]
+    samples_per_epoch: int | None
+
+
+def _train_epochs(fit: _Fit, run: _Run, seed: int) -> None:
+    """Epochs until the patience runs out or ``max_epochs``; then the best epoch's weights are restored."""
+    optimizer = make_optimizer(fit.model, fit.config.lr, fit.config.weight_decay)
+    gen = torch.Generator().manual_seed(seed)
+    device = next(fit.model.parameters()).device
+    start = time.perf_counter()
+    # Seeding the global RNG (dropout) inside a fork leaves the caller's random state as it was.
+    with torch.random.fork_rng(devices=[device] if device.type == "cuda" else []), flush_denormals():
+        torch.manual_seed(seed)
+        for epoch in range(1, fit.config.max_epochs + 1):
+            if _epoch(fit, run, optimizer, gen, epoch) >= fit.config.patience:
+                break
+    _finish(fit.model, run, time.perf_counter() - start)
+
+
+def _epoch(fit: _Fit, run: _Run, optimizer: torch.optim.Optimizer, gen: torch.Generator, epoch: int) -> int:
+    """Train one epoch and score it; returns the epochs since the last significant improvement."""
+    model, config = fit.model, fit.config
+    model.train()
+    report = _reporter(fit.progress, run.curve.stage, epoch, config.max_epochs, fit.span, run.curve)
+    at_least = config.min_epoch_steps * config.batch_size
+    order = epoch_order(len(fit.train), gen, fit.samples_per_epoch, at_least)
+    train_loss = _one_epoch(model, fit.train, order, fit.loss_fn, optimizer, config.batch_size, report, run)
+    # Without held-out samples the training loss picks the epoch.
+    has_heldout = fit.heldout is not None and len(fit.heldout) > 0
+    score = mean_loss(model, fit.heldout, fit.loss_fn) if has_heldout else train_loss
+    return _record_epoch(model, run, train_loss, score, config.min_improvement)
 
 
 def _finish(model: nn.Module, run: _Run, seconds: float) -> None:
