@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -87,47 +88,68 @@ def build_symbolic_model(kb, spec) -> SymbolicModel:
     rows = {name: i for i, (name, _) in enumerate(spec.instances())}
     atoms = tuple(tuple(a) for a in ground.atoms)
     predicates = tuple(kb.domain.predicates)
-    atom_index = np.array(
+    return SymbolicModel(
+        atoms=atoms,
+        atom_index=_atom_index(atoms, predicates, rows),
+        truth=np.asarray(ground.truth, dtype=bool),
+        **_edge_fields(kb, ground, spec, rows),
+        initial=tuple(ground.initial_states),
+        accepting=tuple(ground.accepting_states),
+        operator_actions=_operator_actions(kb),
+        state_of={frozenset(s): i for i, s in enumerate(ground.states)},
+        predicates=predicates,
+        predicate_arity=tuple(len(kb.domain.predicates[p]) for p in predicates),
+        state_prior=np.asarray(ground.state_prior, dtype=np.float64),
+    )
+
+
+def _atom_index(
+    atoms: tuple[tuple[str, ...], ...], predicates: tuple[str, ...], rows: dict[str, int]
+) -> np.ndarray:
+    """(A, 3) int64: each atom's predicate index and the rows of its arguments (-1 where it has fewer)."""
+    return np.array(
         [
             [predicates.index(a[0]), rows[a[1]] if len(a) > 1 else -1, rows[a[2]] if len(a) > 2 else -1]
             for a in atoms
         ],
         dtype=np.int64,
     ).reshape(-1, 3)
-    truth = np.asarray(ground.truth, dtype=bool)
-    edges = np.array([[e.src, e.dst] for e in ground.edges], dtype=np.int64).reshape(-1, 2)
+
+
+def _edge_fields(kb, ground, spec, rows: dict[str, int]) -> dict[str, Any]:
+    """The ``edge_*`` fields of :class:`SymbolicModel`, one entry per grounded edge."""
     edge_actions = np.zeros((len(ground.edges), NUM_ACTIONS), dtype=bool)
     for i, edge in enumerate(ground.edges):
         edge_actions[i, list(edge.effect_actions)] = True
-    operator_actions: dict[str, np.ndarray] = {}
-    for (
-        edge
-    ) in kb.edges:  # the task may restrict an operator's actions; an operator's head allows their union
-        mask = operator_actions.setdefault(edge.operator, np.zeros(NUM_ACTIONS, dtype=bool))
-        mask[list(edge.actions)] = True
-    return SymbolicModel(
-        atoms=atoms,
-        atom_index=atom_index,
-        truth=truth,
-        edges=edges,
-        edge_actions=edge_actions,
-        edge_operator=tuple(e.operator for e in ground.edges),
-        edge_args=tuple(tuple(rows[a] for a in e.args) for e in ground.edges),
-        edge_priority=np.array([e.lifted for e in ground.edges], dtype=np.int64),
-        edge_face=np.array([_faced_row(kb.edges[e.lifted], e, rows) for e in ground.edges], dtype=np.int64),
-        edge_target=np.array(
+    return {
+        "edges": np.array([[e.src, e.dst] for e in ground.edges], dtype=np.int64).reshape(-1, 2),
+        "edge_actions": edge_actions,
+        "edge_operator": tuple(e.operator for e in ground.edges),
+        "edge_args": tuple(tuple(rows[a] for a in e.args) for e in ground.edges),
+        "edge_priority": np.array([e.lifted for e in ground.edges], dtype=np.int64),
+        "edge_face": np.array(
+            [_faced_row(kb.edges[e.lifted], e, rows) for e in ground.edges], dtype=np.int64
+        ),
+        "edge_target": np.array(
             [rows[dict(e.binding)[kb.edges[e.lifted].execute.var]] for e in ground.edges], dtype=np.int64
         ),
-        edge_beside=np.array([kb.edges[e.lifted].execute.mode == BESIDE for e in ground.edges], dtype=bool),
-        edge_check=tuple(_edge_check(kb.edges[e.lifted], e, spec) for e in ground.edges),
-        initial=tuple(ground.initial_states),
-        accepting=tuple(ground.accepting_states),
-        operator_actions=operator_actions,
-        state_of={frozenset(s): i for i, s in enumerate(ground.states)},
-        predicates=predicates,
-        predicate_arity=tuple(len(kb.domain.predicates[p]) for p in predicates),
-        state_prior=np.asarray(ground.state_prior, dtype=np.float64),
-    )
+        "edge_beside": np.array(
+            [kb.edges[e.lifted].execute.mode == BESIDE for e in ground.edges], dtype=bool
+        ),
+        "edge_check": tuple(_edge_check(kb.edges[e.lifted], e, spec) for e in ground.edges),
+    }
+
+
+def _operator_actions(kb) -> dict[str, np.ndarray]:
+    """Operator -> (NUM_ACTIONS,) bool: the actions its head may choose.
+
+    The task may restrict an operator's actions on some of its edges; the operator's one head allows their union.
+    """
+    operator_actions: dict[str, np.ndarray] = {}
+    for edge in kb.edges:
+        mask = operator_actions.setdefault(edge.operator, np.zeros(NUM_ACTIONS, dtype=bool))
+        mask[list(edge.actions)] = True
+    return operator_actions
 
 
 def _edge_check(lifted, edge, spec) -> Check:
