@@ -24,15 +24,13 @@ from minibehavior_abil.learners.abil.operators import OperatorPolicies, train_op
 from minibehavior_abil.learners.abil.symbolic import StateFilter, SymbolicModel, build_symbolic_model
 from minibehavior_abil.learners.abil.training import (
     NUM_ROLES,
-    abduction_rounds,
+    abduce_and_segment,
     make_perception,
     predict_atoms,
-    segments,
     with_roles,
 )
 from minibehavior_abil.learners.base import ProgressFn
 from minibehavior_abil.learners.checkpoints import load_checkpoint, save_checkpoint
-from minibehavior_abil.learners.fitting import holdout_split
 from minibehavior_abil.learners.modules import resolve_device
 
 
@@ -211,28 +209,16 @@ class _AbilLearner:
         fit = fit_diagnostics(episodes, model, config.facing_weight)  # privileged: reported, never trained on
         episodes = usable_demonstrations(episodes, model)
         split = 0.0 if config.oracle else 0.4
-        if episodes:
-            train, heldout = holdout_split(episodes, config.holdout, config.seed)
-            result = abduction_rounds(train, heldout, model, config, device, progress, (0.0, split))
-            perception, agreement, perception_curves = result.perception, result.agreement, result.curves
-            parts = segments(train, result.paths, model)
-            held_parts = segments(heldout, result.heldout_paths, model)
-        else:  # the KB explains no demonstration: nothing to learn from (the policy only turns)
-            perception, agreement, perception_curves = (
-                make_perception(config, device, model.predicate_arity),
-                [],
-                [],
-            )
-            parts, held_parts = [], []
+        abduced = abduce_and_segment(episodes, model, config, device, progress, (0.0, split))
         operators, curves = train_operator_policies(
-            parts, held_parts, model.operator_actions, config, device, progress, (split, 1.0)
+            abduced.parts, abduced.held_parts, model.operator_actions, config, device, progress, (split, 1.0)
         )
-        policy = AbilPolicy(task.key, config, perception, operators)
+        policy = AbilPolicy(task.key, config, abduced.perception, operators)
         policy.predicate_arity = model.predicate_arity
         policy.diagnostics = {
-            "abduction_agreement": agreement,
-            "segments": len(parts),
-            "curves": [c.to_dict() for c in [*perception_curves, *curves]],
+            "abduction_agreement": abduced.agreement,
+            "segments": len(abduced.parts),
+            "curves": [c.to_dict() for c in [*abduced.curves, *curves]],
             "demos_used": len(episodes),
             **fit,
         }

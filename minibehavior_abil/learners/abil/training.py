@@ -33,7 +33,7 @@ from minibehavior_abil.learners.abil.perception import (
 from minibehavior_abil.learners.abil.symbolic import PREDICATES, SymbolicModel, facing_cost, facing_rows
 from minibehavior_abil.learners.base import LearnerConfig, ProgressFn
 from minibehavior_abil.learners.features import index_obs, obs_to_tensors
-from minibehavior_abil.learners.fitting import TrainingCurve
+from minibehavior_abil.learners.fitting import TrainingCurve, holdout_split
 from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
 
 NUM_ROLES = 2
@@ -200,29 +200,75 @@ def abduction_rounds(
     history: list[float] = []
     curves: list[TrainingCurve] = []
     for r in range(rounds):
-        probs = None if config.oracle else predict_featurized(net, train.features, atoms)
-        held_probs = (
-            None if config.oracle or not held.episodes else predict_featurized(net, held.features, atoms)
-        )
-        paths, held_paths = train.abduce(probs, model, config), held.abduce(held_probs, model, config)
+        probs, paths, held_paths = _abduce_round(net, train, held, atoms, model, config)
         if config.oracle:
             break  # the oracle acts on the true atoms: perception is never used, so it is not trained
         targets = train.targets(paths, model)
         history.append(float(((probs > 0.5) == (targets.targets.cpu().numpy() > 0.5)).mean()))
-        width = (span[1] - span[0]) / rounds
-        curves.append(
-            fit_perception(
-                net,
-                targets,
-                held.targets(held_paths, model) if held.episodes else None,
-                atoms,
-                progress,
-                seed=config.seed + r,
-                stage=f"perception round {r + 1}",
-                span=(span[0] + r * width, span[0] + (r + 1) * width),
-            )
-        )
+        held_targets = held.targets(held_paths, model) if held.episodes else None
+        stage = f"perception round {r + 1}"
+        fit_span = _round_span(span, r, rounds)
+        curve = fit_perception(net, targets, held_targets, atoms, progress, config.seed + r, stage, fit_span)
+        curves.append(curve)
     return AbductionResult(net, paths, held_paths, history, curves)
+
+
+def _round_span(span: tuple[float, float], r: int, rounds: int) -> tuple[float, float]:
+    """Round ``r``'s equal share of the progress ``span``."""
+    width = (span[1] - span[0]) / rounds
+    return span[0] + r * width, span[0] + (r + 1) * width
+
+
+def _abduce_round(
+    net: PerceptionNet,
+    train: Demonstrations,
+    held: Demonstrations,
+    atoms: torch.Tensor,
+    model: SymbolicModel,
+    config,
+) -> tuple[np.ndarray | None, list[tuple[np.ndarray, np.ndarray]], list[tuple[np.ndarray, np.ndarray]]]:
+    """One round's abduction of both episode sets with the current f (the true atoms for the oracle).
+
+    Returns f's probabilities on the training states (None for the oracle) and both sets' abduced paths.
+    """
+    probs = None if config.oracle else predict_featurized(net, train.features, atoms)
+    held_probs = None if config.oracle or not held.episodes else predict_featurized(net, held.features, atoms)
+    return probs, train.abduce(probs, model, config), held.abduce(held_probs, model, config)
+
+
+@dataclass
+class Abduced:
+    """What :func:`abduce_and_segment` made of the demonstrations: f and the operator segments to train on."""
+
+    perception: PerceptionNet
+    agreement: list[float]
+    """As in :class:`AbductionResult` (empty when no demonstration was usable)."""
+    curves: list[TrainingCurve]
+    parts: list[Segment]
+    """The training demonstrations' segments."""
+    held_parts: list[Segment]
+    """The held-out demonstrations' segments (the operator heads' early-stopping criterion)."""
+
+
+def abduce_and_segment(
+    episodes: Sequence,
+    model: SymbolicModel,
+    config,
+    device: torch.device,
+    progress: ProgressFn | None = None,
+    span: tuple[float, float] = (0.0, 1.0),
+) -> Abduced:
+    """Hold out some demonstrations, run :func:`abduction_rounds`, cut both sets into operator segments.
+
+    With no demonstration (the knowledge base explains none) f stays untrained and there are no segments.
+    """
+    if not episodes:
+        return Abduced(make_perception(config, device, model.predicate_arity), [], [], [], [])
+    train, heldout = holdout_split(episodes, config.holdout, config.seed)
+    result = abduction_rounds(train, heldout, model, config, device, progress, span)
+    parts = segments(train, result.paths, model)
+    held_parts = segments(heldout, result.heldout_paths, model)
+    return Abduced(result.perception, result.agreement, result.curves, parts, held_parts)
 
 
 def segments(
