@@ -41,7 +41,8 @@ from minibehavior_abil.experts import execute
 from minibehavior_abil.experts.future import needed_objects
 from minibehavior_abil.experts.navigation import FORWARD, LEFT, RIGHT, Navigator
 from minibehavior_abil.spec.catalog import load_catalog
-from minibehavior_abil.spec.fsm.machine import GroundFsm, ground_fsm, load_fsm
+from minibehavior_abil.spec.fsm.machine import ground_fsm, load_fsm
+from minibehavior_abil.spec.fsm.model import GroundFsm
 from minibehavior_abil.spec.knowledge.parse import KnowledgeBase, load_knowledge
 from minibehavior_abil.spec.task import BASE, TaskSpec, load_task, variant_names
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections import deque
 
-from minibehavior_abil.spec.fsm.machine import GroundFsm
+from minibehavior_abil.spec.fsm.model import GroundFsm
 from minibehavior_abil.spec.knowledge.parse import KnowledgeBase
 
 FACE = "face"
