@@ -11,8 +11,9 @@ from typing import Any
 
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.knowledge.domain import Domain, Execute, OperatorSchema
+from minibehavior_abil.spec.knowledge.domain import Domain
 from minibehavior_abil.spec.knowledge.model import Edge, EdgeModel
+from minibehavior_abil.spec.knowledge.operators import Execute, OperatorSchema
 from minibehavior_abil.spec.knowledge.syntax import (
     Param,
     SyntaxProblem,

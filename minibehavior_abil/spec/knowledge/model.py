@@ -11,7 +11,8 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.knowledge.domain import Domain, Execute
+from minibehavior_abil.spec.knowledge.domain import Domain
+from minibehavior_abil.spec.knowledge.operators import Execute
 from minibehavior_abil.spec.knowledge.syntax import Param
 from minibehavior_abil.spec.yamlio import LineMap
 
