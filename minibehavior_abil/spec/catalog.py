@@ -5,26 +5,17 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from minibehavior_abil.resources import tasks_dir
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.validation import validate_model
-from minibehavior_abil.spec.vocabulary import ABILITIES, OBJECT_ACTIONS, ROLES, Color
+from minibehavior_abil.spec.vocabulary import Ability, Color, Level, ObjectAction, Role
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
 
-Ability = Literal["dusty", "stained", "soaked", "open", "toggled_on", "sliced", "cooked", "frozen"]
-ObjectAction = Literal["pickup", "drop", "drop_in", "toggle", "open", "close", "slice", "cook"]
-Role = Literal["cleaner", "scrubber", "water_source", "slicer", "heat_source", "cold_source", "cookware"]
-Level = Literal[0, 1, 2]
 MAX_CATEGORY_ID = 127
 """Largest category id: observation spaces use it as the bound, so adding a category never changes them."""
-
-assert set(Ability.__args__) == set(ABILITIES)  # type: ignore[attr-defined]
-assert set(ObjectAction.__args__) == set(OBJECT_ACTIONS)  # type: ignore[attr-defined]
-assert set(Role.__args__) == set(ROLES)  # type: ignore[attr-defined]
 
 
 class _CategoryModel(BaseModel):

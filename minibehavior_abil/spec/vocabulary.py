@@ -8,7 +8,7 @@ from __future__ import annotations
 from typing import Literal, get_args
 
 #: Ability states, in observation column order.
-ABILITIES: tuple[str, ...] = (
+Ability = Literal[
     "dusty",
     "stained",
     "soaked",
@@ -17,13 +17,15 @@ ABILITIES: tuple[str, ...] = (
     "sliced",
     "cooked",
     "frozen",
-)
+]
+ABILITIES: tuple[str, ...] = get_args(Ability)
 
 #: What a category allows the agent to do with it.
-OBJECT_ACTIONS: tuple[str, ...] = ("pickup", "drop", "drop_in", "toggle", "open", "close", "slice", "cook")
+ObjectAction = Literal["pickup", "drop", "drop_in", "toggle", "open", "close", "slice", "cook"]
+OBJECT_ACTIONS: tuple[str, ...] = get_args(ObjectAction)
 
 #: Roles that drive the generic dynamics (see docs/architecture.md, section 2.1).
-ROLES: tuple[str, ...] = (
+Role = Literal[
     "cleaner",
     "scrubber",
     "water_source",
@@ -31,7 +33,8 @@ ROLES: tuple[str, ...] = (
     "heat_source",
     "cold_source",
     "cookware",
-)
+]
+ROLES: tuple[str, ...] = get_args(Role)
 
 #: Predicate name -> arity. Ability states are unary predicates too.
 PREDICATE_ARITY: dict[str, int] = {
@@ -51,7 +54,8 @@ PREDICATE_ARITY: dict[str, int] = {
 INIT_PREDICATES: tuple[str, ...] = ("onfloor", "ontop", "inside", "under", "inroom", *ABILITIES)
 
 #: Level names, bottom to top.
-LEVELS: tuple[int, ...] = (0, 1, 2)
+Level = Literal[0, 1, 2]
+LEVELS: tuple[int, ...] = get_args(Level)
 
 #: Colours the renderer knows (minigrid's six plus extra household ones; the last seventeen are the five added
 #: tasks' new categories, one each).
