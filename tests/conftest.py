@@ -202,15 +202,25 @@ class Explorer:
 # ----------------------------------------------------------------------------------------------- invariants
 def assert_invariants(world: World, walls: list[list[bool]], doors: list[list[bool]]) -> None:
     """Every structural invariant of the simulator state (raises AssertionError naming the broken one)."""
-    width, height = world.width, world.height
     assert [list(c) for c in world.wall] == walls, "walls changed"
     assert [list(c) for c in world.door] == doors, "doors changed"
     assert world.by_name == {o.name: o for o in world.objects}
-    # the agent
+    _assert_agent(world)
+    carried = _assert_carried(world)
+    _assert_furniture(world)
+    placed_items = _assert_items(world)
+    assert placed_items + len(carried) == sum(not o.furniture for o in world.objects), "an item was lost"
+
+
+def _assert_agent(world: World) -> None:
+    """The agent stands on a walkable cell inside the grid, facing one of the four directions."""
     ax, ay = world.agent_pos
     assert world.in_bounds(ax, ay) and world.agent_dir in (0, 1, 2, 3)
     assert world.is_walkable(ax, ay), f"agent on a non-walkable cell {world.agent_pos}"
-    # carried
+
+
+def _assert_carried(world: World) -> list:
+    """At most one object is off the grid, and it is the carried item; returns the objects off the grid."""
     carried = [o for o in world.objects if o.pos is None]
     assert len(carried) <= 1, f"more than one object off the grid: {carried}"
     if world.carrying is None:
@@ -218,7 +228,12 @@ def assert_invariants(world: World, walls: list[list[bool]], doors: list[list[bo
     else:
         assert carried == [world.carrying] and world.carrying in world.objects
         assert not world.carrying.furniture and world.carrying.level == -1 and world.carrying.cells == ()
-    # furniture: exactly its footprint, no overlap, grid agrees both ways
+    return carried
+
+
+def _assert_furniture(world: World) -> None:
+    """Every object has its category's ability states; furniture covers exactly its footprint, without
+    overlap, and the furniture grid agrees both ways."""
     furniture_cells = 0
     for obj in world.objects:
         assert set(obj.states) == set(obj.category.abilities), f"{obj.name} states {obj.states}"
@@ -235,7 +250,11 @@ def assert_invariants(world: World, walls: list[list[bool]], doors: list[list[bo
             assert world.furn[cx][cy] is obj, f"{obj.name} missing from furniture grid at {(cx, cy)}"
         furniture_cells += fw * fh
     assert sum(p is not None for column in world.furn for p in column) == furniture_cells, "furniture overlap"
-    # items: each in exactly one slot, grid agrees both ways
+
+
+def _assert_items(world: World) -> int:
+    """Each placed item is in exactly one supported slot and the item grid agrees both ways; returns their
+    number."""
     placed_items = 0
     for obj in world.objects:
         if obj.furniture or obj.pos is None:
@@ -249,10 +268,12 @@ def assert_invariants(world: World, walls: list[list[bool]], doors: list[list[bo
         if piece is not None and obj.level in piece.category.levels:
             assert obj.level in piece.category.contain_levels, f"{obj.name} inside solid {piece.name}"
         assert not world.wall[x][y] and not world.door[x][y], f"{obj.name} in a wall or doorway {obj.pos}"
-    slots = [(x, y, lvl) for x in range(width) for y in range(height) for lvl in range(NUM_LEVELS)]
+    slots = [
+        (x, y, lvl) for x in range(world.width) for y in range(world.height) for lvl in range(NUM_LEVELS)
+    ]
     filled = [(x, y, lvl) for x, y, lvl in slots if world.items[x][y][lvl] is not None]
     assert len(filled) == placed_items, "an item slot holds a stray or duplicated item"
     for x, y, lvl in filled:
         obj = world.items[x][y][lvl]
         assert obj.pos == (x, y) and obj.level == lvl and not obj.furniture
-    assert placed_items + len(carried) == sum(not o.furniture for o in world.objects), "an item was lost"
+    return placed_items

@@ -109,6 +109,29 @@ presets: {{p: {{demos: 1, eval_episodes: 1, seeds: [0]}}}}
 
 
 # ------------------------------------------------------------------------------------------- leaderboard
+FIXED = {
+    "suite": "minibehavior",
+    "suite_version": 0,
+    "split": "kb_robustness",
+    "task_version": 0,
+    "train_variant": "base",
+    "eval_variant": "base",
+    "demos": 20,
+    "episodes": 10,
+    "mean_steps": 10.0,
+    "seconds_per_episode": 0.1,
+    "train_seconds": 1.0,
+    "grounding_accuracy": math.nan,
+    "config_hash": "c",
+    "package_version": "0.1.0",
+    "git_commit": "abc",
+    "date": "2026-01-01",
+    "preset": "robustness_check",
+    "code_hash": "code",
+}
+"""The fields that every kb_robustness row of these tests shares."""
+
+
 def row(
     method: str,
     task: str,
@@ -120,30 +143,13 @@ def row(
 ) -> ResultRow:
     """A kb_robustness row."""
     return ResultRow(
-        suite="minibehavior",
-        suite_version=0,
-        split="kb_robustness",
+        **FIXED,
         task=task,
-        task_version=0,
-        train_variant="base",
-        eval_variant="base",
         method=method,
         seed=seed,
-        demos=20,
-        episodes=10,
         success_rate=success,
         goal_fraction=success,
-        mean_steps=10.0,
-        seconds_per_episode=0.1,
-        train_seconds=1.0,
-        grounding_accuracy=math.nan,
-        config_hash="c",
-        package_version="0.1.0",
-        git_commit="abc",
-        date="2026-01-01",
-        preset="robustness_check",
         learner_config_hash="l" + method,
-        code_hash="code",
         perturbation=kind,
         severity=severity,
         perturbation_seed=seed,

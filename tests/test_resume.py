@@ -21,6 +21,7 @@ import pytest
 from minibehavior_abil.cli.common import parse_set_options
 from minibehavior_abil.reporting.rows import KEY_COLUMNS, read_rows
 from minibehavior_abil.runner.cache import read_record, verified_file
+from minibehavior_abil.runner.jobs import Job
 from minibehavior_abil.runner.options import RunOptions
 from minibehavior_abil.runner.plan import plan_jobs
 
@@ -31,7 +32,7 @@ ROWS = 12  # smoke preset, bc + abil-bc: 6 jobs, 12 (split, task, eval variant, 
 
 def command(out: Path, cache: Path, *extra: str, jobs: int = 1) -> list[str]:
     sets = [arg for item in TINY for arg in ("--set", item)]
-    return [
+    run_smoke = [
         sys.executable,
         "-m",
         "minibehavior_abil",
@@ -40,15 +41,8 @@ def command(out: Path, cache: Path, *extra: str, jobs: int = 1) -> list[str]:
         "smoke",
         "--methods",
         "bc,abil-bc",
-        "--jobs",
-        str(jobs),
-        *sets,
-        "--out",
-        str(out),
-        "--cache",
-        str(cache),
-        *extra,
     ]
+    return [*run_smoke, "--jobs", str(jobs), *sets, "--out", str(out), "--cache", str(cache), *extra]
 
 
 def run(cmd: list[str]) -> subprocess.CompletedProcess:
@@ -96,12 +90,9 @@ def alive(pid: int) -> bool:
     return state != "Z"
 
 
-@pytest.mark.skipif(not Path("/proc").is_dir() or os.name != "posix", reason="needs POSIX signals and /proc")
-@pytest.mark.parametrize(
-    "sig, target", [(signal.SIGINT, "group"), (signal.SIGTERM, "parent")], ids=["ctrl-c", "kill"]
-)
-def test_killed_run_resumes_without_recomputing_or_losing_rows(tmp_path, sig, target):
-    out, cache = tmp_path / "lb", tmp_path / "cache"
+def interrupt_after_first_row(out: Path, cache: Path, sig: signal.Signals, target: str) -> set[int]:
+    """Start the run, send ``sig`` to its process group or its parent once a row is written, and wait for it to
+    stop with the resume hint; returns the pids of its workers."""
     csv_path = out / "minibehavior-smoke.csv"
     process = subprocess.Popen(
         command(out, cache),
@@ -130,11 +121,25 @@ def test_killed_run_resumes_without_recomputing_or_losing_rows(tmp_path, sig, ta
             process.wait()
     assert process.returncode != 0
     assert "Traceback" not in stderr and "rerun the same command to resume" in stderr, stderr
+    return workers
+
+
+def assert_all_exit(workers: set[int]) -> None:
+    """The interrupted run's workers are gone within 10 s."""
     deadline = time.monotonic() + 10
     while any(alive(pid) for pid in workers) and time.monotonic() < deadline:
         time.sleep(0.1)
     assert not [pid for pid in workers if alive(pid)], "the interrupted run left processes behind"
 
+
+@pytest.mark.skipif(not Path("/proc").is_dir() or os.name != "posix", reason="needs POSIX signals and /proc")
+@pytest.mark.parametrize(
+    "sig, target", [(signal.SIGINT, "group"), (signal.SIGTERM, "parent")], ids=["ctrl-c", "kill"]
+)
+def test_killed_run_resumes_without_recomputing_or_losing_rows(tmp_path, sig, target):
+    out, cache = tmp_path / "lb", tmp_path / "cache"
+    csv_path = out / "minibehavior-smoke.csv"
+    assert_all_exit(interrupt_after_first_row(out, cache, sig, target))
     rows_before = {row.key: row for row in read_rows(csv_path)}
     assert 0 < len(rows_before) < ROWS, "the kill came too late to test resumption"
     kept = valid_artefacts(cache)
@@ -155,23 +160,24 @@ def test_killed_run_resumes_without_recomputing_or_losing_rows(tmp_path, sig, ta
     assert len(trained_now) == 6 - trained_before  # exactly the jobs that had not finished were trained
 
 
+def printer_basic_jobs() -> dict[str, Job]:
+    """The two jobs of the corrupted-cache run (bc and abil-bc, installing_a_printer, basic split), by method."""
+    options = RunOptions(
+        preset="smoke",
+        tasks=("installing_a_printer",),
+        methods=("bc", "abil-bc"),
+        splits=("basic",),
+        overrides=parse_set_options(list(TINY)),
+    )
+    return {job.method: job for job in plan_jobs(options)}
+
+
 def test_corrupted_cache_files_are_detected_and_recomputed(tmp_path):
     out, cache = tmp_path / "lb", tmp_path / "cache"
     selection = ("--tasks", "installing_a_printer", "--splits", "basic")  # 2 jobs: bc, abil-bc
     cmd = command(out, cache, *selection, jobs=2)
     run(cmd)
-    jobs = {
-        job.method: job
-        for job in plan_jobs(
-            RunOptions(
-                preset="smoke",
-                tasks=("installing_a_printer",),
-                methods=("bc", "abil-bc"),
-                splits=("basic",),
-                overrides=parse_set_options(list(TINY)),
-            )
-        )
-    }
+    jobs = printer_basic_jobs()
     checkpoint = {m: cache / "checkpoints" / f"{job.train_key()}.pt" for m, job in jobs.items()}
     result = {m: cache / "results" / f"{job.eval_key(job.targets[0])}.json" for m, job in jobs.items()}
     assert all(p.is_file() for p in [*checkpoint.values(), *result.values()])
