@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import minibehavior_abil  # noqa: F401  (registers every id)
-from minibehavior_abil.env import actions
+from minibehavior_abil.env import actions, predicates
 from minibehavior_abil.env.actions import Action
 from minibehavior_abil.env.household import HouseholdEnv
 from minibehavior_abil.env.registration import register_envs
@@ -125,6 +125,11 @@ def carry(world: World, name: str) -> Obj:
 def act(world: World, action: Action | int, seed: int = 0) -> bool:
     """Apply one primitive action with a fresh seeded generator; True if it succeeded."""
     return actions.apply(world, int(action), np.random.default_rng(seed))
+
+
+def holds(world: World, *fact: str) -> bool:
+    """Whether the ground fact ``(predicate, *args)`` is true in ``world``."""
+    return predicates.holds(world, fact)
 
 
 def layout(world: World) -> tuple:

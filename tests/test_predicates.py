@@ -1,20 +1,16 @@
-"""Ground-truth predicates on hand-built states, all_facts against brute force, and the ability dynamics."""
+"""Ground-truth predicates on hand-built states: placement (ontop, inside, under, onfloor), nextto,
+atsamelocation, the agent's (inhand, handsfree, inreach) and the ability states.
+"""
 
 from __future__ import annotations
 
 import itertools
-import zlib
 
-import numpy as np
 import pytest
-from conftest import Explorer, carry, face, make_env, make_world, place
+from conftest import carry, face, holds, make_world, place
 
-from minibehavior_abil.env import dynamics, predicates
+from minibehavior_abil.env import predicates
 from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
-
-
-def holds(world, *fact: str) -> bool:
-    return predicates.holds(world, fact)
 
 
 def true_facts(world, pred: str) -> set[tuple[str, ...]]:
@@ -255,151 +251,3 @@ def test_ability_predicates_read_states():
     assert holds(world, "toggled_on", "printer_0") and not holds(world, "dusty", "printer_0")
     assert not holds(world, "open", "printer_0")  # an ability it does not have is false
     assert not holds(world, "toggled_on", "sink_0")
-
-
-# ----------------------------------------------------------------------------------------------- all_facts
-def brute_force_facts(world) -> frozenset:
-    names = [o.name for o in world.objects]
-    facts = set()
-    for pred, arity in PREDICATE_ARITY.items():
-        for args in itertools.product(names, repeat=arity):
-            if predicates.holds(world, (pred, *args)):
-                facts.add((pred, *args))
-    return frozenset(facts)
-
-
-def _describe(world, got, want) -> str:
-    return f"missing {sorted(want - got)}, extra {sorted(got - want)}, objects {world.objects}"
-
-
-def test_all_facts_equals_brute_force_on_fuzzed_states(env_id):
-    env = make_env(env_id)
-    rng = np.random.default_rng(zlib.crc32(env_id.encode()) + 1)
-    explorer = Explorer(rng)
-    checked = 0
-    for episode in range(3):
-        _, info = env.reset(seed=100 + episode)
-        explorer.plan, explorer.tries = [], 0
-        for step in range(120):
-            if step % 4 == 0:
-                want = brute_force_facts(env.world)
-                for got in (info["facts"], predicates.all_facts(env.world)):
-                    assert got == want, _describe(env.world, got, want)
-                checked += 1
-            _, _, terminated, truncated, info = env.step(explorer.act(env.world))
-            if terminated or truncated:
-                break
-    assert checked >= 10
-
-
-def test_all_facts_equals_brute_force_on_hand_built_state():
-    world = make_world("table", "cabinet", "sink", "printer", "notebook", "plate", "book", "rag", size=12)
-    place(world, "table_0", 1, 1)
-    place(world, "cabinet_0", 4, 1)
-    place(world, "sink_0", 1, 4)
-    place(world, "printer_0", 1, 2, 2)
-    place(world, "notebook_0", 1, 2, 0)
-    place(world, "plate_0", 4, 3, 0)
-    place(world, "book_0", 3, 4, 0)
-    place(world, "rag_0", 2, 4, 0)
-    world.by_name["sink_0"].states["toggled_on"] = True
-    world.agent_pos, world.agent_dir = (3, 3), 0
-    assert predicates.all_facts(world) == brute_force_facts(world)
-    world.by_name["cabinet_0"].states["open"] = True
-    assert predicates.all_facts(world) == brute_force_facts(world)
-
-
-# ----------------------------------------------------------------------------------------------- dynamics
-def _update(world) -> None:
-    dynamics.update(world, dynamics.build_index(world))
-
-
-def test_cleaner_removes_dust_and_it_stays_clean():
-    world = make_world("book", "rag", "car", size=10)
-    book = place(world, "book_0", 2, 2)
-    book.states["dusty"] = True
-    car = place(world, "car_0", 4, 4)
-    car.states["dusty"] = True
-    _update(world)
-    assert book.states["dusty"] and car.states["dusty"]
-    place(world, "rag_0", 2, 2, 1)  # the rag (a cleaner, not soaked) on the book
-    _update(world)
-    assert not book.states["dusty"] and car.states["dusty"]
-    world.remove_item(world.by_name["rag_0"])
-    place(world, "rag_0", 5, 5, 2)  # on the car roof
-    _update(world)
-    assert not car.states["dusty"] and not book.states["dusty"]  # sticky
-
-
-def test_carried_cleaner_does_not_clean():
-    world = make_world("book", "rag")
-    book = place(world, "book_0", 2, 2)
-    book.states["dusty"] = True
-    carry(world, "rag_0")
-    face(world, 2, 2)
-    _update(world)
-    assert book.states["dusty"]
-
-
-def test_soaked_scrubber_removes_stain():
-    world = make_world("shoe", "rag")
-    shoe = place(world, "shoe_0", 2, 2)
-    shoe.states["stained"] = True
-    rag = place(world, "rag_0", 2, 2, 1)
-    _update(world)
-    assert shoe.states["stained"]  # a dry rag does not remove a stain
-    rag.states["soaked"] = True
-    _update(world)
-    assert not shoe.states["stained"]
-
-
-def test_running_water_source_soaks():
-    world = make_world("sink", "pot_plant", "rag", size=10)
-    sink = place(world, "sink_0", 4, 3)
-    plant = place(world, "pot_plant_0", 4, 3, 0)
-    rag = place(world, "rag_0", 5, 4, 1)  # on top of another sink cell
-    _update(world)
-    assert not plant.states["soaked"] and not rag.states["soaked"]
-    sink.states["toggled_on"] = True
-    _update(world)
-    assert plant.states["soaked"] and rag.states["soaked"]
-    sink.states["toggled_on"] = False
-    _update(world)
-    assert plant.states["soaked"]  # sticky
-
-
-def test_soaking_then_scrubbing_in_the_same_step():
-    world = make_world("sink", "rag", "shoe", size=10)
-    place(world, "sink_0", 4, 3).states["toggled_on"] = True
-    shoe = place(world, "shoe_0", 4, 3, 0)
-    shoe.states["stained"] = True
-    place(world, "rag_0", 4, 3, 1)
-    _update(world)
-    assert world.by_name["rag_0"].states["soaked"] and not shoe.states["stained"]
-
-
-def test_frozen_inside_cold_source_and_thaws_outside():
-    world = make_world("electric_refrigerator", "lemon", "apple", size=10)
-    place(world, "electric_refrigerator_0", 4, 3)
-    lemon = place(world, "lemon_0", 4, 3, 0)
-    apple = place(world, "apple_0", 2, 2, 0)
-    _update(world)
-    assert lemon.states["frozen"] and not apple.states["frozen"]
-    world.remove_item(lemon)
-    place(world, "lemon_0", 2, 5, 0)
-    _update(world)
-    assert not lemon.states["frozen"]
-
-
-def test_object_never_cleans_itself():
-    world = make_world("scrub_brush", "rag")
-    brush = place(world, "scrub_brush_0", 2, 2)
-    brush.states.update(dusty=True, stained=True, soaked=True)
-    rag = place(world, "rag_0", 5, 5)
-    rag.states.update(stained=True, soaked=True)
-    _update(world)
-    assert brush.states["dusty"] and brush.states["stained"] and rag.states["stained"]
-    world.remove_item(rag)
-    place(world, "rag_0", 2, 2, 1)  # now they clean each other
-    _update(world)
-    assert not brush.states["dusty"] and not brush.states["stained"] and not rag.states["stained"]
