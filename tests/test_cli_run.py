@@ -4,10 +4,10 @@ the valid choices, no traceback, and nothing already written in ``--out`` lost. 
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import pytest
+from synthetic_rows import make_row
 from typer.testing import CliRunner
 
 from minibehavior_abil import cli
@@ -24,34 +24,25 @@ def invoke(*args: str | Path):
     return result
 
 
+SMOKE_ROW = {
+    "preset": "smoke",
+    "demos": 4,
+    "episodes": 3,
+    "success_rate": 2 / 3,
+    "goal_fraction": 0.75,
+    "mean_steps": 21.0,
+    "seconds_per_episode": 0.01,
+    "train_seconds": 1.5,
+    "config_hash": "0123456789abcdef",
+    "code_hash": "fedcba9876543210",
+    "git_commit": "abc",
+}
+"""Where a smoke run's row differs from :func:`synthetic_rows.make_row`'s."""
+
+
 def row(**overrides) -> ResultRow:
-    values = {
-        "suite": "minibehavior",
-        "suite_version": 0,
-        "preset": "smoke",
-        "split": "basic",
-        "task": "installing_a_printer",
-        "task_version": 0,
-        "train_variant": "base",
-        "eval_variant": "base",
-        "method": "bc",
-        "learner_config_hash": "lc0",
-        "seed": 0,
-        "demos": 4,
-        "episodes": 3,
-        "success_rate": 2 / 3,
-        "goal_fraction": 0.75,
-        "mean_steps": 21.0,
-        "seconds_per_episode": 0.01,
-        "train_seconds": 1.5,
-        "grounding_accuracy": math.nan,
-        "config_hash": "0123456789abcdef",
-        "code_hash": "fedcba9876543210",
-        "package_version": "0.1.0",
-        "git_commit": "abc",
-        "date": "2026-01-01",
-    }
-    return ResultRow(**{**values, **overrides})
+    """A smoke-preset row; keyword arguments replace fields."""
+    return make_row(**{**SMOKE_ROW, **overrides})
 
 
 @pytest.fixture
