@@ -41,6 +41,18 @@ def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
         metafunc.parametrize("task_key", task_keys())
 
 
+@pytest.fixture(scope="module")
+def one_torch_thread():
+    """Run like a benchmark worker: one torch thread (restored afterwards); a module uses it with
+    ``pytestmark = pytest.mark.usefixtures("one_torch_thread")``."""
+    import torch  # here, so that the modules that do not train never import torch
+
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(before)
+
+
 def make_env(env_id: str) -> HouseholdEnv:
     """The unwrapped environment of a registered id."""
     return gym.make(env_id).unwrapped  # type: ignore[return-value]
