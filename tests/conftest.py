@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import minibehavior_abil  # noqa: F401  (registers every id)
-from minibehavior_abil.env import actions
+from minibehavior_abil.env import actions, predicates
 from minibehavior_abil.env.actions import Action
 from minibehavior_abil.env.household import HouseholdEnv
 from minibehavior_abil.env.registration import register_envs
@@ -39,6 +39,18 @@ def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
         metafunc.parametrize("spec", SPECS, ids=[s.gym_id for s in SPECS])
     if "task_key" in metafunc.fixturenames:
         metafunc.parametrize("task_key", task_keys())
+
+
+@pytest.fixture(scope="module")
+def one_torch_thread():
+    """Run like a benchmark worker: one torch thread (restored afterwards); a module uses it with
+    ``pytestmark = pytest.mark.usefixtures("one_torch_thread")``."""
+    import torch  # here, so that the modules that do not train never import torch
+
+    before = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(before)
 
 
 def make_env(env_id: str) -> HouseholdEnv:
@@ -127,6 +139,11 @@ def act(world: World, action: Action | int, seed: int = 0) -> bool:
     return actions.apply(world, int(action), np.random.default_rng(seed))
 
 
+def holds(world: World, *fact: str) -> bool:
+    """Whether the ground fact ``(predicate, *args)`` is true in ``world``."""
+    return predicates.holds(world, fact)
+
+
 def layout(world: World) -> tuple:
     """A hashable summary of where everything is (objects, agent, doors)."""
     objects = tuple((o.name, o.pos, o.level) for o in world.objects)
@@ -202,15 +219,25 @@ class Explorer:
 # ----------------------------------------------------------------------------------------------- invariants
 def assert_invariants(world: World, walls: list[list[bool]], doors: list[list[bool]]) -> None:
     """Every structural invariant of the simulator state (raises AssertionError naming the broken one)."""
-    width, height = world.width, world.height
     assert [list(c) for c in world.wall] == walls, "walls changed"
     assert [list(c) for c in world.door] == doors, "doors changed"
     assert world.by_name == {o.name: o for o in world.objects}
-    # the agent
+    _assert_agent(world)
+    carried = _assert_carried(world)
+    _assert_furniture(world)
+    placed_items = _assert_items(world)
+    assert placed_items + len(carried) == sum(not o.furniture for o in world.objects), "an item was lost"
+
+
+def _assert_agent(world: World) -> None:
+    """The agent stands on a walkable cell inside the grid, facing one of the four directions."""
     ax, ay = world.agent_pos
     assert world.in_bounds(ax, ay) and world.agent_dir in (0, 1, 2, 3)
     assert world.is_walkable(ax, ay), f"agent on a non-walkable cell {world.agent_pos}"
-    # carried
+
+
+def _assert_carried(world: World) -> list:
+    """At most one object is off the grid, and it is the carried item; returns the objects off the grid."""
     carried = [o for o in world.objects if o.pos is None]
     assert len(carried) <= 1, f"more than one object off the grid: {carried}"
     if world.carrying is None:
@@ -218,7 +245,12 @@ def assert_invariants(world: World, walls: list[list[bool]], doors: list[list[bo
     else:
         assert carried == [world.carrying] and world.carrying in world.objects
         assert not world.carrying.furniture and world.carrying.level == -1 and world.carrying.cells == ()
-    # furniture: exactly its footprint, no overlap, grid agrees both ways
+    return carried
+
+
+def _assert_furniture(world: World) -> None:
+    """Every object has its category's ability states; furniture covers exactly its footprint, without
+    overlap, and the furniture grid agrees both ways."""
     furniture_cells = 0
     for obj in world.objects:
         assert set(obj.states) == set(obj.category.abilities), f"{obj.name} states {obj.states}"
@@ -235,7 +267,11 @@ def assert_invariants(world: World, walls: list[list[bool]], doors: list[list[bo
             assert world.furn[cx][cy] is obj, f"{obj.name} missing from furniture grid at {(cx, cy)}"
         furniture_cells += fw * fh
     assert sum(p is not None for column in world.furn for p in column) == furniture_cells, "furniture overlap"
-    # items: each in exactly one slot, grid agrees both ways
+
+
+def _assert_items(world: World) -> int:
+    """Each placed item is in exactly one supported slot and the item grid agrees both ways; returns their
+    number."""
     placed_items = 0
     for obj in world.objects:
         if obj.furniture or obj.pos is None:
@@ -249,10 +285,12 @@ def assert_invariants(world: World, walls: list[list[bool]], doors: list[list[bo
         if piece is not None and obj.level in piece.category.levels:
             assert obj.level in piece.category.contain_levels, f"{obj.name} inside solid {piece.name}"
         assert not world.wall[x][y] and not world.door[x][y], f"{obj.name} in a wall or doorway {obj.pos}"
-    slots = [(x, y, lvl) for x in range(width) for y in range(height) for lvl in range(NUM_LEVELS)]
+    slots = [
+        (x, y, lvl) for x in range(world.width) for y in range(world.height) for lvl in range(NUM_LEVELS)
+    ]
     filled = [(x, y, lvl) for x, y, lvl in slots if world.items[x][y][lvl] is not None]
     assert len(filled) == placed_items, "an item slot holds a stray or duplicated item"
     for x, y, lvl in filled:
         obj = world.items[x][y][lvl]
         assert obj.pos == (x, y) and obj.level == lvl and not obj.furniture
-    assert placed_items + len(carried) == sum(not o.furniture for o in world.objects), "an item was lost"
+    return placed_items

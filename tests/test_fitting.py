@@ -148,8 +148,16 @@ def test_progress_reports_epochs_losses_and_fractions_within_the_span() -> None:
         lr=0.05, weight_decay=0.0, batch_size=1, max_epochs=50, patience=2, min_epoch_steps=1
     )
     reports: list[TrainingProgress] = []
-    fit_epochs(Weight(), Scalars(3, "train"), Scalars(1, "held"), drifting_loss, config, "toy",
-               progress=reports.append, span=(0.2, 0.6))  # fmt: skip
+    fit_epochs(
+        Weight(),
+        Scalars(3, "train"),
+        Scalars(1, "held"),
+        drifting_loss,
+        config,
+        "toy",
+        progress=reports.append,
+        span=(0.2, 0.6),
+    )
     fractions = [r.fraction for r in reports]
     assert fractions == sorted(fractions) and fractions[0] > 0.2 and fractions[-1] == 0.6
     assert {r.stage for r in reports} == {"toy"} and reports[0].epoch == 1
@@ -171,7 +179,7 @@ def test_bc_holds_out_demonstrations_and_stores_its_curve(tmp_path) -> None:
 
 
 def test_training_flushes_denormals_and_restores_the_setting() -> None:
-    from minibehavior_abil.learners.fitting import flush_denormals
+    from minibehavior_abil.learners.optim import flush_denormals
 
     tiny = torch.tensor([1e-40], dtype=torch.float32)  # a denormal float32
     assert float(tiny * 1.0) != 0.0

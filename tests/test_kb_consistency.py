@@ -17,7 +17,8 @@ from hypothesis import strategies as st
 from minibehavior_abil.env.household import HouseholdEnv
 from minibehavior_abil.experts.expert import Decision, KnowledgeExpert
 from minibehavior_abil.learners.abil.abduction import abduce, edge_allowed_from_actions
-from minibehavior_abil.spec.fsm.machine import GroundEdge, GroundFsm, follow, load_fsm
+from minibehavior_abil.spec.fsm.machine import follow, load_fsm
+from minibehavior_abil.spec.fsm.model import GroundEdge, GroundFsm
 from minibehavior_abil.spec.knowledge.parse import load_knowledge
 from minibehavior_abil.spec.task import TaskSpec, load_task
 
@@ -96,10 +97,18 @@ def _walks(draw: st.DrawFn) -> tuple[GroundFsm, list[int], list[int], list[int]]
     atoms = tuple(("p", f"o{i}") for i in range(num_atoms))
     size = draw(st.integers(2, min(2**num_atoms, 8)))
     states = tuple(frozenset(atoms[j] for j in range(num_atoms) if i >> j & 1) for i in range(size))
-    pairs = draw(st.lists(st.tuples(st.integers(0, size - 1), st.integers(0, size - 1)).filter(lambda p: p[0] != p[1]),
-                          min_size=1, max_size=12, unique=True))  # fmt: skip
-    edges = tuple(GroundEdge(a, b, f"op{e}", (f"o{e}",), frozenset(draw(st.sets(st.integers(3, 14), min_size=1))))
-                  for e, (a, b) in enumerate(pairs))  # fmt: skip
+    pairs = draw(
+        st.lists(
+            st.tuples(st.integers(0, size - 1), st.integers(0, size - 1)).filter(lambda p: p[0] != p[1]),
+            min_size=1,
+            max_size=12,
+            unique=True,
+        )
+    )
+    edges = tuple(
+        GroundEdge(a, b, f"op{e}", (f"o{e}",), frozenset(draw(st.sets(st.integers(3, 14), min_size=1))))
+        for e, (a, b) in enumerate(pairs)
+    )
     tracked = (*atoms, ("q", "never"))  # a tracked atom that no state contains
     fsm = GroundFsm("synthetic", "base", tracked, states, ("n",), ("n",) * size, edges, (0,), (size - 1,))
     walk, fired, actions = [0], [], []
