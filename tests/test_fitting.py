@@ -187,3 +187,23 @@ def test_training_flushes_denormals_and_restores_the_setting() -> None:
         if torch.set_flush_denormal(True):  # the CPU supports flushing
             assert float(tiny * 1.0) == 0.0
     assert float(tiny * 1.0) != 0.0
+
+
+@pytest.mark.parametrize("converged_loss, epochs", [(0.0, 30), (0.01, None)])
+def test_a_heldout_loss_at_converged_loss_ends_training(converged_loss: float, epochs: int | None) -> None:
+    """The held-out loss (w - 0.5)^2 falls to 0 while every epoch improves it: only the floor stops early."""
+    config = LearnerConfig(
+        lr=0.05,
+        weight_decay=0.0,
+        batch_size=1,
+        max_epochs=30,
+        patience=30,
+        min_epoch_steps=1,
+        converged_loss=converged_loss,
+    )
+    curve = fit_epochs(Weight(), Scalars(1, "held"), Scalars(1, "held"), drifting_loss, config, "toy")
+    losses = curve.heldout_loss
+    if epochs is not None:
+        assert len(losses) == epochs and min(losses) > 0.0
+    else:  # stops at the first epoch whose held-out loss is at most the floor, and keeps it
+        assert losses[-1] <= 0.01 < min(losses[:-1]) and curve.best_epoch == len(losses) < 30

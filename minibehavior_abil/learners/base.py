@@ -228,6 +228,10 @@ class LearnerConfig:
     min_improvement: float = 0.01
     """A new best held-out loss resets the patience only if it improves on the last such loss by this share of
     it: a loss creeping from 1e-4 to 0.9e-4 is converged (the best weights are still the ones kept)."""
+    converged_loss: float = 1e-3
+    """Stop as soon as the held-out loss (mean nats per sample) is at most this. A wrong arg-max costs at least
+    ln 2, so then at most one held-out sample in 690 can be wrong and more epochs cannot improve held-out
+    accuracy; a one-action operator head stops after its first epoch instead of ``patience`` more."""
     holdout: float = 0.1
     """Share of the demonstration episodes held out for early stopping (at least one when there are two)."""
     seed: int = 0

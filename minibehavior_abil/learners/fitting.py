@@ -3,7 +3,8 @@
 Every built-in learner trains through :func:`fit_epochs` (the minGPT ``trainer.py`` idea: it knows nothing about
 the model; it gets a training set, a held-out set and a loss). One epoch visits every training sample once in a
 seeded random order. After each epoch the loss on the held-out set is measured; the weights of the best epoch
-are kept, training stops after ``patience`` epochs without improvement or at ``max_epochs``, and the best weights
+are kept, training stops after ``patience`` epochs without improvement, once the held-out loss is at most
+``converged_loss`` (nothing left to learn) or at ``max_epochs``, and the best weights
 are restored. :func:`holdout_split` picks the held-out episodes among the *training demonstrations* (their
 seeds are demonstration seeds, which the suite keeps apart from every evaluation seed), so nothing is ever
 tuned on an evaluation episode. The per-epoch losses are returned as a :class:`TrainingCurve`, stored with the
@@ -176,7 +177,8 @@ class _Fit:
 
 
 def _train_epochs(fit: _Fit, run: _Run, seed: int) -> None:
-    """Epochs until the patience runs out or ``max_epochs``; then the best epoch's weights are restored."""
+    """Epochs until the patience runs out, the held-out loss reaches ``converged_loss`` or ``max_epochs``; then
+    the best epoch's weights are restored."""
     optimizer = make_optimizer(fit.model, fit.config.lr, fit.config.weight_decay)
     gen = torch.Generator().manual_seed(seed)
     device = next(fit.model.parameters()).device
@@ -185,7 +187,8 @@ def _train_epochs(fit: _Fit, run: _Run, seed: int) -> None:
     with torch.random.fork_rng(devices=[device] if device.type == "cuda" else []), flush_denormals():
         torch.manual_seed(seed)
         for epoch in range(1, fit.config.max_epochs + 1):
-            if _epoch(fit, run, optimizer, gen, epoch) >= fit.config.patience:
+            stale = _epoch(fit, run, optimizer, gen, epoch)
+            if stale >= fit.config.patience or run.curve.heldout_loss[-1] <= fit.config.converged_loss:
                 break
     _finish(fit.model, run, time.perf_counter() - start)
 

@@ -45,6 +45,7 @@ NON_NEGATIVE = (
     "weight_decay",
     "facing_weight",
     "warmup_steps",
+    "converged_loss",
 )
 DEVICE = re.compile(r"auto|cpu|cuda(:\d+)?")
 
