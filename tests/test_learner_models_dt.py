@@ -4,6 +4,8 @@ forward pass.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 import torch
@@ -80,3 +82,17 @@ def test_dt_context_cached_states_match_full_forward() -> None:
     with torch.no_grad():
         logits = policy.model(states, rtg, actions, steps)[0, -1]
     assert int(logits.argmax()) == chosen[-1]
+
+
+def test_a_batch_of_short_windows_is_cut_to_its_longest_and_keeps_every_real_logit() -> None:
+    """Batches drop the padding steps after every window's last real one; the real steps' logits are the
+    ones of the full-length windows (right padding, causal attention)."""
+    rng = np.random.default_rng(5)
+    windows = build_windows([random_episode(rng, 3, 2), random_episode(rng, 2, 3)], context=6)
+    model = DecisionTransformer(dataclasses.replace(SMALL_DT, context=6)).eval()
+    obs, rtg, actions, steps, mask = windows.batch(torch.arange(2))
+    assert mask.shape == (2, 3) and mask.sum().item() == 5
+    full = windows.obs, windows.rtg, windows.actions, windows.timesteps  # the uncut (2, 6) windows
+    whole = model({k: v[windows.state_index] for k, v in full[0].items()}, full[1], full[2], full[3])
+    cut = model(obs, rtg, actions, steps)
+    torch.testing.assert_close(cut[mask], whole[windows.mask])

@@ -34,10 +34,19 @@ class DTWindows:
         return len(self.state_index)
 
     def batch(self, index: Tensor) -> tuple[dict[str, Tensor], Tensor, Tensor, Tensor, Tensor]:
-        """``(obs (B, K, ...), rtg, actions, timesteps, mask)`` for windows ``index`` (B,)."""
+        """``(obs (B, L, ...), rtg, actions, timesteps, mask)`` for windows ``index`` (B,), cut to the L <= K
+        steps of the longest window among them.
+
+        Why the cut: padding sits at the right end and the transformer is causal, so steps after every window's
+        last real one change no real step's output; ABIL's operator segments are often shorter than K, and
+        their batches would otherwise be mostly padding.
+        """
         index = index.to(self.mask.device)
-        pick = (self.rtg[index], self.actions[index], self.timesteps[index], self.mask[index])
-        return (index_obs(self.obs, self.state_index[index]), *pick)
+        mask = self.mask[index]
+        length = max(1, int(mask.sum(1).max())) if len(index) else self.mask.shape[1]
+        cut = slice(0, length)
+        pick = (self.rtg[index, cut], self.actions[index, cut], self.timesteps[index, cut], mask[:, cut])
+        return (index_obs(self.obs, self.state_index[index, cut]), *pick)
 
     def every(self, stride: int) -> DTWindows:
         """Every ``stride``-th window (with ``stride`` = K: about one window per state, none overlapping)."""
