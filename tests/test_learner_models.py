@@ -105,7 +105,7 @@ def test_bc_overfits_two_episodes_and_policy_acts() -> None:
     assert obs["objects"].shape == (16, 4, 15)
     net = BCNet(SMALL_BC)
     losses = train_bc(net, transition_set(net, obs, actions)).train_loss
-    assert np.mean(losses[-10:]) < 0.5 * np.mean(losses[:10])
+    assert losses[-1] < 0.5 * losses[0]  # (training may stop early at converged_loss)
     policy = BCLearner().fit(episodes, BCConfig(d_model=16, max_epochs=1, batch_size=4, device="cpu"))
     assert isinstance(policy, Policy)
     policy.reset()

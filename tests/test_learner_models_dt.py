@@ -34,7 +34,7 @@ def test_dt_overfits_two_episodes() -> None:
     assert torch.all(windows.rtg[windows.mask] == 1.0)
     model = DecisionTransformer(SMALL_DT)
     losses = train_dt(model, windows).train_loss
-    assert np.mean(losses[-10:]) < 0.5 * np.mean(losses[:10])
+    assert losses[-1] < 0.5 * losses[0]  # (training may stop early at converged_loss)
 
 
 def test_dt_is_causal() -> None:

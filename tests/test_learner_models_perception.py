@@ -48,7 +48,7 @@ def test_perception_probabilities_and_fit() -> None:
     )
     weights = torch.tensor([1.0, 1.0, 0.0, 0.0, 1.0, 1.0])
     losses = fit_perception(net, atom_targets(net, obs, targets, weights), None, atoms).train_loss
-    assert np.mean(losses[-10:]) < 0.5 * np.mean(losses[:10])
+    assert losses[-1] < 0.5 * losses[0]  # (training may stop early at converged_loss)
     # a masked padding row changes no probability
     padded = obs_to_tensors(
         [{k: v[i].numpy() for k, v in obs.items() if k != "valid"} for i in range(6)]
