@@ -144,9 +144,9 @@ class AbilPolicy:
                 if info is not None and "facts" in info:  # diagnostics only: never used to act
                     self._score(p, info["facts"])
         states = []
-        for episode, p in zip(episodes, probs, strict=True):
+        for episode, p, obs in zip(episodes, probs, observations, strict=True):
             cost = ((p[None, :] - model.truth) ** 2).sum(axis=1) + model.prior()
-            states.append(episode.filter.update(cost, episode.last_action, episode.previous_obs))
+            states.append(episode.filter.update(cost, episode.last_action, episode.previous_obs, obs))
         return states, probs
 
     def _untried(self, episode: EpisodeMemory, operator: str, key: bytes, obs: dict) -> np.ndarray | None:

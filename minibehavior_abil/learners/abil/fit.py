@@ -27,7 +27,7 @@ from minibehavior_abil.learners.abil.abduction import (
     cost_from_probabilities,
     edge_allowed_from_actions,
 )
-from minibehavior_abil.learners.abil.symbolic import SymbolicModel, facing_cost, facing_rows
+from minibehavior_abil.learners.abil.symbolic import SymbolicModel, step_facing_cost
 
 ZERO = 1e-9
 """A demonstration whose abduction costs less than this is explained exactly."""
@@ -76,8 +76,8 @@ def abduction_cost(probs: np.ndarray, episode: Any, model: SymbolicModel, facing
     actions = np.asarray(episode.actions)
     cost = cost_from_probabilities(probs, model.truth, np.ones_like(model.truth)) + model.prior()[None, :]
     allowed = edge_allowed_from_actions(actions, model.edge_actions)
-    obs = {k: np.asarray(episode.observations[k])[: len(actions)] for k in ("objects", "mask", "agent")}
-    edge_cost = facing_cost(model, facing_rows(obs), facing_weight) if facing_weight else None
+    obs = episode.observations
+    edge_cost = step_facing_cost(model, obs, len(actions), facing_weight) if facing_weight else None
     try:
         result = abduce(
             cost, [tuple(e) for e in model.edges], allowed, model.initial, model.accepting, edge_cost

@@ -24,6 +24,8 @@ PREDICATES: tuple[str, ...] = tuple(PREDICATE_ARITY)
 NUM_ACTIONS = len(Action)
 Check = Callable[[Callable[[tuple[str, ...]], bool]], bool]
 """A compiled ground condition: ``check(holds) -> bool`` for ``holds(atom) -> bool``."""
+REACH = "reach"
+"""The ``execute`` mode whose operator's effect appears with the move that makes the agent face its object."""
 BESIDE = "face_free_floor_next_to"
 """The ``execute`` mode whose operator faces a free floor cell next to its target (not the target itself)."""
 
@@ -51,6 +53,7 @@ class SymbolicModel:
     predicates: tuple[str, ...] = PREDICATES  # the KB domain's vocabulary, in perception-head order
     predicate_arity: tuple[int, ...] = tuple(PREDICATE_ARITY.values())
     state_prior: np.ndarray | None = None  # (S,) abduction's prior cost per state (static atoms; None: zeros)
+    edge_reach: np.ndarray | None = None  # (E,) int: row the agent faces *after* the edge fires (-1: none)
 
     def prior(self) -> np.ndarray:
         """(S,) the prior cost of every state (zeros unless the domain declares static predicates)."""
@@ -133,6 +136,9 @@ def _edge_fields(kb, ground, spec, rows: dict[str, int]) -> dict[str, Any]:
         "edge_target": np.array(
             [rows[dict(e.binding)[kb.edges[e.lifted].execute.var]] for e in ground.edges], dtype=np.int64
         ),
+        "edge_reach": np.array(
+            [_reached_row(kb.edges[e.lifted], e, rows) for e in ground.edges], dtype=np.int64
+        ),
         "edge_beside": np.array(
             [kb.edges[e.lifted].execute.mode == BESIDE for e in ground.edges], dtype=bool
         ),
@@ -171,6 +177,18 @@ def _faced_row(lifted, edge, rows: dict[str, int]) -> int:
     return rows.get(name, -1) if name is not None else -1
 
 
+def _reached_row(lifted, edge, rows: dict[str, int]) -> int:
+    """Row of the object the agent faces right after this grounded edge fires (``reach`` operators only).
+
+    A ``reach`` operator's effect appears with the move that makes the agent face its object, so the evidence
+    is the observation *after* the action, not the one it was chosen in (as for ``face`` operators).
+    """
+    if lifted.execute.mode != REACH:
+        return -1
+    name = dict(edge.binding).get(lifted.execute.var)
+    return rows.get(name, -1) if name is not None else -1
+
+
 def facing_rows(obs: dict) -> np.ndarray:
     """bool (..., N): which object rows cover the cell the agent faces, from the observation alone."""
     objects, agent = np.asarray(obs["objects"]), np.asarray(obs["agent"])
@@ -181,11 +199,29 @@ def facing_rows(obs: dict) -> np.ndarray:
     return placed & (fx >= x) & (fx < x + np.maximum(w, 1)) & (fy >= y) & (fy < y + np.maximum(h, 1))
 
 
-def facing_cost(model: SymbolicModel, facing: np.ndarray, weight: float) -> np.ndarray:
-    """(..., E) cost of firing each edge given which rows are faced (..., N): ``weight`` if its object is not."""
+def facing_cost(
+    model: SymbolicModel, facing: np.ndarray, weight: float, facing_after: np.ndarray | None = None
+) -> np.ndarray:
+    """(..., E) cost of firing each edge given which rows are faced (..., N) before its action and, for
+    ``reach`` edges, after it (``facing_after``, same shape): ``weight`` if its object is not faced.
+
+    Without ``facing_after`` (or in a model without ``reach`` edges) only the faced-before evidence counts.
+    """
     rows = np.maximum(model.edge_face, 0)
     faced = np.take(facing, rows, axis=-1) | (model.edge_face < 0)
+    reach = model.edge_reach
+    if facing_after is not None and reach is not None and (reach >= 0).any():
+        faced = faced & (np.take(facing_after, np.maximum(reach, 0), axis=-1) | (reach < 0))
     return np.where(faced, 0.0, weight)
+
+
+def step_facing_cost(model: SymbolicModel, obs: dict, actions: int, weight: float) -> np.ndarray:
+    """(T, E) facing cost of every edge at each of the ``actions`` steps of an episode's observations
+    (T + 1 states): before each action, and after it for ``reach`` edges."""
+    keys = ("objects", "mask", "agent")
+    before = {k: np.asarray(obs[k])[:actions] for k in keys}
+    after = {k: np.asarray(obs[k])[1 : actions + 1] for k in keys}
+    return facing_cost(model, facing_rows(before), weight, facing_rows(after))
 
 
 def descendants(model: SymbolicModel, state: int) -> np.ndarray:
@@ -213,10 +249,17 @@ class StateFilter:
         self.cost: np.ndarray | None = None  # one filter per episode: the agent makes a new one at reset
         self._reach: dict[int, np.ndarray] = {}  # forward_only: state -> its descendants
 
-    def update(self, state_cost: np.ndarray, last_action: int | None, obs: dict | None = None) -> int:
+    def update(
+        self,
+        state_cost: np.ndarray,
+        last_action: int | None,
+        obs: dict | None = None,
+        now: dict | None = None,
+    ) -> int:
         """Add one step's per-state cost (S,) after taking ``last_action``; return the current best state.
 
-        ``obs`` is the observation the action was chosen in (the previous one), for the facing evidence.
+        ``obs`` is the observation the action was chosen in (the previous one), ``now`` the one it led to, for
+        the facing evidence (``reach`` edges are judged on ``now``).
         """
         model = self.model
         if self.cost is None or last_action is None:
@@ -229,7 +272,8 @@ class StateFilter:
                 src, dst = model.edges[allowed, 0], model.edges[allowed, 1]
                 extra = 0.0
                 if obs is not None and self.facing_weight:
-                    extra = facing_cost(model, facing_rows(obs), self.facing_weight)[allowed]
+                    after = None if now is None else facing_rows(now)
+                    extra = facing_cost(model, facing_rows(obs), self.facing_weight, after)[allowed]
                 np.minimum.at(cost, dst, self.cost[src] + extra)
         self.cost = cost + state_cost
         # Keep costs bounded: only differences matter.

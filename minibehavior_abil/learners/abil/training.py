@@ -30,7 +30,7 @@ from minibehavior_abil.learners.abil.perception import (
     PerceptionNet,
     fit_perception,
 )
-from minibehavior_abil.learners.abil.symbolic import PREDICATES, SymbolicModel, facing_cost, facing_rows
+from minibehavior_abil.learners.abil.symbolic import PREDICATES, SymbolicModel, step_facing_cost
 from minibehavior_abil.learners.base import LearnerConfig, ProgressFn
 from minibehavior_abil.learners.features import index_obs, obs_to_tensors
 from minibehavior_abil.learners.fitting import TrainingCurve, holdout_split
@@ -126,8 +126,8 @@ def abduce_episode(probs: np.ndarray, episode, model: SymbolicModel, facing_weig
     actions = np.asarray(episode.actions)
     cost = cost_from_probabilities(probs, model.truth, np.ones_like(model.truth)) + model.prior()[None, :]
     allowed = edge_allowed_from_actions(actions, model.edge_actions)
-    obs = {k: np.asarray(episode.observations[k])[: len(actions)] for k in ("objects", "mask", "agent")}
-    edge_cost = facing_cost(model, facing_rows(obs), facing_weight) if facing_weight else None
+    obs = episode.observations
+    edge_cost = step_facing_cost(model, obs, len(actions), facing_weight) if facing_weight else None
     result = abduce(cost, [tuple(e) for e in model.edges], allowed, model.initial, model.accepting, edge_cost)
     return result.states, result.fired
 

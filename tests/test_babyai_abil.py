@@ -1,0 +1,68 @@
+"""ABIL on the BabyAI suite: the evidence its abduction and state filter read (parameterised over the registry).
+
+A ``reach`` operator (BabyAI's ``goto``) has its effect appear with the move that makes the agent face its
+object, so its edges are judged on the observation *after* the action; Mini-BEHAVIOR has no such operator and
+its facing evidence is unchanged.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from minibehavior_abil.data.babyai_episodes import babyai_expert_episode
+from minibehavior_abil.learners.abil.symbolic import build_symbolic_model, facing_rows, step_facing_cost
+from minibehavior_abil.learners.abil.training import abduce_episode
+from minibehavior_abil.spec import task as minibehavior_tasks
+from minibehavior_abil.spec.babyai import all_babyai_specs
+from minibehavior_abil.spec.knowledge.parse import load_knowledge
+
+SPECS = all_babyai_specs()
+
+
+def _model(spec):
+    return build_symbolic_model(load_knowledge(spec.key), spec)
+
+
+def _goto_specs() -> list:
+    return [s for s in SPECS if (_model(s).edge_reach >= 0).any()]
+
+
+def test_only_goto_tasks_have_reach_edges() -> None:
+    keys = {s.key for s in _goto_specs()}
+    assert keys == {"goto", "gotosingle"}
+
+
+@pytest.mark.parametrize("key", minibehavior_tasks.task_keys())
+def test_minibehavior_models_have_no_reach_edges(key: str) -> None:
+    spec = minibehavior_tasks.load_task(key)
+    model = build_symbolic_model(load_knowledge(key), spec)
+    assert model.edge_reach is not None and (model.edge_reach < 0).all()
+
+
+@pytest.mark.parametrize("level_spec", _goto_specs(), ids=lambda s: s.gym_id)
+def test_an_uninformed_abduction_fires_reach_edges_when_the_agent_then_faces_the_object(level_spec) -> None:
+    spec = level_spec
+    model = _model(spec)
+    for seed in range(10):
+        episode = babyai_expert_episode(spec, seed)
+        probs = np.full((len(episode.actions) + 1, len(model.atoms)), 0.5)
+        _, fired = abduce_episode(probs, episode, model, facing_weight=1.0)
+        reach = [(t, e) for t, e in enumerate(fired) if e >= 0 and model.edge_reach[e] >= 0]
+        assert reach, (spec.gym_id, seed)
+        for t, e in reach:
+            after = {k: np.asarray(episode.observations[k])[t + 1] for k in ("objects", "mask", "agent")}
+            assert facing_rows(after)[model.edge_reach[e]], (spec.gym_id, seed, t)
+
+
+@pytest.mark.parametrize("level_spec", _goto_specs(), ids=lambda s: s.gym_id)
+def test_reach_edges_cost_the_facing_weight_unless_the_next_observation_faces_the_object(level_spec) -> None:
+    spec = level_spec
+    model = _model(spec)
+    episode = babyai_expert_episode(spec, 0)
+    cost = step_facing_cost(model, episode.observations, len(episode.actions), 2.0)
+    reach = np.flatnonzero(model.edge_reach >= 0)
+    for t in range(len(episode.actions)):
+        after = {k: np.asarray(episode.observations[k])[t + 1] for k in ("objects", "mask", "agent")}
+        faced = facing_rows(after)[model.edge_reach[reach]]
+        assert np.array_equal(cost[t, reach], np.where(faced, 0.0, 2.0))
