@@ -36,4 +36,5 @@ def babyai_symbols(catalog: Any = None) -> Symbols:
         variant_names=babyai.variant_names,
         load_task=babyai.load_babyai_task,
         initial_states=_initial_states,
+        same_category_pairs=True,  # matches (o m): an object and the description row of it share the category
     )

@@ -26,6 +26,7 @@ from minibehavior_abil.learners.abil.training import (
     NUM_ROLES,
     abduce_and_segment,
     make_perception,
+    perception_inputs,
     predict_atoms,
     with_roles,
 )
@@ -64,6 +65,7 @@ class AbilPolicy:
         self._episodes: list[EpisodeMemory] = []
         self.diagnostics: dict[str, Any] = {}
         self.predicate_arity: tuple[int, ...] = ()  # perception's vocabulary (empty: Mini-BEHAVIOR's)
+        self.perception_inputs: tuple = ((), False, ())  # make_perception's (arity, same_category, static)
 
     def reset(self, task: Any | None = None) -> None:
         """Ground the knowledge base on the episode's task variant (object counts may differ from training)."""
@@ -100,7 +102,7 @@ class AbilPolicy:
             lost = episode.edge >= 0 and not observable(obs, self.model.edge_args[episode.edge])
             if state != episode.state or episode.edge < 0 or lost:
                 episode.state, episode.tried, episode.heads = state, {}, {}
-                episode.edge = choose_edge(self.model, state, obs, p > 0.5)
+                episode.edge = choose_edge(self.model, state, obs, self.model.believed(state, p > 0.5))
         actions = [0] * len(episodes)  # an episode with no edge left (accepting, or stuck) turns left
         groups: dict[str, list[int]] = {}
         for i, episode in enumerate(episodes):
@@ -214,7 +216,7 @@ class _AbilLearner:
             abduced.parts, abduced.held_parts, model.operator_actions, config, device, progress, (split, 1.0)
         )
         policy = AbilPolicy(task.key, config, abduced.perception, operators)
-        policy.predicate_arity = model.predicate_arity
+        policy.predicate_arity, policy.perception_inputs = model.predicate_arity, perception_inputs(model)
         policy.diagnostics = {
             "abduction_agreement": abduced.agreement,
             "segments": len(abduced.parts),
@@ -229,6 +231,7 @@ class _AbilLearner:
         state = {"perception": policy.perception.state_dict(), **policy.operators.state_dicts()}
         extra = {**(meta or {}), "kb": policy.kb_key, "operators": policy.operators.spec()}
         extra["predicate_arity"] = list(policy.predicate_arity) if policy.predicate_arity else None
+        extra["same_category"], extra["static_indices"] = policy.perception_inputs[1:]
         save_checkpoint(path, state, policy.config, {**extra, "diagnostics": policy.diagnostics})
 
     def load(self, path: str | Path, device: str = "cpu") -> AbilPolicy:
@@ -237,13 +240,18 @@ class _AbilLearner:
         fields = {f.name for f in dataclasses.fields(self.config_cls)}
         config = self.config_cls(**{k: v for k, v in ckpt.config.items() if k in fields})
         config = dataclasses.replace(config, device=device)
-        perception = make_perception(config, torch.device(device), ckpt.meta.get("predicate_arity"))
+        inputs = (ckpt.meta.get("predicate_arity"), bool(ckpt.meta.get("same_category", False)))
+        inputs = (*inputs, tuple(ckpt.meta.get("static_indices") or ()))
+        perception = make_perception(config, torch.device(device), *inputs)
         perception.load_state_dict(ckpt.state_dict["perception"])
         operators = OperatorPolicies.from_state(
             ckpt.meta["operators"], ckpt.state_dict, config, torch.device(device)
         )
         policy = AbilPolicy(ckpt.meta["kb"], config, perception.eval(), operators)
-        policy.predicate_arity = tuple(ckpt.meta.get("predicate_arity") or ())
+        policy.predicate_arity, policy.perception_inputs = (
+            tuple(ckpt.meta.get("predicate_arity") or ()),
+            inputs,
+        )
         policy.diagnostics = ckpt.meta.get("diagnostics", {})
         return policy
 

@@ -25,23 +25,15 @@ from torch import Tensor, nn
 from ..base import LearnerConfig, ProgressFn
 from ..features import (
     AGENT_FEATURES,
-    CARRIED,
     CAT,
-    HEIGHT,
-    LEVEL,
     ROW_GEOMETRY_FEATURES,
-    WIDTH,
-    X,
-    Y,
     featurize,
     index_obs,
     is_featurized,
 )
 from ..fitting import TrainingCurve, fit_epochs
 from ..modules import init_parameters, mlp
-
-PAIR_FEATURES = 10
-"""Explicit geometry per (arg0, arg1) pair, see :func:`pair_features`."""
+from .pairs import PAIR_FEATURES, pair_features, same_category
 
 
 @dataclass(frozen=True)
@@ -53,41 +45,6 @@ class PerceptionConfig(LearnerConfig):
     """``bce`` (binary cross-entropy) or ``mse`` (squared error, the abduction objective itself)."""
 
 
-def pair_features(
-    objects: Tensor, mask: Tensor, arg0: Tensor, arg1: Tensor, coord_scale: float = 8.0
-) -> Tensor:
-    """Geometry of row pairs: float (B, A, PAIR_FEATURES) for rows ``arg0``, ``arg1`` (A,) of ``objects``.
-
-    Columns: dx, dy between top-left cells; x and y gaps between the footprints (<= 0 means they overlap on
-    that axis, 1 means they touch); overlap (share a cell); edge-adjacent; level difference; both rows placed
-    (neither carried nor unobservable); arg0 carried; arg1 carried. Geometry is zero unless both are placed.
-    """
-    a, b = objects[:, arg0], objects[:, arg1]  # (B, A, F)
-    m_a, m_b = mask[:, arg0].bool(), mask[:, arg1].bool()
-
-    def extent(o: Tensor) -> tuple[Tensor, Tensor, Tensor, Tensor]:
-        return (
-            o[..., X],
-            o[..., Y],
-            o[..., X] + o[..., WIDTH].clamp(min=1) - 1,
-            o[..., Y] + o[..., HEIGHT].clamp(min=1) - 1,
-        )
-
-    ax0, ay0, ax1, ay1 = extent(a)
-    bx0, by0, bx1, by1 = extent(b)
-    gap_x = torch.maximum(bx0 - ax1, ax0 - bx1)
-    gap_y = torch.maximum(by0 - ay1, ay0 - by1)
-    overlap = (gap_x <= 0) & (gap_y <= 0)
-    adjacent = ((gap_x == 1) & (gap_y <= 0)) | ((gap_y == 1) & (gap_x <= 0))
-    placed = (a[..., CARRIED] == 0) & (b[..., CARRIED] == 0) & m_a & m_b
-    geometry = torch.stack([bx0 - ax0, by0 - ay0, gap_x, gap_y], -1).float() / coord_scale
-    flags = torch.stack([overlap, adjacent], -1).float()
-    level = (a[..., LEVEL] - b[..., LEVEL]).float()[..., None] / 2.0
-    geometry = torch.cat([geometry, flags, level], -1) * placed[..., None]
-    carried = torch.stack([placed, a[..., CARRIED] > 0, b[..., CARRIED] > 0], -1).float()
-    return torch.cat([geometry, carried], -1)
-
-
 class PerceptionNet(nn.Module):
     """Probabilities of ground atoms from observation tensors, each from its own arguments only.
 
@@ -95,16 +52,27 @@ class PerceptionNet(nn.Module):
         config: the hyperparameters.
         predicate_arity: arity (0, 1 or 2) of every predicate, indexed by predicate index.
         coord_scale: divisor of grid distances in the row and pair geometry.
+        same_category: the pair head also reads whether its two rows have the same category (off for
+            Mini-BEHAVIOR; BabyAI's description rows carry the category of the object they describe, so
+            "this object is the described one" becomes one input rather than a table over category pairs).
+        static: indices of the predicates fixed for a whole episode (the domain's ``static``): their atoms
+            read the rows' categories only (no geometry, no state), so a fact that cannot change is not
+            learned from where the agent happened to stand (BabyAI's target tends to be the nearest object).
     """
 
     def __init__(
-        self, config: PerceptionConfig, predicate_arity: Sequence[int], coord_scale: float = 8.0
+        self,
+        config: PerceptionConfig,
+        predicate_arity: Sequence[int],
+        coord_scale: float = 8.0,
+        same_category: bool = False,
+        static: Sequence[int] = (),
     ) -> None:
         super().__init__()
         if any(a not in (0, 1, 2) for a in predicate_arity):
             raise ValueError(f"predicate arities must be 0, 1 or 2, got {list(predicate_arity)}")
         self.config, self.predicate_arity = config, tuple(int(a) for a in predicate_arity)
-        self.coord_scale = coord_scale
+        self.coord_scale, self.same_category = coord_scale, same_category
         d = config.d_model
         self.category_emb = nn.Embedding(config.num_categories, d)
         self.row_mlp = mlp([ROW_GEOMETRY_FEATURES, d, d])
@@ -117,11 +85,14 @@ class PerceptionNet(nn.Module):
         local = [self.predicate_arity[:p].count(a) for p, a in enumerate(self.predicate_arity)]
         self.register_buffer("arity", torch.tensor(self.predicate_arity, dtype=torch.long), persistent=False)
         self.register_buffer("local_index", torch.tensor(local, dtype=torch.long), persistent=False)
+        fixed = torch.zeros(len(self.predicate_arity), dtype=torch.bool)
+        fixed[list(static)] = True
+        self.register_buffer("static", fixed, persistent=False)
         self.heads = nn.ModuleList(
             [
                 mlp([d, d, max(counts[0], 1)]),
                 mlp([d, d, max(counts[1], 1)]),
-                mlp([2 * d + PAIR_FEATURES, d, max(counts[2], 1)]),
+                mlp([2 * d + PAIR_FEATURES + int(same_category), d, max(counts[2], 1)]),
             ]
         )
         init_parameters(self, config.seed)
@@ -171,14 +142,26 @@ class PerceptionNet(nn.Module):
         pred, arg0, arg1 = atoms[:, 0], atoms[:, 1].clamp(min=0), atoms[:, 2].clamp(min=0)
         arity, column = self.arity[pred], self.local_index[pred]
         rows = self.embed_rows(obs) if bool((arity > 0).any()) else None
+        static = self.static[pred]
         out = torch.zeros(b, a, device=obs["objects"].device)
         for k, head in enumerate(self.heads):
-            sel = torch.nonzero(arity == k).squeeze(1)
-            if len(sel) == 0:
-                continue
-            x = self._head_inputs(k, obs, rows, arg0[sel], arg1[sel])  # (B, A_k, in_k)
-            out[:, sel] = head(x).gather(-1, column[sel][None, :, None].expand(b, -1, 1)).squeeze(-1)
+            for fixed in (False, True):
+                sel = torch.nonzero((arity == k) & (static == fixed)).squeeze(1)
+                if len(sel) == 0:
+                    continue
+                x = self._head_inputs(
+                    k, obs, self._category_rows(obs) if fixed else rows, arg0[sel], arg1[sel]
+                )
+                if fixed and k == 2:  # a static atom reads no geometry (the same-category column stays)
+                    x[
+                        ..., -PAIR_FEATURES - int(self.same_category) : x.shape[-1] - int(self.same_category)
+                    ] = 0
+                out[:, sel] = head(x).gather(-1, column[sel][None, :, None].expand(b, -1, 1)).squeeze(-1)
         return out
+
+    def _category_rows(self, obs: Mapping[str, Tensor]) -> Tensor:
+        """Row embeddings (B, N, D) from the category alone (the atoms of static predicates)."""
+        return self.row_norm(self.category_emb(self._features(obs)["category"]))
 
     def _head_inputs(
         self, k: int, obs: Mapping[str, Tensor], rows: Tensor | None, arg0: Tensor, arg1: Tensor
@@ -190,6 +173,8 @@ class PerceptionNet(nn.Module):
         if k == 1:
             return rows[:, arg0]
         pair = pair_features(obs["objects"], obs["mask"], arg0, arg1, self.coord_scale)
+        if self.same_category:
+            pair = torch.cat([pair, same_category(obs["objects"], obs["mask"], arg0, arg1)], -1)
         return torch.cat([rows[:, arg0], rows[:, arg1], pair], -1)
 
     def forward(self, obs: Mapping[str, Tensor], atoms: Tensor) -> Tensor:

@@ -53,6 +53,9 @@ class SymbolicModel:
     predicates: tuple[str, ...] = PREDICATES  # the KB domain's vocabulary, in perception-head order
     predicate_arity: tuple[int, ...] = tuple(PREDICATE_ARITY.values())
     state_prior: np.ndarray | None = None  # (S,) abduction's prior cost per state (static atoms; None: zeros)
+    static_atoms: np.ndarray | None = None  # (A,) bool: atoms of the domain's static predicates (None: none)
+    static_predicates: tuple[str, ...] = ()  # the domain's static predicates
+    same_category: bool = False  # perception's pair head reads "same category" (the domain's symbols say)
     edge_reach: np.ndarray | None = None  # (E,) int: row the agent faces *after* the edge fires (-1: none)
 
     def prior(self) -> np.ndarray:
@@ -72,6 +75,16 @@ class SymbolicModel:
     def atom_truth(self, facts) -> np.ndarray:
         """bool (A,): which of the model's atoms are in ``facts`` (privileged: oracle and diagnostics only)."""
         return np.array([atom in facts for atom in self.atoms], dtype=bool)
+
+    def believed(self, state: int, perceived: np.ndarray) -> np.ndarray:
+        """bool (A,): the perceived atoms, with static ones (fixed for an episode) read from ``state`` instead.
+
+        The state filter weighs a static atom over every step seen so far (and its prior), so its belief is
+        steadier than one frame's threshold; a domain without static predicates gets ``perceived`` back.
+        """
+        if self.static_atoms is None or not self.static_atoms.any():
+            return perceived
+        return np.where(self.static_atoms, self.truth[state], perceived)
 
     def applicable(self, edge: int, atoms: np.ndarray) -> bool:
         """Whether ``edge``'s guard and precondition hold when exactly the ``atoms`` (bool (A,)) are true."""
@@ -103,6 +116,9 @@ def build_symbolic_model(kb, spec) -> SymbolicModel:
         predicates=predicates,
         predicate_arity=tuple(len(kb.domain.predicates[p]) for p in predicates),
         state_prior=np.asarray(ground.state_prior, dtype=np.float64),
+        static_atoms=np.array([a[0] in kb.domain.static for a in atoms], dtype=bool),
+        static_predicates=tuple(p for p in predicates if p in kb.domain.static),
+        same_category=bool(getattr(kb.domain.symbols, "same_category_pairs", False)),
     )
 
 

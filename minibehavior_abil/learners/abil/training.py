@@ -72,13 +72,27 @@ def stack_states(episodes: Sequence) -> dict[str, np.ndarray]:
     return {k: np.concatenate([np.asarray(ep.observations[k]) for ep in episodes]) for k in keys}
 
 
-def make_perception(config, device: torch.device, arity: Sequence[int] | None = None) -> PerceptionNet:
+def make_perception(
+    config,
+    device: torch.device,
+    arity: Sequence[int] | None = None,
+    same_category: bool = False,
+    static: Sequence[int] = (),
+) -> PerceptionNet:
     """A perception net sized by the ABIL config (its budget: ``perception_max_epochs`` per round), with one
-    head column per predicate of arity ``arity`` (the model's vocabulary; default Mini-BEHAVIOR's)."""
+    head column per predicate of arity ``arity`` (the model's vocabulary; default Mini-BEHAVIOR's) and, with
+    ``same_category``, the same-category column in its pair head, and ``static`` predicate indices read from
+    categories only (the model's domain decides both)."""
     shared = {f.name: getattr(config, f.name) for f in dataclasses.fields(LearnerConfig)}
     cfg = PerceptionConfig(**{**shared, "max_epochs": config.perception_max_epochs, "device": str(device)})
     arity = [PREDICATE_ARITY[p] for p in PREDICATES] if arity is None else list(arity)
-    return PerceptionNet(cfg, arity).to(device)
+    return PerceptionNet(cfg, arity, same_category=same_category, static=static).to(device)
+
+
+def perception_inputs(model: SymbolicModel) -> tuple[tuple[int, ...], bool, tuple[int, ...]]:
+    """``make_perception``'s vocabulary arguments for ``model``: arities, same-category column, static ones."""
+    static = tuple(i for i, p in enumerate(model.predicates) if p in model.static_predicates)
+    return model.predicate_arity, model.same_category, static
 
 
 @torch.no_grad()
@@ -193,7 +207,7 @@ def abduction_rounds(
     criterion of the perception fit (the loss of f against the labels the knowledge base and the demonstrated
     actions imply). The oracle abduces once with the true atoms and trains no perception.
     """
-    net = make_perception(config, device, model.predicate_arity)
+    net = make_perception(config, device, *perception_inputs(model))
     train, held = Demonstrations.of(episodes, net, device), Demonstrations.of(heldout_episodes, net, device)
     atoms = torch.as_tensor(model.atom_index, device=device)
     rounds = 1 if config.oracle else max(1, config.rounds)
@@ -263,7 +277,7 @@ def abduce_and_segment(
     With no demonstration (the knowledge base explains none) f stays untrained and there are no segments.
     """
     if not episodes:
-        return Abduced(make_perception(config, device, model.predicate_arity), [], [], [], [])
+        return Abduced(make_perception(config, device, *perception_inputs(model)), [], [], [], [])
     train, heldout = holdout_split(episodes, config.holdout, config.seed)
     result = abduction_rounds(train, heldout, model, config, device, progress, span)
     parts = segments(train, result.paths, model)

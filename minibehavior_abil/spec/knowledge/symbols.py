@@ -29,7 +29,8 @@ class Symbols:
     argument of ``pred`` (``None``: it may); ``untrackable`` predicates change with every move of the agent.
     ``task_keys``, ``variant_names`` and ``load_task`` give the task specs (with ``key``, ``variant``,
     ``instances()``, ``objects_by_category()``, ``grounded_goal()`` and ``goal_text``), and
-    ``initial_states(spec, atoms)`` the symbolic states a variant can start in.
+    ``initial_states(spec, atoms)`` the symbolic states a variant can start in; ``same_category_pairs`` an
+    input of ABIL's perception.
     """
 
     name: str
@@ -43,6 +44,9 @@ class Symbols:
     variant_names: Callable[[str], list[str]]
     load_task: Callable[[str, str], Any]
     initial_states: Callable[[Any, Sequence[Fact]], list[frozenset[Fact]]]
+    same_category_pairs: bool = False
+    """Perception's pair head also reads whether its two rows have the same category (BabyAI: an object and
+    the mission's description row of it, whose category is the described colour and kind)."""
 
 
 def load_symbols(path: str, catalog: Any = None) -> Symbols:
