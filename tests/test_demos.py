@@ -266,3 +266,20 @@ def test_dataset_ids_follow_minari_grammar(tmp_path):
     assert (
         dataset_dir(did, tmp_path) == Path(tmp_path) / "minibehavior" / "installing_a_printer-base-n200-s0-v0"
     )
+
+
+def test_demonstrations_from_another_source_are_regenerated(tmp_path):
+    """The id does not change when the expert's code does; the manifest's source digest catches it."""
+    gid, task, variant = CASES[0]
+    calls: list[int] = []
+    made = get_or_create_demos(task, variant, 2, 0, 0, tmp_path, generator(gid, calls), source="code-a")
+    assert get_or_create_demos(task, variant, 2, 0, 0, tmp_path, source="code-a") == made
+    assert get_or_create_demos(task, variant, 2, 0, 0, tmp_path) == made  # no source asked: any is fine
+    with pytest.raises(CorruptDatasetError, match="source differ"):
+        get_or_create_demos(task, variant, 2, 0, 0, tmp_path, source="code-b")  # load-only: refused
+    get_or_create_demos(task, variant, 2, 0, 0, tmp_path, generator(gid, calls), source="code-b")
+    assert calls == [0, 1, 0, 1]
+    manifest = json.loads(
+        (dataset_dir(dataset_id(task, variant, 2, 0, 0), tmp_path) / "manifest.json").read_text()
+    )
+    assert manifest["metadata"]["source"] == "code-b"

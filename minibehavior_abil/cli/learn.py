@@ -33,6 +33,7 @@ def _progress():
 def _demos(spec, n: int, seed: int, cache: Path):
     from minibehavior_abil.data.demos import get_or_create_demos
     from minibehavior_abil.data.expert_episodes import expert_episode
+    from minibehavior_abil.runner.keys import demos_source
 
     with _progress() as bars:
         bar = bars.add_task(f"expert demonstrations {spec.key}/{spec.variant}", total=n)
@@ -42,7 +43,14 @@ def _demos(spec, n: int, seed: int, cache: Path):
             return expert_episode(spec, s)
 
         episodes = get_or_create_demos(
-            spec.key, spec.variant, n, seed, spec.version, root=cache / "datasets", generate=generate
+            spec.key,
+            spec.variant,
+            n,
+            seed,
+            spec.version,
+            root=cache / "datasets",
+            generate=generate,
+            source=demos_source(spec.key),
         )
         bars.update(bar, completed=n)
     return episodes

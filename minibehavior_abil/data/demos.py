@@ -58,6 +58,7 @@ __all__ = [
 NAMESPACE = "minibehavior"
 _KEY_RE = re.compile(r"[a-z0-9_]+")
 log = logging.getLogger(__name__)
+_METADATA_KEYS = ("version", "source")  # request keys that the manifest keeps under "metadata"
 
 
 def dataset_id(task: str, variant: str, n: int, seed: int, version: int) -> str:
@@ -92,6 +93,7 @@ def get_or_create_demos(
     *,
     metadata: Mapping[str, Any] | None = None,
     progress: Callable[[int, int], None] | None = None,
+    source: str | None = None,
 ) -> list[Episode]:
     """The ``n`` demonstrations of (task, variant) for ``seed``: from the cache, else generated and cached.
 
@@ -103,9 +105,14 @@ def get_or_create_demos(
             ``None`` means load-only (:class:`FileNotFoundError` when missing).
         metadata: extra JSON-able facts for the manifest (e.g. the expert's name as ``algorithm_name``).
         progress: ``progress(done, n)`` after each generated episode.
+        source: a digest of what makes the episodes (the simulator's and expert's code, the task's files),
+            stored in the manifest. A cached dataset made from another source is stale and is regenerated (or,
+            load-only, refused): the id alone does not change when the expert does. ``None`` accepts any.
     """
     did = dataset_id(task, variant, n, seed, version)
     request = {"task": task, "variant": variant, "episode_seeds": demo_seeds(seed, n), "version": version}
+    if source is not None:
+        request["source"] = source
     cached = _reusable(did, root, request, regenerable=generate is not None)
     if cached is not None:
         return cached
@@ -117,6 +124,8 @@ def get_or_create_demos(
         if _cached(did, root, request) is not None:  # another process published it meanwhile
             return episodes
     meta = {**(metadata or {}), "task": task, "variant": variant, "n": n, "seed": seed, "version": version}
+    if source is not None:
+        meta["source"] = source
     meta["seed_scheme"] = "episode i uses reset seed `seed + i`"
     write_demos(episodes, did, root, meta, overwrite=True)
     return episodes
@@ -159,9 +168,15 @@ def _cached(did: str, root: str | Path | None, request: Mapping[str, Any]) -> li
     if not dataset_dir(did, root).exists():
         return None
     manifest = verify_demos(did, root)
-    found = {key: manifest["metadata"].get(key) if key == "version" else manifest[key] for key in request}
-    if found != dict(request):
-        raise CorruptDatasetError(f"{did}: the manifest describes another dataset ({found})")
+    found = {
+        key: manifest["metadata"].get(key) if key in _METADATA_KEYS else manifest[key] for key in request
+    }
+    differing = [key for key in request if found[key] != request[key]]
+    if differing:
+        stale = " (made by other code or task files)" if differing == ["source"] else ""
+        raise CorruptDatasetError(
+            f"{did}: the manifest describes another dataset: {', '.join(differing)} differ{stale}"
+        )
     return read_dataset(did, root, manifest)
 
 

@@ -73,3 +73,13 @@ def code_hash() -> str:
         digest.update(str(path.relative_to(package)).encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
+
+
+def demos_source(task: str, tasks_module: str = MINIBEHAVIOR_TASKS) -> str:
+    """What a task's demonstrations are made from: the code and the task's input files (:func:`job_inputs`).
+
+    Stored in a dataset's manifest, so that demonstrations cached by other code (a changed expert or
+    simulator at the same task version) are regenerated instead of silently reused.
+    """
+    payload = json.dumps({"code": code_hash(), "inputs": job_inputs(task, tasks_module)}, sort_keys=True)
+    return hashlib.sha256(payload.encode()).hexdigest()[:16]

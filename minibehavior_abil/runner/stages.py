@@ -18,7 +18,7 @@ from minibehavior_abil import __version__
 from minibehavior_abil.runner.cache import config_hash, read_record, seal_file, sealed_metadata, write_record
 from minibehavior_abil.runner.configs import make_config
 from minibehavior_abil.runner.jobs import EvalTarget, Job, checkpoint_path, result_path, running_marker
-from minibehavior_abil.runner.keys import code_hash
+from minibehavior_abil.runner.keys import code_hash, demos_source
 
 Report = Callable[[str, float], None]
 """``report(stage, fraction)``: progress of the running job (stage text, 0..1)."""
@@ -51,6 +51,7 @@ def _demonstrations(job: Job, cache: Path, report: Report) -> list:
         root=cache / "datasets",
         generate=generate,
         metadata={"gym_id": spec.gym_id},
+        source=demos_source(job.task, job.environment.tasks),
     )
 
 
