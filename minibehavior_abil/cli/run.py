@@ -148,8 +148,10 @@ def _checked_plan(options: RunOptions) -> list[Job]:
 
 def _check_executor(executor: str, ray_address: str | None) -> None:
     """The executor exists, Ray is installed for it and its cluster answers; else one line and exit 2."""
-    if executor not in ("local", "ray"):
-        fail(f"--executor: unknown executor {executor!r} (valid choices: local, ray)")
+    from minibehavior_abil.runner.options import EXECUTORS
+
+    if executor not in EXECUTORS:
+        fail(f"--executor: unknown executor {executor!r} (valid choices: {', '.join(EXECUTORS)})")
     if ray_address is not None and executor != "ray":
         fail("--ray-address: only used with --executor ray")
     if executor != "ray":

@@ -35,9 +35,9 @@ from rich.progress import (
 
 from minibehavior_abil.runner.failures import JobFailure
 from minibehavior_abil.runner.jobs import Job
+from minibehavior_abil.runner.options import EXECUTORS
 from minibehavior_abil.runner.stages import run_job
 
-EXECUTORS = ("local", "ray")
 Rows = list[dict[str, Any]]
 RowsCallback = Callable[[Job, Rows], None]
 FailureCallback = Callable[[JobFailure], None]

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, get_args
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError
 
@@ -24,6 +24,11 @@ Seeds = Annotated[
 ]
 
 
+Executor = Literal["local", "ray"]
+"""Where jobs run: ``local`` (a process pool) or ``ray`` (the optional extra)."""
+EXECUTORS: tuple[str, ...] = get_args(Executor)
+
+
 class RunOptions(BaseModel):
     """What ``abil-bench run`` was asked to do, checked on construction (pydantic).
 
@@ -41,7 +46,7 @@ class RunOptions(BaseModel):
     seeds: Seeds = None
     overrides: tuple[tuple[str, str, Any], ...] = ()  # (method, field, value) from --set
     jobs: Annotated[int, Field(ge=1)] = 1
-    executor: Literal["local", "ray"] = "local"
+    executor: Executor = "local"
     ray_address: str | None = None  # --ray-address; None: RAY_ADDRESS, else a local Ray instance
     out: Path = Path("leaderboard")
     cache: Path = Path(".abil-cache")
