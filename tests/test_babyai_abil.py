@@ -14,6 +14,7 @@ import torch
 from minibehavior_abil.data.babyai_episodes import babyai_expert_episode
 from minibehavior_abil.env.babyai.env import BabyAIEnv
 from minibehavior_abil.learners.abil.agent import AbilBCConfig
+from minibehavior_abil.learners.abil.fit import knowledge_fit
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model, facing_rows, step_facing_cost
 from minibehavior_abil.learners.abil.training import (
     abduce_episode,
@@ -98,3 +99,11 @@ def test_static_atoms_read_categories_only_and_guards_read_the_believed_state(le
     believed = model.believed(0, ~model.truth[0])
     assert np.array_equal(believed[model.static_atoms], model.truth[0][model.static_atoms])
     assert np.array_equal(believed[~model.static_atoms], ~model.truth[0][~model.static_atoms])
+
+
+@pytest.mark.parametrize("level_spec", SPECS, ids=lambda s: s.gym_id)
+def test_every_correct_babyai_kb_explains_every_bot_demonstration(level_spec) -> None:
+    """The fit leaves the static prior out, so a correct KB explains the bot's demonstrations at zero cost."""
+    episodes = [babyai_expert_episode(level_spec, seed) for seed in range(3)]
+    fit = knowledge_fit(episodes, _model(level_spec))
+    assert (fit.share_explained, fit.mean_cost, fit.unexplainable) == (1.0, 0.0, 0)

@@ -71,10 +71,18 @@ class KnowledgeFit:
         )
 
 
-def abduction_cost(probs: np.ndarray, episode: Any, model: SymbolicModel, facing_weight: float) -> float:
-    """The cost of the best FSM path for ``episode`` given atom values ``probs`` (T + 1, A); inf if none."""
+def abduction_cost(
+    probs: np.ndarray, episode: Any, model: SymbolicModel, facing_weight: float, with_prior: bool = True
+) -> float:
+    """The cost of the best FSM path for ``episode`` given atom values ``probs`` (T + 1, A); inf if none.
+
+    ``with_prior=False`` leaves out the domain's static prior (a learning regulariser that charges every true
+    static atom, so with it no demonstration of a domain with static predicates costs zero).
+    """
     actions = np.asarray(episode.actions)
-    cost = cost_from_probabilities(probs, model.truth, np.ones_like(model.truth)) + model.prior()[None, :]
+    cost = cost_from_probabilities(probs, model.truth, np.ones_like(model.truth))
+    if with_prior:
+        cost = cost + model.prior()[None, :]
     allowed = edge_allowed_from_actions(actions, model.edge_actions)
     obs = episode.observations
     edge_cost = step_facing_cost(model, obs, len(actions), facing_weight) if facing_weight else None
@@ -94,10 +102,16 @@ def explainable(episode: Any, model: SymbolicModel) -> bool:
 
 
 def knowledge_fit(episodes: Sequence[Any], model: SymbolicModel, facing_weight: float = 1.0) -> KnowledgeFit:
-    """Abduce every demonstration from its true atoms (privileged) and summarise the costs."""
+    """Abduce every demonstration from its true atoms (privileged) and summarise the costs.
+
+    The static prior is left out: the fit asks whether the knowledge base explains what the expert did, and a
+    correct one explains every demonstration at zero cost in every domain.
+    """
     from minibehavior_abil.learners.abil.training import true_atoms
 
-    costs = [abduction_cost(true_atoms(ep, model), ep, model, facing_weight) for ep in episodes]
+    costs = [
+        abduction_cost(true_atoms(ep, model), ep, model, facing_weight, with_prior=False) for ep in episodes
+    ]
     finite = [c for c in costs if math.isfinite(c)]
     return KnowledgeFit(
         demos=len(costs),
