@@ -69,7 +69,7 @@ presets:
     demos: 100
     eval_episodes: 20
     seeds: [0]
-    minutes: 85  # 68 jobs at about 8 per 10 minutes (two interrupted runs at db19ef0, a shared machine); target 30
+    minutes: 85  # measured: 2 h 18 min for all 68 jobs at 490bf9e with other work beside it; about 75 idle; target 30
     splits: [basic, gen, compositional]
   robustness:
     description: >-
