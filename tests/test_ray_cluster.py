@@ -211,9 +211,11 @@ def test_interrupting_the_driver_cancels_the_clusters_jobs(cluster, tmp_path):
         text=True,
     )
     try:
-        deadline = time.monotonic() + 120
+        deadline = time.monotonic() + 300  # a loaded machine starts Ray workers slowly
         while not cluster.busy_nodes():
-            assert driver.poll() is None and time.monotonic() < deadline, driver.communicate()[0]
+            if driver.poll() is not None or time.monotonic() > deadline:
+                driver.kill()  # before reading its output: this driver's jobs never end by themselves
+                pytest.fail(f"no job started on the cluster:\n{driver.communicate(timeout=60)[0]}")
             time.sleep(0.1)
         time.sleep(1.0)
         driver.send_signal(signal.SIGINT)
