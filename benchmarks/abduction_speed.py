@@ -22,8 +22,8 @@ from minibehavior_abil.learners.abil.abduction import (
     cost_from_probabilities,
     edge_allowed_from_actions,
 )
+from minibehavior_abil.learners.abil.fit import true_atoms
 from minibehavior_abil.learners.abil.symbolic import SymbolicModel, build_symbolic_model
-from minibehavior_abil.learners.abil.training import true_atoms
 from minibehavior_abil.spec.knowledge.parse import load_knowledge
 from minibehavior_abil.spec.suite import load_suite
 from minibehavior_abil.spec.task import load_task

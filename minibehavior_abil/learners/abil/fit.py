@@ -23,6 +23,7 @@ import numpy as np
 
 from minibehavior_abil.learners.abil.abduction import (
     AbductionError,
+    AbductionResult,
     abduce,
     cost_from_probabilities,
     edge_allowed_from_actions,
@@ -71,13 +72,15 @@ class KnowledgeFit:
         )
 
 
-def abduction_cost(
+def abduce_demonstration(
     probs: np.ndarray, episode: Any, model: SymbolicModel, facing_weight: float, with_prior: bool = True
-) -> float:
-    """The cost of the best FSM path for ``episode`` given atom values ``probs`` (T + 1, A); inf if none.
+) -> AbductionResult:
+    """Exact abduction of one demonstration given atom values ``probs`` (T + 1, A) (:func:`.abduction.abduce`).
 
-    ``with_prior=False`` leaves out the domain's static prior (a learning regulariser that charges every true
-    static atom, so with it no demonstration of a domain with static predicates costs zero).
+    Evidence for where an edge fires: the demonstrated action must be one that completes its operator, and
+    (softly, ``facing_weight``) the agent must face the operator's object. ``with_prior=False`` leaves out the
+    domain's static prior (a learning regulariser that charges every true static atom, so with it no
+    demonstration of a domain with static predicates costs zero). Raises :class:`.AbductionError` if no path.
     """
     actions = np.asarray(episode.actions)
     cost = cost_from_probabilities(probs, model.truth, np.ones_like(model.truth))
@@ -86,13 +89,25 @@ def abduction_cost(
     allowed = edge_allowed_from_actions(actions, model.edge_actions)
     obs = episode.observations
     edge_cost = step_facing_cost(model, obs, len(actions), facing_weight) if facing_weight else None
+    return abduce(cost, [tuple(e) for e in model.edges], allowed, model.initial, model.accepting, edge_cost)
+
+
+def abduction_cost(
+    probs: np.ndarray, episode: Any, model: SymbolicModel, facing_weight: float, with_prior: bool = True
+) -> float:
+    """The cost of the best FSM path for ``episode`` (see :func:`abduce_demonstration`); inf if none."""
     try:
-        result = abduce(
-            cost, [tuple(e) for e in model.edges], allowed, model.initial, model.accepting, edge_cost
-        )
+        return abduce_demonstration(probs, episode, model, facing_weight, with_prior).total_cost
     except AbductionError:
         return math.inf
-    return result.total_cost
+
+
+def true_atoms(episode, model: SymbolicModel) -> np.ndarray:
+    """Privileged truth (T + 1, A) of the model's atoms from the episode's stored facts (oracle only)."""
+    from minibehavior_abil.data.episode import str_to_fact
+
+    rows = [model.atom_truth({str_to_fact(f) for f in facts}) for facts in episode.privileged["facts"]]
+    return np.asarray(rows, dtype=np.float32)
 
 
 def explainable(episode: Any, model: SymbolicModel) -> bool:
@@ -107,8 +122,6 @@ def knowledge_fit(episodes: Sequence[Any], model: SymbolicModel, facing_weight: 
     The static prior is left out: the fit asks whether the knowledge base explains what the expert did, and a
     correct one explains every demonstration at zero cost in every domain.
     """
-    from minibehavior_abil.learners.abil.training import true_atoms
-
     costs = [
         abduction_cost(true_atoms(ep, model), ep, model, facing_weight, with_prior=False) for ep in episodes
     ]

@@ -19,18 +19,14 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from minibehavior_abil.learners.abil.abduction import (
-    abduce,
-    cost_from_probabilities,
-    edge_allowed_from_actions,
-)
+from minibehavior_abil.learners.abil.fit import abduce_demonstration, true_atoms
 from minibehavior_abil.learners.abil.perception import (
     AtomTargets,
     PerceptionConfig,
     PerceptionNet,
     fit_perception,
 )
-from minibehavior_abil.learners.abil.symbolic import PREDICATES, SymbolicModel, step_facing_cost
+from minibehavior_abil.learners.abil.symbolic import PREDICATES, SymbolicModel
 from minibehavior_abil.learners.base import LearnerConfig, ProgressFn
 from minibehavior_abil.learners.features import index_obs, obs_to_tensors
 from minibehavior_abil.learners.fitting import TrainingCurve, holdout_split
@@ -123,26 +119,10 @@ def predict_featurized(
     return np.concatenate(out) if out else np.zeros((0, len(atoms)))
 
 
-def true_atoms(episode, model: SymbolicModel) -> np.ndarray:
-    """Privileged truth (T + 1, A) of the model's atoms from the episode's stored facts (oracle only)."""
-    from minibehavior_abil.data.episode import str_to_fact
-
-    rows = [model.atom_truth({str_to_fact(f) for f in facts}) for facts in episode.privileged["facts"]]
-    return np.asarray(rows, dtype=np.float32)
-
-
 def abduce_episode(probs: np.ndarray, episode, model: SymbolicModel, facing_weight: float):
-    """Exact abduction for one episode: (states (T+1,), fired edge per action (T,)).
-
-    Evidence for where an edge fires: the demonstrated action must be one that completes its operator, and
-    (softly, ``facing_weight``) the agent must face the operator's object in the observation it acted in.
-    """
-    actions = np.asarray(episode.actions)
-    cost = cost_from_probabilities(probs, model.truth, np.ones_like(model.truth)) + model.prior()[None, :]
-    allowed = edge_allowed_from_actions(actions, model.edge_actions)
-    obs = episode.observations
-    edge_cost = step_facing_cost(model, obs, len(actions), facing_weight) if facing_weight else None
-    result = abduce(cost, [tuple(e) for e in model.edges], allowed, model.initial, model.accepting, edge_cost)
+    """Exact abduction for one episode, the domain's static prior included: (states (T+1,), fired edge per
+    action (T,)); the evidence is :func:`.fit.abduce_demonstration`'s."""
+    result = abduce_demonstration(probs, episode, model, facing_weight)
     return result.states, result.fired
 
 
