@@ -1,0 +1,98 @@
+"""Config ablation: training CPU seconds and validation success of learner configs side by side, in one run.
+
+Trains every ``--methods`` x ``--tasks`` pair once per ``--configs`` entry (comma-separated ``FIELD=VALUE``
+overrides; ``-`` is the default config; a field a method's config lacks is left out for that method) on the same expert demonstrations, and evaluates each on
+*validation* seeds: the demonstration seeds of learner seed ``--validation-seed`` (99 by default), which no
+preset trains on and which lie apart from every evaluation seed, so that a choice made from this table is not
+tuned on the leaderboard's episodes. Prints CPU seconds of training (one torch thread), the ratio of each
+config's seconds to the first config's, and the success on every ``--variants`` entry (Basic and Gen by
+default; ``--train-variant n1 --variants base n3`` for a compositional split).
+
+    python benchmarks/config_ablation.py --methods bc abil-dt --tasks making_tea sorting_books \\
+        --configs - layers=0 --demos 100 --episodes 50
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import time
+
+import torch
+
+from minibehavior_abil.data.expert_episodes import expert_episode
+from minibehavior_abil.evaluation import evaluate
+from minibehavior_abil.learners import get_learner
+from minibehavior_abil.runner.configs import make_config
+from minibehavior_abil.spec.suite import load_suite
+from minibehavior_abil.spec.task import load_task
+
+
+def parse_config(text: str) -> dict:
+    """``-`` -> {}; ``a=1,b=x`` -> {"a": 1, "b": "x"} (values JSON when they parse)."""
+    if text == "-":
+        return {}
+    out = {}
+    for item in text.split(","):
+        field, _, value = item.partition("=")
+        try:
+            out[field] = json.loads(value)
+        except json.JSONDecodeError:
+            out[field] = value
+    return out
+
+
+def for_config(config_cls: type, text: str) -> dict:
+    """The overrides of ``text`` that ``config_cls`` has a field for (``layers=0,encoder_layers=0`` sets the
+    encoder depth of BC/ABIL and of the DT alike)."""
+    names = {f.name for f in dataclasses.fields(config_cls)}
+    return {k: v for k, v in parse_config(text).items() if k in names}
+
+
+def success(policy, key: str, variant: str, seeds: range) -> float:
+    """Success rate of ``policy`` on ``(key, variant)`` over ``seeds``."""
+    return evaluate(policy, load_task(key, variant), variant, seeds).success_rate
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument("--methods", nargs="+", default=["bc", "dt", "abil-bc", "abil-dt"])
+    parser.add_argument("--tasks", nargs="+", default=["making_tea", "sorting_books"])
+    parser.add_argument("--configs", nargs="+", default=["-", "layers=0"], help="override sets; - = default")
+    parser.add_argument("--demos", type=int, default=100)
+    parser.add_argument("--episodes", type=int, default=50, help="validation episodes per variant")
+    parser.add_argument("--seed", type=int, default=0, help="learner seed (picks the demonstrations)")
+    parser.add_argument("--validation-seed", type=int, default=99, help="learner seed whose demo seeds validate")
+    parser.add_argument("--train-variant", default="base", help="variant the demonstrations come from")
+    parser.add_argument("--variants", nargs="+", default=["base", "gen"], help="variants validated on")
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    suite = load_suite("minibehavior")
+    validation = suite.demo_seeds(args.validation_seed, args.episodes)
+    print(f"{'task':34s} {'method':8s} {'config':28s} {'train s':>8s} {'ratio':>6s} " + " ".join(
+        f"{v:>6s}" for v in args.variants
+    ), flush=True)
+    for key in args.tasks:
+        spec = load_task(key, args.train_variant)
+        episodes = [expert_episode(spec, seed) for seed in suite.demo_seeds(args.seed, args.demos)]
+        for method in args.methods:
+            learner, first = get_learner(method), None
+            for text in args.configs:
+                config = make_config(learner.config_cls, for_config(learner.config_cls, text), args.seed)
+                start = time.process_time()
+                policy = learner.fit(episodes, config, task=spec)
+                seconds = time.process_time() - start
+                first = seconds if first is None else first
+                rates = [success(policy, key, v, validation) for v in args.variants]
+                print(
+                    f"{key:34s} {method:8s} {text:28s} {seconds:8.1f} {seconds / first:6.2f} "
+                    + " ".join(f"{r:6.2f}" for r in rates),
+                    flush=True,
+                )
+
+
+if __name__ == "__main__":
+    main()
