@@ -37,8 +37,10 @@ class BCConfig(LearnerConfig):
     """Hyperparameters of behaviour cloning (YAML keys match the field names; the shared ones are
     :class:`~.base.LearnerConfig`'s)."""
 
-    layers: int = 1
-    """Set-attention blocks in the encoder (0: rows are pooled without interacting)."""
+    layers: int = 0
+    """Set-attention blocks in the encoder (0: rows are pooled without interacting). 0 by default: BC trains
+    2-2.6x faster and was no less successful on validation seeds (``benchmarks/config_ablation.py``,
+    benchmarks/README.md)."""
 
 
 class BCNet(nn.Module):

@@ -47,8 +47,9 @@ class DTConfig(LearnerConfig):
     """Dropout on embeddings, attention and MLP outputs."""
     max_timestep: int = 256
     """Size of the timestep embedding table; later timesteps share the last entry."""
-    encoder_layers: int = 1
-    """Set-attention blocks in the state encoder."""
+    encoder_layers: int = 0
+    """Set-attention blocks in the state encoder (0: rows pooled without interacting; as for BC, faster at the
+    same validation success, ``benchmarks/config_ablation.py``)."""
     target_return: float = 1.0
     """Return-to-go given at inference (1.0 = ask for success)."""
     lr: float = 1e-3

@@ -32,8 +32,9 @@ class AbilConfig(LearnerConfig):
     perception_max_epochs: int = 100
     """Epoch bound of each perception fit (one per round; early-stopped on the held-out demonstrations). At 30,
     perception still improved at the bound on 100 demonstrations (making_tea, sorting_books)."""
-    layers: int = 1
-    """Set-attention blocks in the encoders."""
+    layers: int = 0
+    """Set-attention blocks in the operator heads' encoders (0: rows pooled without interacting, the argument
+    rows read out directly; faster at the same validation success, ``benchmarks/config_ablation.py``)."""
     context: int = 10
     """DT head: timesteps per context window."""
     kb_perturbation: str = ""
