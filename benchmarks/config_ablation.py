@@ -65,16 +65,20 @@ def main() -> None:
     parser.add_argument("--demos", type=int, default=100)
     parser.add_argument("--episodes", type=int, default=50, help="validation episodes per variant")
     parser.add_argument("--seed", type=int, default=0, help="learner seed (picks the demonstrations)")
-    parser.add_argument("--validation-seed", type=int, default=99, help="learner seed whose demo seeds validate")
+    parser.add_argument(
+        "--validation-seed", type=int, default=99, help="learner seed whose demo seeds validate"
+    )
     parser.add_argument("--train-variant", default="base", help="variant the demonstrations come from")
     parser.add_argument("--variants", nargs="+", default=["base", "gen"], help="variants validated on")
     args = parser.parse_args()
     torch.set_num_threads(1)
     suite = load_suite("minibehavior")
     validation = suite.demo_seeds(args.validation_seed, args.episodes)
-    print(f"{'task':34s} {'method':8s} {'config':28s} {'train s':>8s} {'ratio':>6s} " + " ".join(
-        f"{v:>6s}" for v in args.variants
-    ), flush=True)
+    print(
+        f"{'task':34s} {'method':8s} {'config':28s} {'train s':>8s} {'ratio':>6s} "
+        + " ".join(f"{v:>6s}" for v in args.variants),
+        flush=True,
+    )
     for key in args.tasks:
         spec = load_task(key, args.train_variant)
         episodes = [expert_episode(spec, seed) for seed in suite.demo_seeds(args.seed, args.demos)]

@@ -3,7 +3,8 @@
 The reference is the training loop of the code before issue 8, kept here: minibatches of 64 drawn uniformly
 with replacement, ``torch.optim.AdamW`` with its defaults (the per-parameter for-loop on CPU), gradient clipping
 at 1.0, the encoder's features (row geometry, agent features) built from the raw observation tensors inside
-every forward pass, and the encoder's set-attention MLP as it was (4x wide, GELU; today 2x, ReLU). The new loop is :func:`minibehavior_abil.learners.fitting.fit_epochs` with the learners'
+every forward pass, and the encoder's set-attention block as it was (one block, its MLP 4x wide with GELU;
+today's encoders have no block by default). The new loop is :func:`minibehavior_abil.learners.fitting.fit_epochs` with the learners'
 default configs: features precomputed once per dataset, ``foreach`` AdamW, epochs of shuffled minibatches of
 the default batch size. Both train the same network on the same samples, for BC, one ABIL operator head (BC
 head, its argument roles and action mask) and ABIL perception.
@@ -32,6 +33,8 @@ from minibehavior_abil.learners.modules import ObjectSetEncoder, mlp
 from minibehavior_abil.spec.knowledge.parse import load_knowledge
 
 REFERENCE_BATCH = 64
+REFERENCE_LAYERS = 1
+"""Set-attention blocks of the reference BC and operator-head encoders (one before issue 8; none today)."""
 Problem = tuple[
     nn.Module, dict[str, Tensor], Callable[[nn.Module, dict[str, Tensor], Tensor], Tensor], Callable
 ]
@@ -89,7 +92,7 @@ def bc_problem(episodes: Sequence) -> Problem:
         net = BCNet(config)
         return train_bc(net, transition_set(net, obs, actions)).samples
 
-    return BCNet(BCConfig(device="cpu")), obs, loss_at, train
+    return BCNet(BCConfig(device="cpu", layers=REFERENCE_LAYERS)), obs, loss_at, train
 
 
 def operator_problem(episodes: Sequence, task: Any) -> Problem:
@@ -116,7 +119,7 @@ def operator_problem(episodes: Sequence, task: Any) -> Problem:
         net = HEADS["bc"].build(dataclasses.replace(config, max_epochs=epochs, patience=epochs))
         return train_bc(net, transition_set(net, obs, actions), None, mask).samples
 
-    return HEADS["bc"].build(config), obs, loss_at, train
+    return HEADS["bc"].build(dataclasses.replace(config, layers=REFERENCE_LAYERS)), obs, loss_at, train
 
 
 def perception_problem(episodes: Sequence, task: Any) -> Problem:
