@@ -10,6 +10,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from minibehavior_abil.spec import babyai, babyai_slots
+from minibehavior_abil.spec.babyai_categories import colour_factor, kind_factor
 from minibehavior_abil.spec.fsm.initial import InitialStateError
 from minibehavior_abil.spec.knowledge.symbols import Symbols
 
@@ -37,4 +38,7 @@ def babyai_symbols(catalog: Any = None) -> Symbols:
         load_task=babyai.load_babyai_task,
         initial_states=_initial_states,
         same_category_pairs=True,  # matches (o m): an object and the description row of it share the category
+        # fits (k m): a key and the description of its door share the colour; matches (o m): an object and
+        # its description share the category, or the kind (any_key); static relations need a shared factor
+        category_factors=(colour_factor(), kind_factor()),
     )

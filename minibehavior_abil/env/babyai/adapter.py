@@ -9,9 +9,10 @@ int columns, ``mask``, ``agent``, ``carrying``, ``surroundings``, ``doors``. Thi
   object the mission describes (the description ``red key`` has the category of a red key, ``key`` alone is
   ``any_key``; put describes the kind to move and the kind to reach), then the verb (``word_pickup``); token
   rows are at position -1 (not in the grid). The knowledge bases name the description rows ``m0``, ``m1``;
-* ``category`` indexes :data:`CATEGORIES` (1-based; 0 stays free, "some other object" for ABIL's focus): one
-  category per (colour, kind) pair, as the paper embeds the (type, colour) encoding, then the words, then the
-  kind-only descriptions;
+* ``category`` indexes :data:`CATEGORIES` (1-based; 0 stays free, "some other object" for ABIL's focus;
+  defined in :mod:`~minibehavior_abil.spec.babyai_categories` with each category's colour): one category per
+  (colour, kind) pair, as the paper embeds the (type, colour) encoding, then the words, then the kind-only
+  descriptions;
 * the 8 state columns keep their Mini-BEHAVIOR positions; BabyAI uses two of them: ``open`` (a door is open)
   and the first state column, named ``locked`` here (:data:`OBJECT_FEATURES`); the others are always 0;
 * ``level`` is 0 for a placed object (one level per cell) and -1 for a carried one or a token row.
@@ -25,18 +26,10 @@ from minigrid.core.world_object import WorldObj
 
 from minibehavior_abil.env.babyai.level import STEPS, DataLevel
 from minibehavior_abil.env.observations import row_observation_space
-from minibehavior_abil.spec.babyai import COLORS, KINDS, VERBS, BabyTaskSpec
+from minibehavior_abil.spec.babyai import BabyTaskSpec
+from minibehavior_abil.spec.babyai_categories import CATEGORIES, CATEGORY_INDEX
 from minibehavior_abil.spec.babyai_slots import num_descriptions
 
-THING_KINDS = (*KINDS, "door")
-WORDS = (*VERBS, *THING_KINDS, *COLORS)
-CATEGORIES: tuple[str, ...] = (
-    *(f"{color}_{kind}" for kind in THING_KINDS for color in COLORS),
-    *(f"word_{word}" for word in WORDS),
-    *(f"any_{kind}" for kind in THING_KINDS),
-)
-"""Category names in index order (index = position + 1)."""
-CATEGORY_INDEX = {name: i + 1 for i, name in enumerate(CATEGORIES)}
 OBJECT_FEATURES = (
     "category",
     "x",

@@ -65,7 +65,8 @@ class AbilPolicy:
         self._episodes: list[EpisodeMemory] = []
         self.diagnostics: dict[str, Any] = {}
         self.predicate_arity: tuple[int, ...] = ()  # perception's vocabulary (empty: Mini-BEHAVIOR's)
-        self.perception_inputs: tuple = ((), False, ())  # make_perception's (arity, same_category, static)
+        # make_perception's (arity, same_category, static, category_factors)
+        self.perception_inputs: tuple = ((), False, (), ())
 
     def reset(self, task: Any | None = None) -> None:
         """Ground the knowledge base on the episode's task variant (object counts may differ from training)."""
@@ -231,7 +232,8 @@ class _AbilLearner:
         state = {"perception": policy.perception.state_dict(), **policy.operators.state_dicts()}
         extra = {**(meta or {}), "kb": policy.kb_key, "operators": policy.operators.spec()}
         extra["predicate_arity"] = list(policy.predicate_arity) if policy.predicate_arity else None
-        extra["same_category"], extra["static_indices"] = policy.perception_inputs[1:]
+        extra["same_category"], extra["static_indices"], factors = policy.perception_inputs[1:]
+        extra["category_factors"] = [list(f) for f in factors]
         save_checkpoint(path, state, policy.config, {**extra, "diagnostics": policy.diagnostics})
 
     def load(self, path: str | Path, device: str = "cpu") -> AbilPolicy:
@@ -242,6 +244,7 @@ class _AbilLearner:
         config = dataclasses.replace(config, device=device)
         inputs = (ckpt.meta.get("predicate_arity"), bool(ckpt.meta.get("same_category", False)))
         inputs = (*inputs, tuple(ckpt.meta.get("static_indices") or ()))
+        inputs = (*inputs, tuple(tuple(f) for f in ckpt.meta.get("category_factors") or ()))
         perception = make_perception(config, torch.device(device), *inputs)
         perception.load_state_dict(ckpt.state_dict["perception"])
         operators = OperatorPolicies.from_state(

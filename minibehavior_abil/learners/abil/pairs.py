@@ -1,4 +1,5 @@
-"""The explicit inputs of perception's pair head: geometry of two rows, and whether they share a category."""
+"""The explicit inputs of perception's pair head: geometry of two rows, whether they share a category, and
+which category factors (BabyAI: the colour) they share."""
 
 from __future__ import annotations
 
@@ -55,3 +56,28 @@ def same_category(objects: Tensor, mask: Tensor, arg0: Tensor, arg1: Tensor) -> 
     """
     real = mask[:, arg0].bool() & mask[:, arg1].bool()
     return ((objects[:, arg0, CAT] == objects[:, arg1, CAT]) & real).float()[..., None]
+
+
+def shared_factors(objects: Tensor, mask: Tensor, arg0: Tensor, arg1: Tensor, table: Tensor) -> Tensor:
+    """float (B, A, F): per category factor, whether rows ``arg0`` and ``arg1`` (A,) share a nonzero value.
+
+    ``table`` (F, C) long gives each factor's value per category index (0: none; indices >= C have none), so
+    two categories with no value never share it; 0 unless both rows are real.
+
+    >>> colour = torch.tensor([[0, 1, 1, 2, 0]])  # categories 1 and 2 share colour 1, 3 has colour 2, 4 none
+    >>> objects = torch.tensor([[[1], [2], [3], [4], [4]]])
+    >>> shared_factors(objects, torch.ones(1, 5), torch.tensor([0, 0, 3]), torch.tensor([1, 2, 4]), colour)
+    tensor([[[1.],
+             [0.],
+             [0.]]])
+    """
+    real = mask[:, arg0].bool() & mask[:, arg1].bool()
+    size = table.shape[1]
+
+    def values(rows: Tensor) -> Tensor:  # (B, A, F)
+        category = objects[:, rows, CAT].long()
+        inside = category < size
+        return torch.where(inside[..., None], table.T[category.clamp(max=size - 1)], 0)
+
+    v0, v1 = values(arg0), values(arg1)
+    return ((v0 == v1) & (v0 > 0) & real[..., None]).float()

@@ -33,7 +33,7 @@ from ..features import (
 )
 from ..fitting import TrainingCurve, fit_epochs
 from ..modules import init_parameters, mlp
-from .pairs import PAIR_FEATURES, pair_features, same_category
+from .pairs import PAIR_FEATURES, pair_features, same_category, shared_factors
 
 
 @dataclass(frozen=True)
@@ -43,6 +43,10 @@ class PerceptionConfig(LearnerConfig):
 
     loss: str = "bce"
     """``bce`` (binary cross-entropy) or ``mse`` (squared error, the abduction objective itself)."""
+
+
+UNSHARED_LOGIT = 20.0
+"""With category factors, a static pair atom whose rows share neither category nor factor has logit -this."""
 
 
 class PerceptionNet(nn.Module):
@@ -58,6 +62,13 @@ class PerceptionNet(nn.Module):
         static: indices of the predicates fixed for a whole episode (the domain's ``static``): their atoms
             read the rows' categories only (no geometry, no state), so a fact that cannot change is not
             learned from where the agent happened to stand (BabyAI's target tends to be the nearest object).
+        category_factors: per factor shared across categories, its value per category index (0: none; the
+            domain's symbols say, BabyAI: the colour). The pair head reads one more column per factor: whether
+            its two rows share a nonzero value, so "the key has the colour of the described door" is one input.
+            Declaring factors also declares that a static relation between two rows holds *through* what they
+            share: a static pair atom whose rows share neither their category nor any factor is false
+            (logit ``-UNSHARED_LOGIT``). Without it a relation seen only on positives (BabyAI's compositional
+            split trains ``fits`` on a held key, which always fits) is learned as "any key fits any door".
     """
 
     def __init__(
@@ -67,12 +78,16 @@ class PerceptionNet(nn.Module):
         coord_scale: float = 8.0,
         same_category: bool = False,
         static: Sequence[int] = (),
+        category_factors: Sequence[Sequence[int]] = (),
     ) -> None:
         super().__init__()
         if any(a not in (0, 1, 2) for a in predicate_arity):
             raise ValueError(f"predicate arities must be 0, 1 or 2, got {list(predicate_arity)}")
         self.config, self.predicate_arity = config, tuple(int(a) for a in predicate_arity)
         self.coord_scale, self.same_category = coord_scale, same_category
+        self.category_factors = tuple(tuple(int(v) for v in f) for f in category_factors)
+        # columns after the geometry: same category, then one per factor (all read categories only)
+        self.category_columns = int(same_category) + len(self.category_factors)
         d = config.d_model
         self.category_emb = nn.Embedding(config.num_categories, d)
         self.row_mlp = mlp([ROW_GEOMETRY_FEATURES, d, d])
@@ -88,11 +103,13 @@ class PerceptionNet(nn.Module):
         fixed = torch.zeros(len(self.predicate_arity), dtype=torch.bool)
         fixed[list(static)] = True
         self.register_buffer("static", fixed, persistent=False)
+        table = torch.tensor(self.category_factors, dtype=torch.long).reshape(len(self.category_factors), -1)
+        self.register_buffer("factor_table", table, persistent=False)
         self.heads = nn.ModuleList(
             [
                 mlp([d, d, max(counts[0], 1)]),
                 mlp([d, d, max(counts[1], 1)]),
-                mlp([2 * d + PAIR_FEATURES + int(same_category), d, max(counts[2], 1)]),
+                mlp([2 * d + PAIR_FEATURES + self.category_columns, d, max(counts[2], 1)]),
             ]
         )
         init_parameters(self, config.seed)
@@ -152,12 +169,18 @@ class PerceptionNet(nn.Module):
                 x = self._head_inputs(
                     k, obs, self._category_rows(obs) if fixed else rows, arg0[sel], arg1[sel]
                 )
-                if fixed and k == 2:  # a static atom reads no geometry (the same-category column stays)
-                    x[
-                        ..., -PAIR_FEATURES - int(self.same_category) : x.shape[-1] - int(self.same_category)
-                    ] = 0
-                out[:, sel] = head(x).gather(-1, column[sel][None, :, None].expand(b, -1, 1)).squeeze(-1)
+                if fixed and k == 2:  # a static atom reads no geometry (the category columns stay)
+                    d = self.config.d_model
+                    x[..., 2 * d : 2 * d + PAIR_FEATURES] = 0
+                logit = head(x).gather(-1, column[sel][None, :, None].expand(b, -1, 1)).squeeze(-1)
+                if fixed and k == 2 and self.category_factors:
+                    logit = logit.masked_fill(~self._share(x), -UNSHARED_LOGIT)
+                out[:, sel] = logit
         return out
+
+    def _share(self, x: Tensor) -> Tensor:
+        """bool (B, A_2): whether the pairs of pair-head inputs ``x`` share their category or a factor."""
+        return (x[..., x.shape[-1] - self.category_columns :] > 0).any(-1)
 
     def _category_rows(self, obs: Mapping[str, Tensor]) -> Tensor:
         """Row embeddings (B, N, D) from the category alone (the atoms of static predicates)."""
@@ -175,6 +198,9 @@ class PerceptionNet(nn.Module):
         pair = pair_features(obs["objects"], obs["mask"], arg0, arg1, self.coord_scale)
         if self.same_category:
             pair = torch.cat([pair, same_category(obs["objects"], obs["mask"], arg0, arg1)], -1)
+        if self.category_factors:
+            factors = shared_factors(obs["objects"], obs["mask"], arg0, arg1, self.factor_table)
+            pair = torch.cat([pair, factors], -1)
         return torch.cat([rows[:, arg0], rows[:, arg1], pair], -1)
 
     def forward(self, obs: Mapping[str, Tensor], atoms: Tensor) -> Tensor:

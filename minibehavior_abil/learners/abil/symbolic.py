@@ -56,6 +56,7 @@ class SymbolicModel:
     static_atoms: np.ndarray | None = None  # (A,) bool: atoms of the domain's static predicates (None: none)
     static_predicates: tuple[str, ...] = ()  # the domain's static predicates
     same_category: bool = False  # perception's pair head reads "same category" (the domain's symbols say)
+    category_factors: tuple[tuple[int, ...], ...] = ()  # ... and "same factor value" per table (colour)
     edge_reach: np.ndarray | None = None  # (E,) int: row the agent faces *after* the edge fires (-1: none)
 
     def prior(self) -> np.ndarray:
@@ -119,6 +120,7 @@ def build_symbolic_model(kb, spec) -> SymbolicModel:
         static_atoms=np.array([a[0] in kb.domain.static for a in atoms], dtype=bool),
         static_predicates=tuple(p for p in predicates if p in kb.domain.static),
         same_category=bool(getattr(kb.domain.symbols, "same_category_pairs", False)),
+        category_factors=tuple(getattr(kb.domain.symbols, "category_factors", ())),
     )
 
 

@@ -74,21 +74,27 @@ def make_perception(
     arity: Sequence[int] | None = None,
     same_category: bool = False,
     static: Sequence[int] = (),
+    category_factors: Sequence[Sequence[int]] = (),
 ) -> PerceptionNet:
     """A perception net sized by the ABIL config (its budget: ``perception_max_epochs`` per round), with one
     head column per predicate of arity ``arity`` (the model's vocabulary; default Mini-BEHAVIOR's) and, with
-    ``same_category``, the same-category column in its pair head, and ``static`` predicate indices read from
-    categories only (the model's domain decides both)."""
+    ``same_category``, the same-category column in its pair head, ``static`` predicate indices read from
+    categories only, and one shared-factor column per ``category_factors`` table (the model's domain decides
+    all three)."""
     shared = {f.name: getattr(config, f.name) for f in dataclasses.fields(LearnerConfig)}
     cfg = PerceptionConfig(**{**shared, "max_epochs": config.perception_max_epochs, "device": str(device)})
     arity = [PREDICATE_ARITY[p] for p in PREDICATES] if arity is None else list(arity)
-    return PerceptionNet(cfg, arity, same_category=same_category, static=static).to(device)
+    net = PerceptionNet(
+        cfg, arity, same_category=same_category, static=static, category_factors=category_factors
+    )
+    return net.to(device)
 
 
-def perception_inputs(model: SymbolicModel) -> tuple[tuple[int, ...], bool, tuple[int, ...]]:
-    """``make_perception``'s vocabulary arguments for ``model``: arities, same-category column, static ones."""
+def perception_inputs(model: SymbolicModel) -> tuple[tuple[int, ...], bool, tuple[int, ...], tuple]:
+    """``make_perception``'s vocabulary arguments for ``model``: arities, same-category column, static ones,
+    category factor tables."""
     static = tuple(i for i, p in enumerate(model.predicates) if p in model.static_predicates)
-    return model.predicate_arity, model.same_category, static
+    return model.predicate_arity, model.same_category, static, model.category_factors
 
 
 @torch.no_grad()

@@ -29,8 +29,8 @@ class Symbols:
     argument of ``pred`` (``None``: it may); ``untrackable`` predicates change with every move of the agent.
     ``task_keys``, ``variant_names`` and ``load_task`` give the task specs (with ``key``, ``variant``,
     ``instances()``, ``objects_by_category()``, ``grounded_goal()`` and ``goal_text``), and
-    ``initial_states(spec, atoms)`` the symbolic states a variant can start in; ``same_category_pairs`` an
-    input of ABIL's perception.
+    ``initial_states(spec, atoms)`` the symbolic states a variant can start in; ``same_category_pairs`` and
+    ``category_factors`` inputs of ABIL's perception.
     """
 
     name: str
@@ -47,6 +47,12 @@ class Symbols:
     same_category_pairs: bool = False
     """Perception's pair head also reads whether its two rows have the same category (BabyAI: an object and
     the mission's description row of it, whose category is the described colour and kind)."""
+    category_factors: tuple[tuple[int, ...], ...] = ()
+    """Factors shared across categories, one table per factor: the factor's value per category index (0: the
+    category has none). Perception's pair head reads, per factor, whether its two rows share a nonzero value
+    (BabyAI: the colour, so a key and the description of the door of its colour share one input; and the
+    kind). Declaring factors also declares that a static relation between two rows (``fits``, ``matches``)
+    holds only through a shared category or factor."""
 
 
 def load_symbols(path: str, catalog: Any = None) -> Symbols:
