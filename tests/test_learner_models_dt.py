@@ -96,3 +96,18 @@ def test_a_batch_of_short_windows_is_cut_to_its_longest_and_keeps_every_real_log
     whole = model({k: v[windows.state_index] for k, v in full[0].items()}, full[1], full[2], full[3])
     cut = model(obs, rtg, actions, steps)
     torch.testing.assert_close(cut[mask], whole[windows.mask])
+
+
+def test_every_keeps_the_first_window_of_every_episode_and_one_per_stride_within_it() -> None:
+    """The held-out windows (``every(K)``): one per K steps of each episode. Before, every K-th window of the
+    whole table was kept, so of ten episodes shorter than K (one window each, like ABIL's operator segments)
+    only one early-stopped the head."""
+    rng = np.random.default_rng(2)
+    short = [random_episode(rng, 2, t) for t in (3, 4, 2, 5, 3, 4, 2, 3, 4, 5)]
+    windows = build_windows([*short, random_episode(rng, 2, 25)], context=10)
+    held = windows.every(10)
+    assert len(windows) == 10 + 16 and len(held) == 10 + 2
+    assert held.start.tolist() == [0] * 11 + [10]
+    assert torch.equal(held.state_index[-1, 0], windows.state_index[-6, 0])  # the long episode's step 10
+    legacy = dataclasses.replace(windows, start=None).every(10)
+    assert len(legacy) == 3  # windows 0, 10 and 20 of the table

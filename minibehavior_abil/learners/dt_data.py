@@ -29,6 +29,8 @@ class DTWindows:
     """long (W, K) step number within the episode."""
     mask: Tensor
     """bool (W, K): True on real steps."""
+    start: Tensor | None = None
+    """long (W,): the step within its episode at which each window starts (None: unknown)."""
 
     def __len__(self) -> int:
         return len(self.state_index)
@@ -49,11 +51,19 @@ class DTWindows:
         return (index_obs(self.obs, self.state_index[index, cut]), *pick)
 
     def every(self, stride: int) -> DTWindows:
-        """Every ``stride``-th window (with ``stride`` = K: about one window per state, none overlapping)."""
-        keep = torch.arange(0, len(self), stride, device=self.mask.device)
-        picked = {
-            name: getattr(self, name)[keep] for name in ("state_index", "actions", "rtg", "timesteps", "mask")
-        }
+        """The windows starting at steps 0, ``stride``, 2 ``stride``, ... of each episode (with ``stride`` = K:
+        about one window per state, none overlapping; every episode keeps its first window, however short).
+
+        Without ``start``, every ``stride``-th window of the whole table (which drops whole episodes shorter
+        than ``stride``: they have one window each; ABIL's operator segments are mostly shorter than K, so the
+        held-out loss that early-stops an operator head was measured on one or two segments).
+        """
+        if self.start is None:
+            keep = torch.arange(0, len(self), stride, device=self.mask.device)
+        else:
+            keep = torch.nonzero(self.start % stride == 0).squeeze(1)
+        names = ("state_index", "actions", "rtg", "timesteps", "mask", "start")
+        picked = {name: getattr(self, name)[keep] for name in names if getattr(self, name) is not None}
         return replace(self, **picked)
 
 
@@ -67,7 +77,7 @@ def build_windows(
     segments that start mid-episode). RTG at step t is ``rewards[t:].sum()``. Windows of episodes shorter
     than K are right-padded with ``mask`` False.
     """
-    obs, index, actions, rtg, steps, mask = [], [], [], [], [], []
+    obs, index, actions, rtg, steps, mask, starts = [], [], [], [], [], [], []
     offset, ramp = 0, np.arange(context)
     for ep in episodes:
         t = len(ep.actions)
@@ -84,6 +94,7 @@ def build_windows(
         rtg.append(np.where(real, ep_rtg[pos], 0.0).astype(np.float32))
         steps.append(np.where(real, ep_steps[pos], 0).astype(np.int64))
         mask.append(real)
+        starts.append(pos[:, 0])
         offset += t
     if not obs:
         raise ValueError("no non-empty episodes to build windows from")
@@ -91,7 +102,8 @@ def build_windows(
     def cat(parts: list[np.ndarray]) -> Tensor:
         return torch.from_numpy(np.concatenate(parts)).to(device)
 
-    return DTWindows(obs_to_tensors(obs, device), cat(index), cat(actions), cat(rtg), cat(steps), cat(mask))
+    tables = (cat(index), cat(actions), cat(rtg), cat(steps), cat(mask))
+    return DTWindows(obs_to_tensors(obs, device), *tables, start=cat(starts))
 
 
 def featurized_windows(windows: DTWindows, encoder: torch.nn.Module) -> DTWindows:
