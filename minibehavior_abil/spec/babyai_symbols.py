@@ -41,4 +41,5 @@ def babyai_symbols(catalog: Any = None) -> Symbols:
         # fits (k m): a key and the description of its door share the colour; matches (o m): an object and
         # its description share the category, or the kind (any_key); static relations need a shared factor
         category_factors=(colour_factor(), kind_factor()),
+        interactions_act_in_front=True,  # minigrid's pickup and toggle act on the front cell
     )

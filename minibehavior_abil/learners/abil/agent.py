@@ -18,7 +18,13 @@ from typing import Any
 import numpy as np
 import torch
 
-from minibehavior_abil.learners.abil.choice import choose_edge, loop_breaker_mask, observable, target_in_front
+from minibehavior_abil.learners.abil.choice import (
+    choose_edge,
+    front_mask,
+    loop_breaker_mask,
+    observable,
+    target_in_front,
+)
 from minibehavior_abil.learners.abil.config import AbilBCConfig, AbilConfig, AbilDTConfig, AbilOracleConfig
 from minibehavior_abil.learners.abil.operators import OperatorPolicies, train_operator_policies
 from minibehavior_abil.learners.abil.symbolic import StateFilter, SymbolicModel, build_symbolic_model
@@ -153,13 +159,15 @@ class AbilPolicy:
         return states, probs
 
     def _untried(self, episode: EpisodeMemory, operator: str, key: bytes, obs: dict) -> np.ndarray | None:
-        """The loop breaker's legal-action mask (None: all) in this observation (:mod:`.choice`)."""
+        """The legal-action mask (None: all) in this observation: the loop breaker's, without interactions
+        before the target is in front where the model says they act in front only (:mod:`.choice`)."""
         tried = episode.tried.setdefault(key, set())
         in_front = target_in_front(self.model, episode.edge, obs)
-        mask = loop_breaker_mask(self.operators.masks.get(operator), tried, in_front)
+        allowed = self.operators.masks.get(operator)
+        mask = loop_breaker_mask(allowed, tried, in_front)
         if mask is None:  # nothing tried, or everything: start over rather than stall
             tried.clear()
-        return mask
+        return front_mask(self.model, episode.edge, allowed, mask, in_front)
 
     def _score(self, probs: np.ndarray, facts) -> None:
         truth = self.model.atom_truth(facts)

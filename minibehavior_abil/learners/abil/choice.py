@@ -14,6 +14,11 @@ it was already taken in. The breaker overrides the policy, so it must not push i
 want: while the operator's target is not in front of the agent, the breaker allows movements only (the policy's
 next-best movement). Interactions stay allowed when the target is in front (say, ``pickup_1`` after a failed
 ``pickup_0``).
+
+**Interactions in front.** Where the domain's symbols say an interaction acts on the cell in front of the agent
+only (BabyAI), an operator that faces its target (or a free cell beside it) may not interact before it does,
+from its first action on (:func:`front_mask`): an interaction then could only act on another object (a
+Decision Transformer trained on pickups of one of two objects of different kinds picks whichever key it faces).
 """
 
 from __future__ import annotations
@@ -88,6 +93,19 @@ def target_in_front(model: SymbolicModel, edge: int, obs: dict) -> bool:
     beside = (gap_x == 1 and gap_y <= 0) or (gap_y == 1 and gap_x <= 0)
     walkable = bool(np.asarray(obs.get("surroundings", np.ones(4)))[0])
     return beside and walkable
+
+
+def front_mask(
+    model: SymbolicModel, edge: int, allowed: np.ndarray | None, mask: np.ndarray | None, in_front: bool
+) -> np.ndarray | None:
+    """``mask`` (None: ``allowed``, the operator's actions) without interactions while ``edge`` faces a target
+    (or a cell beside it) that is not ``in_front``, when the model's interactions act in front only; ``mask``
+    unchanged otherwise, or when nothing but interactions would be left."""
+    faces = model.edge_face[edge] >= 0 or bool(model.edge_beside[edge])
+    if not model.front_interactions or in_front or not faces or allowed is None:
+        return mask
+    moves = (allowed if mask is None else mask) & ~INTERACTIONS
+    return moves if moves.any() else mask
 
 
 def loop_breaker_mask(allowed: np.ndarray | None, tried: set[int], in_front: bool) -> np.ndarray | None:

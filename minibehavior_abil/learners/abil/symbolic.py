@@ -57,6 +57,7 @@ class SymbolicModel:
     static_predicates: tuple[str, ...] = ()  # the domain's static predicates
     same_category: bool = False  # perception's pair head reads "same category" (the domain's symbols say)
     category_factors: tuple[tuple[int, ...], ...] = ()  # ... and "same factor value" per table (colour)
+    front_interactions: bool = False  # interactions act on the front cell only (the domain's symbols say)
     edge_reach: np.ndarray | None = None  # (E,) int: row the agent faces *after* the edge fires (-1: none)
 
     def prior(self) -> np.ndarray:
@@ -121,6 +122,7 @@ def build_symbolic_model(kb, spec) -> SymbolicModel:
         static_predicates=tuple(p for p in predicates if p in kb.domain.static),
         same_category=bool(getattr(kb.domain.symbols, "same_category_pairs", False)),
         category_factors=tuple(getattr(kb.domain.symbols, "category_factors", ())),
+        front_interactions=bool(getattr(kb.domain.symbols, "interactions_act_in_front", False)),
     )
 
 

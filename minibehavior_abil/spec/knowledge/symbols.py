@@ -30,7 +30,7 @@ class Symbols:
     ``task_keys``, ``variant_names`` and ``load_task`` give the task specs (with ``key``, ``variant``,
     ``instances()``, ``objects_by_category()``, ``grounded_goal()`` and ``goal_text``), and
     ``initial_states(spec, atoms)`` the symbolic states a variant can start in; ``same_category_pairs`` and
-    ``category_factors`` inputs of ABIL's perception.
+    ``category_factors`` inputs of ABIL's perception, ``interactions_act_in_front`` a rule of its agent.
     """
 
     name: str
@@ -53,6 +53,9 @@ class Symbols:
     (BabyAI: the colour, so a key and the description of the door of its colour share one input; and the
     kind). Declaring factors also declares that a static relation between two rows (``fits``, ``matches``)
     holds only through a shared category or factor."""
+    interactions_act_in_front: bool = False
+    """An interaction acts on the cell in front of the agent only (BabyAI's pickup and toggle), so ABIL's agent
+    lets an operator that faces its target (or a cell beside it) interact only while it does."""
 
 
 def load_symbols(path: str, catalog: Any = None) -> Symbols:
