@@ -2,10 +2,14 @@
 
 A ``reach`` operator (BabyAI's ``goto``) has its effect appear with the move that makes the agent face its
 object, so its edges are judged on the observation *after* the action; Mini-BEHAVIOR has no such operator and
-its facing evidence is unchanged.
+its facing evidence is unchanged. BabyAI's symbols also declare category factors (colour, kind: a static pair
+atom holds only through a shared category or factor, so ``fits`` learned on a held key that always fits does
+not let the other key of Unlock fit) and interactions that act in front only; Mini-BEHAVIOR declares neither.
 """
 
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 import pytest
@@ -14,7 +18,9 @@ import torch
 from minibehavior_abil.data.babyai_episodes import babyai_expert_episode
 from minibehavior_abil.env.babyai.env import BabyAIEnv
 from minibehavior_abil.learners.abil.agent import AbilBCConfig
+from minibehavior_abil.learners.abil.choice import INTERACTIONS, front_mask
 from minibehavior_abil.learners.abil.fit import knowledge_fit
+from minibehavior_abil.learners.abil.pairs import shared_factors
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model, facing_rows, step_facing_cost
 from minibehavior_abil.learners.abil.training import (
     abduce_episode,
@@ -23,7 +29,8 @@ from minibehavior_abil.learners.abil.training import (
     predict_atoms,
 )
 from minibehavior_abil.spec import task as minibehavior_tasks
-from minibehavior_abil.spec.babyai import all_babyai_specs
+from minibehavior_abil.spec.babyai import all_babyai_specs, load_babyai_task
+from minibehavior_abil.spec.babyai_categories import CATEGORY_INDEX, colour_factor, kind_factor
 from minibehavior_abil.spec.knowledge.parse import load_knowledge
 
 SPECS = all_babyai_specs()
@@ -48,6 +55,7 @@ def test_minibehavior_models_have_no_reach_edges(key: str) -> None:
     model = build_symbolic_model(load_knowledge(key), spec)
     assert model.edge_reach is not None and (model.edge_reach < 0).all()
     assert not model.same_category and not model.static_predicates  # perception's inputs as before
+    assert not model.category_factors and not model.front_interactions
     perceived = np.arange(len(model.atoms)) % 2 == 0
     assert model.believed(0, perceived) is perceived
 
@@ -85,6 +93,7 @@ def test_static_atoms_read_categories_only_and_guards_read_the_believed_state(le
     spec = level_spec
     model = _model(spec)
     assert model.same_category and set(model.static_predicates) <= {"matches", "fits"}
+    assert len(model.category_factors) == 2 and model.front_interactions  # colour and kind
     net = make_perception(AbilBCConfig(seed=3), torch.device("cpu"), *perception_inputs(model))
     obs, _ = BabyAIEnv(spec).reset(seed=5)
     moved = {**obs, "agent": np.array([1, 1, (int(obs["agent"][2]) + 1) % 4])}
@@ -107,3 +116,46 @@ def test_every_correct_babyai_kb_explains_every_bot_demonstration(level_spec) ->
     episodes = [babyai_expert_episode(level_spec, seed) for seed in range(3)]
     fit = knowledge_fit(episodes, _model(level_spec))
     assert (fit.share_explained, fit.mean_cost, fit.unexplainable) == (1.0, 0.0, 0)
+
+
+def _unlock_model():
+    spec = load_babyai_task("pickup_open", "unlock")
+    return spec, _model(spec)
+
+
+def test_a_key_fits_only_a_door_description_of_its_colour_whatever_perception_learned() -> None:
+    """In the compositional split the held key always fits, so ``fits`` is learned from positives only; with
+    category factors a static pair atom whose rows share neither category nor colour nor kind is false, so the
+    other key of Unlock never fits, for an untrained net as for a trained one."""
+    spec, model = _unlock_model()
+    net = make_perception(AbilBCConfig(seed=0), torch.device("cpu"), *perception_inputs(model))
+    fits = [i for i, a in enumerate(model.atoms) if a[0] == "fits"]
+    env = BabyAIEnv(spec)
+    for seed in range(20):
+        obs, info = env.reset(seed=seed)
+        p = predict_atoms(net, {k: np.asarray(v)[None] for k, v in obs.items()}, model.atom_index, "cpu")[0]
+        true = [i for i in fits if model.atoms[i] in info["facts"]]
+        assert len(true) == 1
+        assert p[true[0]] > 1e-3 and all(p[i] < 1e-6 for i in fits if i not in true), (seed, p[fits])
+
+
+def test_shared_factor_columns_read_colour_and_kind() -> None:
+    colour, kind = (torch.tensor(t) for t in (colour_factor(), kind_factor()))
+    names = ("red_key", "red_door", "blue_door", "any_key", "word_open")
+    objects = torch.tensor([[[CATEGORY_INDEX[n]] for n in names]])
+    arg0, arg1 = torch.tensor([0, 0, 0, 3, 4]), torch.tensor([1, 2, 3, 0, 4])
+    shared = shared_factors(objects, torch.ones(1, 5), arg0, arg1, torch.stack([colour, kind]))
+    assert shared[0].tolist() == [[1.0, 0.0], [0.0, 0.0], [0.0, 1.0], [0.0, 1.0], [0.0, 0.0]]
+
+
+def test_operators_that_face_their_target_interact_only_in_front_of_it() -> None:
+    spec, model = _unlock_model()
+    obs, _ = BabyAIEnv(spec).reset(seed=0)
+    pick = next(e for e, op in enumerate(model.edge_operator) if op == "pick")
+    allowed = np.zeros(len(INTERACTIONS), dtype=bool)
+    allowed[[0, 1, 2, 9]] = True  # left, right, forward, pickup_0
+    away = front_mask(model, pick, allowed, None, in_front=False)
+    assert away is not None and away.tolist() == (allowed & ~INTERACTIONS).tolist()
+    assert front_mask(model, pick, allowed, None, in_front=True) is None
+    minibehavior = dataclasses.replace(model, front_interactions=False)
+    assert front_mask(minibehavior, pick, allowed, None, in_front=False) is None

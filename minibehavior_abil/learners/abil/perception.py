@@ -103,7 +103,7 @@ class PerceptionNet(nn.Module):
         fixed = torch.zeros(len(self.predicate_arity), dtype=torch.bool)
         fixed[list(static)] = True
         self.register_buffer("static", fixed, persistent=False)
-        table = torch.tensor(self.category_factors, dtype=torch.long).reshape(len(self.category_factors), -1)
+        table = torch.tensor(self.category_factors or ((),), dtype=torch.long)[: len(self.category_factors)]
         self.register_buffer("factor_table", table, persistent=False)
         self.heads = nn.ModuleList(
             [
