@@ -63,7 +63,7 @@ class PerceptionNet(nn.Module):
             read the rows' categories only (no geometry, no state), so a fact that cannot change is not
             learned from where the agent happened to stand (BabyAI's target tends to be the nearest object).
         category_factors: per factor shared across categories, its value per category index (0: none; the
-            domain's symbols say, BabyAI: the colour). The pair head reads one more column per factor: whether
+            domain's symbols say; BabyAI: colour, kind). The pair head reads one more column per factor: whether
             its two rows share a nonzero value, so "the key has the colour of the described door" is one input.
             Declaring factors also declares that a static relation between two rows holds *through* what they
             share: a static pair atom whose rows share neither their category nor any factor is false
