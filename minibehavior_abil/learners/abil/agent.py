@@ -18,7 +18,13 @@ from typing import Any
 import numpy as np
 import torch
 
-from minibehavior_abil.learners.abil.choice import choose_edge, loop_breaker_mask, observable, target_in_front
+from minibehavior_abil.learners.abil.choice import (
+    choose_edge,
+    front_mask,
+    loop_breaker_mask,
+    observable,
+    target_in_front,
+)
 from minibehavior_abil.learners.abil.config import AbilBCConfig, AbilConfig, AbilDTConfig, AbilOracleConfig
 from minibehavior_abil.learners.abil.operators import OperatorPolicies, train_operator_policies
 from minibehavior_abil.learners.abil.symbolic import StateFilter, SymbolicModel, build_symbolic_model
@@ -65,7 +71,8 @@ class AbilPolicy:
         self._episodes: list[EpisodeMemory] = []
         self.diagnostics: dict[str, Any] = {}
         self.predicate_arity: tuple[int, ...] = ()  # perception's vocabulary (empty: Mini-BEHAVIOR's)
-        self.perception_inputs: tuple = ((), False, ())  # make_perception's (arity, same_category, static)
+        # make_perception's (arity, same_category, static, category_factors)
+        self.perception_inputs: tuple = ((), False, (), ())
 
     def reset(self, task: Any | None = None) -> None:
         """Ground the knowledge base on the episode's task variant (object counts may differ from training)."""
@@ -152,13 +159,15 @@ class AbilPolicy:
         return states, probs
 
     def _untried(self, episode: EpisodeMemory, operator: str, key: bytes, obs: dict) -> np.ndarray | None:
-        """The loop breaker's legal-action mask (None: all) in this observation (:mod:`.choice`)."""
+        """The legal-action mask (None: all) in this observation: the loop breaker's, without interactions
+        before the target is in front where the model says they act in front only (:mod:`.choice`)."""
         tried = episode.tried.setdefault(key, set())
         in_front = target_in_front(self.model, episode.edge, obs)
-        mask = loop_breaker_mask(self.operators.masks.get(operator), tried, in_front)
+        allowed = self.operators.masks.get(operator)
+        mask = loop_breaker_mask(allowed, tried, in_front)
         if mask is None:  # nothing tried, or everything: start over rather than stall
             tried.clear()
-        return mask
+        return front_mask(self.model, episode.edge, allowed, mask, in_front)
 
     def _score(self, probs: np.ndarray, facts) -> None:
         truth = self.model.atom_truth(facts)
@@ -231,7 +240,8 @@ class _AbilLearner:
         state = {"perception": policy.perception.state_dict(), **policy.operators.state_dicts()}
         extra = {**(meta or {}), "kb": policy.kb_key, "operators": policy.operators.spec()}
         extra["predicate_arity"] = list(policy.predicate_arity) if policy.predicate_arity else None
-        extra["same_category"], extra["static_indices"] = policy.perception_inputs[1:]
+        extra["same_category"], extra["static_indices"], factors = policy.perception_inputs[1:]
+        extra["category_factors"] = [list(f) for f in factors]
         save_checkpoint(path, state, policy.config, {**extra, "diagnostics": policy.diagnostics})
 
     def load(self, path: str | Path, device: str = "cpu") -> AbilPolicy:
@@ -242,6 +252,7 @@ class _AbilLearner:
         config = dataclasses.replace(config, device=device)
         inputs = (ckpt.meta.get("predicate_arity"), bool(ckpt.meta.get("same_category", False)))
         inputs = (*inputs, tuple(ckpt.meta.get("static_indices") or ()))
+        inputs = (*inputs, tuple(tuple(f) for f in ckpt.meta.get("category_factors") or ()))
         perception = make_perception(config, torch.device(device), *inputs)
         perception.load_state_dict(ckpt.state_dict["perception"])
         operators = OperatorPolicies.from_state(
