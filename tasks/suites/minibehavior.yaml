@@ -62,8 +62,8 @@ seeds:
 presets:
   default:
     description: >-
-      a quick, honest approximation of the paper protocol, aiming at 30 minutes on a 2-core CPU (measured: far
-      over it, about 8 of its 68 jobs per 10 minutes with --jobs 2 on a shared machine):
+      a quick, honest approximation of the paper protocol, aiming at 30 minutes on a 2-core CPU (measured at
+      490bf9e: 2 h 18 min for its 68 jobs with --jobs 2 on a shared machine; benchmarks/suite_time.md):
       100 demonstrations, 20 evaluation episodes per variant, 1 seed, learners trained to convergence (epochs
       with early stopping on held-out demonstrations, the learners' defaults); no data-efficiency split
     demos: 100
