@@ -10,6 +10,8 @@ default; ``--train-variant n1 --variants base n3`` for a compositional split).
 
     python benchmarks/config_ablation.py --methods bc abil-dt --tasks making_tea sorting_books \\
         --configs - layers=0 --demos 100 --episodes 50
+    python benchmarks/config_ablation.py --suite babyai --methods abil-dt --tasks pickup_open \\
+        --variants pickup open unlock --configs - layers=1 --demos 200
 """
 
 from __future__ import annotations
@@ -21,12 +23,11 @@ import time
 
 import torch
 
-from minibehavior_abil.data.expert_episodes import expert_episode
 from minibehavior_abil.evaluation import evaluate
 from minibehavior_abil.learners import get_learner
 from minibehavior_abil.runner.configs import make_config
+from minibehavior_abil.runner.stages import resolve
 from minibehavior_abil.spec.suite import load_suite
-from minibehavior_abil.spec.task import load_task
 
 
 def parse_config(text: str) -> dict:
@@ -50,15 +51,17 @@ def for_config(config_cls: type, text: str) -> dict:
     return {k: v for k, v in parse_config(text).items() if k in names}
 
 
-def success(policy, key: str, variant: str, seeds: range) -> float:
-    """Success rate of ``policy`` on ``(key, variant)`` over ``seeds``."""
-    return evaluate(policy, load_task(key, variant), variant, seeds).success_rate
+def success(policy, suite, key: str, variant: str, seeds: range) -> float:
+    """Success rate of ``policy`` on the suite's ``(key, variant)`` over ``seeds``, in the suite's env."""
+    spec = suite.environment.task_module().load_task(key, variant)
+    return evaluate(policy, spec, variant, seeds, make_env=resolve(suite.environment.builder)).success_rate
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
+    parser.add_argument("--suite", default="minibehavior", help="minibehavior or babyai")
     parser.add_argument("--methods", nargs="+", default=["bc", "dt", "abil-bc", "abil-dt"])
     parser.add_argument("--tasks", nargs="+", default=["making_tea", "sorting_books"])
     parser.add_argument("--configs", nargs="+", default=["-", "layers=0"], help="override sets; - = default")
@@ -72,7 +75,8 @@ def main() -> None:
     parser.add_argument("--variants", nargs="+", default=["base", "gen"], help="variants validated on")
     args = parser.parse_args()
     torch.set_num_threads(1)
-    suite = load_suite("minibehavior")
+    suite = load_suite(args.suite)
+    expert_episode = resolve(suite.environment.expert)
     validation = suite.demo_seeds(args.validation_seed, args.episodes)
     print(
         f"{'task':34s} {'method':8s} {'config':28s} {'train s':>8s} {'ratio':>6s} "
@@ -80,7 +84,7 @@ def main() -> None:
         flush=True,
     )
     for key in args.tasks:
-        spec = load_task(key, args.train_variant)
+        spec = suite.environment.task_module().load_task(key, args.train_variant)
         episodes = [expert_episode(spec, seed) for seed in suite.demo_seeds(args.seed, args.demos)]
         for method in args.methods:
             learner, first = get_learner(method), None
@@ -90,7 +94,7 @@ def main() -> None:
                 policy = learner.fit(episodes, config, task=spec)
                 seconds = time.process_time() - start
                 first = seconds if first is None else first
-                rates = [success(policy, key, v, validation) for v in args.variants]
+                rates = [success(policy, suite, key, v, validation) for v in args.variants]
                 print(
                     f"{key:34s} {method:8s} {text:28s} {seconds:8.1f} {seconds / first:6.2f} "
                     + " ".join(f"{r:6.2f}" for r in rates),
