@@ -164,3 +164,12 @@ def test_import_is_cheap() -> None:
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=root
     )
     assert result.stdout.strip() == "[]"
+
+
+def test_learners_doc_names_a_missing_csv_and_exits_2(tmp_path, capsys):
+    """`python -m minibehavior_abil.reporting.learners_doc` on a path that is no file: one line, exit 2."""
+    from minibehavior_abil.reporting.learners_doc import main
+
+    assert main([str(tmp_path / "missing.csv")]) == 2
+    assert "expected the path of a leaderboard CSV" in capsys.readouterr().err
+    assert main(["--help"]) == 2

@@ -8,6 +8,7 @@ Built from a leaderboard CSV (the rows of real runs), so every number traces bac
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 METHODS = ("bc", "dt", "abil-bc", "abil-dt", "abil-oracle", "expert")
 SETTINGS = (("basic", "base", "Basic"), ("gen", "gen", "Gen"))
@@ -88,5 +89,18 @@ def _average(frame, method: str, split: str) -> str:
     return _cell(per_seed)
 
 
+def main(argv: list[str]) -> int:
+    """``python -m minibehavior_abil.reporting.learners_doc [CSV]``: print the page; a missing CSV exits 2."""
+    path = argv[0] if argv else "leaderboard/minibehavior-default.csv"
+    if path.startswith("-") or not Path(path).is_file():
+        print(
+            f"error: {path}: expected the path of a leaderboard CSV, e.g. leaderboard/minibehavior-default.csv",
+            file=sys.stderr,
+        )
+        return 2
+    print(render(path))
+    return 0
+
+
 if __name__ == "__main__":
-    print(render(sys.argv[1] if len(sys.argv) > 1 else "leaderboard/minibehavior-default.csv"))
+    sys.exit(main(sys.argv[1:]))

@@ -63,13 +63,13 @@ presets:
   default:
     description: >-
       a quick, honest approximation of the paper protocol, aiming at 30 minutes on a 2-core CPU (measured at
-      490bf9e: 2 h 18 min for its 68 jobs with --jobs 2 on a shared machine; benchmarks/suite_time.md):
+      5f3ba38: 26 min for its 68 jobs with --jobs 2; benchmarks/suite_time.md):
       100 demonstrations, 20 evaluation episodes per variant, 1 seed, learners trained to convergence (epochs
       with early stopping on held-out demonstrations, the learners' defaults); no data-efficiency split
     demos: 100
     eval_episodes: 20
     seeds: [0]
-    minutes: 85  # measured: 2 h 18 min for all 68 jobs at 490bf9e with other work beside it; about 75 idle; target 30
+    minutes: 26  # measured: 26 min 13 s for all 68 jobs at 5f3ba38 with --jobs 2 on a quiet machine; target 30
     splits: [basic, gen, compositional]
   robustness:
     description: >-
@@ -102,7 +102,7 @@ presets:
     demos: 1000
     eval_episodes: 100
     seeds: [0, 1, 2]
-    minutes: 1470  # estimated from measured per-job costs, 2 workers (benchmarks/suite_time.md); target 120
+    minutes: 720  # estimated from the default preset's measured costs at 5f3ba38, 2 workers (suite_time.md); target 120
   smoke:
     description: a seconds-long end-to-end check (CI)
     demos: 4
