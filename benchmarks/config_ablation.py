@@ -18,11 +18,11 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import time
 
 import torch
 
+from minibehavior_abil.cli.common import parse_value
 from minibehavior_abil.evaluation import evaluate
 from minibehavior_abil.learners import get_learner
 from minibehavior_abil.runner.configs import make_config
@@ -31,17 +31,10 @@ from minibehavior_abil.spec.suite import load_suite
 
 
 def parse_config(text: str) -> dict:
-    """``-`` -> {}; ``a=1,b=x`` -> {"a": 1, "b": "x"} (values JSON when they parse)."""
+    """``-`` -> {}; ``a=1,b=x`` -> {"a": 1, "b": "x"} (values parsed as ``--set`` values are)."""
     if text == "-":
         return {}
-    out = {}
-    for item in text.split(","):
-        field, _, value = item.partition("=")
-        try:
-            out[field] = json.loads(value)
-        except json.JSONDecodeError:
-            out[field] = value
-    return out
+    return {field: parse_value(value) for field, _, value in (i.partition("=") for i in text.split(","))}
 
 
 def for_config(config_cls: type, text: str) -> dict:
