@@ -115,6 +115,22 @@ def test_small_sets_get_at_least_min_epoch_steps_updates_per_epoch() -> None:
     assert large.steps == 3 * 20  # 40 samples exceed 10 minibatches of 2: one pass
 
 
+def test_max_epoch_steps_checks_a_large_set_more_often_than_once_per_pass() -> None:
+    capped = LearnerConfig(
+        lr=0.01,
+        weight_decay=0.0,
+        batch_size=2,
+        max_epochs=3,
+        patience=9,
+        min_epoch_steps=1,
+        max_epoch_steps=5,
+    )
+    curve = fit_epochs(Weight(), Scalars(40, "train"), None, drifting_loss, capped, "toy")
+    assert curve.steps == 3 * 5 and curve.samples == 3 * 10  # 5 minibatches per epoch, not a pass of 20
+    small = fit_epochs(Weight(), Scalars(6, "train"), None, drifting_loss, capped, "toy")
+    assert small.steps == 3 * 3  # a set smaller than the cap is still visited once per epoch
+
+
 @pytest.mark.parametrize("tolerance, stops_early", [(0.0, False), (0.5, True)])
 def test_improvements_below_min_improvement_do_not_reset_the_patience(
     tolerance: float, stops_early: bool

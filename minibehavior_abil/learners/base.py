@@ -223,6 +223,10 @@ class LearnerConfig:
     """An epoch is at least this many minibatches (reshuffled passes over the samples until reached), so that a
     small training set (a rare operator, 50 demonstrations) gets enough updates between two held-out checks; a
     set of more than ``min_epoch_steps * batch_size`` samples is visited exactly once per epoch."""
+    max_epoch_steps: int | None = None
+    """If set, an epoch is at most this many minibatches (a fresh random subset of the samples each epoch), so
+    that on a large training set the held-out loss is checked, and the patience counted, at least this often
+    instead of once per full pass; ``max_epochs`` then bounds the number of such checks. None: full passes."""
     patience: int = 6
     """Stop after this many epochs without a significant new best held-out loss (see ``min_improvement``)."""
     min_improvement: float = 0.01

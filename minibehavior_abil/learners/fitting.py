@@ -199,12 +199,19 @@ def _epoch(fit: _Fit, run: _Run, optimizer: torch.optim.Optimizer, gen: torch.Ge
     model.train()
     report = _reporter(fit.progress, run.curve.stage, epoch, config.max_epochs, fit.span, run.curve)
     at_least = config.min_epoch_steps * config.batch_size
-    order = epoch_order(len(fit.train), gen, fit.samples_per_epoch, at_least)
+    order = epoch_order(len(fit.train), gen, _epoch_subset(fit), at_least)
     train_loss = _one_epoch(model, fit.train, order, fit.loss_fn, optimizer, config.batch_size, report, run)
     # Without held-out samples the training loss picks the epoch.
     has_heldout = fit.heldout is not None and len(fit.heldout) > 0
     score = mean_loss(model, fit.heldout, fit.loss_fn) if has_heldout else train_loss
     return _record_epoch(model, run, train_loss, score, config.min_improvement)
+
+
+def _epoch_subset(fit: _Fit) -> int | None:
+    """How many samples one epoch visits: all, or fewer when the learner or ``max_epoch_steps`` cuts it."""
+    cap = fit.config.max_epoch_steps
+    limits = [n for n in (fit.samples_per_epoch, cap * fit.config.batch_size if cap else None) if n]
+    return min(limits) if limits else None
 
 
 def _finish(model: nn.Module, run: _Run, seconds: float) -> None:
