@@ -3,6 +3,7 @@ request only) and its leaderboard section (table, figure, fit-loss correlation, 
 
 from __future__ import annotations
 
+import csv
 import math
 from pathlib import Path
 
@@ -12,7 +13,12 @@ from minibehavior_abil.reporting.leaderboard import render_markdown, write_leade
 from minibehavior_abil.reporting.rows import ResultRow, read_rows, upsert_rows
 from minibehavior_abil.runner.jobs import Job
 from minibehavior_abil.runner.options import RunOptions
-from minibehavior_abil.runner.perturbations import applicable, perturbation_records, reads_knowledge
+from minibehavior_abil.runner.perturbations import (
+    applicable,
+    perturbation_records,
+    reads_knowledge,
+    write_perturbation_log,
+)
 from minibehavior_abil.runner.plan import plan_jobs, planned_perturbations
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.perturb.kinds import PERTURBATION_LOG as LOG_NAME
@@ -85,6 +91,20 @@ def test_every_planned_perturbation_is_recorded_applied_or_impossible() -> None:
     for record in records:
         assert record["status"] in ("applied", "impossible")
         assert record["applied"] if record["status"] == "applied" else record["reason"]
+
+
+def test_a_later_run_adds_its_perturbations_to_the_record_instead_of_replacing_it(tmp_path: Path) -> None:
+    """Seeds run one after another into the same leaderboard keep every seed's record (as the rows do)."""
+    path = tmp_path / LOG_NAME
+    first = planned_perturbations(ROBUST)
+    later = planned_perturbations(RunOptions(splits=ROBUST.splits, tasks=ROBUST.tasks, seeds=(1,)))
+    write_perturbation_log(path, first)
+    write_perturbation_log(path, later)
+    with path.open(newline="", encoding="utf-8") as handle:
+        kept = {(r["task"], r["perturbation"]) for r in csv.DictReader(handle)}
+    assert kept == set(first) | set(later) and set(later) - set(first)
+    write_perturbation_log(path, later)  # planned again: replaced, not duplicated
+    assert len(path.read_text().splitlines()) == len(kept) + 1
 
 
 @pytest.mark.parametrize(

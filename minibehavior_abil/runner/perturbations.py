@@ -94,18 +94,34 @@ def perturbation_records(planned: Iterable[tuple[str, str]]) -> list[dict[str, s
 
 
 def write_perturbation_log(path: str | Path, planned: Iterable[tuple[str, str]]) -> Path | None:
-    """Write the record of the planned perturbations to ``path`` (atomically); None if there are none."""
+    """Merge the record of the planned perturbations into ``path`` (atomically); None if there are none.
+
+    Records of earlier runs into the same leaderboard (other seeds or methods, upserted into the same CSV) are
+    kept; a ``(task, perturbation)`` planned again replaces its record."""
     records = perturbation_records(planned)
     if not records:
         return None
     from minibehavior_abil.files import atomic_write_bytes
 
+    merged = {(r["task"], r["perturbation"]): r for r in _read_records(Path(path))}
+    merged.update({(r["task"], r["perturbation"]): r for r in records})
     buffer = io.StringIO()
     writer = csv.DictWriter(buffer, fieldnames=LOG_COLUMNS, lineterminator="\n")
     writer.writeheader()
-    writer.writerows(records)
+    writer.writerows(merged[key] for key in sorted(merged))
     atomic_write_bytes(Path(path), buffer.getvalue().encode("utf-8"))
     return Path(path)
+
+
+def _read_records(path: Path) -> list[dict[str, str]]:
+    """The records already in ``path`` (none if it does not exist or has other columns)."""
+    if not path.is_file():
+        return []
+    with path.open(newline="", encoding="utf-8") as handle:
+        reader = csv.DictReader(handle)
+        if tuple(reader.fieldnames or ()) != LOG_COLUMNS:
+            return []
+        return list(reader)
 
 
 def applicability_table(
