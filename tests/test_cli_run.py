@@ -196,6 +196,19 @@ def test_leaderboard_regenerates_markdown_and_figure_from_the_csv(out):
     )
 
 
+def test_leaderboard_skips_the_records_written_beside_a_leaderboard(out):
+    """A run writes its failures and its knowledge perturbations beside the CSV; neither is a leaderboard."""
+    from minibehavior_abil.reporting.leaderboard import perturbation_log_path
+    from minibehavior_abil.runner.failures import failures_path
+
+    csv_path = out / "minibehavior-smoke.csv"
+    for record in (perturbation_log_path(csv_path), failures_path(csv_path)):
+        record.write_text("task,perturbation,status\ninstalling_a_printer,drop_edge:1:0,applied\n")
+    result = invoke("leaderboard", "--out", out)
+    assert result.exit_code == 0, result.output
+    assert result.output.strip() == f"wrote {out / 'minibehavior-smoke.md'}"
+
+
 def test_leaderboard_without_csv_is_one_line_exit_2(tmp_path):
     result = invoke("leaderboard", "--out", tmp_path / "empty")
     assert_one_line_error(

@@ -189,7 +189,7 @@ def leaderboard(
     from minibehavior_abil.reporting.leaderboard import write_leaderboard
     from minibehavior_abil.reporting.rows import LeaderboardError
 
-    files = [p for p in sorted(out.glob(f"{suite}*.csv")) if _is_leaderboard(p.stem, suite)]
+    files = _leaderboard_files(out, suite)
     if not files:
         fail(f"{out}: no leaderboard CSV of suite {suite!r}; run `abil-bench run --suite {suite}` first")
     for csv_path in files:
@@ -200,8 +200,21 @@ def leaderboard(
         typer.echo(f"wrote {csv_path.with_suffix('.md')}")
 
 
-def _is_leaderboard(stem: str, suite: str) -> bool:
-    return stem == suite or (stem.startswith(f"{suite}-") and not stem.endswith("-failures"))
+def _leaderboard_files(out: Path, suite: str) -> list[Path]:
+    """The suite's leaderboard CSVs in ``out``: ``<suite>.csv`` and ``<suite>-<preset>.csv``, without the
+    records a run writes beside them (its failures, its knowledge perturbations)."""
+    from minibehavior_abil.reporting.leaderboard import perturbation_log_path
+    from minibehavior_abil.runner.failures import failures_path
+
+    found = sorted(out.glob(f"{suite}*.csv"))
+    sidecars = {record(path) for path in found for record in (failures_path, perturbation_log_path)}
+    return [
+        path
+        for path in found
+        if path not in sidecars
+        and (path.stem == suite or path.stem.startswith(f"{suite}-"))
+        and not path.stem.endswith("-failures")
+    ]
 
 
 def register(app: typer.Typer) -> None:
