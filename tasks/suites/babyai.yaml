@@ -39,16 +39,19 @@ presets:
   default:
     description: >-
       200 demonstrations, 50 evaluation episodes per variant, 2 seeds, the learners' own training budgets
-      (epochs to convergence); 28 trainings plus demonstrations and evaluation, sized for 10 minutes on an idle
-      2-core CPU when BC trained 2000 steps (about 30 s of CPU each, measured before epoch-based training)
+      (epochs to convergence); 56 jobs, 10 min 22 s with --jobs 2 on an idle 2-core CPU (measured at 64cb6b5)
     demos: 200
     eval_episodes: 50
     seeds: [0, 1]
+    minutes: 11  # measured, 2 workers (docs/babyai.md, section 9)
   paper:
-    description: the paper's protocol (1,000 demonstrations, 100 evaluation episodes, 3 seeds)
+    description: >-
+      the paper's protocol (1,000 demonstrations, 100 evaluation episodes, 3 seeds); 84 jobs, 30 min 10 s
+      with --jobs 2 on an idle 2-core CPU (measured at 64cb6b5)
     demos: 1000
     eval_episodes: 100
     seeds: [0, 1, 2]
+    minutes: 31  # measured, 2 workers (docs/babyai.md, section 9)
   smoke:
     description: a seconds-long end-to-end check (CI)
     demos: 4
