@@ -173,3 +173,12 @@ def test_learners_doc_names_a_missing_csv_and_exits_2(tmp_path, capsys):
     assert main([str(tmp_path / "missing.csv")]) == 2
     assert "expected the path of a leaderboard CSV" in capsys.readouterr().err
     assert main(["--help"]) == 2
+
+
+@pytest.mark.parametrize(
+    ("seeds", "said"), [([0], "(seed 0)"), ([0, 1, 2], "(mean ± std over seeds 0, 1, 2)")]
+)
+def test_learners_doc_says_how_many_seeds_its_numbers_are_over(seeds, said):
+    from minibehavior_abil.reporting.learners_doc import _intro
+
+    assert said in " ".join(_intro("leaderboard/x.csv", seeds))
