@@ -102,7 +102,7 @@ presets:
     demos: 1000
     eval_episodes: 100
     seeds: [0, 1, 2]
-    minutes: 420  # estimated from 1,000-demo trainings measured at 28ab3e4 (suite_time.md), 2 workers; target 120
+    minutes: 350  # estimated from 1,000-demo trainings of making_tea (suite_time.md), 2 workers; target 120
   smoke:
     description: a seconds-long end-to-end check (CI)
     demos: 4
