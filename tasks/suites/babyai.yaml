@@ -52,6 +52,11 @@ presets:
     eval_episodes: 100
     seeds: [0, 1, 2]
     minutes: 31  # measured, 2 workers (docs/babyai.md, section 9)
+    learners:
+      # One set-attention block lets BC compare the object rows with the mission rows; chosen on validation
+      # seeds at 1,000 demonstrations (docs/babyai.md, section 9), where it is better on 9 of 10 cells. At 200
+      # (the default preset) it is worse, so only this preset sets it.
+      bc: {layers: 1}
   smoke:
     description: a seconds-long end-to-end check (CI)
     demos: 4
