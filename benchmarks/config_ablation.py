@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 import time
 
 import torch
@@ -27,6 +28,7 @@ from minibehavior_abil.evaluation import evaluate
 from minibehavior_abil.learners import get_learner
 from minibehavior_abil.runner.configs import make_config
 from minibehavior_abil.runner.stages import resolve
+from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.suite import load_suite
 
 
@@ -45,8 +47,12 @@ def for_config(config_cls: type, text: str) -> dict:
 
 
 def success(policy, suite, key: str, variant: str, seeds: range) -> float:
-    """Success rate of ``policy`` on the suite's ``(key, variant)`` over ``seeds``, in the suite's env."""
-    spec = suite.environment.task_module().load_task(key, variant)
+    """Success rate of ``policy`` on the suite's ``(key, variant)`` over ``seeds``, in the suite's env; NaN
+    (printed as ``nan``) when the task has no such variant (BabyAI's gotosingle has no Gen)."""
+    try:
+        spec = suite.environment.task_module().load_task(key, variant)
+    except SpecError:
+        return math.nan
     return evaluate(policy, spec, variant, seeds, make_env=resolve(suite.environment.builder)).success_rate
 
 
@@ -96,4 +102,7 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except (SpecError, KeyError, ValueError) as exc:  # a bad suite, task, method or override: one line
+        raise SystemExit(f"config_ablation: {exc}") from None
