@@ -48,6 +48,11 @@ def drifting_loss(model: nn.Module, batch: tuple[str, Tensor]) -> Tensor:
     return (model.w - target) ** 2
 
 
+def toy_config(**fields: object) -> LearnerConfig:
+    """A budget for the one-weight toy: no weight decay and one minibatch per epoch at least, unless given."""
+    return LearnerConfig(**{"weight_decay": 0.0, "min_epoch_steps": 1, **fields})
+
+
 @pytest.mark.parametrize("count", [1, 2, 9, 10, 31, 100])
 @pytest.mark.parametrize("fraction", [0.1, 0.25])
 def test_holdout_split_partitions_the_episodes(count: int, fraction: float) -> None:
@@ -78,15 +83,7 @@ def test_heldout_episodes_are_demonstrations_never_evaluation_episodes(learner_s
 
 
 def test_early_stopping_keeps_the_best_epoch_and_restores_its_weights() -> None:
-    config = LearnerConfig(
-        lr=0.05,
-        weight_decay=0.0,
-        batch_size=1,
-        max_epochs=200,
-        patience=4,
-        min_epoch_steps=1,
-        min_improvement=0.0,
-    )
+    config = toy_config(lr=0.05, batch_size=1, max_epochs=200, patience=4, min_improvement=0.0)
     model = Weight()
     seen: list[float] = []
 
@@ -106,9 +103,7 @@ def test_early_stopping_keeps_the_best_epoch_and_restores_its_weights() -> None:
 
 
 def test_small_sets_get_at_least_min_epoch_steps_updates_per_epoch() -> None:
-    config = LearnerConfig(
-        lr=0.01, weight_decay=0.0, batch_size=2, max_epochs=3, patience=9, min_epoch_steps=10
-    )
+    config = toy_config(lr=0.01, batch_size=2, max_epochs=3, patience=9, min_epoch_steps=10)
     curve = fit_epochs(Weight(), Scalars(4, "train"), None, drifting_loss, config, "toy")
     assert curve.steps == 3 * 10 and curve.samples == 3 * 20  # 4 samples, 5 passes per epoch
     large = fit_epochs(Weight(), Scalars(40, "train"), None, drifting_loss, config, "toy")
@@ -116,15 +111,7 @@ def test_small_sets_get_at_least_min_epoch_steps_updates_per_epoch() -> None:
 
 
 def test_max_epoch_steps_checks_a_large_set_more_often_than_once_per_pass() -> None:
-    capped = LearnerConfig(
-        lr=0.01,
-        weight_decay=0.0,
-        batch_size=2,
-        max_epochs=3,
-        patience=9,
-        min_epoch_steps=1,
-        max_epoch_steps=5,
-    )
+    capped = toy_config(lr=0.01, batch_size=2, max_epochs=3, patience=9, max_epoch_steps=5)
     curve = fit_epochs(Weight(), Scalars(40, "train"), None, drifting_loss, capped, "toy")
     assert curve.steps == 3 * 5 and curve.samples == 3 * 10  # 5 minibatches per epoch, not a pass of 20
     small = fit_epochs(Weight(), Scalars(6, "train"), None, drifting_loss, capped, "toy")
@@ -136,33 +123,21 @@ def test_improvements_below_min_improvement_do_not_reset_the_patience(
     tolerance: float, stops_early: bool
 ) -> None:
     """The held-out loss keeps falling (towards 0.5 from 0), but by ever smaller shares."""
-    config = LearnerConfig(
-        lr=0.01,
-        weight_decay=0.0,
-        batch_size=1,
-        max_epochs=30,
-        patience=2,
-        min_epoch_steps=1,
-        min_improvement=tolerance,
-    )
+    config = toy_config(lr=0.01, batch_size=1, max_epochs=30, patience=2, min_improvement=tolerance)
     curve = fit_epochs(Weight(), Scalars(1, "held"), Scalars(1, "held"), drifting_loss, config, "toy")
     assert (len(curve.heldout_loss) < 30) == stops_early
     assert curve.best_epoch == int(np.argmin(curve.heldout_loss)) + 1  # the best weights are kept either way
 
 
 def test_max_epochs_bounds_training_without_a_heldout_set() -> None:
-    config = LearnerConfig(
-        lr=0.01, weight_decay=0.0, batch_size=2, max_epochs=7, patience=3, min_epoch_steps=1
-    )
+    config = toy_config(lr=0.01, batch_size=2, max_epochs=7, patience=3)
     curve = fit_epochs(Weight(), Scalars(4, "train"), None, drifting_loss, config, "toy")
     assert len(curve.train_loss) == 7 and curve.best_epoch == 7  # the training loss picks the epoch
     assert curve.heldout_loss == curve.train_loss
 
 
 def test_progress_reports_epochs_losses_and_fractions_within_the_span() -> None:
-    config = LearnerConfig(
-        lr=0.05, weight_decay=0.0, batch_size=1, max_epochs=50, patience=2, min_epoch_steps=1
-    )
+    config = toy_config(lr=0.05, batch_size=1, max_epochs=50, patience=2)
     reports: list[TrainingProgress] = []
     fit_epochs(
         Weight(),
@@ -208,15 +183,7 @@ def test_training_flushes_denormals_and_restores_the_setting() -> None:
 @pytest.mark.parametrize("converged_loss, epochs", [(0.0, 30), (0.01, None)])
 def test_a_heldout_loss_at_converged_loss_ends_training(converged_loss: float, epochs: int | None) -> None:
     """The held-out loss (w - 0.5)^2 falls to 0 while every epoch improves it: only the floor stops early."""
-    config = LearnerConfig(
-        lr=0.05,
-        weight_decay=0.0,
-        batch_size=1,
-        max_epochs=30,
-        patience=30,
-        min_epoch_steps=1,
-        converged_loss=converged_loss,
-    )
+    config = toy_config(lr=0.05, batch_size=1, max_epochs=30, patience=30, converged_loss=converged_loss)
     curve = fit_epochs(Weight(), Scalars(1, "held"), Scalars(1, "held"), drifting_loss, config, "toy")
     losses = curve.heldout_loss
     if epochs is not None:
