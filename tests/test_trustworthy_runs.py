@@ -16,9 +16,9 @@ from pathlib import Path
 from conftest import add_lamp_task
 
 import minibehavior_abil
-from minibehavior_abil.reporting.leaderboard import perturbation_log_path
+from minibehavior_abil.cli.run import leaderboard_files
 from minibehavior_abil.reporting.rows import read_rows
-from minibehavior_abil.runner.failures import failures_path, read_failures
+from minibehavior_abil.runner.failures import read_failures
 
 REPO = Path(minibehavior_abil.__file__).resolve().parents[1]
 TINY = ("--set", "bc.max_epochs=1")
@@ -63,10 +63,8 @@ def test_a_smoke_run_into_the_committed_leaderboard_changes_no_committed_number(
 
 
 def test_the_committed_rows_are_labelled_with_their_preset():
-    csvs = set((REPO / "leaderboard").glob("minibehavior*.csv"))
     # the records the runner writes beside a leaderboard are not rows
-    sidecars = {side(path) for path in csvs for side in (perturbation_log_path, failures_path)}
-    paths = sorted(csvs - sidecars)
+    paths = leaderboard_files(REPO / "leaderboard", "minibehavior")
     assert paths
     for path in paths:
         rows = read_rows(path)

@@ -189,7 +189,7 @@ def leaderboard(
     from minibehavior_abil.reporting.leaderboard import write_leaderboard
     from minibehavior_abil.reporting.rows import LeaderboardError
 
-    files = _leaderboard_files(out, suite)
+    files = leaderboard_files(out, suite)
     if not files:
         fail(f"{out}: no leaderboard CSV of suite {suite!r}; run `abil-bench run --suite {suite}` first")
     for csv_path in files:
@@ -200,7 +200,7 @@ def leaderboard(
         typer.echo(f"wrote {csv_path.with_suffix('.md')}")
 
 
-def _leaderboard_files(out: Path, suite: str) -> list[Path]:
+def leaderboard_files(out: Path, suite: str) -> list[Path]:
     """The suite's leaderboard CSVs in ``out``: ``<suite>.csv`` and ``<suite>-<preset>.csv``, without the
     records a run writes beside them (its failures, its knowledge perturbations)."""
     from minibehavior_abil.reporting.leaderboard import perturbation_log_path
