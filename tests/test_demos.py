@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import logging
 import os
 from pathlib import Path
 
@@ -268,8 +269,9 @@ def test_dataset_ids_follow_minari_grammar(tmp_path):
     )
 
 
-def test_demonstrations_from_another_source_are_regenerated(tmp_path):
-    """The id does not change when the expert's code does; the manifest's source digest catches it."""
+def test_demonstrations_from_another_source_are_regenerated(tmp_path, caplog):
+    """The id does not change when the expert's code does; the manifest's source digest catches it, and the
+    warning says the set is stale, not damaged."""
     gid, task, variant = CASES[0]
     calls: list[int] = []
     made = get_or_create_demos(task, variant, 2, 0, 0, tmp_path, generator(gid, calls), source="code-a")
@@ -277,7 +279,10 @@ def test_demonstrations_from_another_source_are_regenerated(tmp_path):
     assert get_or_create_demos(task, variant, 2, 0, 0, tmp_path) == made  # no source asked: any is fine
     with pytest.raises(CorruptDatasetError, match="source differ"):
         get_or_create_demos(task, variant, 2, 0, 0, tmp_path, source="code-b")  # load-only: refused
-    get_or_create_demos(task, variant, 2, 0, 0, tmp_path, generator(gid, calls), source="code-b")
+    with caplog.at_level(logging.WARNING):
+        get_or_create_demos(task, variant, 2, 0, 0, tmp_path, generator(gid, calls), source="code-b")
+    assert "made by other code or task files" in caplog.text
+    assert "corrupt" not in caplog.text
     assert calls == [0, 1, 0, 1]
     manifest = json.loads(
         (dataset_dir(dataset_id(task, variant, 2, 0, 0), tmp_path) / "manifest.json").read_text()

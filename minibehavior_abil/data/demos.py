@@ -140,7 +140,8 @@ def _reusable(
     except CorruptDatasetError as error:
         if not regenerable:
             raise
-        log.warning("regenerating corrupt demonstrations: %s", error)
+        # the error says why (damaged files, or a stale manifest: other code, task files or seeds)
+        log.warning("regenerating demonstrations: %s", error)
         return None
 
 
