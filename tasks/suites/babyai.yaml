@@ -66,6 +66,6 @@ presets:
     learners:
       bc: {max_epochs: 2}
       dt: {max_epochs: 2}
-      abil-bc: {max_epochs: 2, perception_max_epochs: 2, rounds: 1}
-      abil-dt: {max_epochs: 2, perception_max_epochs: 2, rounds: 1}
+      abil-bc: {max_epochs: 2, perception_max_epochs: 2, rounds: 1, max_rounds: 1, restarts: 0}
+      abil-dt: {max_epochs: 2, perception_max_epochs: 2, rounds: 1, max_rounds: 1, restarts: 0}
       abil-oracle: {max_epochs: 2}

@@ -93,7 +93,7 @@ presets:
     splits: [kb_robustness]
     learners:
       bc: {max_epochs: 20, min_epoch_steps: 5}
-      abil-bc: {max_epochs: 20, perception_max_epochs: 20, rounds: 2, min_epoch_steps: 5}
+      abil-bc: {max_epochs: 20, perception_max_epochs: 20, rounds: 2, max_rounds: 2, restarts: 0, min_epoch_steps: 5}
       abil-oracle: {max_epochs: 20, rounds: 1, min_epoch_steps: 5}
   paper:
     description: >-
@@ -114,5 +114,6 @@ presets:
     learners:
       bc: {max_epochs: 2, min_epoch_steps: 1}
       dt: {max_epochs: 2, min_epoch_steps: 1}
-      abil-bc: {max_epochs: 2, perception_max_epochs: 2, rounds: 1, min_epoch_steps: 1}
-      abil-dt: {max_epochs: 2, perception_max_epochs: 2, rounds: 1, min_epoch_steps: 1}
+      # a seconds-long budget: one round, no extra rounds or fresh starts of perception (AbilConfig.restarts)
+      abil-bc: {max_epochs: 2, perception_max_epochs: 2, rounds: 1, max_rounds: 1, restarts: 0, min_epoch_steps: 1}
+      abil-dt: {max_epochs: 2, perception_max_epochs: 2, rounds: 1, max_rounds: 1, restarts: 0, min_epoch_steps: 1}

@@ -27,14 +27,13 @@ from minibehavior_abil.learners.abil.choice import (
 )
 from minibehavior_abil.learners.abil.config import AbilBCConfig, AbilConfig, AbilDTConfig, AbilOracleConfig
 from minibehavior_abil.learners.abil.operators import OperatorPolicies, train_operator_policies
+from minibehavior_abil.learners.abil.segments import NUM_ROLES, with_roles
 from minibehavior_abil.learners.abil.symbolic import StateFilter, SymbolicModel, build_symbolic_model
 from minibehavior_abil.learners.abil.training import (
-    NUM_ROLES,
     abduce_and_segment,
     make_perception,
     perception_inputs,
     predict_atoms,
-    with_roles,
 )
 from minibehavior_abil.learners.base import ProgressFn
 from minibehavior_abil.learners.checkpoints import load_checkpoint, save_checkpoint
@@ -228,6 +227,7 @@ class _AbilLearner:
         policy.predicate_arity, policy.perception_inputs = model.predicate_arity, perception_inputs(model)
         policy.diagnostics = {
             "abduction_agreement": abduced.agreement,
+            "perception_start_losses": abduced.start_losses,
             "segments": len(abduced.parts),
             "curves": [c.to_dict() for c in [*abduced.curves, *curves]],
             "demos_used": len(episodes),

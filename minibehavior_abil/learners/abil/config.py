@@ -21,7 +21,18 @@ class AbilConfig(LearnerConfig):
     oracle: bool = False
     """Use the true atoms instead of perception (the ``abil-oracle`` diagnostic row)."""
     rounds: int = 3
-    """Abduction rounds (abduce, then refit perception)."""
+    """Abduction rounds (abduce, then refit perception) per start."""
+    max_rounds: int = 10
+    """Rounds a start may go on past ``rounds`` while its held-out loss is above ``restart_loss`` and still
+    falls by a tenth or more per round (laying_wood_floors, 100 demonstrations: 0.37 -> 0.13 -> 0.11 at round
+    3 for seed 2)."""
+    restarts: int = 3
+    """Fresh perception starts tried after the first while the kept start's last held-out loss is above
+    ``restart_loss``; the start with the lowest one is kept. Abduction from an untrained f can settle on labels
+    that no f fits (laying_wood_floors, 100 demonstrations: 2 of 6 seeds, grounding 0.49 and 0.84)."""
+    restart_loss: float = 0.05
+    """Held-out perception loss (abduced labels of the held-out demonstrations) above which a start counts as
+    failed: converged fits end at or below 0.036 on every task of both suites, failed groundings at 0.14-0.39."""
     facing_weight: float = 1.0
     """Abduction evidence: cost of an edge firing while the agent does not face the operator's object."""
     forward_filter: bool = True

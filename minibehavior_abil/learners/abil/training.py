@@ -13,6 +13,7 @@ The oracle variant abduces with the true atoms in place of f (an upper bound of 
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -26,40 +27,12 @@ from minibehavior_abil.learners.abil.perception import (
     PerceptionNet,
     fit_perception,
 )
+from minibehavior_abil.learners.abil.segments import Segment, segments
 from minibehavior_abil.learners.abil.symbolic import PREDICATES, SymbolicModel
 from minibehavior_abil.learners.base import LearnerConfig, ProgressFn
 from minibehavior_abil.learners.features import index_obs, obs_to_tensors
 from minibehavior_abil.learners.fitting import TrainingCurve, holdout_split
 from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
-
-NUM_ROLES = 2
-
-
-@dataclass
-class Segment:
-    """Steps ``start..stop-1`` of an episode, executing ``operator`` on the argument rows ``args``."""
-
-    observations: dict[str, np.ndarray]
-    actions: np.ndarray
-    rewards: np.ndarray
-    timesteps: np.ndarray
-    operator: str
-    args: tuple[int, ...]
-
-
-def with_roles(obs: dict[str, np.ndarray], args: Sequence[int]) -> dict[str, np.ndarray]:
-    """The operator's view: ``roles`` (T, N, 2) or (N, 2) mark its argument objects, and every other object
-    keeps its geometry and state but loses its category (index 0, "some other object").
-
-    This is the operator's focus: a policy that picks up the printer needs to know where things are, not what
-    the things that are in the way are, so an unseen distractor looks like any other obstacle.
-    """
-    objects = np.array(obs["objects"], copy=True)
-    roles = np.zeros((*objects.shape[:-1], NUM_ROLES), dtype=np.float32)
-    for slot, row in enumerate(args[:NUM_ROLES]):
-        roles[..., row, slot] = 1.0
-    objects[..., 0] = np.where(roles.any(axis=-1), objects[..., 0], 0)
-    return {**obs, "objects": objects, "roles": roles}
 
 
 def stack_states(episodes: Sequence) -> dict[str, np.ndarray]:
@@ -176,6 +149,17 @@ class AbductionResult:
     agreement: list[float]
     """Per round, the share of atoms where f's thresholded output matched the abduced truth (training set)."""
     curves: list[TrainingCurve]
+    start_losses: list[float] = dataclasses.field(default_factory=list)
+    """The final held-out loss of every start tried (one unless it failed, see ``AbilConfig.restarts``)."""
+
+    @property
+    def final_loss(self) -> float:
+        """The held-out loss of f's last fit (0 without one: the oracle trains no perception)."""
+        return self.curves[-1].best_heldout_loss if self.curves else 0.0
+
+
+RESTART_SEED_STRIDE = 1_000_003
+"""Start ``k`` seeds perception with ``config.seed + k * RESTART_SEED_STRIDE`` (apart from the rounds' ``+ r``)."""
 
 
 def abduction_rounds(
@@ -187,7 +171,40 @@ def abduction_rounds(
     progress: ProgressFn | None = None,
     span: tuple[float, float] = (0.0, 1.0),
 ) -> AbductionResult:
-    """Algorithm 1: alternate exact abduction and fitting f, ``config.rounds`` times.
+    """Algorithm 1 (:func:`abduction_start`), started again from a fresh f while the kept start's last
+    held-out loss is above ``config.restart_loss``, at most ``config.restarts`` times; the start with the
+    lowest held-out loss is kept (a criterion of the training demonstrations only)."""
+    best = abduction_start(episodes, heldout_episodes, model, config, device, progress, span)
+    losses = [best.final_loss]
+    for k in range(1, 1 + (0 if config.oracle else config.restarts)):
+        if _ranked(best.final_loss) <= config.restart_loss:
+            break
+        seeded = dataclasses.replace(config, seed=config.seed + k * RESTART_SEED_STRIDE)
+        candidate = abduction_start(episodes, heldout_episodes, model, seeded, device, progress, span, k)
+        losses.append(candidate.final_loss)
+        if _ranked(candidate.final_loss) < _ranked(best.final_loss):
+            best = candidate
+    return dataclasses.replace(best, start_losses=losses)
+
+
+def _ranked(loss: float) -> float:
+    """A held-out loss for comparison: NaN (a fit without an epoch) ranks last."""
+    return math.inf if math.isnan(loss) else loss
+
+
+def abduction_start(
+    episodes: Sequence,
+    heldout_episodes: Sequence,
+    model: SymbolicModel,
+    config,
+    device: torch.device,
+    progress: ProgressFn | None = None,
+    span: tuple[float, float] = (0.0, 1.0),
+    start: int = 0,
+) -> AbductionResult:
+    """Algorithm 1 from an untrained f (initialised with ``config.seed``): alternate exact abduction and
+    fitting f, ``config.rounds`` times, and on (at most ``config.max_rounds`` in all) while
+    :func:`_keeps_improving`.
 
     The held-out episodes are abduced with the same f each round; their abduced labels are the held-out
     criterion of the perception fit (the loss of f against the labels the knowledge base and the demonstrated
@@ -199,18 +216,27 @@ def abduction_rounds(
     rounds = 1 if config.oracle else max(1, config.rounds)
     history: list[float] = []
     curves: list[TrainingCurve] = []
-    for r in range(rounds):
+    for r in range(max(rounds, config.max_rounds)):
+        if r >= rounds and not _keeps_improving(curves, config.restart_loss):
+            break
         probs, paths, held_paths = _abduce_round(net, train, held, atoms, model, config)
         if config.oracle:
             break  # the oracle acts on the true atoms: perception is never used, so it is not trained
         targets = train.targets(paths, model)
         history.append(float(((probs > 0.5) == (targets.targets.cpu().numpy() > 0.5)).mean()))
         held_targets = held.targets(held_paths, model) if held.episodes else None
-        stage = f"perception round {r + 1}"
-        fit_span = _round_span(span, r, rounds)
+        stage = f"perception round {r + 1}" + (f" (start {start + 1})" if start else "")
+        fit_span = _round_span(span, min(r, rounds - 1), rounds)
         curve = fit_perception(net, targets, held_targets, atoms, progress, config.seed + r, stage, fit_span)
         curves.append(curve)
     return AbductionResult(net, paths, held_paths, history, curves)
+
+
+def _keeps_improving(curves: Sequence[TrainingCurve], failed_above: float) -> bool:
+    """Whether another round is worth it: the last fit's held-out loss is finite, above ``failed_above`` and at
+    most nine tenths of the one before."""
+    losses = [math.inf, *(_ranked(c.best_heldout_loss) for c in curves)]
+    return failed_above < losses[-1] <= 0.9 * losses[-2] and math.isfinite(losses[-1])
 
 
 def _round_span(span: tuple[float, float], r: int, rounds: int) -> tuple[float, float]:
@@ -248,6 +274,8 @@ class Abduced:
     """The training demonstrations' segments."""
     held_parts: list[Segment]
     """The held-out demonstrations' segments (the operator heads' early-stopping criterion)."""
+    start_losses: list[float] = dataclasses.field(default_factory=list)
+    """As in :class:`AbductionResult`."""
 
 
 def abduce_and_segment(
@@ -268,25 +296,4 @@ def abduce_and_segment(
     result = abduction_rounds(train, heldout, model, config, device, progress, span)
     parts = segments(train, result.paths, model)
     held_parts = segments(heldout, result.heldout_paths, model)
-    return Abduced(result.perception, result.agreement, result.curves, parts, held_parts)
-
-
-def segments(
-    episodes: Sequence, paths: Sequence[tuple[np.ndarray, np.ndarray]], model: SymbolicModel
-) -> list[Segment]:
-    """Cut each demonstration at its abduced edge firings into per-operator segments."""
-    out = []
-    for ep, (_, fired) in zip(episodes, paths, strict=True):
-        start = 0
-        for t, edge in enumerate(fired):
-            if edge < 0:
-                continue
-            args = model.edge_args[edge]
-            obs = with_roles({k: np.asarray(v)[start : t + 1] for k, v in ep.observations.items()}, args)
-            rewards = np.zeros(t + 1 - start, dtype=np.float32)
-            rewards[-1] = 1.0  # the operator's goal: its edge fires
-            actions = np.asarray(ep.actions[start : t + 1])
-            steps = np.arange(start, t + 1)
-            out.append(Segment(obs, actions, rewards, steps, model.edge_operator[edge], args))
-            start = t + 1
-    return out
+    return Abduced(result.perception, result.agreement, result.curves, parts, held_parts, result.start_losses)
