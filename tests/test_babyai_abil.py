@@ -21,13 +21,9 @@ from minibehavior_abil.learners.abil.agent import AbilBCConfig
 from minibehavior_abil.learners.abil.choice import INTERACTIONS, front_mask
 from minibehavior_abil.learners.abil.fit import knowledge_fit
 from minibehavior_abil.learners.abil.pairs import shared_factors
+from minibehavior_abil.learners.abil.perception_build import PerceptionVocabulary, make_perception
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model, facing_rows, step_facing_cost
-from minibehavior_abil.learners.abil.training import (
-    abduce_episode,
-    make_perception,
-    perception_inputs,
-    predict_atoms,
-)
+from minibehavior_abil.learners.abil.training import abduce_episode, predict_atoms
 from minibehavior_abil.spec import task as minibehavior_tasks
 from minibehavior_abil.spec.babyai import all_babyai_specs, load_babyai_task
 from minibehavior_abil.spec.babyai_categories import CATEGORY_INDEX, colour_factor, kind_factor
@@ -94,7 +90,7 @@ def test_static_atoms_read_categories_only_and_guards_read_the_believed_state(le
     model = _model(spec)
     assert model.same_category and set(model.static_predicates) <= {"matches", "fits"}
     assert len(model.category_factors) == 2 and model.front_interactions  # colour and kind
-    net = make_perception(AbilBCConfig(seed=3), torch.device("cpu"), *perception_inputs(model))
+    net = make_perception(AbilBCConfig(seed=3), torch.device("cpu"), PerceptionVocabulary.of(model))
     obs, _ = BabyAIEnv(spec).reset(seed=5)
     moved = {**obs, "agent": np.array([1, 1, (int(obs["agent"][2]) + 1) % 4])}
     p0, p1 = (
@@ -128,7 +124,7 @@ def test_a_key_fits_only_a_door_description_of_its_colour_whatever_perception_le
     category factors a static pair atom whose rows share neither category nor colour nor kind is false, so the
     other key of Unlock never fits, for an untrained net as for a trained one."""
     spec, model = _unlock_model()
-    net = make_perception(AbilBCConfig(seed=0), torch.device("cpu"), *perception_inputs(model))
+    net = make_perception(AbilBCConfig(seed=0), torch.device("cpu"), PerceptionVocabulary.of(model))
     fits = [i for i, a in enumerate(model.atoms) if a[0] == "fits"]
     env = BabyAIEnv(spec)
     for seed in range(20):

@@ -27,14 +27,10 @@ from minibehavior_abil.learners.abil.choice import (
 )
 from minibehavior_abil.learners.abil.config import AbilBCConfig, AbilConfig, AbilDTConfig, AbilOracleConfig
 from minibehavior_abil.learners.abil.operators import OperatorPolicies, train_operator_policies
+from minibehavior_abil.learners.abil.perception_build import PerceptionVocabulary, make_perception
 from minibehavior_abil.learners.abil.segments import NUM_ROLES, with_roles
 from minibehavior_abil.learners.abil.symbolic import StateFilter, SymbolicModel, build_symbolic_model
-from minibehavior_abil.learners.abil.training import (
-    abduce_and_segment,
-    make_perception,
-    perception_inputs,
-    predict_atoms,
-)
+from minibehavior_abil.learners.abil.training import abduce_and_segment, predict_atoms
 from minibehavior_abil.learners.base import ProgressFn
 from minibehavior_abil.learners.checkpoints import load_checkpoint, save_checkpoint
 from minibehavior_abil.learners.modules import resolve_device
@@ -69,9 +65,7 @@ class AbilPolicy:
         self._by_predicate: dict[str, list[int]] = {}  # predicate -> [correct, total]
         self._episodes: list[EpisodeMemory] = []
         self.diagnostics: dict[str, Any] = {}
-        self.predicate_arity: tuple[int, ...] = ()  # perception's vocabulary (empty: Mini-BEHAVIOR's)
-        # make_perception's (arity, same_category, static, category_factors)
-        self.perception_inputs: tuple = ((), False, (), ())
+        self.vocabulary = PerceptionVocabulary()  # perception's (default: Mini-BEHAVIOR's)
 
     def reset(self, task: Any | None = None) -> None:
         """Ground the knowledge base on the episode's task variant (object counts may differ from training)."""
@@ -224,7 +218,7 @@ class _AbilLearner:
             abduced.parts, abduced.held_parts, model.operator_actions, config, device, progress, (split, 1.0)
         )
         policy = AbilPolicy(task.key, config, abduced.perception, operators)
-        policy.predicate_arity, policy.perception_inputs = model.predicate_arity, perception_inputs(model)
+        policy.vocabulary = PerceptionVocabulary.of(model)
         policy.diagnostics = {
             "abduction_agreement": abduced.agreement,
             "perception_start_losses": abduced.start_losses,
@@ -239,9 +233,7 @@ class _AbilLearner:
         """Write perception and operator weights with the config and the diagnostics (training curves)."""
         state = {"perception": policy.perception.state_dict(), **policy.operators.state_dicts()}
         extra = {**(meta or {}), "kb": policy.kb_key, "operators": policy.operators.spec()}
-        extra["predicate_arity"] = list(policy.predicate_arity) if policy.predicate_arity else None
-        extra["same_category"], extra["static_indices"], factors = policy.perception_inputs[1:]
-        extra["category_factors"] = [list(f) for f in factors]
+        extra.update(policy.vocabulary.to_meta())
         save_checkpoint(path, state, policy.config, {**extra, "diagnostics": policy.diagnostics})
 
     def load(self, path: str | Path, device: str = "cpu") -> AbilPolicy:
@@ -250,19 +242,14 @@ class _AbilLearner:
         fields = {f.name for f in dataclasses.fields(self.config_cls)}
         config = self.config_cls(**{k: v for k, v in ckpt.config.items() if k in fields})
         config = dataclasses.replace(config, device=device)
-        inputs = (ckpt.meta.get("predicate_arity"), bool(ckpt.meta.get("same_category", False)))
-        inputs = (*inputs, tuple(ckpt.meta.get("static_indices") or ()))
-        inputs = (*inputs, tuple(tuple(f) for f in ckpt.meta.get("category_factors") or ()))
-        perception = make_perception(config, torch.device(device), *inputs)
+        vocabulary = PerceptionVocabulary.from_meta(ckpt.meta)
+        perception = make_perception(config, torch.device(device), vocabulary)
         perception.load_state_dict(ckpt.state_dict["perception"])
         operators = OperatorPolicies.from_state(
             ckpt.meta["operators"], ckpt.state_dict, config, torch.device(device)
         )
         policy = AbilPolicy(ckpt.meta["kb"], config, perception.eval(), operators)
-        policy.predicate_arity, policy.perception_inputs = (
-            tuple(ckpt.meta.get("predicate_arity") or ()),
-            inputs,
-        )
+        policy.vocabulary = vocabulary
         policy.diagnostics = ckpt.meta.get("diagnostics", {})
         return policy
 

@@ -21,53 +21,19 @@ import numpy as np
 import torch
 
 from minibehavior_abil.learners.abil.fit import abduce_demonstration, true_atoms
-from minibehavior_abil.learners.abil.perception import (
-    AtomTargets,
-    PerceptionConfig,
-    PerceptionNet,
-    fit_perception,
-)
+from minibehavior_abil.learners.abil.perception import AtomTargets, PerceptionNet, fit_perception
+from minibehavior_abil.learners.abil.perception_build import PerceptionVocabulary, make_perception
 from minibehavior_abil.learners.abil.segments import Segment, segments
-from minibehavior_abil.learners.abil.symbolic import PREDICATES, SymbolicModel
-from minibehavior_abil.learners.base import LearnerConfig, ProgressFn
+from minibehavior_abil.learners.abil.symbolic import SymbolicModel
+from minibehavior_abil.learners.base import ProgressFn
 from minibehavior_abil.learners.features import index_obs, obs_to_tensors
 from minibehavior_abil.learners.fitting import TrainingCurve, holdout_split
-from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
 
 
 def stack_states(episodes: Sequence) -> dict[str, np.ndarray]:
     """Every state of every episode (T + 1 rows each), concatenated."""
     keys = episodes[0].observations.keys()
     return {k: np.concatenate([np.asarray(ep.observations[k]) for ep in episodes]) for k in keys}
-
-
-def make_perception(
-    config,
-    device: torch.device,
-    arity: Sequence[int] | None = None,
-    same_category: bool = False,
-    static: Sequence[int] = (),
-    category_factors: Sequence[Sequence[int]] = (),
-) -> PerceptionNet:
-    """A perception net sized by the ABIL config (its budget: ``perception_max_epochs`` per round), with one
-    head column per predicate of arity ``arity`` (the model's vocabulary; default Mini-BEHAVIOR's) and, with
-    ``same_category``, the same-category column in its pair head, ``static`` predicate indices read from
-    categories only, and one shared-factor column per ``category_factors`` table (the model's domain decides
-    all three)."""
-    shared = {f.name: getattr(config, f.name) for f in dataclasses.fields(LearnerConfig)}
-    cfg = PerceptionConfig(**{**shared, "max_epochs": config.perception_max_epochs, "device": str(device)})
-    arity = [PREDICATE_ARITY[p] for p in PREDICATES] if arity is None else list(arity)
-    net = PerceptionNet(
-        cfg, arity, same_category=same_category, static=static, category_factors=category_factors
-    )
-    return net.to(device)
-
-
-def perception_inputs(model: SymbolicModel) -> tuple[tuple[int, ...], bool, tuple[int, ...], tuple]:
-    """``make_perception``'s vocabulary arguments for ``model``: arities, same-category column, static ones,
-    category factor tables."""
-    static = tuple(i for i, p in enumerate(model.predicates) if p in model.static_predicates)
-    return model.predicate_arity, model.same_category, static, model.category_factors
 
 
 @torch.no_grad()
@@ -210,7 +176,7 @@ def abduction_start(
     criterion of the perception fit (the loss of f against the labels the knowledge base and the demonstrated
     actions imply). The oracle abduces once with the true atoms and trains no perception.
     """
-    net = make_perception(config, device, *perception_inputs(model))
+    net = make_perception(config, device, PerceptionVocabulary.of(model))
     train, held = Demonstrations.of(episodes, net, device), Demonstrations.of(heldout_episodes, net, device)
     atoms = torch.as_tensor(model.atom_index, device=device)
     rounds = 1 if config.oracle else max(1, config.rounds)
@@ -291,7 +257,7 @@ def abduce_and_segment(
     With no demonstration (the knowledge base explains none) f stays untrained and there are no segments.
     """
     if not episodes:
-        return Abduced(make_perception(config, device, *perception_inputs(model)), [], [], [], [])
+        return Abduced(make_perception(config, device, PerceptionVocabulary.of(model)), [], [], [], [])
     train, heldout = holdout_split(episodes, config.holdout, config.seed)
     result = abduction_rounds(train, heldout, model, config, device, progress, span)
     parts = segments(train, result.paths, model)
