@@ -24,13 +24,8 @@ from minibehavior_abil.learners.abil.choice import (
     realisable,
     target_in_front,
 )
-from minibehavior_abil.learners.abil.symbolic import (
-    NUM_ACTIONS,
-    StateFilter,
-    SymbolicModel,
-    build_symbolic_model,
-    descendants,
-)
+from minibehavior_abil.learners.abil.state_filter import StateFilter, descendants
+from minibehavior_abil.learners.abil.symbolic import NUM_ACTIONS, SymbolicModel, build_symbolic_model
 from minibehavior_abil.spec.knowledge.parse import load_knowledge
 
 TASK = "collect_misplaced_items"

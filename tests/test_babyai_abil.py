@@ -19,10 +19,11 @@ from minibehavior_abil.data.babyai_episodes import babyai_expert_episode
 from minibehavior_abil.env.babyai.env import BabyAIEnv
 from minibehavior_abil.learners.abil.agent import AbilBCConfig
 from minibehavior_abil.learners.abil.choice import INTERACTIONS, front_mask
+from minibehavior_abil.learners.abil.facing import facing_rows, step_facing_cost
 from minibehavior_abil.learners.abil.fit import knowledge_fit
 from minibehavior_abil.learners.abil.pairs import shared_factors
 from minibehavior_abil.learners.abil.perception_build import PerceptionVocabulary, make_perception
-from minibehavior_abil.learners.abil.symbolic import build_symbolic_model, facing_rows, step_facing_cost
+from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
 from minibehavior_abil.learners.abil.training import abduce_episode, predict_atoms
 from minibehavior_abil.spec import task as minibehavior_tasks
 from minibehavior_abil.spec.babyai import all_babyai_specs, load_babyai_task

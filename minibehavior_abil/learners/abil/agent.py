@@ -29,7 +29,8 @@ from minibehavior_abil.learners.abil.config import AbilBCConfig, AbilConfig, Abi
 from minibehavior_abil.learners.abil.operators import OperatorPolicies, train_operator_policies
 from minibehavior_abil.learners.abil.perception_build import PerceptionVocabulary, make_perception
 from minibehavior_abil.learners.abil.segments import NUM_ROLES, with_roles
-from minibehavior_abil.learners.abil.symbolic import StateFilter, SymbolicModel, build_symbolic_model
+from minibehavior_abil.learners.abil.state_filter import StateFilter
+from minibehavior_abil.learners.abil.symbolic import SymbolicModel, build_symbolic_model
 from minibehavior_abil.learners.abil.training import abduce_and_segment, predict_atoms
 from minibehavior_abil.learners.base import ProgressFn
 from minibehavior_abil.learners.checkpoints import load_checkpoint, save_checkpoint

@@ -29,7 +29,8 @@ from collections.abc import Sequence
 import numpy as np
 
 from minibehavior_abil.env.actions import NAVIGATION
-from minibehavior_abil.learners.abil.symbolic import NUM_ACTIONS, SymbolicModel, facing_rows
+from minibehavior_abil.learners.abil.facing import facing_rows
+from minibehavior_abil.learners.abil.symbolic import NUM_ACTIONS, SymbolicModel
 
 INTERACTIONS = np.ones(NUM_ACTIONS, dtype=bool)
 INTERACTIONS[[int(a) for a in NAVIGATION]] = False

@@ -28,7 +28,8 @@ from minibehavior_abil.learners.abil.abduction import (
     cost_from_probabilities,
     edge_allowed_from_actions,
 )
-from minibehavior_abil.learners.abil.symbolic import SymbolicModel, step_facing_cost
+from minibehavior_abil.learners.abil.facing import step_facing_cost
+from minibehavior_abil.learners.abil.symbolic import SymbolicModel
 
 ZERO = 1e-9
 """A demonstration whose abduction costs less than this is explained exactly."""
