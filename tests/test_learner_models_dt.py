@@ -109,5 +109,3 @@ def test_every_keeps_the_first_window_of_every_episode_and_one_per_stride_within
     assert len(windows) == 10 + 16 and len(held) == 10 + 2
     assert held.start.tolist() == [0] * 11 + [10]
     assert torch.equal(held.state_index[-1, 0], windows.state_index[-6, 0])  # the long episode's step 10
-    legacy = dataclasses.replace(windows, start=None).every(10)
-    assert len(legacy) == 3  # windows 0, 10 and 20 of the table

@@ -29,8 +29,8 @@ class DTWindows:
     """long (W, K) step number within the episode."""
     mask: Tensor
     """bool (W, K): True on real steps."""
-    start: Tensor | None = None
-    """long (W,): the step within its episode at which each window starts (None: unknown)."""
+    start: Tensor
+    """long (W,): the step within its episode at which each window starts."""
 
     def __len__(self) -> int:
         return len(self.state_index)
@@ -54,17 +54,13 @@ class DTWindows:
         """The windows starting at steps 0, ``stride``, 2 ``stride``, ... of each episode (with ``stride`` = K:
         about one window per state, none overlapping; every episode keeps its first window, however short).
 
-        Without ``start``, every ``stride``-th window of the whole table (which drops whole episodes shorter
-        than ``stride``: they have one window each; ABIL's operator segments are mostly shorter than K, so the
-        held-out loss that early-stops an operator head was measured on one or two segments).
+        Why per episode: every ``stride``-th window of the whole table would drop whole episodes shorter than
+        ``stride`` (one window each); ABIL's operator segments are mostly shorter than K, so the held-out loss
+        that early-stops an operator head would be measured on one or two segments.
         """
-        if self.start is None:
-            keep = torch.arange(0, len(self), stride, device=self.mask.device)
-        else:
-            keep = torch.nonzero(self.start % stride == 0).squeeze(1)
+        keep = torch.nonzero(self.start % stride == 0).squeeze(1)
         names = ("state_index", "actions", "rtg", "timesteps", "mask", "start")
-        picked = {name: getattr(self, name)[keep] for name in names if getattr(self, name) is not None}
-        return replace(self, **picked)
+        return replace(self, **{name: getattr(self, name)[keep] for name in names})
 
 
 def build_windows(
