@@ -4,9 +4,10 @@
 2. Each round: abduce, for every demonstration, the FSM state sequence minimising the squared distance to
    f's outputs, with the demonstrated actions as evidence for where edges may fire (exact Viterbi); refit f
    to the abduced truth assignments (epochs, early-stopped on the abduced labels of held-out demonstrations).
-   Repeat ``rounds`` times.
-3. Cut every demonstration at the abduced edge firings: the steps up to a firing belong to that edge's
-   operator, with its argument objects marked in a ``roles`` observation; train one policy per operator.
+   Repeat ``rounds`` times; a start whose held-out loss stays high goes on while it improves and is then
+   replaced by fresh starts, the best kept (``AbilConfig.restarts``).
+3. Cut every demonstration at the abduced edge firings (:mod:`.segments`): the steps up to a firing belong to
+   that edge's operator, with its argument objects marked in a ``roles`` observation; train one policy per operator.
 The oracle variant abduces with the true atoms in place of f (an upper bound of the symbolic route).
 """
 
