@@ -7,7 +7,8 @@
    Repeat ``rounds`` times; a start whose held-out loss stays high goes on while it improves and is then
    replaced by fresh starts, the best kept (``AbilConfig.restarts``).
 3. Cut every demonstration at the abduced edge firings (:mod:`.segments`): the steps up to a firing belong to
-   that edge's operator, with its argument objects marked in a ``roles`` observation; train one policy per operator.
+   that edge's operator, with its argument objects marked in a ``roles`` observation; train one policy per
+   operator.
 The oracle variant abduces with the true atoms in place of f (an upper bound of the symbolic route).
 """
 
