@@ -141,14 +141,19 @@ def abduction_rounds(
 ) -> AbductionResult:
     """Algorithm 1 (:func:`abduction_start`), started again from a fresh f while the kept start's last
     held-out loss is above ``config.restart_loss``, at most ``config.restarts`` times; the start with the
-    lowest held-out loss is kept (a criterion of the training demonstrations only)."""
-    best = abduction_start(episodes, heldout_episodes, model, config, device, progress, span)
+    lowest held-out loss is kept (a criterion of the training demonstrations only). The demonstrations are
+    featurized once for all starts (features do not depend on f's weights)."""
+    vocabulary = PerceptionVocabulary.of(model)
+    net = make_perception(config, device, vocabulary)
+    train, held = Demonstrations.of(episodes, net, device), Demonstrations.of(heldout_episodes, net, device)
+    best = abduction_start(net, train, held, model, config, progress, span)
     losses = [best.final_loss]
     for k in range(1, 1 + (0 if config.oracle else config.restarts)):
         if _ranked(best.final_loss) <= config.restart_loss:
             break
         seeded = dataclasses.replace(config, seed=config.seed + k * RESTART_SEED_STRIDE)
-        candidate = abduction_start(episodes, heldout_episodes, model, seeded, device, progress, span, k)
+        fresh = make_perception(seeded, device, vocabulary)
+        candidate = abduction_start(fresh, train, held, model, seeded, progress, span, k)
         losses.append(candidate.final_loss)
         if _ranked(candidate.final_loss) < _ranked(best.final_loss):
             best = candidate
@@ -161,26 +166,24 @@ def _ranked(loss: float) -> float:
 
 
 def abduction_start(
-    episodes: Sequence,
-    heldout_episodes: Sequence,
+    net: PerceptionNet,
+    train: Demonstrations,
+    held: Demonstrations,
     model: SymbolicModel,
     config,
-    device: torch.device,
     progress: ProgressFn | None = None,
     span: tuple[float, float] = (0.0, 1.0),
     start: int = 0,
 ) -> AbductionResult:
-    """Algorithm 1 from an untrained f (initialised with ``config.seed``): alternate exact abduction and
-    fitting f, ``config.rounds`` times, and on (at most ``config.max_rounds`` in all) while
+    """Algorithm 1 from the untrained f ``net`` (initialised with ``config.seed``): alternate exact abduction
+    and fitting f, ``config.rounds`` times, and on (at most ``config.max_rounds`` in all) while
     :func:`_keeps_improving`.
 
     The held-out episodes are abduced with the same f each round; their abduced labels are the held-out
     criterion of the perception fit (the loss of f against the labels the knowledge base and the demonstrated
     actions imply). The oracle abduces once with the true atoms and trains no perception.
     """
-    net = make_perception(config, device, PerceptionVocabulary.of(model))
-    train, held = Demonstrations.of(episodes, net, device), Demonstrations.of(heldout_episodes, net, device)
-    atoms = torch.as_tensor(model.atom_index, device=device)
+    atoms = torch.as_tensor(model.atom_index, device=next(net.parameters()).device)
     rounds = 1 if config.oracle else max(1, config.rounds)
     history: list[float] = []
     curves: list[TrainingCurve] = []
