@@ -107,3 +107,27 @@ def test_the_oracle_trains_no_perception_and_never_restarts(problem, monkeypatch
 def test_the_start_seeds_are_apart_from_the_round_seeds() -> None:
     """Start k's rounds use seeds seed + k * stride + r: no two (start, round) pairs share one."""
     assert AbilBCConfig().max_rounds < training.RESTART_SEED_STRIDE
+
+
+def scripted_coverage(monkeypatch, unexplained_by_start: list[tuple[str, ...]]) -> None:
+    """Replace the coverage check: start ``k`` (the k-th start checked) leaves ``unexplained_by_start[k]``."""
+    calls = iter(unexplained_by_start)
+    monkeypatch.setattr(training, "unexplained_operators", lambda evidenced, paths, model: next(calls))
+
+
+def test_a_start_that_leaves_an_operator_unexplained_is_replaced(problem, monkeypatch) -> None:
+    """A low held-out loss is not enough: the first start never fires ``open``, the second explains it."""
+    made = scripted_fits(monkeypatch, {0: [0.01, 0.001, 0.0], 1: [0.02, 0.002, 0.001]})
+    scripted_coverage(monkeypatch, [("open",), ()])
+    result = rounds(problem, AbilBCConfig(seed=SEED, device="cpu"))
+    assert {start for start, _ in made} == {0, 1}
+    assert result.unexplained == () and result.start_losses == [0.0, 0.001] and result.final_loss == 0.001
+
+
+def test_explaining_more_operators_beats_a_lower_loss(problem, monkeypatch) -> None:
+    losses = {0: [0.0] * 3, 1: [0.3] * 3, 2: [0.01] * 3, 3: [0.0] * 3}
+    made = scripted_fits(monkeypatch, losses)
+    scripted_coverage(monkeypatch, [("open", "pick"), (), ("open",), ("open",)])
+    result = rounds(problem, AbilBCConfig(seed=SEED, device="cpu"))
+    assert {start for start, _ in made} == {0, 1, 2, 3}  # start 1 explains all but its loss failed
+    assert result.unexplained == () and result.final_loss == 0.3

@@ -223,6 +223,7 @@ class _AbilLearner:
         policy.diagnostics = {
             "abduction_agreement": abduced.agreement,
             "perception_start_losses": abduced.start_losses,
+            "unexplained_operators": list(abduced.unexplained),
             "segments": len(abduced.parts),
             "curves": [c.to_dict() for c in [*abduced.curves, *curves]],
             "demos_used": len(episodes),

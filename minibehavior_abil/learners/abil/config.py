@@ -27,9 +27,12 @@ class AbilConfig(LearnerConfig):
     falls by a tenth or more per round (laying_wood_floors, 100 demonstrations: 0.37 -> 0.13 -> 0.11 at round
     3 for seed 2)."""
     restarts: int = 3
-    """Fresh perception starts tried after the first while the kept start's last held-out loss is above
-    ``restart_loss``; the start with the lowest one is kept. Abduction from an untrained f can settle on labels
-    that no f fits (laying_wood_floors, 100 demonstrations: 2 of 6 seeds, grounding 0.49 and 0.84)."""
+    """Fresh perception starts tried after the first while the kept start failed: its last held-out loss is
+    above ``restart_loss``, or its abduction leaves an operator the demonstrations carry out unexplained
+    (:mod:`.coverage`). The start explaining the most operators, then with the lowest loss, is kept.
+    Abduction from an untrained f can settle on labels that no f fits (laying_wood_floors, 100
+    demonstrations: 2 of 6 seeds, grounding 0.49 and 0.84), or on self-consistent labels that skip an
+    optional edge (collect_misplaced_items, 1,000 demonstrations, seed 1: ``open`` never fired, success 0.01)."""
     restart_loss: float = 0.05
     """Held-out perception loss (abduced labels of the held-out demonstrations) above which a start counts as
     failed: converged fits end at or below 0.036 on every task of both suites, failed groundings at 0.14-0.39."""

@@ -4,8 +4,9 @@
 2. Each round: abduce, for every demonstration, the FSM state sequence minimising the squared distance to
    f's outputs, with the demonstrated actions as evidence for where edges may fire (exact Viterbi); refit f
    to the abduced truth assignments (epochs, early-stopped on the abduced labels of held-out demonstrations).
-   Repeat ``rounds`` times; a start whose held-out loss stays high goes on while it improves and is then
-   replaced by fresh starts, the best kept (``AbilConfig.restarts``).
+   Repeat ``rounds`` times; a start whose held-out loss stays high goes on while it improves. A start that
+   still fails (a high loss, or an operator the demonstrations carry out left unexplained) is replaced by
+   fresh starts, the best kept (``AbilConfig.restarts``).
 3. Cut every demonstration at the abduced edge firings (:mod:`.segments`): the steps up to a firing belong to
    that edge's operator, with its argument objects marked in a ``roles`` observation; train one policy per
    operator.
@@ -22,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from minibehavior_abil.learners.abil.coverage import evidenced_operators, unexplained_operators
 from minibehavior_abil.learners.abil.fit import abduce_demonstration, true_atoms
 from minibehavior_abil.learners.abil.perception import AtomTargets, PerceptionNet, fit_perception
 from minibehavior_abil.learners.abil.perception_build import PerceptionVocabulary, make_perception
@@ -119,6 +121,8 @@ class AbductionResult:
     curves: list[TrainingCurve]
     start_losses: list[float] = dataclasses.field(default_factory=list)
     """The final held-out loss of every start tried (one unless it failed, see ``AbilConfig.restarts``)."""
+    unexplained: tuple[str, ...] = ()
+    """Operators the training demonstrations carry out that no abduced path fires (:mod:`.coverage`)."""
 
     @property
     def final_loss(self) -> float:
@@ -139,25 +143,44 @@ def abduction_rounds(
     progress: ProgressFn | None = None,
     span: tuple[float, float] = (0.0, 1.0),
 ) -> AbductionResult:
-    """Algorithm 1 (:func:`abduction_start`), started again from a fresh f while the kept start's last
-    held-out loss is above ``config.restart_loss``, at most ``config.restarts`` times; the start with the
-    lowest held-out loss is kept (a criterion of the training demonstrations only). The demonstrations are
-    featurized once for all starts (features do not depend on f's weights)."""
+    """Algorithm 1 (:func:`abduction_start`), started again from a fresh f while the kept start failed, at most
+    ``config.restarts`` times. A start fails when its last held-out loss is above ``config.restart_loss`` or
+    when its abduction leaves an operator the demonstrations carry out unexplained (:mod:`.coverage`). The
+    kept start explains the most such operators, then has the lowest held-out loss (criteria of the training
+    demonstrations only). The demonstrations are featurized once for all starts (features do not depend on
+    f's weights)."""
     vocabulary = PerceptionVocabulary.of(model)
     net = make_perception(config, device, vocabulary)
     train, held = Demonstrations.of(episodes, net, device), Demonstrations.of(heldout_episodes, net, device)
-    best = abduction_start(net, train, held, model, config, progress, span)
+    evidenced = evidenced_operators(train.episodes, model)
+    best = _covered(abduction_start(net, train, held, model, config, progress, span), evidenced, model)
     losses = [best.final_loss]
     for k in range(1, 1 + (0 if config.oracle else config.restarts)):
-        if _ranked(best.final_loss) <= config.restart_loss:
+        if not _failed(best, config.restart_loss):
             break
         seeded = dataclasses.replace(config, seed=config.seed + k * RESTART_SEED_STRIDE)
         fresh = make_perception(seeded, device, vocabulary)
         candidate = abduction_start(fresh, train, held, model, seeded, progress, span, k)
+        candidate = _covered(candidate, evidenced, model)
         losses.append(candidate.final_loss)
-        if _ranked(candidate.final_loss) < _ranked(best.final_loss):
+        if _rank(candidate) < _rank(best):
             best = candidate
     return dataclasses.replace(best, start_losses=losses)
+
+
+def _covered(result: AbductionResult, evidenced: frozenset[str], model: SymbolicModel) -> AbductionResult:
+    """``result`` with the evidenced operators its training paths leave unexplained."""
+    return dataclasses.replace(result, unexplained=unexplained_operators(evidenced, result.paths, model))
+
+
+def _failed(result: AbductionResult, restart_loss: float) -> bool:
+    """Whether a start failed: an operator left unexplained, or a held-out loss above ``restart_loss``."""
+    return bool(result.unexplained) or _ranked(result.final_loss) > restart_loss
+
+
+def _rank(result: AbductionResult) -> tuple[int, float]:
+    """Sort key of starts, best first: fewer unexplained operators, then a lower held-out loss."""
+    return len(result.unexplained), _ranked(result.final_loss)
 
 
 def _ranked(loss: float) -> float:
@@ -247,6 +270,8 @@ class Abduced:
     """The held-out demonstrations' segments (the operator heads' early-stopping criterion)."""
     start_losses: list[float] = dataclasses.field(default_factory=list)
     """As in :class:`AbductionResult`."""
+    unexplained: tuple[str, ...] = ()
+    """As in :class:`AbductionResult`: the kept start's."""
 
 
 def abduce_and_segment(
@@ -267,4 +292,12 @@ def abduce_and_segment(
     result = abduction_rounds(train, heldout, model, config, device, progress, span)
     parts = segments(train, result.paths, model)
     held_parts = segments(heldout, result.heldout_paths, model)
-    return Abduced(result.perception, result.agreement, result.curves, parts, held_parts, result.start_losses)
+    return Abduced(
+        result.perception,
+        result.agreement,
+        result.curves,
+        parts,
+        held_parts,
+        result.start_losses,
+        result.unexplained,
+    )
