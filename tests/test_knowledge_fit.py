@@ -121,6 +121,7 @@ def test_check_knowledge_prints_the_fit_and_refuses_bad_input() -> None:
     result = _invoke(["check-knowledge", "installing_a_printer", "--demos", "2"])
     assert result.exit_code == 0, result.output
     assert "explained at zero cost: 2/2 (1.000)" in result.output and "true atoms" in result.output
+    assert "operators the demonstrations carry out: pick, place_on, toggle_on" in result.output
     result = _invoke(["check-knowledge", "making_tea", "--demos", "2", "--perturb", "drop_edge"])
     assert result.exit_code == 0 and "applied: dropped edge" in result.output
     assert "explained at zero cost: 0/2" in result.output
@@ -129,4 +130,18 @@ def test_check_knowledge_prints_the_fit_and_refuses_bad_input() -> None:
         (["--perturb", "rename_argument_type"], "cannot be applied"),
     ):
         result = _invoke(["check-knowledge", "installing_a_printer", "--demos", "1", *args])
+        assert result.exit_code == 2 and message in result.output and "Traceback" not in result.output
+
+
+def test_check_knowledge_reads_another_suite_and_names_the_valid_choices() -> None:
+    result = _invoke(["check-knowledge", "pickup_open", "--suite", "babyai", "--demos", "2"])
+    assert result.exit_code == 0, result.output
+    assert "knowledge/babyai/pickup_open.yaml" in result.output and "explained at zero cost: 2/2" in result.output
+    assert "operators the demonstrations carry out: pick, toggle" in result.output
+    for args, message in (
+        (["installing_a_printer", "--suite", "babyai"], "valid choices: gotosingle"),
+        (["pickup", "--suite", "babyai", "--variant", "n9"], "valid choices: base, gen"),
+        (["pickup", "--suite", "nosuch"], "unknown suite 'nosuch'"),
+    ):
+        result = _invoke(["check-knowledge", *args, "--demos", "1"])
         assert result.exit_code == 2 and message in result.output and "Traceback" not in result.output
