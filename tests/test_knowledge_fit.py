@@ -136,7 +136,10 @@ def test_check_knowledge_prints_the_fit_and_refuses_bad_input() -> None:
 def test_check_knowledge_reads_another_suite_and_names_the_valid_choices() -> None:
     result = _invoke(["check-knowledge", "pickup_open", "--suite", "babyai", "--demos", "2"])
     assert result.exit_code == 0, result.output
-    assert "knowledge/babyai/pickup_open.yaml" in result.output and "explained at zero cost: 2/2" in result.output
+    assert (
+        "knowledge/babyai/pickup_open.yaml" in result.output
+        and "explained at zero cost: 2/2" in result.output
+    )
     assert "operators the demonstrations carry out: pick, toggle" in result.output
     for args, message in (
         (["installing_a_printer", "--suite", "babyai"], "valid choices: gotosingle"),
