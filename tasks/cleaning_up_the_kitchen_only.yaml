@@ -48,7 +48,7 @@ changes: >-
   cleaner cleans other objects at its location, not itself), which no goal term reads. Items inside a container
   use distinct cells and fill it bottom-up (level 0 here, level 1 in the original). The room is 12x12 instead of
   16x16, as the paper's copy shrank every room, and max_steps is finite (the original's 1e5 is unbounded): over
-  500 seeds per variant (seeds 0-499) the knowledge expert needs at most 262 steps (mean 147.7 in base, 148.1 in
+  500 seeds per variant (seeds 0-499) the knowledge expert needs at most 262 steps (mean 148.5 in base, 148.9 in
   gen), and the horizon is the next multiple of 10 above 1.1 x that worst case, as for the fifteen paper tasks.
 variants:
   gen:

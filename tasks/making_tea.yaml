@@ -26,7 +26,7 @@ changes: >-
   flagging it inside (visible and reachable while the refrigerator is closed); here it is inside the refrigerator,
   in any free cell.
   max_steps raised from 80 (the paper's MAX_STEPS) to 150: over 6000 seeds per variant the shortest-path
-  knowledge expert needs up to 136 steps (mean 62.5), and the horizon is the next multiple of 10 above 1.1 x
+  knowledge expert needs up to 135 steps (mean 67.0), and the horizon is the next multiple of 10 above 1.1 x
   that worst case, so that every sampled layout can be solved in time (the paper's scripted expert kept only
   the layouts it solved, and its plan had no knife).
   Version 1: items placed inside the same container at reset use distinct cells, as in the paper's copy

@@ -24,7 +24,7 @@ changes: >-
   refrigerator cells, all inside it (frozen at reset, thawed once out: frozen is derived from being inside the
   cold source). The room is 12x12 instead of 16x16, as the paper's copy shrank every room (10x10 left too little
   floor around the sink for five items, see below), and max_steps is finite (the original's 1e5 is unbounded):
-  over 500 seeds per variant (seeds 0-499) the knowledge expert needs at most 154 steps (mean 97.4 in base, 98.9
+  over 500 seeds per variant (seeds 0-499) the knowledge expert needs at most 154 steps (mean 99.3 in base, 100.8
   in gen), and the horizon is the next multiple of 10 above 1.1 x that worst case, as for the fifteen paper tasks.
   Items on the floor block movement, so the sampler keeps only layouts where the sink has room enough around it
   (see docs/architecture.md, section 2.2).

@@ -6,7 +6,9 @@ and the agent's pose are as planned; otherwise it decides again: among the edges
 order is the priority), it takes the first KB edge that can be realised. One breadth-first search over poses
 serves all of that edge's bindings: the nearest target fixes the binding (what: the nearest object that still
 needs the operator), and among the binding's cells the one minimising its path plus the distance on to the next
-edge's target wins (where). A target counts only if simulating the effect primitive there yields exactly the
+edge's target wins (where). That lookahead sees only what the agent sees: an item inside a closed container is
+no target of it, so the expert does not open a cabinet from the cell of the item inside, which no learner could
+imitate (``tests/test_expert_observability.py``). A target counts only if simulating the effect primitive there yields exactly the
 edge's successor state and leaves every object a later edge may face faceable (and room for what the goal still
 puts next to a piece of furniture: :func:`~minibehavior_abil.env.reachability.solvable`), so a drop never walls
 in what the rest of the task needs. The plan
@@ -182,8 +184,11 @@ class KnowledgeExpert:
         Targets come nearest first; a target counts only if simulating its effect primitive gives exactly the
         edge's successor state. The nearest valid target fixes the binding (which objects). Among the target
         cells of that binding (e.g. the six cells of a cabinet), the one minimising its own cost plus the
-        distance from there to the next edge's target wins (one step of lookahead over where, not what).
+        distance from there to the next edge's target wins (one step of lookahead over where, not what). The
+        lookahead sees only what the agent can see now: an object inside a closed container is not a target
+        of it, though the step may open the container (:meth:`_next_cost`).
         """
+        hidden = frozenset(obj.name for obj in world.objects if world.closed_container(obj))
         options = self._options(world, nav, edges)
         cells = set(options)
         best: tuple[int, int, list[int]] | None = None
@@ -193,7 +198,9 @@ class KnowledgeExpert:
             if best is not None and len(path) + 1 >= best[0]:
                 break
             cell = nav.front(pose)
-            better, walled_in = self._at_pose(world, nav, pose, path, options[cell], best, open_floor)
+            better, walled_in = self._at_pose(
+                world, nav, pose, path, options[cell], best, (open_floor, hidden)
+            )
             best = better or best
             if not walled_in:  # try a cell again from another pose only when this pose walled the agent in
                 cells.discard(cell)
@@ -207,10 +214,14 @@ class KnowledgeExpert:
         path: list[int],
         options: list[tuple[int, int]],
         best: tuple[int, int, list[int]] | None,
-        open_floor: int,
+        seen: tuple[int, frozenset[str]],
     ) -> tuple[tuple[int, int, list[int]] | None, bool]:
         """The first option realised from ``pose`` (its cost, edge and plan when it beats ``best``, else
-        ``None``), and whether the outcome was right but the agent would wall itself in from this pose."""
+        ``None``), and whether the outcome was right but the agent would wall itself in from this pose.
+
+        ``seen``: the free floor the agent reaches now (0: walling floor off is allowed) and the objects it
+        cannot see now (hidden in closed containers), which the lookahead does not target."""
+        open_floor, hidden = seen
         cell = nav.front(pose)
         walled_in = False
         for e, action in options:
@@ -225,7 +236,7 @@ class KnowledgeExpert:
                 continue
             x, y = cell % nav.width, cell // nav.width
             after = nav.with_cell(x, y, twin.is_walkable(x, y))
-            total = len(path) + 1 + self._next_cost(twin, after, pose, dst)
+            total = len(path) + 1 + self._next_cost(twin, after, pose, dst, hidden)
             return ((total, e, [*path, action]) if best is None or total < best[0] else None), False
         return None, walled_in
 
@@ -253,20 +264,31 @@ class KnowledgeExpert:
         cell = (front % nav.width, front // nav.width)
         return twin, not (open_floor and _cuts_floor(world, twin, cell, open_floor))
 
-    def _next_cost(self, world: World, nav: Navigator, start: int, state: int) -> int:
-        """Steps from ``start`` to the nearest (unverified) target of the first edge group of ``state``."""
+    def _next_cost(
+        self, world: World, nav: Navigator, start: int, state: int, hidden: frozenset[str] = frozenset()
+    ) -> int:
+        """Steps from ``start`` to the nearest (unverified) target of the first edge group of ``state``.
+
+        Targets on objects in ``hidden`` do not count, and a group whose targets are all hidden costs 0 (the
+        agent cannot know where they are). Otherwise the expert would open a cabinet from the cell of the item
+        inside it, which no learner can see: its demonstrations would walk past cells from which the cabinet
+        is in reach, for a reason absent from the observations (making_tea's refrigerator and lemon).
+        """
         if state in self._accepting:
             return 0
         for _, group in groupby(self.fsm.out_edge_indices(state), key=lambda e: self.fsm.edges[e].lifted):
-            cells = set()
+            cells, unseen = set(), False
             for e in group:
                 ground = self.fsm.edges[e]
-                cells.update(
-                    nav.cell(x, y)
-                    for (x, y), _ in execute.targets(world, self._edges[ground.lifted], dict(ground.binding))
-                )
+                edge, binding = self._edges[ground.lifted], dict(ground.binding)
+                if binding[edge.execute.var] in hidden:
+                    unseen = True
+                    continue
+                cells.update(nav.cell(x, y) for (x, y), _ in execute.targets(world, edge, binding))
             for pose in nav.hits(start, cells):
                 return len(nav.path(pose)) + 1
+            if unseen:
+                return 0
         return UNREACHABLE
 
 
