@@ -63,13 +63,13 @@ presets:
   default:
     description: >-
       a quick, honest approximation of the paper protocol, aiming at 30 minutes on a 2-core CPU (measured at
-      5f3ba38: 26 min for its 68 jobs with --jobs 2; benchmarks/suite_time.md):
+      2f89efe: 28 min for its 68 jobs with --jobs 2; benchmarks/suite_time.md):
       100 demonstrations, 20 evaluation episodes per variant, 1 seed, learners trained to convergence (epochs
       with early stopping on held-out demonstrations, the learners' defaults); no data-efficiency split
     demos: 100
     eval_episodes: 20
     seeds: [0]
-    minutes: 26  # measured: 26 min 13 s for all 68 jobs at 5f3ba38 with --jobs 2 on a quiet machine; target 30
+    minutes: 28  # measured: 28 min 19 s for all 68 jobs at 2f89efe with --jobs 2 on a quiet machine; target 30
     splits: [basic, gen, compositional]
   robustness:
     description: >-
