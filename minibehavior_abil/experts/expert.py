@@ -8,11 +8,11 @@ serves all of that edge's bindings: the nearest target fixes the binding (what: 
 needs the operator), and among the binding's cells the one minimising its path plus the distance on to the next
 edge's target wins (where). That lookahead sees only what the agent sees: an item inside a closed container is
 no target of it, so the expert does not open a cabinet from the cell of the item inside, which no learner could
-imitate (``tests/test_expert_observability.py``). A target counts only if simulating the effect primitive there yields exactly the
-edge's successor state and leaves every object a later edge may face faceable (and room for what the goal still
-puts next to a piece of furniture: :func:`~minibehavior_abil.env.reachability.solvable`), so a drop never walls
-in what the rest of the task needs. The plan
-is the path to face the target, then the effect primitive. No task-specific
+imitate (``tests/test_expert_observability.py``). A target counts only if simulating the effect primitive
+there yields exactly the edge's successor state and leaves every object a later edge may face faceable (and
+room for what the goal still puts next to a piece of furniture:
+:func:`~minibehavior_abil.env.reachability.solvable`), so a drop never walls in what the rest of the task
+needs. The plan is the path to face the target, then the effect primitive. No task-specific
 code: everything comes from ``knowledge/*.yaml``.
 
 >>> import numpy as np
