@@ -219,7 +219,7 @@ def test_interrupting_the_driver_cancels_the_clusters_jobs(cluster, tmp_path):
             time.sleep(0.1)
         time.sleep(1.0)
         driver.send_signal(signal.SIGINT)
-        output, _ = driver.communicate(timeout=60)
+        output, _ = driver.communicate(timeout=180)  # Ray's shutdown is slow on an oversubscribed machine
     finally:
         driver.kill()
     assert driver.returncode == 130, output

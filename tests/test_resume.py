@@ -119,7 +119,8 @@ def interrupt_after_first_row(out: Path, cache: Path, sig: signal.Signals, targe
         if process.poll() is None:
             os.killpg(process.pid, signal.SIGKILL)
             process.wait()
-    assert process.returncode != 0
+    rows = len(csv_path.read_text().splitlines()) - 1
+    assert process.returncode != 0, f"the run ended normally after the signal ({rows} of {ROWS} rows)"
     assert "Traceback" not in stderr and "rerun the same command to resume" in stderr, stderr
     return workers
 
