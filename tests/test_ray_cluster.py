@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 
 import pytest
+from signals import default_sigint
 from typer.testing import CliRunner
 
 from minibehavior_abil import cli
@@ -206,6 +207,7 @@ def test_interrupting_the_driver_cancels_the_clusters_jobs(cluster, tmp_path):
     driver = subprocess.Popen(
         [sys.executable, "-m", "minibehavior_abil", *args],
         env=env,
+        preexec_fn=default_sigint,
         stdout=subprocess.PIPE,
         stderr=subprocess.STDOUT,
         text=True,

@@ -17,6 +17,7 @@ import time
 from pathlib import Path
 
 import pytest
+from signals import default_sigint
 
 from minibehavior_abil.cli.common import parse_set_options
 from minibehavior_abil.reporting.rows import KEY_COLUMNS, read_rows
@@ -98,6 +99,7 @@ def interrupt_after_first_row(out: Path, cache: Path, sig: signal.Signals, targe
         command(out, cache),
         cwd=REPO,
         start_new_session=True,
+        preexec_fn=default_sigint,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,

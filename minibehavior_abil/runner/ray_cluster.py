@@ -18,8 +18,10 @@ import contextlib
 import logging
 import os
 import shutil
+import signal
 import socket
 import tempfile
+import threading
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -64,6 +66,25 @@ def _resolve_auto(source: str) -> str:
     if resolved is None:
         raise ClusterError(f"{source}: no running Ray cluster found for 'auto'")
     return resolved
+
+
+@contextlib.contextmanager
+def interruptible_children() -> Iterator[None]:
+    """Processes started inside (Ray's nodes and workers) get SIGINT's default action even when this process
+    ignores SIGINT, as a shell without job control makes every background command do (``cmd &``).
+
+    An ignored SIGINT is inherited, and Ray cancels a running job by sending its worker SIGINT: under an ignored
+    one, a cancelled job would run on until the forced kill, leaving its scratch files behind.
+    """
+    ignored = signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+    if not ignored or threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def check_reachable(address: str, source: str) -> None:
@@ -117,7 +138,8 @@ def _init(address: str | None, cpus: int, env: dict[str, Any]) -> None:
     quiet = {"log_to_driver": False, "logging_level": logging.WARNING, "runtime_env": env}
     try:
         if address is None:  # "local": a new instance even when this machine runs a cluster
-            ray.init(address="local", num_cpus=cpus, include_dashboard=False, **quiet)
+            with interruptible_children():
+                ray.init(address="local", num_cpus=cpus, include_dashboard=False, **quiet)
         else:
             ray.init(address=address, **quiet)
     except (ConnectionError, ValueError, RuntimeError) as exc:

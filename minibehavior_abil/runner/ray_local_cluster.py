@@ -17,6 +17,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from minibehavior_abil.runner.ray_cluster import interruptible_children
+
 HIDDEN_FROM_NODES = ("PYTHONPATH",)
 """Variables of the test process a node must not inherit (a node has the environment, not the checkout)."""
 
@@ -38,7 +40,7 @@ class LocalCluster:
     def add_worker(self, name: str, cpus: int = 1) -> Any:
         """Start a worker node ``name`` with ``cpus`` CPUs in its own directory; return Ray's node handle."""
         node_dir = self._node_dir(name)
-        with _node_environment(node_dir):
+        with _node_environment(node_dir), interruptible_children():
             node = self.cluster.add_node(num_cpus=cpus, temp_dir=str(node_dir))
         self.nodes[name] = node
         self.cluster.wait_for_nodes()
@@ -99,7 +101,7 @@ def local_cluster(workers: int = 1, cpus: int = 1, head_cpus: int | None = None)
     handle = LocalCluster(cluster, Path(tempfile.mkdtemp(prefix="abil-rc-")))
     try:
         head_dir = handle._node_dir("head")
-        with _node_environment(head_dir):
+        with _node_environment(head_dir), interruptible_children():
             handle.nodes["head"] = cluster.add_node(
                 num_cpus=cpus if head_cpus is None else head_cpus,
                 temp_dir=str(head_dir),
