@@ -27,6 +27,10 @@ def test_children_started_inside_get_the_default_sigint_and_the_ignore_comes_bac
 
 
 def test_a_handled_sigint_is_left_alone() -> None:
-    handler = signal.getsignal(signal.SIGINT)
-    with interruptible_children():
-        assert signal.getsignal(signal.SIGINT) is handler
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)  # a foreground run: Ctrl-C raises
+    try:
+        with interruptible_children():
+            assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    finally:
+        signal.signal(signal.SIGINT, previous)
