@@ -7,7 +7,6 @@ measures the knowledge alone, before any perception is trained or any evaluation
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Callable
 from typing import Annotated, Any
 
@@ -49,6 +48,7 @@ def _kb_for(task: str, perturb: str | None, severity: int, seed: int):
 def _task_of_suite(suite: str, task: str, variant: str | None) -> tuple[Any, Callable[[Any, int], Any]]:
     """The task variant's spec and the suite's expert (``expert(spec, seed) -> Episode``); exits 2 on an
     unknown suite, task or variant, naming the valid choices."""
+    from minibehavior_abil.runner.stages import resolve
     from minibehavior_abil.spec.errors import SpecError
     from minibehavior_abil.spec.suite import load_suite
     from minibehavior_abil.spec.task import BASE
@@ -68,8 +68,7 @@ def _task_of_suite(suite: str, task: str, variant: str | None) -> tuple[Any, Cal
             fail(
                 f"unknown variant {variant!r} of {key} (valid choices: {', '.join(tasks.variant_names(key))})"
             )
-    module, _, name = loaded.environment.expert.partition(":")
-    return tasks.load_task(key, variant), getattr(importlib.import_module(module), name)
+    return tasks.load_task(key, variant), resolve(loaded.environment.expert)
 
 
 def _operator_lines(episodes: list, model: Any) -> list[str]:
