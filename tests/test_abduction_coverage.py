@@ -6,14 +6,12 @@ both suites: so a learned grounding that leaves one unexplained has failed, and 
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import numpy as np
 import pytest
+from expert_demos import demos
 from grounding_runs import ground
 
 from minibehavior_abil.data.babyai_episodes import babyai_expert_episode
-from minibehavior_abil.data.expert_episodes import expert_episode
 from minibehavior_abil.learners.abil.coverage import evidenced_operators, unexplained_operators
 from minibehavior_abil.learners.abil.fit import true_atoms
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
@@ -25,12 +23,10 @@ from minibehavior_abil.spec.task import TaskSpec, load_task
 DEMOS = 3
 
 
-@lru_cache(maxsize=8)
 def _collect_problem():
     """collect_misplaced_items: its optional ``open`` edge changes an atom no FSM node reads."""
     spec = load_task("collect_misplaced_items")
-    episodes = [expert_episode(spec, seed) for seed in range(DEMOS)]
-    return episodes, build_symbolic_model(load_knowledge(spec.key), spec)
+    return list(demos(spec.key, "base", DEMOS)), build_symbolic_model(load_knowledge(spec.key), spec)
 
 
 def _true_paths(episodes, model) -> list:
@@ -46,7 +42,7 @@ def _explains_what_it_carries_out(spec, episodes) -> None:
 
 
 def test_true_atoms_explain_every_operator_the_expert_carries_out(spec: TaskSpec) -> None:
-    _explains_what_it_carries_out(spec, [expert_episode(spec, seed) for seed in range(DEMOS)])
+    _explains_what_it_carries_out(spec, list(demos(spec.key, spec.variant, DEMOS)))
 
 
 @pytest.mark.parametrize("level_spec", all_babyai_specs(), ids=lambda s: s.gym_id)
