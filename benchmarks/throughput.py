@@ -26,9 +26,10 @@ from minibehavior_abil.learners.abil.config import AbilBCConfig
 from minibehavior_abil.learners.abil.operators import HEADS
 from minibehavior_abil.learners.abil.perception import atom_targets, fit_perception, perception_loss
 from minibehavior_abil.learners.abil.perception_build import make_perception
+from minibehavior_abil.learners.abil.predict import stack_states
 from minibehavior_abil.learners.abil.segments import segments
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
-from minibehavior_abil.learners.abil.training import abduction_rounds, stack_states
+from minibehavior_abil.learners.abil.training import abduction_rounds
 from minibehavior_abil.learners.bc import BCConfig, BCNet, train_bc, transition_set, transitions
 from minibehavior_abil.learners.features import index_obs, obs_to_tensors
 from minibehavior_abil.learners.modules import ObjectSetEncoder, mlp

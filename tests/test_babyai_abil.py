@@ -23,8 +23,9 @@ from minibehavior_abil.learners.abil.facing import facing_rows, step_facing_cost
 from minibehavior_abil.learners.abil.fit import knowledge_fit
 from minibehavior_abil.learners.abil.pairs import shared_factors
 from minibehavior_abil.learners.abil.perception_build import PerceptionVocabulary, make_perception
+from minibehavior_abil.learners.abil.predict import predict_atoms
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
-from minibehavior_abil.learners.abil.training import abduce_episode, predict_atoms
+from minibehavior_abil.learners.abil.training import abduce_episode
 from minibehavior_abil.spec import task as minibehavior_tasks
 from minibehavior_abil.spec.babyai import all_babyai_specs, load_babyai_task
 from minibehavior_abil.spec.babyai_categories import CATEGORY_INDEX, colour_factor, kind_factor

@@ -101,3 +101,11 @@ def _ring_faceable_from_outside(
         for x, y in free
         if any((x + dx, y + dy) in reach and (x + dx, y + dy) not in ring for dx, dy in DIR_TO_VEC)
     ]
+
+
+def cuts_off_floor(world: World, twin: World, cell: tuple[int, int], open_floor: int) -> bool:
+    """Whether the step from ``world`` to ``twin`` blocked ``cell`` and cut other free floor off from the agent
+    too (``open_floor``: how many cells the agent reached in ``world``)."""
+    if not world.is_walkable(*cell) or twin.is_walkable(*cell):
+        return False
+    return len(reachable_cells(twin)) < open_floor - 1

@@ -36,12 +36,12 @@ from itertools import groupby
 import numpy as np
 
 from minibehavior_abil.env.actions import Action
-from minibehavior_abil.env.reachability import reachable_cells, solvable
+from minibehavior_abil.env.reachability import cuts_off_floor, reachable_cells, solvable
 from minibehavior_abil.env.sampler import goal_demands
-from minibehavior_abil.env.world import DIR_TO_VEC, World
+from minibehavior_abil.env.world import World
 from minibehavior_abil.experts import execute
 from minibehavior_abil.experts.future import needed_objects
-from minibehavior_abil.experts.navigation import FORWARD, LEFT, RIGHT, Navigator
+from minibehavior_abil.experts.navigation import Navigator, pose_after
 from minibehavior_abil.spec.catalog import load_catalog
 from minibehavior_abil.spec.fsm.machine import ground_fsm, load_fsm
 from minibehavior_abil.spec.fsm.model import GroundFsm
@@ -134,7 +134,7 @@ class KnowledgeExpert:
         assert self._valid_for is not None
         state, pose = self._valid_for
         action = self._plan.pop(0)
-        self._valid_for = (state, _after(pose, action))
+        self._valid_for = (state, pose_after(pose, action))
         return action
 
     def labels(self, world: World, facts: Iterable[Fact] | None = None) -> dict[str, object]:
@@ -262,7 +262,7 @@ class KnowledgeExpert:
             return twin, False
         front = nav.front(pose)
         cell = (front % nav.width, front // nav.width)
-        return twin, not (open_floor and _cuts_floor(world, twin, cell, open_floor))
+        return twin, not (open_floor and cuts_off_floor(world, twin, cell, open_floor))
 
     def _next_cost(
         self, world: World, nav: Navigator, start: int, state: int, hidden: frozenset[str] = frozenset()
@@ -290,23 +290,3 @@ class KnowledgeExpert:
             if unseen:
                 return 0
         return UNREACHABLE
-
-
-def _cuts_floor(world: World, twin: World, cell: tuple[int, int], open_floor: int) -> bool:
-    """The step blocked ``cell`` and cut other free floor off from the agent too."""
-    if not world.is_walkable(*cell) or twin.is_walkable(*cell):
-        return False
-    return len(reachable_cells(twin)) < open_floor - 1
-
-
-def _after(pose: tuple[tuple[int, int], int], action: int) -> tuple[tuple[int, int], int]:
-    """The pose after a planned action (moves were planned on walkable cells; effects do not move)."""
-    (x, y), d = pose
-    if action == LEFT:
-        return (x, y), (d + 3) % 4
-    if action == RIGHT:
-        return (x, y), (d + 1) % 4
-    if action == FORWARD:
-        dx, dy = DIR_TO_VEC[d]
-        return (x + dx, y + dy), d
-    return pose

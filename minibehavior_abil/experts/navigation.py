@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 
-from minibehavior_abil.env.world import World
+from minibehavior_abil.env.world import DIR_TO_VEC, World
 
 LEFT, RIGHT, FORWARD = 0, 1, 2
 
@@ -100,3 +100,16 @@ class Navigator:
             pose = self._parent[pose]
         moves.reverse()
         return moves
+
+
+def pose_after(pose: tuple[tuple[int, int], int], action: int) -> tuple[tuple[int, int], int]:
+    """The pose after a planned action (moves were planned on walkable cells; effects do not move)."""
+    (x, y), d = pose
+    if action == LEFT:
+        return (x, y), (d + 3) % 4
+    if action == RIGHT:
+        return (x, y), (d + 1) % 4
+    if action == FORWARD:
+        dx, dy = DIR_TO_VEC[d]
+        return (x + dx, y + dy), d
+    return pose

@@ -28,10 +28,11 @@ from minibehavior_abil.learners.abil.choice import (
 from minibehavior_abil.learners.abil.config import AbilBCConfig, AbilConfig, AbilDTConfig, AbilOracleConfig
 from minibehavior_abil.learners.abil.operators import OperatorPolicies, train_operator_policies
 from minibehavior_abil.learners.abil.perception_build import PerceptionVocabulary, make_perception
+from minibehavior_abil.learners.abil.predict import predict_atoms
 from minibehavior_abil.learners.abil.segments import NUM_ROLES, with_roles
 from minibehavior_abil.learners.abil.state_filter import StateFilter
 from minibehavior_abil.learners.abil.symbolic import SymbolicModel, build_symbolic_model
-from minibehavior_abil.learners.abil.training import abduce_and_segment, predict_atoms
+from minibehavior_abil.learners.abil.training import abduce_and_segment
 from minibehavior_abil.learners.base import ProgressFn
 from minibehavior_abil.learners.checkpoints import load_checkpoint, save_checkpoint
 from minibehavior_abil.learners.modules import resolve_device
