@@ -25,18 +25,29 @@ import torch
 
 from minibehavior_abil.cli.common import parse_value
 from minibehavior_abil.evaluation import evaluate
-from minibehavior_abil.learners import get_learner
+from minibehavior_abil.learners import UnknownLearnerError, get_learner
+from minibehavior_abil.learners.base import ContractError
 from minibehavior_abil.runner.configs import make_config
 from minibehavior_abil.runner.stages import resolve
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.suite import load_suite
+from minibehavior_abil.spec.suite import Suite, load_suite
+
+
+class ArgumentError(ValueError):
+    """A bad suite, task, method or config override on the command line (printed as one line)."""
 
 
 def parse_config(text: str) -> dict:
     """``-`` -> {}; ``a=1,b=x`` -> {"a": 1, "b": "x"} (values parsed as ``--set`` values are)."""
     if text == "-":
         return {}
-    return {field: parse_value(value) for field, _, value in (i.partition("=") for i in text.split(","))}
+    items = [i.partition("=") for i in text.split(",")]
+    malformed = [field + sep + value for field, sep, value in items if not (field and sep and value)]
+    if malformed:
+        raise ArgumentError(
+            f"--configs {text!r}: expected FIELD=VALUE[,FIELD=VALUE...] or -, got {malformed[0]!r}"
+        )
+    return {field: parse_value(value) for field, _, value in items}
 
 
 def for_config(config_cls: type, text: str) -> dict:
@@ -54,6 +65,26 @@ def success(policy, suite, key: str, variant: str, seeds: range) -> float:
     except SpecError:
         return math.nan
     return evaluate(policy, spec, variant, seeds, make_env=resolve(suite.environment.builder)).success_rate
+
+
+def checked_arguments(args: argparse.Namespace) -> Suite:
+    """The suite, after checking every task, method and config override before anything is trained (a mistake
+    in the last config must not surface after an hour of training); raises :class:`ArgumentError`."""
+    try:
+        suite = load_suite(args.suite)
+        for key in args.tasks:
+            suite.environment.task_module().load_task(key, args.train_variant)
+        learners = [get_learner(method) for method in args.methods]
+    except (SpecError, UnknownLearnerError, ContractError) as exc:
+        raise ArgumentError(str(exc)) from None
+    for method, learner in zip(args.methods, learners, strict=True):
+        for text in args.configs:
+            overrides = for_config(learner.config_cls, text)  # a malformed text raises ArgumentError
+            try:
+                make_config(learner.config_cls, overrides, args.seed)
+            except ValueError as exc:
+                raise ArgumentError(f"--configs {text!r} for {method}: {exc}") from None
+    return suite
 
 
 def main() -> None:
@@ -74,7 +105,7 @@ def main() -> None:
     parser.add_argument("--variants", nargs="+", default=["base", "gen"], help="variants validated on")
     args = parser.parse_args()
     torch.set_num_threads(1)
-    suite = load_suite(args.suite)
+    suite = checked_arguments(args)
     expert_episode = resolve(suite.environment.expert)
     validation = suite.demo_seeds(args.validation_seed, args.episodes)
     print(
@@ -104,5 +135,5 @@ def main() -> None:
 if __name__ == "__main__":
     try:
         main()
-    except (SpecError, KeyError, ValueError) as exc:  # a bad suite, task, method or override: one line
+    except ArgumentError as exc:  # checked before training: a bad suite, task, method or override, one line
         raise SystemExit(f"config_ablation: {exc}") from None

@@ -81,7 +81,10 @@ def _operator_lines(episodes: list, model: Any) -> list[str]:
     usable = usable_demonstrations(episodes, model)
     evidenced = evidenced_operators(episodes, model)
     paths = [abduce_episode(true_atoms(ep, model), ep, model, 1.0) for ep in usable]
-    missing = unexplained_operators(evidenced_operators(usable, model), paths, model)
+    # Only the demonstrations the knowledge base can explain are abduced; their evidence is the same set
+    # unless some were dropped.
+    evidenced_usable = evidenced if len(usable) == len(episodes) else evidenced_operators(usable, model)
+    missing = unexplained_operators(evidenced_usable, paths, model)
     lines = [f"  operators the demonstrations carry out: {', '.join(sorted(evidenced)) or 'none'}"]
     if missing:
         lines.append(f"  never fired by the true atoms' abduction (no policy for them): {', '.join(missing)}")
