@@ -1,0 +1,79 @@
+"""Benchmark scripts: bad command lines get one line before anything is trained; measured_time's sums."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from synthetic_rows import make_row
+
+from minibehavior_abil.reporting.rows import format_csv
+
+ABLATION = Path(__file__).resolve().parents[1] / "benchmarks" / "config_ablation.py"
+
+
+@pytest.mark.parametrize(
+    ("arguments", "message"),
+    [
+        (["--suite", "nope"], "unknown suite 'nope'"),
+        (["--tasks", "nope"], "unknown task 'nope'"),
+        (["--methods", "bc", "nope"], "unknown method 'nope'"),
+        (["--configs", "-", "layers"], "expected FIELD=VALUE"),
+        (["--configs", "-", "lr=-1"], "--configs 'lr=-1' for bc: BCConfig.lr=-1"),
+    ],
+)
+def test_config_ablation_rejects_bad_arguments(arguments: list[str], message: str) -> None:
+    done = subprocess.run(
+        [sys.executable, str(ABLATION), "--methods", "bc", *arguments],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert done.returncode == 1
+    assert done.stdout == ""  # nothing trained: not even the table's header
+    assert message in done.stderr
+    assert "Traceback" not in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1
+
+
+MEASURED = ABLATION.with_name("measured_time.py")
+
+
+def run_measured(*arguments: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, str(MEASURED), *arguments], capture_output=True, text=True, timeout=120, check=False
+    )
+
+
+def test_measured_time_counts_a_training_once_per_split_and_an_evaluation_once_per_variant(
+    tmp_path: Path,
+) -> None:
+    rows = [
+        # one bc training evaluated on base (two splits share it) and gen
+        make_row(
+            split="basic", eval_variant="base", train_seconds=30.0, seconds_per_episode=0.5, episodes=10
+        ),
+        make_row(split="compositional", eval_variant="base", train_seconds=30.0, seconds_per_episode=0.5),
+        make_row(split="gen", eval_variant="gen", train_seconds=30.0, seconds_per_episode=0.25, episodes=10),
+        make_row(seed=1, train_seconds=50.0, seconds_per_episode=0.0),  # a second bc training
+        make_row(method="abil-bc", demos=50, train_seconds=20.0, seconds_per_episode=0.0),
+    ]
+    csv_path = tmp_path / "board.csv"
+    csv_path.write_text(format_csv(rows), encoding="utf-8")
+    done = run_measured(str(csv_path), "--workers", "2")
+    assert done.returncode == 0, done.stderr
+    assert "| bc | 100 | 2 | 80 | 30 | 50 | 40 | 8 |" in done.stdout  # 5 s on base + 2.5 s on gen, shown as 8
+    assert "| abil-bc | 50 | 1 | 20 | 20 | 20 | 20 | 0 |" in done.stdout
+    assert "about 1 minutes on 2 worker(s)" in done.stdout  # (80 + 20 + 7.5) s / 2 workers
+
+
+def test_measured_time_names_a_file_that_is_not_a_leaderboard(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.csv"
+    bad.write_text("task,method\nx,bc\n", encoding="utf-8")
+    done = run_measured(str(bad))
+    assert done.returncode == 1
+    assert f"{bad}: missing column(s)" in done.stderr and "train_seconds" in done.stderr
+    assert "Traceback" not in done.stderr
