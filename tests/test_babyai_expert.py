@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from minibehavior_abil.data.babyai_episodes import babyai_expert_episode
-from minibehavior_abil.data.demos import get_or_create_demos, load_demos
+from minibehavior_abil.data.demos import dataset_namespace, get_or_create_demos, load_demos
 from minibehavior_abil.env.babyai.env import FROM_MINIGRID
 from minibehavior_abil.spec.babyai import BabyTaskSpec, all_babyai_specs, load_babyai_task
 
@@ -48,8 +48,9 @@ def test_demonstrations_round_trip_through_minari(tmp_path) -> None:
         root=tmp_path,
         generate=lambda seed: babyai_expert_episode(spec, seed),
         metadata={"gym_id": spec.gym_id, "algorithm_name": "BabyAIBot"},
+        namespace=dataset_namespace(spec.gym_id),
     )
-    loaded = load_demos("minibehavior/unlock-base-n5-s0-v0", root=tmp_path)
+    loaded = load_demos("abilbabyai/unlock-base-n5-s0-v0", root=tmp_path)
     assert loaded == episodes
     assert loaded[0].observations["objects"].shape[1:] == (spec.num_rows + 2, 15)
     assert loaded[0].privileged["subgoal"][0] == "GoNextToSubgoal"

@@ -65,8 +65,9 @@ def test_one_job_end_to_end(tmp_path, method: str) -> None:
     assert all(r.suite == "babyai" and r.episodes == 3 for r in results)
     if method == "bot":
         assert all(r.success_rate == 1.0 for r in results)
-    else:  # trained on BabyAIBot demonstrations cached as a Minari dataset
+    else:  # trained on BabyAIBot demonstrations cached as a Minari dataset, under BabyAI's own namespace
         assert any((tmp_path / "datasets").rglob("*.hdf5"))
+        assert [p.name for p in (tmp_path / "datasets").glob("[!.]*")] == ["abilbabyai"]  # (.staging: writes)
     again = run_job(job, tmp_path)  # cached: a rerun recomputes nothing (same training time, same numbers)
     fields = ("config_hash", "success_rate", "seconds_per_episode", "train_seconds")
     assert [[r[f] for f in fields] for r in again] == [[r[f] for f in fields] for r in rows]

@@ -18,6 +18,7 @@ from minibehavior_abil.data.demos import (
     CorruptDatasetError,
     dataset_dir,
     dataset_id,
+    dataset_namespace,
     demo_seeds,
     get_or_create_demos,
     load_demos,
@@ -35,6 +36,7 @@ from minibehavior_abil.data.episode import (
 )
 from minibehavior_abil.data.privileged import read_privileged
 from minibehavior_abil.data.rollout import random_actor, record_episode
+from minibehavior_abil.spec.suite import load_suite, suite_names
 
 # (gym id, task key, variant key)
 CASES = [
@@ -288,3 +290,17 @@ def test_demonstrations_from_another_source_are_regenerated(tmp_path, caplog):
         (dataset_dir(dataset_id(task, variant, 2, 0, 0), tmp_path) / "manifest.json").read_text()
     )
     assert manifest["metadata"]["source"] == "code-b"
+
+
+def test_each_suite_environment_has_its_own_dataset_namespace() -> None:
+    """Two suites on different environments never share a dataset id, even for tasks of the same name."""
+    namespaces: dict[str, set[str]] = {}
+    for name in suite_names():
+        suite = load_suite(name)
+        module = suite.environment.task_module()
+        found = {dataset_namespace(module.load_task(key, "base").gym_id) for key in suite.tasks}
+        namespaces.setdefault(suite.environment.tasks, set()).update(found)
+    assert all(len(found) == 1 for found in namespaces.values()), namespaces
+    flat = [next(iter(found)) for found in namespaces.values()]
+    assert len(set(flat)) == len(flat), namespaces
+    assert namespaces["minibehavior_abil.spec.task"] == {"minibehavior"}  # the ids the README shows

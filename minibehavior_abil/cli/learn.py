@@ -31,7 +31,7 @@ def _progress():
 
 
 def _demos(spec, n: int, seed: int, cache: Path):
-    from minibehavior_abil.data.demos import get_or_create_demos
+    from minibehavior_abil.data.demos import dataset_namespace, get_or_create_demos
     from minibehavior_abil.data.expert_episodes import expert_episode
     from minibehavior_abil.runner.keys import demos_source
 
@@ -51,6 +51,7 @@ def _demos(spec, n: int, seed: int, cache: Path):
             root=cache / "datasets",
             generate=generate,
             source=demos_source(spec.key),
+            namespace=dataset_namespace(spec.gym_id),
         )
         bars.update(bar, completed=n)
     return episodes
@@ -82,12 +83,12 @@ def demos(
 
     abil-bench demos opening_packages --variant n1 -n 200 --seed 0
     """
-    from minibehavior_abil.data.demos import dataset_id
+    from minibehavior_abil.data.demos import dataset_id, dataset_namespace
 
     spec = _spec(task, variant)
     episodes = _demos(spec, n, seed, out)
     lengths = [len(ep) for ep in episodes]
-    did = dataset_id(task, variant, n, seed, spec.version)
+    did = dataset_id(task, variant, n, seed, spec.version, dataset_namespace(spec.gym_id))
     typer.echo(
         f"{did}: {len(episodes)} episodes, success {sum(ep.success for ep in episodes)}/{len(episodes)}, "
         f"length mean {sum(lengths) / len(lengths):.1f} (min {min(lengths)}, max {max(lengths)}) "

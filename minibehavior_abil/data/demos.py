@@ -47,6 +47,7 @@ __all__ = [
     "default_root",
     "load_minari_dataset",
     "demo_seeds",
+    "dataset_namespace",
     "get_or_create_demos",
     "load_demos",
     "load_episode_actions",
@@ -61,18 +62,29 @@ log = logging.getLogger(__name__)
 _METADATA_KEYS = ("version", "source")  # request keys that the manifest keeps under "metadata"
 
 
-def dataset_id(task: str, variant: str, n: int, seed: int, version: int) -> str:
-    """The Minari id of a demonstration set, ``minibehavior/<task>-<variant>-n<n>-s<seed>-v<version>``.
+def dataset_namespace(gym_id: str) -> str:
+    """The Minari namespace of a task's demonstration sets: its gymnasium namespace, lower-cased, so that two
+    suites' tasks of the same name never share a dataset.
+
+    >>> dataset_namespace("MiniBehavior/MakingTea-v1"), dataset_namespace("AbilBabyAI/Unlock-v0")
+    ('minibehavior', 'abilbabyai')
+    """
+    namespace, slash, _ = gym_id.partition("/")
+    return namespace.lower() if slash else NAMESPACE
+
+
+def dataset_id(task: str, variant: str, n: int, seed: int, version: int, namespace: str = NAMESPACE) -> str:
+    """The Minari id of a demonstration set, ``<namespace>/<task>-<variant>-n<n>-s<seed>-v<version>``.
 
     >>> dataset_id("installing_a_printer", "base", 200, 0, 0)
     'minibehavior/installing_a_printer-base-n200-s0-v0'
     """
-    for name, key in (("task", task), ("variant", variant)):
+    for name, key in (("task", task), ("variant", variant), ("namespace", namespace)):
         if not _KEY_RE.fullmatch(key):
             raise ValueError(f"{name} {key!r} must be lower-case letters, digits and underscores")
     if n < 1 or seed < 0 or version < 0:
         raise ValueError(f"need n >= 1, seed >= 0, version >= 0; got n={n}, seed={seed}, version={version}")
-    result = f"{NAMESPACE}/{task}-{variant}-n{n}-s{seed}-v{version}"
+    result = f"{namespace}/{task}-{variant}-n{n}-s{seed}-v{version}"
     parse_dataset_id(result)  # Minari's own grammar: (namespace/)name-v<version>
     return result
 
@@ -94,6 +106,7 @@ def get_or_create_demos(
     metadata: Mapping[str, Any] | None = None,
     progress: Callable[[int, int], None] | None = None,
     source: str | None = None,
+    namespace: str = NAMESPACE,
 ) -> list[Episode]:
     """The ``n`` demonstrations of (task, variant) for ``seed``: from the cache, else generated and cached.
 
@@ -108,8 +121,9 @@ def get_or_create_demos(
         source: a digest of what makes the episodes (the simulator's and expert's code, the task's files),
             stored in the manifest. A cached dataset made from another source is stale and is regenerated (or,
             load-only, refused): the id alone does not change when the expert does. ``None`` accepts any.
+        namespace: the id's namespace (:func:`dataset_namespace` of the task's gymnasium id).
     """
-    did = dataset_id(task, variant, n, seed, version)
+    did = dataset_id(task, variant, n, seed, version, namespace)
     request = {"task": task, "variant": variant, "episode_seeds": demo_seeds(seed, n), "version": version}
     if source is not None:
         request["source"] = source

@@ -31,7 +31,7 @@ def resolve(path: str) -> Any:
 
 
 def _demonstrations(job: Job, cache: Path, report: Report) -> list:
-    from minibehavior_abil.data.demos import get_or_create_demos
+    from minibehavior_abil.data.demos import dataset_namespace, get_or_create_demos
 
     spec = job.spec(job.train_variant)
     expert_episode = resolve(job.environment.expert)
@@ -52,6 +52,7 @@ def _demonstrations(job: Job, cache: Path, report: Report) -> list:
         generate=generate,
         metadata={"gym_id": spec.gym_id},
         source=demos_source(job.task, job.environment.tasks),
+        namespace=dataset_namespace(spec.gym_id),
     )
 
 
