@@ -1,12 +1,15 @@
 task: preparing_salad
 description: >-
   Take the knife from the cabinet (opened when needed), slice the apples and, with the refrigerator open, the
-  tomatoes; put the knife back into an open container. Set each plate out on a free floor cell next to the countertop;
-  put one sliced apple and one sliced tomato on top of each plate (nearest first throughout).
+  tomatoes; put the knife back into an open container. Set a plate out on a free floor cell next to the countertop and
+  put one sliced apple and one sliced tomato on top of it; then the next plate (nearest first throughout).
 provenance: >-
   ABIL-style pick/place and slicing nodes (making_tea's knife handling, trainval-put-abil-bc.py); the paper has no
   PreparingSalad task. The plates are set out next to the countertop, where the apples are (the sink, in a corner,
-  walled in the refrigerator's cells in one layout of 500).
+  walled in the refrigerator's cells in one layout of 500). A plate is filled before the next is set out: with
+  both plates set out first, the second found no free cell next to the countertop in 2 layouts of 1,000 (seeds
+  724 and 807), every cell left being the only one from which an apple or a tomato could still be reached (next
+  to the cabinet instead failed the same way on gen seed 415).
 predicates:
   - (handsfree)
   - (open ?c - cabinet electric_refrigerator)
@@ -63,7 +66,12 @@ edges:
     to: carry_plate
     operator: pick
     args: (?p - plate)
-    if: (not (onfloor ?p))
+    if: >-
+      (and (not (onfloor ?p))
+           (forall (?q - plate)
+             (or (not (onfloor ?q))
+                 (and (exists (?a - apple) (ontop ?a ?q)) (exists (?t - tomato) (ontop ?t ?q))))))
+    description: the next plate only once every plate set out holds its apple and tomato
   - from: free
     to: free
     operator: open
@@ -76,16 +84,24 @@ edges:
   - from: free
     to: carry_food
     operator: pick
-    args: (?x - apple tomato)
+    args: (?a - apple)
     if: >-
-      (and (forall (?p - plate) (onfloor ?p)) (not (exists (?p - plate) (ontop ?x ?p))))
+      (and (not (exists (?p - plate) (ontop ?a ?p)))
+           (exists (?p - plate) (and (onfloor ?p) (not (exists (?b - apple) (ontop ?b ?p))))))
+  - from: free
+    to: carry_food
+    operator: pick
+    args: (?t - tomato)
+    if: >-
+      (and (not (exists (?p - plate) (ontop ?t ?p)))
+           (exists (?p - plate) (and (onfloor ?p) (not (exists (?u - tomato) (ontop ?u ?p))))))
   - from: carry_food
     to: [free, done]
     operator: place_on
     args: (?a - apple ?p - plate)
-    if: (not (exists (?b - apple) (ontop ?b ?p)))
+    if: (and (onfloor ?p) (not (exists (?b - apple) (ontop ?b ?p))))
   - from: carry_food
     to: [free, done]
     operator: place_on
     args: (?t - tomato ?p - plate)
-    if: (not (exists (?u - tomato) (ontop ?u ?p)))
+    if: (and (onfloor ?p) (not (exists (?u - tomato) (ontop ?u ?p))))

@@ -1,5 +1,5 @@
 key: preparing_salad
-version: 1
+version: 2
 description: >-
   Prepare a salad on two plates. The lettuces, apples and radishes lie on the countertop, the tomatoes inside
   the closed refrigerator, the plates and the carving knife inside the closed cabinet. Slice both apples and
@@ -7,7 +7,7 @@ description: >-
   sliced tomato on top of it. The lettuces and radishes stay where they are.
 bddl: preparing_salad/problem0
 room: {size: 12, rows: 1, cols: 1}
-max_steps: 310
+max_steps: 320
 objects:
   {countertop: 1, electric_refrigerator: 1, cabinet: 1, sink: 1, lettuce: 2, apple: 2, tomato: 2, radish: 2,
    carving_knife: 1, plate: 2}
@@ -34,11 +34,16 @@ changes: >-
   two plates walled the plates in, and the expert failed about one layout in three. The tomatoes, plates and knife
   start inside their closed furniture, as the BDDL says (the original sets no inside flags, so they were reachable
   through the closed doors). The room is 12x12 instead of 16x16, as the paper's copy shrank every room, and
-  max_steps is finite (the original's 1e5 is unbounded): over 500 seeds per variant (seeds 0-499) the knowledge
-  expert needs at most 273 steps (mean 160.0 in base, 160.7 in gen), and the horizon is the next multiple of 10
-  above 1.1 x that worst case, as for the fifteen paper tasks.
+  max_steps is finite (the original's 1e5 is unbounded): over 500 seeds per variant (seeds 0-499), and also
+  over the other seeds the minibehavior20 presets use (the 100 evaluation seeds; in base the demonstration seeds
+  of learner seeds 0-2 at 1,000 demonstrations: 3,100 seeds in base, 600 in gen), the knowledge expert needs at
+  most 285 steps (mean 159.5 in base, 160.9 in gen), and the horizon is the next multiple of 10 above 1.1 x that
+  worst case, as for the fifteen paper tasks.
   Version 1: max_steps 300 -> 310. The expert no longer chooses where to open the refrigerator or cabinet from
-  the cell of an item inside, which the agent cannot see (its worst case went from 269 to 273 steps).
+  the cell of an item inside, which the agent cannot see (its worst case over seeds 0-499 went from 269 to 273).
+  Version 2: max_steps 310 -> 320. A plate is filled before the next is set out (knowledge base): with both set
+  out first, the expert found no cell next to the countertop for the second plate on base seeds 724 and 807,
+  which the demonstrations of the paper preset use.
 variants:
   gen:
     description: >-

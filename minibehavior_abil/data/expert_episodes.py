@@ -23,12 +23,22 @@ from minibehavior_abil.spec.task import TaskSpec
 def expert_episode(spec: TaskSpec, seed: int) -> Episode:
     """Reset ``spec``'s environment with ``seed`` and record the expert until the goal holds.
 
+    The greedy expert first; on a layout where it reaches a dead end, the careful expert
+    (:mod:`minibehavior_abil.experts.careful`), so what the greedy expert solves is recorded as it always was.
+
     Raises:
-        ExpertError: the expert did not reach the goal within the task's ``max_steps`` (never expected: the
+        ExpertError: neither expert reached the goal within the task's ``max_steps`` (never expected: the
             tests check every task and variant on hundreds of seeds).
     """
+    try:
+        return _recorded(spec, seed, careful=False)
+    except ExpertError:
+        return _recorded(spec, seed, careful=True)
+
+
+def _recorded(spec: TaskSpec, seed: int, careful: bool) -> Episode:
     env = HouseholdEnv(spec)
-    expert = KnowledgeExpert.for_spec(spec)
+    expert = KnowledgeExpert.for_spec(spec, careful=careful)
     expert.reset()
     episode = record_episode(
         env,
@@ -38,7 +48,7 @@ def expert_episode(spec: TaskSpec, seed: int) -> Episode:
     )
     if not episode.success:
         raise ExpertError(
-            f"{spec.key}/{spec.variant} seed {seed}: the expert did not reach the goal within "
-            f"{spec.max_steps} steps"
+            f"{spec.key}/{spec.variant} seed {seed}: the {'careful' if careful else 'greedy'} expert did not "
+            f"reach the goal within {spec.max_steps} steps"
         )
     return episode

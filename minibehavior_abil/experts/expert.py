@@ -33,16 +33,12 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from itertools import groupby
 
-import numpy as np
-
 from minibehavior_abil.env.actions import Action
-from minibehavior_abil.env.reachability import cuts_off_floor, reachable_cells, solvable
-from minibehavior_abil.env.sampler import goal_demands
+from minibehavior_abil.env.reachability import reachable_cells
 from minibehavior_abil.env.world import World
 from minibehavior_abil.experts import execute
-from minibehavior_abil.experts.future import needed_objects
+from minibehavior_abil.experts.lookahead import StepModel
 from minibehavior_abil.experts.navigation import Navigator, pose_after
-from minibehavior_abil.spec.catalog import load_catalog
 from minibehavior_abil.spec.fsm.machine import ground_fsm, load_fsm
 from minibehavior_abil.spec.fsm.model import GroundFsm
 from minibehavior_abil.spec.knowledge.parse import KnowledgeBase, load_knowledge
@@ -53,8 +49,8 @@ IDLE = int(Action.left)
 """What the expert emits in an accepting state (the goal already holds at reset: one step ends the episode)."""
 
 
-UNREACHABLE = 10_000
-"""Lookahead cost of a successor state in which no edge has a reachable target."""
+CAREFUL_DEPTH = 2
+"""How many decisions past a step a careful expert checks can still be realised (see :class:`KnowledgeExpert`)."""
 
 
 class ExpertError(RuntimeError):
@@ -73,33 +69,36 @@ class Decision:
 
 
 class KnowledgeExpert:
-    """Generic expert for one (task, variant); :meth:`act` returns the next primitive action."""
+    """Generic expert for one (task, variant); :meth:`act` returns the next primitive action.
 
-    def __init__(self, kb: KnowledgeBase, fsm: GroundFsm, spec: TaskSpec | None = None) -> None:
-        self.kb, self.fsm = kb, fsm
-        spec = spec or load_task(fsm.task, fsm.variant)
-        self._demands = goal_demands(spec, load_catalog())
-        self._needed = needed_objects(kb, fsm)
-        self._names = frozenset(name for name, _ in spec.instances())
-        self._edges = {edge.index: edge for edge in kb.edges}
+    ``careful``: also reject a step after which the next :data:`CAREFUL_DEPTH` decisions cannot all be realised
+    (e.g. a first plate dropped where every cell left for the second walls in an apple). It changes a decision
+    only where the greedy expert would reach a dead end that soon, and costs a few times more per decision, so
+    it is used only on layouts the greedy expert does not solve (:mod:`.careful`).
+    """
+
+    def __init__(
+        self, kb: KnowledgeBase, fsm: GroundFsm, spec: TaskSpec | None = None, careful: bool = False
+    ) -> None:
+        self.kb, self.fsm, self.careful = kb, fsm, careful
+        self._steps = StepModel(kb, fsm, spec or load_task(fsm.task, fsm.variant))
         self._accepting = frozenset(fsm.accepting_states)
-        self._rng = np.random.default_rng(0)  # drop_in has a single choice when containers fill bottom-up
         self.decision: Decision | None = None
         self._plan: list[int] = []
         self._valid_for: tuple[int, tuple[tuple[int, int], int]] | None = None
 
     @classmethod
-    def for_task(cls, key: str, variant: str = BASE) -> KnowledgeExpert:
+    def for_task(cls, key: str, variant: str = BASE, careful: bool = False) -> KnowledgeExpert:
         """The expert of ``(key, variant)`` with its cached knowledge base and ground FSM."""
-        return cls(load_knowledge(key), load_fsm(key, variant))
+        return cls(load_knowledge(key), load_fsm(key, variant), careful=careful)
 
     @classmethod
-    def for_spec(cls, spec: TaskSpec) -> KnowledgeExpert:
+    def for_spec(cls, spec: TaskSpec, careful: bool = False) -> KnowledgeExpert:
         """The expert of a resolved task spec (cached ground FSM when the spec is a registered variant)."""
         if spec.variant in variant_names(spec.key) and load_task(spec.key, spec.variant) == spec:
-            return cls.for_task(spec.key, spec.variant)
+            return cls.for_task(spec.key, spec.variant, careful)
         kb = load_knowledge(spec.key)  # a spec built outside the registry: ground it directly
-        return cls(kb, ground_fsm(kb, spec), spec)
+        return cls(kb, ground_fsm(kb, spec), spec, careful)
 
     def reset(self) -> None:
         """Forget the current plan (call at the start of every episode)."""
@@ -158,9 +157,9 @@ class KnowledgeExpert:
         out = self.fsm.out_edge_indices(state)
         for _, group in groupby(out, key=lambda e: self.fsm.edges[e].lifted):
             group_edges = list(group)
-            found = self._realise(world, nav, start, group_edges, True)
-            if found is None:
-                found = self._realise(world, nav, start, group_edges, False)
+            found = None
+            for keep_open, careful in self._rules():
+                found = found or self._realise(world, nav, start, group_edges, keep_open, careful)
             if found is not None:
                 edge_index, plan = found
                 edge = self.fsm.edges[edge_index]
@@ -173,23 +172,30 @@ class KnowledgeExpert:
             f"(state {state}, {len(out)} enabled edges)"
         )
 
+    def _rules(self) -> tuple[tuple[bool, bool], ...]:
+        """(keep_open, careful) in the order :meth:`_decide` tries them: a careful expert falls back to the
+        greedy rules when no step passes its check (the dead end may be unavoidable from here)."""
+        greedy = ((True, False), (False, False))
+        return ((True, True), (False, True), *greedy) if self.careful else greedy
+
     def _realise(
-        self, world: World, nav: Navigator, start: int, edges: list[int], keep_open: bool
+        self, world: World, nav: Navigator, start: int, edges: list[int], keep_open: bool, careful: bool
     ) -> tuple[int, list[int]] | None:
         """The best realisable (edge, plan) among ``edges`` (bindings of one KB edge), or ``None``.
 
         ``keep_open``: only steps that cut no free floor off from the agent (an item dropped on the floor
         blocks its cell); the expert tries these first, then any step that still walls in nothing it needs.
+        ``careful``: only steps after which :meth:`.StepModel.continues` finds the next decisions realisable.
 
         Targets come nearest first; a target counts only if simulating its effect primitive gives exactly the
         edge's successor state. The nearest valid target fixes the binding (which objects). Among the target
         cells of that binding (e.g. the six cells of a cabinet), the one minimising its own cost plus the
         distance from there to the next edge's target wins (one step of lookahead over where, not what). The
         lookahead sees only what the agent can see now: an object inside a closed container is not a target
-        of it, though the step may open the container (:meth:`_next_cost`).
+        of it, though the step may open the container (:meth:`.StepModel.next_cost`).
         """
         hidden = frozenset(obj.name for obj in world.objects if world.closed_container(obj))
-        options = self._options(world, nav, edges)
+        options = self._steps.options(world, nav, edges)
         cells = set(options)
         best: tuple[int, int, list[int]] | None = None
         open_floor = len(reachable_cells(world)) if keep_open else 0  # 0: cutting floor off is allowed
@@ -199,7 +205,7 @@ class KnowledgeExpert:
                 break
             cell = nav.front(pose)
             better, walled_in = self._at_pose(
-                world, nav, pose, path, options[cell], best, (open_floor, hidden)
+                world, nav, pose, path, options[cell], best, (open_floor, hidden, careful)
             )
             best = better or best
             if not walled_in:  # try a cell again from another pose only when this pose walled the agent in
@@ -214,79 +220,31 @@ class KnowledgeExpert:
         path: list[int],
         options: list[tuple[int, int]],
         best: tuple[int, int, list[int]] | None,
-        seen: tuple[int, frozenset[str]],
+        seen: tuple[int, frozenset[str], bool],
     ) -> tuple[tuple[int, int, list[int]] | None, bool]:
         """The first option realised from ``pose`` (its cost, edge and plan when it beats ``best``, else
         ``None``), and whether the outcome was right but the agent would wall itself in from this pose.
 
-        ``seen``: the free floor the agent reaches now (0: walling floor off is allowed) and the objects it
-        cannot see now (hidden in closed containers), which the lookahead does not target."""
-        open_floor, hidden = seen
+        ``seen``: the free floor the agent reaches now (0: walling floor off is allowed), the objects it
+        cannot see now (hidden in closed containers), which the lookahead does not target, and whether the
+        step must pass :meth:`.StepModel.continues`."""
+        open_floor, hidden, careful = seen
         cell = nav.front(pose)
         walled_in = False
         for e, action in options:
             if best is not None and e != best[1]:
                 continue
             dst = self.fsm.edges[e].dst
-            twin, safe = self._outcome(world, nav, pose, action, dst, open_floor)
+            twin, safe = self._steps.outcome(world, nav, pose, action, dst, open_floor)
             if twin is None:
                 continue
             if not safe:
                 walled_in = True
                 continue
+            if careful and not self._steps.continues(twin, dst, CAREFUL_DEPTH):
+                continue
             x, y = cell % nav.width, cell // nav.width
             after = nav.with_cell(x, y, twin.is_walkable(x, y))
-            total = len(path) + 1 + self._next_cost(twin, after, pose, dst, hidden)
+            total = len(path) + 1 + self._steps.next_cost(twin, after, pose, dst, hidden)
             return ((total, e, [*path, action]) if best is None or total < best[0] else None), False
         return None, walled_in
-
-    def _options(self, world: World, nav: Navigator, edges: list[int]) -> dict[int, list[tuple[int, int]]]:
-        """Target cell -> the (edge, effect primitive) pairs that might realise an edge there (unverified)."""
-        options: dict[int, list[tuple[int, int]]] = {}
-        for e in edges:
-            ground = self.fsm.edges[e]
-            for (x, y), action in execute.targets(world, self._edges[ground.lifted], dict(ground.binding)):
-                options.setdefault(nav.cell(x, y), []).append((e, action))
-        return options
-
-    def _outcome(
-        self, world: World, nav: Navigator, pose: int, action: int, dst: int, open_floor: int
-    ) -> tuple[World | None, bool]:
-        """The world after ``action`` from ``pose`` if it reaches exactly state ``dst`` (else ``None``), and
-        whether it is safe: every object a later edge faces stays faceable, the goal keeps its room, and (when
-        ``open_floor`` > 0) no free floor is cut off from the agent."""
-        twin = execute.simulate(world, nav.unpose(pose), action, self._rng)
-        if twin is None or execute.project(twin, self.fsm.atoms) != self.fsm.states[dst]:
-            return None, False
-        if not solvable(twin, self._demands, self._names - self._needed[dst]):
-            return twin, False
-        front = nav.front(pose)
-        cell = (front % nav.width, front // nav.width)
-        return twin, not (open_floor and cuts_off_floor(world, twin, cell, open_floor))
-
-    def _next_cost(
-        self, world: World, nav: Navigator, start: int, state: int, hidden: frozenset[str] = frozenset()
-    ) -> int:
-        """Steps from ``start`` to the nearest (unverified) target of the first edge group of ``state``.
-
-        Targets on objects in ``hidden`` do not count, and a group whose targets are all hidden costs 0 (the
-        agent cannot know where they are). Otherwise the expert would open a cabinet from the cell of the item
-        inside it, which no learner can see: its demonstrations would walk past cells from which the cabinet
-        is in reach, for a reason absent from the observations (making_tea's refrigerator and lemon).
-        """
-        if state in self._accepting:
-            return 0
-        for _, group in groupby(self.fsm.out_edge_indices(state), key=lambda e: self.fsm.edges[e].lifted):
-            cells, unseen = set(), False
-            for e in group:
-                ground = self.fsm.edges[e]
-                edge, binding = self._edges[ground.lifted], dict(ground.binding)
-                if binding[edge.execute.var] in hidden:
-                    unseen = True
-                    continue
-                cells.update(nav.cell(x, y) for (x, y), _ in execute.targets(world, edge, binding))
-            for pose in nav.hits(start, cells):
-                return len(nav.path(pose)) + 1
-            if unseen:
-                return 0
-        return UNREACHABLE

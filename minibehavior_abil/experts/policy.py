@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from minibehavior_abil.experts.careful import expert_for_layout
 from minibehavior_abil.experts.expert import KnowledgeExpert
 from minibehavior_abil.spec.task import TaskSpec
 
@@ -45,11 +46,7 @@ class ExpertPolicy:
         if self._env is None:
             raise RuntimeError("ExpertPolicy.bind(env) must be called before reset()")
         spec = task if task is not None else self._env.task
-        if self._expert is None or (self._expert.fsm.task, self._expert.fsm.variant) != (
-            spec.key,
-            spec.variant,
-        ):
-            self._expert = KnowledgeExpert.for_spec(spec)
+        self._expert = expert_for_layout(spec, self._env.world)  # as the demonstrations choose (greedy first)
         self._expert.reset()
 
     def act(self, obs: dict, info: dict | None = None) -> int:
