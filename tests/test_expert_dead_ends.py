@@ -47,7 +47,9 @@ def test_the_careful_expert_solves_what_the_greedy_one_cannot(task: str, variant
 def test_the_expert_row_uses_the_careful_expert_where_it_must() -> None:
     task, variant, seed = GREEDY_DEAD_ENDS[-1]  # an evaluation seed of the suite
     spec = load_task(task, variant)
-    assert evaluate(ExpertPolicy(), spec, variant, [seed, seed + 1]).success_rate == 1.0
+    # careful, greedy, careful again: the policy's experts are built once and carry no plan across episodes
+    seeds = [seed, seed + 1, 1000000074]
+    assert evaluate(ExpertPolicy(), spec, variant, seeds).success_rate == 1.0
 
 
 @pytest.mark.parametrize(("task", "variant", "seed"), ONCE_DEAD_ENDS)

@@ -7,7 +7,7 @@ careful expert checks that far ahead, at a few times the cost per decision. A la
 expert only when the greedy one does not solve it, so every demonstration the greedy expert makes stays as it
 was: :func:`expert_episode <minibehavior_abil.data.expert_episodes.expert_episode>` records again with the
 careful expert after a failure, and :class:`~minibehavior_abil.experts.policy.ExpertPolicy` (which cannot
-replay an episode) first runs the greedy expert on a copy of the world (:func:`expert_for_layout`).
+replay an episode) first runs the greedy expert on a copy of the world (:class:`LayoutExperts`).
 """
 
 from __future__ import annotations
@@ -39,7 +39,27 @@ def solves(expert: KnowledgeExpert, world: World, steps: int) -> bool:
         expert.reset()
 
 
+class LayoutExperts:
+    """The greedy and the careful expert of one task spec, built once and chosen per layout.
+
+    Building an expert grounds its knowledge base's step model, which costs more than probing a layout; an
+    evaluation of many episodes of one spec keeps one instance (:class:`~minibehavior_abil.experts.policy.ExpertPolicy`).
+    """
+
+    def __init__(self, spec: TaskSpec) -> None:
+        self.spec = spec
+        self._greedy = KnowledgeExpert.for_spec(spec)
+        self._careful: KnowledgeExpert | None = None
+
+    def for_layout(self, world: World) -> KnowledgeExpert:
+        """The greedy expert if it solves ``world`` within the task's ``max_steps``, else the careful one."""
+        if solves(self._greedy, world, self.spec.max_steps):
+            return self._greedy
+        if self._careful is None:
+            self._careful = KnowledgeExpert.for_spec(self.spec, careful=True)
+        return self._careful
+
+
 def expert_for_layout(spec: TaskSpec, world: World) -> KnowledgeExpert:
     """The greedy expert of ``spec`` if it solves ``world`` within the task's ``max_steps``, else the careful one."""
-    greedy = KnowledgeExpert.for_spec(spec)
-    return greedy if solves(greedy, world, spec.max_steps) else KnowledgeExpert.for_spec(spec, careful=True)
+    return LayoutExperts(spec).for_layout(world)

@@ -31,7 +31,6 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass, field
-from itertools import groupby
 
 from minibehavior_abil.env.actions import Action
 from minibehavior_abil.env.reachability import reachable_cells
@@ -154,9 +153,7 @@ class KnowledgeExpert:
             return
         nav = Navigator(world)
         start = nav.pose(world.agent_pos, world.agent_dir)
-        out = self.fsm.out_edge_indices(state)
-        for _, group in groupby(out, key=lambda e: self.fsm.edges[e].lifted):
-            group_edges = list(group)
+        for group_edges in self._steps.edge_groups(state):
             found = None
             for keep_open, careful in self._rules():
                 found = found or self._realise(world, nav, start, group_edges, keep_open, careful)
@@ -169,7 +166,7 @@ class KnowledgeExpert:
         node = self.fsm.node_of_state[state]
         raise ExpertError(
             f"{self.fsm.task}/{self.fsm.variant}: no enabled edge can be realised in node {node!r} "
-            f"(state {state}, {len(out)} enabled edges)"
+            f"(state {state}, {len(self.fsm.out_edge_indices(state))} enabled edges)"
         )
 
     def _rules(self) -> tuple[tuple[bool, bool], ...]:

@@ -37,6 +37,12 @@ class StepModel:
         self._accepting = frozenset(fsm.accepting_states)
         self._rng = np.random.default_rng(0)  # drop_in has a single choice when containers fill bottom-up
 
+    def edge_groups(self, state: int) -> list[list[int]]:
+        """The ground out-edges of ``state`` in knowledge-base priority, one list per lifted edge (its groundings,
+        which differ only in which objects they bind)."""
+        edges = self.fsm.out_edge_indices(state)
+        return [list(group) for _, group in groupby(edges, key=lambda e: self.fsm.edges[e].lifted)]
+
     def continues(self, world: World, state: int, depth: int) -> bool:
         """Whether the next ``depth`` decisions from ``world`` (in ``state``, the agent where it stands) can be
         realised, each step safe as :meth:`outcome` checks (cutting floor off allowed, as a last resort is)."""
@@ -44,8 +50,8 @@ class StepModel:
             return True
         nav = Navigator(world)
         start = nav.pose(world.agent_pos, world.agent_dir)
-        for _, group in groupby(self.fsm.out_edge_indices(state), key=lambda e: self.fsm.edges[e].lifted):
-            options = self.options(world, nav, list(group))
+        for group in self.edge_groups(state):
+            options = self.options(world, nav, group)
             cells = set(options)
             for pose in nav.hits(start, cells):
                 cell, walled_in = nav.front(pose), False
@@ -94,7 +100,7 @@ class StepModel:
         """
         if state in self._accepting:
             return 0
-        for _, group in groupby(self.fsm.out_edge_indices(state), key=lambda e: self.fsm.edges[e].lifted):
+        for group in self.edge_groups(state):
             cells, unseen = set(), False
             for e in group:
                 ground = self.fsm.edges[e]

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from minibehavior_abil.experts.careful import expert_for_layout
+from minibehavior_abil.experts.careful import LayoutExperts
 from minibehavior_abil.experts.expert import KnowledgeExpert
 from minibehavior_abil.spec.task import TaskSpec
 
@@ -35,6 +35,7 @@ class ExpertPolicy:
     def __init__(self) -> None:
         self._env: Any = None
         self._expert: KnowledgeExpert | None = None
+        self._experts: LayoutExperts | None = None  # of the last episode's spec: built once per spec
         self.diagnostics: dict[str, Any] = {}
 
     def bind(self, env: Any) -> None:
@@ -46,7 +47,11 @@ class ExpertPolicy:
         if self._env is None:
             raise RuntimeError("ExpertPolicy.bind(env) must be called before reset()")
         spec = task if task is not None else self._env.task
-        self._expert = expert_for_layout(spec, self._env.world)  # as the demonstrations choose (greedy first)
+        if self._experts is None or self._experts.spec != spec:
+            self._experts = LayoutExperts(spec)
+        self._expert = self._experts.for_layout(
+            self._env.world
+        )  # as the demonstrations choose (greedy first)
         self._expert.reset()
 
     def act(self, obs: dict, info: dict | None = None) -> int:
