@@ -1,5 +1,5 @@
 key: cleaning_up_the_kitchen_only
-version: 0
+version: 1
 description: >-
   Clean up the kitchen: put the blender on the countertop and the soap next to the sink; put the vegetable oil
   and the plate away in the two cabinets, one in each; clean the dusty second cabinet and the stained plate (a soaked
@@ -8,7 +8,7 @@ description: >-
   refrigerator, the broom and the blender on the floor.
 bddl: cleaning_up_the_kitchen_only/problem0
 room: {size: 12, rows: 1, cols: 1}
-max_steps: 290
+max_steps: 330
 objects:
   {cabinet: 2, electric_refrigerator: 1, bin: 1, sink: 1, countertop: 1, soap: 1, rag: 1, dustpan: 1, broom: 1,
    blender: 1, casserole: 1, plate: 1, vegetable_oil: 1, apple: 1}
@@ -50,6 +50,8 @@ changes: >-
   16x16, as the paper's copy shrank every room, and max_steps is finite (the original's 1e5 is unbounded): over
   500 seeds per variant (seeds 0-499) the knowledge expert needs at most 262 steps (mean 148.5 in base, 148.9 in
   gen), and the horizon is the next multiple of 10 above 1.1 x that worst case, as for the fifteen paper tasks.
+  Version 1: max_steps 290 -> 330. Over seeds 0-499 of every variant, the 100 evaluation seeds and the demonstration seeds the minibehavior20 presets train on (learner seeds 0-2 at 1,000 demonstrations), the
+  worst case is 299 steps (gen evaluation seed 1000000029, which the expert could not finish in 290; base: 288).
 variants:
   gen:
     description: >-

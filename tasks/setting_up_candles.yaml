@@ -1,11 +1,11 @@
 key: setting_up_candles
-version: 0
+version: 1
 description: >-
   Two rooms joined by one open door. Three candles lie in each of the two boxes in the first room; set exactly
   three candles on top of the table in the first room and exactly three on the table in the second room.
 bddl: setting_up_candles/problem0
 room: {size: 10, rows: 1, cols: 2}
-max_steps: 250
+max_steps: 270
 footprints: {box: [2, 2]}
 objects: {table: 2, box: 2, candle: 6}
 init:
@@ -36,6 +36,8 @@ changes: >-
   steps (mean 148.3 in base, 148.2 in gen); n2: at most 150 (mean 96.0), horizon 170, and the horizon is the next
   multiple of 10 above 1.1 x that worst case, as for the fifteen paper tasks. n2 is the paper's own leftover plan
   for this task (two candles per table, data_generator.py plan_setting).
+  Version 1: max_steps 250 -> 270 and n2 170 -> 180. Over seeds 0-499 of every variant, the 100 evaluation seeds and the demonstration seeds the minibehavior20 presets train on (learner seeds 0-2 at 1,000 demonstrations),
+  the worst case is 241 steps (base; gen 212) and n2 159, which left the learners less than the rule's margin.
 variants:
   n2:
     description: two candles per table (four candles, two in each box).
@@ -52,7 +54,7 @@ variants:
     goal: >-
       (and (forn (2) (?c - candle) (ontop ?c table_0))
            (forn (2) (?c - candle) (ontop ?c table_1)))
-    max_steps: 170
+    max_steps: 180
   gen:
     description: >-
       adds a book on top of the table in the second room, an object never seen in training that is no candle

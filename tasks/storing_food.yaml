@@ -1,5 +1,5 @@
 key: storing_food
-version: 0
+version: 1
 description: >-
   Store the food: the two oatmeals, two bags of chips, two bottles of vegetable oil and two bags of sugar stand on
   the countertop; put all eight into the cabinet, which starts closed.
@@ -21,11 +21,13 @@ changes: >-
   0-499) the knowledge expert needs at most 211 steps (mean 117.7 in base, 121.3 in gen); n1: at most 104 (mean
   57.9), horizon 120, and the horizon is the next multiple of 10 above 1.1 x the worst case over the variants with
   this horizon, as for the fifteen paper tasks.
+  Version 1: n1 max_steps 120 -> 130. Over seeds 0-499 of every variant, the 100 evaluation seeds and the demonstration seeds the minibehavior20 presets train on (learner seeds 0-2 at 1,000 demonstrations), n1
+  needs at most 110 steps, which left the learners less than the rule's margin (base and gen: 211, horizon kept).
 variants:
   n1:
     description: one item of each kind (four to store).
     objects: {oatmeal: 1, chip: 1, vegetable_oil: 1, sugar: 1}
-    max_steps: 120
+    max_steps: 130
   gen:
     description: >-
       adds an apple on the floor, a fresh fruit never seen in training that stays out of the cabinet.

@@ -1,12 +1,12 @@
 key: thawing_frozen_food
-version: 0
+version: 1
 description: >-
   Thaw the frozen food: the date, the olive and four fish start inside the closed refrigerator (so they are
   frozen). Take them out and lay the four fish and the olive on the floor next to the sink, and the date next to
   the first fish.
 bddl: thawing_frozen_food/problem0
 room: {size: 12, rows: 1, cols: 1}
-max_steps: 170
+max_steps: 180
 objects: {electric_refrigerator: 1, sink: 1, date: 1, olive: 1, fish: 4}
 init:
   - (inside date_0 electric_refrigerator_0)
@@ -26,6 +26,8 @@ changes: >-
   floor around the sink for five items, see below), and max_steps is finite (the original's 1e5 is unbounded):
   over 500 seeds per variant (seeds 0-499) the knowledge expert needs at most 154 steps (mean 99.3 in base, 100.8
   in gen), and the horizon is the next multiple of 10 above 1.1 x that worst case, as for the fifteen paper tasks.
+  Version 1: max_steps 170 -> 180. Over seeds 0-499 of every variant, the 100 evaluation seeds and the demonstration seeds the minibehavior20 presets train on (learner seeds 0-2 at 1,000 demonstrations), the
+  worst case is 159 steps (base; gen 157), which left the learners less than the rule's margin.
   Items on the floor block movement, so the sampler keeps only layouts where the sink has room enough around it
   (see docs/architecture.md, section 2.2).
 variants:

@@ -78,3 +78,12 @@ def test_a_layout_the_greedy_expert_solves_keeps_its_demonstration(task: str, va
             _, _, done, truncated, _ = env.step(actions[-1])
             done = done or truncated
         assert list(expert_episode(spec, seed).actions) == actions
+
+
+def test_the_horizon_leaves_the_rule_margin_on_the_longest_layout_found() -> None:
+    """cleaning_up_the_kitchen_only gen evaluation seed 1000000029 needs 299 expert steps, more than its old
+    horizon of 290; a horizon is 1.1 x the worst case the presets' seeds reach, rounded up to ten."""
+    spec = load_task("cleaning_up_the_kitchen_only", "gen")
+    episode = expert_episode(spec, 1000000029)
+    assert episode.success
+    assert 1.1 * len(episode) <= spec.max_steps
