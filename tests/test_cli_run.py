@@ -150,6 +150,10 @@ BAD_RUNS = {
         ["--set", "'dt' is not a method of this run", "valid choices: abil-bc, bc"],
     ),
     "unknown executor": ([*SMOKE, "--executor", "slurm"], ["unknown executor 'slurm'", "local, ray"]),
+    "demos only on ray": (
+        [*SMOKE, "--demos-only", "--executor", "ray"],
+        ["--demos-only", "local executor (--executor local)"],
+    ),
 }
 
 

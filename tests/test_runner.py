@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import datetime as dt
 import io
+import json
 import math
 import re
 import time
@@ -196,3 +197,29 @@ def test_ray_executor_gives_the_same_rows(local_run, tmp_path):
     text = (tmp_path / "lb" / "minibehavior-smoke.md").read_text(encoding="utf-8")
     assert all(name in text for name in (*TASKS, *METHODS))
     assert (tmp_path / "lb" / "minibehavior-smoke-success_by_task.png").read_bytes().startswith(b"\x89PNG")
+
+
+def datasets_of(cache: Path) -> dict[str, str]:
+    """Every demonstration set in a cache: its directory -> its episode seeds and source (from the manifest)."""
+    found = {}
+    for manifest in (cache / "datasets").rglob("manifest.json"):
+        data = json.loads(manifest.read_text(encoding="utf-8"))
+        found[str(manifest.parent.relative_to(cache))] = json.dumps(
+            [data["episode_seeds"], data["metadata"]["source"]]
+        )
+    return found
+
+
+def test_demos_only_makes_the_sets_the_run_trains_on_and_nothing_else(local_run, tmp_path):
+    _, run_cache, _ = local_run
+    before = cache_snapshot(run_cache)
+    reused = invoke(run_args(tmp_path / "lb", run_cache, "--demos-only"))
+    assert (
+        "3 demonstration set(s) ready (12 episodes): 0 generated now, 3 found in the cache" in reused.output
+    )
+    assert cache_snapshot(run_cache) == before  # the run's own sets are reused as they are
+    made = invoke(run_args(tmp_path / "lb", tmp_path / "cache", "--demos-only"))
+    assert "3 generated now, 0 found in the cache" in made.output
+    assert datasets_of(tmp_path / "cache") == datasets_of(run_cache)  # the same ids, seeds and source
+    assert {p.name for p in (tmp_path / "cache").iterdir()} == {"datasets"}  # no checkpoint, no result
+    assert not any((tmp_path / "lb").iterdir())  # no leaderboard row

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from minibehavior_abil.cli.common import CACHE, fail, parse_set_options, split_list
-from minibehavior_abil.cli.suite_run import announce, leaderboard_csv, run_suite
+from minibehavior_abil.cli.suite_run import announce, leaderboard_csv, prepare_suite, run_suite
 
 if TYPE_CHECKING:
     from minibehavior_abil.runner.jobs import Job
@@ -41,6 +41,14 @@ RayAddressOption = Annotated[
         "(default: $RAY_ADDRESS, else start a local instance)."
     ),
 ]
+DemosOnlyOption = Annotated[
+    bool,
+    typer.Option(
+        "--demos-only",
+        help="Only make (or reuse) the demonstration sets the planned jobs train on, each once, then stop; "
+        "the same command without it trains on them.",
+    ),
+]
 LeaderboardOut = Annotated[Path, typer.Option(help="Leaderboard directory (CSV, markdown, figures).")]
 RunCache = Annotated[Path, typer.Option(help="Cache for datasets, checkpoints and results.")]
 CPU_COUNT = os.cpu_count() or 1
@@ -57,6 +65,7 @@ def run(
     jobs: JobsOption = CPU_COUNT,
     executor: ExecutorOption = "local",
     ray_address: RayAddressOption = None,
+    demos_only: DemosOnlyOption = False,
     out: LeaderboardOut = Path("leaderboard"),
     cache: RunCache = CACHE,
 ) -> None:
@@ -66,7 +75,11 @@ def run(
     where it stopped, and a repeated run costs nothing. Example:
 
         abil-bench run --suite minibehavior --preset smoke --jobs 2
+
+    With --demos-only it makes the demonstrations and stops: the expert's share of a long run, checked up front.
     """
+    if demos_only and executor != "local":
+        fail("--demos-only: demonstrations are made by the local executor (--executor local)")
     _check_executor(executor, ray_address)
     lists = {"tasks": tasks, "methods": methods, "splits": splits, "seeds": seeds}
     options = _run_options(
@@ -80,7 +93,11 @@ def run(
         out=out,
         cache=cache,
     )
-    _run_planned(options, _checked_plan(options))
+    planned = _checked_plan(options)
+    if demos_only:
+        _prepare_planned(options, planned)
+    else:
+        _run_planned(options, planned)
 
 
 def _run_options(lists: dict[str, str | None], set_: list[str] | None, **values: Any) -> RunOptions:
@@ -120,6 +137,34 @@ def _run_planned(options: RunOptions, planned: list[Job]) -> None:
         )
         for failure in failures:
             typer.echo(f"  {failure.summary()}", err=True)
+        raise typer.Exit(1)
+
+
+def _prepare_planned(options: RunOptions, planned: list[Job]) -> None:
+    """Make the planned jobs' demonstration sets and say what was made; exit 130 when interrupted, 1 when the
+    expert failed on a set."""
+    try:
+        made, failures = prepare_suite(options, planned)
+    except KeyboardInterrupt:
+        typer.echo(
+            "interrupted: finished demonstration sets are cached; rerun the same command to resume", err=True
+        )
+        raise typer.Exit(130) from None
+    generated = sum(bool(record["generated"]) for record in made)
+    episodes = sum(int(record["episodes"]) for record in made)
+    typer.echo(
+        f"{len(made)} demonstration set(s) ready ({episodes} episodes): {generated} generated now,"
+        f" {len(made) - generated} found in the cache, under {Path(options.cache) / 'datasets'}"
+    )
+    if failures:
+        typer.echo(f"{len(failures)} demonstration set(s) failed:", err=True)
+        for failure in failures:
+            job = failure.job
+            typer.echo(
+                f"  {job.task}/{job.train_variant}, {job.demos} demonstrations from seed {job.demo_seed}:"
+                f" {failure.error}",
+                err=True,
+            )
         raise typer.Exit(1)
 
 

@@ -103,6 +103,30 @@ def run_suite(options: RunOptions, jobs: list[Job]) -> tuple[list[dict[str, Any]
     return rows, recorder.failures
 
 
+def prepare_suite(options: RunOptions, jobs: list[Job]) -> tuple[list[dict[str, Any]], list[JobFailure]]:
+    """Make (or reuse) every demonstration set ``jobs`` train on, each once, on the local executor; write no
+    row. Returns one record per set (``dataset``, ``episodes``, ``generated``) and the sets that failed."""
+    from minibehavior_abil.runner.executors import execute
+    from minibehavior_abil.runner.stages import demonstration_jobs, prepare_demonstrations
+
+    sets = demonstration_jobs(jobs)
+    typer.echo(
+        f"{len(sets)} demonstration set(s) for {len(jobs)} jobs ({options.suite}, preset {options.preset})",
+        err=True,
+    )
+    failures: list[JobFailure] = []
+    made = execute(
+        sets,
+        workers=options.jobs,
+        cache=options.cache,
+        on_rows=lambda job, records: None,
+        on_failure=failures.append,
+        title=f"{options.suite} ({options.preset}) demonstrations",
+        work=prepare_demonstrations,
+    )
+    return made, failures
+
+
 class _Recorder:
     """Files each finished job as it comes: its rows upserted into the CSV, its failure (or success) recorded."""
 

@@ -36,9 +36,11 @@ from rich.progress import (
 from minibehavior_abil.runner.failures import JobFailure
 from minibehavior_abil.runner.jobs import Job
 from minibehavior_abil.runner.options import EXECUTORS
-from minibehavior_abil.runner.stages import run_job
+from minibehavior_abil.runner.stages import Report, run_job
 
 Rows = list[dict[str, Any]]
+Work = Callable[[Job, str, Report], Rows]
+"""What a worker runs for one job: ``work(job, cache, report) -> rows`` (a module-level function, so that it pickles)."""
 RowsCallback = Callable[[Job, Rows], None]
 FailureCallback = Callable[[JobFailure], None]
 
@@ -58,13 +60,13 @@ def _pool_worker_init() -> None:
     _worker_init()
 
 
-def _run_in_worker(job: Job, cache: str, queue: Any) -> Rows | JobFailure:
+def _run_in_worker(work: Work, job: Job, cache: str, queue: Any) -> Rows | JobFailure:
     def report(stage: str, fraction: float) -> None:
         if queue is not None:
             queue.put((job.label, stage, fraction))
 
     try:
-        return run_job(job, cache, report)
+        return work(job, cache, report)
     except Exception as exc:  # recorded by the parent; the run goes on with the other jobs
         report("failed", 1.0)
         return JobFailure.from_exception(job, exc, traceback.format_exc())
@@ -112,6 +114,7 @@ class _Run:
     console: Console
     title: str
     ray_address: str | None = None
+    work: Work = run_job
 
 
 def _collect(
@@ -142,7 +145,7 @@ def _run_local(run: _Run) -> Rows:
         bars: dict[str, int] = {}
         pool = ProcessPoolExecutor(max_workers=run.workers, mp_context=context, initializer=_pool_worker_init)
         try:
-            pending = {pool.submit(_run_in_worker, job, run.cache, events): job for job in run.jobs}
+            pending = {pool.submit(_run_in_worker, run.work, job, run.cache, events): job for job in run.jobs}
             while pending:
                 done, _ = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
                 _drain(events, progress, bars)
@@ -205,6 +208,7 @@ def execute(
     console: Console | None = None,
     title: str = "jobs",
     ray_address: str | None = None,
+    work: Work = run_job,
 ) -> Rows:
     """Run ``jobs`` on ``executor`` (``local`` or ``ray``) with ``workers`` processes; return every row.
 
@@ -220,13 +224,17 @@ def execute(
         title: the label of the overall progress bar.
         ray_address: the Ray cluster to join (``None``: ``RAY_ADDRESS``, else a local instance); see
             :mod:`minibehavior_abil.runner.ray_cluster`, whose ``ClusterError`` says when it cannot be used.
+        work: what each job runs (default :func:`~minibehavior_abil.runner.stages.run_job`); another function
+            runs on the local executor only.
     """
     if executor not in EXECUTORS:
         raise ValueError(f"unknown executor {executor!r}; valid choices: {', '.join(EXECUTORS)}")
+    if executor == "ray" and work is not run_job:
+        raise ValueError("the ray executor runs run_job only; use the local executor for other work")
     failures: list[JobFailure] = []
     report = on_failure or failures.append
     run = _Run(
-        jobs, workers, str(cache), on_rows, report, console or Console(stderr=True), title, ray_address
+        jobs, workers, str(cache), on_rows, report, console or Console(stderr=True), title, ray_address, work
     )
     with _sigterm_as_interrupt():
         rows = _run_ray(run) if executor == "ray" else _run_local(run)

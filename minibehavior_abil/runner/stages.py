@@ -56,6 +56,43 @@ def _demonstrations(job: Job, cache: Path, report: Report) -> list:
     )
 
 
+def demonstrations_id(job: Job) -> str:
+    """The dataset id of the demonstrations ``job`` trains on (two jobs with one id share the set)."""
+    from minibehavior_abil.data.demos import dataset_id, dataset_namespace
+
+    spec = job.spec(job.train_variant)
+    namespace = dataset_namespace(spec.gym_id)
+    return dataset_id(job.task, job.train_variant, job.demos, job.demo_seed, spec.version, namespace)
+
+
+def demonstration_jobs(jobs: list[Job]) -> list[Job]:
+    """One job per distinct demonstration set that ``jobs`` train on (learners that read none left out), in
+    plan order: what :func:`prepare_demonstrations` needs to make every set once."""
+    from minibehavior_abil.learners import get_learner
+    from minibehavior_abil.learners.base import needs_demos
+
+    distinct: dict[str, Job] = {}
+    for job in jobs:
+        if needs_demos(get_learner(job.method)):
+            distinct.setdefault(demonstrations_id(job), job)
+    return list(distinct.values())
+
+
+def prepare_demonstrations(job: Job, cache: str | Path, report: Report | None = None) -> list[dict[str, Any]]:
+    """Generate (or reuse) the demonstrations ``job`` trains on, nothing else; one record: the dataset id,
+    its episodes, and whether it was generated now (``abil-bench run --demos-only``)."""
+    report = report or (lambda stage, fraction: None)
+    generated = [False]
+
+    def note(stage: str, fraction: float) -> None:
+        generated[0] = True  # _demonstrations reports only while it generates episodes
+        report(stage, fraction)
+
+    episodes = _demonstrations(job, Path(cache), note)
+    report("done", 1.0)
+    return [{"dataset": demonstrations_id(job), "episodes": len(episodes), "generated": generated[0]}]
+
+
 def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, dict[str, Any]]:
     from minibehavior_abil.learners import get_learner
     from minibehavior_abil.learners.base import check_policy, needs_demos, policy_diagnostics
