@@ -37,12 +37,12 @@ def announce(options: RunOptions, planned: list[Job]) -> None:
             f" (list it under tasks: in {suite.path} to make it part of the suite)",
             err=True,
         )
-    cached = sum(is_cached(job, options.cache) for job in planned)
+    remaining = [job for job in planned if not is_cached(job, options.cache)]
     restarted = sum(running_marker(job, options.cache).exists() for job in planned)
     parts = [f"{len(planned)} jobs ({suite.name}, preset {options.preset})"]
-    if cached:
-        parts.append(f"{cached} found in the cache")
-    parts.append(_estimate(options, suite, len(planned) - cached))
+    if len(remaining) < len(planned):
+        parts.append(f"{len(planned) - len(remaining)} found in the cache")
+    parts.append(_estimate(options, suite, remaining))
     typer.echo("; ".join(parts) + f"; results in {leaderboard_csv(options)}", err=True)
     if restarted:
         typer.echo(
@@ -52,24 +52,49 @@ def announce(options: RunOptions, planned: list[Job]) -> None:
         )
 
 
-def _estimate(options: RunOptions, suite: Any, to_run: int) -> str:
-    """Rough wall time from the preset's measured minutes, scaled by the share of its jobs left and the workers."""
+def _estimate(options: RunOptions, suite: Any, remaining: list[Job]) -> str:
+    """Rough wall time of the jobs left: each job's (method, demos) as measured by the rows already in the
+    preset's CSV, else its share of the preset's measured minutes; spread over the workers."""
+    if not remaining:
+        return "nothing to run"
+    measured = _measured_job_seconds(options)
+    preset_job = _preset_job_seconds(options, suite)
+    seconds, from_rows = 0.0, 0
+    for job in remaining:
+        known = measured.get((job.method, job.demos))
+        if known is not None:
+            seconds, from_rows = seconds + known, from_rows + 1
+        elif preset_job is not None:
+            seconds += preset_job
+        else:
+            return "no time estimate for this preset"
+    workers = max(1, min(options.jobs, len(remaining)))
+    minutes = seconds / workers / 60
+    basis = " (from the finished jobs' measured times)" if from_rows else ""
+    if minutes < 1:
+        return f"under a minute on {workers} worker(s){basis}"
+    return f"roughly {minutes:.0f} min on {workers} worker(s){basis}"
+
+
+def _measured_job_seconds(options: RunOptions) -> dict[tuple[str, int], float]:
+    """Seconds per job by (method, demos) from the rows of the preset's CSV (none when it does not exist)."""
+    from minibehavior_abil.reporting.rows import read_rows
+    from minibehavior_abil.reporting.timing import job_seconds
+
+    csv_path = leaderboard_csv(options)
+    return job_seconds(read_rows(csv_path)) if csv_path.exists() else {}
+
+
+def _preset_job_seconds(options: RunOptions, suite: Any) -> float | None:
+    """One job's worker seconds by the preset's measured ``minutes`` (wall time on 2 workers), or None."""
     from minibehavior_abil.runner.options import RunOptions
     from minibehavior_abil.runner.plan import plan_jobs
 
     minutes = suite.preset(options.preset).minutes
-    if to_run == 0:
-        return "nothing to run"
     if minutes is None:
-        return "no time estimate for this preset"
+        return None
     full = len(plan_jobs(RunOptions(suite=options.suite, preset=options.preset)))
-    workers = max(1, min(options.jobs, to_run))
-    left = minutes * to_run / max(1, full) * 2 / workers
-    return (
-        f"roughly {left:.0f} min on {workers} worker(s)"
-        if left >= 1
-        else f"under a minute on {workers} worker(s)"
-    )
+    return minutes * 60 * 2 / max(1, full)
 
 
 def run_suite(options: RunOptions, jobs: list[Job]) -> tuple[list[dict[str, Any]], list[JobFailure]]:

@@ -1,0 +1,55 @@
+"""The time ``abil-bench run`` announces: from the rows its CSV already has, else from the preset's minutes."""
+
+from __future__ import annotations
+
+import math
+
+from synthetic_rows import make_row
+
+from minibehavior_abil.cli.suite_run import announce, leaderboard_csv
+from minibehavior_abil.reporting.rows import upsert_rows
+from minibehavior_abil.reporting.timing import job_seconds
+from minibehavior_abil.runner.options import RunOptions
+from minibehavior_abil.runner.plan import plan_jobs
+
+
+def test_a_training_counts_once_and_each_of_its_evaluations_once() -> None:
+    rows = [
+        make_row(
+            split="basic", eval_variant="base", train_seconds=100.0, seconds_per_episode=0.5, episodes=10
+        ),
+        make_row(split="gen", eval_variant="gen", train_seconds=100.0, seconds_per_episode=1.0, episodes=10),
+        make_row(
+            split="other", eval_variant="gen", train_seconds=100.0, seconds_per_episode=1.0, episodes=10
+        ),
+        make_row(seed=1, train_seconds=300.0, seconds_per_episode=0.0),
+        make_row(seed=2, train_seconds=math.nan),  # not measured: left out
+        make_row(method="dt", demos=1000, train_seconds=50.0, seconds_per_episode=0.0),
+    ]
+    assert job_seconds(rows) == {("bc", 100): (100 + 5 + 10 + 300) / 2, ("dt", 1000): 50.0}
+
+
+def options(tmp_path) -> RunOptions:
+    return RunOptions(preset="smoke", methods=("bc",), jobs=2, out=tmp_path / "lb", cache=tmp_path / "cache")
+
+
+def test_the_estimate_uses_the_measured_jobs_of_the_csv(tmp_path, capsys) -> None:
+    run = options(tmp_path)
+    planned = plan_jobs(run)
+    measured = make_row(preset="smoke", demos=4, train_seconds=600.0, seconds_per_episode=0.0, episodes=3)
+    upsert_rows(leaderboard_csv(run), [measured])
+    announce(run, planned)
+    minutes = len(planned) * 600 / 2 / 60
+    assert (
+        f"roughly {minutes:.0f} min on 2 worker(s) (from the finished jobs' measured times)"
+        in capsys.readouterr().err
+    )
+
+
+def test_without_rows_the_estimate_is_the_presets_share(tmp_path, capsys) -> None:
+    run = options(tmp_path)
+    planned = plan_jobs(run)
+    announce(run, planned)
+    err = capsys.readouterr().err
+    assert f"{len(planned)} jobs (minibehavior, preset smoke)" in err
+    assert "measured times" not in err and ("roughly" in err or "under a minute" in err)
