@@ -3,8 +3,8 @@
 Reads the rows ``abil-bench run`` wrote (``train_seconds`` is the wall clock of one training,
 ``seconds_per_episode`` x ``episodes`` the evaluation of one variant) and sums them per method and number of
 demonstrations. A training appears in one row per evaluated split; it is counted once (same task, training
-variant, method, seed, demonstrations, learner config and commit), and so is an evaluation shared by two splits
-(same training and evaluation variant). Diagnostic methods (``expert``, ``abil-oracle``) are listed apart.
+variant, method, seed, demonstrations, learner config, commit and knowledge perturbation), and so is an
+evaluation shared by two splits (same training and evaluation variant). Diagnostic methods (``expert``, ``abil-oracle``) are listed apart.
 The tables in ``benchmarks/suite_time.md`` ("Measured: ...") come from this script:
 
     python benchmarks/measured_time.py leaderboard/minibehavior.csv --workers 2
@@ -17,8 +17,10 @@ import sys
 
 import pandas as pd
 
-TRAINING = ["task", "train_variant", "method", "seed", "demos", "learner_config_hash", "git_commit"]
-"""The columns that identify one training: its rows share ``train_seconds``."""
+from minibehavior_abil.reporting.timing import TRAINING_COLUMNS
+
+TRAINING = list(TRAINING_COLUMNS)
+"""The columns that identify one training (with its knowledge perturbation): its rows share ``train_seconds``."""
 METHODS = ("bc", "dt", "abil-bc", "abil-dt")
 HEADER = [
     "| method | demos | trainings | training s (sum) | min | max | mean | evaluation s | share |",
