@@ -13,7 +13,7 @@ import pytest
 from minibehavior_abil.data.expert_episodes import expert_episode
 from minibehavior_abil.env.household import HouseholdEnv
 from minibehavior_abil.evaluation import evaluate
-from minibehavior_abil.experts.careful import expert_for_layout, solves
+from minibehavior_abil.experts.careful import LayoutExperts, solves
 from minibehavior_abil.experts.expert import ExpertError, KnowledgeExpert
 from minibehavior_abil.experts.policy import ExpertPolicy
 from minibehavior_abil.spec.task import load_task
@@ -39,7 +39,7 @@ def test_the_careful_expert_solves_what_the_greedy_one_cannot(task: str, variant
     env.reset(seed=seed)
     assert not solves(greedy, env.world, spec.max_steps)
     assert solves(KnowledgeExpert.for_spec(spec, careful=True), env.world, spec.max_steps)
-    assert expert_for_layout(spec, env.world).careful
+    assert LayoutExperts(spec).for_layout(env.world).careful
     episode = expert_episode(spec, seed)  # the demonstration falls back to the careful expert
     assert episode.success and len(episode) <= spec.max_steps
 
@@ -58,7 +58,7 @@ def test_greedy_solves_the_layouts_its_old_knowledge_base_could_not(
 ) -> None:
     spec = load_task(task, variant)
     env = reset_world(task, variant, seed)
-    assert not expert_for_layout(spec, env.world).careful
+    assert not LayoutExperts(spec).for_layout(env.world).careful
     assert expert_episode(spec, seed).success
 
 
@@ -68,7 +68,7 @@ def test_a_layout_the_greedy_expert_solves_keeps_its_demonstration(task: str, va
     spec = load_task(task, variant)
     for seed in range(3):
         env = reset_world(task, variant, seed)
-        assert not expert_for_layout(spec, env.world).careful
+        assert not LayoutExperts(spec).for_layout(env.world).careful
         greedy = KnowledgeExpert.for_spec(spec)
         actions = []
         env.reset(seed=seed)

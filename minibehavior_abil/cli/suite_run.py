@@ -58,16 +58,14 @@ def _estimate(options: RunOptions, suite: Any, remaining: list[Job]) -> str:
     if not remaining:
         return "nothing to run"
     measured = _measured_job_seconds(options)
-    preset_job = _preset_job_seconds(options, suite)
-    seconds, from_rows = 0.0, 0
-    for job in remaining:
-        known = measured.get((job.method, job.demos))
-        if known is not None:
-            seconds, from_rows = seconds + known, from_rows + 1
-        elif preset_job is not None:
-            seconds += preset_job
-        else:
+    unmeasured = [job for job in remaining if (job.method, job.demos) not in measured]
+    seconds = sum(measured.get((job.method, job.demos), 0.0) for job in remaining)
+    if unmeasured:  # planning the whole preset only when some job has no measured time
+        preset_job = _preset_job_seconds(options, suite)
+        if preset_job is None:
             return "no time estimate for this preset"
+        seconds += preset_job * len(unmeasured)
+    from_rows = len(remaining) - len(unmeasured)
     workers = max(1, min(options.jobs, len(remaining)))
     minutes = seconds / workers / 60
     basis = " (from the finished jobs' measured times)" if from_rows else ""

@@ -58,8 +58,3 @@ class LayoutExperts:
         if self._careful is None:
             self._careful = KnowledgeExpert.for_spec(self.spec, careful=True)
         return self._careful
-
-
-def expert_for_layout(spec: TaskSpec, world: World) -> KnowledgeExpert:
-    """The greedy expert of ``spec`` if it solves ``world`` within the task's ``max_steps``, else the careful one."""
-    return LayoutExperts(spec).for_layout(world)

@@ -30,10 +30,27 @@ def resolve(path: str) -> Any:
     return getattr(importlib.import_module(module), name)
 
 
-def _demonstrations(job: Job, cache: Path, report: Report) -> list:
-    from minibehavior_abil.data.demos import dataset_namespace, get_or_create_demos
+def _dataset(job: Job) -> tuple[Any, dict[str, Any]]:
+    """The spec ``job`` trains on and what identifies its demonstration set: the arguments of
+    :func:`~minibehavior_abil.data.demos.dataset_id` (and of ``get_or_create_demos``)."""
+    from minibehavior_abil.data.demos import dataset_namespace
 
     spec = job.spec(job.train_variant)
+    identity = {
+        "task": job.task,
+        "variant": job.train_variant,
+        "n": job.demos,
+        "seed": job.demo_seed,
+        "version": spec.version,
+        "namespace": dataset_namespace(spec.gym_id),
+    }
+    return spec, identity
+
+
+def _demonstrations(job: Job, cache: Path, report: Report) -> list:
+    from minibehavior_abil.data.demos import get_or_create_demos
+
+    spec, identity = _dataset(job)
     expert_episode = resolve(job.environment.expert)
     made = [0]
 
@@ -43,26 +60,19 @@ def _demonstrations(job: Job, cache: Path, report: Report) -> list:
         return expert_episode(spec, seed)
 
     return get_or_create_demos(
-        job.task,
-        job.train_variant,
-        job.demos,
-        job.demo_seed,
-        spec.version,
+        **identity,
         root=cache / "datasets",
         generate=generate,
         metadata={"gym_id": spec.gym_id},
         source=demos_source(job.task, job.environment.tasks),
-        namespace=dataset_namespace(spec.gym_id),
     )
 
 
 def demonstrations_id(job: Job) -> str:
     """The dataset id of the demonstrations ``job`` trains on (two jobs with one id share the set)."""
-    from minibehavior_abil.data.demos import dataset_id, dataset_namespace
+    from minibehavior_abil.data.demos import dataset_id
 
-    spec = job.spec(job.train_variant)
-    namespace = dataset_namespace(spec.gym_id)
-    return dataset_id(job.task, job.train_variant, job.demos, job.demo_seed, spec.version, namespace)
+    return dataset_id(**_dataset(job)[1])
 
 
 def demonstration_jobs(jobs: list[Job]) -> list[Job]:
