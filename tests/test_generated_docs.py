@@ -1,15 +1,19 @@
-"""The generated pages under docs/ match the task files they are generated from (a changed task reminds you)."""
+"""The generated pages under docs/ match the files they are generated from (a changed task or leaderboard reminds
+you)."""
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
 
+from minibehavior_abil.reporting import learners_doc
 from minibehavior_abil.reporting.tasks_doc import render
 from minibehavior_abil.spec.task import all_specs
 
-DOCS = Path(__file__).resolve().parents[1] / "docs"
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
 
 
 def test_tasks_page_is_generated_from_the_task_files() -> None:
@@ -33,3 +37,19 @@ def test_expert_lengths_page_has_every_spec_with_its_horizon() -> None:
     }
     expected = {(spec.key, spec.variant): spec.max_steps for spec in all_specs()}
     assert horizons == expected, "docs/expert_lengths.md is stale: python -m minibehavior_abil.experts.report"
+
+
+def test_learners_page_is_generated_from_the_leaderboard_it_names(monkeypatch) -> None:
+    page = DOCS / "learners.md"
+    if not page.is_file():
+        pytest.skip("docs/ is not part of this checkout")
+    text = page.read_text(encoding="utf-8")
+    named = re.search(r"learners_doc (\S+\.csv)`", text.splitlines()[0])
+    assert named, "docs/learners.md does not say which leaderboard CSV it was generated from"
+    monkeypatch.chdir(ROOT)  # the page names its CSV relative to the checkout, as its command is run
+    assert named.group(1) == "leaderboard/minibehavior.csv", (
+        "docs/learners.md is not from the committed leaderboard"
+    )
+    assert text == learners_doc.render(named.group(1)) + "\n", (
+        f"docs/learners.md is stale: python -m minibehavior_abil.reporting.learners_doc {named.group(1)} > docs/learners.md"
+    )

@@ -2,7 +2,9 @@
 
 Built from a leaderboard CSV (the rows of real runs), so every number traces back to a command:
 
-    python -m minibehavior_abil.reporting.learners_doc leaderboard/minibehavior-default.csv > docs/learners.md
+    python -m minibehavior_abil.reporting.learners_doc leaderboard/minibehavior.csv > docs/learners.md
+
+(the committed leaderboard, the paper preset; any other leaderboard CSV works the same way).
 """
 
 from __future__ import annotations
@@ -92,10 +94,10 @@ def _average(frame, method: str, split: str) -> str:
 
 def main(argv: list[str]) -> int:
     """``python -m minibehavior_abil.reporting.learners_doc [CSV]``: print the page; a missing CSV exits 2."""
-    path = argv[0] if argv else "leaderboard/minibehavior-default.csv"
+    path = argv[0] if argv else "leaderboard/minibehavior.csv"
     if path.startswith("-") or not Path(path).is_file():
         print(
-            f"error: {path}: expected the path of a leaderboard CSV, e.g. leaderboard/minibehavior-default.csv",
+            f"error: {path}: expected the path of a leaderboard CSV, e.g. leaderboard/minibehavior.csv",
             file=sys.stderr,
         )
         return 2
