@@ -102,7 +102,7 @@ presets:
     demos: 1000
     eval_episodes: 100
     seeds: [0, 1, 2]
-    minutes: 350  # estimated from 1,000-demo trainings of making_tea (suite_time.md), 2 workers; target 120
+    minutes: 405  # measured at 2f89efe: 48,541 s of job time for its 312 jobs / 2 workers (suite_time.md); target 120
   smoke:
     description: a seconds-long end-to-end check (CI)
     demos: 4
