@@ -52,7 +52,8 @@ def success_by_task(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]
     handles.append(
         Line2D([], [], marker="D", linestyle="none", color="white", markeredgecolor="black", label="paper")
     )
-    axes[-1].legend(handles=handles, loc="lower right", fontsize="small")
+    # Below the panels, not inside one: with ten or more methods and seeds the bars reach every corner.
+    figure.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize="small")
     return _png(figure)
 
 
