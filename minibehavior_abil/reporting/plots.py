@@ -16,6 +16,7 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 LINESTYLES = ("-", "--", ":", "-.")
+MARKERS = ("o", "s", "D", "^", "v", "P")
 
 
 def _png(figure: Figure) -> bytes:
@@ -116,7 +117,11 @@ def _efficiency_panel(ax, rows: pd.DataFrame, methods: list[str]) -> None:
                 yerr=stats["std"].fillna(0.0),
                 color=f"C{index}",
                 linestyle=style,
-                marker="o",
+                # A marker shape per method, hollow, so a method whose numbers equal an earlier one's
+                # (abil-oracle and ABIL-BC, say) does not hide it.
+                marker=MARKERS[index % len(MARKERS)],
+                markerfacecolor="none",
+                markersize=7,
                 capsize=3,
                 label=label,
             )
