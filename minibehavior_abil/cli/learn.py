@@ -185,10 +185,24 @@ def _curve_summary(curve: dict) -> str:
 
 
 def eval_(
-    checkpoint: Annotated[Path, typer.Argument(help="Checkpoint written by `abil-bench train`.")],
+    checkpoint: Annotated[
+        Path,
+        typer.Argument(
+            help="Checkpoint written by `abil-bench train`, or by `abil-bench run` (in its cache's checkpoints/)."
+        ),
+    ],
     task: TaskKey,
     variant: EvalVariant = "base",
     episodes: Annotated[int, typer.Option(help="Evaluation episodes.", min=1)] = 100,
+    true_atoms: Annotated[
+        bool,
+        typer.Option(
+            "--true-atoms",
+            help="ABIL only: feed the state filter the true atoms (privileged) instead of perception, keeping "
+            "the checkpoint's operator policies; compared with a normal evaluation it shows what perception's "
+            "errors cost.",
+        ),
+    ] = False,
 ) -> None:
     """Evaluate a checkpoint on the suite's evaluation seeds and print a summary table. Example:
 
@@ -199,11 +213,19 @@ def eval_(
 
     spec = _spec(task, variant)
     method, policy = _load_policy(checkpoint)
+    title = f"{method} on {task}/{variant}"
+    if true_atoms:
+        if not hasattr(policy, "use_true_atoms"):
+            fail(
+                f"--true-atoms: {checkpoint} is a {method} checkpoint; it needs one with a state filter (abil-*)"
+            )
+        policy.use_true_atoms()
+        title += ", true atoms"
     seeds = load_suite(SUITE).eval_seeds(episodes)
     with _progress() as bars:
-        bar = bars.add_task(f"evaluating {method} on {task}/{variant}", total=episodes)
+        bar = bars.add_task(f"evaluating {title}", total=episodes)
         summary = evaluate(policy, spec, variant, seeds, progress=lambda k: bars.update(bar, completed=k))
-    _print_summary(f"{method} on {task}/{variant}", summary, policy)
+    _print_summary(title, summary, policy)
 
 
 def _load_policy(checkpoint: Path) -> tuple[str, Any]:
@@ -214,10 +236,12 @@ def _load_policy(checkpoint: Path) -> tuple[str, Any]:
     if not checkpoint.is_file():
         fail(f"{checkpoint}: no such checkpoint")
     try:
-        method = load_checkpoint(checkpoint).meta["method"]
+        meta = load_checkpoint(checkpoint).meta
+        # `abil-bench train` names the method at the top; a suite run under the job that trained it.
+        method = meta["method"] if "method" in meta else meta["job"]["method"]
         return method, get_learner(method).load(checkpoint)
     except (KeyError, UnknownLearnerError, RuntimeError, OSError) as exc:
-        fail(f"{checkpoint}: not a checkpoint written by abil-bench train ({exc})")
+        fail(f"{checkpoint}: not a checkpoint written by abil-bench train or run ({exc})")
 
 
 def _print_summary(title: str, summary: Any, policy: Any) -> None:

@@ -69,6 +69,15 @@ class AbilPolicy:
         self.diagnostics: dict[str, Any] = {}
         self.vocabulary = PerceptionVocabulary()  # perception's (default: Mini-BEHAVIOR's)
 
+    def use_true_atoms(self) -> None:
+        """From now on feed the state filter the true atoms (privileged) instead of perception's probabilities.
+
+        The operator policies stay this policy's own, so the difference to its normal evaluation is what
+        perception's errors cost (``abil-bench eval --true-atoms``); ``abil-oracle`` also trains on the true
+        atoms.
+        """
+        self.config = dataclasses.replace(self.config, oracle=True)
+
     def reset(self, task: Any | None = None) -> None:
         """Ground the knowledge base on the episode's task variant (object counts may differ from training)."""
         self.reset_many(task, 1)
