@@ -5,9 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from typer.testing import CliRunner
-
-from minibehavior_abil import cli
+from cli_invoke import invoke
 
 TASK = "installing_a_printer"
 # Small budgets: the commands' behaviour is under test here, not the learners' accuracy.
@@ -15,14 +13,6 @@ QUICK = {
     "bc": ["max_epochs=2", "min_epoch_steps=5"],
     "abil-bc": ["max_epochs=2", "perception_max_epochs=2", "rounds=1", "max_rounds=1", "restarts=0"],
 }
-
-
-def _invoke(*args: str | Path):
-    if not cli.app.registered_commands:
-        cli._register_commands()
-    result = CliRunner().invoke(cli.app, [str(a) for a in args])
-    assert "Traceback" not in result.output, result.output
-    return result
 
 
 @pytest.fixture(scope="module")
@@ -33,7 +23,7 @@ def checkpoints(tmp_path_factory) -> dict[str, Path]:
     for method, overrides in QUICK.items():
         out = root / f"{method}.pt"
         sets = [arg for field in overrides for arg in ("--set", field)]
-        result = _invoke("train", method, TASK, "--demos", 4, *sets, "--out", out, "--cache", root / "cache")
+        result = invoke("train", method, TASK, "--demos", 4, *sets, "--out", out, "--cache", root / "cache")
         assert result.exit_code == 0, result.output
         assert f"trained {method} on 4 demonstrations of {TASK}/base" in result.output
         assert "kept epoch" in result.output  # the curve summary of each network
@@ -43,15 +33,15 @@ def checkpoints(tmp_path_factory) -> dict[str, Path]:
 
 @pytest.mark.parametrize("method", sorted(QUICK))
 def test_eval_prints_the_summary_of_a_trained_checkpoint(checkpoints, method) -> None:
-    result = _invoke("eval", checkpoints[method], TASK, "--episodes", 3)
+    result = invoke("eval", checkpoints[method], TASK, "--episodes", 3)
     assert result.exit_code == 0, result.output
     assert f"{method} on {TASK}/base" in result.output and "success" in result.output
 
 
 def test_eval_with_true_atoms_keeps_the_policies_and_stops_scoring_perception(checkpoints) -> None:
-    normal = _invoke("eval", checkpoints["abil-bc"], TASK, "--episodes", 3)
+    normal = invoke("eval", checkpoints["abil-bc"], TASK, "--episodes", 3)
     assert "grounding accuracy per predicate" in normal.output  # perception was scored
-    result = _invoke("eval", checkpoints["abil-bc"], TASK, "--episodes", 3, "--true-atoms")
+    result = invoke("eval", checkpoints["abil-bc"], TASK, "--episodes", 3, "--true-atoms")
     assert result.exit_code == 0, result.output
     assert "true atoms" in result.output
     assert (
@@ -60,14 +50,14 @@ def test_eval_with_true_atoms_keeps_the_policies_and_stops_scoring_perception(ch
 
 
 def test_true_atoms_on_a_policy_without_a_state_filter_is_one_line_and_exit_2(checkpoints) -> None:
-    result = _invoke("eval", checkpoints["bc"], TASK, "--true-atoms")
+    result = invoke("eval", checkpoints["bc"], TASK, "--true-atoms")
     assert result.exit_code == 2
     lines = result.output.strip().splitlines()
     assert len(lines) == 1 and "--true-atoms" in lines[0] and "bc checkpoint" in lines[0]
 
 
 def test_eval_of_a_missing_checkpoint_is_one_line_and_exit_2(tmp_path) -> None:
-    result = _invoke("eval", tmp_path / "nope.pt", TASK)
+    result = invoke("eval", tmp_path / "nope.pt", TASK)
     assert result.exit_code == 2 and "no such checkpoint" in result.output
 
 
@@ -76,7 +66,7 @@ def test_train_refuses_an_unknown_method_and_a_bad_field(tmp_path) -> None:
         (["train", "nope", TASK], "nope"),
         (["train", "bc", TASK, "--set", "no_such_field=1"], "no_such_field"),
     ):
-        result = _invoke(*args, "--cache", tmp_path)
+        result = invoke(*args, "--cache", tmp_path)
         assert result.exit_code == 2 and message in result.output, result.output
 
 
@@ -87,6 +77,6 @@ def test_eval_takes_a_checkpoint_of_a_suite_run(checkpoints, tmp_path) -> None:
     learner = get_learner("bc")
     run_checkpoint = tmp_path / "0123abcd.pt"
     learner.save(learner.load(checkpoints["bc"]), run_checkpoint, {"job": {"method": "bc", "task": TASK}})
-    result = _invoke("eval", run_checkpoint, TASK, "--episodes", 2)
+    result = invoke("eval", run_checkpoint, TASK, "--episodes", 2)
     assert result.exit_code == 0, result.output
     assert f"bc on {TASK}/base" in result.output

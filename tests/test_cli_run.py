@@ -7,21 +7,12 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from cli_invoke import invoke
 from synthetic_rows import make_row
-from typer.testing import CliRunner
 
-from minibehavior_abil import cli
 from minibehavior_abil.reporting.rows import ResultRow, read_rows, upsert_rows
 
 SMOKE = ("--preset", "smoke", "--methods", "bc,abil-bc")
-
-
-def invoke(*args: str | Path):
-    if not cli.app.registered_commands:
-        cli._register_commands()
-    result = CliRunner().invoke(cli.app, [str(a) for a in args])
-    assert "Traceback" not in result.output, result.output
-    return result
 
 
 SMOKE_ROW = {
