@@ -44,9 +44,8 @@ def test_eval_with_true_atoms_keeps_the_policies_and_stops_scoring_perception(ch
     result = invoke("eval", checkpoints["abil-bc"], TASK, "--episodes", 3, "--true-atoms")
     assert result.exit_code == 0, result.output
     assert "true atoms" in result.output
-    assert (
-        "grounding accuracy per predicate" not in result.output
-    )  # the filter read the truth, not perception
+    # The filter read the truth, not perception, so perception was not scored.
+    assert "grounding accuracy per predicate" not in result.output
 
 
 def test_true_atoms_on_a_policy_without_a_state_filter_is_one_line_and_exit_2(checkpoints) -> None:
