@@ -53,3 +53,21 @@ def test_learners_page_is_generated_from_the_leaderboard_it_names(monkeypatch) -
     assert text == learners_doc.render(named.group(1)) + "\n", (
         f"docs/learners.md is stale: python -m minibehavior_abil.reporting.learners_doc {named.group(1)} > docs/learners.md"
     )
+
+
+def test_readme_results_tables_are_copies_of_the_committed_leaderboards() -> None:
+    """Every table row of the README's Results is a row of a generated leaderboard page (none typed by hand)."""
+    readme, board = ROOT / "README.md", ROOT / "leaderboard"
+    if not readme.is_file() or not board.is_dir():
+        pytest.skip("README.md or leaderboard/ is not part of this checkout")
+    text = readme.read_text(encoding="utf-8")
+    results = text[text.index("## Results") : text.index("**Wrong knowledge.**")]
+    rows = [line for line in results.splitlines() if line.startswith("|")]
+    pages = "\n".join(
+        (board / name).read_text(encoding="utf-8") for name in ("minibehavior.md", "minibehavior-default.md")
+    )
+    assert rows, "README.md has no Results tables"
+    stale = [row for row in rows if row not in pages.splitlines()]
+    assert not stale, (
+        f"README Results rows not in leaderboard/minibehavior*.md (rerun abil-bench leaderboard?): {stale}"
+    )
