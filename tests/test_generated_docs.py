@@ -63,11 +63,13 @@ def test_readme_results_tables_are_copies_of_the_committed_leaderboards() -> Non
     text = readme.read_text(encoding="utf-8")
     results = text[text.index("## Results") : text.index("**Wrong knowledge.**")]
     rows = [line for line in results.splitlines() if line.startswith("|")]
-    pages = "\n".join(
-        (board / name).read_text(encoding="utf-8") for name in ("minibehavior.md", "minibehavior-default.md")
-    )
+    page_lines = {
+        line
+        for name in ("minibehavior.md", "minibehavior-default.md")
+        for line in (board / name).read_text(encoding="utf-8").splitlines()
+    }
     assert rows, "README.md has no Results tables"
-    stale = [row for row in rows if row not in pages.splitlines()]
+    stale = [row for row in rows if row not in page_lines]
     assert not stale, (
         f"README Results rows not in leaderboard/minibehavior*.md (rerun abil-bench leaderboard?): {stale}"
     )
