@@ -11,6 +11,7 @@ entry-point group; see docs/custom_method.md. Every learner is checked against t
 from __future__ import annotations
 
 import importlib
+from collections.abc import Callable
 from importlib.metadata import entry_points
 from typing import Any
 
@@ -62,21 +63,26 @@ def get_learner(name: str) -> Learner:
         UnknownLearnerError: with the valid choices.
         ContractError: the object lacks a member of :class:`~minibehavior_abil.learners.base.Learner` (named).
     """
-    return check_learner(_build_learner(name), name)
+    return check_learner(learner_factory(name)(), name)
 
 
-def _build_learner(name: str) -> Any:
+def learner_factory(name: str) -> Callable[[], Any]:
+    """The callable that builds the learner called ``name`` (a class of this package, an entry point's
+    target or ``package.module:attr``): what a job's cache key reads the method's code from.
+
+    Raises:
+        UnknownLearnerError: with the valid choices.
+    """
     if name in LEARNERS:
-        return _load_target(LEARNERS[name])()
+        return _load_target(LEARNERS[name])
     for ep in entry_points(group=ENTRY_POINT_GROUP):
         if ep.name == name:
-            return ep.load()()
+            return ep.load()
     if ":" in name:
         try:
-            factory = _load_target(name)
+            return _load_target(name)
         except (ImportError, AttributeError) as exc:
             raise UnknownLearnerError(f"cannot load method {name!r}: {exc}") from None
-        return factory()
     raise UnknownLearnerError(
         f"unknown method {name!r}; valid choices: {', '.join(learner_names())}, or package.module:factory"
     )

@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from minibehavior_abil.runner.cache import config_hash, read_record, sealed_metadata
-from minibehavior_abil.runner.keys import code_hash, job_inputs
+from minibehavior_abil.runner.keys import demos_code, evaluation_code, job_inputs, learner_code
 from minibehavior_abil.spec.suite_model import Environment
 
 
@@ -114,14 +114,26 @@ class Job:
 
         return {**inputs, "perturbations": sha256_file(knowledge_dir() / KINDS_FILE)}
 
+    def code(self) -> dict[str, str]:
+        """Digests of the code the job's result depends on: its demonstrations' (simulator, task machinery,
+        expert, storage), its method's and the evaluation's (:mod:`minibehavior_abil.runner.keys`)."""
+        return {
+            "demonstrations": demos_code(self.task, self.environment),
+            "method": learner_code(self.method),
+            "evaluation": evaluation_code(self.environment),
+        }
+
     def train_key(self) -> str:
-        """Cache key of the trained policy: its config, exactly the data files it reads, and the code."""
-        return config_hash({"config": self.train_config(), "inputs": self.inputs(), "code": code_hash()})
+        """Cache key of the trained policy: its config, exactly the data files it reads, and the code of its
+        demonstrations and its method (not the evaluation's, the runner's or the reporting's)."""
+        code = self.code()
+        del code["evaluation"]
+        return config_hash({"config": self.train_config(), "inputs": self.inputs(), "code": code})
 
     def eval_key(self, target: EvalTarget) -> str:
-        """Cache key of one evaluation."""
-        inputs, code = self.inputs(), code_hash()
-        return config_hash({"config": self.eval_config(target), "inputs": inputs, "code": code})
+        """Cache key of one evaluation: the trained policy's key, what is evaluated, and the evaluation's code."""
+        config = {"config": self.eval_config(target), "train": self.train_key()}
+        return config_hash({**config, "code": self.code()["evaluation"]})
 
 
 def checkpoint_path(job: Job, cache: str | Path) -> Path:

@@ -1,9 +1,12 @@
-"""What a job's cache key and row hashes are made of: its learner config, the data files it reads, the code.
+"""What a job's cache keys and row hashes are made of: its config, the data files it reads, the code it runs.
 
-A job's key covers exactly what it reads (issue 9.4): its task file, its knowledge base and the shared domain,
-the catalog entries of the categories its task uses, its config and the code (the package's Python sources).
-Adding a task or a category changes no other task's key, and category ids are append-only, so no other task's
-observations change either.
+A job's keys cover exactly what its result depends on: its task file, its knowledge base and the shared domain,
+the catalog entries of the categories its task uses (:func:`job_inputs`), its config, and the code that makes
+its demonstrations, trains its method and evaluates it (:func:`demos_code`, :func:`learner_code`,
+:func:`evaluation_code`: static import closures, :mod:`minibehavior_abil.runner.sources`). Adding a task or a
+category changes no other task's key (category ids are append-only, so no other task's observations change);
+a change to reporting, the CLI or the runner's bookkeeping changes no key at all. docs/architecture.md says
+which code each key covers and why.
 """
 
 from __future__ import annotations
@@ -11,12 +14,18 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import importlib
+import inspect
 import json
+import sys
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
+import yaml
+
 from minibehavior_abil.resources import knowledge_dir, tasks_dir
+from minibehavior_abil.runner.sources import PACKAGE, code_digest, imported_modules, package_graph
+from minibehavior_abil.spec.suite_model import Environment
 from minibehavior_abil.spec.task import load_task
 
 
@@ -39,33 +48,35 @@ def job_inputs(task: str, tasks_module: str = MINIBEHAVIOR_TASKS) -> dict[str, A
     ``tasks_module.task_path(task)``, and its knowledge base and domain (``knowledge/<suite>/``), if any.
     """
     from minibehavior_abil.files import sha256_file
-    from minibehavior_abil.resources import knowledge_file
 
+    files = _knowledge_files(task, tasks_module)
+    digests = {name: sha256_file(path) if path.is_file() else "" for name, path in files.items()}
     if tasks_module != MINIBEHAVIOR_TASKS:
-        kb = knowledge_file(task)
-        files = {"knowledge": kb, "domain": kb.parent / "_domain.yaml"}
-        digests = {name: sha256_file(path) if path.is_file() else "" for name, path in files.items()}
         return {"task": sha256_file(importlib.import_module(tasks_module).task_path(task)), **digests}
     from minibehavior_abil.spec.catalog import load_catalog
     from minibehavior_abil.spec.task import variant_names
 
     catalog = load_catalog()
     categories = sorted({c for v in variant_names(task) for c, _ in load_task(task, v).objects})
-    files = {
-        "task": tasks_dir() / f"{task}.yaml",
-        "knowledge": knowledge_dir() / f"{task}.yaml",
-        "domain": knowledge_dir() / "_domain.yaml",
-    }
-    digests = {name: sha256_file(path) if path.is_file() else "" for name, path in files.items()}
+    digests = {"task": sha256_file(tasks_dir() / f"{task}.yaml"), **digests}
     return {**digests, "catalog": {c: dataclasses.asdict(catalog[c]) for c in categories}}
+
+
+def _knowledge_files(task: str, tasks_module: str) -> dict[str, Path]:
+    """A task's knowledge base and the domain beside it: ``knowledge/<task>.yaml`` and the shared domain for
+    Mini-BEHAVIOR, ``knowledge/<suite>/`` for a suite with its own task module."""
+    from minibehavior_abil.resources import knowledge_file
+
+    kb = knowledge_file(task) if tasks_module != MINIBEHAVIOR_TASKS else knowledge_dir() / f"{task}.yaml"
+    return {"knowledge": kb, "domain": kb.parent / "_domain.yaml"}
 
 
 @lru_cache(maxsize=1)
 def code_hash() -> str:
-    """Hash of the package's Python sources: the code column of every row and part of every cache key.
+    """Hash of all of the package's Python sources: the ``code_hash`` column of every row (provenance only).
 
-    Data files are not in it (each job's key names the files it reads, :func:`job_inputs`), so adding a task
-    re-runs nothing else; a change to a learner or the simulator re-runs everything.
+    No cache key uses it: a key covers the code its result depends on (:func:`demos_code`,
+    :func:`learner_code`, :func:`evaluation_code`), so a change to reporting or the CLI re-runs nothing.
     """
     package = Path(__file__).resolve().parents[1]  # the whole minibehavior_abil package
     digest = hashlib.sha256()
@@ -75,11 +86,99 @@ def code_hash() -> str:
     return digest.hexdigest()[:16]
 
 
-def demos_source(task: str, tasks_module: str = MINIBEHAVIOR_TASKS) -> str:
-    """What a task's demonstrations are made from: the code and the task's input files (:func:`job_inputs`).
+MINIBEHAVIOR = Environment()
+"""Mini-BEHAVIOR's environment wiring (frozen): the default of every function here."""
+DEMONSTRATION_STORAGE = "minibehavior_abil.data.demos"
+"""How demonstrations are written and read back (the Minari layout): part of what a dataset is."""
+EVALUATION = "minibehavior_abil.evaluation"
+"""The rollout loop and its metrics."""
+
+
+def _module(import_path: str) -> str:
+    """The module of an import path ``package.module:attr`` (or of a bare module path)."""
+    return import_path.partition(":")[0]
+
+
+def _symbols_module(task: str, environment: Environment) -> str:
+    """The module of the symbols factory that the task's knowledge domain names (a string edge: resolved at
+    run time by :func:`~minibehavior_abil.spec.knowledge.symbols.load_symbols`, so named here as a root)."""
+    from minibehavior_abil.spec.knowledge.symbols import MINIBEHAVIOR_SYMBOLS
+
+    path = _knowledge_files(task, environment.tasks)["domain"]
+    data = yaml.safe_load(path.read_text(encoding="utf-8")) if path.is_file() else None
+    symbols = data.get("symbols", MINIBEHAVIOR_SYMBOLS) if isinstance(data, dict) else MINIBEHAVIOR_SYMBOLS
+    return _module(str(symbols))
+
+
+@lru_cache(maxsize=64)
+def demos_code(task: str, environment: Environment = MINIBEHAVIOR) -> str:
+    """Digest of the code that makes and stores a task's demonstrations: the suite's task module, simulator,
+    expert and observation adapter, the knowledge domain's symbols, the dataset storage, and all they import."""
+    roots = [
+        environment.tasks,
+        _module(environment.builder),
+        _module(environment.expert),
+        environment.adapter,
+        _symbols_module(task, environment),
+        DEMONSTRATION_STORAGE,
+    ]
+    return code_digest(roots)
+
+
+@lru_cache(maxsize=64)
+def evaluation_code(environment: Environment = MINIBEHAVIOR) -> str:
+    """Digest of the code that evaluates a trained policy: the rollout loop, the simulator it builds and the
+    task module it loads variants with (the policy's own code is in its training key)."""
+    return code_digest([EVALUATION, _module(environment.builder), environment.adapter, environment.tasks])
+
+
+@lru_cache(maxsize=64)
+def learner_code(method: str) -> str:
+    """Digest of the code a method trains and acts with (see :func:`factory_code`)."""
+    from minibehavior_abil.learners import learner_factory
+
+    return factory_code(learner_factory(method))
+
+
+def factory_code(factory: Any) -> str:
+    """Digest of the code behind a learner factory.
+
+    A factory of this package: the closure of its module. A plug-in's: the ``version`` it declares (the
+    factory's or its module's ``__version__``/``version`` attribute: the author bumps it on every change that
+    matters), else every Python file of the top-level package (or the single module) it is defined in; both
+    with the closure of the package modules those files import.
+    """
+    module = inspect.getmodule(factory) or sys.modules[type(factory).__module__]
+    name = module.__name__
+    if name == PACKAGE or name.startswith(PACKAGE + "."):
+        return code_digest([name])
+    top = sys.modules.get(name.partition(".")[0], module)
+    locations = list(getattr(getattr(top, "__spec__", None), "submodule_search_locations", None) or [])
+    files = sorted(p for loc in locations for p in Path(loc).rglob("*.py")) or [Path(str(module.__file__))]
+    graph = package_graph()
+    used = set().union(
+        *(imported_modules(p.read_text(encoding="utf-8"), "", False, graph.files) for p in files)
+    )
+    declared = getattr(factory, "version", None) or getattr(module, "__version__", None)
+    if declared is not None:
+        own = f"version {declared}"
+    else:
+        hasher = hashlib.sha256()
+        for path in files:
+            hasher.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+        own = hasher.hexdigest()[:16]
+    payload = {"plugin": name, "own": own, "package": graph.digest(graph.closure(used))}
+    return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def demos_source(task: str, environment: Environment = MINIBEHAVIOR) -> str:
+    """What a task's demonstrations are made from: their code (:func:`demos_code`) and the task's input files
+    (:func:`job_inputs`).
 
     Stored in a dataset's manifest, so that demonstrations cached by other code (a changed expert or
-    simulator at the same task version) are regenerated instead of silently reused.
+    simulator at the same task version) are regenerated instead of silently reused; a change elsewhere (a
+    learner, reporting) keeps them.
     """
-    payload = json.dumps({"code": code_hash(), "inputs": job_inputs(task, tasks_module)}, sort_keys=True)
+    code = demos_code(task, environment)
+    payload = json.dumps({"code": code, "inputs": job_inputs(task, environment.tasks)}, sort_keys=True)
     return hashlib.sha256(payload.encode()).hexdigest()[:16]

@@ -64,7 +64,7 @@ def _demonstrations(job: Job, cache: Path, report: Report) -> list:
         root=cache / "datasets",
         generate=generate,
         metadata={"gym_id": spec.gym_id},
-        source=demos_source(job.task, job.environment.tasks),
+        source=demos_source(job.task, job.environment),
     )
 
 
@@ -126,6 +126,7 @@ def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, 
     seconds = time.perf_counter() - start
     check_policy(policy, job.method)
     diagnostics = policy_diagnostics(policy)
+    path.parent.mkdir(parents=True, exist_ok=True)
     learner.save(policy, path, {"job": job.train_config(), "code": code_hash()})
     seal_file(
         path, {"train_seconds": seconds, "diagnostics": diagnostics, "config": dataclasses.asdict(config)}

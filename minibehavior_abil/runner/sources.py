@@ -1,0 +1,119 @@
+"""Which source files a piece of work runs: the static import closure of modules, and its digest.
+
+A cache key covers the code its result depends on and nothing else (docs/architecture.md, "What a cache key
+covers"). The code a module runs is the module itself, every package module it imports (at the top or inside
+a function: the layers import heavy dependencies lazily, so both count), transitively, and the ``__init__`` of
+every package on the way (Python executes those too). The closure is read from the sources with :mod:`ast`,
+never by importing them, so computing a key imports nothing heavy and an edit to ``reporting/`` or ``cli/``,
+which no job's code imports, changes no key.
+
+Edges that exist only as strings resolved at run time (a suite's ``environment`` import paths, a knowledge
+domain's ``symbols`` factory, the learner registry) are not followed here; the key functions name those
+modules as roots (:mod:`minibehavior_abil.runner.keys`).
+"""
+
+from __future__ import annotations
+
+import ast
+import hashlib
+from collections.abc import Iterable
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+PACKAGE = "minibehavior_abil"
+
+
+@dataclass(frozen=True)
+class SourceGraph:
+    """The package's modules, their files, and the package modules each imports anywhere in its body."""
+
+    files: dict[str, Path]
+    imports: dict[str, frozenset[str]]
+
+    def closure(self, roots: Iterable[str]) -> frozenset[str]:
+        """Every package module that running ``roots`` executes: their imports, transitively, with the
+        ``__init__`` of every enclosing package.
+
+        Raises:
+            KeyError: a root is not a module of the package.
+        """
+        pending = list(roots)
+        unknown = [name for name in pending if name not in self.files]
+        if unknown:
+            raise KeyError(f"not a module of {PACKAGE}: {', '.join(sorted(unknown))}")
+        seen: set[str] = set()
+        while pending:
+            name = pending.pop()
+            if name in seen:
+                continue
+            seen.add(name)
+            pending.extend(self.imports[name])
+            pending.extend(parent for parent in _parents(name) if parent in self.files)
+        return frozenset(seen)
+
+    def digest(self, modules: Iterable[str]) -> str:
+        """A short hash of the named modules' names and bytes (order does not matter)."""
+        hasher = hashlib.sha256()
+        for name in sorted(set(modules)):
+            hasher.update(name.encode() + b"\0" + self.files[name].read_bytes() + b"\0")
+        return hasher.hexdigest()[:16]
+
+
+def _parents(name: str) -> list[str]:
+    parts = name.split(".")
+    return [".".join(parts[:i]) for i in range(1, len(parts))]
+
+
+def module_name(path: Path, root: Path) -> str:
+    """The dotted module name of the source file ``path`` under the import root ``root``."""
+    parts = list(path.relative_to(root).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join(parts)
+
+
+def imported_modules(source: str, name: str, is_package: bool, known: Iterable[str]) -> frozenset[str]:
+    """The modules among ``known`` that the source of module ``name`` imports, anywhere in its body.
+
+    ``from a import b`` counts ``a`` and, when ``a.b`` is a module, ``a.b``; relative imports are resolved
+    against ``name`` (a package's ``__init__`` is its own package, ``is_package``).
+    """
+    known = frozenset(known)
+    package = name if is_package else name.rpartition(".")[0]
+    found: set[str] = set()
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base_parts = package.split(".")[: len(package.split(".")) - node.level + 1]
+                base = ".".join(base_parts + ([node.module] if node.module else []))
+            else:
+                base = node.module or ""
+            found.add(base)
+            found.update(f"{base}.{alias.name}" for alias in node.names)
+    return frozenset(found & known)
+
+
+def scan_tree(root: Path, top: str) -> SourceGraph:
+    """The :class:`SourceGraph` of package ``top`` whose folder lies under the import root ``root``."""
+    files = {module_name(path, root): path for path in sorted((root / top).rglob("*.py"))}
+    imports = {
+        name: imported_modules(path.read_text(encoding="utf-8"), name, path.name == "__init__.py", files)
+        for name, path in files.items()
+    }
+    return SourceGraph(files=files, imports=imports)
+
+
+@lru_cache(maxsize=1)
+def package_graph() -> SourceGraph:
+    """The source graph of this package, as installed (read once per process)."""
+    package_dir = Path(__file__).resolve().parents[1]
+    return scan_tree(package_dir.parent, PACKAGE)
+
+
+def code_digest(roots: Iterable[str]) -> str:
+    """The digest of the code that running ``roots`` (package modules) executes."""
+    graph = package_graph()
+    return graph.digest(graph.closure(roots))
