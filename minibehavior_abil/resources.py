@@ -1,4 +1,4 @@
-"""The one place that knows where ``tasks/`` and ``knowledge/`` live."""
+"""The one place that knows where ``tasks/``, ``knowledge/`` and the committed ``leaderboard/`` live."""
 
 from __future__ import annotations
 
@@ -46,3 +46,13 @@ def knowledge_file(key: str) -> Path:
         return top
     found = sorted(knowledge_dir().glob(f"*/{key}.yaml"))
     return found[0] if len(found) == 1 else top
+
+
+def committed_leaderboard() -> Path | None:
+    """The checkout's ``leaderboard/`` (the committed leaderboards), or ``None`` outside a checkout.
+
+    ``abil-bench run`` never writes there; ``abil-bench publish`` is the one way in.
+    """
+    checkout = Path(__file__).resolve().parent.parent
+    folder = checkout / "leaderboard"
+    return folder if (checkout / "pyproject.toml").is_file() and folder.is_dir() else None

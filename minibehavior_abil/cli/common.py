@@ -23,6 +23,8 @@ TileSize = Annotated[int, typer.Option(help="Pixels per cell.")]
 """Pixels per grid cell of a drawn frame (``render``, ``play``)."""
 CACHE = Path(".abil-cache")
 """The default cache root of datasets, checkpoints and results."""
+RESULTS = Path("results")
+"""The default folder of ``abil-bench run``'s CSV, markdown and figures (git-ignored; never ``leaderboard/``)."""
 
 
 def fail(message: str, code: int = 2) -> NoReturn:

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from minibehavior_abil.cli.common import CACHE, fail, parse_set_options, split_list
+from minibehavior_abil.cli.common import CACHE, RESULTS, fail, parse_set_options, split_list
 from minibehavior_abil.cli.suite_run import announce, leaderboard_csv, prepare_suite, run_suite
 
 if TYPE_CHECKING:
@@ -49,7 +49,13 @@ DemosOnlyOption = Annotated[
         "the same command without it trains on them.",
     ),
 ]
-LeaderboardOut = Annotated[Path, typer.Option(help="Leaderboard directory (CSV, markdown, figures).")]
+LeaderboardOut = Annotated[
+    Path,
+    typer.Option(
+        help="Results directory (CSV, markdown, figures), never the committed leaderboard/: "
+        "`abil-bench publish` copies rows into it."
+    ),
+]
 RunCache = Annotated[Path, typer.Option(help="Cache for datasets, checkpoints and results.")]
 CPU_COUNT = os.cpu_count() or 1
 
@@ -66,10 +72,13 @@ def run(
     executor: ExecutorOption = "local",
     ray_address: RayAddressOption = None,
     demos_only: DemosOnlyOption = False,
-    out: LeaderboardOut = Path("leaderboard"),
+    out: LeaderboardOut = RESULTS,
     cache: RunCache = CACHE,
 ) -> None:
-    """Run a benchmark suite end to end: demonstrations, training, evaluation, leaderboard.
+    """Run a benchmark suite end to end: demonstrations, training, evaluation, a leaderboard in results/.
+
+    The CSV, markdown and figures go to --out (default results/ in the current directory, beside .abil-cache/),
+    never into the committed leaderboard/: `abil-bench publish results/<suite>.csv` is the one way there.
 
     Every job (task x split x method x seed) is cached under the hash of its config: an interrupted run resumes
     where it stopped, and a repeated run costs nothing. Example:
@@ -129,6 +138,12 @@ def _run_planned(options: RunOptions, planned: list[Job]) -> None:
         raise typer.Exit(130) from None
     if rows:
         typer.echo(f"wrote {len(rows)} rows to {csv_path} and {csv_path.with_suffix('.md')}")
+        from minibehavior_abil.reporting.publish import SMOKE_PRESET
+
+        if options.preset != SMOKE_PRESET:
+            typer.echo(
+                f"to put them into the committed leaderboard/: abil-bench publish {csv_path}", err=True
+            )
     if failures:
         from minibehavior_abil.runner.failures import failures_path
 
@@ -175,6 +190,7 @@ def _checked_plan(options: RunOptions) -> list[Job]:
     from minibehavior_abil.runner.plan import plan_jobs
     from minibehavior_abil.spec.errors import SpecError
 
+    _check_not_committed(options.out)
     _check_writable(options.out, "--out")
     _check_writable(options.cache, "--cache")
     try:
@@ -209,6 +225,18 @@ def _check_executor(executor: str, ray_address: str | None) -> None:
         check_address(ray_address)
     except ClusterError as exc:
         fail(str(exc))
+
+
+def _check_not_committed(out: Path) -> None:
+    """A run never writes into the committed leaderboard/ (its rows would mix with the committed ones)."""
+    from minibehavior_abil.resources import committed_leaderboard
+
+    committed = committed_leaderboard()
+    if committed is not None and out.resolve() == committed.resolve():
+        fail(
+            f"--out: {out} is the committed leaderboard; run into another folder (default {RESULTS}/) and"
+            f" publish its rows with `abil-bench publish {RESULTS}/<file>.csv`"
+        )
 
 
 def _check_writable(path: Path, option: str) -> None:

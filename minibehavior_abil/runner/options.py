@@ -48,7 +48,7 @@ class RunOptions(BaseModel):
     jobs: Annotated[int, Field(ge=1)] = 1
     executor: Executor = "local"
     ray_address: str | None = None  # --ray-address; None: RAY_ADDRESS, else a local Ray instance
-    out: Path = Path("leaderboard")
+    out: Path = Path("results")  # the user's results; leaderboard/ only through `abil-bench publish`
     cache: Path = Path(".abil-cache")
 
     def __init__(self, **values: Any) -> None:
