@@ -52,7 +52,9 @@ class ResultRow:
     the same experiment); ``code_hash`` (with which code: the package's Python sources); ``package_version``;
     ``git_commit``; ``date`` (ISO 8601); ``kb_fit_explained`` and ``kb_fit_mean_cost`` (ABIL: share of the
     training demonstrations its KB explains at zero abduction cost on the true atoms, and the mean cost; NaN
-    where not applicable). Time and step values may be NaN when unknown.
+    where not applicable); ``cpu_model``, ``torch_version`` and ``torch_threads`` (where the job ran: across CPUs
+    floating point can move a cell; empty, and 0 threads, in rows written before these columns). Time and step
+    values may be NaN when unknown.
 
     Values are coerced on construction (numpy scalars become ``int``/``float``); a wrong type raises
     ``TypeError`` and a value out of range raises ``ValueError``.
@@ -87,6 +89,9 @@ class ResultRow:
     date: str
     kb_fit_explained: float = dataclasses.field(default=math.nan, kw_only=True)
     kb_fit_mean_cost: float = dataclasses.field(default=math.nan, kw_only=True)
+    cpu_model: str = dataclasses.field(default="", kw_only=True)
+    torch_version: str = dataclasses.field(default="", kw_only=True)
+    torch_threads: int = dataclasses.field(default=0, kw_only=True)
 
     def __post_init__(self) -> None:
         for field in dataclasses.fields(self):
@@ -102,6 +107,7 @@ class ResultRow:
         _check_range("severity", self.severity, low=0)
         _check_range("kb_fit_explained", self.kb_fit_explained, low=0.0, high=1.0, nan_ok=True)
         _check_range("kb_fit_mean_cost", self.kb_fit_mean_cost, low=0.0, nan_ok=True)
+        _check_range("torch_threads", self.torch_threads, low=0)
         for name in ("mean_steps", "seconds_per_episode", "train_seconds"):
             _check_range(name, getattr(self, name), low=0.0, nan_ok=True)
 
@@ -122,6 +128,8 @@ class ResultRow:
             if field.name not in record and field.name in OPTIONAL_COLUMNS:
                 continue  # a CSV written before the column existed: its default
             text = record[field.name]
+            if field.name in OPTIONAL_COLUMNS and field.name not in KEY_COLUMNS and not text.strip():
+                continue  # an empty value cell of a column added later: its default (a key is never empty)
             try:
                 if field.type == "int":
                     values[field.name] = int(text)

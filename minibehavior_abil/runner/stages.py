@@ -19,6 +19,7 @@ from minibehavior_abil.runner.cache import config_hash, read_record, seal_file, 
 from minibehavior_abil.runner.configs import make_config
 from minibehavior_abil.runner.jobs import EvalTarget, Job, checkpoint_path, result_path, running_marker
 from minibehavior_abil.runner.keys import code_hash, demos_source
+from minibehavior_abil.runner.machine import machine_columns
 
 Report = Callable[[str, float], None]
 """``report(stage, fraction)``: progress of the running job (stage text, 0..1)."""
@@ -211,6 +212,7 @@ def _run_job(job: Job, cache: Path, report: Report) -> list[dict[str, Any]]:
                 "package_version": __version__,
                 **job.perturbation_columns(),
                 **_fit_columns(diagnostics),
+                **machine_columns(),
             }
         )
     report("done", 1.0)

@@ -1,0 +1,70 @@
+"""Reproducibility stated and tested (issue 27.6): the same job run twice on one machine from two empty caches
+gives the same rows, and every row says where it was computed (CPU model, torch version, torch threads)."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import torch
+from cli_invoke import invoke
+from synthetic_rows import make_row
+
+from minibehavior_abil.reporting.rows import COLUMNS, ResultRow, format_csv, read_rows
+from minibehavior_abil.runner import machine
+
+TIMING_COLUMNS = frozenset({"seconds_per_episode", "train_seconds", "date"})
+"""The columns that measure the run, not its result: they may differ between two runs of one job."""
+JOB = (
+    *("run", "--preset", "smoke", "--methods", "bc", "--set", "bc.max_epochs=3"),
+    *("--tasks", "installing_a_printer", "--splits", "basic,gen", "--seeds", "0", "--jobs", "1"),
+)
+"""bc on a few demonstrations for three epochs: seconds, and still a trained network that early stopping reads."""
+
+
+def _run(folder: Path) -> list[ResultRow]:
+    result = invoke(*JOB, "--out", folder / "results", "--cache", folder / "cache")
+    assert result.exit_code == 0, result.output
+    return read_rows(folder / "results" / "minibehavior-smoke.csv")
+
+
+def _result_columns(row: ResultRow) -> dict[str, object]:
+    return {name: getattr(row, name) for name in COLUMNS if name not in TIMING_COLUMNS}
+
+
+def test_the_same_job_on_two_fresh_caches_gives_identical_rows(tmp_path):
+    first, second = _run(tmp_path / "one"), _run(tmp_path / "two")
+    assert len(first) == 2  # basic and gen
+    assert [_result_columns(row) for row in first] == [_result_columns(row) for row in second]
+    for row in first:  # where it was computed: a benchmark worker runs one torch thread
+        assert row.cpu_model == machine.cpu_model() != ""
+        assert (row.torch_version, row.torch_threads) == (torch.__version__, 1)
+
+
+def test_the_cpu_model_is_the_first_model_name_of_cpuinfo(tmp_path, monkeypatch):
+    cpuinfo = tmp_path / "cpuinfo"
+    cpuinfo.write_text(
+        "processor\t: 0\nvendor_id\t: GenuineIntel\nmodel name\t: Intel(R) Xeon(R)  CPU @ 2.20GHz\n\n"
+        "processor\t: 1\nmodel name\t: Other\n"
+    )
+    monkeypatch.setattr(machine, "CPUINFO", cpuinfo)
+    assert machine.cpu_model() == "Intel(R) Xeon(R) CPU @ 2.20GHz"
+    monkeypatch.setattr(machine, "CPUINFO", tmp_path / "missing")
+    monkeypatch.setattr(machine.platform, "processor", lambda: "arm")
+    assert machine.cpu_model() == "arm"
+
+
+def test_rows_without_the_machine_columns_still_read(tmp_path):
+    """A CSV written before the columns (header without them), and one with them empty, read as unknown."""
+    row = make_row(cpu_model="AMD EPYC 7B13", torch_version="2.13.0", torch_threads=1)
+    text = format_csv([row])
+    header, cells = (line.split(",") for line in text.splitlines())
+    old = [i for i, name in enumerate(header) if name not in {"cpu_model", "torch_version", "torch_threads"}]
+    (tmp_path / "old.csv").write_text(
+        "\n".join(",".join(line[i] for i in old) for line in (header, cells)) + "\n"
+    )
+    blank = [*cells[:-3], "", "", ""]
+    (tmp_path / "blank.csv").write_text(",".join(header) + "\n" + ",".join(blank) + "\n")
+    unknown = dataclasses.replace(row, cpu_model="", torch_version="", torch_threads=0)
+    assert read_rows(tmp_path / "old.csv") == read_rows(tmp_path / "blank.csv") == [unknown]
+    assert header[-3:] == ["cpu_model", "torch_version", "torch_threads"]
