@@ -10,7 +10,8 @@ import torch
 from cli_invoke import invoke
 from synthetic_rows import make_row
 
-from minibehavior_abil.reporting.rows import COLUMNS, ResultRow, format_csv, read_rows
+from minibehavior_abil.reporting.cells import SPREAD_MARK, SPREAD_STD
+from minibehavior_abil.reporting.rows import COLUMNS, ResultRow, format_csv, read_rows, upsert_rows
 from minibehavior_abil.runner import machine
 
 TIMING_COLUMNS = frozenset({"seconds_per_episode", "train_seconds", "date"})
@@ -68,3 +69,24 @@ def test_rows_without_the_machine_columns_still_read(tmp_path):
     unknown = dataclasses.replace(row, cpu_model="", torch_version="", torch_threads=0)
     assert read_rows(tmp_path / "old.csv") == read_rows(tmp_path / "blank.csv") == [unknown]
     assert header[-3:] == ["cpu_model", "torch_version", "torch_threads"]
+
+
+def _main_table_cell(tmp_path: Path, rates: list[float]) -> str:
+    """The bc Basic cell of installing_a_printer in the main table when its seeds scored ``rates``."""
+    from minibehavior_abil.reporting.leaderboard import render_markdown
+
+    path = tmp_path / "minibehavior-default.csv"
+    path.unlink(missing_ok=True)
+    upsert_rows(path, [make_row(seed=seed, success_rate=rate) for seed, rate in enumerate(rates)])
+    text = render_markdown(path, "minibehavior")
+    assert f"{SPREAD_MARK} marks a cell whose std over seeds is at least {SPREAD_STD}" in text  # the legend
+    main = text[text.index("## Main table") : text.index("## Compositional")]
+    (line,) = [line for line in main.splitlines() if line.startswith("| installing_a_printer")]
+    return line.split("|")[2].strip()
+
+
+def test_the_leaderboard_marks_cells_whose_spread_over_seeds_is_large(tmp_path):
+    assert _main_table_cell(tmp_path, [0.2, 0.8]) == "0.500 ± 0.424† *(paper 0.903)*"
+    assert _main_table_cell(tmp_path, [0.5, 0.7, 0.8]) == "0.667 ± 0.153† *(paper 0.903)*"
+    assert _main_table_cell(tmp_path, [0.5, 0.7]) == "0.600 ± 0.141 *(paper 0.903)*"
+    assert _main_table_cell(tmp_path, [0.9]) == "0.900 *(paper 0.903)*"  # one seed: no spread to judge

@@ -10,6 +10,10 @@ if TYPE_CHECKING:
 Cell = tuple[float, float, int]
 """Ours for one table cell: mean and sample std of success over runs, and the number of runs."""
 DASH = "—"
+SPREAD_STD = 0.15
+"""A cell whose sample std over seeds is at least this is marked :data:`SPREAD_MARK`: one seed more or less, or
+another CPU (floating point amplified by early stopping), can move its mean by about as much."""
+SPREAD_MARK = "†"
 
 
 def table(headers: list[str], rows: list[list[str]]) -> str:
@@ -56,8 +60,11 @@ def paper_cells(paper: pd.DataFrame, table: str, by: list[str]) -> dict[tuple[An
 
 
 def cell(ours: Cell | None, paper: float | None) -> str:
-    """One table cell: ours, with the paper's number beside it when there is one."""
+    """One table cell: ours (marked when its spread over seeds is large), with the paper's number beside it when
+    there is one."""
     text = mean_std(*ours) if ours else DASH
+    if ours and ours[2] > 1 and not isnan(ours[1]) and round(ours[1], 3) >= SPREAD_STD:  # as shown
+        text += SPREAD_MARK
     if paper is None:
         return text
     return f"{text} *(paper {'n/a' if isnan(paper) else num(paper)})*"

@@ -14,6 +14,8 @@ from typing import TYPE_CHECKING
 from minibehavior_abil.reporting import robustness
 from minibehavior_abil.reporting.cells import (
     DASH,
+    SPREAD_MARK,
+    SPREAD_STD,
     cell,
     cells,
     mean_std,
@@ -90,7 +92,9 @@ def _header(frame: pd.DataFrame, suite: str, source: str, notes: list[str]) -> l
         f"# Leaderboard: `{suite}`" + presets_title(frame),
         f"Generated from `{source}`. " + " ".join(notes),
         "Success rate over evaluated episodes: mean ± sample std (n − 1) over seeds; one seed shows the mean alone;"
-        f" {DASH} means no run. *(paper x)* is the ABIL paper's number (KDD 2025), *n/a* where its slides are"
+        f" {DASH} means no run; {SPREAD_MARK} marks a cell whose std over seeds is at least {SPREAD_STD}: one"
+        " seed more or less, or another CPU, can move its mean by as much (README, Reproducibility)."
+        " *(paper x)* is the ABIL paper's number (KDD 2025), *n/a* where its slides are"
         " unreadable. The paper's PDSketch baseline is not re-run here. The tables report the success rate only;"
         " the CSV's `goal_fraction` is the share of the grounded goal's top-level conjuncts that hold at the end of"
         " an episode, not the paper's per-task partial score (which differs in six tasks).",
