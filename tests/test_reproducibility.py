@@ -14,7 +14,9 @@ from minibehavior_abil.reporting.cells import SPREAD_MARK, SPREAD_STD
 from minibehavior_abil.reporting.rows import COLUMNS, ResultRow, format_csv, read_rows, upsert_rows
 from minibehavior_abil.runner import machine
 
-TIMING_COLUMNS = frozenset({"seconds_per_episode", "train_seconds", "date"})
+TIMING_COLUMNS = frozenset(
+    {"seconds_per_episode", "train_seconds", "train_cpu_seconds", "eval_cpu_seconds", "date"}
+)
 """The columns that measure the run, not its result: they may differ between two runs of one job."""
 JOB = (
     *("run", "--preset", "smoke", "--methods", "bc", "--set", "bc.max_epochs=3"),
@@ -40,6 +42,7 @@ def test_the_same_job_on_two_fresh_caches_gives_identical_rows(tmp_path):
     for row in first:  # where it was computed: a benchmark worker runs one torch thread
         assert row.cpu_model == machine.cpu_model() != ""
         assert (row.torch_version, row.torch_threads) == (torch.__version__, 1)
+        assert 0 < row.train_cpu_seconds < 10 * row.train_seconds and 0 < row.eval_cpu_seconds  # process time
 
 
 def test_the_cpu_model_is_the_first_model_name_of_cpuinfo(tmp_path, monkeypatch):

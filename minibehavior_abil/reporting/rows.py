@@ -53,8 +53,10 @@ class ResultRow:
     ``git_commit``; ``date`` (ISO 8601); ``kb_fit_explained`` and ``kb_fit_mean_cost`` (ABIL: share of the
     training demonstrations its KB explains at zero abduction cost on the true atoms, and the mean cost; NaN
     where not applicable); ``cpu_model``, ``torch_version`` and ``torch_threads`` (where the job ran: across CPUs
-    floating point can move a cell; empty, and 0 threads, in rows written before these columns). Time and step
-    values may be NaN when unknown.
+    floating point can move a cell; empty, and 0 threads, in rows written before these columns; the machine that
+    trained the policy); ``train_cpu_seconds`` and ``eval_cpu_seconds`` (CPU time of the worker process that
+    trained the policy and evaluated this variant: unlike wall seconds, hardly moved by other load on the
+    machine). Time and step values may be NaN when unknown.
 
     Values are coerced on construction (numpy scalars become ``int``/``float``); a wrong type raises
     ``TypeError`` and a value out of range raises ``ValueError``.
@@ -89,6 +91,8 @@ class ResultRow:
     date: str
     kb_fit_explained: float = dataclasses.field(default=math.nan, kw_only=True)
     kb_fit_mean_cost: float = dataclasses.field(default=math.nan, kw_only=True)
+    train_cpu_seconds: float = dataclasses.field(default=math.nan, kw_only=True)
+    eval_cpu_seconds: float = dataclasses.field(default=math.nan, kw_only=True)
     cpu_model: str = dataclasses.field(default="", kw_only=True)
     torch_version: str = dataclasses.field(default="", kw_only=True)
     torch_threads: int = dataclasses.field(default=0, kw_only=True)
@@ -108,7 +112,13 @@ class ResultRow:
         _check_range("kb_fit_explained", self.kb_fit_explained, low=0.0, high=1.0, nan_ok=True)
         _check_range("kb_fit_mean_cost", self.kb_fit_mean_cost, low=0.0, nan_ok=True)
         _check_range("torch_threads", self.torch_threads, low=0)
-        for name in ("mean_steps", "seconds_per_episode", "train_seconds"):
+        for name in (
+            "mean_steps",
+            "seconds_per_episode",
+            "train_seconds",
+            "train_cpu_seconds",
+            "eval_cpu_seconds",
+        ):
             _check_range(name, getattr(self, name), low=0.0, nan_ok=True)
 
     @property

@@ -104,7 +104,21 @@ def prepare_demonstrations(job: Job, cache: str | Path, report: Report | None = 
     return [{"dataset": demonstrations_id(job), "episodes": len(episodes), "generated": generated[0]}]
 
 
-def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, dict[str, Any]]:
+@dataclasses.dataclass(frozen=True)
+class Trained:
+    """A trained (or cached) policy and what its row says of its training."""
+
+    policy: Any
+    seconds: float
+    """Wall seconds of ``fit``."""
+    cpu_seconds: float
+    """CPU seconds of the worker process during ``fit`` (NaN for checkpoints cached before it was recorded)."""
+    diagnostics: dict[str, Any]
+    machine: dict[str, Any]
+    """Where it was trained (:func:`~minibehavior_abil.runner.machine.machine_columns`)."""
+
+
+def _trained_policy(job: Job, cache: Path, report: Report) -> Trained:
     from minibehavior_abil.learners import get_learner
     from minibehavior_abil.learners.base import check_policy, needs_demos, policy_diagnostics
 
@@ -113,26 +127,43 @@ def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, 
     meta = sealed_metadata(path)
     if meta is not None:
         policy = check_policy(learner.load(path), job.method)
-        return policy, float(meta["train_seconds"]), meta.get("diagnostics", {})
+        return Trained(
+            policy,
+            float(meta["train_seconds"]),
+            float(meta.get("train_cpu_seconds", math.nan)),
+            meta.get("diagnostics", {}),
+            meta.get("machine") or machine_columns(),  # a checkpoint sealed before machines were recorded
+        )
     config = make_config(learner.config_cls, job.learner_overrides(), job.seed)
     episodes = _demonstrations(job, cache, report) if needs_demos(learner) else []
     report("training", 0.0)
-    start = time.perf_counter()
+    start, start_cpu = time.perf_counter(), time.process_time()
     policy = learner.fit(
         episodes,
         config,
         progress=lambda state: report("training", min(1.0, state.fraction)),
         task=job.spec(job.train_variant),
     )
-    seconds = time.perf_counter() - start
-    check_policy(policy, job.method)
-    diagnostics = policy_diagnostics(policy)
+    trained = Trained(
+        policy,
+        time.perf_counter() - start,
+        time.process_time() - start_cpu,
+        policy_diagnostics(check_policy(policy, job.method)),
+        machine_columns(),
+    )
     path.parent.mkdir(parents=True, exist_ok=True)
     learner.save(policy, path, {"job": job.train_config(), "code": code_hash()})
     seal_file(
-        path, {"train_seconds": seconds, "diagnostics": diagnostics, "config": dataclasses.asdict(config)}
+        path,
+        {
+            "train_seconds": trained.seconds,
+            "train_cpu_seconds": trained.cpu_seconds,
+            "diagnostics": trained.diagnostics,
+            "machine": trained.machine,
+            "config": dataclasses.asdict(config),
+        },
     )
-    return policy, seconds, diagnostics
+    return trained
 
 
 def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Report) -> dict[str, Any]:
@@ -144,6 +175,7 @@ def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Re
     if record is not None:
         return record
     seeds = range(job.eval_seed, job.eval_seed + job.eval_episodes)
+    start_cpu = time.process_time()
     summary = evaluate(
         policy,
         job.spec(target.variant),
@@ -161,6 +193,7 @@ def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Re
         "mean_steps": summary.mean_steps,
         "seconds_per_episode": summary.seconds_per_episode,
         "grounding_accuracy": pop_grounding_accuracy(policy),
+        "eval_cpu_seconds": time.process_time() - start_cpu,
     }
     write_record(path, record)
     return record
@@ -186,10 +219,10 @@ def run_job(job: Job, cache: str | Path, report: Report | None = None) -> list[d
 
 
 def _run_job(job: Job, cache: Path, report: Report) -> list[dict[str, Any]]:
-    policy, train_seconds, diagnostics = _trained_policy(job, cache, report)
+    trained = _trained_policy(job, cache, report)
     rows = []
     for target in job.targets:
-        record = _evaluate(job, target, policy, cache, report)
+        record = _evaluate(job, target, trained.policy, cache, report)
         rows.append(
             {
                 "suite": job.suite,
@@ -207,13 +240,14 @@ def _run_job(job: Job, cache: Path, report: Report) -> list[dict[str, Any]]:
                 "git_commit": job.git_commit,
                 "date": job.date,
                 **record,
-                "train_seconds": train_seconds,
+                "train_seconds": trained.seconds,
+                "train_cpu_seconds": trained.cpu_seconds,
                 "config_hash": config_hash(job.eval_config(target)),
                 "code_hash": code_hash(),
                 "package_version": __version__,
                 **job.perturbation_columns(),
-                **_fit_columns(diagnostics),
-                **machine_columns(),
+                **_fit_columns(trained.diagnostics),
+                **trained.machine,
             }
         )
     report("done", 1.0)
