@@ -5,7 +5,10 @@ Reads the rows ``abil-bench run`` wrote (``train_seconds`` is the wall clock of 
 demonstrations. A training appears in one row per evaluated split; it is counted once (same task, training
 variant, method, seed, demonstrations, learner config, commit and knowledge perturbation), and so is an
 evaluation shared by two splits (same training and evaluation variant). Diagnostic methods (``expert``, ``abil-oracle``) are listed apart.
-The tables in ``benchmarks/suite_time.md`` ("Measured: ...") come from this script:
+Rows written since CPU time was recorded (``train_cpu_seconds``, ``eval_cpu_seconds``: process time of the
+worker) also give the CPU seconds and their ratio to the wall seconds: about 1 on a quiet machine with one
+torch thread per job, lower when the workers waited for a core (a loaded machine), so the line says how loaded
+the machine was. The tables in ``benchmarks/suite_time.md`` ("Measured: ...") come from this script:
 
     python benchmarks/measured_time.py leaderboard/minibehavior.csv --workers 2
 """
@@ -84,8 +87,33 @@ def report(rows: pd.DataFrame, workers: int) -> str:
         "",
         f"{total:,.0f} s of training and evaluation ({total / 3600:.1f} h), about {total / workers / 60:.0f} "
         f"minutes on {workers} worker(s) if the jobs packed perfectly; rows from commit(s) {commits}.",
+        "",
+        cpu_line(rows),
     ]
     return "\n".join(lines)
+
+
+def cpu_line(rows: pd.DataFrame) -> str:
+    """CPU seconds of the trainings and evaluations that recorded them, against their wall seconds."""
+    trainings = rows.drop_duplicates(TRAINING)
+    evaluations = rows.drop_duplicates([*TRAINING, "eval_variant"])
+    if "train_cpu_seconds" not in rows.columns:
+        return (
+            "No row records CPU seconds (written before they were recorded): the seconds above are wall time."
+        )
+    trained = trainings[trainings["train_cpu_seconds"].notna()]
+    evaluated = evaluations[evaluations["eval_cpu_seconds"].notna()]
+    cpu = float(trained["train_cpu_seconds"].sum() + evaluated["eval_cpu_seconds"].sum())
+    wall = float(
+        trained["train_seconds"].sum() + (evaluated["seconds_per_episode"] * evaluated["episodes"]).sum()
+    )
+    if not wall:
+        return "No row records CPU seconds: the seconds above are wall time."
+    return (
+        f"CPU time, recorded by {len(trained)} of {len(trainings)} trainings and {len(evaluated)} of "
+        f"{len(evaluations)} evaluations: {cpu:,.0f} s against {wall:,.0f} s of wall time for the same work "
+        f"(CPU / wall {cpu / wall:.2f}: about 1 on a quiet machine, lower when jobs waited for a core)."
+    )
 
 
 def main() -> None:

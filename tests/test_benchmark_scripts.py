@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import subprocess
 import sys
 from pathlib import Path
@@ -68,6 +69,20 @@ def test_measured_time_counts_a_training_once_per_split_and_an_evaluation_once_p
     assert "| bc | 100 | 2 | 80 | 30 | 50 | 40 | 8 |" in done.stdout  # 5 s on base + 2.5 s on gen, shown as 8
     assert "| abil-bc | 50 | 1 | 20 | 20 | 20 | 20 | 0 |" in done.stdout
     assert "about 1 minutes on 2 worker(s)" in done.stdout  # (80 + 20 + 7.5) s / 2 workers
+
+
+def test_measured_time_gives_cpu_seconds_where_rows_record_them(tmp_path: Path) -> None:
+    rows = [
+        make_row(train_seconds=40.0, train_cpu_seconds=20.0, seconds_per_episode=1.0, episodes=10),
+        make_row(seed=1, train_seconds=10.0, seconds_per_episode=0.0),  # written before CPU time was kept
+    ]
+    rows[0] = dataclasses.replace(rows[0], eval_cpu_seconds=5.0)
+    csv_path = tmp_path / "board.csv"
+    csv_path.write_text(format_csv(rows), encoding="utf-8")
+    done = run_measured(str(csv_path))
+    assert done.returncode == 0, done.stderr
+    assert "recorded by 1 of 2 trainings and 1 of 2 evaluations: 25 s against 50 s" in done.stdout
+    assert "(CPU / wall 0.50:" in done.stdout
 
 
 def test_measured_time_names_a_file_that_is_not_a_leaderboard(tmp_path: Path) -> None:

@@ -42,7 +42,7 @@ def test_the_same_job_on_two_fresh_caches_gives_identical_rows(tmp_path):
     for row in first:  # where it was computed: a benchmark worker runs one torch thread
         assert row.cpu_model == machine.cpu_model() != ""
         assert (row.torch_version, row.torch_threads) == (torch.__version__, 1)
-        assert 0 < row.train_cpu_seconds < 10 * row.train_seconds and 0 < row.eval_cpu_seconds  # process time
+        assert 0 < row.train_cpu_seconds < 10 * row.train_seconds and row.eval_cpu_seconds > 0  # process time
 
 
 def test_the_cpu_model_is_the_first_model_name_of_cpuinfo(tmp_path, monkeypatch):
