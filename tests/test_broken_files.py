@@ -36,11 +36,13 @@ def edit(path: Path, old: str, new: str) -> None:
     path.write_text(text.replace(old, new, 1))
 
 
-def run(root: Path, *args: str, code: str | None = None) -> subprocess.CompletedProcess:
-    """``python -m minibehavior_abil ARGS`` (or ``python -c CODE``) on the data under ``root``."""
+def run(
+    root: Path, *args: str, code: str | None = None, cwd: Path | None = None
+) -> subprocess.CompletedProcess:
+    """``python -m minibehavior_abil ARGS`` (or ``python -c CODE``) on the data under ``root``, from ``cwd``."""
     env = {**os.environ, "ABIL_BENCH_ROOT": str(root), "PYTHONPATH": str(PACKAGE_PARENT)}
     command = [sys.executable, "-c", code] if code else [sys.executable, "-m", "minibehavior_abil", *args]
-    result = subprocess.run(command, env=env, capture_output=True, text=True, timeout=120)
+    result = subprocess.run(command, env=env, capture_output=True, text=True, timeout=120, cwd=cwd)
     assert "Traceback" not in result.stdout + result.stderr, result.stdout + result.stderr
     return result
 
@@ -85,6 +87,16 @@ def test_validate_reports_every_broken_file_in_one_pass(root):
     errors = [line for line in result.stdout.splitlines() if ": " in line and not line.startswith("note")]
     assert len(errors) == 3, result.stdout
     assert "unknown category 'spaceship'" in result.stdout and "did you mean 'pre'?" in result.stdout
+
+
+def test_a_task_error_is_printed_and_counted_once_however_its_file_is_named(root):
+    """Named relatively (``tasks``) and reached again by absolute path (a suite or knowledge base loading the
+    task, or the same file given twice), a task file's error is one line and one error."""
+    edit(root / "tasks" / "making_tea.yaml", "\nmax_steps:", "\nmax_step:")
+    result = run(root, "validate", "tasks", "knowledge", str(root / "tasks" / "making_tea.yaml"), cwd=root)
+    assert result.returncode == 2
+    assert result.stdout.count("max_step: unknown key") == 1, result.stdout
+    assert result.stdout.rstrip().endswith(", 1 errors"), result.stdout
 
 
 def test_a_domain_typo_is_reported_once(root):
@@ -176,6 +188,25 @@ goal: (and (ontop printer_0 table_0) (toggled_on printer_0))
             ["goal", "cabinet is furniture; only items are ontop something"],
             9,
         ),
+        (
+            TASK.replace("  - (onfloor printer_0)\n", "  - (onfloor printer_0)\n  - (soaked table_0)\n"),
+            [
+                "init.1",
+                "(soaked table_0): category 'table' has no ability 'soaked'",
+                "valid choices: dusty, stained",
+            ],
+            9,
+        ),
+        (
+            TASK.replace("(toggled_on printer_0)", "(not (open printer_0))"),
+            ["goal", "category 'printer' has no ability 'open'", "valid choices: dusty, toggled_on"],
+            9,
+        ),
+        (
+            TASK.replace("(toggled_on printer_0)", "(forall (?t - table cabinet) (open ?t))"),
+            ["goal", "(open ?t): category 'table' has no ability 'open'"],
+            9,
+        ),
     ],
     ids=[
         "duplicate top key",
@@ -187,6 +218,9 @@ goal: (and (ontop printer_0 table_0) (toggled_on printer_0))
         "inside a category",
         "inside a quantified table",
         "furniture on top",
+        "ability in init",
+        "ability in goal",
+        "ability of a quantified category",
     ],
 )
 def test_file_problems_are_named(tmp_path, text, needles, line):

@@ -9,6 +9,7 @@ with the engine (the spec layer does not know the engine).
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
@@ -141,6 +142,26 @@ def check_suite(path: Path) -> list[SpecError]:
     return errors
 
 
+def _identity_path(path: Path) -> Path:
+    """``path`` made absolute, so ``tasks/x.yaml`` and ``/root/tasks/x.yaml`` are one file."""
+    return Path(os.path.abspath(path))
+
+
+def _identity(error: SpecError) -> tuple:
+    """What makes two errors the same problem: the same file (however it was named), line, key and message.
+
+    A task file's error reached through the path the user typed (relative) and again through a suite or a
+    knowledge base that loads the task by its absolute path is one problem, printed and counted once.
+    """
+    return (
+        _identity_path(Path(error.file)),
+        error.line,
+        error.key,
+        error.message,
+        tuple(error.choices or ()),
+    )
+
+
 def validate_paths(
     paths: Iterable[str | Path],
     task_check: TaskCheck = parse_task,
@@ -160,12 +181,18 @@ def validate_paths(
         note: receives one line per broken file that held others back.
     """
     errors: list[SpecError] = []
+    seen: dict[tuple, SpecError] = {}
     held_back: dict[str, list[str]] = {}
-    for path in expand_paths(paths):
+    files: dict[Path, Path] = {}
+    for path in expand_paths(paths):  # a file named twice (relative and absolute) is checked once
+        files.setdefault(_identity_path(path), path)
+    for path in files.values():
         for error in check_file(path, task_check, babyai_check):
-            if any(error.format() == known.format() for known in errors):
-                held_back.setdefault(error.file, []).append(path.name)
+            known = seen.get(_identity(error))
+            if known is not None:
+                held_back.setdefault(known.file, []).append(path.name)
                 continue
+            seen[_identity(error)] = error
             errors.append(error)
     for file, dependents in held_back.items():
         if note is not None:

@@ -64,6 +64,8 @@ def check_formula(
             raise SpecError(file, message, key=key, line=line)
         for position, arg in enumerate(atom.args):
             _check_argument(atom, position, arg, bound, spec_objects, where, category_args)
+        if atom.pred in ABILITIES:
+            _check_ability(atom, variable_types(expr), spec_objects, catalog, where)
     relation = relation_problem(expr, spec_objects, catalog)
     if relation is not None:
         raise SpecError(file, relation[0], key=key, line=line, choices=relation[1])
@@ -89,6 +91,34 @@ def _check_argument(
     elif arg not in names and not (category_args and position == 1 and arg in spec_objects):
         choices = sorted(names | (set(spec_objects) if category_args and position == 1 else set()))
         raise SpecError(file, f"unknown object {arg!r}", key=key, line=line, choices=choices)
+
+
+def _check_ability(
+    atom: logic.Atom,
+    variables: dict[str, tuple[str, ...]],
+    spec_objects: dict[str, list[str]],
+    catalog: Catalog,
+    where: Where,
+) -> None:
+    """An ability atom names objects whose category has that ability in the catalog.
+
+    Without this, ``(soaked microwave_0)`` in ``init`` silently makes a microwave soaked and a goal on it can
+    never be reached (the dynamics only change the abilities a category has).
+    """
+    file, key, line = where
+    arg = atom.args[0]
+    if arg.startswith("?"):
+        categories = variables.get(arg, ())
+    else:
+        categories = tuple(cat for cat, names in spec_objects.items() if arg in names or arg == cat)
+    for category in categories:
+        abilities = catalog[category].abilities
+        if atom.pred not in abilities:
+            message = (
+                f"({atom.pred} {arg}): category {category!r} has no ability {atom.pred!r} in {catalog.path}"
+            )
+            message += "" if abilities else " (it has no abilities at all)"
+            raise SpecError(file, message, key=key, line=line, choices=abilities)
 
 
 def bound_variables(expr: logic.Expr) -> set[str]:
