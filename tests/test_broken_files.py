@@ -125,6 +125,28 @@ def test_validate_fails_a_suite_task_without_a_knowledge_base(root):
     assert "task 'sorting_books' has no knowledge base" in result.stdout
 
 
+def test_a_task_without_a_knowledge_base_is_a_warning_unless_a_suite_needs_one(root):
+    printer = (root / "tasks" / "installing_a_printer.yaml").read_text()
+    (root / "tasks" / "printing_twice.yaml").write_text(
+        printer.replace("key: installing_a_printer", "key: printing_twice")
+    )
+    alone = run(root, "validate", str(root / "tasks"), str(root / "knowledge"))
+    assert alone.returncode == 0, alone.stdout
+    warnings = [line for line in alone.stdout.splitlines() if line.startswith("warning: ")]
+    assert (
+        len(warnings) == 1
+        and "printing_twice.yaml: task 'printing_twice' has no knowledge base" in warnings[0]
+    )
+    (root / "knowledge" / "sorting_books.yaml").unlink()  # listed by the minibehavior suites, which need one
+    listed = run(root, "validate", str(root / "tasks" / "sorting_books.yaml"))
+    assert listed.returncode == 2, listed.stdout
+    assert "minibehavior.yaml" in listed.stdout and "suite 'minibehavior' needs one" in listed.stdout
+    everything = run(root, "validate")
+    assert everything.stdout.count("task 'sorting_books' has no knowledge base") == 2, (
+        everything.stdout
+    )  # 2 suites
+
+
 def test_validate_fails_a_suite_task_whose_knowledge_base_does_not_fit(root):
     printer = (root / "knowledge" / "installing_a_printer.yaml").read_text()
     (root / "knowledge" / "sorting_books.yaml").write_text(

@@ -126,7 +126,9 @@ def validate_command(
     from minibehavior_abil.spec.checks import default_paths, expand_paths
 
     files = expand_paths(paths) if paths else default_paths()
-    errors = validate_paths(files, note=lambda line: typer.echo(f"note: {line}"))
+    errors = validate_paths(
+        files, note=lambda line: typer.echo(f"note: {line}"), warn=lambda line: typer.echo(f"warning: {line}")
+    )
     for error in errors:
         typer.echo(error.format().replace("\n", " "))
     typer.echo(f"{len(files)} files checked, {len(errors)} errors")

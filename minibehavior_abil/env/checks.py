@@ -55,8 +55,10 @@ def check_babyai_layouts(path: Path) -> list[SpecError]:
     return errors
 
 
-def validate_paths(paths: Iterable[str | Path], note: checks.Note | None = None) -> list[SpecError]:
+def validate_paths(
+    paths: Iterable[str | Path], note: checks.Note | None = None, warn: checks.Note | None = None
+) -> list[SpecError]:
     """Validate files and folders like :func:`minibehavior_abil.spec.checks.validate_paths`, sampling tasks."""
     return checks.validate_paths(
-        paths, task_check=check_sampling, note=note, babyai_check=check_babyai_layouts
+        paths, task_check=check_sampling, note=note, babyai_check=check_babyai_layouts, warn=warn
     )

@@ -13,14 +13,14 @@ import os
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
-from minibehavior_abil.resources import knowledge_dir, tasks_dir
+from minibehavior_abil.resources import knowledge_dir, knowledge_file, tasks_dir
 from minibehavior_abil.spec import babyai
 from minibehavior_abil.spec.catalog import Catalog, load_catalog, parse_catalog
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.fsm.machine import check_knowledge_file
 from minibehavior_abil.spec.perturb.kinds import KINDS_FILE, parse_kinds_file
 from minibehavior_abil.spec.suite import parse_suite_file
-from minibehavior_abil.spec.suite_model import Environment
+from minibehavior_abil.spec.suite_model import Environment, Suite
 from minibehavior_abil.spec.task import parse_task_file
 from minibehavior_abil.spec.yamlio import load_yaml
 
@@ -112,6 +112,27 @@ def parse_babyai_task(path: Path) -> list[SpecError]:
     return []
 
 
+def needs_knowledge(suite: Suite) -> bool:
+    """Whether every task the suite lists needs a knowledge base.
+
+    A Mini-BEHAVIOR suite's demonstrations come from the knowledge-driven expert, which follows the task's
+    knowledge base, so a task without one cannot be run at all; another suite's tasks (BabyAI's, made by
+    minigrid's bot) are checked by its own task module.
+    """
+    return suite.environment.tasks == Environment().tasks
+
+
+def _no_knowledge(path: Path, suite: Suite, index: int, kb_path: Path) -> SpecError:
+    """The error of the ``index``-th task of a suite (file ``path``) that has no knowledge base."""
+    _, lines = load_yaml(path)
+    task = suite.tasks[index]
+    message = (
+        f"task {task!r} has no knowledge base and suite {suite.name!r} needs one: write {kb_path} "
+        "(format: docs/knowledge.md) or remove the task from the suite"
+    )
+    return SpecError(path, message, key=f"tasks[{index}]", line=lines.line(("tasks", index)))
+
+
 def check_suite(path: Path) -> list[SpecError]:
     """Parse a suite, then check that every task it names has a knowledge base that fits it.
 
@@ -119,27 +140,54 @@ def check_suite(path: Path) -> list[SpecError]:
     variant of the task, would only fail once a run reaches it; here it is one error per task.
     """
     suite = parse_suite_file(path)
-    if suite.environment.tasks != Environment().tasks:
+    if not needs_knowledge(suite):
         return []  # another suite's tasks (BabyAI): its task module checked them; it has no knowledge bases yet
     _, lines = load_yaml(path)
     errors = []
     for index, task in enumerate(suite.tasks):
-        where = {"key": f"tasks[{index}]", "line": lines.line(("tasks", index))}
-        kb_path = knowledge_dir() / f"{task}.yaml"
+        kb_path = knowledge_file(task)
         if not kb_path.is_file():
-            message = (
-                f"task {task!r} has no knowledge base: write {kb_path} (format: docs/knowledge.md) "
-                "or remove the task from the suite"
-            )
-            errors.append(SpecError(path, message, **where))
+            errors.append(_no_knowledge(path, suite, index, kb_path))
             continue
         try:
             check_knowledge_file(kb_path)
         except SpecError as exc:
-            errors.append(
-                SpecError(path, f"task {task!r}: its knowledge base does not fit it: {exc}", **where)
-            )
+            message = f"task {task!r}: its knowledge base does not fit it: {exc}"
+            errors.append(SpecError(path, message, key=f"tasks[{index}]", line=lines.line(("tasks", index))))
     return errors
+
+
+def knowledge_problems(path: Path) -> tuple[list[SpecError], list[str]]:
+    """``(errors, warnings)`` about the knowledge base of the task file ``path``.
+
+    A task without a knowledge base is an error for every suite that lists it and needs one (the same error
+    as the suite's own check, so it is reported once), else one warning: it registers and renders, but no
+    expert can make its demonstrations until ``knowledge/<key>.yaml`` exists.
+    """
+    key = path.stem
+    kb_path = knowledge_file(key)
+    beside = path.parent.parent / "knowledge" / f"{key}.yaml"  # a copied tasks/ + knowledge/ tree
+    if kb_path.is_file() or beside.is_file():
+        return [], []
+    errors = []
+    for suite_path in _suite_files(path):
+        try:
+            suite = parse_suite_file(suite_path)
+        except SpecError:
+            continue  # a broken suite reports its own error
+        if needs_knowledge(suite) and key in suite.tasks:
+            errors.append(_no_knowledge(suite_path, suite, suite.tasks.index(key), kb_path))
+    warning = (
+        f"{path}: task {key!r} has no knowledge base ({kb_path}); no suite that lists it needs one, "
+        "but the expert cannot make its demonstrations without it (format: docs/knowledge.md)"
+    )
+    return errors, [] if errors else [warning]
+
+
+def _suite_files(path: Path) -> list[Path]:
+    """The suite files that may list the task file ``path``: the package's and those beside the file."""
+    folders = dict.fromkeys(_identity_path(d) for d in (tasks_dir() / "suites", path.parent / "suites"))
+    return [p for folder in folders if folder.is_dir() for p in sorted(folder.glob("*.yaml"))]
 
 
 def _identity_path(path: Path) -> Path:
@@ -167,6 +215,7 @@ def validate_paths(
     task_check: TaskCheck = parse_task,
     note: Note | None = None,
     babyai_check: BabyAICheck | None = None,
+    warn: Note | None = None,
 ) -> list[SpecError]:
     """Validate files and folders (folders: every YAML below them); all problems, in file order.
 
@@ -179,6 +228,8 @@ def validate_paths(
         task_check: what to do with a task file (default: parse it).
         babyai_check: what to do with a BabyAI task file (default: parse it).
         note: receives one line per broken file that held others back.
+        warn: receives one line per problem that is not an error (a task no suite needs a knowledge base of,
+            without one).
     """
     errors: list[SpecError] = []
     seen: dict[tuple, SpecError] = {}
@@ -187,7 +238,12 @@ def validate_paths(
     for path in expand_paths(paths):  # a file named twice (relative and absolute) is checked once
         files.setdefault(_identity_path(path), path)
     for path in files.values():
-        for error in check_file(path, task_check, babyai_check):
+        problems = check_file(path, task_check, babyai_check)
+        if not problems and kind_of(path) == "task":
+            problems, warnings = knowledge_problems(path)
+            for line in warnings if warn is not None else ():
+                warn(line)
+        for error in problems:
             known = seen.get(_identity(error))
             if known is not None:
                 held_back.setdefault(known.file, []).append(path.name)
