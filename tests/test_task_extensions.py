@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from minibehavior_abil.env.household import HouseholdEnv
-from minibehavior_abil.env.sampler import goal_demands
+from minibehavior_abil.env.sampler import goal_demands, plan_init, sample_world
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import load_catalog
 from minibehavior_abil.spec.errors import SpecError
@@ -103,3 +103,28 @@ def test_nextto_demands_keep_room_around_the_sink():
         free_counts.append(sum(env.world.is_empty(*c) for c in ring - set(sink.cells)))
     assert min(free_counts) >= 6 + 1, free_counts  # six goal items and one spare cell
     assert np.mean(free_counts) >= 7
+
+
+@pytest.mark.parametrize(
+    "entry",
+    [
+        "(forall (?s - shoe) (and (onfloor ?s) (dusty ?s) (not (stained ?s))))",
+        "(and (forall (?s - shoe) (onfloor ?s)) (forall (?s - shoe) (and (dusty ?s) (not (stained ?s)))))",
+        "(forall (?s - shoe) (forall (?t - shoe) (and (onfloor ?s) (dusty ?t))))",
+    ],
+    ids=["forall over a conjunction", "conjunction of foralls", "nested forall"],
+)
+def test_init_quantifier_forms_ground_into_the_planned_literals(entry):
+    """The documented init forms (docs/architecture.md): each grounds into literals the sampler makes true."""
+    text = (
+        "key: shoes\nversion: 0\ndescription: two shoes\nroom: {size: 8}\nmax_steps: 30\n"
+        f"objects: {{shoe: 2, towel: 1}}\ninit:\n  - {entry!r}\ngoal: (forall (?s - shoe) (not (dusty ?s)))\n"
+    )
+    (spec,) = parse_task_file("shoes.yaml", text=text)
+    plan = plan_init(spec, load_catalog())
+    assert plan.placement == {"shoe_0": ("onfloor", None), "shoe_1": ("onfloor", None)}
+    states = set(plan.states)
+    assert {("dusty", "shoe_0", True), ("dusty", "shoe_1", True)} <= states
+    assert "stained" not in entry or {("stained", "shoe_0", False), ("stained", "shoe_1", False)} <= states
+    world = sample_world(spec, load_catalog(), np.random.default_rng(0), plan)
+    assert all(world.by_name[f"shoe_{i}"].states["dusty"] for i in range(2))

@@ -138,7 +138,23 @@ BAD_TASKS = [
     (
         "init not one atom",
         _edit("(onfloor printer_0)", "(or (onfloor printer_0) (onfloor table_0))"),
-        ["init.0", "an init entry is one atom"],
+        ["init.0", "an init entry is a literal (atom or (not atom)), a conjunction", "(or (onfloor"],
+        8,
+    ),
+    (
+        "exists in init",
+        _edit("(onfloor printer_0)", "(exists (?t - table) (ontop printer_0 ?t))"),
+        [
+            "init.0",
+            "(forall (?x - category ...) entry)",
+            "'(exists (?t - table) (ontop printer_0 ?t))' is not one",
+        ],
+        8,
+    ),
+    (
+        "exists under a forall in init",
+        _edit("(onfloor printer_0)", "(forall (?p - printer) (exists (?t - table) (ontop ?p ?t)))"),
+        ["init.0", "is not one"],
         8,
     ),
     (

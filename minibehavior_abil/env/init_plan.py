@@ -35,7 +35,7 @@ class InitPlan:
 
 
 def plan_init(spec: TaskSpec, catalog: Catalog) -> InitPlan:
-    """Ground the init atoms (forall over instances) and group them per object."""
+    """Ground the init entries (``and`` and ``forall`` over instances, nested) and group the literals per object."""
     placement: dict[str, tuple[str, str | None]] = {}
     rooms: dict[str, int] = {}
     states: list[tuple[str, str, bool]] = []
@@ -46,9 +46,10 @@ def plan_init(spec: TaskSpec, catalog: Catalog) -> InitPlan:
             if fact[0] == "inroom":
                 rooms[fact[1]] = int(fact[2])
             elif fact[0] in PLACEMENTS:
-                if fact[1] in placement:
+                where = (fact[0], fact[2] if len(fact) > 2 else None)
+                if placement.get(fact[1], where) != where:  # a nested forall may repeat the same placement
                     raise SamplingError(f"{spec.path}: {fact[1]} has two placements in init")
-                placement[fact[1]] = (fact[0], fact[2] if len(fact) > 2 else None)
+                placement[fact[1]] = where
             else:
                 states.append((fact[0], fact[1], value))
     return InitPlan(placement, rooms, tuple(states), goal_demands(spec, catalog), spec.grounded_goal())

@@ -165,16 +165,31 @@ def check_footprints(
             raise SpecError(file, message, key=key, line=line)
 
 
+INIT_FORMS = (
+    "an init entry is a literal (atom or (not atom)), a conjunction (and entry ...) or "
+    "(forall (?x - category ...) entry) of init entries"
+)
+"""The init forms the sampler can make true: each grounds into a conjunction of literals."""
+
+
 def check_init_atom(expr: logic.Expr, file: str, key: str, line: int | None) -> None:
-    """An init entry is one (possibly negated, possibly universally quantified) settable atom."""
-    body = expr
-    while isinstance(body, logic.Forall):
-        body = body.body
-    negated = isinstance(body, logic.Not)
-    inner = body.item if negated else body
+    """An init entry grounds into settable literals: a literal, or ``and`` / ``forall`` of init entries.
+
+    ``exists``, ``or``, ``imply`` and ``forn`` would ask the sampler to choose among layouts; they are refused
+    with the forms that work.
+    """
+    if isinstance(expr, logic.Forall):
+        check_init_atom(expr.body, file, key, line)
+        return
+    if isinstance(expr, logic.And):
+        for item in expr.items:
+            check_init_atom(item, file, key, line)
+        return
+    negated = isinstance(expr, logic.Not)
+    inner = expr.item if negated else expr
     if not isinstance(inner, logic.Atom):
-        message = "an init entry is one atom, (not atom) or (forall (?x - c) atom)"
-        raise SpecError(file, message, key=key, line=line)
+        form = logic.to_text(expr)
+        raise SpecError(file, f"{INIT_FORMS}; {form!r} is not one", key=key, line=line)
     if inner.pred in DERIVED_STATES:
         message = (
             f"{inner.pred!r} is derived by the simulator (inside a cold source); it cannot be set in init"
