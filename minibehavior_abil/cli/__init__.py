@@ -1,8 +1,8 @@
 """``abil-bench``: the command line. Thin: parse arguments, call one function, print the result.
 
 Each group of commands lives in its own module (``cli.tasks``: list, validate; ``cli.view``: render, play;
-``cli.learn``: demos, train, eval; ``cli.run``: run, leaderboard; ``cli.knowledge``: check-knowledge). Heavy
-imports stay inside the commands.
+``cli.learn``: demos, train, eval; ``cli.run``: run, leaderboard; ``cli.knowledge``: check-knowledge;
+``cli.horizon``: horizon). Heavy imports stay inside the commands.
 """
 
 from __future__ import annotations
@@ -21,9 +21,9 @@ app = typer.Typer(
 
 
 def _register_commands() -> None:
-    from minibehavior_abil.cli import knowledge, learn, run, tasks, view
+    from minibehavior_abil.cli import horizon, knowledge, learn, run, tasks, view
 
-    for group in (tasks, view, knowledge, learn, run):
+    for group in (tasks, horizon, view, knowledge, learn, run):
         group.register(app)
 
 
