@@ -2,7 +2,7 @@
 
 Each group of commands lives in its own module (``cli.tasks``: list, validate; ``cli.view``: render, play;
 ``cli.learn``: demos, train, eval; ``cli.run``: run, leaderboard; ``cli.knowledge``: check-knowledge;
-``cli.horizon``: horizon). Heavy imports stay inside the commands.
+``cli.horizon``: horizon; ``cli.compare``: compare). Heavy imports stay inside the commands.
 """
 
 from __future__ import annotations
@@ -21,9 +21,9 @@ app = typer.Typer(
 
 
 def _register_commands() -> None:
-    from minibehavior_abil.cli import horizon, knowledge, learn, run, tasks, view
+    from minibehavior_abil.cli import compare, horizon, knowledge, learn, run, tasks, view
 
-    for group in (tasks, horizon, view, knowledge, learn, run):
+    for group in (tasks, horizon, view, knowledge, learn, run, compare):
         group.register(app)
 
 
