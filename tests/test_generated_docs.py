@@ -73,3 +73,35 @@ def test_readme_results_tables_are_copies_of_the_committed_leaderboards() -> Non
     assert not stale, (
         f"README Results rows not in leaderboard/minibehavior*.md (rerun abil-bench leaderboard?): {stale}"
     )
+
+
+def test_one_tasks_section_is_rebuilt_alone_to_the_full_page(tmp_path) -> None:
+    """``tasks_doc --tasks KEY`` regenerates that task's section and keeps the others: the full page results."""
+    from minibehavior_abil.reporting import tasks_doc
+
+    page = tmp_path / "tasks.md"
+    full = render()
+    page.write_text(full.replace("Goal: `(forall (?b - book)", "Goal: `(stale", 1), encoding="utf-8")
+    assert page.read_text(encoding="utf-8") != full
+    tasks_doc.main(["--out", str(page), "--tasks", "boxing_books_up_for_storage"])
+    assert page.read_text(encoding="utf-8") == full
+
+
+def test_one_tasks_expert_lengths_are_rebuilt_alone_to_the_full_page(tmp_path) -> None:
+    """``experts.report --tasks KEY`` measures that task again and keeps the other rows: the full page results."""
+    from minibehavior_abil.experts import report
+
+    specs = [s for s in all_specs() if s.key in ("installing_a_printer", "opening_packages")]
+    full = report.length_table(range(2), specs=specs)
+    stale = full.replace("| installing_a_printer | base | 2/2 |", "| installing_a_printer | base | 0/2 |")
+    assert stale != full
+    assert report.update_table(stale, ["installing_a_printer"], range(2), specs=specs) == full
+    with pytest.raises(ValueError, match="not measured on seeds 0..2"):
+        report.update_table(full, ["installing_a_printer"], range(3), specs=specs)
+    page = DOCS / "expert_lengths.md"
+    if not page.is_file():
+        pytest.skip("docs/ is not part of this checkout")
+    copy = tmp_path / "expert_lengths.md"  # the committed page is a full rebuild over 200 seeds
+    copy.write_text(page.read_text(encoding="utf-8"), encoding="utf-8")
+    report.main(["--seeds", "200", "--out", str(copy), "--tasks", "installing_a_printer"])
+    assert copy.read_text(encoding="utf-8") == page.read_text(encoding="utf-8")

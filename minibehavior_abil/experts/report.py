@@ -5,6 +5,10 @@ scripted expert's success count and mean length over 100 resets (``minibehavior_
 the reference study of the paper's code, section 1.4). Generate ``docs/expert_lengths.md`` with::
 
     python -m minibehavior_abil.experts.report --seeds 200 --out docs/expert_lengths.md
+
+and after adding or changing one task, measure only its rows (the others are kept)::
+
+    python -m minibehavior_abil.experts.report --seeds 200 --out docs/expert_lengths.md --tasks KEY
 """
 
 from __future__ import annotations
@@ -73,10 +77,9 @@ def read_paper(path: str | Path | None = None) -> dict[tuple[str, str], dict[str
     return {(row["task"], row["variant"]): row for row in csv.DictReader(text.splitlines())}
 
 
-def markdown(rows: Sequence[LengthRow], paper: dict[tuple[str, str], dict[str, str]]) -> str:
-    """The table as markdown, with a short legend."""
-    seeds = len(rows[0].lengths) if rows else 0
-    lines = [
+def _head(seeds: int) -> list[str]:
+    """The page's title, legend and table header for rows over seeds ``0..seeds-1``."""
+    return [
         "# Expert plan lengths",
         "",
         f"The knowledge-driven expert (`minibehavior_abil.experts`) on seeds 0..{seeds - 1} of every task and "
@@ -95,15 +98,73 @@ def markdown(rows: Sequence[LengthRow], paper: dict[tuple[str, str], dict[str, s
         "| paper MAX_STEPS | paper expert ok / 100 | paper expert mean |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for row in rows:
-        ref = paper.get((row.task, row.variant), {})
-        lines.append(
-            f"| {row.task} | {row.variant} | {row.successes}/{len(row.lengths)} | {row.mean:.1f} | "
-            f"{min(row.lengths)} | {max(row.lengths)} | {row.max_steps} | {row.share:.0%} | "
-            f"{ref.get('paper_max_steps', '') or '–'} | {ref.get('paper_expert_ok', '') or '–'} | "
-            f"{ref.get('paper_expert_mean', '') or '–'} |"
+
+
+def row_line(row: LengthRow, paper: dict[tuple[str, str], dict[str, str]]) -> str:
+    """One table row of the page."""
+    ref = paper.get((row.task, row.variant), {})
+    return (
+        f"| {row.task} | {row.variant} | {row.successes}/{len(row.lengths)} | {row.mean:.1f} | "
+        f"{min(row.lengths)} | {max(row.lengths)} | {row.max_steps} | {row.share:.0%} | "
+        f"{ref.get('paper_max_steps', '') or '–'} | {ref.get('paper_expert_ok', '') or '–'} | "
+        f"{ref.get('paper_expert_mean', '') or '–'} |"
+    )
+
+
+def markdown(rows: Sequence[LengthRow], paper: dict[tuple[str, str], dict[str, str]]) -> str:
+    """The table as markdown, with a short legend."""
+    seeds = len(rows[0].lengths) if rows else 0
+    return "\n".join([*_head(seeds), *(row_line(row, paper) for row in rows)]) + "\n"
+
+
+def page_lines(page: str) -> dict[tuple[str, str], str]:
+    """``(task, variant) -> its table row`` of a page :func:`markdown` wrote."""
+    out = {}
+    for line in page.splitlines():
+        cells = [cell.strip() for cell in line.split("|")[1:-1]]
+        if len(cells) == 11 and cells[0] not in ("task", "---"):
+            out[(cells[0], cells[1])] = line
+    return out
+
+
+def update_table(
+    page: str,
+    tasks: Sequence[str],
+    seeds: Sequence[int],
+    specs: Sequence[TaskSpec] | None = None,
+    paper: str | Path | None = None,
+) -> str:
+    """The page with the rows of ``tasks`` measured again on ``seeds`` and every other row kept as it is.
+
+    Rows follow the registry (``specs``, default every spec): a new variant or task gets its row in place, a
+    removed one's row goes. The result equals :func:`length_table` on the same seeds when the kept rows are
+    current, at the cost of the named tasks only.
+
+    Raises:
+        ValueError: a task is not registered, the page was measured on other seeds, or a kept row is missing.
+    """
+    specs = list(specs if specs is not None else all_specs())
+    keys = list(dict.fromkeys(spec.key for spec in specs))
+    unknown = [task for task in tasks if task not in keys]
+    if unknown:
+        raise ValueError(f"--tasks: unknown task {unknown[0]!r} (valid choices: {', '.join(keys)})")
+    head = _head(len(seeds))
+    if head[2] not in page.splitlines():
+        raise ValueError(
+            f"the page was not measured on seeds 0..{len(seeds) - 1}; pass the --seeds it was built with"
         )
-    return "\n".join(lines) + "\n"
+    kept = page_lines(page)
+    missing = [f"{s.key}/{s.variant}" for s in specs if s.key not in tasks and (s.key, s.variant) not in kept]
+    if missing:
+        raise ValueError(f"the page has no row of {', '.join(missing)}; add those tasks to --tasks")
+    reference = read_paper(paper)
+    lines = [
+        row_line(expert_lengths(spec, seeds), reference)
+        if spec.key in tasks
+        else kept[(spec.key, spec.variant)]
+        for spec in specs
+    ]
+    return "\n".join([*head, *lines]) + "\n"
 
 
 def length_table(
@@ -118,12 +179,23 @@ def length_table(
 
 
 def main(argv: Sequence[str] | None = None) -> None:
-    """Command line: ``--seeds N`` (default 200), ``--out PATH`` (default: print)."""
+    """Command line: ``--seeds N`` (default 200), ``--out PATH`` (default: print), ``--tasks KEY[,KEY]``
+    (measure only those tasks again and keep the other rows of the existing ``--out`` page)."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=200, help="seeds 0..N-1 per (task, variant)")
     parser.add_argument("--out", type=Path, default=None, help="write the markdown here")
+    parser.add_argument("--tasks", default=None, help="only these tasks' rows, in the existing --out page")
     args = parser.parse_args(argv)
-    text = length_table(range(args.seeds))
+    if args.tasks is None:
+        text = length_table(range(args.seeds))
+    elif args.out is None or not args.out.is_file():
+        parser.error("--tasks updates an existing page: give it with --out")
+    else:
+        tasks = [task.strip() for task in args.tasks.split(",")]
+        try:
+            text = update_table(args.out.read_text(encoding="utf-8"), tasks, range(args.seeds))
+        except ValueError as exc:
+            parser.error(str(exc))
     if args.out is None:
         print(text, end="")
     else:
