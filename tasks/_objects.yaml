@@ -19,10 +19,7 @@
 #   contain_levels  furniture only: the levels that hold items *inside* it (drop_in target levels, filled bottom-up);
 #                   always a subset of `levels`. Empty: not a container.
 #   walkable        furniture only: the agent may stand on an empty cell of it (only the bed).
-#   color           render colour: a minigrid colour (red, green, blue, purple, yellow, grey) or one of the extra
-#                   colours the renderer defines (orange, white, brown, pink, tan, l_blue, l_green, black, and one
-#                   more per category of the five tasks appended at the end, so each of those looks distinct).
-#                   Colours are not part of the observation.
+#   color           render colour: a name from the `colors:` table below. Colours are not part of the observation.
 #   abilities       the ability states (booleans, all false unless the task's init sets them) the category has,
 #                   a subset of: dusty, stained, soaked, open, toggled_on, sliced, cooked, frozen. Mapped from the
 #                   original property names: dustyable->dusty, stainable->stained, soakable->soaked,
@@ -41,6 +38,44 @@
 #                     cookware      carried, enables `cook` next to a toggled-on heat_source.
 #   The original's non-boolean "properties" cleaningTool, slicer, heatSource, coldSource, waterSource are roles here,
 #   not abilities.
+
+# Render colours, name: [red, green, blue] (0-255). A category's `color` names one of them; a new colour is a new
+# line here. Glyphs are not listed per category: within one colour, categories take the renderer's glyphs
+# (circle, square, diamond, ring, plus, bar, then the same with a light outline) in the order of their ids, so a
+# new category never changes an existing one's look. minigrid's six first, with minigrid's values; then the
+# household colours; then one per category of the five tasks appended at the end, so each of those looks distinct.
+colors:
+  red: [255, 0, 0]
+  green: [0, 255, 0]
+  blue: [0, 0, 255]
+  purple: [112, 39, 195]
+  yellow: [255, 255, 0]
+  grey: [100, 100, 100]
+  orange: [255, 140, 0]
+  white: [235, 235, 235]
+  brown: [140, 80, 35]
+  pink: [255, 150, 200]
+  tan: [210, 180, 140]
+  l_blue: [150, 205, 255]
+  l_green: [150, 230, 140]
+  black: [25, 25, 25]
+  beige: [225, 205, 160]
+  gold: [240, 190, 40]
+  khaki: [175, 165, 80]
+  lavender: [195, 165, 235]
+  maroon: [115, 25, 45]
+  olive: [110, 120, 30]
+  teal: [0, 135, 135]
+  cream: [255, 245, 200]
+  lime: [170, 240, 30]
+  crimson: [200, 15, 50]
+  magenta: [225, 40, 160]
+  navy: [25, 40, 125]
+  coral: [255, 115, 85]
+  indigo: [85, 45, 165]
+  cyan: [0, 220, 235]
+  plum: [130, 55, 110]
+  slate: [95, 115, 140]
 
 categories:
   # ------------------------------------------------------------------------------------------------ furniture

@@ -17,6 +17,7 @@ goal: (and (ontop printer_0 table_0) (toggled_on printer_0))
 GEN = "variants:\n  gen:\n    description: adds a basket\n    objects: {basket: 1}\n    init_add: [(onfloor basket_0)]\n"
 """A ``gen`` variant to append to :data:`TASK`: one basket more."""
 CATALOG = """\
+colors: {tan: [210, 180, 140], white: [235, 235, 235]}
 categories:
   table:
     furniture: true
@@ -26,4 +27,4 @@ categories:
     color: tan
     id: 1
 """
-"""A valid catalog of one category (a table)."""
+"""A valid catalog of one category (a table) and two colours."""

@@ -15,9 +15,12 @@ from minibehavior_abil.env import tiles
 from minibehavior_abil.env.drawing import SHAPES
 from minibehavior_abil.env.glyphs import assign_glyphs, glyph_of
 from minibehavior_abil.env.legend import PAD, legend_entries, legend_icon, legend_strip, with_legend
-from minibehavior_abil.env.render import COLORS, SLOTS, render_frame, view_cells
+from minibehavior_abil.env.render import SLOTS, render_frame, view_cells
 from minibehavior_abil.spec.catalog import load_catalog
-from minibehavior_abil.spec.vocabulary import COLORS as VOCABULARY_COLORS
+from minibehavior_abil.spec.errors import SpecError
+
+COLORS = load_catalog().colors
+"""The catalog's colour table (``colors:`` in tasks/_objects.yaml): name -> RGB."""
 
 TS = 32
 
@@ -55,8 +58,7 @@ def test_human_mode_headless():
 
 
 def test_every_catalog_colour_is_drawable():
-    assert set(VOCABULARY_COLORS) <= set(COLORS)
-    for name in VOCABULARY_COLORS:
+    for name in COLORS:
         world = make_world("book", "chair")
         book, chair = world.by_name["book_0"], world.by_name["chair_0"]
         book.category = dataclasses.replace(book.category, color=name)
@@ -186,8 +188,8 @@ def test_a_new_category_changes_no_other_glyph():
     newcomer = dataclasses.replace(
         red, name="zz_red_item", index=max(c.index for c in catalog.categories.values()) + 1
     )
-    before = assign_glyphs(tuple(catalog.categories.values()))
-    after = assign_glyphs((*catalog.categories.values(), newcomer))
+    before = assign_glyphs(tuple(catalog.categories.values()), catalog.colors)
+    after = assign_glyphs((*catalog.categories.values(), newcomer), catalog.colors)
     assert all(after[name] == glyph for name, glyph in before.items())
     assert (after["zz_red_item"].color, after["zz_red_item"].shape) not in {
         (g.color, g.shape) for n, g in before.items() if not catalog[n].furniture
@@ -214,3 +216,44 @@ def test_legend_names_every_category_of_the_task():
         icon = legend_icon(obj, 24)
         hits = [x for x in range(4000 - 24) if np.array_equal(band[:, x : x + 24], icon)]
         assert len(hits) == 1 or label == "agent" and hits, label
+
+
+# Frames of three tasks (seed 0, 16 px cells) as rendered on c064c03, when the colours were a Python table in
+# env/drawing.py; moving them to the catalog's colors: table changed no pixel. (A change to the sampler or the
+# renderer's marks changes these on purpose: recompute them then.)
+FRAME_DIGESTS = {
+    "sorting_books": "92d4f7e844c8d346182989bae09f4034b18787507c3c769a66912b3c846d4fff",
+    "cleaning_up_the_kitchen_only": "05c8c41e7be9fa522e470e774badce1f822076bf6746ab33b6c5d6c9dc109052",
+    "setting_up_candles": "3f50cd83244d1de91c832e00261c3d35c0403b61d5451e08ed9480de4da29936",
+}
+
+
+@pytest.mark.parametrize("key", sorted(FRAME_DIGESTS))
+def test_frames_are_the_pixels_they_were_before_colours_became_catalog_data(key):
+    import hashlib
+
+    from minibehavior_abil.env.household import HouseholdEnv
+
+    env = HouseholdEnv(key)
+    env.reset(seed=0)
+    frame = np.ascontiguousarray(render_frame(env.world, 16))
+    assert hashlib.sha256(frame.tobytes()).hexdigest() == FRAME_DIGESTS[key]
+
+
+def test_a_new_colour_is_one_line_of_the_catalog(data_copy):
+    """A category coloured with a colour the catalog's table gains draws in it: no Python involved."""
+    from minibehavior_abil.spec.catalog import parse_catalog
+
+    path = data_copy / "tasks" / "_objects.yaml"
+    text = path.read_text().replace("colors:\n", "colors:\n  aubergine: [97, 64, 81]\n", 1)
+    catalog = parse_catalog(path, text=text.replace("    color: tan\n", "    color: aubergine\n", 1))
+    changed = next(c for c in catalog.categories.values() if c.color == "aubergine")
+    glyph = assign_glyphs((changed,), catalog.colors)[changed.name]
+    assert glyph.rgb == (97, 64, 81)
+    key = (glyph.rgb, glyph.shape, glyph.outlined, ())  # what render.item_key gives an item of it
+    cell = tiles.tile(("floor", None, (None, key, None), None, False), 48)
+    x, y = (int(v * 48) for v in SLOTS[1])
+    assert tuple(int(c) for c in cell[y, x]) == (97, 64, 81)
+    unknown = text.replace("    color: tan\n", "    color: mauve\n", 1)
+    with pytest.raises(SpecError, match="unknown colour 'mauve': name one of the file's colors: table"):
+        parse_catalog(path, text=unknown)

@@ -12,7 +12,6 @@ from minibehavior_abil.env.observations import OBJECT_FEATURES
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.vocabulary import (
     ABILITIES,
-    COLORS,
     INIT_PREDICATES,
     OBJECT_ACTIONS,
     PREDICATE_ARITY,
@@ -62,7 +61,7 @@ def test_holds_answers_every_predicate():
 
 
 def test_vocabulary_has_no_duplicates():
-    for names in (ABILITIES, OBJECT_ACTIONS, ROLES, COLORS, INIT_PREDICATES):
+    for names in (ABILITIES, OBJECT_ACTIONS, ROLES, INIT_PREDICATES):
         assert len(names) == len(set(names))
     assert set(INIT_PREDICATES) - {"inroom"} <= set(PREDICATE_ARITY)
 
@@ -72,7 +71,7 @@ def test_catalog_uses_only_vocabulary_names():
         assert set(category.abilities) <= set(ABILITIES), category.name
         assert set(category.actions) <= set(OBJECT_ACTIONS), category.name
         assert set(category.roles) <= set(ROLES), category.name
-        assert category.color in COLORS, category.name
+        assert category.color in CATALOG.colors, category.name
 
 
 def test_every_role_ability_and_action_is_used_by_the_catalog():

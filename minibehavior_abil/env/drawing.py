@@ -1,4 +1,7 @@
-"""Drawing primitives for the renderer: colours, shapes as minigrid point tests, cached masks and painting.
+"""Drawing primitives for the renderer: shapes as minigrid point tests, cached masks and painting.
+
+The categories' colours are catalog data (``colors:`` in ``tasks/_objects.yaml``); only the marks' fixed colours
+are here.
 
 A shape is a small tuple spec (``("circle", cx, cy, r)``, ``("rect", x0, x1, y0, y1)``, ...) in cell fractions;
 its mask on a supersampled tile is computed once with minigrid's ``fill_coords`` and cached.
@@ -9,11 +12,9 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from functools import lru_cache
-from types import MappingProxyType
 from typing import Any
 
 import numpy as np
-from minigrid.core.constants import COLORS as MINIGRID_COLORS
 from minigrid.utils.rendering import (
     fill_coords,
     point_in_circle,
@@ -26,38 +27,6 @@ from minigrid.utils.rendering import (
 RGB = tuple[int, int, int]
 Spec = tuple[Any, ...]
 
-#: Render colours: minigrid's six plus the catalog's extra household colours.
-COLORS: MappingProxyType[str, RGB] = MappingProxyType(
-    {name: (int(c[0]), int(c[1]), int(c[2])) for name, c in MINIGRID_COLORS.items()}
-    | {
-        "orange": (255, 140, 0),
-        "white": (235, 235, 235),
-        "brown": (140, 80, 35),
-        "pink": (255, 150, 200),
-        "tan": (210, 180, 140),
-        "l_blue": (150, 205, 255),
-        "l_green": (150, 230, 140),
-        "black": (25, 25, 25),
-        # one per category of the five tasks appended to tasks/_objects.yaml, each distinct
-        "beige": (225, 205, 160),
-        "gold": (240, 190, 40),
-        "khaki": (175, 165, 80),
-        "lavender": (195, 165, 235),
-        "maroon": (115, 25, 45),
-        "olive": (110, 120, 30),
-        "teal": (0, 135, 135),
-        "cream": (255, 245, 200),
-        "lime": (170, 240, 30),
-        "crimson": (200, 15, 50),
-        "magenta": (225, 40, 160),
-        "navy": (25, 40, 125),
-        "coral": (255, 115, 85),
-        "indigo": (85, 45, 165),
-        "cyan": (0, 220, 235),
-        "plum": (130, 55, 110),
-        "slate": (95, 115, 140),
-    }
-)
 #: Glyphs of the categories (items draw them, furniture stamps them in a corner). No triangle: that is the agent.
 SHAPES = ("circle", "square", "diamond", "ring", "plus", "bar")
 OUTLINE, YELLOW, RED_DOT, DROP, ICE = (

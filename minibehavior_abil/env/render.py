@@ -34,12 +34,11 @@ import os
 
 import numpy as np
 
-from minibehavior_abil.env.drawing import COLORS
 from minibehavior_abil.env.glyphs import glyph_of
 from minibehavior_abil.env.tiles import SLOTS, FurnitureKey, ItemKey, tile
 from minibehavior_abil.env.world import Obj, World
 
-__all__ = ["COLORS", "SLOTS", "HumanWindow", "furniture_key", "item_key", "render_frame", "view_cells"]
+__all__ = ["SLOTS", "HumanWindow", "furniture_key", "item_key", "render_frame", "view_cells"]
 
 
 def _marks(obj: Obj) -> tuple[str, ...]:
@@ -49,7 +48,7 @@ def _marks(obj: Obj) -> tuple[str, ...]:
 def item_key(obj: Obj) -> ItemKey:
     """What an item's drawing depends on: colour, glyph, outline and true states."""
     glyph = glyph_of(obj.category)
-    return (glyph.color, glyph.shape, glyph.outlined, _marks(obj))
+    return (glyph.rgb, glyph.shape, glyph.outlined, _marks(obj))
 
 
 def furniture_key(obj: Obj, x: int, y: int) -> FurnitureKey:
@@ -64,7 +63,7 @@ def furniture_key(obj: Obj, x: int, y: int) -> FurnitureKey:
     )
     glyph = glyph_of(cat)
     return (
-        glyph.color,
+        glyph.rgb,
         glyph.shape,
         glyph.outlined,
         style,

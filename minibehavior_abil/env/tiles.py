@@ -14,10 +14,10 @@ import numpy as np
 from minigrid.utils.rendering import downsample
 
 from minibehavior_abil.env.drawing import (
-    COLORS,
     ICE,
     OUTLINE,
     RED_DOT,
+    RGB,
     YELLOW,
     dot,
     drop,
@@ -30,6 +30,7 @@ from minibehavior_abil.env.drawing import shape as glyph_shape
 
 SUB = 3  # supersampling factor, as in minigrid
 WALL, GRID, AGENT = (100, 100, 100), (70, 70, 70), (255, 0, 0)
+SILL = (140, 80, 35)  # a doorway's sill: the catalog's brown, fixed here because doors are no category
 #: Item slot centres per level (x, y as fractions of the cell) and the item radius.
 SLOTS = ((0.32, 0.68), (0.5, 0.5), (0.68, 0.32))
 ITEM_R, CARRIED_R, RIM, STAMP = 0.22, 0.13, 0.04, (0.79, 0.79, 0.12)
@@ -43,14 +44,13 @@ SPECKS = (
     (0.83, 0.12),
     (0.08, 0.7),
 )
-ItemKey = tuple[str, str, bool, tuple[str, ...]]  # colour, glyph, light outline, true states
+ItemKey = tuple[RGB, str, bool, tuple[str, ...]]  # colour, glyph, light outline, true states
 FurnitureKey = tuple[Any, ...]  # colour, glyph, light outline, style, cell in footprint, footprint, states
 
 
 def draw_item(img: np.ndarray, item: ItemKey, cx: float, cy: float, r: float) -> None:
     """An item glyph in its colour with its state marks."""
-    color_name, glyph, outlined, marks = item
-    color = COLORS[color_name]
+    color, glyph, outlined, marks = item
     rim = ICE if "frozen" in marks else ((150, 150, 150) if luma(color) < 50 or outlined else OUTLINE)
     paint(img, rim, glyph_shape(glyph, cx, cy, r + RIM + (0.01 if "frozen" in marks else 0.0)))
     body = glyph_shape(glyph, cx, cy, r)
@@ -75,9 +75,8 @@ def draw_item(img: np.ndarray, item: ItemKey, cx: float, cy: float, r: float) ->
 
 def draw_furniture(img: np.ndarray, furn: FurnitureKey) -> None:
     """One cell of a piece of furniture: fill, style, border of the footprint, glyph stamp and state marks."""
-    color_name, glyph, outlined, style, col, row, w, h, marks = furn
+    color, glyph, outlined, style, col, row, w, h, marks = furn
     hollow, seam, legs, pillow, burners = style
-    color = COLORS[color_name]
     top, bottom, left, right = row == 0, row == h - 1, col == 0, col == w - 1
     img[:] = color
     if hollow:
@@ -151,7 +150,7 @@ def _draw_base(img: np.ndarray, base: Any, gridlines: bool) -> None:
         for jamb in jambs:
             paint(img, WALL, jamb)
         sill = ("rect", 0.44, 0.56, 0.12, 0.88) if vertical else ("rect", 0.12, 0.88, 0.44, 0.56)
-        paint(img, COLORS["brown"], sill)
+        paint(img, SILL, sill)
 
 
 def _draw_agent(img: np.ndarray, direction: int, carried: ItemKey | None) -> None:

@@ -2,16 +2,19 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
+from types import MappingProxyType
+from typing import Annotated
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from minibehavior_abil.resources import tasks_dir
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.validation import validate_model
-from minibehavior_abil.spec.vocabulary import Ability, Color, Level, ObjectAction, Role
+from minibehavior_abil.spec.vocabulary import Ability, Level, ObjectAction, Role
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
 
 MAX_CATEGORY_ID = 127
@@ -27,7 +30,7 @@ class _CategoryModel(BaseModel):
     levels: tuple[Level, ...] = ()
     contain_levels: tuple[Level, ...] = ()
     walkable: bool = False
-    color: Color = "white"
+    color: str = "white"
     abilities: tuple[Ability, ...] = ()
     actions: tuple[ObjectAction, ...] = ()
     roles: tuple[Role, ...] = ()
@@ -50,9 +53,15 @@ class _CategoryModel(BaseModel):
         return self
 
 
+Channel = Annotated[int, Field(ge=0, le=255)]
+RGB = tuple[Channel, Channel, Channel]
+"""A render colour: red, green and blue, 0-255."""
+
+
 class _CatalogModel(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
+    colors: dict[str, RGB] = Field(default_factory=dict)
     categories: dict[str, _CategoryModel] = Field(min_length=1)
 
 
@@ -94,10 +103,14 @@ class ObjectCategory:
 
 @dataclass(frozen=True)
 class Catalog:
-    """Category name -> :class:`ObjectCategory` (file order); indices are the catalog's append-only ids."""
+    """Category name -> :class:`ObjectCategory` (file order); indices are the catalog's append-only ids.
+
+    ``colors``: the render colour table, name -> ``(r, g, b)``; every category's ``color`` is one of its names.
+    """
 
     path: str
     categories: dict[str, ObjectCategory]
+    colors: Mapping[str, tuple[int, int, int]] = field(default_factory=lambda: MappingProxyType({}))
 
     def __getitem__(self, name: str) -> ObjectCategory:
         return self.categories[name]
@@ -152,9 +165,17 @@ def parse_catalog(path: str | Path, text: str | None = None) -> Catalog:
                 **where,
             )
         owner[entry.id] = name
+        if entry.color not in model.colors:  # a new colour is data: one line in the colors: table
+            message = (
+                f"unknown colour {entry.color!r}: name one of the file's colors: table, "
+                f"or add it there as {entry.color}: [r, g, b]"
+            )
+            line = lines.line(("categories", name, "color")) or where["line"]
+            raise SpecError(path, message, key=f"{where['key']}.color", line=line, choices=model.colors)
         fields = entry.model_dump(exclude={"id"})
         categories[name] = ObjectCategory(name=name, index=entry.id, **fields)
-    return Catalog(str(path), categories)
+    colors = MappingProxyType({name: tuple(rgb) for name, rgb in model.colors.items()})
+    return Catalog(str(path), categories, colors)
 
 
 @lru_cache(maxsize=8)

@@ -57,43 +57,6 @@ INIT_PREDICATES: tuple[str, ...] = ("onfloor", "ontop", "inside", "under", "inro
 Level = Literal[0, 1, 2]
 LEVELS: tuple[int, ...] = get_args(Level)
 
-#: Colours the renderer knows (minigrid's six plus extra household ones; the last seventeen are the five added
-#: tasks' new categories, one each).
-Color = Literal[
-    "red",
-    "green",
-    "blue",
-    "purple",
-    "yellow",
-    "grey",
-    "orange",
-    "white",
-    "brown",
-    "pink",
-    "tan",
-    "l_blue",
-    "l_green",
-    "black",
-    "beige",
-    "gold",
-    "khaki",
-    "lavender",
-    "maroon",
-    "olive",
-    "teal",
-    "cream",
-    "lime",
-    "crimson",
-    "magenta",
-    "navy",
-    "coral",
-    "indigo",
-    "cyan",
-    "plum",
-    "slate",
-]
-COLORS: tuple[str, ...] = get_args(Color)
-
 #: The primitive actions by index (``minibehavior_abil.env.actions.Action``; a test checks they agree).
 ACTION_NAMES: tuple[str, ...] = (
     "left",
