@@ -202,7 +202,7 @@ def outside_suite(tasks: Sequence[str], suite: Suite) -> list[str]:
 
 def _choose_tasks(options: RunOptions, suite: Suite, preset: Any) -> tuple[str, ...]:
     """The run's tasks: asked (any registered task with a knowledge base), else the preset's, else the suite's."""
-    from minibehavior_abil.resources import knowledge_dir
+    from minibehavior_abil.resources import knowledge_file
     from minibehavior_abil.spec.registry import scan_tasks
 
     if not options.tasks:
@@ -214,9 +214,9 @@ def _choose_tasks(options: RunOptions, suite: Suite, preset: Any) -> tuple[str, 
             raise broken.error
         if task not in scan.task_keys():
             raise SpecError(suite.path, f"unknown task {task!r}", key="--tasks", choices=scan.task_keys())
-        if not (knowledge_dir() / f"{task}.yaml").is_file():
+        if not knowledge_file(task).is_file():  # the data roots in order, ABIL_BENCH_EXTRA's included
             message = (
-                f"task {task!r} has no knowledge base: write {knowledge_dir() / (task + '.yaml')} "
+                f"task {task!r} has no knowledge base: write {knowledge_file(task)} "
                 f"(docs/knowledge.md), then run it with --tasks {task}, or list it under tasks: in this file"
             )
             raise SpecError(suite.path, message, key="--tasks")

@@ -13,7 +13,14 @@ import os
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
-from minibehavior_abil.resources import knowledge_dir, knowledge_file, tasks_dir
+from minibehavior_abil.resources import (
+    knowledge_dir,
+    knowledge_dirs,
+    knowledge_file,
+    task_dirs,
+    task_file,
+    tasks_dir,
+)
 from minibehavior_abil.spec import babyai
 from minibehavior_abil.spec.catalog import Catalog, load_catalog, parse_catalog
 from minibehavior_abil.spec.errors import SpecError
@@ -33,8 +40,34 @@ BabyAICheck = Callable[[Path], list[SpecError]]
 
 
 def default_paths() -> list[Path]:
-    """Every YAML file under ``tasks/`` (suites included) and ``knowledge/``."""
-    return expand_paths([tasks_dir(), knowledge_dir()])
+    """Every YAML file under ``tasks/`` (suites included) and ``knowledge/`` of every data root
+    (``ABIL_BENCH_EXTRA``'s folders after the shipped ones)."""
+    folders = [tasks_dir(), knowledge_dir()]
+    folders += [folder for folder in (*task_dirs()[1:], *knowledge_dirs()[1:]) if folder.is_dir()]
+    return expand_paths(folders)
+
+
+def defined_twice(path: Path) -> SpecError | None:
+    """The error of a task file or knowledge base whose key an earlier data root already defines, or ``None``.
+
+    Only a file inside one of the data roots' ``tasks/`` or ``knowledge/`` can be shadowed; one validated from
+    elsewhere (a draft in a temporary folder) is not compared with the registry.
+    """
+    kind = kind_of(path)
+    if kind not in ("task", "knowledge") or path.name.startswith("_"):
+        return None
+    folders = task_dirs() if kind == "task" else knowledge_dirs()
+    if _identity_path(path.parent) not in {_identity_path(folder) for folder in folders}:
+        return None
+    loaded = task_file(path.stem) if kind == "task" else knowledge_file(path.stem)
+    if _identity_path(loaded) == _identity_path(path):
+        return None
+    what = "task key" if kind == "task" else "knowledge base of task"
+    message = (
+        f"{what} {path.stem!r} is defined twice: {loaded} and {path}; keys are unique across the data folders "
+        "(ABIL_BENCH_ROOT or the shipped data, then ABIL_BENCH_EXTRA): rename one"
+    )
+    return SpecError(path, message, key="key" if kind == "task" else None)
 
 
 def expand_paths(paths: Iterable[str | Path]) -> list[Path]:
@@ -238,7 +271,8 @@ def validate_paths(
     for path in expand_paths(paths):  # a file named twice (relative and absolute) is checked once
         files.setdefault(_identity_path(path), path)
     for path in files.values():
-        problems = check_file(path, task_check, babyai_check)
+        twice = defined_twice(path)
+        problems = [twice] if twice is not None else check_file(path, task_check, babyai_check)
         if not problems and kind_of(path) == "task":
             problems, warnings = knowledge_problems(path)
             for line in warnings if warn is not None else ():

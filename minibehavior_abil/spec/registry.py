@@ -15,7 +15,15 @@ import yaml
 
 from minibehavior_abil.spec.catalog import load_catalog
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.task import BASE, TaskSpec, gym_id, load_task, task_files, variant_names
+from minibehavior_abil.spec.task import (
+    BASE,
+    TaskSpec,
+    gym_id,
+    load_task,
+    shadowed_task_files,
+    task_files,
+    variant_names,
+)
 
 
 @dataclass(frozen=True)
@@ -31,7 +39,8 @@ class BrokenTask:
 
 @dataclass(frozen=True)
 class TaskScan:
-    """Every task file under ``tasks/``, split into the resolved specs and the broken files."""
+    """Every task file of the data roots, split into the resolved specs and the broken files (a key that two
+    roots define is broken under the second file's name)."""
 
     specs: tuple[TaskSpec, ...]
     broken: tuple[BrokenTask, ...]
@@ -71,6 +80,12 @@ def scan_tasks() -> TaskScan:
         load_catalog()
     except SpecError as error:  # every task reads the catalog: one parse, the same error for each
         return TaskScan((), tuple(BrokenTask(p.stem, p, error, declared_ids(p)) for p in task_files()))
+    for loaded, shadowed in shadowed_task_files():  # the loaded one stays; the key is refused by name
+        message = (
+            f"task key {shadowed.stem!r} is defined twice: {loaded} and {shadowed}; task keys are unique across "
+            "the data folders (ABIL_BENCH_ROOT or the shipped data, then ABIL_BENCH_EXTRA): rename one"
+        )
+        broken.append(BrokenTask(shadowed.stem, shadowed, SpecError(shadowed, message, key="key"), ()))
     for path in task_files():
         try:
             specs.extend(load_task(path.stem, variant) for variant in variant_names(path.stem))

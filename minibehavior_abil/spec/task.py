@@ -8,7 +8,7 @@ from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from minibehavior_abil.resources import tasks_dir
+from minibehavior_abil.resources import task_dirs, task_file
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog, ObjectCategory, load_catalog
 from minibehavior_abil.spec.errors import SpecError
@@ -217,9 +217,28 @@ def parse_task_file(
     return [resolve_variant(model, v, catalog, str(path), lines) for v in (BASE, *model.variants)]
 
 
+def _every_task_file() -> list[Path]:
+    """Every task YAML of every data root, in search order (files starting with ``_`` are shared vocabulary)."""
+    return [p for folder in task_dirs() for p in sorted(folder.glob("*.yaml")) if not p.name.startswith("_")]
+
+
 def task_files() -> list[Path]:
-    """Every task YAML (files starting with ``_`` are shared vocabulary, not tasks)."""
-    return sorted(p for p in tasks_dir().glob("*.yaml") if not p.name.startswith("_"))
+    """One task YAML per key, sorted by key: the first data root's (``resources.data_roots``) when two define it."""
+    chosen: dict[str, Path] = {}
+    for path in _every_task_file():
+        chosen.setdefault(path.stem, path)
+    return [chosen[key] for key in sorted(chosen)]
+
+
+def shadowed_task_files() -> list[tuple[Path, Path]]:
+    """``(loaded, shadowed)`` for every task file whose key an earlier data root already defines."""
+    chosen: dict[str, Path] = {}
+    out = []
+    for path in _every_task_file():
+        if path.stem in chosen:
+            out.append((chosen[path.stem], path))
+        chosen.setdefault(path.stem, path)
+    return out
 
 
 def task_keys() -> list[str]:
@@ -229,7 +248,7 @@ def task_keys() -> list[str]:
 
 @lru_cache(maxsize=64)
 def _load_all_variants(key: str) -> tuple[TaskSpec, ...]:
-    path = tasks_dir() / f"{key}.yaml"
+    path = task_file(key)
     if not path.is_file():
         raise SpecError(path, f"unknown task {key!r}", choices=task_keys())
     return tuple(parse_task_file(path))
@@ -245,9 +264,7 @@ def load_task(key: str, variant: str = BASE) -> TaskSpec:
         if spec.variant == variant:
             return spec
     choices = [s.variant for s in _load_all_variants(key)]
-    raise SpecError(
-        tasks_dir() / f"{key}.yaml", f"unknown variant {variant!r}", key="variants", choices=choices
-    )
+    raise SpecError(task_file(key), f"unknown variant {variant!r}", key="variants", choices=choices)
 
 
 def variant_names(key: str) -> list[str]:

@@ -19,7 +19,7 @@ from __future__ import annotations
 from functools import lru_cache
 from pathlib import Path
 
-from minibehavior_abil.resources import knowledge_dir, knowledge_file
+from minibehavior_abil.resources import knowledge_dir, knowledge_dirs, knowledge_file
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog
 from minibehavior_abil.spec.errors import SpecError
@@ -210,7 +210,12 @@ def parse_knowledge_file(
 def knowledge_files() -> list[Path]:
     """Every Mini-BEHAVIOR task knowledge file (``_domain.yaml`` excluded), sorted (other suites keep theirs in
     ``knowledge/<suite>/``)."""
-    return sorted(p for p in knowledge_dir().glob("*.yaml") if not p.name.startswith("_"))
+    chosen: dict[str, Path] = {}
+    for folder in knowledge_dirs():  # one per key, the first data root's (resources.knowledge_file)
+        for path in sorted(folder.glob("*.yaml")):
+            if not path.name.startswith("_"):
+                chosen.setdefault(path.stem, path)
+    return [chosen[key] for key in sorted(chosen)]
 
 
 @lru_cache(maxsize=64)

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from minibehavior_abil.resources import knowledge_dir
+from minibehavior_abil.resources import knowledge_file
 from minibehavior_abil.spec.catalog import load_catalog
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.fsm.machine import ground_fsm
@@ -143,7 +143,7 @@ def perturb_knowledge(key: str, perturbation: Perturbation) -> PerturbedKnowledg
     """
     kinds = load_kinds()
     kind = kinds.get(perturbation.kind)
-    path = knowledge_dir() / f"{key}.yaml"
+    path = knowledge_file(key)
     kb = load_knowledge(key)
     data, _ = load_yaml(path)
     rng, applied, rejected, seen = _rng(perturbation), [], [], [grounded_signature(kb)]
