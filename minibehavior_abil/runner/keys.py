@@ -23,7 +23,7 @@ from typing import Any
 
 import yaml
 
-from minibehavior_abil.resources import knowledge_dir, tasks_dir
+from minibehavior_abil.resources import knowledge_dir, knowledge_file, task_file
 from minibehavior_abil.runner.sources import PACKAGE, code_digest, imported_modules, package_graph
 from minibehavior_abil.spec.suite_model import Environment
 from minibehavior_abil.spec.task import load_task
@@ -58,17 +58,16 @@ def job_inputs(task: str, tasks_module: str = MINIBEHAVIOR_TASKS) -> dict[str, A
 
     catalog = load_catalog()
     categories = sorted({c for v in variant_names(task) for c, _ in load_task(task, v).objects})
-    digests = {"task": sha256_file(tasks_dir() / f"{task}.yaml"), **digests}
+    digests = {"task": sha256_file(task_file(task)), **digests}
     return {**digests, "catalog": {c: dataclasses.asdict(catalog[c]) for c in categories}}
 
 
 def _knowledge_files(task: str, tasks_module: str) -> dict[str, Path]:
     """A task's knowledge base and the domain beside it: ``knowledge/<task>.yaml`` and the shared domain for
     Mini-BEHAVIOR, ``knowledge/<suite>/`` for a suite with its own task module."""
-    from minibehavior_abil.resources import knowledge_file
-
-    kb = knowledge_file(task) if tasks_module != MINIBEHAVIOR_TASKS else knowledge_dir() / f"{task}.yaml"
-    return {"knowledge": kb, "domain": kb.parent / "_domain.yaml"}
+    kb = knowledge_file(task)
+    domain = kb.parent if tasks_module != MINIBEHAVIOR_TASKS else knowledge_dir()  # Mini-BEHAVIOR's: the root's
+    return {"knowledge": kb, "domain": domain / "_domain.yaml"}
 
 
 @lru_cache(maxsize=1)

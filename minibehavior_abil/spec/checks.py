@@ -9,17 +9,25 @@ with the engine (the spec layer does not know the engine).
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
-from minibehavior_abil.resources import knowledge_dir, tasks_dir
+from minibehavior_abil.resources import (
+    knowledge_dir,
+    knowledge_dirs,
+    knowledge_file,
+    task_dirs,
+    task_file,
+    tasks_dir,
+)
 from minibehavior_abil.spec import babyai
 from minibehavior_abil.spec.catalog import Catalog, load_catalog, parse_catalog
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.fsm.machine import check_knowledge_file
 from minibehavior_abil.spec.perturb.kinds import KINDS_FILE, parse_kinds_file
 from minibehavior_abil.spec.suite import parse_suite_file
-from minibehavior_abil.spec.suite_model import Environment
+from minibehavior_abil.spec.suite_model import Environment, Suite
 from minibehavior_abil.spec.task import parse_task_file
 from minibehavior_abil.spec.yamlio import load_yaml
 
@@ -32,8 +40,34 @@ BabyAICheck = Callable[[Path], list[SpecError]]
 
 
 def default_paths() -> list[Path]:
-    """Every YAML file under ``tasks/`` (suites included) and ``knowledge/``."""
-    return expand_paths([tasks_dir(), knowledge_dir()])
+    """Every YAML file under ``tasks/`` (suites included) and ``knowledge/`` of every data root
+    (``ABIL_BENCH_EXTRA``'s folders after the shipped ones)."""
+    folders = [tasks_dir(), knowledge_dir()]
+    folders += [folder for folder in (*task_dirs()[1:], *knowledge_dirs()[1:]) if folder.is_dir()]
+    return expand_paths(folders)
+
+
+def defined_twice(path: Path) -> SpecError | None:
+    """The error of a task file or knowledge base whose key an earlier data root already defines, or ``None``.
+
+    Only a file inside one of the data roots' ``tasks/`` or ``knowledge/`` can be shadowed; one validated from
+    elsewhere (a draft in a temporary folder) is not compared with the registry.
+    """
+    kind = kind_of(path)
+    if kind not in ("task", "knowledge") or path.name.startswith("_"):
+        return None
+    folders = task_dirs() if kind == "task" else knowledge_dirs()
+    if _identity_path(path.parent) not in {_identity_path(folder) for folder in folders}:
+        return None
+    loaded = task_file(path.stem) if kind == "task" else knowledge_file(path.stem)
+    if _identity_path(loaded) == _identity_path(path):
+        return None
+    what = "task key" if kind == "task" else "knowledge base of task"
+    message = (
+        f"{what} {path.stem!r} is defined twice: {loaded} and {path}; keys are unique across the data folders "
+        "(ABIL_BENCH_ROOT or the shipped data, then ABIL_BENCH_EXTRA): rename one"
+    )
+    return SpecError(path, message, key="key" if kind == "task" else None)
 
 
 def expand_paths(paths: Iterable[str | Path]) -> list[Path]:
@@ -111,6 +145,27 @@ def parse_babyai_task(path: Path) -> list[SpecError]:
     return []
 
 
+def needs_knowledge(suite: Suite) -> bool:
+    """Whether every task the suite lists needs a knowledge base.
+
+    A Mini-BEHAVIOR suite's demonstrations come from the knowledge-driven expert, which follows the task's
+    knowledge base, so a task without one cannot be run at all; another suite's tasks (BabyAI's, made by
+    minigrid's bot) are checked by its own task module.
+    """
+    return suite.environment.tasks == Environment().tasks
+
+
+def _no_knowledge(path: Path, suite: Suite, index: int, kb_path: Path) -> SpecError:
+    """The error of the ``index``-th task of a suite (file ``path``) that has no knowledge base."""
+    _, lines = load_yaml(path)
+    task = suite.tasks[index]
+    message = (
+        f"task {task!r} has no knowledge base and suite {suite.name!r} needs one: write {kb_path} "
+        "(format: docs/knowledge.md) or remove the task from the suite"
+    )
+    return SpecError(path, message, key=f"tasks[{index}]", line=lines.line(("tasks", index)))
+
+
 def check_suite(path: Path) -> list[SpecError]:
     """Parse a suite, then check that every task it names has a knowledge base that fits it.
 
@@ -118,27 +173,74 @@ def check_suite(path: Path) -> list[SpecError]:
     variant of the task, would only fail once a run reaches it; here it is one error per task.
     """
     suite = parse_suite_file(path)
-    if suite.environment.tasks != Environment().tasks:
+    if not needs_knowledge(suite):
         return []  # another suite's tasks (BabyAI): its task module checked them; it has no knowledge bases yet
     _, lines = load_yaml(path)
     errors = []
     for index, task in enumerate(suite.tasks):
-        where = {"key": f"tasks[{index}]", "line": lines.line(("tasks", index))}
-        kb_path = knowledge_dir() / f"{task}.yaml"
+        kb_path = knowledge_file(task)
         if not kb_path.is_file():
-            message = (
-                f"task {task!r} has no knowledge base: write {kb_path} (format: docs/knowledge.md) "
-                "or remove the task from the suite"
-            )
-            errors.append(SpecError(path, message, **where))
+            errors.append(_no_knowledge(path, suite, index, kb_path))
             continue
         try:
             check_knowledge_file(kb_path)
         except SpecError as exc:
-            errors.append(
-                SpecError(path, f"task {task!r}: its knowledge base does not fit it: {exc}", **where)
-            )
+            message = f"task {task!r}: its knowledge base does not fit it: {exc}"
+            errors.append(SpecError(path, message, key=f"tasks[{index}]", line=lines.line(("tasks", index))))
     return errors
+
+
+def knowledge_problems(path: Path) -> tuple[list[SpecError], list[str]]:
+    """``(errors, warnings)`` about the knowledge base of the task file ``path``.
+
+    A task without a knowledge base is an error for every suite that lists it and needs one (the same error
+    as the suite's own check, so it is reported once), else one warning: it registers and renders, but no
+    expert can make its demonstrations until ``knowledge/<key>.yaml`` exists.
+    """
+    key = path.stem
+    kb_path = knowledge_file(key)
+    beside = path.parent.parent / "knowledge" / f"{key}.yaml"  # a copied tasks/ + knowledge/ tree
+    if kb_path.is_file() or beside.is_file():
+        return [], []
+    errors = []
+    for suite_path in _suite_files(path):
+        try:
+            suite = parse_suite_file(suite_path)
+        except SpecError:
+            continue  # a broken suite reports its own error
+        if needs_knowledge(suite) and key in suite.tasks:
+            errors.append(_no_knowledge(suite_path, suite, suite.tasks.index(key), kb_path))
+    warning = (
+        f"{path}: task {key!r} has no knowledge base ({kb_path}); no suite that lists it needs one, "
+        "but the expert cannot make its demonstrations without it (format: docs/knowledge.md)"
+    )
+    return errors, [] if errors else [warning]
+
+
+def _suite_files(path: Path) -> list[Path]:
+    """The suite files that may list the task file ``path``: the package's and those beside the file."""
+    folders = dict.fromkeys(_identity_path(d) for d in (tasks_dir() / "suites", path.parent / "suites"))
+    return [p for folder in folders if folder.is_dir() for p in sorted(folder.glob("*.yaml"))]
+
+
+def _identity_path(path: Path) -> Path:
+    """``path`` made absolute, so ``tasks/x.yaml`` and ``/root/tasks/x.yaml`` are one file."""
+    return Path(os.path.abspath(path))
+
+
+def _identity(error: SpecError) -> tuple:
+    """What makes two errors the same problem: the same file (however it was named), line, key and message.
+
+    A task file's error reached through the path the user typed (relative) and again through a suite or a
+    knowledge base that loads the task by its absolute path is one problem, printed and counted once.
+    """
+    return (
+        _identity_path(Path(error.file)),
+        error.line,
+        error.key,
+        error.message,
+        tuple(error.choices or ()),
+    )
 
 
 def validate_paths(
@@ -146,6 +248,7 @@ def validate_paths(
     task_check: TaskCheck = parse_task,
     note: Note | None = None,
     babyai_check: BabyAICheck | None = None,
+    warn: Note | None = None,
 ) -> list[SpecError]:
     """Validate files and folders (folders: every YAML below them); all problems, in file order.
 
@@ -158,14 +261,28 @@ def validate_paths(
         task_check: what to do with a task file (default: parse it).
         babyai_check: what to do with a BabyAI task file (default: parse it).
         note: receives one line per broken file that held others back.
+        warn: receives one line per problem that is not an error (a task no suite needs a knowledge base of,
+            without one).
     """
     errors: list[SpecError] = []
+    seen: dict[tuple, SpecError] = {}
     held_back: dict[str, list[str]] = {}
-    for path in expand_paths(paths):
-        for error in check_file(path, task_check, babyai_check):
-            if any(error.format() == known.format() for known in errors):
-                held_back.setdefault(error.file, []).append(path.name)
+    files: dict[Path, Path] = {}
+    for path in expand_paths(paths):  # a file named twice (relative and absolute) is checked once
+        files.setdefault(_identity_path(path), path)
+    for path in files.values():
+        twice = defined_twice(path)
+        problems = [twice] if twice is not None else check_file(path, task_check, babyai_check)
+        if not problems and kind_of(path) == "task":
+            problems, warnings = knowledge_problems(path)
+            for line in warnings if warn is not None else ():
+                warn(line)
+        for error in problems:
+            known = seen.get(_identity(error))
+            if known is not None:
+                held_back.setdefault(known.file, []).append(path.name)
                 continue
+            seen[_identity(error)] = error
             errors.append(error)
     for file, dependents in held_back.items():
         if note is not None:
