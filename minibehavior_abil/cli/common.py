@@ -31,6 +31,18 @@ def fail(message: str, code: int = 2) -> NoReturn:
     raise typer.Exit(code)
 
 
+def check_writable(folder: Path, option: str) -> None:
+    """Create ``folder`` and write a probe file in it, before any work: a folder that cannot be written (a path
+    under a file, a read-only mount) is one line naming ``option`` and exit 2, not a traceback after the work."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        probe = folder / ".write-test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        fail(f"{option}: cannot write to {folder}: {exc.strerror or exc}")
+
+
 def split_list(text: str | None, option: str = "", kind: Callable[[str], Any] = str) -> tuple | None:
     """``"a,b"`` -> ``("a", "b")``; ``None`` stays ``None``. Empty entries and bad values exit 2 naming the option.
 

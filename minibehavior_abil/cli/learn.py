@@ -4,14 +4,18 @@ from __future__ import annotations
 
 import json
 import math
+import pickle
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 
-from minibehavior_abil.cli.common import CACHE, TaskKey, fail, parse_set_options
+from minibehavior_abil.cli.common import CACHE, TaskKey, check_writable, fail, parse_set_options
 
 SUITE = "minibehavior"
+"""The suite whose seed scheme ``train`` and ``eval`` follow."""
+EVAL_EPISODES = 100
+"""``abil-bench eval``'s default number of episodes (``train`` keeps its demonstrations apart from them too)."""
 
 
 def _spec(task: str, variant: str):
@@ -109,6 +113,9 @@ def train(
     """Train one method on expert demonstrations of one task and save a checkpoint. Example:
 
     abil-bench train abil-bc installing_a_printer --demos 200 --set rounds=2
+
+    Before any work: --seed must keep the demonstrations (env seeds of the suite's scheme) apart from every
+    evaluation seed, and --out and --cache must be writable; each is one line and exit 2 otherwise.
     """
     import time
 
@@ -117,9 +124,16 @@ def train(
 
     spec = _spec(task, variant)
     learner, config = _learner_and_config(method, set_, seed)
-    first = load_suite(SUITE).demo_seeds(seed, demos_).start  # the suite's scheme: never an evaluation seed
-    episodes = _demos(spec, demos_, first, cache) if needs_demos(learner) else []
+    suite = load_suite(SUITE)
+    _check_training_seeds(suite, seed, demos_)
     out = out or Path("runs") / f"{method}-{task}-{variant}-s{seed}.pt"
+    if out.is_dir():
+        fail(f"--out: {out} is a folder; give the checkpoint's file name, e.g. {out / 'policy.pt'}")
+    check_writable(out.parent, "--out")
+    if needs_demos(learner):
+        check_writable(cache, "--cache")
+    first = suite.demo_seeds(seed, demos_).start
+    episodes = _demos(spec, demos_, first, cache) if needs_demos(learner) else []
     start = time.perf_counter()
     policy = _fit_with_progress(learner, method, episodes, config, spec)
     seconds = time.perf_counter() - start
@@ -131,6 +145,18 @@ def train(
         f"trained {method} on {len(episodes)} demonstrations of {task}/{variant} in {seconds:.1f} s -> {out}"
     )
     _print_diagnostics(diagnostics)
+
+
+def _check_training_seeds(suite: Any, seed: int, demos: int) -> None:
+    """Learner seed ``seed``'s ``demos`` demonstrations (held-out share included) meet none of the evaluation
+    seeds a preset or ``abil-bench eval`` scores on; else one line naming --seed and exit 2."""
+    from minibehavior_abil.spec.seed_ranges import SeedOverlap, check_seed_ranges, seed_ranges
+
+    most = max(EVAL_EPISODES, *(preset.eval_episodes for preset in suite.presets.values()))
+    try:
+        check_seed_ranges(seed_ranges(suite, [seed], [demos], [most]))
+    except SeedOverlap as exc:
+        fail(f"--seed {seed}: {exc}")
 
 
 def _learner_and_config(method: str, set_: list[str] | None, seed: int) -> tuple[Any, Any]:
@@ -193,7 +219,7 @@ def eval_(
     ],
     task: TaskKey,
     variant: EvalVariant = "base",
-    episodes: Annotated[int, typer.Option(help="Evaluation episodes.", min=1)] = 100,
+    episodes: Annotated[int, typer.Option(help="Evaluation episodes.", min=1)] = EVAL_EPISODES,
     true_atoms: Annotated[
         bool,
         typer.Option(
@@ -207,12 +233,19 @@ def eval_(
     """Evaluate a checkpoint on the suite's evaluation seeds and print a summary table. Example:
 
     abil-bench eval runs/abil-bc-installing_a_printer-base-s0.pt installing_a_printer --variant gen
+
+    A file that is not a checkpoint, or a checkpoint whose demonstrations meet the evaluation seeds, is one
+    line and exit 2 before any episode runs.
     """
     from minibehavior_abil.evaluation import evaluate
     from minibehavior_abil.spec.suite import load_suite
 
     spec = _spec(task, variant)
-    method, policy = _load_policy(checkpoint)
+    suite = load_suite(SUITE)
+    meta = _checkpoint_meta(checkpoint)
+    method = _trained_method(checkpoint, meta)
+    _check_checkpoint_seeds(checkpoint, meta, suite, episodes)
+    policy = _load_policy(checkpoint, method)
     title = f"{method} on {task}/{variant}"
     if true_atoms:
         if not hasattr(policy, "use_true_atoms"):
@@ -221,27 +254,83 @@ def eval_(
             )
         policy.use_true_atoms()
         title += ", true atoms"
-    seeds = load_suite(SUITE).eval_seeds(episodes)
+    seeds = suite.eval_seeds(episodes)
     with _progress() as bars:
         bar = bars.add_task(f"evaluating {title}", total=episodes)
         summary = evaluate(policy, spec, variant, seeds, progress=lambda k: bars.update(bar, completed=k))
     _print_summary(title, summary, policy)
 
 
-def _load_policy(checkpoint: Path) -> tuple[str, Any]:
-    """The method that wrote ``checkpoint`` and its policy; a missing or foreign file exits 2."""
-    from minibehavior_abil.learners import UnknownLearnerError, get_learner
+NOT_A_CHECKPOINT = "not a checkpoint written by abil-bench train or run"
+
+# What torch.load and a learner's load raise on a file that is not theirs (empty, text, another pickle, a
+# checkpoint of another class); anything else is a bug and keeps its traceback.
+_UNREADABLE = (EOFError, KeyError, OSError, RuntimeError, TypeError, ValueError, pickle.UnpicklingError)
+
+
+def _first_line(exc: BaseException) -> str:
+    """``Type: first sentence of the message`` (torch's messages run over many lines), at most 120 characters."""
+    text = (str(exc).strip().splitlines() or [""])[0].split(". ")[0]
+    return (f"{type(exc).__name__}: {text}" if text else type(exc).__name__)[:120]
+
+
+def _checkpoint_meta(checkpoint: Path) -> dict[str, Any]:
+    """The metadata of ``checkpoint``; a missing or foreign file exits 2 with one line."""
     from minibehavior_abil.learners.checkpoints import load_checkpoint
 
     if not checkpoint.is_file():
         fail(f"{checkpoint}: no such checkpoint")
     try:
         meta = load_checkpoint(checkpoint).meta
-        # `abil-bench train` names the method at the top; a suite run under the job that trained it.
-        method = meta["method"] if "method" in meta else meta["job"]["method"]
-        return method, get_learner(method).load(checkpoint)
-    except (KeyError, UnknownLearnerError, RuntimeError, OSError) as exc:
-        fail(f"{checkpoint}: not a checkpoint written by abil-bench train or run ({exc})")
+    except _UNREADABLE as exc:
+        fail(f"{checkpoint}: {NOT_A_CHECKPOINT} ({_first_line(exc)})")
+    if not isinstance(meta, dict):
+        fail(f"{checkpoint}: {NOT_A_CHECKPOINT} (its metadata is not a dict)")
+    return meta
+
+
+def _trained_config(meta: dict[str, Any]) -> dict[str, Any]:
+    """What the checkpoint was trained with: ``abil-bench train`` writes it at the top of the metadata, a suite
+    run under ``job``."""
+    job = meta.get("job")
+    return meta if "method" in meta or not isinstance(job, dict) else job
+
+
+def _trained_method(checkpoint: Path, meta: dict[str, Any]) -> str:
+    """The method that wrote the checkpoint; metadata without one exits 2."""
+    method = _trained_config(meta).get("method")
+    if not isinstance(method, str):
+        fail(f"{checkpoint}: {NOT_A_CHECKPOINT} (its metadata names no method)")
+    return method
+
+
+def _check_checkpoint_seeds(checkpoint: Path, meta: dict[str, Any], suite: Any, episodes: int) -> None:
+    """The checkpoint's demonstrations (its learner seed and count) meet none of the ``episodes`` evaluation
+    seeds; else one line and exit 2. A checkpoint that records neither is not checked."""
+    from minibehavior_abil.spec.seed_ranges import SeedOverlap, check_seed_ranges, seed_ranges
+
+    trained = _trained_config(meta)
+    seed, demos = trained.get("seed"), trained.get("demos")
+    if not (isinstance(seed, int) and isinstance(demos, int)):
+        return
+    try:
+        check_seed_ranges(seed_ranges(suite, [seed], [demos], [episodes]))
+    except SeedOverlap as exc:
+        fail(f"{checkpoint}: {exc}")
+
+
+def _load_policy(checkpoint: Path, method: str) -> Any:
+    """The policy ``method``'s learner reads from ``checkpoint``; an unknown method or a foreign file exits 2."""
+    from minibehavior_abil.learners import UnknownLearnerError, get_learner
+
+    try:
+        learner = get_learner(method)
+    except UnknownLearnerError as exc:
+        fail(f"{checkpoint}: {NOT_A_CHECKPOINT} ({exc})")
+    try:
+        return learner.load(checkpoint)
+    except _UNREADABLE as exc:
+        fail(f"{checkpoint}: {NOT_A_CHECKPOINT} ({_first_line(exc)})")
 
 
 def _print_summary(title: str, summary: Any, policy: Any) -> None:

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from minibehavior_abil.cli.common import CACHE, fail, parse_set_options, split_list
+from minibehavior_abil.cli.common import CACHE, check_writable, fail, parse_set_options, split_list
 from minibehavior_abil.cli.suite_run import announce, leaderboard_csv, prepare_suite, run_suite
 
 if TYPE_CHECKING:
@@ -175,8 +175,8 @@ def _checked_plan(options: RunOptions) -> list[Job]:
     from minibehavior_abil.runner.plan import plan_jobs
     from minibehavior_abil.spec.errors import SpecError
 
-    _check_writable(options.out, "--out")
-    _check_writable(options.cache, "--cache")
+    check_writable(options.out, "--out")
+    check_writable(options.cache, "--cache")
     try:
         planned = plan_jobs(options)
         check_overrides(planned)
@@ -209,16 +209,6 @@ def _check_executor(executor: str, ray_address: str | None) -> None:
         check_address(ray_address)
     except ClusterError as exc:
         fail(str(exc))
-
-
-def _check_writable(path: Path, option: str) -> None:
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-        probe = path / ".write-test"
-        probe.write_text("")
-        probe.unlink()
-    except OSError as exc:
-        fail(f"{option}: cannot write to {path}: {exc.strerror or exc}")
 
 
 def leaderboard(

@@ -106,6 +106,7 @@ def render_command(
     """
     if out.suffix.lower() not in (".png", ".gif"):
         fail(f"--out must end in .png or .gif, got {out.name!r}")
+    _check_render_numbers(seed, random, tile_size, fps)
     task, variant, seed, steps = _requested_episode(task, variant, seed, actions, demo, index)
     env, info = _reset(task, variant, seed)
     if random is not None:
@@ -116,6 +117,20 @@ def render_command(
         f"wrote {out} ({len(frames)} frame(s) of {env.task.gym_id}, seed {seed}; "
         f"success={info['success']}, goal_fraction={info['goal_fraction']:.2f})"
     )
+
+
+def _check_render_numbers(seed: int, random: int | None, tile_size: int, fps: float) -> None:
+    """Each number within its range, else one line naming the option and exit 2: numpy, gymnasium and imageio
+    would raise deep inside (a negative ``--random`` count or seed, an empty image, a division by zero)."""
+    for option, value, lowest in (
+        ("--seed", seed, 0),
+        ("--random", random, 0),
+        ("--tile-size", tile_size, 1),
+    ):
+        if value is not None and value < lowest:
+            fail(f"{option}: expected a number >= {lowest}, got {value}")
+    if not fps > 0:
+        fail(f"--fps: expected frames per second > 0, got {fps}")
 
 
 def _requested_episode(

@@ -14,6 +14,7 @@ from minibehavior_abil.runner.jobs import EvalTarget, Job
 from minibehavior_abil.runner.options import RunOptions
 from minibehavior_abil.runner.provenance import git_commit, run_date
 from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.seed_ranges import SeedOverlap, check_seed_ranges, seed_ranges
 from minibehavior_abil.spec.suite import load_suite
 from minibehavior_abil.spec.suite_model import Suite
 
@@ -54,7 +55,21 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
     trainings = _targets_by_training(
         suite, splits, tasks, methods, restricted, seeds, preset.demos, options.tasks or ()
     )
+    _check_seeds(suite, preset, options, seeds, sorted({training[2] for training in trainings}))
     return [_job(suite, preset, options, training, targets, stamp) for training, targets in trainings.items()]
+
+
+def _check_seeds(
+    suite: Suite, preset: Any, options: RunOptions, seeds: Sequence[int], demo_counts: Sequence[int]
+) -> None:
+    """The planned trainings' demonstrations (every learner seed at every count, held-out share included) never
+    meet the evaluation seeds; an overlap is a :class:`SpecError` naming ``--seeds`` or the preset's seeds."""
+    ranges = seed_ranges(suite, seeds, demo_counts, [preset.eval_episodes])
+    try:
+        check_seed_ranges(ranges)
+    except SeedOverlap as exc:
+        key = "--seeds" if options.seeds else f"presets.{preset.name}.seeds"
+        raise SpecError(suite.path, str(exc), key=key) from None
 
 
 def _job(

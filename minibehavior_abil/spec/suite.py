@@ -13,6 +13,7 @@ from typing import Any
 
 from minibehavior_abil.resources import tasks_dir
 from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.seed_ranges import SeedOverlap, check_seed_ranges, seed_ranges
 from minibehavior_abil.spec.split_plan import split_plan
 from minibehavior_abil.spec.suite_model import Environment, Preset, SplitTask, Suite
 from minibehavior_abil.spec.suite_schema import PresetModel, SplitModel, SuiteModel
@@ -28,7 +29,6 @@ def parse_suite_file(path: str | Path, text: str | None = None) -> Suite:
     environment = Environment(**model.environment.model_dump())
     registry = _task_module(environment, file, lines)
     _check_suite_tasks(model, registry, file, lines)
-    _check_seed_ranges(model, file, lines)
     splits = {
         name: _split_tasks(name, split, model.tasks, file, lines, registry)
         for name, split in model.splits.items()
@@ -42,7 +42,7 @@ def parse_suite_file(path: str | Path, text: str | None = None) -> Suite:
     _check_protocol(model, presets, file, lines)
     # a split with its own demonstration counts (data efficiency) covers only the tasks it lists
     rules = {name: _split_rule(split) for name, split in model.splits.items() if not split.demos}
-    return Suite(
+    suite = Suite(
         name=model.suite,
         version=model.version,
         description=model.description,
@@ -60,6 +60,8 @@ def parse_suite_file(path: str | Path, text: str | None = None) -> Suite:
         environment=environment,
         plans=plans,
     )
+    _check_seed_ranges(suite, model, file, lines)
+    return suite
 
 
 def _check_protocol(model: SuiteModel, presets: dict[str, Preset], file: str, lines: LineMap) -> None:
@@ -137,21 +139,24 @@ def _split_task(
     return SplitTask(name, task, train, tuple(evals), demos)
 
 
-def _check_seed_ranges(model: SuiteModel, file: str, lines: LineMap) -> None:
-    """Demonstration seeds of every preset and learner seed never reach the evaluation seeds."""
-    split_demos = [max(split.demos) for split in model.splits.values() if split.demos]
-    for name, preset in model.presets.items():
-        most = max([preset.demos, *split_demos])
-        top = model.seeds.demos + max(preset.seeds) * model.seeds.stride + most
-        low = model.seeds.demos + min(preset.seeds) * model.seeds.stride
-        evals = range(model.seeds.eval, model.seeds.eval + preset.eval_episodes)
-        if most > model.seeds.stride or (low < evals.stop and evals.start < top):
-            raise SpecError(
-                file,
-                f"preset {name!r}: demonstration seeds overlap evaluation seeds or each other",
-                key="seeds",
-                line=lines.line(("seeds",)),
+def _check_seed_ranges(suite: Suite, model: SuiteModel, file: str, lines: LineMap) -> None:
+    """Every preset's demonstration sets (each learner seed, each count a split trains with) stay below the next
+    learner seed's and never meet its evaluation seeds (:mod:`~minibehavior_abil.spec.seed_ranges`)."""
+    split_demos = [count for split in model.splits.values() for count in split.demos or ()]
+    for name, preset in suite.presets.items():
+        counts = [preset.demos, *split_demos]
+        problem = None
+        if max(counts) > suite.seed_stride:
+            problem = (
+                f"{max(counts)} demonstrations per set exceed the seed stride {suite.seed_stride}, so the sets of "
+                "neighbouring learner seeds overlap"
             )
+        try:
+            check_seed_ranges(seed_ranges(suite, preset.seeds, counts, [preset.eval_episodes]))
+        except SeedOverlap as exc:
+            problem = str(exc)
+        if problem is not None:
+            raise SpecError(file, f"preset {name!r}: {problem}", key="seeds", line=lines.line(("seeds",)))
 
 
 def _preset(
