@@ -30,6 +30,7 @@ from minibehavior_abil.learners.base import ContractError
 from minibehavior_abil.runner.configs import make_config
 from minibehavior_abil.runner.stages import resolve
 from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.seed_ranges import SeedOverlap, check_seed_ranges, seed_ranges
 from minibehavior_abil.spec.suite import Suite, load_suite
 
 
@@ -77,6 +78,7 @@ def checked_arguments(args: argparse.Namespace) -> Suite:
         learners = [get_learner(method) for method in args.methods]
     except (SpecError, UnknownLearnerError, ContractError) as exc:
         raise ArgumentError(str(exc)) from None
+    _check_seeds(suite, args)
     for method, learner in zip(args.methods, learners, strict=True):
         for text in args.configs:
             overrides = for_config(learner.config_cls, text)  # a malformed text raises ArgumentError
@@ -85,6 +87,17 @@ def checked_arguments(args: argparse.Namespace) -> Suite:
             except ValueError as exc:
                 raise ArgumentError(f"--configs {text!r} for {method}: {exc}") from None
     return suite
+
+
+def _check_seeds(suite: Suite, args: argparse.Namespace) -> None:
+    """The training demonstrations (``--seed``), the validation episodes (``--validation-seed``) and every
+    preset's evaluation seeds are three disjoint ranges; else :class:`ArgumentError` naming both ranges."""
+    evaluation = max(preset.eval_episodes for preset in suite.presets.values())
+    validation = [(args.validation_seed, args.episodes)]
+    try:
+        check_seed_ranges(seed_ranges(suite, [args.seed], [args.demos], [evaluation], validation))
+    except SeedOverlap as exc:
+        raise ArgumentError(f"--seed {args.seed}, --validation-seed {args.validation_seed}: {exc}") from None
 
 
 def main() -> None:

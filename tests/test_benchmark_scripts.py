@@ -22,6 +22,9 @@ ABLATION = Path(__file__).resolve().parents[1] / "benchmarks" / "config_ablation
         (["--methods", "bc", "nope"], "unknown method 'nope'"),
         (["--configs", "-", "layers"], "expected FIELD=VALUE"),
         (["--configs", "-", "lr=-1"], "--configs 'lr=-1' for bc: BCConfig.lr=-1"),
+        (["--validation-seed", "1000"], "validation seeds 1000000000..1000000049 (validation seed 1000"),
+        (["--validation-seed", "0"], "100 episodes) overlap the validation seeds 0..49 (validation seed 0"),
+        (["--seed", "1000"], "demonstration seeds 1000000000..1000000099 (learner seed 1000, 100 episodes)"),
     ],
 )
 def test_config_ablation_rejects_bad_arguments(arguments: list[str], message: str) -> None:

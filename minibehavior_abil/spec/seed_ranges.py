@@ -27,6 +27,14 @@ VALIDATION = "validation"
 EVALUATION = "evaluation"
 
 
+_CONFLICTS = (
+    (DEMONSTRATIONS, EVALUATION, "the method would learn from layouts it is scored on"),
+    (VALIDATION, EVALUATION, "configs would be chosen on layouts the leaderboard scores"),
+    (DEMONSTRATIONS, VALIDATION, "configs would be validated on layouts the method learned from"),
+)
+"""The pairs of roles that must not share a seed (the evaluation first), and what sharing one would mean."""
+
+
 class SeedScheme(Protocol):
     """What :func:`seed_ranges` needs of a suite: its demonstration and evaluation seed ranges."""
 
@@ -99,11 +107,8 @@ def check_seed_ranges(ranges: Sequence[SeedRange]) -> None:
         role: [r for r in ranges if r.role == role] for role in (DEMONSTRATIONS, VALIDATION, EVALUATION)
     }
     # compared across roles only (thousands of learner seeds stay thousands of comparisons), the evaluation first
-    for role, other in ((DEMONSTRATIONS, EVALUATION), (VALIDATION, EVALUATION), (DEMONSTRATIONS, VALIDATION)):
+    for role, other, consequence in _CONFLICTS:
         for learned in by_role[role]:
             scored = next((r for r in by_role[other] if learned.meets(r)), None)
             if scored is not None:
-                raise SeedOverlap(
-                    f"{learned.describe()} overlap the {scored.describe()}: the method would learn from "
-                    "layouts it is scored on"
-                )
+                raise SeedOverlap(f"{learned.describe()} overlap the {scored.describe()}: {consequence}")
