@@ -13,6 +13,7 @@ from minibehavior_abil.cli.common import CACHE, check_writable, fail, parse_set_
 from minibehavior_abil.cli.suite_run import announce, leaderboard_csv, prepare_suite, run_suite
 
 if TYPE_CHECKING:
+    from minibehavior_abil.runner.failures import JobFailure
     from minibehavior_abil.runner.jobs import Job
     from minibehavior_abil.runner.options import RunOptions
 
@@ -49,6 +50,14 @@ DemosOnlyOption = Annotated[
         "the same command without it trains on them.",
     ),
 ]
+VerboseOption = Annotated[
+    bool,
+    typer.Option(
+        "--verbose",
+        help="When jobs fail, print each one's traceback at the end of the run (without it, the summary names "
+        "the file beside the failures CSV that holds it: <out>/<suite>-<preset>-failures/<job>.txt).",
+    ),
+]
 LeaderboardOut = Annotated[Path, typer.Option(help="Leaderboard directory (CSV, markdown, figures).")]
 RunCache = Annotated[Path, typer.Option(help="Cache for datasets, checkpoints and results.")]
 CPU_COUNT = os.cpu_count() or 1
@@ -66,6 +75,7 @@ def run(
     executor: ExecutorOption = "local",
     ray_address: RayAddressOption = None,
     demos_only: DemosOnlyOption = False,
+    verbose: VerboseOption = False,
     out: LeaderboardOut = Path("leaderboard"),
     cache: RunCache = CACHE,
 ) -> None:
@@ -77,6 +87,10 @@ def run(
         abil-bench run --suite minibehavior --preset smoke --jobs 2
 
     With --demos-only it makes the demonstrations and stops: the expert's share of a long run, checked up front.
+
+    A job that raises does not stop the others: it is listed in <out>/<suite>-<preset>-failures.csv, its
+    traceback kept in <out>/<suite>-<preset>-failures/<job>.txt, and the run ends with a summary naming each
+    file (--verbose prints the tracebacks themselves) and exit code 1.
     """
     if demos_only and executor != "local":
         fail("--demos-only: demonstrations are made by the local executor (--executor local)")
@@ -97,7 +111,7 @@ def run(
     if demos_only:
         _prepare_planned(options, planned)
     else:
-        _run_planned(options, planned)
+        _run_planned(options, planned, verbose)
 
 
 def _run_options(lists: dict[str, str | None], set_: list[str] | None, **values: Any) -> RunOptions:
@@ -113,8 +127,9 @@ def _run_options(lists: dict[str, str | None], set_: list[str] | None, **values:
         fail(str(exc))
 
 
-def _run_planned(options: RunOptions, planned: list[Job]) -> None:
-    """Announce, run and report the planned jobs; exit 130 when interrupted, 1 when a job failed."""
+def _run_planned(options: RunOptions, planned: list[Job], verbose: bool = False) -> None:
+    """Announce, run and report the planned jobs; exit 130 when interrupted, 1 when a job failed (each failure
+    with the file holding its traceback, or the traceback itself when ``verbose``)."""
     csv_path = leaderboard_csv(options)
     announce(options, planned)
     from minibehavior_abil.runner.ray_cluster import ClusterError
@@ -130,14 +145,27 @@ def _run_planned(options: RunOptions, planned: list[Job]) -> None:
     if rows:
         typer.echo(f"wrote {len(rows)} rows to {csv_path} and {csv_path.with_suffix('.md')}")
     if failures:
-        from minibehavior_abil.runner.failures import failures_path
+        _report_failures(failures, len(planned), csv_path, verbose)
 
-        typer.echo(
-            f"{len(failures)} of {len(planned)} jobs failed (listed in {failures_path(csv_path)}):", err=True
-        )
-        for failure in failures:
-            typer.echo(f"  {failure.summary()}", err=True)
-        raise typer.Exit(1)
+
+def _report_failures(failures: list[JobFailure], planned: int, csv_path: Path, verbose: bool) -> None:
+    """The failed jobs on stderr, each with its traceback's file (or, ``verbose``, the traceback); exit 1."""
+    from minibehavior_abil.runner.failures import failures_path, traceback_path
+
+    listing = failures_path(csv_path)
+    typer.echo(f"{len(failures)} of {planned} jobs failed (listed in {listing}):", err=True)
+    for failure in failures:
+        typer.echo(f"  {failure.summary()}", err=True)
+        if verbose:
+            typer.echo(
+                failure.details.rstrip() or "  (no traceback: the worker ended before reporting one)",
+                err=True,
+            )
+        else:
+            typer.echo(f"    traceback: {traceback_path(listing, failure.job)}", err=True)
+    if not verbose:
+        typer.echo("the files hold the tracebacks; with --verbose a run prints them here", err=True)
+    raise typer.Exit(1)
 
 
 def _prepare_planned(options: RunOptions, planned: list[Job]) -> None:

@@ -126,6 +126,7 @@ def _trained_policy(job: Job, cache: Path, report: Report) -> tuple[Any, float, 
     seconds = time.perf_counter() - start
     check_policy(policy, job.method)
     diagnostics = policy_diagnostics(policy)
+    path.parent.mkdir(parents=True, exist_ok=True)  # docs/custom_method.md: save finds its folder made
     learner.save(policy, path, {"job": job.train_config(), "code": code_hash()})
     seal_file(
         path, {"train_seconds": seconds, "diagnostics": diagnostics, "config": dataclasses.asdict(config)}
