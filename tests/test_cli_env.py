@@ -130,6 +130,23 @@ def test_bad_arguments_list_the_choices(app, tmp_path, args, expected):
     assert expected in result.output
 
 
+@pytest.mark.parametrize(
+    ("args", "expected"),
+    [
+        (["--random", "-5"], "--random: expected a number >= 0, got -5"),
+        (["--seed", "-1"], "--seed: expected a number >= 0, got -1"),
+        (["--tile-size", "0"], "--tile-size: expected a number >= 1, got 0"),
+        (["--fps", "0", "--random", "2"], "--fps: expected frames per second > 0, got 0.0"),
+    ],
+)
+def test_render_numbers_out_of_range_are_one_line_before_any_drawing(app, tmp_path, args, expected):
+    out = tmp_path / "frames.gif"
+    result = _run(app, "render", "sorting_books", *args, "--out", out)
+    assert result.exit_code == 2, result.output
+    assert result.output.strip().splitlines() == [f"error: {expected}"]
+    assert not out.exists()
+
+
 def test_render_replays_a_demo(app, tmp_path):
     from minibehavior_abil.data.rollout import random_actor, record_episode
 

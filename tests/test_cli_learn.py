@@ -79,3 +79,55 @@ def test_eval_takes_a_checkpoint_of_a_suite_run(checkpoints, tmp_path) -> None:
     result = invoke("eval", run_checkpoint, TASK, "--episodes", 2)
     assert result.exit_code == 0, result.output
     assert f"bc on {TASK}/base" in result.output
+
+
+def one_error_line(result) -> str:
+    assert result.exit_code == 2, result.output
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), result.stderr
+    return lines[0]
+
+
+def test_train_into_an_unwritable_out_is_one_line_before_any_work(tmp_path) -> None:
+    """A folder under a regular file cannot be made, even as root; nothing is trained, no demonstration made."""
+    blocker = tmp_path / "file.txt"
+    blocker.write_text("not a folder")
+    cache = tmp_path / "cache"
+    result = invoke("train", "bc", TASK, "--demos", 2, "--out", blocker / "sub" / "bc.pt", "--cache", cache)
+    line = one_error_line(result)
+    assert line == f"error: --out: cannot write to {blocker / 'sub'}: Not a directory"
+    assert not cache.exists() and blocker.read_text() == "not a folder"
+    folder = one_error_line(invoke("train", "bc", TASK, "--out", tmp_path, "--cache", cache))
+    assert f"--out: {tmp_path} is a folder; give the checkpoint's file name" in folder
+    assert not cache.exists()
+
+
+def _not_checkpoints(folder: Path) -> dict[str, Path]:
+    """Files ``eval`` may be handed by mistake: each made here, none a checkpoint of a known learner."""
+    import torch
+
+    from minibehavior_abil.learners.checkpoints import save_checkpoint
+
+    files = {
+        "empty": b"",
+        "text": b"hello\n",
+        "json": b'{"a": 1}\n',
+        "binary": bytes(range(256)) * 4,
+    }
+    paths = {}
+    for name, data in files.items():
+        paths[name] = folder / f"{name}.pt"
+        paths[name].write_bytes(data)
+    paths["tensor"] = folder / "tensor.pt"
+    torch.save(torch.zeros(2), paths["tensor"])
+    paths["other class"] = folder / "other.pt"  # format 1, says bc, holds no BC network
+    save_checkpoint(paths["other class"], {}, {}, {"method": "bc", "seed": 0, "demos": 4})
+    paths["no method"] = folder / "nomethod.pt"
+    save_checkpoint(paths["no method"], {}, {}, {"seed": 0})
+    return paths
+
+
+def test_eval_of_a_file_that_is_not_a_checkpoint_is_one_line_and_exit_2(tmp_path) -> None:
+    for name, path in _not_checkpoints(tmp_path).items():
+        line = one_error_line(invoke("eval", path, TASK, "--episodes", 1))
+        assert line.startswith(f"error: {path}: not a checkpoint written by abil-bench train or run ("), name
