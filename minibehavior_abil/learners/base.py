@@ -118,11 +118,12 @@ class Learner(Protocol):
         ...
 
     def save(self, policy: Policy, path: str | Path, meta: Mapping[str, Any] | None = None) -> None:
-        """Write the policy to ``path`` (any format); ``meta`` is a JSON-like description of the job."""
+        """Write the policy to the one file ``path`` (a ``Path`` whose folder exists; any format); ``meta`` is a
+        JSON-like description of the training. The runner then seals the file (docs/custom_method.md)."""
         ...
 
     def load(self, path: str | Path) -> Policy:
-        """The policy :meth:`save` wrote."""
+        """The policy :meth:`save` wrote to ``path`` (possibly in another process or a later run)."""
         ...
 
 
