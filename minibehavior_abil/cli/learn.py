@@ -65,7 +65,11 @@ MethodArgument = Annotated[
     str, typer.Argument(help="bc, dt, abil-bc, abil-dt, abil-oracle, expert, or pkg.module:factory.")
 ]
 LearnerSeed = Annotated[
-    int, typer.Option(help="Learner seed; it also picks the demonstrations (the suite's seed scheme).")
+    int,
+    typer.Option(
+        help="Learner seed; it also picks the demonstrations (the suite's seed scheme), which must not reach "
+        "the evaluation seeds (1000 would: refused before any work)."
+    ),
 ]
 FieldSetOption = Annotated[
     list[str] | None, typer.Option("--set", help="Config override FIELD=VALUE (repeatable).")

@@ -28,7 +28,11 @@ MethodsOption = Annotated[
 ]
 SplitsOption = Annotated[str | None, typer.Option(help="Comma-separated splits: basic, gen, compositional.")]
 SeedsOption = Annotated[
-    str | None, typer.Option(help="Comma-separated learner seeds (default: the preset's).")
+    str | None,
+    typer.Option(
+        help="Comma-separated learner seeds (default: the preset's); one whose demonstrations would reach the "
+        "evaluation seeds (1000 with the shipped scheme) is refused before any work."
+    ),
 ]
 MethodSetOption = Annotated[
     list[str] | None, typer.Option("--set", help="Override a learner field: METHOD.FIELD=VALUE (repeatable).")
