@@ -9,10 +9,11 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from minibehavior_abil.cli.common import CACHE, RESULTS, fail, parse_set_options, split_list
+from minibehavior_abil.cli.common import CACHE, RESULTS, check_writable, fail, parse_set_options, split_list
 from minibehavior_abil.cli.suite_run import announce, leaderboard_csv, prepare_suite, run_suite
 
 if TYPE_CHECKING:
+    from minibehavior_abil.runner.failures import JobFailure
     from minibehavior_abil.runner.jobs import Job
     from minibehavior_abil.runner.options import RunOptions
 
@@ -27,7 +28,11 @@ MethodsOption = Annotated[
 ]
 SplitsOption = Annotated[str | None, typer.Option(help="Comma-separated splits: basic, gen, compositional.")]
 SeedsOption = Annotated[
-    str | None, typer.Option(help="Comma-separated learner seeds (default: the preset's).")
+    str | None,
+    typer.Option(
+        help="Comma-separated learner seeds (default: the preset's); one whose demonstrations would reach the "
+        "evaluation seeds (1000 with the shipped scheme) is refused before any work."
+    ),
 ]
 MethodSetOption = Annotated[
     list[str] | None, typer.Option("--set", help="Override a learner field: METHOD.FIELD=VALUE (repeatable).")
@@ -47,6 +52,14 @@ DemosOnlyOption = Annotated[
         "--demos-only",
         help="Only make (or reuse) the demonstration sets the planned jobs train on, each once, then stop; "
         "the same command without it trains on them.",
+    ),
+]
+VerboseOption = Annotated[
+    bool,
+    typer.Option(
+        "--verbose",
+        help="When jobs fail, print each one's traceback at the end of the run (without it, the summary names "
+        "the file beside the failures CSV that holds it: <out>/<suite>-<preset>-failures/<job>.txt).",
     ),
 ]
 LeaderboardOut = Annotated[
@@ -72,6 +85,7 @@ def run(
     executor: ExecutorOption = "local",
     ray_address: RayAddressOption = None,
     demos_only: DemosOnlyOption = False,
+    verbose: VerboseOption = False,
     out: LeaderboardOut = RESULTS,
     cache: RunCache = CACHE,
 ) -> None:
@@ -86,6 +100,10 @@ def run(
         abil-bench run --suite minibehavior --preset smoke --jobs 2
 
     With --demos-only it makes the demonstrations and stops: the expert's share of a long run, checked up front.
+
+    A job that raises does not stop the others: it is listed in <out>/<suite>-<preset>-failures.csv, its
+    traceback kept in <out>/<suite>-<preset>-failures/<job>.txt, and the run ends with a summary naming each
+    file (--verbose prints the tracebacks themselves) and exit code 1.
     """
     if demos_only and executor != "local":
         fail("--demos-only: demonstrations are made by the local executor (--executor local)")
@@ -106,7 +124,7 @@ def run(
     if demos_only:
         _prepare_planned(options, planned)
     else:
-        _run_planned(options, planned)
+        _run_planned(options, planned, verbose)
 
 
 def _run_options(lists: dict[str, str | None], set_: list[str] | None, **values: Any) -> RunOptions:
@@ -122,8 +140,9 @@ def _run_options(lists: dict[str, str | None], set_: list[str] | None, **values:
         fail(str(exc))
 
 
-def _run_planned(options: RunOptions, planned: list[Job]) -> None:
-    """Announce, run and report the planned jobs; exit 130 when interrupted, 1 when a job failed."""
+def _run_planned(options: RunOptions, planned: list[Job], verbose: bool = False) -> None:
+    """Announce, run and report the planned jobs; exit 130 when interrupted, 1 when a job failed (each failure
+    with the file holding its traceback, or the traceback itself when ``verbose``)."""
     csv_path = leaderboard_csv(options)
     announce(options, planned)
     from minibehavior_abil.runner.ray_cluster import ClusterError
@@ -145,14 +164,27 @@ def _run_planned(options: RunOptions, planned: list[Job]) -> None:
                 f"to put them into the committed leaderboard/: abil-bench publish {csv_path}", err=True
             )
     if failures:
-        from minibehavior_abil.runner.failures import failures_path
+        _report_failures(failures, len(planned), csv_path, verbose)
 
-        typer.echo(
-            f"{len(failures)} of {len(planned)} jobs failed (listed in {failures_path(csv_path)}):", err=True
-        )
-        for failure in failures:
-            typer.echo(f"  {failure.summary()}", err=True)
-        raise typer.Exit(1)
+
+def _report_failures(failures: list[JobFailure], planned: int, csv_path: Path, verbose: bool) -> None:
+    """The failed jobs on stderr, each with its traceback's file (or, ``verbose``, the traceback); exit 1."""
+    from minibehavior_abil.runner.failures import failures_path, traceback_path
+
+    listing = failures_path(csv_path)
+    typer.echo(f"{len(failures)} of {planned} jobs failed (listed in {listing}):", err=True)
+    for failure in failures:
+        typer.echo(f"  {failure.summary()}", err=True)
+        if verbose:
+            typer.echo(
+                failure.details.rstrip() or "  (no traceback: the worker ended before reporting one)",
+                err=True,
+            )
+        else:
+            typer.echo(f"    traceback: {traceback_path(listing, failure.job)}", err=True)
+    if not verbose:
+        typer.echo("the files hold the tracebacks; with --verbose a run prints them here", err=True)
+    raise typer.Exit(1)
 
 
 def _prepare_planned(options: RunOptions, planned: list[Job]) -> None:
@@ -191,8 +223,8 @@ def _checked_plan(options: RunOptions) -> list[Job]:
     from minibehavior_abil.spec.errors import SpecError
 
     _check_not_committed(options.out)
-    _check_writable(options.out, "--out")
-    _check_writable(options.cache, "--cache")
+    check_writable(options.out, "--out")
+    check_writable(options.cache, "--cache")
     try:
         planned = plan_jobs(options)
         check_overrides(planned)
@@ -237,16 +269,6 @@ def _check_not_committed(out: Path) -> None:
             f"--out: {out} is the committed leaderboard; run into another folder (default {RESULTS}/) and"
             f" publish its rows with `abil-bench publish {RESULTS}/<file>.csv`"
         )
-
-
-def _check_writable(path: Path, option: str) -> None:
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-        probe = path / ".write-test"
-        probe.write_text("")
-        probe.unlink()
-    except OSError as exc:
-        fail(f"{option}: cannot write to {path}: {exc.strerror or exc}")
 
 
 def leaderboard(

@@ -66,7 +66,9 @@ def _knowledge_files(task: str, tasks_module: str) -> dict[str, Path]:
     """A task's knowledge base and the domain beside it: ``knowledge/<task>.yaml`` and the shared domain for
     Mini-BEHAVIOR, ``knowledge/<suite>/`` for a suite with its own task module."""
     kb = knowledge_file(task)
-    domain = kb.parent if tasks_module != MINIBEHAVIOR_TASKS else knowledge_dir()  # Mini-BEHAVIOR's: the root's
+    domain = (
+        kb.parent if tasks_module != MINIBEHAVIOR_TASKS else knowledge_dir()
+    )  # Mini-BEHAVIOR's: the root's
     return {"knowledge": kb, "domain": domain / "_domain.yaml"}
 
 

@@ -151,7 +151,7 @@ def _trained_policy(job: Job, cache: Path, report: Report) -> Trained:
         policy_diagnostics(check_policy(policy, job.method)),
         machine_columns(),
     )
-    path.parent.mkdir(parents=True, exist_ok=True)
+    path.parent.mkdir(parents=True, exist_ok=True)  # docs/custom_method.md: save finds its folder made
     learner.save(policy, path, {"job": job.train_config(), "code": code_hash()})
     seal_file(
         path,
