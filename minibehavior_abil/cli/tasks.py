@@ -117,7 +117,8 @@ def validate_command(
 ) -> None:
     """Check task, catalog, suite and knowledge YAML files; print one line per error.
 
-    Task files are also sampled (seeds 0-2 for every variant) to catch impossible placements. Exit code 2 when
+    Every file is checked in one pass, and each reports its first problem only (a suite file one per task it
+    names): fix it and run again to see the next one. Task files are also sampled (seeds 0-2 for every variant) to catch impossible placements. Exit code 2 when
     any file has errors, 0 otherwise.
 
     Examples: `abil-bench validate`, `abil-bench validate tasks/making_tea.yaml`, `abil-bench validate knowledge/`.
