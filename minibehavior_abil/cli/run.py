@@ -72,7 +72,7 @@ def run(
     """Run a benchmark suite end to end: demonstrations, training, evaluation, leaderboard.
 
     Every job (task x split x method x seed) is cached under the hash of its config: an interrupted run resumes
-    where it stopped, and a repeated run costs nothing. Example:
+    where it stopped, and a repeated run recomputes nothing. Example:
 
         abil-bench run --suite minibehavior --preset smoke --jobs 2
 

@@ -1,4 +1,4 @@
-"""Executors for benchmark jobs: a local process pool (default) or Ray, with rich progress bars.
+"""Executors for benchmark jobs: a local process pool (default) or Ray, with progress (:mod:`.progress`).
 
 Both run :func:`minibehavior_abil.runner.stages.run_job` in worker processes set up here (one torch thread each).
 The parent receives each finished job's rows and hands them to the caller's ``on_rows`` callback at once (the
@@ -6,6 +6,9 @@ command line upserts them into the leaderboard CSV), so an interrupted run loses
 becomes a :class:`~minibehavior_abil.runner.failures.JobFailure` handed to ``on_failure``, and the other jobs go
 on: the worker catches the exception itself and sends back plain strings, so nothing depends on the exception
 surviving a pickle round trip, and a worker that dies is recorded the same way.
+
+The local executor runs a job whose results are all cached in this process instead: it only reads records, so
+a repeated run starts no worker and loads no checkpoint.
 """
 
 from __future__ import annotations
@@ -24,18 +27,11 @@ from pathlib import Path
 from typing import Any
 
 from rich.console import Console
-from rich.progress import (
-    BarColumn,
-    MofNCompleteColumn,
-    Progress,
-    TextColumn,
-    TimeElapsedColumn,
-    TimeRemainingColumn,
-)
 
 from minibehavior_abil.runner.failures import JobFailure
-from minibehavior_abil.runner.jobs import Job
+from minibehavior_abil.runner.jobs import Job, is_cached
 from minibehavior_abil.runner.options import EXECUTORS
+from minibehavior_abil.runner.progress import RunProgress
 from minibehavior_abil.runner.stages import Report, run_job
 
 Rows = list[dict[str, Any]]
@@ -72,34 +68,13 @@ def _run_in_worker(work: Work, job: Job, cache: str, queue: Any) -> Rows | JobFa
         return JobFailure.from_exception(job, exc, traceback.format_exc())
 
 
-def _progress(console: Console) -> Progress:
-    return Progress(
-        TextColumn("{task.description}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        TextColumn("eta"),
-        TimeRemainingColumn(),
-        console=console,
-        transient=False,
-    )
-
-
-def _drain(events: Any, progress: Progress, bars: dict[str, int]) -> None:
+def _drain(events: Any, progress: RunProgress) -> None:
     while True:
         try:
             label, stage, fraction = events.get_nowait()
         except (queue_module.Empty, EOFError, OSError):
             return
-        if label not in bars:
-            bars[label] = progress.add_task(f"  {label}", total=100)
-        finished = stage in ("done", "failed")
-        progress.update(
-            bars[label],
-            completed=int(fraction * 100),
-            description=f"  {label}: {stage}",
-            visible=not finished,
-        )
+        progress.stage(label, stage, fraction)
 
 
 @dataclass(frozen=True)
@@ -118,14 +93,16 @@ class _Run:
 
 
 def _collect(
-    run: _Run, rows: Rows, job: Job, outcome: Rows | JobFailure, progress: Progress, overall: int
+    run: _Run, rows: Rows, job: Job, outcome: Rows | JobFailure, progress: RunProgress | None
 ) -> None:
+    """Hand a finished job's rows (or failure) to the caller; count it unless ``progress`` is None."""
     if isinstance(outcome, JobFailure):
         run.on_failure(outcome)
     else:
         run.on_rows(job, outcome)
         rows.extend(outcome)
-    progress.advance(overall)
+    if progress is not None:
+        progress.advance()
 
 
 def _outcome(job: Job, get: Callable[[], Rows | JobFailure]) -> Rows | JobFailure:
@@ -138,20 +115,35 @@ def _outcome(job: Job, get: Callable[[], Rows | JobFailure]) -> Rows | JobFailur
 
 def _run_local(run: _Run) -> Rows:
     rows: Rows = []
+    with RunProgress(run.console, run.title, len(run.jobs)) as progress:
+        to_run = []
+        for job in run.jobs:
+            if run.work is run_job and is_cached(job, run.cache):
+                # Its rows are read from records, here: a worker would only add its start-up (torch) to that.
+                _collect(run, rows, job, _run_in_worker(run.work, job, run.cache, None), None)
+            else:
+                to_run.append(job)
+        if len(to_run) < len(run.jobs):
+            progress.advance(len(run.jobs) - len(to_run))
+        if to_run:
+            _run_pool(run, to_run, rows, progress)
+    return rows
+
+
+def _run_pool(run: _Run, jobs: list[Job], rows: Rows, progress: RunProgress) -> None:
     context = mp.get_context("spawn")
-    with context.Manager() as manager, _progress(run.console) as progress:
+    with context.Manager() as manager:
         events = manager.Queue()
-        overall = progress.add_task(run.title, total=len(run.jobs))
-        bars: dict[str, int] = {}
         pool = ProcessPoolExecutor(max_workers=run.workers, mp_context=context, initializer=_pool_worker_init)
         try:
-            pending = {pool.submit(_run_in_worker, run.work, job, run.cache, events): job for job in run.jobs}
+            pending = {pool.submit(_run_in_worker, run.work, job, run.cache, events): job for job in jobs}
             while pending:
                 done, _ = wait(pending, timeout=0.5, return_when=FIRST_COMPLETED)
-                _drain(events, progress, bars)
+                _drain(events, progress)
                 for future in done:
                     job = pending.pop(future)
-                    _collect(run, rows, job, _outcome(job, future.result), progress, overall)
+                    _collect(run, rows, job, _outcome(job, future.result), progress)
+                progress.tick()
         except BaseException:
             # Interrupted (or the parent failed): stop now instead of running the queued jobs first. Everything
             # finished is already cached (atomic writes), so rerunning the command resumes from here.
@@ -160,21 +152,19 @@ def _run_local(run: _Run) -> Rows:
             pool.shutdown(wait=True, cancel_futures=True)
             raise
         pool.shutdown(wait=True)
-    return rows
 
 
 def _run_ray(run: _Run) -> Rows:
     from minibehavior_abil.runner.ray_executor import run_on_ray
 
     rows: Rows = []
-    with _progress(run.console) as progress:
-        overall = progress.add_task(f"{run.title} on ray", total=len(run.jobs))
+    with RunProgress(run.console, f"{run.title} on ray", len(run.jobs)) as progress:
 
         def on_rows(job: Job, job_rows: Rows) -> None:
-            _collect(run, rows, job, job_rows, progress, overall)
+            _collect(run, rows, job, job_rows, progress)
 
         def on_failure(job: Job, error: BaseException, details: str) -> None:
-            _collect(run, rows, job, JobFailure.from_exception(job, error, details), progress, overall)
+            _collect(run, rows, job, JobFailure.from_exception(job, error, details), progress)
 
         run_on_ray(run.jobs, Path(run.cache), run.workers, on_rows, on_failure, address=run.ray_address)
     return rows

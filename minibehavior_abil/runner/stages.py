@@ -183,11 +183,30 @@ def run_job(job: Job, cache: str | Path, report: Report | None = None) -> list[d
     return rows
 
 
+def _cached_results(job: Job, cache: Path) -> tuple[float, dict[str, Any], list[dict[str, Any]]] | None:
+    """``(train_seconds, diagnostics, records)`` of a job whose checkpoint and evaluations are all cached.
+
+    Its rows need only the checkpoint's sealed metadata and the records, so the policy is not loaded (nor torch
+    imported). None when anything is missing.
+    """
+    meta = sealed_metadata(checkpoint_path(job, cache))
+    if meta is None:
+        return None
+    records = [read_record(result_path(job, target, cache)) for target in job.targets]
+    if any(record is None for record in records):
+        return None
+    return float(meta["train_seconds"]), meta.get("diagnostics", {}), records
+
+
 def _run_job(job: Job, cache: Path, report: Report) -> list[dict[str, Any]]:
-    policy, train_seconds, diagnostics = _trained_policy(job, cache, report)
+    cached = _cached_results(job, cache)
+    if cached is not None:
+        train_seconds, diagnostics, records = cached
+    else:
+        policy, train_seconds, diagnostics = _trained_policy(job, cache, report)
+        records = [_evaluate(job, target, policy, cache, report) for target in job.targets]
     rows = []
-    for target in job.targets:
-        record = _evaluate(job, target, policy, cache, report)
+    for target, record in zip(job.targets, records, strict=True):
         rows.append(
             {
                 "suite": job.suite,
