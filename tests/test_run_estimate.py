@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import math
 
+import pytest
 from synthetic_rows import make_row
 
-from minibehavior_abil.cli.suite_run import announce, leaderboard_csv
+from minibehavior_abil.cli.suite_run import announce, estimated_seconds, leaderboard_csv
 from minibehavior_abil.reporting.rows import upsert_rows
 from minibehavior_abil.reporting.timing import job_seconds
 from minibehavior_abil.runner.options import RunOptions
@@ -53,3 +54,22 @@ def test_without_rows_the_estimate_is_the_presets_share(tmp_path, capsys) -> Non
     err = capsys.readouterr().err
     assert f"{len(planned)} jobs (minibehavior, preset smoke)" in err
     assert "measured times" not in err and ("roughly" in err or "under a minute" in err)
+
+
+SMOKE_SECONDS = 14.5
+"""The whole smoke preset (its 12 jobs, ``--jobs 2``) as measured in issue 27 on a quiet 2-core machine."""
+SMOKE_JOBS = 12
+
+
+@pytest.mark.parametrize(("methods", "jobs"), [((), 2), (("bc",), 1), (("abil-bc", "dt"), 2)])
+def test_a_smoke_plans_estimate_is_within_3x_of_its_measured_time(tmp_path, methods, jobs) -> None:
+    """Without rows to go by, the estimate is close (a factor of 3) to the measured time of the same jobs: the
+    preset's measured seconds per job, times the plan's jobs, over its workers. It once said 3 min for 14.5 s."""
+    chosen = {"methods": methods} if methods else {}  # none: the preset's methods
+    run = RunOptions(preset="smoke", jobs=jobs, out=tmp_path / "lb", cache=tmp_path / "cache", **chosen)
+    planned = plan_jobs(run)
+    assert len(plan_jobs(RunOptions(preset="smoke"))) == SMOKE_JOBS  # the plan the measurement was made on
+    seconds, from_rows = estimated_seconds(run, planned)
+    expected = SMOKE_SECONDS * 2 / SMOKE_JOBS * len(planned) / min(jobs, len(planned))
+    assert from_rows == 0 and seconds is not None
+    assert expected / 3 <= seconds <= expected * 3, (seconds, expected)

@@ -42,7 +42,7 @@ def announce(options: RunOptions, planned: list[Job]) -> None:
     parts = [f"{len(planned)} jobs ({suite.name}, preset {options.preset})"]
     if len(remaining) < len(planned):
         parts.append(f"{len(planned) - len(remaining)} found in the cache")
-    parts.append(_estimate(options, suite, remaining))
+    parts.append(_estimate(options, remaining))
     typer.echo("; ".join(parts) + f"; results in {leaderboard_csv(options)}", err=True)
     if restarted:
         typer.echo(
@@ -52,26 +52,40 @@ def announce(options: RunOptions, planned: list[Job]) -> None:
         )
 
 
-def _estimate(options: RunOptions, suite: Any, remaining: list[Job]) -> str:
-    """Rough wall time of the jobs left: each job's (method, demos) as measured by the rows already in the
-    preset's CSV, else its share of the preset's measured minutes; spread over the workers."""
+def _estimate(options: RunOptions, remaining: list[Job]) -> str:
+    """The announcement's words for :func:`estimated_seconds`."""
     if not remaining:
         return "nothing to run"
+    seconds, from_rows = estimated_seconds(options, remaining)
+    if seconds is None:
+        return "no time estimate for this preset"
+    workers = max(1, min(options.jobs, len(remaining)))
+    basis = " (from the finished jobs' measured times)" if from_rows else ""
+    if seconds < 60:
+        return f"under a minute on {workers} worker(s){basis}"
+    return f"roughly {seconds / 60:.0f} min on {workers} worker(s){basis}"
+
+
+def estimated_seconds(options: RunOptions, remaining: list[Job]) -> tuple[float | None, int]:
+    """Rough wall seconds of the jobs left, and how many of them were timed by the CSV's rows.
+
+    Each job's (method, demos) as measured by the rows already in the preset's CSV, else its share of the
+    preset's measured ``minutes``; spread over the workers. None when a job has neither.
+    """
+    from minibehavior_abil.spec.suite import load_suite
+
+    if not remaining:
+        return 0.0, 0
     measured = _measured_job_seconds(options)
     unmeasured = [job for job in remaining if (job.method, job.demos) not in measured]
     seconds = sum(measured.get((job.method, job.demos), 0.0) for job in remaining)
     if unmeasured:  # planning the whole preset only when some job has no measured time
-        preset_job = _preset_job_seconds(options, suite)
+        preset_job = _preset_job_seconds(options, load_suite(options.suite))
         if preset_job is None:
-            return "no time estimate for this preset"
+            return None, len(remaining) - len(unmeasured)
         seconds += preset_job * len(unmeasured)
-    from_rows = len(remaining) - len(unmeasured)
     workers = max(1, min(options.jobs, len(remaining)))
-    minutes = seconds / workers / 60
-    basis = " (from the finished jobs' measured times)" if from_rows else ""
-    if minutes < 1:
-        return f"under a minute on {workers} worker(s){basis}"
-    return f"roughly {minutes:.0f} min on {workers} worker(s){basis}"
+    return seconds / workers, len(remaining) - len(unmeasured)
 
 
 def _measured_job_seconds(options: RunOptions) -> dict[tuple[str, int], float]:

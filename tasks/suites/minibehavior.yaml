@@ -108,7 +108,9 @@ presets:
     demos: 4
     eval_episodes: 3
     seeds: [0]
-    minutes: 3  # measured with --jobs 2 on the shared 2-core machine (one run)
+    # measured: 14.5 s for its 12 jobs with --jobs 2 on a quiet 2-core machine (issue 27; 3 was announced),
+    # 46 to 79 s with about seven other processes on the same 2 cores
+    minutes: 0.25
     tasks: [installing_a_printer, opening_packages]
     splits: [basic, gen, compositional]
     learners:
