@@ -43,7 +43,8 @@ def duration(seconds: float) -> str:
 class RunProgress:
     """The progress of one call of the executor: an overall count of jobs and each running job's stage.
 
-    Use as a context manager. ``plain`` defaults to whether ``console`` is not a terminal.
+    Use as a context manager. ``plain`` defaults to whether ``console`` is neither an interactive terminal nor
+    Jupyter (a file, a pipe, a dumb terminal).
     """
 
     def __init__(
@@ -57,7 +58,9 @@ class RunProgress:
         clock: Callable[[], float] = time.monotonic,
     ) -> None:
         self.console, self.title, self.total = console, title, total
-        self.plain = not console.is_terminal if plain is None else plain
+        # rich redraws its bars on an interactive terminal and in Jupyter; anywhere else they stay blank.
+        live = console.is_interactive or console.is_jupyter
+        self.plain = not live if plain is None else plain
         self.period, self.clock = period, clock
         self.done = 0
         self.started = self.last_line = clock()
