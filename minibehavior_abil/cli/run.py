@@ -95,7 +95,7 @@ def run(
     never into the committed leaderboard/: `abil-bench publish results/<suite>.csv` is the one way there.
 
     Every job (task x split x method x seed) is cached under the hash of its config: an interrupted run resumes
-    where it stopped, and a repeated run costs nothing. Example:
+    where it stopped, and a repeated run recomputes nothing. Example:
 
         abil-bench run --suite minibehavior --preset smoke --jobs 2
 

@@ -126,14 +126,7 @@ def _trained_policy(job: Job, cache: Path, report: Report) -> Trained:
     path = checkpoint_path(job, cache)
     meta = sealed_metadata(path)
     if meta is not None:
-        policy = check_policy(learner.load(path), job.method)
-        return Trained(
-            policy,
-            float(meta["train_seconds"]),
-            float(meta.get("train_cpu_seconds", math.nan)),
-            meta.get("diagnostics", {}),
-            meta.get("machine") or machine_columns(),  # a checkpoint sealed before machines were recorded
-        )
+        return _sealed_training(meta, check_policy(learner.load(path), job.method))
     config = make_config(learner.config_cls, job.learner_overrides(), job.seed)
     episodes = _demonstrations(job, cache, report) if needs_demos(learner) else []
     report("training", 0.0)
@@ -218,11 +211,43 @@ def run_job(job: Job, cache: str | Path, report: Report | None = None) -> list[d
     return rows
 
 
+def _cached_results(job: Job, cache: Path) -> tuple[Trained, list[dict[str, Any]]] | None:
+    """The training (without its policy) and the evaluation records of a job whose checkpoint and evaluations
+    are all cached.
+
+    Its rows need only the checkpoint's sealed metadata and the records, so the policy is not loaded (nor torch
+    imported). None when anything is missing.
+    """
+    meta = sealed_metadata(checkpoint_path(job, cache))
+    if meta is None:
+        return None
+    records = [read_record(result_path(job, target, cache)) for target in job.targets]
+    if any(record is None for record in records):
+        return None
+    return _sealed_training(meta, policy=None), records
+
+
+def _sealed_training(meta: dict[str, Any], policy: Any) -> Trained:
+    """What a cached checkpoint's seal says of its training (CPU seconds and machine are unknown, NaN and empty,
+    for checkpoints sealed before they were recorded)."""
+    return Trained(
+        policy,
+        float(meta["train_seconds"]),
+        float(meta.get("train_cpu_seconds", math.nan)),
+        meta.get("diagnostics", {}),
+        meta.get("machine", {}),
+    )
+
+
 def _run_job(job: Job, cache: Path, report: Report) -> list[dict[str, Any]]:
-    trained = _trained_policy(job, cache, report)
+    cached = _cached_results(job, cache)
+    if cached is not None:
+        trained, records = cached
+    else:
+        trained = _trained_policy(job, cache, report)
+        records = [_evaluate(job, target, trained.policy, cache, report) for target in job.targets]
     rows = []
-    for target in job.targets:
-        record = _evaluate(job, target, trained.policy, cache, report)
+    for target, record in zip(job.targets, records, strict=True):
         rows.append(
             {
                 "suite": job.suite,
