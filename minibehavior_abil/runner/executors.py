@@ -176,7 +176,18 @@ def _run_ray(run: _Run) -> Rows:
         def on_failure(job: Job, error: BaseException, details: str) -> None:
             _collect(run, rows, job, JobFailure.from_exception(job, error, details), progress, overall)
 
-        run_on_ray(run.jobs, Path(run.cache), run.workers, on_rows, on_failure, address=run.ray_address)
+        def on_excluded(line: str) -> None:
+            progress.console.print(f"warning: {line}", markup=False, highlight=False, soft_wrap=True)
+
+        run_on_ray(
+            run.jobs,
+            Path(run.cache),
+            run.workers,
+            on_rows,
+            on_failure,
+            address=run.ray_address,
+            on_excluded=on_excluded,
+        )
     return rows
 
 

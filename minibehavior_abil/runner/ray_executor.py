@@ -9,6 +9,9 @@ between leaves an unverified file that is recomputed, never trusted. Demonstrati
 (they are deterministic), once per job. A job whose whole output is already in the driver's cache runs on the
 driver, reading it, with no cluster work.
 
+Before the first job, every node is checked (:mod:`minibehavior_abil.runner.ray_probe`): a node that cannot
+import what a job needs is named through ``on_excluded`` and gets no jobs.
+
 Faults: a task whose node or worker dies is retried by Ray (``NODE_FAILURE_RETRIES`` times, on any node); a
 job that raises is reported to ``on_failure`` once and never retried, and the other jobs go on. If the driver
 is interrupted, the queued jobs are never submitted and the running ones are cancelled (politely first, so a
@@ -17,6 +20,7 @@ job removes its scratch directory, then by force).
 
 from __future__ import annotations
 
+import sys
 import tempfile
 import traceback
 from collections import deque
@@ -27,6 +31,7 @@ from typing import Any
 from minibehavior_abil.runner.cache import atomic_write_bytes, read_record, verified_file
 from minibehavior_abil.runner.jobs import Job, checkpoint_path, result_path
 from minibehavior_abil.runner.ray_cluster import ray_session
+from minibehavior_abil.runner.ray_probe import job_placement
 from minibehavior_abil.runner.stages import run_job
 
 NODE_FAILURE_RETRIES = 3
@@ -43,6 +48,7 @@ RowsCallback = Callable[[Job, list[dict[str, Any]]], None]
 FailureCallback = Callable[[Job, BaseException, str], None]
 """``on_failure(job, error, details)``: the job's own exception (Ray's error when the job never finished, e.g.
 its node died more often than retried) and the traceback text from where it ran."""
+NoteCallback = Callable[[str], None]
 
 
 def collect_artefacts(root: Path, skip: Artefacts | None = None) -> Artefacts:
@@ -124,19 +130,20 @@ def run_on_ray(
     on_rows: RowsCallback,
     on_failure: FailureCallback,
     address: str | None = None,
+    on_excluded: NoteCallback | None = None,
 ) -> None:
     """Run ``jobs`` with at most ``concurrency`` on the cluster at once; report each job's rows or failure.
 
     ``address`` is ``--ray-address`` (``None``: ``RAY_ADDRESS``, else a local instance with ``concurrency``
-    CPUs). Rows reach ``on_rows`` in the driver only after the job's artefacts are in ``cache``.
+    CPUs). Rows reach ``on_rows`` in the driver only after the job's artefacts are in ``cache``. Each node that
+    fails the check before the first job is one line to ``on_excluded`` (default: standard error); when no node
+    passes, no job runs and the error is a ``ClusterError``.
     """
     import ray
 
     cache = Path(cache)
     with ray_session(address, concurrency) as task_options:
-        task = ray.remote(remote_job).options(
-            num_cpus=1, max_retries=NODE_FAILURE_RETRIES, retry_exceptions=False, **task_options
-        )
+        task = None  # made for the first job the cluster runs: a rerun served by the cache checks no node
         queued, running = deque(jobs), {}
         try:
             while queued or running:
@@ -146,6 +153,8 @@ def run_on_ray(
                     if complete:  # resumed from the driver's cache: nothing to send anywhere
                         _run_on_driver(job, cache, on_rows, on_failure)
                     else:
+                        if task is None:
+                            task = _job_task(task_options, on_excluded or _to_stderr)
                         running[task.remote(job, inputs)] = job
                 if running:
                     done, _ = ray.wait(list(running), num_returns=1, timeout=1.0)
@@ -155,6 +164,20 @@ def run_on_ray(
             if running:  # do not leave the cluster busy with jobs nobody collects
                 _cancel(list(running))
             raise
+
+
+def _job_task(task_options: dict[str, Any], on_excluded: NoteCallback) -> Any:
+    """The Ray task that runs a job, placed on the nodes that pass the check (each other one is reported)."""
+    import ray
+
+    placement = job_placement(task_options, on_excluded)
+    return ray.remote(remote_job).options(
+        num_cpus=1, max_retries=NODE_FAILURE_RETRIES, retry_exceptions=False, **task_options, **placement
+    )
+
+
+def _to_stderr(line: str) -> None:
+    print(f"warning: {line}", file=sys.stderr)
 
 
 def _run_on_driver(job: Job, cache: Path, on_rows: RowsCallback, on_failure: FailureCallback) -> None:

@@ -4,6 +4,9 @@ Each node (head and workers) is a separate set of processes from ``ray.cluster_u
 temporary directory of its own: Ray's session files and the node's ``TMPDIR`` (where jobs keep their scratch
 caches) live there, so no node sees another's files, and the nodes start without ``PYTHONPATH``, so they
 cannot import a checkout: they run what the driver ships. The head node runs no dashboard.
+
+What the cluster runs is found among its own processes (the nodes' Ray processes and their descendants), never
+by scanning the machine: another cluster on the same machine (another test's, another user's) is not its.
 """
 
 from __future__ import annotations
@@ -11,8 +14,9 @@ from __future__ import annotations
 import contextlib
 import os
 import shutil
+import subprocess
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -37,10 +41,14 @@ class LocalCluster:
         """The head's GCS address (``host:port``)."""
         return self.cluster.address
 
-    def add_worker(self, name: str, cpus: int = 1) -> Any:
-        """Start a worker node ``name`` with ``cpus`` CPUs in its own directory; return Ray's node handle."""
+    def add_worker(self, name: str, cpus: int = 1, env: Mapping[str, str] | None = None) -> Any:
+        """Start a worker node ``name`` with ``cpus`` CPUs in its own directory; return Ray's node handle.
+
+        ``env`` adds variables to the node's environment (its processes and their job workers inherit them),
+        e.g. a ``PYTHONPATH`` that breaks an import on that node only.
+        """
         node_dir = self._node_dir(name)
-        with _node_environment(node_dir), interruptible_children():
+        with _node_environment(node_dir, env or {}), interruptible_children():
             node = self.cluster.add_node(num_cpus=cpus, temp_dir=str(node_dir))
         self.nodes[name] = node
         self.cluster.wait_for_nodes()
@@ -60,6 +68,39 @@ class LocalCluster:
         """The live nodes holding a job's scratch cache right now (see ``ray_executor.remote_job``)."""
         return [name for name in self.nodes if any(self.node_dirs[name].glob("abil-job-*"))]
 
+    def node_id(self, name: str) -> str:
+        """Ray's id of node ``name`` (hex), as ``ray.nodes()`` and ``ray status`` show it."""
+        return self.nodes[name].node_id
+
+    def process_titles(self) -> dict[int, str]:
+        """The command line (a Ray worker's is its title, e.g. ``ray::remote_job``) of every process of this
+        cluster: its nodes' Ray processes and everything they started, by PID."""
+        listing = subprocess.run(
+            ["ps", "-eo", "pid=,ppid=,args="], capture_output=True, text=True, check=True
+        )
+        titles, children = {}, {}
+        for line in listing.stdout.splitlines():
+            pid, ppid, *args = line.split(maxsplit=2)
+            titles[int(pid)] = args[0] if args else ""
+            children.setdefault(int(ppid), []).append(int(pid))
+        mine = [
+            info.process.pid
+            for node in self.nodes.values()
+            for infos in node.all_processes.values()
+            for info in infos
+        ]
+        found = set()
+        while mine:
+            pid = mine.pop()
+            if pid not in found:
+                found.add(pid)
+                mine.extend(children.get(pid, []))
+        return {pid: titles[pid] for pid in sorted(found) if pid in titles}
+
+    def busy_workers(self) -> list[str]:
+        """This cluster's Ray workers executing a job right now (a worker names itself after its task)."""
+        return [title for title in self.process_titles().values() if title.startswith("ray::remote_job")]
+
     def _node_dir(self, name: str) -> Path:
         node_dir = self.root / name
         (node_dir / "ray").mkdir(parents=True)  # Ray writes <TMPDIR>/ray/ray_current_cluster for the head
@@ -68,12 +109,14 @@ class LocalCluster:
 
 
 @contextlib.contextmanager
-def _node_environment(node_dir: Path) -> Iterator[None]:
-    """The environment a node's processes inherit: its own TMPDIR, no checkout on the path."""
-    saved = {name: os.environ.get(name) for name in ("TMPDIR", *HIDDEN_FROM_NODES)}
+def _node_environment(node_dir: Path, extra: Mapping[str, str] | None = None) -> Iterator[None]:
+    """The environment a node's processes inherit: its own TMPDIR, no checkout on the path, and ``extra``."""
+    extra = extra or {}
+    saved = {name: os.environ.get(name) for name in ("TMPDIR", *HIDDEN_FROM_NODES, *extra)}
     os.environ["TMPDIR"] = str(node_dir)
     for name in HIDDEN_FROM_NODES:
         os.environ.pop(name, None)
+    os.environ.update(extra)
     try:
         yield
     finally:
