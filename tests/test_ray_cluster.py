@@ -9,13 +9,16 @@ are busy at once; its rows are compared with a run of the local process pool.
 from __future__ import annotations
 
 import dataclasses
+import importlib.util
 import math
 import os
 import signal
+import socket
 import subprocess
 import sys
 import threading
 import time
+import tomllib
 from pathlib import Path
 
 import pytest
@@ -227,16 +230,80 @@ def test_interrupting_the_driver_cancels_the_clusters_jobs(cluster, tmp_path):
     assert driver.returncode == 130, output
     assert "Traceback" not in output and "interrupted" in output
     deadline = time.monotonic() + 30
-    while busy_workers() and time.monotonic() < deadline:
+    while cluster.busy_workers() and time.monotonic() < deadline:
         time.sleep(0.5)
-    assert busy_workers() == []
+    assert cluster.busy_workers() == []
     assert not cluster.busy_nodes()  # cancelled politely: the jobs removed their scratch caches
 
 
-def busy_workers() -> list[str]:
-    """Ray worker processes executing a job (a worker names itself after the task it runs)."""
-    titles = subprocess.run(["ps", "-eo", "args"], capture_output=True, text=True, check=True).stdout
-    return [line for line in titles.splitlines() if line.startswith("ray::remote_job")]
+def test_busy_workers_are_this_clusters_only(cluster):
+    """A job of another cluster on this machine (another test's under ``pytest -n 2``, another user's) is
+    not counted: here a process titled as Ray titles a worker running a job, outside the cluster."""
+
+    @ray.remote(num_cpus=1)
+    def remote_job(seconds: float) -> None:  # named like the executor's task, so its worker is titled alike
+        time.sleep(seconds)
+
+    decoy = subprocess.Popen(["bash", "-c", "exec -a ray::remote_job sleep 120"])
+    try:
+        titles = subprocess.run(["ps", "-eo", "args"], capture_output=True, text=True, check=True).stdout
+        assert any(line.startswith("ray::remote_job") for line in titles.splitlines())  # the machine's view
+        assert cluster.busy_workers() == []
+        with ray_session(cluster.address, 1) as options:
+            ref = remote_job.options(**options).remote(60.0)
+            deadline = time.monotonic() + 120
+            while not cluster.busy_workers() and time.monotonic() < deadline:
+                time.sleep(0.2)
+            assert len(cluster.busy_workers()) == 1  # its own job, and not the decoy
+            ray.cancel(ref, force=True)
+        assert decoy.pid not in cluster.process_titles()
+    finally:
+        decoy.kill()
+        decoy.wait()
+
+
+def test_the_ray_extras_install_the_ray_client():
+    """``ray://`` addresses need ``ray[client]`` (grpcio), which plain ``ray`` does not install."""
+    extras = tomllib.loads(Path(__file__).resolve().parents[1].joinpath("pyproject.toml").read_text())
+    for name in ("ray", "dev"):
+        ray_requirements = [
+            r for r in extras["project"]["optional-dependencies"][name] if r.startswith("ray")
+        ]
+        assert len(ray_requirements) == 1 and ray_requirements[0].startswith("ray[client]"), (
+            name,
+            ray_requirements,
+        )
+    assert importlib.util.find_spec("grpc") is not None  # the installed extra (CI installs .[dev])
+
+
+@pytest.mark.slow
+def test_a_ray_client_address_runs_the_jobs(tmp_path):
+    """``ray://`` (Ray Client, the ``[ray]`` extra's ``ray[client]``): the jobs run on the cluster. Slow (about
+    two minutes here, with the cluster's start): Ray Client starts a server process per connection."""
+    if not cli.app.registered_commands:
+        cli._register_commands()
+    with socket.socket() as probe:  # a free port for the head's client server
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    args = [
+        "run",
+        "--preset",
+        "smoke",
+        "--tasks",
+        "installing_a_printer",
+        "--methods",
+        "expert",
+        "--seeds",
+        "0",
+    ]
+    out, cache = tmp_path / "lb", tmp_path / "cache"
+    with local_cluster(workers=0, client_port=port) as head_only:
+        extra = ["--executor", "ray", "--ray-address", head_only.client_address]
+        where = ["--out", str(out), "--cache", str(cache)]
+        result = CliRunner().invoke(cli.app, [*args, *extra, *where], env={"RAY_ADDRESS": ""})
+    assert result.exit_code == 0 and "Traceback" not in result.output, result.output
+    assert len(read_rows(out / "minibehavior-smoke.csv")) == 2
+    assert len(list((cache / "results").glob("*.json"))) == 2  # brought home from the node
 
 
 @pytest.mark.parametrize(

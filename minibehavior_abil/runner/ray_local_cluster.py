@@ -33,6 +33,7 @@ class LocalCluster:
 
     cluster: Any
     root: Path
+    client_port: int | None = None
     node_dirs: dict[str, Path] = field(default_factory=dict)
     nodes: dict[str, Any] = field(default_factory=dict)
 
@@ -40,6 +41,14 @@ class LocalCluster:
     def address(self) -> str:
         """The head's GCS address (``host:port``)."""
         return self.cluster.address
+
+    @property
+    def client_address(self) -> str:
+        """The head's Ray Client address (``ray://host:port``); only with a ``client_port``."""
+        if self.client_port is None:
+            raise ValueError("this cluster was started without a Ray Client server (client_port)")
+        host = self.address.rpartition(":")[0]
+        return f"ray://{host}:{self.client_port}"
 
     def add_worker(self, name: str, cpus: int = 1, env: Mapping[str, str] | None = None) -> Any:
         """Start a worker node ``name`` with ``cpus`` CPUs in its own directory; return Ray's node handle.
@@ -128,11 +137,14 @@ def _node_environment(node_dir: Path, extra: Mapping[str, str] | None = None) ->
 
 
 @contextlib.contextmanager
-def local_cluster(workers: int = 1, cpus: int = 1, head_cpus: int | None = None) -> Iterator[LocalCluster]:
+def local_cluster(
+    workers: int = 1, cpus: int = 1, head_cpus: int | None = None, client_port: int | None = None
+) -> Iterator[LocalCluster]:
     """A head (``head_cpus``, default ``cpus``) and ``workers`` worker nodes of ``cpus`` CPUs each.
 
     Every process and file of the cluster is gone on exit. A head with 0 CPUs runs no jobs: the driver's
-    machine then only coordinates, as on a real cluster.
+    machine then only coordinates, as on a real cluster. With ``client_port``, the head also runs a Ray Client
+    server there (``ray://``, needs ``ray[client]``), as ``ray start --head`` does on 10001.
 
     The node directories sit in a fresh directory directly under the system's temporary directory, because
     Ray's socket paths inside them must stay under 108 bytes. The cluster runs without token authentication
@@ -141,7 +153,7 @@ def local_cluster(workers: int = 1, cpus: int = 1, head_cpus: int | None = None)
     from ray.cluster_utils import Cluster
 
     cluster = Cluster(enable_token_auth=False)
-    handle = LocalCluster(cluster, Path(tempfile.mkdtemp(prefix="abil-rc-")))
+    handle = LocalCluster(cluster, Path(tempfile.mkdtemp(prefix="abil-rc-")), client_port)
     try:
         head_dir = handle._node_dir("head")
         with _node_environment(head_dir), interruptible_children():
@@ -149,6 +161,7 @@ def local_cluster(workers: int = 1, cpus: int = 1, head_cpus: int | None = None)
                 num_cpus=cpus if head_cpus is None else head_cpus,
                 temp_dir=str(head_dir),
                 include_dashboard=False,
+                ray_client_server_port=client_port,
             )
         for index in range(workers):
             handle.add_worker(f"worker{index + 1}", cpus)
