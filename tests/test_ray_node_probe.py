@@ -21,7 +21,15 @@ from minibehavior_abil import cli
 from minibehavior_abil.reporting.rows import read_rows
 from minibehavior_abil.runner.failures import failures_path
 from minibehavior_abil.runner.ray_local_cluster import local_cluster
-from minibehavior_abil.runner.ray_probe import CODE, JOB_MODULES, NodeCheck, environment_probe, problems
+from minibehavior_abil.runner.ray_probe import (
+    CODE,
+    JOB_MODULES,
+    PROBE_SECONDS,
+    NodeCheck,
+    environment_probe,
+    method_modules,
+    problems,
+)
 
 ray = pytest.importorskip("ray")
 
@@ -114,3 +122,33 @@ def test_differing_versions_and_code_are_problems_and_an_error_is_said_once():
     assert problems(reference, {"torch": "2.13.0"}, missing) == (MISSING,)
     line = NodeCheck("ab12", "10.0.0.7", (MISSING,)).line()
     assert line == f"Ray node ab12 at 10.0.0.7: {MISSING}"
+
+
+def test_the_nodes_must_import_the_methods_from_outside_the_package():
+    """Only this package is shipped: a plugin's module is checked on every node like a dependency."""
+    assert method_modules(["bc", "abil-dt", "expert"]) == ()
+    plugins = ["my_methods.freq:FrequencyLearner", "bc", "my_methods.freq:Other", "lab.dt:make"]
+    assert method_modules(plugins) == ("my_methods.freq", "lab.dt")
+
+
+def test_the_readme_cluster_section_matches_the_code():
+    """The README's "Running on a cluster" shows the probe's line as the code writes it, and its timeout."""
+    readme = Path(__file__).resolve().parents[1] / "README.md"
+    if not readme.exists():
+        pytest.skip("README.md is not part of this checkout")
+    text = readme.read_text(encoding="utf-8")
+    section = text[text.index("## Running on a cluster") :]
+    section = section[: section.index("\n## ")]
+    for needed in (
+        "--executor ray",
+        "--ray-address",
+        "RAY_ADDRESS",
+        "ray://",
+        "ray[client]",
+        "RAY_AUTH_MODE",
+    ):
+        assert needed in section, needed
+    (shown,) = [line for line in section.splitlines() if line.startswith("warning: Ray node")]
+    node_id, address = shown.split()[3], shown.split()[5].rstrip(":")
+    assert shown == f"warning: {NodeCheck(node_id, address, (MISSING,)).line()}; it gets no jobs"
+    assert PROBE_SECONDS == 120 and "within two minutes" in section

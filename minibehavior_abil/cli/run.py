@@ -33,11 +33,18 @@ MethodSetOption = Annotated[
     list[str] | None, typer.Option("--set", help="Override a learner field: METHOD.FIELD=VALUE (repeatable).")
 ]
 JobsOption = Annotated[int, typer.Option(help="Parallel worker processes (default: CPU count).", min=1)]
-ExecutorOption = Annotated[str, typer.Option(help="local (process pool) or ray (optional extra).")]
+ExecutorOption = Annotated[
+    str,
+    typer.Option(
+        help="local (process pool) or ray (optional extra). With ray, every node is checked before the first "
+        "job: a node that cannot import what a job needs (or has other versions than this machine) is named in "
+        "one line and gets no jobs; if no node passes, the run stops (exit 2). README: Running on a cluster."
+    ),
+]
 RayAddressOption = Annotated[
     str | None,
     typer.Option(
-        help="Ray cluster to join with --executor ray: auto, host:port, ray://host:port "
+        help="Ray cluster to join with --executor ray: auto, host:port, ray://host:port (Ray Client) "
         "(default: $RAY_ADDRESS, else start a local instance)."
     ),
 ]

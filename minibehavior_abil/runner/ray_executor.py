@@ -144,6 +144,7 @@ def run_on_ray(
     cache = Path(cache)
     with ray_session(address, concurrency) as task_options:
         task = None  # made for the first job the cluster runs: a rerun served by the cache checks no node
+        methods = sorted({job.method for job in jobs})
         queued, running = deque(jobs), {}
         try:
             while queued or running:
@@ -154,7 +155,7 @@ def run_on_ray(
                         _run_on_driver(job, cache, on_rows, on_failure)
                     else:
                         if task is None:
-                            task = _job_task(task_options, on_excluded or _to_stderr)
+                            task = _job_task(task_options, on_excluded or _to_stderr, methods)
                         running[task.remote(job, inputs)] = job
                 if running:
                     done, _ = ray.wait(list(running), num_returns=1, timeout=1.0)
@@ -166,11 +167,12 @@ def run_on_ray(
             raise
 
 
-def _job_task(task_options: dict[str, Any], on_excluded: NoteCallback) -> Any:
-    """The Ray task that runs a job, placed on the nodes that pass the check (each other one is reported)."""
+def _job_task(task_options: dict[str, Any], on_excluded: NoteCallback, methods: list[str]) -> Any:
+    """The Ray task that runs the jobs of ``methods``, placed on the nodes that pass the check (each other one
+    is reported)."""
     import ray
 
-    placement = job_placement(task_options, on_excluded)
+    placement = job_placement(task_options, on_excluded, methods)
     return ray.remote(remote_job).options(
         num_cpus=1, max_retries=NODE_FAILURE_RETRIES, retry_exceptions=False, **task_options, **placement
     )

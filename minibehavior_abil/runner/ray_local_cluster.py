@@ -14,8 +14,10 @@ from __future__ import annotations
 import contextlib
 import os
 import shutil
+import socket
 import subprocess
 import tempfile
+import time
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,6 +25,8 @@ from typing import Any
 
 from minibehavior_abil.runner.ray_cluster import interruptible_children
 
+CLIENT_SERVER_START_SECONDS = 120.0
+"""How long the head's Ray Client server may take to listen (a Python process started on a busy machine)."""
 HIDDEN_FROM_NODES = ("PYTHONPATH",)
 """Variables of the test process a node must not inherit (a node has the environment, not the checkout)."""
 
@@ -136,6 +140,21 @@ def _node_environment(node_dir: Path, extra: Mapping[str, str] | None = None) ->
                 os.environ[name] = value
 
 
+def _wait_until_listening(host: str, port: int, timeout: float = CLIENT_SERVER_START_SECONDS) -> None:
+    """Return once ``host:port`` accepts connections; the Ray Client server starts after the head is up."""
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            with socket.create_connection((host, port), timeout=1.0):
+                return
+        except OSError:
+            if time.monotonic() > deadline:
+                raise TimeoutError(
+                    f"the Ray Client server did not listen on {host}:{port} within {timeout} s"
+                ) from None
+            time.sleep(0.2)
+
+
 @contextlib.contextmanager
 def local_cluster(
     workers: int = 1, cpus: int = 1, head_cpus: int | None = None, client_port: int | None = None
@@ -165,6 +184,8 @@ def local_cluster(
             )
         for index in range(workers):
             handle.add_worker(f"worker{index + 1}", cpus)
+        if client_port is not None:
+            _wait_until_listening(handle.address.rpartition(":")[0], client_port)
         yield handle
     finally:
         handle.shutdown()

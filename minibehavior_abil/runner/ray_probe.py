@@ -4,7 +4,8 @@ A node whose Python lacks one of the package's dependencies fails every job it g
 so it keeps asking for more: one such node among eight made seven of eight jobs fail with ``No module named
 'gymnasium'``. Before the first job, one cheap task pinned to each node that has a CPU (its ``ray.io/node-id``
 label, Ray's replacement for a hard node affinity) imports what a job imports (:data:`JOB_MODULES`, the shipped
-package last, which loads the rest of its dependencies) and reports their versions and the package's code hash.
+package last, which loads the rest of its dependencies, and the modules of methods from outside the package,
+:func:`method_modules`, which are not shipped) and reports their versions and the package's code hash.
 
 A node that cannot import one of them, has a different version of one than the driver, runs other code than the
 driver ships, or does not answer within :data:`PROBE_SECONDS`, is named in one line and **excluded**: the jobs
@@ -17,10 +18,12 @@ that join after the check get no jobs of this run: they were not checked.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from importlib.metadata import entry_points
 from typing import Any
 
+from minibehavior_abil.learners import ENTRY_POINT_GROUP, LEARNERS
 from minibehavior_abil.runner.ray_cluster import ClusterError
 
 JOB_MODULES = ("numpy", "torch", "gymnasium", "minigrid", "minari", "minibehavior_abil")
@@ -50,6 +53,20 @@ class NodeCheck:
     def line(self) -> str:
         """The node and what is wrong with it, in one line."""
         return f"Ray node {self.node_id} at {self.address}: {'; '.join(self.problems)}"
+
+
+def method_modules(methods: Iterable[str]) -> tuple[str, ...]:
+    """The modules of ``methods`` that come from outside this package: a ``module:factory``'s module, an
+    installed entry point's module. Only this package is shipped, so every node must have these itself."""
+    plugins = {ep.name: ep.module for ep in entry_points(group=ENTRY_POINT_GROUP)}
+    found = []
+    for method in methods:
+        if method in LEARNERS:
+            continue
+        module = plugins.get(method) or method.partition(":")[0]
+        if module and module not in found:
+            found.append(module)
+    return tuple(found)
 
 
 def environment_probe() -> Probe:
@@ -99,14 +116,17 @@ def problems(reference: Versions, versions: Versions, errors: Errors) -> tuple[s
     return tuple(found)
 
 
-def check_nodes(task_options: Mapping[str, Any], timeout: float = PROBE_SECONDS) -> list[NodeCheck]:
+def check_nodes(
+    task_options: Mapping[str, Any], modules: Sequence[str] = JOB_MODULES, timeout: float = PROBE_SECONDS
+) -> list[NodeCheck]:
     """Probe every alive node with a CPU (the only ones a job can run on) at once; one check per node.
 
-    ``task_options`` are the session's extra task options (its runtime_env, when it is a caller's session).
+    ``task_options`` are the session's extra task options (its runtime_env, when it is a caller's session);
+    ``modules`` are what every node must import as the driver does.
     """
     import ray
 
-    reference, driver_errors = environment_probe()(JOB_MODULES)
+    reference, driver_errors = environment_probe()(modules)
     if driver_errors:  # cannot happen in a driver that planned the jobs, unless its own install is broken
         raise ClusterError(f"the driver cannot import what a job needs: {'; '.join(driver_errors.values())}")
     nodes = [
@@ -119,7 +139,7 @@ def check_nodes(task_options: Mapping[str, Any], timeout: float = PROBE_SECONDS)
             max_retries=0,
             label_selector={NODE_ID_LABEL: node["NodeID"]},
             **task_options,
-        ).remote(JOB_MODULES): node
+        ).remote(modules): node
         for node in nodes
     }
     ready, late = ray.wait(list(pending), num_returns=len(pending), timeout=timeout)
@@ -141,12 +161,14 @@ def check_nodes(task_options: Mapping[str, Any], timeout: float = PROBE_SECONDS)
     return sorted(checks, key=lambda check: (check.address, check.node_id))
 
 
-def job_placement(task_options: Mapping[str, Any], on_excluded: Callable[[str], None]) -> dict[str, Any]:
-    """The task options that keep jobs on the nodes that passed :func:`check_nodes`.
+def job_placement(
+    task_options: Mapping[str, Any], on_excluded: Callable[[str], None], methods: Iterable[str] = ()
+) -> dict[str, Any]:
+    """The task options that keep the jobs of ``methods`` on the nodes that passed :func:`check_nodes`.
 
     Each excluded node is one line to ``on_excluded``; no node passing is a :class:`ClusterError`.
     """
-    checks = check_nodes(task_options)
+    checks = check_nodes(task_options, (*JOB_MODULES, *method_modules(methods)))
     good = [check.node_id for check in checks if not check.problems]
     if not checks:
         raise ClusterError("the Ray cluster has no node with a CPU to run jobs on")
