@@ -20,12 +20,14 @@ from typer.testing import CliRunner
 from minibehavior_abil import cli
 from minibehavior_abil.reporting.rows import read_rows
 from minibehavior_abil.runner.failures import failures_path
+from minibehavior_abil.runner.ray_cluster import ClusterError
 from minibehavior_abil.runner.ray_local_cluster import local_cluster
 from minibehavior_abil.runner.ray_probe import (
     CODE,
     JOB_MODULES,
     PROBE_SECONDS,
     NodeCheck,
+    check_nodes,
     environment_probe,
     method_modules,
     problems,
@@ -152,3 +154,9 @@ def test_the_readme_cluster_section_matches_the_code():
     node_id, address = shown.split()[3], shown.split()[5].rstrip(":")
     assert shown == f"warning: {NodeCheck(node_id, address, (MISSING,)).line()}; it gets no jobs"
     assert PROBE_SECONDS == 120 and "within two minutes" in section
+
+
+def test_a_ray_without_label_selectors_is_a_one_line_error(monkeypatch):
+    monkeypatch.setattr(ray, "__version__", "2.48.1")
+    with pytest.raises(ClusterError, match=r"needs Ray 2\.49 or newer \(found 2\.48\.1\)"):
+        check_nodes({})

@@ -128,7 +128,7 @@ def _run_planned(options: RunOptions, planned: list[Job]) -> None:
 
     try:
         rows, failures = run_suite(options, planned)
-    except ClusterError as exc:  # the cluster went away between the check and the connection
+    except ClusterError as exc:  # the cluster went away since the check, or none of its nodes can run a job
         fail(str(exc))
     except KeyboardInterrupt:
         message = f"interrupted: finished jobs are cached and their rows are in {csv_path}"

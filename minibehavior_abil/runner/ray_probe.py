@@ -34,6 +34,8 @@ PROBE_SECONDS = 120.0
 """How long a node gets to answer (a first task on a node starts a worker and unpacks the shipped package)."""
 NODE_ID_LABEL = "ray.io/node-id"
 """The label Ray gives every node: its node id."""
+MINIMUM_RAY = (2, 49)
+"""The first Ray with label selectors on tasks (the ``[ray]`` extra asks for it)."""
 
 Versions = dict[str, str]
 """Module name (or :data:`CODE`) to its version (or the code hash)."""
@@ -126,12 +128,22 @@ def check_nodes(
     """
     import ray
 
+    if (
+        _major_minor(ray.__version__) < MINIMUM_RAY
+    ):  # older Ray has no label selectors: jobs could not be placed
+        minimum = ".".join(map(str, MINIMUM_RAY))
+        raise ClusterError(
+            f"--executor ray needs Ray {minimum} or newer (found {ray.__version__}):"
+            " pip install 'minibehavior-abil[ray]'"
+        )
     reference, driver_errors = environment_probe()(modules)
     if driver_errors:  # cannot happen in a driver that planned the jobs, unless its own install is broken
         raise ClusterError(f"the driver cannot import what a job needs: {'; '.join(driver_errors.values())}")
     nodes = [
         node for node in ray.nodes() if node.get("Alive") and node.get("Resources", {}).get("CPU", 0) >= 1
     ]
+    if not nodes:
+        return []
     remote = ray.remote(environment_probe())
     pending = {
         remote.options(
@@ -150,7 +162,7 @@ def check_nodes(
             versions, errors = ray.get(ref)
             found = problems(reference, versions, errors)
         except ray.exceptions.RayError as exc:  # e.g. the node could not set up the shipped package
-            found = (str(exc).strip().splitlines()[0],)
+            found = (_first_line(exc),)
         checks.append(NodeCheck(node["NodeID"], node["NodeManagerAddress"], found))
     for ref in late:
         ray.cancel(ref, force=True)
@@ -159,6 +171,16 @@ def check_nodes(
             NodeCheck(node["NodeID"], node["NodeManagerAddress"], (f"did not answer within {timeout:.0f} s",))
         )
     return sorted(checks, key=lambda check: (check.address, check.node_id))
+
+
+def _first_line(error: BaseException) -> str:
+    lines = str(error).strip().splitlines()
+    return lines[0] if lines else type(error).__name__
+
+
+def _major_minor(version: str) -> tuple[int, ...]:
+    """``"2.61.0"`` -> ``(2, 61)``; a development version's non-numeric parts count as 0."""
+    return tuple(int(part) if part.isdigit() else 0 for part in version.split(".")[:2])
 
 
 def job_placement(
