@@ -49,6 +49,7 @@ FailureCallback = Callable[[Job, BaseException, str], None]
 """``on_failure(job, error, details)``: the job's own exception (Ray's error when the job never finished, e.g.
 its node died more often than retried) and the traceback text from where it ran."""
 NoteCallback = Callable[[str], None]
+"""``on_excluded(line)``: one node that failed the check before the first job, and why, in one line."""
 
 
 def collect_artefacts(root: Path, skip: Artefacts | None = None) -> Artefacts:
