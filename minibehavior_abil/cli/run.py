@@ -38,11 +38,18 @@ MethodSetOption = Annotated[
     list[str] | None, typer.Option("--set", help="Override a learner field: METHOD.FIELD=VALUE (repeatable).")
 ]
 JobsOption = Annotated[int, typer.Option(help="Parallel worker processes (default: CPU count).", min=1)]
-ExecutorOption = Annotated[str, typer.Option(help="local (process pool) or ray (optional extra).")]
+ExecutorOption = Annotated[
+    str,
+    typer.Option(
+        help="local (process pool) or ray (optional extra). With ray, every node is checked before the first "
+        "job: a node that cannot import what a job needs (or has other versions than this machine) is named in "
+        "one line and gets no jobs; if no node passes, the run stops (exit 2). README: Running on a cluster."
+    ),
+]
 RayAddressOption = Annotated[
     str | None,
     typer.Option(
-        help="Ray cluster to join with --executor ray: auto, host:port, ray://host:port "
+        help="Ray cluster to join with --executor ray: auto, host:port, ray://host:port (Ray Client) "
         "(default: $RAY_ADDRESS, else start a local instance)."
     ),
 ]
@@ -149,7 +156,7 @@ def _run_planned(options: RunOptions, planned: list[Job], verbose: bool = False)
 
     try:
         rows, failures = run_suite(options, planned)
-    except ClusterError as exc:  # the cluster went away between the check and the connection
+    except ClusterError as exc:  # the cluster went away since the check, or none of its nodes can run a job
         fail(str(exc))
     except KeyboardInterrupt:
         message = f"interrupted: finished jobs are cached and their rows are in {csv_path}"
