@@ -19,15 +19,14 @@ import minibehavior_abil  # noqa: F401  (registers every id)
 from minibehavior_abil.env import actions, predicates
 from minibehavior_abil.env.actions import Action
 from minibehavior_abil.env.household import HouseholdEnv
-from minibehavior_abil.env.registration import register_envs
 from minibehavior_abil.env.world import DIR_TO_VEC, NUM_LEVELS, Obj, World
 from minibehavior_abil.resources import knowledge_dir, tasks_dir
 from minibehavior_abil.spec.catalog import load_catalog
 from minibehavior_abil.spec.task import all_specs, task_keys
 
 CATALOG = load_catalog()
-ENV_IDS: list[str] = register_envs()
 SPECS = all_specs()
+ENV_IDS: list[str] = [spec.gym_id for spec in SPECS]
 SPEC_BY_ID = {spec.gym_id: spec for spec in SPECS}
 
 

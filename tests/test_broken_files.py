@@ -76,6 +76,25 @@ def test_gym_make_of_a_broken_task_raises_its_spec_error(root):
     assert len(lines) == 2 and all(line.startswith("SpecError ") and "max_step" in line for line in lines)
 
 
+def test_gym_make_of_a_broken_babyai_task_raises_its_spec_error(root):
+    # Registration reads only the declared ids, so a broken BabyAI file is registered like a Mini-BEHAVIOR one.
+    edit(root / "tasks" / "babyai" / "goto.yaml", "mission: {verb: goto", "mission: {verb: fly")
+    code = (
+        "import gymnasium as gym, minibehavior_abil\n"
+        "gym.make('AbilBabyAI/Pickup-v0').reset(seed=0)\n"
+        "for env_id in ('AbilBabyAI/GoTo-v0', 'AbilBabyAI/GoTo-Gen-v0'):\n"
+        "    try:\n"
+        "        gym.make(env_id)\n"
+        "    except minibehavior_abil.spec.errors.SpecError as exc:\n"
+        "        print(type(exc).__name__, exc)\n"
+    )
+    result = run(root, code=code)
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.splitlines()
+    assert len(lines) == 2 and all(line.startswith("SpecError ") and "goto.yaml" in line for line in lines)
+    assert all("mission.verb" in line for line in lines), lines
+
+
 def test_validate_reports_every_broken_file_in_one_pass(root):
     edit(root / "tasks" / "making_tea.yaml", "\nmax_steps:", "\nmax_step:")
     edit(root / "tasks" / "sorting_books.yaml", "objects: {", "objects: {spaceship: 1, ")

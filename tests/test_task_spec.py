@@ -13,7 +13,8 @@ from minibehavior_abil.resources import tasks_dir
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import load_catalog
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.task import BASE, gym_id, load_task, parse_task_file, variant_names
+from minibehavior_abil.spec.gym_ids import BASE, gym_id
+from minibehavior_abil.spec.task import load_task, parse_task_file, variant_names
 from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
 
 

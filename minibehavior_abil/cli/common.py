@@ -74,8 +74,8 @@ def resolve_task(task: str, variant: str | None) -> tuple[str, str]:
     Raises:
         typer.Exit: (code 2) unknown task or variant, after printing the valid choices.
     """
+    from minibehavior_abil.spec.gym_ids import BASE
     from minibehavior_abil.spec.registry import scan_tasks
-    from minibehavior_abil.spec.task import BASE
 
     scan = scan_tasks()
     specs = scan.specs

@@ -50,8 +50,8 @@ def _task_of_suite(suite: str, task: str, variant: str | None) -> tuple[Any, Cal
     unknown suite, task or variant, naming the valid choices."""
     from minibehavior_abil.runner.stages import resolve
     from minibehavior_abil.spec.errors import SpecError
+    from minibehavior_abil.spec.gym_ids import BASE
     from minibehavior_abil.spec.suite import load_suite
-    from minibehavior_abil.spec.task import BASE
 
     try:
         loaded = load_suite(suite)

@@ -14,7 +14,8 @@ from minibehavior_abil.env.sampler import plan_init, sample_world
 from minibehavior_abil.env.world import World
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import MAX_CATEGORY_ID, load_catalog
-from minibehavior_abil.spec.task import BASE, TaskSpec, load_task
+from minibehavior_abil.spec.gym_ids import BASE
+from minibehavior_abil.spec.task import TaskSpec, load_task
 
 
 class HouseholdEnv(gym.Env):

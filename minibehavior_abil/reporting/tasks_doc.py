@@ -5,7 +5,8 @@ python -m minibehavior_abil.reporting.tasks_doc > docs/tasks.md
 
 from __future__ import annotations
 
-from minibehavior_abil.spec.task import BASE, load_task, task_keys, variant_names
+from minibehavior_abil.spec.gym_ids import BASE
+from minibehavior_abil.spec.task import load_task, task_keys, variant_names
 
 
 def _objects(spec) -> str:

@@ -13,7 +13,6 @@ from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
-from minibehavior_abil.resources import tasks_dir
 from minibehavior_abil.spec import babyai_slots, logic
 from minibehavior_abil.spec.babyai_schema import (
     COLORS,
@@ -30,14 +29,13 @@ from minibehavior_abil.spec.babyai_schema import (
     VariantModel,
 )
 from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.gym_ids import BASE, babyai_dir, babyai_gym_id, babyai_task_files
 from minibehavior_abil.spec.validation import validate_model
 from minibehavior_abil.spec.yamlio import load_yaml
 
 __all__ = [
-    "BASE",
     "COLORS",
     "KINDS",
-    "NAMESPACE",
     "VERBS",
     "BabyTaskSpec",
     "all_babyai_specs",
@@ -47,9 +45,6 @@ __all__ = [
     "task_keys",
     "variant_names",
 ]
-
-BASE = "base"
-NAMESPACE = "AbilBabyAI"
 
 
 @dataclass(frozen=True)
@@ -82,8 +77,7 @@ class BabyTaskSpec:
     @property
     def gym_id(self) -> str:
         """``AbilBabyAI/<Name>-v<version>``, with ``-<Variant>`` for a non-base variant."""
-        suffix = "" if self.variant == BASE else "-" + self.variant.capitalize()
-        return f"{NAMESPACE}/{self.name}{suffix}-v{self.version}"
+        return babyai_gym_id(self.name, self.variant, self.version)
 
     @property
     def width(self) -> int:
@@ -143,19 +137,9 @@ class BabyTaskSpec:
         return self.num_objects + self.doors.count + pair_rows
 
 
-def babyai_dir() -> Path:
-    """``<root>/tasks/babyai``."""
-    return tasks_dir() / "babyai"
-
-
-def task_files() -> list[Path]:
-    """The BabyAI task files, sorted."""
-    return sorted(p for p in babyai_dir().glob("*.yaml") if not p.name.startswith("_"))
-
-
 def task_keys() -> list[str]:
     """Every BabyAI task key (file stems)."""
-    return [p.stem for p in task_files()]
+    return [p.stem for p in babyai_task_files()]
 
 
 def task_path(key: str) -> Path:

@@ -1,9 +1,9 @@
 """The task registry as found on disk: the tasks that load, and the files that do not (never raises).
 
-Importing the package registers every task with gymnasium (design D2), so a broken task or catalog file must
-not take the package down (D2'): :func:`scan_tasks` loads every task file and keeps each failure as a
-:class:`BrokenTask` beside the healthy specs. ``list`` shows both, ``validate`` explains each problem, and the
-gym ids of a broken file are still registered so that ``gymnasium.make`` of one raises its :class:`SpecError`.
+A broken task or catalog file must not take the commands down (D2'): :func:`scan_tasks` loads every task file
+and keeps each failure as a :class:`BrokenTask` beside the healthy specs. ``list`` shows both and ``validate``
+explains each problem. (Package import registers the ids the files declare without loading them, see
+:mod:`minibehavior_abil.spec.gym_ids`, so ``gymnasium.make`` of a broken file's id raises its :class:`SpecError`.)
 """
 
 from __future__ import annotations
@@ -11,11 +11,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import yaml
-
 from minibehavior_abil.spec.catalog import load_catalog
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.task import BASE, TaskSpec, gym_id, load_task, task_files, variant_names
+from minibehavior_abil.spec.gym_ids import declared_ids, task_files
+from minibehavior_abil.spec.task import TaskSpec, load_task, variant_names
 
 
 @dataclass(frozen=True)
@@ -43,24 +42,6 @@ class TaskScan:
     def broken_task(self, key: str) -> BrokenTask | None:
         """The broken file of task ``key``, or ``None`` when it loads (or does not exist)."""
         return next((broken for broken in self.broken if broken.key == key), None)
-
-
-def declared_ids(path: Path) -> tuple[tuple[str, str], ...]:
-    """The ``(gym id, variant)`` pairs a task file declares, read without validating it.
-
-    Used for broken files only: whatever parses of ``version``, ``name`` and ``variants`` is taken, anything
-    else falls back to the defaults, so at least the base id derived from the file name is always returned.
-    """
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, yaml.YAMLError):
-        data = None
-    data = data if isinstance(data, dict) else {}
-    version = data.get("version") if isinstance(data.get("version"), int) else 0
-    name = data.get("name") if isinstance(data.get("name"), str) else None
-    variants = data.get("variants") if isinstance(data.get("variants"), dict) else {}
-    names = [BASE, *(str(v) for v in variants if str(v) != BASE)]
-    return tuple((gym_id(path.stem, variant, version, name), variant) for variant in names)
 
 
 def scan_tasks() -> TaskScan:

@@ -12,6 +12,7 @@ from minibehavior_abil.resources import tasks_dir
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog, ObjectCategory, load_catalog
 from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.gym_ids import BASE, camel_name, gym_id, task_files
 from minibehavior_abil.spec.task_checks import (
     check_footprints,
     check_formula,
@@ -23,7 +24,6 @@ from minibehavior_abil.spec.validation import validate_model
 from minibehavior_abil.spec.vocabulary import INIT_PREDICATES
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
 
-BASE = "base"
 Footprint = tuple[int, int]
 
 
@@ -122,17 +122,6 @@ class TaskSpec:
         return logic.ground(self.goal, self.objects_by_category())
 
 
-def camel_name(key: str) -> str:
-    """``installing_a_printer`` -> ``InstallingAPrinter``."""
-    return "".join(part[:1].upper() + part[1:] for part in key.split("_"))
-
-
-def gym_id(key: str, variant: str = BASE, version: int = 0, name: str | None = None) -> str:
-    """``MiniBehavior/<Name>[-<Variant>]-v<version>``."""
-    suffix = "" if variant == BASE else "-" + camel_name(variant)
-    return f"MiniBehavior/{name or camel_name(key)}{suffix}-v{version}"
-
-
 def resolve_variant(model: _TaskModel, variant: str, catalog: Catalog, file: str, lines: LineMap) -> TaskSpec:
     """Apply a variant's overrides to the base task and validate every cross-reference."""
     if variant != BASE and variant not in model.variants:
@@ -215,11 +204,6 @@ def parse_task_file(
         line = lines.line(("variants", "base"))
         raise SpecError(path, "'base' is implied; do not declare it", key="variants.base", line=line)
     return [resolve_variant(model, v, catalog, str(path), lines) for v in (BASE, *model.variants)]
-
-
-def task_files() -> list[Path]:
-    """Every task YAML (files starting with ``_`` are shared vocabulary, not tasks)."""
-    return sorted(p for p in tasks_dir().glob("*.yaml") if not p.name.startswith("_"))
 
 
 def task_keys() -> list[str]:

@@ -26,7 +26,8 @@ from gymnasium import spaces
 
 from minibehavior_abil.env.babyai import adapter
 from minibehavior_abil.env.babyai.level import DataLevel
-from minibehavior_abil.spec.babyai import BASE, BabyTaskSpec, load_babyai_task
+from minibehavior_abil.spec.babyai import BabyTaskSpec, load_babyai_task
+from minibehavior_abil.spec.gym_ids import BASE
 
 NUM_ACTIONS = 15
 """The suite-wide primitive action indices (``minibehavior_abil.env.actions.Action``)."""

@@ -1,34 +1,32 @@
 """Register every BabyAI (task, variant) with gymnasium, beside the Mini-BEHAVIOR ids (namespace ``AbilBabyAI``).
 
-Registration never raises: a broken task file is skipped here and reported by ``abil-bench validate`` and by
-``gym.make`` of its id (which then does not exist).
+Registration reads only the ids each file declares
+(:func:`~minibehavior_abil.spec.gym_ids.declared_babyai_ids`), so it is cheap and never raises: a broken task
+file is registered under the ids it declares (``gymnasium.make`` of one raises the file's
+:class:`~minibehavior_abil.spec.errors.SpecError`, as for Mini-BEHAVIOR), and ``abil-bench validate`` reports
+it; a file without a ``name`` declares no id and is not registered.
 """
 
 from __future__ import annotations
 
 import gymnasium as gym
 
-from minibehavior_abil.spec.babyai import parse_task_file, task_files
-from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.gym_ids import babyai_task_files, declared_babyai_ids
 
 ENTRY_POINT = "minibehavior_abil.env.babyai.env:BabyAIEnv"
 
 
 def register_babyai_envs() -> list[str]:
-    """Register all BabyAI ids; idempotent. Returns the ids of the healthy task files."""
+    """Register the ids of every BabyAI task file; idempotent. Returns them, by task, then variant order."""
     ids = []
-    for path in task_files():
-        try:
-            specs = parse_task_file(path)
-        except SpecError:
-            continue
-        for spec in specs:
-            if spec.gym_id not in gym.registry:
+    for path in babyai_task_files():
+        for env_id, variant in declared_babyai_ids(path):
+            if env_id not in gym.registry:
                 gym.register(
-                    id=spec.gym_id,
+                    id=env_id,
                     entry_point=ENTRY_POINT,
-                    kwargs={"task": spec.key, "variant": spec.variant},
+                    kwargs={"task": path.stem, "variant": variant},
                     disable_env_checker=False,
                 )
-            ids.append(spec.gym_id)
+            ids.append(env_id)
     return ids

@@ -33,9 +33,10 @@ from minibehavior_abil.spec.catalog import Catalog
 from minibehavior_abil.spec.fsm import ground as fsm_ground
 from minibehavior_abil.spec.fsm.initial import InitialStateError
 from minibehavior_abil.spec.fsm.model import Fact, GroundEdge, GroundFsm
+from minibehavior_abil.spec.gym_ids import BASE
 from minibehavior_abil.spec.knowledge.domain import Domain
 from minibehavior_abil.spec.knowledge.parse import KnowledgeBase, load_knowledge, parse_knowledge_file
-from minibehavior_abil.spec.task import BASE, TaskSpec
+from minibehavior_abil.spec.task import TaskSpec
 
 
 def ground_fsm(kb: KnowledgeBase, spec: TaskSpec, catalog: Catalog | None = None) -> GroundFsm:

@@ -1,0 +1,129 @@
+"""The task files of both suites and the gymnasium ids they declare, read without validating them.
+
+Importing the package registers these ids (design D2), so this module parses no spec, reads no catalog and
+imports no pydantic: an id needs only a file's name and its ``version``, ``name`` and ``variants`` keys. The
+full validation runs when an environment is made; a broken file is therefore still registered under the ids
+it declares, and ``gymnasium.make`` of one of them raises that file's :class:`SpecError` (D2').
+
+The id formats are defined here once; :class:`~minibehavior_abil.spec.task.TaskSpec` and
+:class:`~minibehavior_abil.spec.babyai.BabyTaskSpec` build their ``gym_id`` with them.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from minibehavior_abil.resources import tasks_dir
+from minibehavior_abil.spec.yamlio import FAST_LOADER
+
+BASE = "base"
+"""The implied variant of every task: the file's top level without overrides."""
+
+BABYAI_NAMESPACE = "AbilBabyAI"
+"""The gymnasium namespace of the BabyAI suite (Mini-BEHAVIOR's is ``MiniBehavior``)."""
+
+DeclaredIds = tuple[tuple[str, str], ...]
+"""``(gym id, variant)`` pairs, base first, then the variants in file order."""
+
+
+def camel_name(key: str) -> str:
+    """``installing_a_printer`` -> ``InstallingAPrinter``."""
+    return "".join(part[:1].upper() + part[1:] for part in key.split("_"))
+
+
+def gym_id(key: str, variant: str = BASE, version: int = 0, name: str | None = None) -> str:
+    """A Mini-BEHAVIOR id: ``MiniBehavior/<Name>[-<Variant>]-v<version>``.
+
+    >>> gym_id("opening_packages", "n3", 1)
+    'MiniBehavior/OpeningPackages-N3-v1'
+    """
+    suffix = "" if variant == BASE else "-" + camel_name(variant)
+    return f"MiniBehavior/{name or camel_name(key)}{suffix}-v{version}"
+
+
+def babyai_gym_id(name: str, variant: str = BASE, version: int = 0) -> str:
+    """A BabyAI id: ``AbilBabyAI/<Name>[-<Variant>]-v<version>`` (the variant capitalised, not camel-cased).
+
+    >>> babyai_gym_id("GoTo", "gen")
+    'AbilBabyAI/GoTo-Gen-v0'
+    """
+    suffix = "" if variant == BASE else "-" + variant.capitalize()
+    return f"{BABYAI_NAMESPACE}/{name}{suffix}-v{version}"
+
+
+def _yaml_files(folder: Path) -> list[Path]:
+    """The YAML files of ``folder``, sorted; names starting with ``_`` are shared vocabulary, not tasks."""
+    return sorted(p for p in folder.glob("*.yaml") if not p.name.startswith("_"))
+
+
+def task_files() -> list[Path]:
+    """Every Mini-BEHAVIOR task file (``tasks/*.yaml``)."""
+    return _yaml_files(tasks_dir())
+
+
+def babyai_dir() -> Path:
+    """``<root>/tasks/babyai``."""
+    return tasks_dir() / "babyai"
+
+
+def babyai_task_files() -> list[Path]:
+    """Every BabyAI task file (``tasks/babyai/*.yaml``)."""
+    return _yaml_files(babyai_dir())
+
+
+def _lax_int(value: Any) -> int | None:
+    """``value`` as the task models' ``int`` fields accept it (pydantic's lax mode), else ``None``.
+
+    So that a file writing ``version: "1"``, which validates as version 1, is registered as ``-v1`` too.
+    """
+    if isinstance(value, bool | int):
+        return int(value)
+    if isinstance(value, float) and value.is_integer():
+        return int(value)
+    if isinstance(value, str):
+        try:
+            number = float(value.strip())
+        except ValueError:
+            return None
+        return int(number) if number.is_integer() else None
+    return None
+
+
+def _top_level(path: Path) -> dict[str, Any]:
+    """The file's top-level mapping, or ``{}`` when it does not read or parse as one (never raises)."""
+    try:
+        data = yaml.load(path.read_text(encoding="utf-8"), Loader=FAST_LOADER)
+    except (OSError, UnicodeDecodeError, yaml.YAMLError):
+        return {}
+    return data if isinstance(data, dict) else {}
+
+
+def _variants(data: dict[str, Any]) -> list[str]:
+    """``base`` and the declared variants, in file order (a ``base`` entry is implied, not repeated)."""
+    variants = data.get("variants") if isinstance(data.get("variants"), dict) else {}
+    return [BASE, *(str(v) for v in variants if str(v) != BASE)]
+
+
+def declared_ids(path: Path) -> DeclaredIds:
+    """The ids a Mini-BEHAVIOR task file declares.
+
+    Whatever parses of ``version``, ``name`` and ``variants`` is taken, anything else falls back to the
+    defaults, so at least the base id derived from the file name is always returned.
+    """
+    data = _top_level(path)
+    version = _lax_int(data.get("version"))
+    name = data.get("name") if isinstance(data.get("name"), str) else None
+    return tuple((gym_id(path.stem, v, version or 0, name), v) for v in _variants(data))
+
+
+def declared_babyai_ids(path: Path) -> DeclaredIds:
+    """The ids a BabyAI task file declares; none when it gives no ``name`` (the id has no default name)."""
+    data = _top_level(path)
+    name = data.get("name")
+    if not isinstance(name, str):
+        return ()
+    version = _lax_int(data.get("version"))
+    return tuple((babyai_gym_id(name, v, version or 0), v) for v in _variants(data))
