@@ -21,8 +21,9 @@
 #                          edge out of it exchange operator, arguments, guard and effects: do the second
 #                          first), same_source (two edges leaving one node exchange their priority: the
 #                          agent pursues the other alternative first) or any (both kinds of pair).
-#   retype_argument        give one edge argument another category of the same kind (item or furniture) that
-#                          the task has, so the operator binds the wrong kind of object.
+#   retype_argument        give one edge argument another category of the same argument type (item or
+#                          furniture; BabyAI: item, door or token) that the task has, so the operator binds
+#                          the wrong kind of object.
 max_draws: 40          # draws tried per operation before the perturbation is declared impossible for a KB
 kinds:
   drop_edge:

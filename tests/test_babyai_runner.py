@@ -1,21 +1,32 @@
 """``abil-bench run --suite babyai``: the suite's environment plumbing reaches every stage of a job.
 
 Jobs of the BabyAI suite carry its task module, env builder and expert (from ``tasks/suites/babyai.yaml``);
-one job trains BC on BabyAIBot demonstrations (stored as a Minari dataset) and evaluates on its targets.
+one job trains BC on BabyAIBot demonstrations (stored as a Minari dataset) and evaluates on its targets. A
+split with knowledge perturbations plans, keys and runs perturbed BabyAI jobs (their KBs are
+``knowledge/babyai/``'s, perturbed against the BabyAI task files).
 """
 
 from __future__ import annotations
 
-import pytest
+from pathlib import Path
 
+import pytest
+import yaml
+
+from minibehavior_abil.files import sha256_file
 from minibehavior_abil.reporting.paper import load_paper_results
 from minibehavior_abil.reporting.rows import ResultRow
+from minibehavior_abil.runner.jobs import Job
 from minibehavior_abil.runner.options import RunOptions
+from minibehavior_abil.runner.perturbations import applicable
 from minibehavior_abil.runner.plan import plan_jobs
 from minibehavior_abil.runner.stages import run_job
 from minibehavior_abil.spec.babyai import BabyTaskSpec
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.suite import load_suite
+from minibehavior_abil.spec.knowledge.parse import load_knowledge
+from minibehavior_abil.spec.perturb.apply import grounded_signature, knowledge_for
+from minibehavior_abil.spec.perturb.kinds import load_kinds
+from minibehavior_abil.spec.suite import load_suite, parse_suite_file
 
 SUITE = load_suite("babyai")
 
@@ -88,3 +99,61 @@ def test_paper_numbers_of_the_suite() -> None:
 def test_the_bot_serves_only_babyai() -> None:
     with pytest.raises(SpecError, match="method 'bot' serves only the suites babyai"):
         plan_jobs(RunOptions(suite="minibehavior", preset="smoke", methods=("bc", "bot")))
+
+
+# ------------------------------------------------------------------------------------ perturbed knowledge
+PERTURBED_TASKS = ("goto", "put")
+"""Between them, every kind of ``knowledge/_perturbations.yaml`` has a valid severity-1 draw at seed 0 (goto:
+drop_condition_atom, spurious_precondition, swap_subgoals; put: the rest too)."""
+TINY = tuple(("abil-oracle", field, value) for field, value in (("max_epochs", 1), ("min_epoch_steps", 1)))
+
+
+@pytest.fixture(scope="module")
+def perturbed_jobs() -> list[Job]:
+    """The smoke preset's jobs of the BabyAI suite with a kb_robustness-like split (one seed, severity 1)."""
+    data = yaml.safe_load(Path(SUITE.path).read_text(encoding="utf-8"))
+    data["splits"]["kb_robustness"] = {
+        "tasks": list(PERTURBED_TASKS),
+        "train": "base",
+        "eval": ["base"],
+        "methods": ["abil-oracle"],
+        "perturbations": {"severities": [1]},
+        "on_request": True,
+    }
+    suite = parse_suite_file(SUITE.path, yaml.safe_dump(data, sort_keys=False))
+    options = RunOptions(
+        suite="babyai", preset="smoke", tasks=PERTURBED_TASKS, splits=("kb_robustness",), overrides=TINY
+    )
+    return plan_jobs(options, suite)
+
+
+def test_a_perturbed_babyai_run_plans_every_kind_with_a_valid_draw(perturbed_jobs: list[Job]) -> None:
+    kinds = sorted(load_kinds().kinds)
+    planned = {(job.task, job.perturbation) for job in perturbed_jobs if job.perturbation}
+    for task in PERTURBED_TASKS:
+        valid = {f"{kind}:1:0" for kind in kinds if applicable(task, f"{kind}:1:0")}
+        assert {label for t, label in planned if t == task} == valid
+    assert {label.split(":")[0] for _, label in planned} == set(kinds)  # the test covers every kind
+    assert len({job.train_key() for job in perturbed_jobs}) == len(perturbed_jobs)  # each has its own key
+
+
+def test_a_perturbed_babyai_job_reads_and_keys_the_babyai_knowledge(perturbed_jobs: list[Job]) -> None:
+    kinds_file = sha256_file(Path(load_kinds().path))
+    for job in (job for job in perturbed_jobs if job.perturbation):
+        kb = knowledge_for(job.task, job.perturbation)
+        original = load_knowledge(job.task)
+        assert Path(original.path).parent.name == "babyai" and kb.domain.symbols.name == "babyai"
+        assert grounded_signature(kb) != grounded_signature(original), job.label
+        inputs = job.inputs()
+        assert (
+            inputs["knowledge"] == sha256_file(Path(original.path)) and inputs["perturbations"] == kinds_file
+        )
+
+
+def test_a_perturbed_babyai_job_runs_end_to_end(tmp_path, perturbed_jobs: list[Job]) -> None:
+    job = next(
+        job for job in perturbed_jobs if job.task == "put" and job.perturbation.startswith("drop_edge")
+    )
+    rows = run_job(job, tmp_path)
+    assert [(r["perturbation"], r["severity"], r["perturbation_seed"]) for r in rows] == [("drop_edge", 1, 0)]
+    assert rows[0]["suite"] == "babyai" and 0.0 <= rows[0]["success_rate"] <= 1.0

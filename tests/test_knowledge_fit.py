@@ -141,6 +141,11 @@ def test_check_knowledge_reads_another_suite_and_names_the_valid_choices() -> No
         and "explained at zero cost: 2/2" in result.output
     )
     assert "operators the demonstrations carry out: pick, toggle" in result.output
+    perturbed = ["check-knowledge", "pickup_open", "--suite", "babyai", "--demos", "2"]
+    result = _invoke([*perturbed, "--perturb", "drop_condition_atom"])  # docs/babyai.md, section 8
+    assert result.exit_code == 0, result.output
+    assert "knowledge/babyai/pickup_open.yaml perturbed by drop_condition_atom:1:0" in result.output
+    assert "applied: " in result.output and "explained at zero cost: " in result.output
     for args, message in (
         (["installing_a_printer", "--suite", "babyai"], "valid choices: gotosingle"),
         (["pickup", "--suite", "babyai", "--variant", "n9"], "valid choices: base, gen"),

@@ -14,6 +14,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import io
+import sys
 from collections.abc import Iterable
 from functools import lru_cache
 from pathlib import Path
@@ -141,12 +142,15 @@ def applicability_table(
     return "\n".join(lines)
 
 
-def main() -> None:
-    """Print the applicability of every kind on every task (severities 1 and 2, seeds 0..2)."""
+def main(argv: list[str] | None = None) -> None:
+    """Print the applicability of every kind on every task of a suite's task module (severities 1 and 2,
+    seeds 0..2): ``python -m minibehavior_abil.runner.perturbations [SUITE]`` (default ``minibehavior``)."""
     from minibehavior_abil.spec.perturb.kinds import load_kinds
-    from minibehavior_abil.spec.task import task_keys
+    from minibehavior_abil.spec.suite import load_suite
 
-    print(applicability_table(task_keys(), sorted(load_kinds().kinds), (1, 2), 3))
+    args = sys.argv[1:] if argv is None else argv
+    tasks = load_suite(args[0] if args else "minibehavior").environment.task_module().task_keys()
+    print(applicability_table(tasks, sorted(load_kinds().kinds), (1, 2), 3))
 
 
 if __name__ == "__main__":

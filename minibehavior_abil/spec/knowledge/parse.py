@@ -166,19 +166,23 @@ def _domain_for(path: Path, text: str | None, catalog: Catalog | None) -> Domain
 
 
 def parse_knowledge_file(
-    path: str | Path, text: str | None = None, catalog: Catalog | None = None
+    path: str | Path,
+    text: str | None = None,
+    catalog: Catalog | None = None,
+    domain: Domain | None = None,
 ) -> KnowledgeBase | Domain:
     """Parse and validate a knowledge file (or ``text`` standing for it), without grounding it.
 
     A file whose name starts with ``_`` is the domain (returns a :class:`Domain`). Otherwise the KB is
-    checked against ``_domain.yaml`` (the one next to the file, else the package's), its suite's symbols
-    (Mini-BEHAVIOR's: the catalog, given or the package's) and every variant of its task. Grounding every
-    variant (the search and its checks) is :func:`minibehavior_abil.spec.fsm.machine.check_knowledge_file`.
+    checked against ``domain`` if given (an edited copy of a KB keeps the domain of the KB it copies, whatever
+    its stand-in path), else ``_domain.yaml`` (the one next to the file, else the package's), its suite's
+    symbols (Mini-BEHAVIOR's: the catalog, given or the package's) and every variant of its task. Grounding
+    every variant (the search and its checks) is :func:`minibehavior_abil.spec.fsm.machine.check_knowledge_file`.
     """
     path = Path(path)
     if path.name.startswith("_"):
         return parse_domain_file(path, text, catalog)
-    domain = _domain_for(path, text, catalog)
+    domain = domain or _domain_for(path, text, catalog)
     data, lines = load_yaml(path, text)
     model = validate_model(KnowledgeModel, data, path, lines)
     if text is None and model.task != path.stem:

@@ -23,15 +23,15 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from minibehavior_abil.resources import knowledge_dir
-from minibehavior_abil.spec.catalog import load_catalog
+from minibehavior_abil.resources import knowledge_file
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.fsm.machine import ground_fsm
+from minibehavior_abil.spec.gym_ids import BASE
+from minibehavior_abil.spec.knowledge.domain import Domain
 from minibehavior_abil.spec.knowledge.model import KnowledgeBase
 from minibehavior_abil.spec.knowledge.parse import load_knowledge, parse_knowledge_file
 from minibehavior_abil.spec.perturb.kinds import Kind, Perturbation, load_kinds
 from minibehavior_abil.spec.perturb.operations import OPERATIONS, Context
-from minibehavior_abil.spec.task import load_task, variant_names
 from minibehavior_abil.spec.yamlio import load_yaml
 
 __all__ = ["PerturbationError", "Perturbation", "PerturbedKnowledge", "knowledge_for", "perturb_knowledge"]
@@ -61,15 +61,18 @@ def _rng(perturbation: Perturbation) -> np.random.Generator:
 
 
 def _context(kb: KnowledgeBase) -> Context:
-    catalog = load_catalog()
-    base = load_task(kb.task)
-    return Context(kb, {cat: catalog[cat].furniture for cat, _ in base.objects})
+    # The task and its categories' types come from the KB's own domain (its suite's symbols), so a BabyAI KB
+    # is perturbed against the BabyAI task file and slot categories, not Mini-BEHAVIOR's catalog.
+    symbols = kb.domain.symbols
+    base = symbols.load_task(kb.task, BASE)
+    return Context(kb, {cat: symbols.category_type(cat) for cat in base.objects_by_category()})
 
 
-def _validated(path: Path, data: dict, label: str) -> tuple[KnowledgeBase, tuple]:
-    """Parse and validate KB data like a knowledge file (grounding every variant); also its signature."""
+def _validated(path: Path, data: dict, label: str, domain: Domain) -> tuple[KnowledgeBase, tuple]:
+    """Parse and validate KB data like a knowledge file of ``domain`` (grounding every variant); also its
+    signature."""
     text = yaml.safe_dump(data, sort_keys=False, width=120)
-    kb = parse_knowledge_file(Path(f"{path} [{label}]"), text)
+    kb = parse_knowledge_file(Path(f"{path} [{label}]"), text, domain=domain)
     assert isinstance(kb, KnowledgeBase)
     return kb, grounded_signature(kb)  # grounding is the rest of the validation
 
@@ -81,8 +84,9 @@ def grounded_signature(kb: KnowledgeBase) -> tuple:
     names aside), so ABIL would behave the same.
     """
     out = []
-    for variant in variant_names(kb.task):
-        fsm = ground_fsm(kb, load_task(kb.task, variant))
+    symbols = kb.domain.symbols
+    for variant in symbols.variant_names(kb.task):
+        fsm = ground_fsm(kb, symbols.load_task(kb.task, variant))
         edges = tuple(
             (fsm.states[e.src], fsm.states[e.dst], e.operator, e.args, e.effect_actions) for e in fsm.edges
         )
@@ -120,7 +124,7 @@ def _one_operation(
     for position in rng.permutation(len(sites))[:max_draws]:
         new_data, description = operation.apply(data, sites[int(position)], kb)
         try:
-            new_kb, signature = _validated(path, new_data, label)
+            new_kb, signature = _validated(path, new_data, label, kb.domain)
         except SpecError as exc:
             rejected.append((description, exc.message if exc.key is None else f"{exc.key}: {exc.message}"))
             continue
@@ -143,7 +147,7 @@ def perturb_knowledge(key: str, perturbation: Perturbation) -> PerturbedKnowledg
     """
     kinds = load_kinds()
     kind = kinds.get(perturbation.kind)
-    path = knowledge_dir() / f"{key}.yaml"
+    path = knowledge_file(key)  # knowledge/<key>.yaml, or the one of its suite's folder (knowledge/babyai/)
     kb = load_knowledge(key)
     data, _ = load_yaml(path)
     rng, applied, rejected, seen = _rng(perturbation), [], [], [grounded_signature(kb)]

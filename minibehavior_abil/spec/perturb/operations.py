@@ -24,10 +24,11 @@ Site = tuple
 
 @dataclass(frozen=True)
 class Context:
-    """What sites are read from: the current KB and its task's base-variant categories (name -> furniture)."""
+    """What sites are read from: the current KB and its task's base-variant categories (name -> the argument type
+    of the category in the KB's suite, e.g. ``item`` or ``furniture``; ``None``: unknown)."""
 
     kb: KnowledgeBase
-    categories: Mapping[str, bool]
+    categories: Mapping[str, str | None]
 
 
 @dataclass(frozen=True)
@@ -243,8 +244,8 @@ def _retype_sites(ctx: Context, params: Mapping[str, Any]) -> list[Site]:
             kinds = {ctx.categories.get(c) for c in cats}
             if len(kinds) != 1 or None in kinds:
                 continue
-            furniture = kinds.pop()
-            others = sorted(c for c, f in ctx.categories.items() if f == furniture and c not in cats)
+            kind = kinds.pop()
+            others = sorted(c for c, k in ctx.categories.items() if k == kind and c not in cats)
             out.extend((edge.index, position, other) for other in others)
     return out
 
