@@ -8,10 +8,11 @@ from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from minibehavior_abil.resources import task_dirs, task_file
+from minibehavior_abil.resources import task_file
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import Catalog, ObjectCategory, load_catalog
 from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.gym_ids import BASE, camel_name, gym_id, task_files
 from minibehavior_abil.spec.task_checks import (
     check_footprints,
     check_formula,
@@ -23,7 +24,6 @@ from minibehavior_abil.spec.validation import validate_model
 from minibehavior_abil.spec.vocabulary import INIT_PREDICATES
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
 
-BASE = "base"
 Footprint = tuple[int, int]
 
 
@@ -122,17 +122,6 @@ class TaskSpec:
         return logic.ground(self.goal, self.objects_by_category())
 
 
-def camel_name(key: str) -> str:
-    """``installing_a_printer`` -> ``InstallingAPrinter``."""
-    return "".join(part[:1].upper() + part[1:] for part in key.split("_"))
-
-
-def gym_id(key: str, variant: str = BASE, version: int = 0, name: str | None = None) -> str:
-    """``MiniBehavior/<Name>[-<Variant>]-v<version>``."""
-    suffix = "" if variant == BASE else "-" + camel_name(variant)
-    return f"MiniBehavior/{name or camel_name(key)}{suffix}-v{version}"
-
-
 def resolve_variant(model: _TaskModel, variant: str, catalog: Catalog, file: str, lines: LineMap) -> TaskSpec:
     """Apply a variant's overrides to the base task and validate every cross-reference."""
     if variant != BASE and variant not in model.variants:
@@ -215,30 +204,6 @@ def parse_task_file(
         line = lines.line(("variants", "base"))
         raise SpecError(path, "'base' is implied; do not declare it", key="variants.base", line=line)
     return [resolve_variant(model, v, catalog, str(path), lines) for v in (BASE, *model.variants)]
-
-
-def _every_task_file() -> list[Path]:
-    """Every task YAML of every data root, in search order (files starting with ``_`` are shared vocabulary)."""
-    return [p for folder in task_dirs() for p in sorted(folder.glob("*.yaml")) if not p.name.startswith("_")]
-
-
-def task_files() -> list[Path]:
-    """One task YAML per key, sorted by key: the first data root's (``resources.data_roots``) when two define it."""
-    chosen: dict[str, Path] = {}
-    for path in _every_task_file():
-        chosen.setdefault(path.stem, path)
-    return [chosen[key] for key in sorted(chosen)]
-
-
-def shadowed_task_files() -> list[tuple[Path, Path]]:
-    """``(loaded, shadowed)`` for every task file whose key an earlier data root already defines."""
-    chosen: dict[str, Path] = {}
-    out = []
-    for path in _every_task_file():
-        if path.stem in chosen:
-            out.append((chosen[path.stem], path))
-        chosen.setdefault(path.stem, path)
-    return out
 
 
 def task_keys() -> list[str]:
