@@ -89,3 +89,21 @@ def test_validate_checks_the_extra_folders_by_default(extra, monkeypatch):
     paths = default_paths()
     assert extra / "tasks" / f"{NEW}.yaml" in paths and extra / "knowledge" / f"{NEW}.yaml" in paths
     assert task_file("sorting_books") in paths and not any("absent" in str(p) for p in paths)
+
+
+def test_ray_nodes_get_the_extra_folders_with_the_shipped_package(extra, monkeypatch):
+    """The package shipped to Ray nodes carries the extra folders, and the nodes' environment names them."""
+    from minibehavior_abil.runner.ray_cluster import runtime_env, shipped_package
+
+    monkeypatch.setenv("ABIL_BENCH_EXTRA", str(extra))
+    code = "from minibehavior_abil.resources import task_file; print(task_file('" + NEW + "'))"
+    with shipped_package() as stage:
+        env_vars = runtime_env(stage)["env_vars"]
+        node_env = {**os.environ, **env_vars, "PYTHONPATH": str(stage)}  # a worker runs in its working_dir
+        node = subprocess.run(
+            [sys.executable, "-c", code], cwd=stage, env=node_env, capture_output=True, text=True, timeout=120
+        )
+        assert node.returncode == 0, node.stderr
+        found = Path(stage) / node.stdout.strip()
+        assert found.is_file() and found.is_relative_to(stage), node.stdout
+        assert found.read_text() == (extra / "tasks" / f"{NEW}.yaml").read_text()

@@ -26,9 +26,12 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from minibehavior_abil.resources import ENV_VAR, data_root
+from minibehavior_abil.resources import ENV_VAR, EXTRA_VAR, data_root, extra_roots
 
 ADDRESS_ENV_VAR = "RAY_ADDRESS"
+PACKAGE_NAME = "minibehavior_abil"
+EXTRA_FOLDER = "_extra"
+"""Where the shipped package holds copies of the driver's ``ABIL_BENCH_EXTRA`` folders."""
 PROBE_SECONDS = 5.0
 ADDRESS_FORMS = "auto, host:port, ray://host:port"
 
@@ -108,7 +111,8 @@ def check_address(option: str | None) -> None:
 
 @contextlib.contextmanager
 def shipped_package() -> Iterator[Path]:
-    """A temporary ``working_dir`` with a copy of the package and, inside it, the driver's tasks and knowledge."""
+    """A temporary ``working_dir`` with a copy of the package and, inside it, the driver's tasks and knowledge,
+    and the folders ``ABIL_BENCH_EXTRA`` adds (``_extra/<i>``: :func:`runtime_env` names them for the nodes)."""
     import minibehavior_abil
 
     package = (
@@ -121,14 +125,26 @@ def shipped_package() -> Iterator[Path]:
         shutil.copytree(package, target, ignore=ignore)
         for name in ("tasks", "knowledge"):
             shutil.copytree(root / name, target / "_data" / name, ignore=ignore)
+        for i, extra in enumerate(extra_roots()):
+            for name in ("tasks", "knowledge"):
+                if (extra / name).is_dir():
+                    shutil.copytree(extra / name, target / EXTRA_FOLDER / str(i) / name, ignore=ignore)
         yield Path(stage)
 
 
 def runtime_env(stage: Path) -> dict[str, Any]:
-    """The job-level runtime_env: the shipped package, one thread per job, no node-local data override."""
+    """The job-level runtime_env: the shipped package, one thread per job, no node-local data override, and the
+    shipped extra task folders (relative paths: a Ray worker's current directory is its ``working_dir``)."""
+    extras = sorted((stage / PACKAGE_NAME / EXTRA_FOLDER).glob("*"), key=lambda p: int(p.name))
+    shipped = os.pathsep.join(str(p.relative_to(stage)) for p in extras)
     return {
         "working_dir": str(stage),
-        "env_vars": {ENV_VAR: "", "OMP_NUM_THREADS": "1", "OMP_WAIT_POLICY": "PASSIVE"},
+        "env_vars": {
+            ENV_VAR: "",
+            EXTRA_VAR: shipped,
+            "OMP_NUM_THREADS": "1",
+            "OMP_WAIT_POLICY": "PASSIVE",
+        },
     }
 
 
