@@ -16,3 +16,18 @@ def invoke(*args: str | Path):
     result = CliRunner().invoke(cli.app, [str(a) for a in args])
     assert "Traceback" not in result.output, result.output
     return result
+
+
+def snapshot(directory: Path) -> dict[str, bytes]:
+    """Every file under ``directory`` (relative path -> bytes): to check that a refused command wrote nothing."""
+    return {str(p.relative_to(directory)): p.read_bytes() for p in directory.rglob("*") if p.is_file()}
+
+
+def assert_one_line_error(result, *fragments: str) -> str:
+    """The command failed with exit 2 and one ``error:`` line holding every fragment; that line."""
+    assert result.exit_code == 2, result.output
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), result.stderr
+    for fragment in fragments:
+        assert fragment in lines[0], (fragment, lines[0])
+    return lines[0]

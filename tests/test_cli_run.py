@@ -7,7 +7,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from cli_invoke import invoke
+from cli_invoke import assert_one_line_error, invoke, snapshot
 from synthetic_rows import make_row
 
 from minibehavior_abil.reporting.rows import ResultRow, read_rows, upsert_rows
@@ -43,19 +43,6 @@ def out(tmp_path) -> Path:
     upsert_rows(directory / "minibehavior-smoke.csv", [row(), row(method="abil-bc", grounding_accuracy=0.9)])
     (directory / "notes.txt").write_text("keep me")
     return directory
-
-
-def snapshot(directory: Path) -> dict[str, bytes]:
-    return {str(p.relative_to(directory)): p.read_bytes() for p in directory.rglob("*") if p.is_file()}
-
-
-def assert_one_line_error(result, *fragments: str) -> str:
-    assert result.exit_code == 2, result.output
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: "), result.stderr
-    for fragment in fragments:
-        assert fragment in lines[0], (fragment, lines[0])
-    return lines[0]
 
 
 BAD_RUNS = {

@@ -8,7 +8,7 @@ import shutil
 from pathlib import Path
 
 import pytest
-from cli_invoke import invoke
+from cli_invoke import assert_one_line_error, invoke, snapshot
 from synthetic_rows import make_row
 
 import minibehavior_abil
@@ -17,23 +17,10 @@ from minibehavior_abil.reporting.rows import read_rows, upsert_rows
 REPO = Path(minibehavior_abil.__file__).resolve().parents[1]
 
 
-def _files(folder: Path) -> dict[str, bytes]:
-    return {str(p.relative_to(folder)): p.read_bytes() for p in folder.rglob("*") if p.is_file()}
-
-
-def _one_line_error(result, *fragments: str) -> str:
-    assert result.exit_code == 2, result.output
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: "), result.stderr
-    for fragment in fragments:
-        assert fragment in lines[0], (fragment, lines[0])
-    return lines[0]
-
-
 def test_a_run_without_out_writes_results_and_leaves_leaderboard_untouched(tmp_path, monkeypatch):
     """The README's first command, in a checkout-like folder: no file of ``leaderboard/`` changes or appears."""
     shutil.copytree(REPO / "leaderboard", tmp_path / "leaderboard")
-    before = _files(tmp_path / "leaderboard")
+    before = snapshot(tmp_path / "leaderboard")
     monkeypatch.chdir(tmp_path)  # results/ and .abil-cache/ are relative to the working directory
     result = invoke(
         "run",
@@ -41,7 +28,7 @@ def test_a_run_without_out_writes_results_and_leaves_leaderboard_untouched(tmp_p
         *("--tasks", "installing_a_printer", "--splits", "basic", "--jobs", "1"),
     )
     assert result.exit_code == 0, result.output
-    assert _files(tmp_path / "leaderboard") == before
+    assert snapshot(tmp_path / "leaderboard") == before
     (row,) = read_rows(tmp_path / "results" / "minibehavior-smoke.csv")
     assert (row.preset, row.method, row.task) == ("smoke", "bc", "installing_a_printer")
     assert (tmp_path / "results" / "minibehavior-smoke.md").is_file()
@@ -52,10 +39,10 @@ def test_the_results_folder_is_git_ignored():
 
 
 def test_a_run_into_the_committed_leaderboard_is_refused_before_any_work(tmp_path):
-    before = _files(REPO / "leaderboard")
+    before = snapshot(REPO / "leaderboard")
     result = invoke("run", "--preset", "smoke", "--out", REPO / "leaderboard", "--cache", tmp_path / "cache")
-    _one_line_error(result, "--out", "committed leaderboard", "abil-bench publish")
-    assert _files(REPO / "leaderboard") == before and not (tmp_path / "cache").exists()
+    assert_one_line_error(result, "--out", "committed leaderboard", "abil-bench publish")
+    assert snapshot(REPO / "leaderboard") == before and not (tmp_path / "cache").exists()
 
 
 def _results(folder: Path, **overrides: object) -> Path:
@@ -85,13 +72,13 @@ def test_publish_refuses_to_mix_code_versions_and_names_the_commits(tmp_path):
             for task in ("a_task", "b_task")
         ],
     )
-    before = _files(board)
+    before = snapshot(board)
     source = _results(tmp_path / "results", git_commit="c064c03-dirty", code_hash="c0de0new")
     result = invoke("publish", source, "--out", board)
-    line = _one_line_error(result, "would mix 2 code versions", "--allow-mixed")
+    line = assert_one_line_error(result, "would mix 2 code versions", "--allow-mixed")
     assert "2 rows of commit c064c03-dirty (code c0de0new)" in line
     assert "2 rows of commit 2f89efe0db30 (code c0de0old)" in line
-    assert _files(board) == before
+    assert snapshot(board) == before
 
     mixed = invoke("publish", source, "--out", board, "--allow-mixed")
     assert mixed.exit_code == 0, mixed.output
@@ -134,12 +121,12 @@ def test_publish_refuses_smoke_rows_and_mixed_presets(tmp_path, rows, fragments)
     source = tmp_path / "results" / "mixed.csv"
     upsert_rows(source, rows)
     board = tmp_path / "leaderboard"
-    _one_line_error(invoke("publish", source, "--out", board), *fragments)
+    assert_one_line_error(invoke("publish", source, "--out", board), *fragments)
     assert not board.exists()
 
 
 def test_publish_of_a_missing_or_damaged_file_is_one_line(tmp_path):
-    _one_line_error(invoke("publish", tmp_path / "nope.csv"), "nope.csv", "no such leaderboard file")
+    assert_one_line_error(invoke("publish", tmp_path / "nope.csv"), "nope.csv", "no such leaderboard file")
     damaged = tmp_path / "damaged.csv"
     damaged.write_text("suite,task\nminibehavior,x\n")
-    _one_line_error(invoke("publish", damaged, "--out", tmp_path / "lb"), "damaged.csv", "header")
+    assert_one_line_error(invoke("publish", damaged, "--out", tmp_path / "lb"), "damaged.csv", "header")
