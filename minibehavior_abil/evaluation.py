@@ -1,5 +1,8 @@
 """Evaluate a policy on fixed environment seeds: success, goal fraction, steps and seconds per episode.
 
+Each episode also records the step at which its goal first held, so success within a shorter horizon (the
+paper's ``MAX_STEPS``) comes from the same rollouts: :meth:`EvaluationSummary.success_rate_at`.
+
 Every method is evaluated on the same seeds (the suite's evaluation range), so results are paired. The sampler
 only yields layouts the expert can solve, so no episode is rejected or silently dropped.
 """
@@ -27,6 +30,8 @@ class EpisodeResult:
     goal_fraction: float
     steps: int
     seconds: float
+    success_step: int | None = None
+    """The step (1-based) after which the goal first held, ``None`` when it never did."""
 
 
 @dataclass(frozen=True)
@@ -58,6 +63,29 @@ class EvaluationSummary:
             results=tuple(results),
         )
 
+    @property
+    def success_steps(self) -> tuple[int | None, ...]:
+        """Each episode's :attr:`EpisodeResult.success_step`, in seed order."""
+        return tuple(r.success_step for r in self.results)
+
+    def success_rate_at(self, horizon: int) -> float:
+        """The share of episodes whose goal held within ``horizon`` steps (see :func:`success_rate_within`)."""
+        return success_rate_within(self.success_steps, horizon)
+
+
+def success_rate_within(success_steps: Sequence[int | None], horizon: int) -> float:
+    """The share of episodes that succeeded within ``horizon`` steps, from each episode's step to success.
+
+    Exact only for ``horizon`` up to the horizon the episodes ran with: an episode cut off there may have
+    succeeded later.
+
+    >>> success_rate_within([3, None, 10, 31], 30)
+    0.5
+    """
+    if not success_steps:
+        raise ValueError("no evaluation episodes")
+    return sum(step is not None and step <= horizon for step in success_steps) / len(success_steps)
+
 
 def run_episode(env: HouseholdEnv, policy: Policy, seed: int) -> EpisodeResult:
     """Roll ``policy`` out greedily on one seeded layout until success or ``max_steps``.
@@ -68,14 +96,21 @@ def run_episode(env: HouseholdEnv, policy: Policy, seed: int) -> EpisodeResult:
     start = time.perf_counter()
     obs, info = env.reset(seed=seed)
     policy.reset(env.task)
-    steps, done = 0, False
+    steps, done, success_step = 0, False, None
     while not done:
         action = policy.act(obs, info)
         obs, _, terminated, truncated, info = env.step(action)
         steps += 1
+        if success_step is None and info["success"]:
+            success_step = steps
         done = terminated or truncated
     return EpisodeResult(
-        seed, bool(info["success"]), float(info["goal_fraction"]), steps, time.perf_counter() - start
+        seed,
+        bool(info["success"]),
+        float(info["goal_fraction"]),
+        steps,
+        time.perf_counter() - start,
+        success_step,
     )
 
 
@@ -99,19 +134,24 @@ def run_lockstep(
     )
     policy.reset_many(spec, len(envs))
     steps, done = [0] * len(envs), [False] * len(envs)
+    success_steps: list[int | None] = [None] * len(envs)
     active = list(range(len(envs)))
     while active:
         actions = policy.act_many(active, [observations[i] for i in active], [infos[i] for i in active])
         for i, action in zip(active, actions, strict=True):
             observations[i], _, terminated, truncated, infos[i] = envs[i].step(action)
             steps[i] += 1
+            if success_steps[i] is None and infos[i]["success"]:
+                success_steps[i] = steps[i]
             done[i] = terminated or truncated
         active = [i for i in active if not done[i]]
         if progress is not None:
             progress(sum(done))
     seconds = (time.perf_counter() - start) / len(envs)
     return [
-        EpisodeResult(s, bool(infos[i]["success"]), float(infos[i]["goal_fraction"]), steps[i], seconds)
+        EpisodeResult(
+            s, bool(infos[i]["success"]), float(infos[i]["goal_fraction"]), steps[i], seconds, success_steps[i]
+        )
         for i, s in enumerate(seeds)
     ]
 

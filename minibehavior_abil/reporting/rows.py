@@ -56,7 +56,10 @@ class ResultRow:
     floating point can move a cell; empty, and 0 threads, in rows written before these columns; the machine that
     trained the policy); ``train_cpu_seconds`` and ``eval_cpu_seconds`` (CPU time of the worker process that
     trained the policy and evaluated this variant: unlike wall seconds, hardly moved by other load on the
-    machine). Time and step values may be NaN when unknown.
+    machine); ``paper_horizon_success`` (the share of the same episodes whose goal held within the paper's
+    ``MAX_STEPS``, :func:`minibehavior_abil.paper.horizons.paper_horizon`; NaN where the paper has no horizon
+    for the task, where ours is shorter than the paper's, and in rows written before the column). Time and step
+    values may be NaN when unknown.
 
     Values are coerced on construction (numpy scalars become ``int``/``float``); a wrong type raises
     ``TypeError`` and a value out of range raises ``ValueError``.
@@ -96,6 +99,7 @@ class ResultRow:
     cpu_model: str = dataclasses.field(default="", kw_only=True)
     torch_version: str = dataclasses.field(default="", kw_only=True)
     torch_threads: int = dataclasses.field(default=0, kw_only=True)
+    paper_horizon_success: float = dataclasses.field(default=math.nan, kw_only=True)
 
     def __post_init__(self) -> None:
         for field in dataclasses.fields(self):
@@ -110,6 +114,7 @@ class ResultRow:
         _check_range("grounding_accuracy", self.grounding_accuracy, low=0.0, high=1.0, nan_ok=True)
         _check_range("severity", self.severity, low=0)
         _check_range("kb_fit_explained", self.kb_fit_explained, low=0.0, high=1.0, nan_ok=True)
+        _check_range("paper_horizon_success", self.paper_horizon_success, low=0.0, high=1.0, nan_ok=True)
         _check_range("kb_fit_mean_cost", self.kb_fit_mean_cost, low=0.0, nan_ok=True)
         _check_range("torch_threads", self.torch_threads, low=0)
         for name in (

@@ -21,6 +21,10 @@ from minibehavior_abil.runner.jobs import EvalTarget, Job, checkpoint_path, resu
 from minibehavior_abil.runner.keys import code_hash, demos_source
 from minibehavior_abil.runner.machine import machine_columns
 
+SUCCESS_STEPS = "success_steps"
+"""The evaluation record's per-episode step to success (``None``: never), kept out of the row: the row holds
+only what :func:`paper_horizon_success` makes of it."""
+
 Report = Callable[[str, float], None]
 """``report(stage, fraction)``: progress of the running job (stage text, 0..1)."""
 
@@ -194,9 +198,23 @@ def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Re
         "seconds_per_episode": summary.seconds_per_episode,
         "grounding_accuracy": pop_grounding_accuracy(policy),
         "eval_cpu_seconds": time.process_time() - start_cpu,
+        SUCCESS_STEPS: list(summary.success_steps),
     }
     write_record(path, record)
     return record
+
+
+def paper_horizon_success(job: Job, target: EvalTarget, success_steps: list[int | None] | None) -> float:
+    """Success within the paper's horizon for ``job``'s method on ``target``, from the episodes' steps to
+    success; NaN where the paper has no horizon for the task, where ours is shorter (an episode cut off at
+    ours might have succeeded by the paper's), or for a record that predates the steps."""
+    from minibehavior_abil.evaluation import success_rate_within
+    from minibehavior_abil.paper.horizons import paper_horizon
+
+    horizon = paper_horizon(job.task, target.variant, job.method)
+    if horizon is None or not success_steps or horizon > job.spec(target.variant).max_steps:
+        return math.nan
+    return success_rate_within(success_steps, horizon)
 
 
 def _fit_columns(diagnostics: dict[str, Any]) -> dict[str, float]:
@@ -222,7 +240,8 @@ def _run_job(job: Job, cache: Path, report: Report) -> list[dict[str, Any]]:
     trained = _trained_policy(job, cache, report)
     rows = []
     for target in job.targets:
-        record = _evaluate(job, target, trained.policy, cache, report)
+        record = dict(_evaluate(job, target, trained.policy, cache, report))
+        success_steps = record.pop(SUCCESS_STEPS, None)
         rows.append(
             {
                 "suite": job.suite,
@@ -240,6 +259,7 @@ def _run_job(job: Job, cache: Path, report: Report) -> list[dict[str, Any]]:
                 "git_commit": job.git_commit,
                 "date": job.date,
                 **record,
+                "paper_horizon_success": paper_horizon_success(job, target, success_steps),
                 "train_seconds": trained.seconds,
                 "train_cpu_seconds": trained.cpu_seconds,
                 "config_hash": config_hash(job.eval_config(target)),
