@@ -150,7 +150,12 @@ def run_lockstep(
     seconds = (time.perf_counter() - start) / len(envs)
     return [
         EpisodeResult(
-            s, bool(infos[i]["success"]), float(infos[i]["goal_fraction"]), steps[i], seconds, success_steps[i]
+            s,
+            bool(infos[i]["success"]),
+            float(infos[i]["goal_fraction"]),
+            steps[i],
+            seconds,
+            success_steps[i],
         )
         for i, s in enumerate(seeds)
     ]

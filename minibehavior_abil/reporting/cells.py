@@ -45,11 +45,17 @@ def mean_std(mean: float, std: float, runs: int) -> str:
     return num(mean) if runs < 2 or isnan(std) else f"{mean:.3f} ± {std:.3f}"
 
 
-def cells(frame: pd.DataFrame, by: list[str]) -> dict[tuple[Any, ...], Cell]:
-    """Ours per ``(*by, method)``: mean, sample std and count of ``success_rate``."""
+def bounds(low: float, high: float, digits: int = 3) -> str:
+    """An interval as ``[low, high]`` with ``digits`` decimals."""
+    return f"[{low:.{digits}f}, {high:.{digits}f}]"
+
+
+def cells(frame: pd.DataFrame, by: list[str], column: str = "success_rate") -> dict[tuple[Any, ...], Cell]:
+    """Ours per ``(*by, method)``: mean, sample std and count of ``column`` (rows where it is NaN left out)."""
+    frame = frame.loc[frame[column].notna()]
     if frame.empty:
         return {}
-    stats = frame.groupby([*by, "method"], sort=True)["success_rate"].agg(["mean", "std", "count"])
+    stats = frame.groupby([*by, "method"], sort=True)[column].agg(["mean", "std", "count"])
     return {key: (row["mean"], row["std"], int(row["count"])) for key, row in stats.iterrows()}
 
 

@@ -11,11 +11,13 @@ import math
 import os
 from typing import TYPE_CHECKING
 
-from minibehavior_abil.reporting import robustness
+from minibehavior_abil.paper.horizons import paper_horizon
+from minibehavior_abil.reporting import intervals, robustness
 from minibehavior_abil.reporting.cells import (
     DASH,
     SPREAD_MARK,
     SPREAD_STD,
+    bounds,
     cell,
     cells,
     mean_std,
@@ -34,7 +36,23 @@ if TYPE_CHECKING:
 
 SUMMARY_CAPTION = (
     "Macro average over tasks of the per-task mean. The std is over seeds of the per-seed macro average, using"
-    " the seeds that cover every task. Δ is ours minus the paper's, both averaged over the tasks both have."
+    " the seeds that cover every task; the 95% interval is a bootstrap over those seeds (seeds drawn with"
+    " replacement, per task the drawn seeds' mean, then the macro average; — with one seed). Δ is ours minus"
+    " the paper's, both averaged over the tasks both have."
+)
+PAPER_HORIZON = "paper_horizon_success"
+"""The row column with success within the paper's horizon (NaN where there is none, or in older rows)."""
+INTERVALS_CAPTION = (
+    f"Per cell, the mean over seeds with its {intervals.LEVEL:.0%} interval: a two-level percentile bootstrap"
+    f" ({intervals.DRAWS} draws, generator seed {intervals.SEED}): the seeds drawn with replacement, then each"
+    " drawn seed's episodes as Binomial(episodes, its success rate) / episodes. With one seed it covers the"
+    " episodes only; with three it is coarse."
+)
+PAPER_HORIZON_CAPTION = (
+    "Success within the paper's evaluation horizon (its `MAX_STEPS`, BC/DT scripts; ABIL's where they differ),"
+    " from the same episodes as the main table (each episode records the step at which its goal first held):"
+    " mean ± std over seeds, the paper's number beside it. — where the paper has no horizon for the task or no"
+    " row records the column yet."
 )
 
 
@@ -67,6 +85,10 @@ def render(
         "## Main table (Basic and Gen)",
         *_main(frame, paper, methods),
         f"![Per-task success rate, Basic and Gen; diamonds are the paper's values]({figure})",
+        *_paper_horizon(frame, paper, methods),
+        "## Per-task 95% intervals (Basic and Gen)",
+        INTERVALS_CAPTION,
+        _intervals(frame, methods),
         "## Compositional generalisation",
         _compositional(frame, paper, methods),
         "## Data efficiency",
@@ -93,7 +115,9 @@ def _header(frame: pd.DataFrame, suite: str, source: str, notes: list[str]) -> l
         f"Generated from `{source}`. " + " ".join(notes),
         "Success rate over evaluated episodes: mean ± sample std (n − 1) over seeds; one seed shows the mean alone;"
         f" {DASH} means no run; {SPREAD_MARK} marks a cell whose std over seeds is at least {SPREAD_STD}: one"
-        " seed more or less, or another CPU, can move its mean by as much (README, Reproducibility)."
+        " seed more or less, or another CPU, can move its mean by as much (README, Reproducibility); the"
+        " intervals are 95% bootstrap intervals (per cell over seeds and episodes, per macro average over"
+        " seeds; sections Summary and Per-task 95% intervals say how they are drawn)."
         " *(paper x)* is the ABIL paper's number (KDD 2025), *n/a* where its slides are"
         " unreadable. The paper's PDSketch baseline is not re-run here. The tables report the success rate only;"
         " the CSV's `goal_fraction` is the share of the grounded goal's top-level conjuncts that hold at the end of"
@@ -101,41 +125,67 @@ def _header(frame: pd.DataFrame, suite: str, source: str, notes: list[str]) -> l
     ]
 
 
+def _has_paper_horizon(frame: pd.DataFrame) -> bool:
+    """Whether any Basic or Gen row records success at the paper's horizon (older CSVs have none)."""
+    main = frame.loc[frame["split"].isin([s for s, _ in MAIN_SPLITS])]
+    return PAPER_HORIZON in main and bool(main[PAPER_HORIZON].notna().any())
+
+
+def _macro(ours: pd.DataFrame, column: str) -> tuple[pd.Series, pd.DataFrame]:
+    """Per task the mean of ``column`` over seeds, and the seeds x tasks table of the seeds that cover every
+    task (rows where ``column`` is NaN left out)."""
+    ours = ours.loc[ours[column].notna()]
+    means = ours.groupby("task")[column].mean()
+    per_seed = ours.pivot_table(index="seed", columns="task", values=column).dropna()
+    return means, per_seed
+
+
 def _summary(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]) -> str:
     main = paper.loc[paper["table"] == "main"]
+    at_paper_horizon = _has_paper_horizon(frame)
     rows = []
     for method in methods:
         for split, label in MAIN_SPLITS:
             ours = frame.loc[(frame["split"] == split) & (frame["method"] == method)]
-            means = ours.groupby("task")["success_rate"].mean()
-            per_seed = (
-                ours.pivot_table(index="seed", columns="task", values="success_rate").dropna().mean(axis=1)
-            )
+            means, per_seed = _macro(ours, "success_rate")
             ref = main.loc[(main["split"] == split) & (main["method"] == method)].set_index("task")
             ref = ref["success_mean"].dropna()
             both = means.index.intersection(ref.index)
             seeds = ours["seed"].nunique()
-            rows.append(
-                [
-                    method,
-                    label,
-                    mean_std(means.mean(), per_seed.std(), len(per_seed)) if len(means) else DASH,
-                    num(ref.mean()) if len(ref) else DASH,
-                    signed((means[both] - ref[both]).mean()) if len(both) else DASH,
-                    f"{len(means)} / {len(ref)} / {len(both)}",
-                    f"{seeds}" + (f" ({len(per_seed)} cover all)" if len(per_seed) < seeds else ""),
-                ]
-            )
-    headers = [
-        "method",
-        "setting",
-        "ours",
-        "paper",
-        "Δ on shared tasks",
-        "tasks: ours / paper / both",
-        "seeds",
-    ]
+            interval = intervals.macro_interval(per_seed.to_numpy()) if len(per_seed.columns) else None
+            row = [
+                method,
+                label,
+                mean_std(means.mean(), per_seed.mean(axis=1).std(), len(per_seed)) if len(means) else DASH,
+                bounds(*interval) if interval else DASH,
+                num(ref.mean()) if len(ref) else DASH,
+                signed((means[both] - ref[both]).mean()) if len(both) else DASH,
+            ]
+            if at_paper_horizon:
+                row += _summary_at_paper_horizon(ours, ref)
+            row += [
+                f"{len(means)} / {len(ref)} / {len(both)}",
+                f"{seeds}" + (f" ({len(per_seed)} cover all)" if len(per_seed) < seeds else ""),
+            ]
+            rows.append(row)
+    headers = ["method", "setting", "ours", "95% interval", "paper", "Δ on shared tasks"]
+    if at_paper_horizon:
+        headers += ["ours @ paper horizon", "Δ @ paper horizon"]
+    headers += ["tasks: ours / paper / both", "seeds"]
     return table(headers, rows)
+
+
+def _summary_at_paper_horizon(ours: pd.DataFrame, ref: pd.Series) -> list[str]:
+    """The summary's two paper-horizon cells: our macro average at the paper's horizon (over the tasks that
+    have it) and its difference to the paper's on the tasks both have."""
+    means, per_seed = _macro(ours, PAPER_HORIZON)
+    if not len(means):
+        return [DASH, DASH]
+    both = means.index.intersection(ref.index)
+    shown = mean_std(means.mean(), per_seed.mean(axis=1).std(), len(per_seed))
+    if len(means) < ours["task"].nunique():
+        shown += f" ({len(means)} tasks)"
+    return [shown, signed((means[both] - ref[both]).mean()) if len(both) else DASH]
 
 
 def _main(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]) -> list[str]:
@@ -153,6 +203,57 @@ def _main(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]) -> list[
     main = paper.loc[(paper["table"] == "main") & paper["method"].isin(methods) & (paper["note"] != "")]
     notes = [f"- `{r['task']}`, {r['setting']}, {r['method']}: {r['note']}." for _, r in main.iterrows()]
     return [table(headers, rows), "Paper notes:\n\n" + "\n".join(notes)] if notes else [table(headers, rows)]
+
+
+def _paper_horizon(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]) -> list[str]:
+    """The section with success at the paper's horizon per task, beside the paper's; none when no Basic or Gen
+    row records it (CSVs written before the column)."""
+    if not _has_paper_horizon(frame):
+        return []
+    ours = cells(
+        frame.loc[frame["split"].isin([s for s, _ in MAIN_SPLITS])], ["split", "task"], PAPER_HORIZON
+    )
+    ref = paper_cells(paper, "main", ["split", "task"])
+    tasks = sorted({key[1] for key in ours} | {key[1] for key in ref})
+    headers = ["task", "paper horizon", *(f"{m} {label}" for m in methods for _, label in MAIN_SPLITS)]
+    rows = [
+        [
+            task,
+            _horizons(task),
+            *(cell(ours.get((s, task, m)), ref.get((s, task, m))) for m in methods for s, _ in MAIN_SPLITS),
+        ]
+        for task in tasks
+    ]
+    return ["## At the paper's horizon (Basic and Gen)", PAPER_HORIZON_CAPTION, table(headers, rows)]
+
+
+def _horizons(task: str) -> str:
+    """The paper's horizon of ``task`` on Basic and Gen: one number, with ABIL's beside it where its scripts
+    differ (boxing_books_up_for_storage), per setting where the settings differ."""
+
+    def text(variant: str) -> str:
+        ours, abil = paper_horizon(task, variant, "bc"), paper_horizon(task, variant, "abil-bc")
+        return DASH if ours is None else str(ours) if ours == abil else f"{ours} (ABIL {abil})"
+
+    basic, gen = text("base"), text("gen")
+    return basic if basic == gen else f"Basic {basic}; Gen {gen}"
+
+
+def _intervals(frame: pd.DataFrame, methods: list[str]) -> str:
+    """Per task and method x setting, the mean with its bootstrap interval over seeds and episodes."""
+    main = frame.loc[frame["split"].isin([s for s, _ in MAIN_SPLITS])]
+    groups = {key: group for key, group in main.groupby(["split", "task", "method"], sort=True)}
+    tasks = sorted({key[1] for key in groups})
+
+    def shown(group: pd.DataFrame | None) -> str:
+        if group is None:
+            return DASH
+        low, high = intervals.cell_interval(group["success_rate"].tolist(), group["episodes"].tolist())
+        return f"{group['success_rate'].mean():.2f} {bounds(low, high, 2)}"
+
+    headers = ["task", *(f"{m} {label}" for m in methods for _, label in MAIN_SPLITS)]
+    rows = [[t, *(shown(groups.get((s, t, m))) for m in methods for s, _ in MAIN_SPLITS)] for t in tasks]
+    return table(headers, rows)
 
 
 def _compositional(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]) -> str:
