@@ -164,8 +164,9 @@ def test_lockstep_evaluation_matches_one_episode_at_a_time(name: str) -> None:
         batched = evaluate(lockstep, TASK, variant, seeds, batch=3)  # a batch and a remainder
         single = evaluate(sequential, TASK, variant, seeds)
         assert lockstep.episodes == sequential.episodes
-        assert [(r.seed, r.success, r.steps, r.goal_fraction) for r in batched.results] == [
-            (r.seed, r.success, r.steps, r.goal_fraction) for r in single.results
+        fields = ("seed", "success", "steps", "goal_fraction", "success_step")
+        assert [[getattr(r, f) for f in fields] for r in batched.results] == [
+            [getattr(r, f) for f in fields] for r in single.results
         ]
 
 
