@@ -67,11 +67,12 @@ def test_rows_without_the_machine_columns_still_read(tmp_path):
     (tmp_path / "old.csv").write_text(
         "\n".join(",".join(line[i] for i in old) for line in (header, cells)) + "\n"
     )
-    blank = [*cells[:-3], "", "", ""]
+    machine_columns = {"cpu_model", "torch_version", "torch_threads"}
+    blank = ["" if name in machine_columns else cell for name, cell in zip(header, cells, strict=True)]
     (tmp_path / "blank.csv").write_text(",".join(header) + "\n" + ",".join(blank) + "\n")
     unknown = dataclasses.replace(row, cpu_model="", torch_version="", torch_threads=0)
     assert read_rows(tmp_path / "old.csv") == read_rows(tmp_path / "blank.csv") == [unknown]
-    assert header[-3:] == ["cpu_model", "torch_version", "torch_threads"]
+    assert machine_columns <= set(header)
 
 
 def _main_table_cell(tmp_path: Path, rates: list[float]) -> str:
@@ -83,7 +84,8 @@ def _main_table_cell(tmp_path: Path, rates: list[float]) -> str:
     upsert_rows(path, [make_row(seed=seed, success_rate=rate) for seed, rate in enumerate(rates)])
     text = render_markdown(path, "minibehavior")
     assert f"{SPREAD_MARK} marks a cell whose std over seeds is at least {SPREAD_STD}" in text  # the legend
-    main = text[text.index("## Main table") : text.index("## Compositional")]
+    start = text.index("## Main table")
+    main = text[start : text.index("\n## ", start + 1)]  # up to the next section
     (line,) = [line for line in main.splitlines() if line.startswith("| installing_a_printer")]
     return line.split("|")[2].strip()
 
