@@ -17,12 +17,18 @@
 (d) Training throughput: samples per CPU second of today's training loop against the reference loop of the
     code before issue 8 (batch 64, default AdamW, features built every step; kept in ``throughput.py``), for BC,
     an ABIL operator head and ABIL perception on the same data, and their ratio (target: >= 5x).
+(e) FLOP rate: each network's achieved GFLOP/s in training (BC, DT, ABIL perception with ABIL-BC's and with
+    ABIL-DT's config, the ABIL-BC and ABIL-DT operator heads; forward and backward FLOPs counted by torch's
+    ``FlopCounterMode``, ``flop_rate.py``) beside a plain fp32 and bf16 matmul measured in the same run, and
+    the ratio achieved / fp32 matmul (issue 29's target for the DT: >= 0.5). ``--quick`` runs only (e), small
+    (under a minute), as the tests do.
 
 Times are CPU seconds of this process (``time.process_time``) with one torch thread.
 
     python benchmarks/learner_speed.py [--demos 100 1000] [--tasks installing_a_printer opening_packages]
         [--methods bc dt abil-bc abil-dt] [--episodes 20] [--abduction-task making_tea ...] [--horizons 4 8 12]
-        [--sections a b d] [--throughput-task making_tea --throughput-demos 100 --throughput-seconds 5]
+        [--sections a b d e] [--throughput-task making_tea --throughput-demos 100 --throughput-seconds 5]
+        [--flops-steps 100 --flops-repeats 3] [--quick]
 """
 
 from __future__ import annotations
@@ -31,6 +37,7 @@ import argparse
 import time
 
 import abduction_speed
+import flop_rate
 import pandas as pd
 import torch
 from throughput import throughput_rows
@@ -115,22 +122,72 @@ def main() -> None:
     parser.add_argument(
         "--sections",
         nargs="*",
-        default=["a", "b", "d"],
-        choices=["a", "b", "d"],
-        help="a: abduction, b: training and evaluation (with c), d: training throughput",
+        choices=["a", "b", "d", "e"],
+        help="a: abduction, b: training and evaluation (with c), d: training throughput, e: FLOP rate "
+        "(default: all; with --quick: e)",
     )
     parser.add_argument("--costs-csv", help="also write (b)'s per-job costs here (input of suite_time.py)")
-    parser.add_argument("--throughput-task", default="making_tea", help="task of the throughput measurement")
-    parser.add_argument("--throughput-demos", type=int, default=100, help="demonstrations it trains on")
+    parser.add_argument(
+        "--throughput-task", default="making_tea", help="task of the throughput and FLOP-rate measurements"
+    )
+    parser.add_argument(
+        "--throughput-demos", type=int, help="demonstrations they train on (default 100; with --quick: 20)"
+    )
     parser.add_argument("--throughput-seconds", type=float, default=5.0, help="CPU seconds per measurement")
+    parser.add_argument(
+        "--flops-steps", type=int, help="(e): optimisation steps per network (default 100; with --quick: 10)"
+    )
+    parser.add_argument(
+        "--flops-repeats", type=int, help="(e): timed fits per network, median (default 3; with --quick: 1)"
+    )
+    parser.add_argument("--quick", action="store_true", help="(e) only, with small budgets: under a minute")
     args = parser.parse_args()
+    quick = args.quick
+    args.sections = args.sections or (["e"] if quick else ["a", "b", "d", "e"])
+    args.throughput_demos = args.throughput_demos or (20 if quick else 100)
+    args.flops_steps = args.flops_steps or (10 if quick else 100)
+    args.flops_repeats = args.flops_repeats or (1 if quick else 3)
     torch.set_num_threads(1)
+    if "e" in args.sections:
+        print_flop_rate(args)
     if "d" in args.sections:
         print_throughput(args)
     if "a" in args.sections:
         abduction_speed.print_abduction(args)
     if "b" in args.sections:
         print_learners(args)
+
+
+def print_flop_rate(args: argparse.Namespace) -> None:
+    """Section (e)."""
+    spec = load_task(args.throughput_task)
+    seeds = load_suite("minibehavior").demo_seeds(0, args.throughput_demos)
+    episodes = [expert_episode(spec, seed) for seed in seeds]
+    rounds, repeats = (3, 3) if args.quick else (5, 10)
+    fp32 = flop_rate.matmul_gflops(torch.float32, repeats, rounds)
+    bf16 = flop_rate.matmul_gflops(torch.bfloat16, repeats, rounds)
+    size = flop_rate.MATMUL_SIZE
+    print(
+        f"(e) FLOP rate of training on {args.throughput_demos} demonstrations of {spec.key}: "
+        f"{args.flops_steps} steps per network through its learner's training loop, forward + backward FLOPs "
+        f"counted by FlopCounterMode, CPU seconds (median of {args.flops_repeats}), one torch thread"
+    )
+    print(
+        f"fp32 matmul {size} x {size} @ {size} x {size}: {fp32:7.1f} GFLOP/s (median of {rounds} x {repeats})"
+    )
+    print(f"bf16 matmul {size} x {size} @ {size} x {size}: {bf16:7.1f} GFLOP/s ({bf16 / fp32:.2f}x fp32)")
+    print(
+        f"\n{'network':32s} {'batch':>5s} {'MFLOP/sample':>12s} {'ms/step':>8s} {'GFLOP/s':>8s} "
+        f"{'/ fp32 matmul':>13s}"
+    )
+    for network in flop_rate.networks(episodes, spec, args.flops_steps):
+        rate = flop_rate.measure(network, args.flops_repeats)
+        print(
+            f"{rate.label:32s} {rate.batch_size:5d} {rate.flops / rate.samples / 1e6:12.3f} "
+            f"{rate.seconds / rate.steps * 1e3:8.2f} {rate.gflops:8.2f} {rate.gflops / fp32:13.3f}",
+            flush=True,
+        )
+    print()
 
 
 def print_throughput(args: argparse.Namespace) -> None:

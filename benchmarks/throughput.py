@@ -28,7 +28,7 @@ from minibehavior_abil.learners.abil.perception import atom_targets, fit_percept
 from minibehavior_abil.learners.abil.perception_build import make_perception
 from minibehavior_abil.learners.abil.predict import stack_states
 from minibehavior_abil.learners.abil.segments import segments
-from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
+from minibehavior_abil.learners.abil.symbolic import SymbolicModel, build_symbolic_model
 from minibehavior_abil.learners.abil.training import abduction_rounds
 from minibehavior_abil.learners.bc import BCConfig, BCNet, train_bc, transition_set, transitions
 from minibehavior_abil.learners.features import index_obs, obs_to_tensors
@@ -98,21 +98,44 @@ def bc_problem(episodes: Sequence) -> Problem:
     return BCNet(BCConfig(device="cpu", layers=REFERENCE_LAYERS)), obs, loss_at, train
 
 
-def operator_problem(episodes: Sequence, task: Any) -> Problem:
-    """The ABIL-BC head of the operator with the most abduced steps (true atoms abduce the segments)."""
+def oracle_paths(episodes: Sequence, task: Any) -> tuple[SymbolicModel, list]:
+    """The symbolic model of ``task`` and every episode's abduced (states, fired) path, abduced from the true
+    atoms (the ``abil-oracle`` row's abduction): the labels and segments ABIL trains on once perception is right,
+    without the minutes of perception rounds."""
     model = build_symbolic_model(load_knowledge(task.key), task)
     config = AbilBCConfig(oracle=True, device="cpu")
-    parts = segments(
-        episodes, abduction_rounds(episodes, [], model, config, torch.device("cpu")).paths, model
-    )
+    return model, abduction_rounds(episodes, [], model, config, torch.device("cpu")).paths
+
+
+def busiest_operator(episodes: Sequence, model: SymbolicModel, paths: Sequence) -> tuple[str, list, Tensor]:
+    """The operator with the most abduced steps: its name, its segments and its head's action mask (the
+    schema's actions and every demonstrated one, as ``train_operator_policies`` builds it)."""
     by_operator: dict[str, list] = {}
-    for part in parts:
+    for part in segments(episodes, paths, model):
         by_operator.setdefault(part.operator, []).append(part)
     name, chosen = max(by_operator.items(), key=lambda item: sum(len(p.actions) for p in item[1]))
     mask = model.operator_actions[name].copy()
     for part in chosen:
         mask[np.asarray(part.actions)] = True
-    mask = torch.as_tensor(mask)
+    return name, chosen, torch.as_tensor(mask)
+
+
+def perception_data(
+    episodes: Sequence, model: SymbolicModel, paths: Sequence
+) -> tuple[dict[str, Tensor], Tensor, Tensor]:
+    """Perception's samples of one abduction round: every state's raw observation tensors, its abduced truth
+    of every atom (M, A) and the atoms' (predicate, arg0, arg1) index triples (A, 3)."""
+    targets = torch.as_tensor(
+        np.concatenate([model.truth[states] for states, _ in paths]), dtype=torch.float32
+    )
+    return obs_to_tensors(stack_states(episodes)), targets, torch.as_tensor(model.atom_index)
+
+
+def operator_problem(episodes: Sequence, task: Any) -> Problem:
+    """The ABIL-BC head of the operator with the most abduced steps (true atoms abduce the segments)."""
+    model, paths = oracle_paths(episodes, task)
+    _, chosen, mask = busiest_operator(episodes, model, paths)
+    config = AbilBCConfig(oracle=True, device="cpu")
     obs, actions = transitions(chosen)
 
     def loss_at(net: nn.Module, batch: dict[str, Tensor], index: Tensor) -> Tensor:
@@ -127,14 +150,9 @@ def operator_problem(episodes: Sequence, task: Any) -> Problem:
 
 def perception_problem(episodes: Sequence, task: Any) -> Problem:
     """Perception fitted to the abduced truth of every state (what one abduction round trains)."""
-    model = build_symbolic_model(load_knowledge(task.key), task)
+    model, paths = oracle_paths(episodes, task)
+    obs, targets, atoms = perception_data(episodes, model, paths)
     config = AbilBCConfig(oracle=True, device="cpu")
-    paths = abduction_rounds(episodes, [], model, config, torch.device("cpu")).paths
-    targets = torch.as_tensor(
-        np.concatenate([model.truth[states] for states, _ in paths]), dtype=torch.float32
-    )
-    obs = obs_to_tensors(stack_states(episodes))
-    atoms = torch.as_tensor(model.atom_index)
 
     def loss_at(net: nn.Module, batch: dict[str, Tensor], index: Tensor) -> Tensor:
         return perception_loss(net, batch, atoms, targets[index])

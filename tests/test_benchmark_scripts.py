@@ -1,8 +1,10 @@
-"""Benchmark scripts: bad command lines get one line before anything is trained; measured_time's sums."""
+"""Benchmark scripts: bad command lines get one line before anything is trained; measured_time's sums; the
+FLOP-rate table of learner_speed.py --quick."""
 
 from __future__ import annotations
 
 import dataclasses
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -92,3 +94,35 @@ def test_measured_time_names_a_file_that_is_not_a_leaderboard(tmp_path: Path) ->
     assert done.returncode == 1
     assert f"{bad}: missing column(s)" in done.stderr and "train_seconds" in done.stderr
     assert "Traceback" not in done.stderr
+
+
+LEARNER_SPEED = ABLATION.with_name("learner_speed.py")
+NETWORKS = (
+    "bc",
+    "dt",
+    "abil perception (abil-bc)",
+    "abil perception (abil-dt)",
+    "abil-bc head",
+    "abil-dt head",
+)
+
+
+def test_learner_speed_quick_prints_each_networks_flop_rate_beside_the_matmul_ceiling() -> None:
+    done = subprocess.run(
+        [sys.executable, str(LEARNER_SPEED), "--quick"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    ceilings = [line for line in lines if re.match(r"(fp32|bf16) matmul .*: +\d+\.\d GFLOP/s", line)]
+    assert len(ceilings) == 2, done.stdout
+    header = next(line for line in lines if line.startswith("network"))
+    assert "GFLOP/s" in header and "/ fp32 matmul" in header
+    for network in NETWORKS:
+        row = next((line for line in lines if line.startswith(network + " ")), None)
+        assert row is not None, f"no row for {network}:\n{done.stdout}"
+        *_, gflops, ratio = row.split()
+        assert float(gflops) > 0 and float(ratio) > 0  # counted FLOPs: none of them is 0

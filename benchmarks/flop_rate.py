@@ -1,0 +1,179 @@
+"""FLOP rate of training (section (e) of ``learner_speed.py``): each network's GFLOP/s against the matmul ceiling.
+
+The ceiling is a plain ``MATMUL_SIZE`` x ``MATMUL_SIZE`` matrix product in fp32 and in bf16, measured in the same
+run (median of several rounds), because on a shared machine only a ratio against a baseline taken alongside
+means anything. Each network (BC, DT, ABIL perception with ABIL-BC's and with ABIL-DT's config, the ABIL-BC
+and ABIL-DT operator heads) trains through its learner's own training function (``train_bc``, ``train_dt``,
+``fit_perception``, ``HEADS[...].train``) on one epoch of exactly ``steps`` minibatches of its default batch
+size: once inside :class:`torch.utils.flop_counter.FlopCounterMode`, which counts the matrix products and
+attention of the forward and the backward pass (about 3x the forward's; the optimiser's elementwise updates
+count as none), then timed without it. The same seed draws the same minibatches, so both runs do the same
+work, and achieved GFLOP/s = counted FLOPs / CPU seconds of the timed run (median of ``repeats``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import statistics
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import torch
+from throughput import busiest_operator, oracle_paths, perception_data
+from torch.utils.flop_counter import FlopCounterMode, sdpa_backward_flop_count, sdpa_flop_count
+
+from minibehavior_abil.learners.abil.config import AbilBCConfig, AbilConfig, AbilDTConfig
+from minibehavior_abil.learners.abil.operators import HEADS
+from minibehavior_abil.learners.abil.perception import atom_targets, fit_perception
+from minibehavior_abil.learners.abil.perception_build import PerceptionVocabulary, make_perception
+from minibehavior_abil.learners.base import LearnerConfig
+from minibehavior_abil.learners.bc import BCConfig, BCNet, train_bc, transition_set, transitions
+from minibehavior_abil.learners.dt import DecisionTransformer, DTConfig, train_dt
+from minibehavior_abil.learners.dt_data import build_windows
+from minibehavior_abil.learners.fitting import TrainingCurve
+
+MATMUL_SIZE = 1024
+"""Side of the square matrices of the ceiling (large enough for the BLAS kernel's peak on one core)."""
+
+
+@dataclass(frozen=True)
+class Network:
+    """One network to measure: a label, its minibatch size and a fit of a fresh copy of it."""
+
+    label: str
+    batch_size: int
+    fit: Callable[[], TrainingCurve]
+    """Builds the network (same seed every call) and trains it for the fixed number of steps."""
+
+
+@dataclass(frozen=True)
+class Rate:
+    """What one network's measurement found."""
+
+    label: str
+    batch_size: int
+    steps: int
+    samples: int
+    flops: int
+    """Forward and backward FLOPs of the whole fit, as ``FlopCounterMode`` counts them."""
+    seconds: float
+    """CPU seconds of the timed fit (median of the repeats)."""
+
+    @property
+    def gflops(self) -> float:
+        """Achieved GFLOP/s."""
+        return self.flops / self.seconds / 1e9
+
+
+def matmul_gflops(dtype: torch.dtype, repeats: int, rounds: int, size: int = MATMUL_SIZE) -> float:
+    """GFLOP/s of ``size`` x ``size`` @ ``size`` x ``size`` products in ``dtype`` (2 size^3 FLOPs each): the
+    median over ``rounds`` of ``repeats`` products timed together."""
+    gen = torch.Generator().manual_seed(0)
+    a, b = (torch.randn(size, size, generator=gen).to(dtype) for _ in range(2))
+    out = torch.mm(a, b)  # the first product picks the kernel and allocates: not timed
+    rates = []
+    for _ in range(rounds):
+        start = time.process_time()
+        for _ in range(repeats):
+            torch.mm(a, b, out=out)
+        rates.append(2 * size**3 * repeats / (time.process_time() - start) / 1e9)
+    return statistics.median(rates)
+
+
+def _attention_flops(
+    query: Any, key: Any, value: Any, *args: Any, out_shape: Any = None, **kwargs: Any
+) -> int:
+    return sdpa_flop_count(query, key, value)
+
+
+def _attention_backward_flops(
+    grad_out: Any, query: Any, key: Any, value: Any, *args: Any, out_shape: Any = None, **kwargs: Any
+) -> int:
+    return sdpa_backward_flop_count(grad_out, query, key, value)
+
+
+def counted_flops(run: Callable[[], object]) -> int:
+    """FLOPs of ``run()`` as ``FlopCounterMode`` counts them (forward and, if ``run`` trains, backward).
+
+    Why the extra formulas: on CPU, attention without dropout (the encoders' pooling, the DT at inference)
+    runs ``_scaled_dot_product_flash_attention_for_cpu``, which torch's table does not list, so it would count
+    as 0; it does the same products as the kernels the table lists, so it gets their formulas.
+    """
+    aten = torch.ops.aten
+    cpu_attention = {
+        aten._scaled_dot_product_flash_attention_for_cpu: _attention_flops,
+        aten._scaled_dot_product_flash_attention_for_cpu_backward: _attention_backward_flops,
+    }
+    with FlopCounterMode(display=False, custom_mapping=cpu_attention) as counter:
+        run()
+    return counter.get_total_flops()
+
+
+def fixed_steps(config: LearnerConfig, steps: int) -> Any:
+    """``config`` with a budget of one epoch of exactly ``steps`` minibatches (for perception too), on CPU."""
+    budget: dict[str, Any] = {
+        "max_epochs": 1,
+        "patience": 1,
+        "min_epoch_steps": steps,
+        "max_epoch_steps": steps,
+        "device": "cpu",
+    }
+    if isinstance(config, AbilConfig):
+        budget["perception_max_epochs"] = 1
+    return dataclasses.replace(config, **budget)
+
+
+def networks(episodes: Sequence, task: Any, steps: int) -> list[Network]:
+    """Every network the learners train, on ``episodes`` of ``task``, each with a ``steps``-step budget.
+
+    ABIL's perception and heads train on the segments abduced from the true atoms (what they train on once
+    perception is right); the heads are those of the operator with the most abduced steps.
+    """
+    model, paths = oracle_paths(episodes, task)
+    operator, parts, mask = busiest_operator(episodes, model, paths)
+    obs, targets, atoms = perception_data(episodes, model, paths)
+    vocabulary = PerceptionVocabulary.of(model)
+    bc_obs, bc_actions = transitions(episodes)
+    bc, dt = fixed_steps(BCConfig(), steps), fixed_steps(DTConfig(), steps)
+    windows = build_windows(episodes, dt.context)
+
+    def bc_fit() -> TrainingCurve:
+        net = BCNet(bc)
+        return train_bc(net, transition_set(net, bc_obs, bc_actions))
+
+    def perception_fit(config: AbilConfig) -> Callable[[], TrainingCurve]:
+        def fit() -> TrainingCurve:
+            net = make_perception(config, "cpu", vocabulary)
+            return fit_perception(net, atom_targets(net, obs, targets), None, atoms)
+
+        return fit
+
+    def head_fit(config: AbilConfig) -> Callable[[], TrainingCurve]:
+        kind = HEADS[config.head]
+        return lambda: kind.train(
+            kind.build(config), parts, [], mask, None, f"operator {operator}", (0.0, 1.0)
+        )
+
+    abil_bc, abil_dt = fixed_steps(AbilBCConfig(), steps), fixed_steps(AbilDTConfig(), steps)
+    return [
+        Network("bc", bc.batch_size, bc_fit),
+        Network("dt", dt.batch_size, lambda: train_dt(DecisionTransformer(dt), windows)),
+        Network("abil perception (abil-bc)", abil_bc.batch_size, perception_fit(abil_bc)),
+        Network("abil perception (abil-dt)", abil_dt.batch_size, perception_fit(abil_dt)),
+        Network(f"abil-bc head ({operator})", abil_bc.batch_size, head_fit(abil_bc)),
+        Network(f"abil-dt head ({operator})", abil_dt.batch_size, head_fit(abil_dt)),
+    ]
+
+
+def measure(network: Network, repeats: int) -> Rate:
+    """Count the FLOPs of one fit, then time ``repeats`` fits (the counted one was the warm-up)."""
+    flops = counted_flops(network.fit)
+    seconds = []
+    for _ in range(max(1, repeats)):
+        start = time.process_time()
+        curve = network.fit()
+        seconds.append(time.process_time() - start)
+    median = statistics.median(seconds)
+    return Rate(network.label, network.batch_size, curve.steps, curve.samples, flops, median)
