@@ -14,6 +14,7 @@ import minibehavior_abil  # noqa: F401  (registers every id)
 from minibehavior_abil.env.babyai import adapter
 from minibehavior_abil.env.babyai.env import DROP, FORWARD, LEFT, PICKUP, TOGGLE, BabyAIEnv
 from minibehavior_abil.env.babyai.registration import register_babyai_envs
+from minibehavior_abil.env.world import DIR_TO_VEC
 from minibehavior_abil.spec.babyai import BabyTaskSpec, all_babyai_specs, load_babyai_task
 from minibehavior_abil.spec.errors import SpecError
 
@@ -126,13 +127,11 @@ def test_doors_are_never_entered_and_no_ops_cost_a_step() -> None:
     env.reset(seed=1)
     level = env.level
     door = level.target
-    x, y = adapter.STEPS[0]
+    x, y = DIR_TO_VEC[0]
     inside = level._inside_of(tuple(door.cur_pos))
     level.agent_pos = np.array(inside)
     level.agent_dir = next(
-        d
-        for d, (dx, dy) in enumerate(adapter.STEPS)
-        if (inside[0] + dx, inside[1] + dy) == tuple(door.cur_pos)
+        d for d, (dx, dy) in enumerate(DIR_TO_VEC) if (inside[0] + dx, inside[1] + dy) == tuple(door.cur_pos)
     )
     _, reward, terminated, _, info = env.step(TOGGLE)
     assert door.is_open and terminated and info["success"]

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from minibehavior_abil.env.world import Obj, World
+from minibehavior_abil.env.world import DIR_TO_VEC, Obj, World
 from minibehavior_abil.spec.vocabulary import ABILITIES, PREDICATE_ARITY
 
 Fact = tuple[str, ...]
@@ -183,7 +183,7 @@ def _placed_item_facts(world: World, obj: Obj, front: tuple[int, int], facts: se
             facts.add(("atsamelocation", name, other.name))
             if level > other.level:
                 facts.add(("ontop", name, other.name))
-    for dx, dy in ((1, 0), (0, 1), (-1, 0), (0, -1)):
+    for dx, dy in DIR_TO_VEC:
         nx, ny = x + dx, y + dy
         neighbour = furn[nx][ny]
         if neighbour is not None and neighbour is not piece:

@@ -37,7 +37,7 @@ import numpy as np
 from minibehavior_abil.env.drawing import COLORS
 from minibehavior_abil.env.glyphs import glyph_of
 from minibehavior_abil.env.tiles import SLOTS, FurnitureKey, ItemKey, tile
-from minibehavior_abil.env.world import Obj, World
+from minibehavior_abil.env.world import DIR_TO_VEC, Obj, World
 
 __all__ = ["COLORS", "SLOTS", "HumanWindow", "furniture_key", "item_key", "render_frame", "view_cells"]
 
@@ -77,7 +77,7 @@ def furniture_key(obj: Obj, x: int, y: int) -> FurnitureKey:
 
 def view_cells(world: World, size: int = 7) -> set[tuple[int, int]]:
     """Grid cells of the agent's egocentric ``size`` x ``size`` view (it sits mid-bottom, looking ahead)."""
-    (ax, ay), (fx, fy) = world.agent_pos, ((1, 0), (0, 1), (-1, 0), (0, -1))[world.agent_dir]
+    (ax, ay), (fx, fy) = world.agent_pos, DIR_TO_VEC[world.agent_dir]
     rx, ry = -fy, fx
     half = size // 2
     return {(ax + f * fx + s * rx, ay + f * fy + s * ry) for f in range(size) for s in range(-half, half + 1)}

@@ -12,6 +12,8 @@ from collections.abc import Iterator
 from minibehavior_abil.spec.catalog import ObjectCategory
 
 DIR_TO_VEC: tuple[tuple[int, int], ...] = ((1, 0), (0, 1), (-1, 0), (0, -1))
+"""Unit step of each direction index (minigrid's): 0 = +x (east), 1 = +y (south), 2 = -x, 3 = -y; the one
+table every layer above the simulator reads the ``agent`` observation's direction with."""
 NUM_LEVELS = 3
 
 

@@ -17,12 +17,12 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor
 
+from minibehavior_abil.env.world import DIR_TO_VEC
+
 NUM_OBJECT_FEATURES = 15
 """Columns of ``objects``: category, x, y, level, width, height, carried, then 8 state bits."""
 CAT, X, Y, LEVEL, WIDTH, HEIGHT, CARRIED = range(7)
 STATES = slice(7, 15)
-DIRECTION_VECTORS = ((1, 0), (0, 1), (-1, 0), (0, -1))
-"""Unit step of each direction index: 0 = +x, 1 = +y, 2 = -x, 3 = -y."""
 ROW_GEOMETRY_FEATURES = 24
 """Numeric features per row before roles (see :func:`row_features`)."""
 AGENT_FEATURES = 10
@@ -124,7 +124,7 @@ def agent_features(obs: Mapping[str, Tensor], coord_scale: float = 8.0) -> Tenso
     dist = (dx.abs() + dy.abs()).masked_fill(~present, 10**6)
     nearest = dist.argmin(1, keepdim=True)  # (B, 1)
     dx, dy = dx.gather(1, nearest), dy.gather(1, nearest)
-    dirs = torch.tensor(DIRECTION_VECTORS, device=dx.device)
+    dirs = torch.tensor(DIR_TO_VEC, device=dx.device)
     fwd, right = dirs[adir.squeeze(1) % 4], dirs[(adir.squeeze(1) + 1) % 4]
     ego = torch.cat([dx * fwd[:, :1] + dy * fwd[:, 1:], dx * right[:, :1] + dy * right[:, 1:]], -1)
     has = present.any(1, keepdim=True)
@@ -144,7 +144,7 @@ def row_features(obs: Mapping[str, Tensor], coord_scale: float = 8.0) -> Tensor:
     ax, ay, adir = (obs["agent"][:, i, None] for i in range(3))  # (B, 1) each
     x, y, w, h = o[..., X], o[..., Y], o[..., WIDTH].clamp(min=1), o[..., HEIGHT].clamp(min=1)
     placed = (o[..., CARRIED] == 0) & (x >= 0) & obs["mask"].bool()
-    dirs = torch.tensor(DIRECTION_VECTORS, device=o.device)
+    dirs = torch.tensor(DIR_TO_VEC, device=o.device)
     fwd, right = dirs[adir.squeeze(1) % 4], dirs[(adir.squeeze(1) + 1) % 4]  # (B, 2) each
     nx = torch.maximum(torch.minimum(ax, x + w - 1), x) - ax  # (B, N)
     ny = torch.maximum(torch.minimum(ay, y + h - 1), y) - ay

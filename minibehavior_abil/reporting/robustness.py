@@ -15,6 +15,8 @@ import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from minibehavior_abil.reporting.cells import table
+
 if TYPE_CHECKING:
     import pandas as pd
 
@@ -34,12 +36,6 @@ def _num(value: float, digits: int = 3) -> str:
     return (
         DASH if value is None or (isinstance(value, float) and math.isnan(value)) else f"{value:.{digits}f}"
     )
-
-
-def _table(headers: list[str], rows: list[list[str]]) -> str:
-    from tabulate import tabulate
-
-    return tabulate(rows, headers=headers, tablefmt="pipe", disable_numparse=True)
 
 
 def with_reference(rows: pd.DataFrame) -> pd.DataFrame:
@@ -124,7 +120,7 @@ def section(
         " the correct one (docs/knowledge_robustness.md). Success is the mean over runs (tasks x seeds) where the"
         " kind has a valid draw; *unperturbed* is the same tasks and seeds with the KB as written; *fit* is the"
         " share of training demonstrations the KB explains at zero abduction cost on the true atoms.",
-        _table(
+        table(
             ["method", "kind", "severity", "tasks", "runs", "unperturbed", "perturbed", "Δ", "fit"],
             summary_rows(rows, shown),
         ),
@@ -132,14 +128,14 @@ def section(
         "Does the fit predict the loss? Pearson r over perturbed runs between the fit and the loss (unperturbed"
         " minus perturbed success of the same task and seed); a negative r means a KB that explains fewer"
         " demonstrations loses more.",
-        _table(["method", "runs", "mean fit", "mean loss", "r(fit, loss)"], fit_correlation(rows)),
+        table(["method", "runs", "mean fit", "mean loss", "r(fit, loss)"], fit_correlation(rows)),
     ]
     impossible = impossible_perturbations(log_path)
     if impossible:
         listed = [[r["task"], r["perturbation"], r["reason"][:160]] for r in impossible]
         parts += [
             f"Perturbations with no valid draw ({len(impossible)}, from `{Path(log_path).name}`):",
-            _table(["task", "perturbation", "reason"], listed),
+            table(["task", "perturbation", "reason"], listed),
         ]
     return parts
 

@@ -24,8 +24,9 @@ import numpy as np
 from gymnasium import spaces
 from minigrid.core.world_object import WorldObj
 
-from minibehavior_abil.env.babyai.level import STEPS, DataLevel
+from minibehavior_abil.env.babyai.level import DataLevel
 from minibehavior_abil.env.observations import row_observation_space
+from minibehavior_abil.env.world import DIR_TO_VEC
 from minibehavior_abil.spec.babyai import BabyTaskSpec
 from minibehavior_abil.spec.babyai_categories import CATEGORIES, CATEGORY_INDEX
 from minibehavior_abil.spec.babyai_slots import num_descriptions
@@ -117,7 +118,7 @@ def surroundings(level: DataLevel) -> np.ndarray:
     x, y = (int(v) for v in level.agent_pos)
     out = np.zeros(4, dtype=np.int8)
     for i in range(4):
-        dx, dy = STEPS[(level.agent_dir + i) % 4]
+        dx, dy = DIR_TO_VEC[(level.agent_dir + i) % 4]
         out[i] = passable(level, x + dx, y + dy)
     return out
 

@@ -17,11 +17,11 @@ from minigrid.envs.babyai.core.roomgrid_level import RoomGridLevel
 from minigrid.envs.babyai.core.verifier import GoToInstr, ObjDesc, OpenInstr, PickupInstr, PutNextInstr
 from minigrid.minigrid_env import MiniGridEnv
 
+from minibehavior_abil.env.world import DIR_TO_VEC
 from minibehavior_abil.spec.babyai import COLORS, KINDS, BabyTaskSpec
 
 OBJECT_CLASSES = {"key": Key, "ball": Ball, "box": Box}
 MAX_LAYOUT_TRIES = 1000
-STEPS = ((1, 0), (0, 1), (-1, 0), (0, -1))
 
 
 class LayoutError(RuntimeError):
@@ -201,7 +201,7 @@ class DataLevel(RoomGridLevel):
             x, y = queue.popleft()
             if abs(x - goal[0]) + abs(y - goal[1]) == 1:
                 return True
-            for dx, dy in STEPS:
+            for dx, dy in DIR_TO_VEC:
                 nxt = (x + dx, y + dy)
                 if nxt not in seen and self.grid.get(*nxt) is None:
                     seen.add(nxt)

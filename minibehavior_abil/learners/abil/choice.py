@@ -29,6 +29,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from minibehavior_abil.env.actions import NAVIGATION
+from minibehavior_abil.env.world import DIR_TO_VEC
 from minibehavior_abil.learners.abil.facing import facing_rows
 from minibehavior_abil.learners.abil.symbolic import NUM_ACTIONS, SymbolicModel
 
@@ -36,8 +37,6 @@ INTERACTIONS = np.ones(NUM_ACTIONS, dtype=bool)
 INTERACTIONS[[int(a) for a in NAVIGATION]] = False
 INTERACTIONS.setflags(write=False)
 """bool (NUM_ACTIONS,): every primitive that acts on an object (all but left, right, forward)."""
-
-DIRECTIONS = np.array([(1, 0), (0, 1), (-1, 0), (0, -1)])
 
 
 def observable(obs: dict, rows: Sequence[int]) -> bool:
@@ -87,7 +86,7 @@ def target_in_front(model: SymbolicModel, edge: int, obs: dict) -> bool:
     if not model.edge_beside[edge]:
         return bool(facing_rows(obs)[row])
     agent = np.asarray(obs["agent"])
-    fx, fy = agent[:2] + DIRECTIONS[int(agent[2]) % 4]
+    fx, fy = agent[:2] + np.asarray(DIR_TO_VEC[int(agent[2]) % 4])
     x, y, w, h = (int(obs["objects"][row, i]) for i in (1, 2, 4, 5))
     gap_x = max(x - fx, fx - (x + max(w, 1) - 1))
     gap_y = max(y - fy, fy - (y + max(h, 1) - 1))

@@ -5,13 +5,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from minibehavior_abil.env.world import DIR_TO_VEC
 from minibehavior_abil.learners.abil.symbolic import SymbolicModel
 
 
 def facing_rows(obs: dict) -> np.ndarray:
     """bool (..., N): which object rows cover the cell the agent faces, from the observation alone."""
     objects, agent = np.asarray(obs["objects"]), np.asarray(obs["agent"])
-    step = np.array([(1, 0), (0, 1), (-1, 0), (0, -1)])[agent[..., 2] % 4]
+    step = np.array(DIR_TO_VEC)[agent[..., 2] % 4]
     fx, fy = (agent[..., 0] + step[..., 0])[..., None], (agent[..., 1] + step[..., 1])[..., None]
     x, y, w, h = (objects[..., i] for i in (1, 2, 4, 5))
     placed = (x >= 0) & (np.asarray(obs["mask"]) > 0)
