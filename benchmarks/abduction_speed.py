@@ -1,16 +1,18 @@
 """Section (a) of ``learner_speed.py``: exact abduction (Viterbi) against brute-force enumeration.
 
-Time steps per CPU second of ``learners.abil.abduction.abduce`` and ``brute_force_abduce`` on the same
-problems, and their ratio: random small FSMs with random cost tables; a real task's grounded FSM over a short
-horizon with no action evidence; and that task's full expert demonstrations with the demonstrated actions as
-evidence. ``learner_speed.py`` documents the measurement and runs it (``--sections a``).
+Time steps per CPU second of ``learners.abil.abduction.abduce`` and ``brute_force_abduce`` (the tests'
+reference enumerator, ``tests/brute_force.py``) on the same problems, and their ratio: random small FSMs with
+random cost tables; a real task's grounded FSM over a short horizon with no action evidence; and that task's
+full expert demonstrations with the demonstrated actions as evidence. ``learner_speed.py`` documents the measurement and runs it (``--sections a``).
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import time
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
 import numpy as np
 
@@ -18,7 +20,6 @@ from minibehavior_abil.data.expert_episodes import expert_episode
 from minibehavior_abil.learners.abil.abduction import (
     AbductionError,
     abduce,
-    brute_force_abduce,
     cost_from_probabilities,
     edge_allowed_from_actions,
 )
@@ -29,6 +30,21 @@ from minibehavior_abil.spec.suite import load_suite
 from minibehavior_abil.spec.task import load_task
 
 Problem = dict
+BRUTE_FORCE = Path(__file__).resolve().parents[1] / "tests" / "brute_force.py"
+
+
+def brute_force_solver() -> Callable:
+    """``brute_force_abduce`` of ``tests/brute_force.py``, loaded from its file.
+
+    Why from the tests: the enumerator is the reference the DP is checked against, test scaffolding the package
+    does not ship; loading it by path leaves ``sys.path`` as it was.
+    """
+    spec = importlib.util.spec_from_file_location("brute_force", BRUTE_FORCE)
+    if spec is None or spec.loader is None:
+        raise FileNotFoundError(BRUTE_FORCE)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.brute_force_abduce
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -183,7 +199,7 @@ def abduction_row(label: str, problems: list[Problem], args: argparse.Namespace)
     nodes = max(brute_force_nodes(p) for p in problems)
     if nodes > args.brute_limit:
         return label, states, edges, mean_t, dp_rate, None, f"brute force skipped ({nodes:.1e} paths)"
-    bf_rate, bf_costs = steps_per_second(brute_force_abduce, problems, 0.0)
+    bf_rate, bf_costs = steps_per_second(brute_force_solver(), problems, 0.0)
     same = np.allclose(dp_costs, bf_costs, rtol=1e-9, atol=1e-9)
     note = f"max {nodes:.0f} paths; optima {'agree' if same else 'DIFFER'}"
     return label, states, edges, mean_t, dp_rate, bf_rate, note

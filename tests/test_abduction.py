@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from brute_force import brute_force_abduce
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -11,7 +12,6 @@ from minibehavior_abil.learners.abil.abduction import (
     AbductionError,
     AbductionResult,
     abduce,
-    brute_force_abduce,
     cost_from_probabilities,
     edge_allowed_from_actions,
     path_cost,

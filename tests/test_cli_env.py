@@ -131,7 +131,9 @@ def test_bad_arguments_list_the_choices(app, tmp_path, args, expected):
 
 
 def test_render_replays_a_demo(app, tmp_path):
-    from minibehavior_abil.data.rollout import random_actor, record_episode
+    from random_actor import random_actor
+
+    from minibehavior_abil.data.rollout import record_episode
 
     env = gym.make("MiniBehavior/InstallingAPrinter-v0")
     episodes = demos.get_or_create_demos(

@@ -12,6 +12,7 @@ import minari
 import numpy as np
 import pytest
 from minari.dataset.minari_dataset import parse_dataset_id
+from random_actor import random_actor
 
 import minibehavior_abil  # noqa: F401  (registers the MiniBehavior/* ids)
 from minibehavior_abil.data.demos import (
@@ -35,7 +36,7 @@ from minibehavior_abil.data.episode import (
     str_to_fact,
 )
 from minibehavior_abil.data.privileged import read_privileged
-from minibehavior_abil.data.rollout import random_actor, record_episode
+from minibehavior_abil.data.rollout import record_episode
 from minibehavior_abil.spec.suite import load_suite, suite_names
 
 # (gym id, task key, variant key)

@@ -150,11 +150,6 @@ class Episode:
         """The number of steps ``T``."""
         return len(self.actions)
 
-    @property
-    def total_reward(self) -> float:
-        """The undiscounted return."""
-        return float(self.rewards.sum())
-
     def __eq__(self, other: object) -> bool:
         """Exact equality of every field (array dtypes included)."""
         if not isinstance(other, Episode):

@@ -91,13 +91,3 @@ def _episode(
         goal_fraction=np.array(goal_fraction, dtype=np.float32),
         privileged=labels_from_steps(list(labels)),
     )
-
-
-def random_actor(seed: int, num_actions: int = 15) -> Actor:
-    """A reproducible actor choosing uniformly random actions from its own generator (tests, baselines)."""
-    rng = np.random.default_rng(seed)
-
-    def act(env: gym.Env) -> int:
-        return int(rng.integers(num_actions))
-
-    return act

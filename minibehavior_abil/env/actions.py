@@ -10,7 +10,7 @@ from enum import IntEnum
 
 import numpy as np
 
-from minibehavior_abil.env.world import DIR_TO_VEC, NUM_LEVELS, Obj, World
+from minibehavior_abil.env.world import NUM_LEVELS, Obj, World
 
 
 class Action(IntEnum):
@@ -190,8 +190,3 @@ def apply(world: World, action: int, rng: np.random.Generator) -> bool:
     raise ValueError(
         f"unknown action {action!r}; valid: 0..{len(Action) - 1} ({', '.join(a.name for a in Action)})"
     )
-
-
-def front_vector(direction: int) -> tuple[int, int]:
-    """Unit vector of a direction (0 right, 1 down, 2 left, 3 up)."""
-    return DIR_TO_VEC[direction]

@@ -14,10 +14,6 @@ from minibehavior_abil.spec.vocabulary import ABILITIES, PREDICATE_ARITY
 Fact = tuple[str, ...]
 
 
-def _top(obj: Obj) -> int:
-    return obj.category.top_level if obj.furniture else obj.level
-
-
 def ontop(world: World, a: Obj, b: Obj) -> bool:
     """``a`` is an item at or above ``b``'s top level in a cell ``b`` covers (items: above ``b``, through stacks).
 

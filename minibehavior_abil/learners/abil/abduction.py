@@ -16,7 +16,6 @@ index wins.
 
 from __future__ import annotations
 
-import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -209,40 +208,6 @@ def path_cost(
         steps = np.flatnonzero(fired >= 0)
         total += float(np.asarray(edge_cost, dtype=np.float64)[steps, fired[steps]].sum())
     return total
-
-
-def brute_force_abduce(
-    cost: np.ndarray,
-    edges: Sequence[tuple[int, int]],
-    edge_allowed: np.ndarray,
-    initial: Sequence[int],
-    accepting: Sequence[int],
-    edge_cost: np.ndarray | None = None,
-) -> AbductionResult:
-    """Same contract as :func:`abduce` by enumerating every path (exponential: tests on tiny FSMs only)."""
-    cost, _, _, step_cost, init = _validate(cost, edges, edge_allowed, initial, accepting, edge_cost)
-    edge_list = [(int(a), int(b)) for a, b in np.asarray(edges, dtype=np.int64).reshape(-1, 2)]
-    acc = {int(a) for a in accepting}
-    best: AbductionResult | None = None
-    for start in init.tolist():
-        stack = [(start, [start], [], float(cost[0, start]))]
-        while stack:
-            state, states, fired, total = stack.pop()
-            t = len(states) - 1
-            if t == cost.shape[0] - 1:
-                if state in acc and np.isfinite(total) and (best is None or total < best.total_cost):
-                    best = AbductionResult(np.array(states), np.array(fired, dtype=np.int64), total)
-                continue
-            moves = itertools.chain(
-                [(-1, state)], ((e, b) for e, (a, b) in enumerate(edge_list) if a == state)
-            )
-            for e, nxt in moves:
-                step = 0.0 if e < 0 else float(step_cost[t, e])
-                if np.isfinite(step):
-                    stack.append((nxt, [*states, nxt], [*fired, e], total + step + float(cost[t + 1, nxt])))
-    if best is None:
-        raise AbductionError("no consistent path (brute force)")
-    return best
 
 
 def cost_from_probabilities(probs: np.ndarray, state_truth: np.ndarray, atom_mask: np.ndarray) -> np.ndarray:

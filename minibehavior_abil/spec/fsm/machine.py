@@ -38,11 +38,11 @@ from minibehavior_abil.spec.knowledge.parse import KnowledgeBase, load_knowledge
 from minibehavior_abil.spec.task import BASE, TaskSpec
 
 
-def ground_fsm(kb: KnowledgeBase, spec: TaskSpec, catalog: Catalog | None = None) -> GroundFsm:
+def ground_fsm(kb: KnowledgeBase, spec: TaskSpec) -> GroundFsm:
     """Ground ``kb`` for the variant ``spec`` and check it (raises SpecError naming the KB file and key).
 
     The initial states come from the KB's suite symbols (``kb.domain.symbols``, built with the catalog the KB
-    was parsed with; ``catalog`` is accepted for compatibility), filtered by the KB's ``init`` conditions.
+    was parsed with), filtered by the KB's ``init`` conditions.
     """
     if spec.key != kb.task:
         raise kb.fail(f"this knowledge base is for {kb.task!r}, not {spec.key!r}", ("task",))

@@ -126,8 +126,3 @@ class GroundFsm:
         for e, edge in enumerate(self.edges):
             out[e, sorted(edge.effect_actions)] = True
         return out
-
-    def node_index(self) -> np.ndarray:
-        """int ``(S,)``: index into ``node_names`` of every state's node."""
-        position = {n: i for i, n in enumerate(self.node_names)}
-        return np.array([position[n] for n in self.node_of_state], dtype=np.int64)
