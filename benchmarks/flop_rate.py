@@ -8,7 +8,9 @@ and ABIL-DT operator heads) trains through its learner's own training function (
 size: once inside :class:`torch.utils.flop_counter.FlopCounterMode`, which counts the matrix products and
 attention of the forward and the backward pass (about 3x the forward's; the optimiser's elementwise updates
 count as none), then timed without it. The same seed draws the same minibatches, so both runs do the same
-work, and achieved GFLOP/s = counted FLOPs / CPU seconds of the timed run (median of ``repeats``).
+work. What a fit does once before its first step (build the network, featurize its samples) is counted and
+timed alone and subtracted: a real fit spreads it over thousands of steps, this short one would not. Achieved
+GFLOP/s = the steps' FLOPs / their CPU seconds (medians of ``repeats``).
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ from minibehavior_abil.learners.abil.perception_build import PerceptionVocabular
 from minibehavior_abil.learners.base import LearnerConfig
 from minibehavior_abil.learners.bc import BCConfig, BCNet, train_bc, transition_set, transitions
 from minibehavior_abil.learners.dt import DecisionTransformer, DTConfig, train_dt
-from minibehavior_abil.learners.dt_data import build_windows
+from minibehavior_abil.learners.dt_data import build_windows, featurized_windows
 from minibehavior_abil.learners.fitting import TrainingCurve
 
 MATMUL_SIZE = 1024
@@ -40,12 +42,14 @@ MATMUL_SIZE = 1024
 
 @dataclass(frozen=True)
 class Network:
-    """One network to measure: a label, its minibatch size and a fit of a fresh copy of it."""
+    """One network to measure: a label, its minibatch size, a fit of a fresh copy of it and that fit's setup."""
 
     label: str
     batch_size: int
     fit: Callable[[], TrainingCurve]
     """Builds the network (same seed every call) and trains it for the fixed number of steps."""
+    setup: Callable[[], object]
+    """What ``fit`` does before its first step (build the network, featurize the samples), done alone."""
 
 
 @dataclass(frozen=True)
@@ -57,9 +61,9 @@ class Rate:
     steps: int
     samples: int
     flops: int
-    """Forward and backward FLOPs of the whole fit, as ``FlopCounterMode`` counts them."""
+    """Forward and backward FLOPs of the steps, as ``FlopCounterMode`` counts them."""
     seconds: float
-    """CPU seconds of the timed fit (median of the repeats)."""
+    """CPU seconds of the steps: the fit's median less its setup's."""
 
     @property
     def gflops(self) -> float:
@@ -138,42 +142,78 @@ def networks(episodes: Sequence, task: Any, steps: int) -> list[Network]:
     bc_obs, bc_actions = transitions(episodes)
     bc, dt = fixed_steps(BCConfig(), steps), fixed_steps(DTConfig(), steps)
     windows = build_windows(episodes, dt.context)
+    abil_bc, abil_dt = fixed_steps(AbilBCConfig(), steps), fixed_steps(AbilDTConfig(), steps)
 
     def bc_fit() -> TrainingCurve:
         net = BCNet(bc)
         return train_bc(net, transition_set(net, bc_obs, bc_actions))
 
-    def perception_fit(config: AbilConfig) -> Callable[[], TrainingCurve]:
-        def fit() -> TrainingCurve:
-            net = make_perception(config, "cpu", vocabulary)
-            return fit_perception(net, atom_targets(net, obs, targets), None, atoms)
+    def bc_setup() -> object:
+        return transition_set(BCNet(bc), bc_obs, bc_actions)
 
-        return fit
+    def dt_fit() -> TrainingCurve:
+        return train_dt(DecisionTransformer(dt), windows)
 
-    def head_fit(config: AbilConfig) -> Callable[[], TrainingCurve]:
-        kind = HEADS[config.head]
-        return lambda: kind.train(
-            kind.build(config), parts, [], mask, None, f"operator {operator}", (0.0, 1.0)
-        )
+    def dt_setup() -> object:
+        return featurized_windows(windows, DecisionTransformer(dt).state_emb)
 
-    abil_bc, abil_dt = fixed_steps(AbilBCConfig(), steps), fixed_steps(AbilDTConfig(), steps)
     return [
-        Network("bc", bc.batch_size, bc_fit),
-        Network("dt", dt.batch_size, lambda: train_dt(DecisionTransformer(dt), windows)),
-        Network("abil perception (abil-bc)", abil_bc.batch_size, perception_fit(abil_bc)),
-        Network("abil perception (abil-dt)", abil_dt.batch_size, perception_fit(abil_dt)),
-        Network(f"abil-bc head ({operator})", abil_bc.batch_size, head_fit(abil_bc)),
-        Network(f"abil-dt head ({operator})", abil_dt.batch_size, head_fit(abil_dt)),
+        Network("bc", bc.batch_size, bc_fit, bc_setup),
+        Network("dt", dt.batch_size, dt_fit, dt_setup),
+        *(_perception(config, vocabulary, obs, targets, atoms) for config in (abil_bc, abil_dt)),
+        *(_head(config, operator, parts, mask) for config in (abil_bc, abil_dt)),
     ]
 
 
-def measure(network: Network, repeats: int) -> Rate:
-    """Count the FLOPs of one fit, then time ``repeats`` fits (the counted one was the warm-up)."""
-    flops = counted_flops(network.fit)
-    seconds = []
+def _perception(
+    config: AbilConfig, vocabulary: PerceptionVocabulary, obs: dict, targets: Any, atoms: Any
+) -> Network:
+    """ABIL's perception with ``config`` (its batch size and learning rate), fitted to the abduced truth."""
+
+    def fit() -> TrainingCurve:
+        net = make_perception(config, "cpu", vocabulary)
+        return fit_perception(net, atom_targets(net, obs, targets), None, atoms)
+
+    def setup() -> object:
+        return atom_targets(make_perception(config, "cpu", vocabulary), obs, targets)
+
+    return Network(f"abil perception (abil-{config.head})", config.batch_size, fit, setup)
+
+
+def _head(config: AbilConfig, operator: str, parts: Sequence, mask: Any) -> Network:
+    """The ABIL operator head of ``config.head`` for ``operator``, trained by ``HEADS[...].train``."""
+    kind = HEADS[config.head]
+
+    def fit() -> TrainingCurve:
+        return kind.train(kind.build(config), parts, [], mask, None, f"operator {operator}", (0.0, 1.0))
+
+    def setup() -> object:
+        # What operators._train_bc_head / _train_dt_head (and train_dt) do before the first step.
+        if config.head == "bc":
+            return transition_set(kind.build(config), *transitions(parts))
+        return featurized_windows(build_windows(parts, config.context), kind.build(config).state_emb)
+
+    return Network(f"abil-{config.head} head ({operator})", config.batch_size, fit, setup)
+
+
+def _median_seconds(run: Callable[[], object], repeats: int) -> tuple[float, object]:
+    """Median CPU seconds of ``repeats`` calls of ``run`` (at least one), and the last call's result."""
+    seconds, result = [], None
     for _ in range(max(1, repeats)):
         start = time.process_time()
-        curve = network.fit()
+        result = run()
         seconds.append(time.process_time() - start)
-    median = statistics.median(seconds)
-    return Rate(network.label, network.batch_size, curve.steps, curve.samples, flops, median)
+    return statistics.median(seconds), result
+
+
+def measure(network: Network, repeats: int) -> Rate:
+    """Count the FLOPs of one fit and of its setup, then time ``repeats`` of each (the counted runs were the
+    warm-up); the steps' share of both is the difference."""
+    flops = counted_flops(network.fit) - counted_flops(network.setup)
+    fit_seconds, curve = _median_seconds(network.fit, repeats)
+    setup_seconds, _ = _median_seconds(network.setup, repeats)
+    if not isinstance(curve, TrainingCurve):
+        raise TypeError(f"{network.label}: fit returned {type(curve).__name__}, not a TrainingCurve")
+    return Rate(
+        network.label, network.batch_size, curve.steps, curve.samples, flops, fit_seconds - setup_seconds
+    )

@@ -124,5 +124,5 @@ def test_learner_speed_quick_prints_each_networks_flop_rate_beside_the_matmul_ce
     for network in NETWORKS:
         row = next((line for line in lines if line.startswith(network + " ")), None)
         assert row is not None, f"no row for {network}:\n{done.stdout}"
-        *_, gflops, ratio = row.split()
-        assert float(gflops) > 0 and float(ratio) > 0  # counted FLOPs: none of them is 0
+        *_, gflops, ceiling, ratio = row.split()
+        assert float(gflops) > 0 and float(ceiling) > 0 and float(ratio) > 0  # no network counts 0 FLOPs
