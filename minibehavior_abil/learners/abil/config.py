@@ -14,7 +14,10 @@ Head = Literal["bc", "dt"]
 @dataclass(frozen=True)
 class AbilConfig(LearnerConfig):
     """Hyperparameters of ABIL (perception, abduction rounds, operator policies); the shared ones (widths,
-    optimiser, the epoch budget of every operator head) are :class:`~minibehavior_abil.learners.base.LearnerConfig`'s."""
+    optimiser, the epoch budget of every operator head) are :class:`~minibehavior_abil.learners.base.LearnerConfig`'s.
+
+    The runs behind the defaults are in benchmarks/README.md, "Why the ABIL defaults are what they are".
+    """
 
     head: Head = "bc"
     """Operator policy head: ``bc`` or ``dt`` (see ``operators.HEADS``)."""
@@ -23,29 +26,31 @@ class AbilConfig(LearnerConfig):
     rounds: int = 3
     """Abduction rounds (abduce, then refit perception) per start."""
     max_rounds: int = 10
-    """Rounds a start may go on past ``rounds`` while its held-out loss is above ``restart_loss`` and still
-    falls by a tenth or more per round (laying_wood_floors, 100 demonstrations: 0.37 -> 0.13 -> 0.11 at round
-    3 for seed 2)."""
+    """Rounds a start may have in all: past ``rounds`` it goes on while its held-out loss is above
+    ``restart_loss`` and still falls by a tenth or more per round. Why: a grounding that converges slowly is
+    then given the rounds it needs instead of being judged failed at ``rounds``; 10 bounds what a loss that
+    creeps down can cost."""
     restarts: int = 3
     """Fresh perception starts tried after the first while the kept start failed: its last held-out loss is
     above ``restart_loss``, or its abduction leaves an operator the demonstrations carry out unexplained
-    (:mod:`.coverage`). The start explaining the most operators, then with the lowest loss, is kept.
-    Abduction from an untrained f can settle on labels that no f fits (laying_wood_floors, 100
-    demonstrations: 2 of 6 seeds, grounding 0.49 and 0.84), or on self-consistent labels that skip an
-    optional edge (collect_misplaced_items, 1,000 demonstrations, seed 1: ``open`` never fired, success 0.01)."""
+    (:mod:`.coverage`). The start explaining the most operators, then with the lowest loss, is kept. Why:
+    abduction from an untrained f can settle on labels that no f fits, or on self-consistent labels that skip
+    an optional edge, and a fresh start (other initial weights) usually does not; a start that converges ends
+    the search, so the restarts cost nothing on the usual fit, and 3 make a failure in every start rare."""
     restart_loss: float = 0.05
-    """Held-out perception loss (abduced labels of the held-out demonstrations) above which a start counts as
-    failed: converged fits end at or below 0.036 on every task of both suites, failed groundings at 0.14-0.39."""
+    """Held-out perception loss (mean binary cross-entropy on the abduced labels of the held-out training
+    demonstrations) above which a start counts as failed. Why 0.05: it lies in the gap between the losses of
+    converged fits and of failed groundings, which are several times apart on every task of both suites."""
     facing_weight: float = 1.0
     """Abduction evidence: cost of an edge firing while the agent does not face the operator's object."""
     forward_filter: bool = True
-    """Run-time state filter never moves back past an observed effect (only descendants of its current best
-    state stay possible). On by default: with 100 demonstrations it took Throw 1 -> 3 from 0.53 to 0.62 and
-    changed no other measured task (Open 1 -> 3, sorting_books, making_tea, installing_a_printer, the oracle on
-    collect_misplaced_items); off, a perception that later doubts an effect can send the agent back."""
+    """Whether the run-time state filter never moves back past an observed effect (only descendants of its
+    current best state stay possible). Off, a perception that later doubts an effect it saw can send the agent
+    back to redo it. On by default: where it changed success it raised it, and elsewhere it changed nothing."""
     perception_max_epochs: int = 100
-    """Epoch bound of each perception fit (one per round; early-stopped on the held-out demonstrations). At 30,
-    perception still improved at the bound on 100 demonstrations (making_tea, sorting_books)."""
+    """Epoch bound of each perception fit (one per round; early stopping on the held-out demonstrations
+    usually ends it sooner). 100, the heads' ``max_epochs``: a tighter bound cut fits that were still
+    improving."""
     layers: int = 0
     """Set-attention blocks in the operator heads' encoders (0: rows pooled without interacting, the argument
     rows read out directly; faster at the same validation success, ``benchmarks/config_ablation.py``)."""
