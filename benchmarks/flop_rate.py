@@ -10,7 +10,8 @@ attention of the forward and the backward pass (about 3x the forward's; the opti
 count as none), then timed without it. The same seed draws the same minibatches, so both runs do the same
 work. What a fit does once before its first step (build the network, featurize its samples) is counted and
 timed alone and subtracted: a real fit spreads it over thousands of steps, this short one would not. Achieved
-GFLOP/s = the steps' FLOPs / their CPU seconds (medians of ``repeats``).
+GFLOP/s = the steps' FLOPs / their CPU seconds (median of ``repeats`` fits), and each fit's ratio is against
+fp32 matmuls timed just before and after it (the median ratio is reported).
 """
 
 from __future__ import annotations
@@ -64,6 +65,11 @@ class Rate:
     """Forward and backward FLOPs of the steps, as ``FlopCounterMode`` counts them."""
     seconds: float
     """CPU seconds of the steps: the fit's median less its setup's."""
+    ceiling: float
+    """fp32 matmul GFLOP/s measured around the timed fits (median)."""
+    ratio: float
+    """Achieved / fp32 matmul: the median over the timed fits of each fit's rate against the matmuls measured
+    just before and after it."""
 
     @property
     def gflops(self) -> float:
@@ -196,24 +202,41 @@ def _head(config: AbilConfig, operator: str, parts: Sequence, mask: Any) -> Netw
     return Network(f"abil-{config.head} head ({operator})", config.batch_size, fit, setup)
 
 
-def _median_seconds(run: Callable[[], object], repeats: int) -> tuple[float, object]:
-    """Median CPU seconds of ``repeats`` calls of ``run`` (at least one), and the last call's result."""
-    seconds, result = [], None
-    for _ in range(max(1, repeats)):
-        start = time.process_time()
-        result = run()
-        seconds.append(time.process_time() - start)
-    return statistics.median(seconds), result
-
-
-def measure(network: Network, repeats: int) -> Rate:
+def measure(network: Network, repeats: int, ceiling: Callable[[], float]) -> Rate:
     """Count the FLOPs of one fit and of its setup, then time ``repeats`` of each (the counted runs were the
-    warm-up); the steps' share of both is the difference."""
+    warm-up); the steps' share of both is the difference.
+
+    Each timed fit sits between two measurements of ``ceiling()`` (fp32 matmul GFLOP/s), and its ratio is
+    against their mean: the load of a shared machine moves within a run, so a ratio means something only
+    against a baseline taken alongside.
+    """
     flops = counted_flops(network.fit) - counted_flops(network.setup)
-    fit_seconds, curve = _median_seconds(network.fit, repeats)
-    setup_seconds, _ = _median_seconds(network.setup, repeats)
+    setup = statistics.median(_seconds(network.setup)[0] for _ in range(max(1, repeats)))
+    fits, ceilings, ratios = [], [], []
+    before, curve = ceiling(), None
+    for _ in range(max(1, repeats)):
+        seconds, curve = _seconds(network.fit)
+        after = ceiling()
+        fits.append(seconds - setup)
+        ceilings += [before, after]
+        ratios.append(flops / fits[-1] / 1e9 / ((before + after) / 2))
+        before = after
     if not isinstance(curve, TrainingCurve):
         raise TypeError(f"{network.label}: fit returned {type(curve).__name__}, not a TrainingCurve")
     return Rate(
-        network.label, network.batch_size, curve.steps, curve.samples, flops, fit_seconds - setup_seconds
+        network.label,
+        network.batch_size,
+        curve.steps,
+        curve.samples,
+        flops,
+        statistics.median(fits),
+        statistics.median(ceilings),
+        statistics.median(ratios),
     )
+
+
+def _seconds(run: Callable[[], object]) -> tuple[float, object]:
+    """CPU seconds of one call of ``run``, and its result."""
+    start = time.process_time()
+    result = run()
+    return time.process_time() - start, result

@@ -20,8 +20,8 @@
 (e) FLOP rate: each network's achieved GFLOP/s in training (BC, DT, ABIL perception with ABIL-BC's and with
     ABIL-DT's config, the ABIL-BC and ABIL-DT operator heads; forward and backward FLOPs counted by torch's
     ``FlopCounterMode``, ``flop_rate.py``) beside a plain fp32 and bf16 matmul measured in the same run, and
-    the ratio achieved / fp32 matmul, measured again just before each network (issue 29's target for the DT:
-    >= 0.5). ``--quick`` runs only (e), small
+    the ratio achieved / fp32 matmul, against matmuls timed just before and after each fit (issue 29's target
+    for the DT: >= 0.5). ``--quick`` runs only (e), small
     (under a minute), as the tests do.
 
 Times are CPU seconds of this process (``time.process_time``) with one torch thread.
@@ -160,39 +160,37 @@ def main() -> None:
 
 
 def print_flop_rate(args: argparse.Namespace) -> None:
-    """Section (e). The fp32 matmul is measured again just before each network, and that network's ratio is
-    against it: the load of a shared machine changes within a run, and a ratio means something only against a
-    baseline measured alongside."""
+    """Section (e)."""
     spec = load_task(args.throughput_task)
     seeds = load_suite("minibehavior").demo_seeds(0, args.throughput_demos)
     episodes = [expert_episode(spec, seed) for seed in seeds]
     rounds, repeats = (3, 3) if args.quick else (5, 10)
-
-    def fp32() -> float:
-        return flop_rate.matmul_gflops(torch.float32, repeats, rounds)
-
-    first, bf16 = fp32(), flop_rate.matmul_gflops(torch.bfloat16, repeats, rounds)
+    fp32 = flop_rate.matmul_gflops(torch.float32, repeats, rounds)
+    bf16 = flop_rate.matmul_gflops(torch.bfloat16, repeats, rounds)
     size = flop_rate.MATMUL_SIZE
     print(
         f"(e) FLOP rate of training on {args.throughput_demos} demonstrations of {spec.key}: "
         f"{args.flops_steps} steps per network through its learner's training loop, forward + backward FLOPs "
-        f"counted by FlopCounterMode, CPU seconds (median of {args.flops_repeats}), one torch thread"
+        f"counted by FlopCounterMode, CPU seconds (median of {args.flops_repeats} fits, each between two fp32 "
+        "matmul measurements), one torch thread"
     )
     print(
-        f"fp32 matmul {size} x {size} @ {size} x {size}: {first:7.1f} GFLOP/s (median of {rounds} x {repeats})"
+        f"fp32 matmul {size} x {size} @ {size} x {size}: {fp32:7.1f} GFLOP/s (median of {rounds} x {repeats})"
     )
-    print(f"bf16 matmul {size} x {size} @ {size} x {size}: {bf16:7.1f} GFLOP/s ({bf16 / first:.2f}x fp32)")
+    print(f"bf16 matmul {size} x {size} @ {size} x {size}: {bf16:7.1f} GFLOP/s ({bf16 / fp32:.2f}x fp32)")
     print(
         f"\n{'network':32s} {'batch':>5s} {'MFLOP/sample':>12s} {'ms/step':>8s} {'GFLOP/s':>8s} "
         f"{'fp32 matmul':>11s} {'/ fp32 matmul':>13s}"
     )
+
+    def ceiling() -> float:  # one round: the baseline beside each timed fit
+        return flop_rate.matmul_gflops(torch.float32, repeats, 1)
+
     for network in flop_rate.networks(episodes, spec, args.flops_steps):
-        ceiling = fp32()  # the baseline beside this network
-        rate = flop_rate.measure(network, args.flops_repeats)
+        rate = flop_rate.measure(network, args.flops_repeats, ceiling)
         print(
             f"{rate.label:32s} {rate.batch_size:5d} {rate.flops / rate.samples / 1e6:12.3f} "
-            f"{rate.seconds / rate.steps * 1e3:8.2f} {rate.gflops:8.2f} {ceiling:11.1f} "
-            f"{rate.gflops / ceiling:13.3f}",
+            f"{rate.seconds / rate.steps * 1e3:8.2f} {rate.gflops:8.2f} {rate.ceiling:11.1f} {rate.ratio:13.3f}",
             flush=True,
         )
     print()
