@@ -148,7 +148,9 @@ def test_render_numbers_out_of_range_are_one_line_before_any_drawing(app, tmp_pa
 
 
 def test_render_replays_a_demo(app, tmp_path):
-    from minibehavior_abil.data.rollout import random_actor, record_episode
+    from random_actor import random_actor
+
+    from minibehavior_abil.data.rollout import record_episode
 
     env = gym.make("MiniBehavior/InstallingAPrinter-v0")
     episodes = demos.get_or_create_demos(
