@@ -44,6 +44,7 @@ NON_NEGATIVE = (
     "encoder_layers",
     "weight_decay",
     "facing_weight",
+    "firing_bonus",
     "warmup_steps",
     "converged_loss",
 )

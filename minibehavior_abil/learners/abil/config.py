@@ -38,6 +38,10 @@ class AbilConfig(LearnerConfig):
     failed: converged fits end at or below 0.036 on every task of both suites, failed groundings at 0.14-0.39."""
     facing_weight: float = 1.0
     """Abduction evidence: cost of an edge firing while the agent does not face the operator's object."""
+    firing_bonus: float = 0.9
+    """Abduction evidence: cost taken off an edge firing on a step that evidences it (its operator's completing
+    action while the agent faces its object). Without it staying is free and an uninformed f abduces the path
+    with the fewest firings; below 1 (one atom wrong for one step), so the true atoms' path stays the best."""
     forward_filter: bool = True
     """Run-time state filter never moves back past an observed effect (only descendants of its current best
     state stay possible). On by default: with 100 demonstrations it took Throw 1 -> 3 from 0.53 to 0.62 and

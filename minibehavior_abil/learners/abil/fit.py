@@ -74,14 +74,23 @@ class KnowledgeFit:
 
 
 def abduce_demonstration(
-    probs: np.ndarray, episode: Any, model: SymbolicModel, facing_weight: float, with_prior: bool = True
+    probs: np.ndarray,
+    episode: Any,
+    model: SymbolicModel,
+    facing_weight: float,
+    with_prior: bool = True,
+    firing_bonus: float = 0.0,
 ) -> AbductionResult:
     """Exact abduction of one demonstration given atom values ``probs`` (T + 1, A) (:func:`.abduction.abduce`).
 
     Evidence for where an edge fires: the demonstrated action must be one that completes its operator, and
     (softly, ``facing_weight``) the agent must face the operator's object. ``with_prior=False`` leaves out the
     domain's static prior (a learning regulariser that charges every true static atom, so with it no
-    demonstration of a domain with static predicates costs zero). Raises :class:`.AbductionError` if no path.
+    demonstration of a domain with static predicates costs zero). ``firing_bonus`` is subtracted from the cost
+    of every edge fired on a step that evidences it (a completing action while the agent faces the operator's
+    object): without it staying is free, so f's uninformative outputs of the first round pick the path with
+    the fewest firings, and the next rounds learn those labels (thawing_frozen_food: 3 of 13 firings abduced).
+    The fits report costs without it (zero means explained). Raises :class:`.AbductionError` if no path.
     """
     actions = np.asarray(episode.actions)
     cost = cost_from_probabilities(probs, model.truth, np.ones_like(model.truth))
@@ -89,7 +98,10 @@ def abduce_demonstration(
         cost = cost + model.prior()[None, :]
     allowed = edge_allowed_from_actions(actions, model.edge_actions)
     obs = episode.observations
-    edge_cost = step_facing_cost(model, obs, len(actions), facing_weight) if facing_weight else None
+    edge_cost = None
+    if facing_weight or firing_bonus:
+        facing = step_facing_cost(model, obs, len(actions), 1.0)
+        edge_cost = np.where(facing > 0, facing_weight, -firing_bonus)
     return abduce(cost, [tuple(e) for e in model.edges], allowed, model.initial, model.accepting, edge_cost)
 
 

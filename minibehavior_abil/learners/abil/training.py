@@ -35,10 +35,12 @@ from minibehavior_abil.learners.features import obs_to_tensors
 from minibehavior_abil.learners.fitting import TrainingCurve, holdout_split
 
 
-def abduce_episode(probs: np.ndarray, episode, model: SymbolicModel, facing_weight: float):
+def abduce_episode(
+    probs: np.ndarray, episode, model: SymbolicModel, facing_weight: float, firing_bonus: float = 0.0
+):
     """Exact abduction for one episode, the domain's static prior included: (states (T+1,), fired edge per
     action (T,)); the evidence is :func:`.fit.abduce_demonstration`'s."""
-    result = abduce_demonstration(probs, episode, model, facing_weight)
+    result = abduce_demonstration(probs, episode, model, facing_weight, firing_bonus=firing_bonus)
     return result.states, result.fired
 
 
@@ -66,7 +68,7 @@ class Demonstrations:
         paths = []
         for i, ep in enumerate(self.episodes):
             p = true_atoms(ep, model) if probs is None else probs[self.bounds[i] : self.bounds[i + 1]]
-            paths.append(abduce_episode(p, ep, model, config.facing_weight))
+            paths.append(abduce_episode(p, ep, model, config.facing_weight, config.firing_bonus))
         return paths
 
     def targets(self, paths: Sequence[tuple[np.ndarray, np.ndarray]], model: SymbolicModel) -> AtomTargets:
