@@ -12,7 +12,12 @@ from expert_demos import demos
 from grounding_runs import ground
 
 from minibehavior_abil.data.babyai_episodes import babyai_expert_episode
-from minibehavior_abil.learners.abil.coverage import evidenced_operators, unexplained_operators
+from minibehavior_abil.learners.abil.coverage import (
+    binding_label,
+    evidenced_bindings,
+    evidenced_operators,
+    unexplained_operators,
+)
 from minibehavior_abil.learners.abil.fit import true_atoms
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
 from minibehavior_abil.learners.abil.training import abduce_episode
@@ -83,3 +88,31 @@ def test_a_start_that_never_fires_open_is_replaced_by_one_that_grounds_open() ->
     assert grounding.result.unexplained == ()
     opened = np.array([atom[0] == "open" for atom in grounding.model.atoms])
     assert grounding.truth[:, opened].any() and grounding.accuracy(opened) >= 0.99
+
+
+def test_true_atoms_explain_every_binding_of_a_faced_object(spec: TaskSpec) -> None:
+    """Bindings named by the faced object (``open``, ``pick``, ...) are all fired by the true path."""
+    episodes = list(demos(spec.key, spec.variant, DEMOS))
+    model = build_symbolic_model(load_knowledge(spec.key), spec)
+    evidenced = evidenced_bindings(episodes, model)
+    assert unexplained_operators(evidenced, _true_paths(episodes, model), model) == ()
+
+
+def test_an_abduction_that_opens_one_container_of_two_leaves_the_other_unexplained() -> None:
+    """preparing_salad, seed 0, 100 demonstrations: abduction fired ``open`` for the cabinet but never for the
+    refrigerator (every episode then stalled opening it); operator-level coverage saw ``open`` fire, the binding
+    check sees ``open(electric_refrigerator_0)``."""
+    spec = load_task("preparing_salad")
+    episodes = list(demos(spec.key, "base", DEMOS))
+    model = build_symbolic_model(load_knowledge(spec.key), spec)
+    fridge = [
+        e for e in range(len(model.edges)) if binding_label(model, e) == "open(electric_refrigerator_0)"
+    ]
+    assert fridge
+    paths = []
+    for states, fired in _true_paths(episodes, model):
+        paths.append((states, np.where(np.isin(fired, fridge), -1, fired)))
+    evidenced = evidenced_operators(episodes, model)
+    assert unexplained_operators(evidenced, paths, model) == ()
+    bindings = evidenced_bindings(episodes, model)
+    assert unexplained_operators(evidenced | bindings, paths, model) == ("open(electric_refrigerator_0)",)

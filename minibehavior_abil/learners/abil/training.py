@@ -23,7 +23,11 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from minibehavior_abil.learners.abil.coverage import evidenced_operators, unexplained_operators
+from minibehavior_abil.learners.abil.coverage import (
+    evidenced_bindings,
+    evidenced_operators,
+    unexplained_operators,
+)
 from minibehavior_abil.learners.abil.fit import abduce_demonstration, true_atoms
 from minibehavior_abil.learners.abil.perception import AtomTargets, PerceptionNet, fit_perception
 from minibehavior_abil.learners.abil.perception_build import PerceptionVocabulary, make_perception
@@ -121,7 +125,7 @@ def abduction_rounds(
     vocabulary = PerceptionVocabulary.of(model)
     net = make_perception(config, device, vocabulary)
     train, held = Demonstrations.of(episodes, net, device), Demonstrations.of(heldout_episodes, net, device)
-    evidenced = evidenced_operators(train.episodes, model)
+    evidenced = evidenced_operators(train.episodes, model) | evidenced_bindings(train.episodes, model)
     best = _covered(abduction_start(net, train, held, model, config, progress, span), evidenced, model)
     losses = [best.final_loss]
     for k in range(1, 1 + (0 if config.oracle else config.restarts)):
