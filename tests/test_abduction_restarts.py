@@ -131,3 +131,18 @@ def test_explaining_more_operators_beats_a_lower_loss(problem, monkeypatch) -> N
     result = rounds(problem, AbilBCConfig(seed=SEED, device="cpu"))
     assert {start for start, _ in made} == {0, 1, 2, 3}  # start 1 explains all but its loss failed
     assert result.unexplained == () and result.final_loss == 0.3
+
+
+def test_the_row_records_the_starts_and_what_the_kept_start_leaves_unexplained() -> None:
+    """A training that is going to fail says so in its leaderboard row, from its training data alone."""
+    from minibehavior_abil.runner.stages import _fit_columns
+
+    cells = _fit_columns(
+        {
+            "kb_fit_explained": 1.0,
+            "perception_start_losses": [0.04, 0.03, 0.2, 0.1],
+            "unexplained_operators": ["open(electric_refrigerator_0)"],
+        }
+    )
+    assert cells["abduction_starts"] == 4 and cells["abduction_unexplained"] == 1
+    assert _fit_columns({})["abduction_starts"] == 0, "a learner without abduction starts nothing"

@@ -51,6 +51,9 @@ def render(csv_path: str) -> str:
         + " | ".join(_average(frame, m, s) for m in methods for s, _, _ in SETTINGS)
         + " | |",
         "",
+        "Why ABIL trainings failed on tasks no default was chosen on (minibehavior20's five), and what was "
+        "fixed: [learners_unseen.md](learners_unseen.md).",
+        "",
     ]
     return "\n".join(lines)
 

@@ -56,7 +56,11 @@ class ResultRow:
     floating point can move a cell; empty, and 0 threads, in rows written before these columns; the machine that
     trained the policy); ``train_cpu_seconds`` and ``eval_cpu_seconds`` (CPU time of the worker process that
     trained the policy and evaluated this variant: unlike wall seconds, hardly moved by other load on the
-    machine). Time and step values may be NaN when unknown.
+    machine); ``abduction_starts`` and ``abduction_unexplained`` (ABIL: perception starts tried, one unless the
+    first failed, and the evidenced operators or bindings the kept start's abduction still leaves unexplained:
+    above 0, a training that is going to fail says so from its training data alone; 0 and 0 without abduction,
+    and in rows written before these columns).
+    Time and step values may be NaN when unknown.
 
     Values are coerced on construction (numpy scalars become ``int``/``float``); a wrong type raises
     ``TypeError`` and a value out of range raises ``ValueError``.
@@ -93,6 +97,8 @@ class ResultRow:
     kb_fit_mean_cost: float = dataclasses.field(default=math.nan, kw_only=True)
     train_cpu_seconds: float = dataclasses.field(default=math.nan, kw_only=True)
     eval_cpu_seconds: float = dataclasses.field(default=math.nan, kw_only=True)
+    abduction_starts: int = dataclasses.field(default=0, kw_only=True)
+    abduction_unexplained: int = dataclasses.field(default=0, kw_only=True)
     cpu_model: str = dataclasses.field(default="", kw_only=True)
     torch_version: str = dataclasses.field(default="", kw_only=True)
     torch_threads: int = dataclasses.field(default=0, kw_only=True)
@@ -112,6 +118,8 @@ class ResultRow:
         _check_range("kb_fit_explained", self.kb_fit_explained, low=0.0, high=1.0, nan_ok=True)
         _check_range("kb_fit_mean_cost", self.kb_fit_mean_cost, low=0.0, nan_ok=True)
         _check_range("torch_threads", self.torch_threads, low=0)
+        _check_range("abduction_starts", self.abduction_starts, low=0)
+        _check_range("abduction_unexplained", self.abduction_unexplained, low=0)
         for name in (
             "mean_steps",
             "seconds_per_episode",

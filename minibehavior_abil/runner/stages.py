@@ -193,8 +193,19 @@ def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Re
 
 
 def _fit_columns(diagnostics: dict[str, Any]) -> dict[str, float]:
-    """The knowledge-fit cells of a row from the trained model's diagnostics (NaN where it has none)."""
-    return {name: float(diagnostics.get(name, math.nan)) for name in ("kb_fit_explained", "kb_fit_mean_cost")}
+    """The knowledge-fit and abduction cells of a row from the trained model's diagnostics (NaN and 0 where
+    it has none): the starts tried and what the kept start leaves unexplained
+    (:mod:`minibehavior_abil.learners.abil.coverage`)."""
+    cells = {
+        name: float(diagnostics.get(name, math.nan)) for name in ("kb_fit_explained", "kb_fit_mean_cost")
+    }
+    counted = {
+        "abduction_starts": "perception_start_losses",
+        "abduction_unexplained": "unexplained_operators",
+    }
+    for column, key in counted.items():
+        cells[column] = len(diagnostics.get(key, ()))
+    return cells
 
 
 def run_job(job: Job, cache: str | Path, report: Report | None = None) -> list[dict[str, Any]]:
