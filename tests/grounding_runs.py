@@ -34,14 +34,14 @@ class Grounding:
         return float(((self.probs[:, atoms] > 0.5) == (self.truth[:, atoms] > 0.5)).mean())
 
 
-def ground(task: str, seed: int, demos: int) -> Grounding:
-    """ABIL-BC's abduction rounds (its default config, one CPU thread) on ``demos`` expert demonstrations of
-    learner ``seed``, as a training run makes them."""
+def ground(task: str, seed: int, demos: int, **overrides) -> Grounding:
+    """ABIL-BC's abduction rounds (its default config with ``overrides``, one CPU thread) on ``demos`` expert
+    demonstrations of learner ``seed``, as a training run makes them."""
     torch.set_num_threads(1)
     spec = load_task(task)
     model = build_symbolic_model(load_knowledge(task), spec)
     episodes = [expert_episode(spec, s) for s in load_suite("minibehavior").demo_seeds(seed, demos)]
-    config = AbilBCConfig(seed=seed, device="cpu")
+    config = AbilBCConfig(seed=seed, device="cpu", **overrides)
     train, held = holdout_split(episodes, config.holdout, config.seed)
     result = abduction_rounds(train, held, model, config, torch.device("cpu"))
     states = Demonstrations.of(train, result.perception, torch.device("cpu"))

@@ -82,12 +82,22 @@ def test_no_demonstration_evidences_nothing() -> None:
 def test_a_start_that_never_fires_open_is_replaced_by_one_that_grounds_open() -> None:
     """collect_misplaced_items, learner seed 1, 20 demonstrations (about 10 s): with torch 2.13 the first start
     learns that the cabinet is never open (held-out loss 0.0, so only the coverage check notices); the start
-    kept fires ``open`` and grounds ``open(cabinet)``."""
-    grounding = ground("collect_misplaced_items", 1, 20)
+    kept fires ``open`` and grounds ``open(cabinet)``. Without the firing bonus: with it, the first start already
+    fires ``open`` (:func:`test_the_firing_bonus_grounds_open_in_the_first_start`)."""
+    grounding = ground("collect_misplaced_items", 1, 20, firing_bonus=0.0)
     assert len(grounding.result.start_losses) == 2, "the first start should fail on coverage alone"
     assert grounding.result.unexplained == ()
     opened = np.array([atom[0] == "open" for atom in grounding.model.atoms])
     assert grounding.truth[:, opened].any() and grounding.accuracy(opened) >= 0.99
+
+
+def test_the_firing_bonus_grounds_open_in_the_first_start() -> None:
+    """The same demonstrations with the default config: the evidenced ``open`` firings are taken from the first
+    round on, so no restart is needed."""
+    grounding = ground("collect_misplaced_items", 1, 20)
+    assert len(grounding.result.start_losses) == 1 and grounding.result.unexplained == ()
+    opened = np.array([atom[0] == "open" for atom in grounding.model.atoms])
+    assert grounding.accuracy(opened) >= 0.99
 
 
 def test_true_atoms_explain_every_binding_of_a_faced_object(spec: TaskSpec) -> None:
