@@ -58,8 +58,11 @@ class ResultRow:
     trained the policy and evaluated this variant: unlike wall seconds, hardly moved by other load on the
     machine); ``paper_horizon_success`` (the share of the same episodes whose goal held within the paper's
     ``MAX_STEPS``, :func:`minibehavior_abil.paper.horizons.paper_horizon`; NaN where the paper has no horizon
-    for the task, where ours is shorter than the paper's, and in rows written before the column). Time and step
-    values may be NaN when unknown.
+    for the task, where ours is shorter than the paper's, and in rows written before the column); ``abduction_starts`` and ``abduction_unexplained`` (ABIL:
+    perception starts tried, one unless the first failed, and the evidenced operators or bindings the kept start's abduction still leaves unexplained:
+    above 0, a training that is going to fail says so from its training data alone; 0 and 0 without abduction,
+    and in rows written before these columns).
+    Time and step values may be NaN when unknown.
 
     Values are coerced on construction (numpy scalars become ``int``/``float``); a wrong type raises
     ``TypeError`` and a value out of range raises ``ValueError``.
@@ -97,6 +100,8 @@ class ResultRow:
     train_cpu_seconds: float = dataclasses.field(default=math.nan, kw_only=True)
     eval_cpu_seconds: float = dataclasses.field(default=math.nan, kw_only=True)
     paper_horizon_success: float = dataclasses.field(default=math.nan, kw_only=True)
+    abduction_starts: int = dataclasses.field(default=0, kw_only=True)
+    abduction_unexplained: int = dataclasses.field(default=0, kw_only=True)
     cpu_model: str = dataclasses.field(default="", kw_only=True)
     torch_version: str = dataclasses.field(default="", kw_only=True)
     torch_threads: int = dataclasses.field(default=0, kw_only=True)
@@ -117,6 +122,8 @@ class ResultRow:
         _check_range("paper_horizon_success", self.paper_horizon_success, low=0.0, high=1.0, nan_ok=True)
         _check_range("kb_fit_mean_cost", self.kb_fit_mean_cost, low=0.0, nan_ok=True)
         _check_range("torch_threads", self.torch_threads, low=0)
+        _check_range("abduction_starts", self.abduction_starts, low=0)
+        _check_range("abduction_unexplained", self.abduction_unexplained, low=0)
         for name in (
             "mean_steps",
             "seconds_per_episode",

@@ -43,6 +43,10 @@ class AbilConfig(LearnerConfig):
     converged fits and of failed groundings, which are several times apart on every task of both suites."""
     facing_weight: float = 1.0
     """Abduction evidence: cost of an edge firing while the agent does not face the operator's object."""
+    firing_bonus: float = 0.9
+    """Abduction evidence: cost taken off an edge firing on a step that evidences it (its operator's completing
+    action while the agent faces its object). Without it staying is free and an uninformed f abduces the path
+    with the fewest firings; below 1 (one atom wrong for one step), so the true atoms' path stays the best."""
     forward_filter: bool = True
     """Whether the run-time state filter never moves back past an observed effect (only descendants of its
     current best state stay possible). Off, a perception that later doubts an effect it saw can send the agent

@@ -23,7 +23,11 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from minibehavior_abil.learners.abil.coverage import evidenced_operators, unexplained_operators
+from minibehavior_abil.learners.abil.coverage import (
+    evidenced_bindings,
+    evidenced_operators,
+    unexplained_operators,
+)
 from minibehavior_abil.learners.abil.fit import abduce_demonstration, true_atoms
 from minibehavior_abil.learners.abil.perception import AtomTargets, PerceptionNet, fit_perception
 from minibehavior_abil.learners.abil.perception_build import PerceptionVocabulary, make_perception
@@ -35,10 +39,12 @@ from minibehavior_abil.learners.features import obs_to_tensors
 from minibehavior_abil.learners.fitting import TrainingCurve, holdout_split
 
 
-def abduce_episode(probs: np.ndarray, episode, model: SymbolicModel, facing_weight: float):
+def abduce_episode(
+    probs: np.ndarray, episode, model: SymbolicModel, facing_weight: float, firing_bonus: float = 0.0
+):
     """Exact abduction for one episode, the domain's static prior included: (states (T+1,), fired edge per
     action (T,)); the evidence is :func:`.fit.abduce_demonstration`'s."""
-    result = abduce_demonstration(probs, episode, model, facing_weight)
+    result = abduce_demonstration(probs, episode, model, facing_weight, firing_bonus=firing_bonus)
     return result.states, result.fired
 
 
@@ -66,7 +72,7 @@ class Demonstrations:
         paths = []
         for i, ep in enumerate(self.episodes):
             p = true_atoms(ep, model) if probs is None else probs[self.bounds[i] : self.bounds[i + 1]]
-            paths.append(abduce_episode(p, ep, model, config.facing_weight))
+            paths.append(abduce_episode(p, ep, model, config.facing_weight, config.firing_bonus))
         return paths
 
     def targets(self, paths: Sequence[tuple[np.ndarray, np.ndarray]], model: SymbolicModel) -> AtomTargets:
@@ -119,7 +125,7 @@ def abduction_rounds(
     vocabulary = PerceptionVocabulary.of(model)
     net = make_perception(config, device, vocabulary)
     train, held = Demonstrations.of(episodes, net, device), Demonstrations.of(heldout_episodes, net, device)
-    evidenced = evidenced_operators(train.episodes, model)
+    evidenced = evidenced_operators(train.episodes, model) | evidenced_bindings(train.episodes, model)
     best = _covered(abduction_start(net, train, held, model, config, progress, span), evidenced, model)
     losses = [best.final_loss]
     for k in range(1, 1 + (0 if config.oracle else config.restarts)):
