@@ -61,12 +61,13 @@ def test_a_broken_task_file_beside_healthy_ones(root):
     assert "valid choices:" in checked.stdout
 
 
-def test_gym_make_of_a_broken_task_raises_its_spec_error(root):
-    edit(root / "tasks" / "making_tea.yaml", "\nmax_steps:", "\nmax_step:")
+def make_errors(root, healthy: str, broken: tuple[str, ...]) -> list[str]:
+    """``gym.make`` of ``healthy`` (which must reset) and of each ``broken`` id in a fresh process on ``root``:
+    one printed line per SpecError raised."""
     code = (
         "import gymnasium as gym, minibehavior_abil\n"
-        "gym.make('MiniBehavior/SortingBooks-v1').reset(seed=0)\n"
-        "for env_id in ('MiniBehavior/MakingTea-v1', 'MiniBehavior/MakingTea-Gen-v1'):\n"
+        f"gym.make({healthy!r}).reset(seed=0)\n"
+        f"for env_id in {broken!r}:\n"
         "    try:\n"
         "        gym.make(env_id)\n"
         "    except minibehavior_abil.spec.errors.SpecError as exc:\n"
@@ -74,25 +75,20 @@ def test_gym_make_of_a_broken_task_raises_its_spec_error(root):
     )
     result = run(root, code=code)
     assert result.returncode == 0, result.stderr
-    lines = result.stdout.splitlines()
+    return result.stdout.splitlines()
+
+
+def test_gym_make_of_a_broken_task_raises_its_spec_error(root):
+    edit(root / "tasks" / "making_tea.yaml", "\nmax_steps:", "\nmax_step:")
+    broken = ("MiniBehavior/MakingTea-v1", "MiniBehavior/MakingTea-Gen-v1")
+    lines = make_errors(root, "MiniBehavior/SortingBooks-v1", broken)
     assert len(lines) == 2 and all(line.startswith("SpecError ") and "max_step" in line for line in lines)
 
 
 def test_gym_make_of_a_broken_babyai_task_raises_its_spec_error(root):
     # Registration reads only the declared ids, so a broken BabyAI file is registered like a Mini-BEHAVIOR one.
     edit(root / "tasks" / "babyai" / "goto.yaml", "mission: {verb: goto", "mission: {verb: fly")
-    code = (
-        "import gymnasium as gym, minibehavior_abil\n"
-        "gym.make('AbilBabyAI/Pickup-v0').reset(seed=0)\n"
-        "for env_id in ('AbilBabyAI/GoTo-v0', 'AbilBabyAI/GoTo-Gen-v0'):\n"
-        "    try:\n"
-        "        gym.make(env_id)\n"
-        "    except minibehavior_abil.spec.errors.SpecError as exc:\n"
-        "        print(type(exc).__name__, exc)\n"
-    )
-    result = run(root, code=code)
-    assert result.returncode == 0, result.stderr
-    lines = result.stdout.splitlines()
+    lines = make_errors(root, "AbilBabyAI/Pickup-v0", ("AbilBabyAI/GoTo-v0", "AbilBabyAI/GoTo-Gen-v0"))
     assert len(lines) == 2 and all(line.startswith("SpecError ") and "goto.yaml" in line for line in lines)
     assert all("mission.verb" in line for line in lines), lines
 

@@ -9,9 +9,12 @@ while every healthy task stays usable.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from pathlib import Path
+
 import gymnasium as gym
 
-from minibehavior_abil.spec.gym_ids import declared_ids, task_files
+from minibehavior_abil.spec.gym_ids import DeclaredIds, declared_ids, task_files
 
 ENTRY_POINT = "minibehavior_abil.env.household:HouseholdEnv"
 
@@ -21,13 +24,19 @@ def register_envs() -> list[str]:
 
     The ids of a broken file are registered and returned too: only making one tells that it is broken.
     """
+    return register_declared(((path, declared_ids(path)) for path in task_files()), ENTRY_POINT)
+
+
+def register_declared(files: Iterable[tuple[Path, DeclaredIds]], entry_point: str) -> list[str]:
+    """Register each file's declared ``(gym id, variant)`` pairs with ``entry_point`` (built with the file's
+    task key and the variant); idempotent. Returns the ids in the order given. Shared by every suite."""
     ids = []
-    for path in task_files():
-        for env_id, variant in declared_ids(path):
+    for path, declared in files:
+        for env_id, variant in declared:
             if env_id not in gym.registry:
                 gym.register(
                     id=env_id,
-                    entry_point=ENTRY_POINT,
+                    entry_point=entry_point,
                     kwargs={"task": path.stem, "variant": variant},
                     max_episode_steps=None,
                     disable_env_checker=False,

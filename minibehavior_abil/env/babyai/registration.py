@@ -9,8 +9,7 @@ it; a file without a ``name`` declares no id and is not registered.
 
 from __future__ import annotations
 
-import gymnasium as gym
-
+from minibehavior_abil.env.registration import register_declared
 from minibehavior_abil.spec.gym_ids import babyai_task_files, declared_babyai_ids
 
 ENTRY_POINT = "minibehavior_abil.env.babyai.env:BabyAIEnv"
@@ -18,15 +17,4 @@ ENTRY_POINT = "minibehavior_abil.env.babyai.env:BabyAIEnv"
 
 def register_babyai_envs() -> list[str]:
     """Register the ids of every BabyAI task file; idempotent. Returns them, by task, then variant order."""
-    ids = []
-    for path in babyai_task_files():
-        for env_id, variant in declared_babyai_ids(path):
-            if env_id not in gym.registry:
-                gym.register(
-                    id=env_id,
-                    entry_point=ENTRY_POINT,
-                    kwargs={"task": path.stem, "variant": variant},
-                    disable_env_checker=False,
-                )
-            ids.append(env_id)
-    return ids
+    return register_declared(((path, declared_babyai_ids(path)) for path in babyai_task_files()), ENTRY_POINT)
