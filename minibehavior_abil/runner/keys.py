@@ -21,12 +21,11 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from minibehavior_abil.resources import knowledge_dir, knowledge_file, task_file
 from minibehavior_abil.runner.sources import PACKAGE, code_digest, imported_modules, package_graph
 from minibehavior_abil.spec.suite_model import Environment
 from minibehavior_abil.spec.task import load_task
+from minibehavior_abil.spec.yamlio import load_yaml
 
 
 def learner_config(config: Any) -> str:
@@ -35,7 +34,9 @@ def learner_config(config: Any) -> str:
     return json.dumps(values, sort_keys=True, default=str)
 
 
-MINIBEHAVIOR_TASKS = "minibehavior_abil.spec.task"
+MINIBEHAVIOR = Environment()
+"""Mini-BEHAVIOR's environment wiring (frozen): the default of every function here."""
+MINIBEHAVIOR_TASKS = MINIBEHAVIOR.tasks
 
 
 @lru_cache(maxsize=256)
@@ -87,8 +88,6 @@ def code_hash() -> str:
     return digest.hexdigest()[:16]
 
 
-MINIBEHAVIOR = Environment()
-"""Mini-BEHAVIOR's environment wiring (frozen): the default of every function here."""
 DEMONSTRATION_STORAGE = "minibehavior_abil.data.demos"
 """How demonstrations are written and read back (the Minari layout): part of what a dataset is."""
 EVALUATION = "minibehavior_abil.evaluation"
@@ -106,7 +105,7 @@ def _symbols_module(task: str, environment: Environment) -> str:
     from minibehavior_abil.spec.knowledge.symbols import MINIBEHAVIOR_SYMBOLS
 
     path = _knowledge_files(task, environment.tasks)["domain"]
-    data = yaml.safe_load(path.read_text(encoding="utf-8")) if path.is_file() else None
+    data = load_yaml(path)[0] if path.is_file() else None
     symbols = data.get("symbols", MINIBEHAVIOR_SYMBOLS) if isinstance(data, dict) else MINIBEHAVIOR_SYMBOLS
     return _module(str(symbols))
 
