@@ -3,11 +3,96 @@
 Importing the package registers every (task, variant) found in ``tasks/`` with gymnasium under the
 ``MiniBehavior`` namespace, e.g. ``gymnasium.make("MiniBehavior/InstallingAPrinter-v0")``, and every BabyAI
 level of ``tasks/babyai/`` under ``AbilBabyAI``, e.g. ``gymnasium.make("AbilBabyAI/GoTo-Gen-v0")``.
+
+The public API is :data:`__all__` (README, "Python API"): making an environment (:func:`make_env`), loading a
+task or a suite, running a suite, demonstrations, the learner registry and the evaluation. Its names are
+loaded on first use (PEP 562 ``__getattr__``), so ``import minibehavior_abil`` stays cheap: it imports neither
+torch nor the runner (``benchmarks/import_time.py``). ``from minibehavior_abil import run_suite`` works as
+usual; type checkers read the ``TYPE_CHECKING`` block below.
 """
 
 from __future__ import annotations
 
-__version__ = "0.1.0"
+import importlib
+from typing import TYPE_CHECKING, Any
+
+from minibehavior_abil._version import __version__
+
+_API: dict[str, str] = {
+    "load_task": "minibehavior_abil.spec.task",
+    "task_keys": "minibehavior_abil.spec.task",
+    "load_suite": "minibehavior_abil.spec.suite",
+    "HouseholdEnv": "minibehavior_abil.env.household",
+    "RunOptions": "minibehavior_abil.runner.options",
+    "plan_jobs": "minibehavior_abil.runner.plan",
+    "run_suite": "minibehavior_abil.runner.suite",
+    "prepare_suite": "minibehavior_abil.runner.suite",
+    "get_or_create_demos": "minibehavior_abil.data.demos",
+    "load_demos": "minibehavior_abil.data.reading",
+    "load_minari_dataset": "minibehavior_abil.data.demos",
+    "expert_episode": "minibehavior_abil.data.expert_episodes",
+    "get_learner": "minibehavior_abil.learners",
+    "learner_names": "minibehavior_abil.learners",
+    "make_config": "minibehavior_abil.runner.configs",
+    "evaluate": "minibehavior_abil.evaluation",
+}
+"""Each lazily loaded public name -> the module that defines it (read only by :func:`__getattr__`)."""
+
+__all__ = ["__version__", "make_env", *_API]
+
+if TYPE_CHECKING:  # the same names for type checkers and IDEs; never executed
+    import gymnasium
+
+    from minibehavior_abil.data.demos import get_or_create_demos, load_minari_dataset
+    from minibehavior_abil.data.expert_episodes import expert_episode
+    from minibehavior_abil.data.reading import load_demos
+    from minibehavior_abil.env.household import HouseholdEnv
+    from minibehavior_abil.evaluation import evaluate
+    from minibehavior_abil.learners import get_learner, learner_names
+    from minibehavior_abil.runner.configs import make_config
+    from minibehavior_abil.runner.options import RunOptions
+    from minibehavior_abil.runner.plan import plan_jobs
+    from minibehavior_abil.runner.suite import prepare_suite, run_suite
+    from minibehavior_abil.spec.suite import load_suite
+    from minibehavior_abil.spec.task import load_task, task_keys
+
+
+def __getattr__(name: str) -> Any:
+    """Load a public name of :data:`_API` from its module on first access (then it is a plain attribute)."""
+    module = _API.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})
+
+
+def make_env(task: str, variant: str = "base", **kwargs: Any) -> gymnasium.Env:
+    """``gymnasium.make`` of the registered environment of ``task`` (a task key of any suite, e.g.
+    ``installing_a_printer`` or BabyAI's ``goto``) and ``variant`` (``base``, ``gen``, ``n3``, ...).
+
+    ``kwargs`` go to ``gymnasium.make`` (``render_mode="rgb_array"``, ``max_episode_steps``, ...).
+
+    Raises:
+        ValueError: no registered environment has this task and variant (the message lists the task's variants,
+            or says the task is unknown).
+    """
+    import gymnasium
+
+    namespaces = ("MiniBehavior", "AbilBabyAI")
+    ours = [spec for spec in gymnasium.registry.values() if spec.namespace in namespaces]
+    of_task = [spec for spec in ours if spec.kwargs.get("task") == task]
+    for spec in of_task:
+        if spec.kwargs.get("variant") == variant:
+            return gymnasium.make(spec.id, **kwargs)
+    if of_task:
+        variants = ", ".join(dict.fromkeys(str(spec.kwargs.get("variant")) for spec in of_task))
+        raise ValueError(f"task {task!r} has no variant {variant!r} (valid choices: {variants})")
+    raise ValueError(f"unknown task {task!r} (see `abil-bench list`)")
 
 
 def _register() -> None:

@@ -114,6 +114,15 @@ def test_the_closure_follows_imports_in_function_bodies_and_relative_imports():
     assert imported_modules("from .. import c", "p.sub", True, known) == {"p", "p.c"}
 
 
+def test_the_closure_skips_imports_that_only_type_checkers_see():
+    known = {"p", "p.a", "p.b", "p.c"}
+    source = (
+        "import typing\nfrom typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from p import a\n"
+        "else:\n    import p.b\nif typing.TYPE_CHECKING:\n    import p.c\n"
+    )
+    assert imported_modules(source, "p.x", False, known) == {"p.b"}
+
+
 def test_no_job_code_imports_reporting_or_the_cli():
     graph = package_graph()
     roots = [name for name in graph.files if name.startswith(f"{PACKAGE}.learners.")]

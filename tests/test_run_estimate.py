@@ -7,7 +7,7 @@ import math
 import pytest
 from synthetic_rows import make_row
 
-from minibehavior_abil.cli.suite_run import announce, estimated_seconds, leaderboard_csv
+from minibehavior_abil.runner.suite import announce, estimated_seconds, leaderboard_csv
 from minibehavior_abil.reporting.rows import upsert_rows
 from minibehavior_abil.reporting.timing import job_seconds
 from minibehavior_abil.runner.options import RunOptions

@@ -6,7 +6,6 @@ signature stays one line per parameter and one help text serves them all.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, Any, NoReturn
@@ -61,16 +60,10 @@ def split_list(text: str | None, option: str = "", kind: Callable[[str], Any] = 
         fail(f"{option}: expected a comma-separated list of {kind.__name__}, got {text!r}")
 
 
-def parse_value(text: str) -> Any:
-    """A ``--set`` value: JSON when it parses (numbers, booleans, lists), else the string itself."""
-    try:
-        return json.loads(text)
-    except ValueError:
-        return text
-
-
 def parse_set_options(items: list[str] | None, methods: bool = True) -> tuple[tuple[str, str, Any], ...]:
     """``["abil-bc.rounds=3"]`` -> ``(("abil-bc", "rounds", 3),)``; malformed entries exit 2."""
+    from minibehavior_abil.runner.configs import parse_value
+
     out = []
     for item in items or ():
         key, sep, value = item.partition("=")

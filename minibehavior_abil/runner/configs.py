@@ -6,6 +6,7 @@ A bad method or value fails in the parent before any work starts (:func:`check_o
 from __future__ import annotations
 
 import dataclasses
+import json
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -14,6 +15,15 @@ from minibehavior_abil.spec.errors import SpecError
 
 if TYPE_CHECKING:
     from minibehavior_abil.runner.jobs import Job
+
+
+def parse_value(text: str) -> Any:
+    """An override value as written on a command line (``--set METHOD.FIELD=VALUE``): JSON when it parses
+    (numbers, booleans, lists), else the string itself; :func:`make_config` then checks it against the field."""
+    try:
+        return json.loads(text)
+    except ValueError:
+        return text
 
 
 def make_config(config_cls: type, overrides: dict[str, Any], seed: int) -> Any:

@@ -2,8 +2,8 @@
 
 A cache key covers the code its result depends on and nothing else (docs/architecture.md, "What a cache key
 covers"). The code a module runs is the module itself, every package module it imports (at the top or inside
-a function: the layers import heavy dependencies lazily, so both count), transitively, and the ``__init__`` of
-every package on the way (Python executes those too). The closure is read from the sources with :mod:`ast`,
+a function: the layers import heavy dependencies lazily, so both count; not those under ``if TYPE_CHECKING:``,
+which never run), transitively, and the ``__init__`` of every package on the way (Python executes those too). The closure is read from the sources with :mod:`ast`,
 never by importing them, so computing a key imports nothing heavy and an edit to ``reporting/`` or ``cli/``,
 which no job's code imports, changes no key.
 
@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import ast
 import hashlib
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -82,7 +82,7 @@ def imported_modules(source: str, name: str, is_package: bool, known: Iterable[s
     known = frozenset(known)
     package = name if is_package else name.rpartition(".")[0]
     found: set[str] = set()
-    for node in ast.walk(ast.parse(source)):
+    for node in _executed_nodes(ast.parse(source)):
         if isinstance(node, ast.Import):
             found.update(alias.name for alias in node.names)
         elif isinstance(node, ast.ImportFrom):
@@ -94,6 +94,27 @@ def imported_modules(source: str, name: str, is_package: bool, known: Iterable[s
             found.add(base)
             found.update(f"{base}.{alias.name}" for alias in node.names)
     return frozenset(found & known)
+
+
+def _executed_nodes(tree: ast.AST) -> Iterator[ast.AST]:
+    """Every node of ``tree`` except the bodies of ``if TYPE_CHECKING:`` blocks, which never run (the package's
+    ``__init__`` names its whole public API there for type checkers; following it would put every module into
+    every closure)."""
+    pending = [tree]
+    while pending:
+        node = pending.pop()
+        yield node
+        if isinstance(node, ast.If) and _is_type_checking(node.test):
+            pending.extend(node.orelse)
+            continue
+        pending.extend(ast.iter_child_nodes(node))
+
+
+def _is_type_checking(test: ast.expr) -> bool:
+    """``TYPE_CHECKING`` or ``typing.TYPE_CHECKING``."""
+    if isinstance(test, ast.Name):
+        return test.id == "TYPE_CHECKING"
+    return isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING"
 
 
 def scan_tree(root: Path, top: str) -> SourceGraph:

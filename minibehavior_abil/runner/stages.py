@@ -14,7 +14,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from minibehavior_abil import __version__
+from minibehavior_abil._version import __version__
 from minibehavior_abil.runner.cache import config_hash, read_record, seal_file, sealed_metadata, write_record
 from minibehavior_abil.runner.configs import make_config
 from minibehavior_abil.runner.jobs import EvalTarget, Job, checkpoint_path, result_path, running_marker

@@ -1,20 +1,31 @@
-"""Running planned jobs for ``abil-bench run``: the announcement before any work, and :func:`run_suite`.
+"""Running a suite: the announcement before any work, :func:`run_suite` and :func:`prepare_suite`.
 
-This is the only place that joins the runner and reporting: it executes the jobs, upserts each job's rows
-into the preset's CSV, records failed jobs and writes the markdown and figures.
+Running a suite writes its results: it executes the jobs, upserts each job's rows into the preset's CSV,
+records failed jobs and writes the markdown and figures, so the runner sits above ``reporting/`` (the one
+place in the runner that uses it is this module). ``abil-bench run`` and the public API
+(``minibehavior_abil.run_suite``) both run suites through here. Messages go to stderr, as the progress bars do.
 """
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
-
-import typer
 
 if TYPE_CHECKING:
     from minibehavior_abil.runner.failures import JobFailure
     from minibehavior_abil.runner.jobs import Job
     from minibehavior_abil.runner.options import RunOptions
+    from minibehavior_abil.spec.suite import Suite
+
+PRESET_MINUTES_WORKERS = 2
+"""The worker count a preset's ``minutes`` were measured with (``tasks/suites/*.yaml``: every ``minutes`` is
+the wall time of the whole preset with ``--jobs 2`` on a 2-core machine); with it the preset's minutes become
+worker seconds per job, which the estimate then spreads over the run's own workers (``RunOptions.jobs``)."""
+
+
+def _say(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)
 
 
 def leaderboard_csv(options: RunOptions) -> Path:
@@ -32,10 +43,9 @@ def announce(options: RunOptions, planned: list[Job]) -> None:
 
     suite = load_suite(options.suite)
     for task in outside_suite(sorted({job.task for job in planned}), suite):
-        typer.echo(
+        _say(
             f"note: {task} is not part of suite {suite.name}; it runs with the splits' common train/eval variants"
-            f" (list it under tasks: in {suite.path} to make it part of the suite)",
-            err=True,
+            f" (list it under tasks: in {suite.path} to make it part of the suite)"
         )
     remaining = [job for job in planned if not is_cached(job, options.cache)]
     restarted = sum(running_marker(job, options.cache).exists() for job in planned)
@@ -43,12 +53,11 @@ def announce(options: RunOptions, planned: list[Job]) -> None:
     if len(remaining) < len(planned):
         parts.append(f"{len(planned) - len(remaining)} found in the cache")
     parts.append(_estimate(options, remaining))
-    typer.echo("; ".join(parts) + f"; results in {leaderboard_csv(options)}", err=True)
+    _say("; ".join(parts) + f"; results in {leaderboard_csv(options)}")
     if restarted:
-        typer.echo(
+        _say(
             f"{restarted} job(s) were running when the last run was interrupted; they restart (their finished"
-            " steps, such as demonstrations and checkpoints, are reused)",
-            err=True,
+            " steps, such as demonstrations and checkpoints, are reused)"
         )
 
 
@@ -70,7 +79,8 @@ def estimated_seconds(options: RunOptions, remaining: list[Job]) -> tuple[float 
     """Rough wall seconds of the jobs left, and how many of them were timed by the CSV's rows.
 
     Each job's (method, demos) as measured by the rows already in the preset's CSV, else its share of the
-    preset's measured ``minutes``; spread over the workers. None when a job has neither.
+    preset's measured ``minutes``; spread over the run's workers (``options.jobs``, at most one per job). None
+    when a job has neither.
     """
     from minibehavior_abil.spec.suite import load_suite
 
@@ -97,8 +107,9 @@ def _measured_job_seconds(options: RunOptions) -> dict[tuple[str, int], float]:
     return job_seconds(read_rows(csv_path)) if csv_path.exists() else {}
 
 
-def _preset_job_seconds(options: RunOptions, suite: Any) -> float | None:
-    """One job's worker seconds by the preset's measured ``minutes`` (wall time on 2 workers), or None."""
+def _preset_job_seconds(options: RunOptions, suite: Suite) -> float | None:
+    """One job's worker seconds by the preset's measured ``minutes`` (wall time on
+    :data:`PRESET_MINUTES_WORKERS` workers), or None."""
     from minibehavior_abil.runner.options import RunOptions
     from minibehavior_abil.runner.plan import plan_jobs
 
@@ -106,11 +117,14 @@ def _preset_job_seconds(options: RunOptions, suite: Any) -> float | None:
     if minutes is None:
         return None
     full = len(plan_jobs(RunOptions(suite=options.suite, preset=options.preset)))
-    return minutes * 60 * 2 / max(1, full)
+    return minutes * 60 * PRESET_MINUTES_WORKERS / max(1, full)
 
 
-def run_suite(options: RunOptions, jobs: list[Job]) -> tuple[list[dict[str, Any]], list[JobFailure]]:
-    """Run ``jobs`` (cached ones cost nothing) and write the preset's leaderboard CSV, markdown and figures, and
+def run_suite(
+    options: RunOptions, jobs: list[Job] | None = None
+) -> tuple[list[dict[str, Any]], list[JobFailure]]:
+    """Run ``jobs`` (default: :func:`~minibehavior_abil.runner.plan.plan_jobs` of ``options``; cached ones cost
+    nothing) and write the preset's leaderboard CSV, markdown and figures into ``options.out``, and
     ``<stem>-kb_perturbations.csv`` beside the CSV (the record of every knowledge perturbation the splits ask for).
 
     Rows are upserted into the CSV as each job finishes, so an interrupted run loses nothing; a job that raises
@@ -120,8 +134,10 @@ def run_suite(options: RunOptions, jobs: list[Job]) -> tuple[list[dict[str, Any]
     from minibehavior_abil.reporting.leaderboard import perturbation_log_path, write_leaderboard
     from minibehavior_abil.runner.executors import execute
     from minibehavior_abil.runner.perturbations import write_perturbation_log
-    from minibehavior_abil.runner.plan import planned_perturbations
+    from minibehavior_abil.runner.plan import plan_jobs, planned_perturbations
 
+    if jobs is None:
+        jobs = plan_jobs(options)
     csv_path = leaderboard_csv(options)
     write_perturbation_log(perturbation_log_path(csv_path), planned_perturbations(options))
     recorder = _Recorder(csv_path)
@@ -140,17 +156,20 @@ def run_suite(options: RunOptions, jobs: list[Job]) -> tuple[list[dict[str, Any]
     return rows, recorder.failures
 
 
-def prepare_suite(options: RunOptions, jobs: list[Job]) -> tuple[list[dict[str, Any]], list[JobFailure]]:
-    """Make (or reuse) every demonstration set ``jobs`` train on, each once, on the local executor; write no
-    row. Returns one record per set (``dataset``, ``episodes``, ``generated``) and the sets that failed."""
+def prepare_suite(
+    options: RunOptions, jobs: list[Job] | None = None
+) -> tuple[list[dict[str, Any]], list[JobFailure]]:
+    """Make (or reuse) every demonstration set ``jobs`` (default: the plan of ``options``) train on, each once,
+    on the local executor; write no row. Returns one record per set (``dataset``, ``episodes``, ``generated``)
+    and the sets that failed."""
     from minibehavior_abil.runner.executors import execute
+    from minibehavior_abil.runner.plan import plan_jobs
     from minibehavior_abil.runner.stages import demonstration_jobs, prepare_demonstrations
 
+    if jobs is None:
+        jobs = plan_jobs(options)
     sets = demonstration_jobs(jobs)
-    typer.echo(
-        f"{len(sets)} demonstration set(s) for {len(jobs)} jobs ({options.suite}, preset {options.preset})",
-        err=True,
-    )
+    _say(f"{len(sets)} demonstration set(s) for {len(jobs)} jobs ({options.suite}, preset {options.preset})")
     failures: list[JobFailure] = []
     made = execute(
         sets,
