@@ -38,7 +38,26 @@ _API: dict[str, str] = {
 }
 """Each lazily loaded public name -> the module that defines it (read only by :func:`__getattr__`)."""
 
-__all__ = ["__version__", "make_env", *_API]
+__all__ = [
+    "__version__",
+    "make_env",
+    "load_task",
+    "task_keys",
+    "load_suite",
+    "HouseholdEnv",
+    "RunOptions",
+    "plan_jobs",
+    "run_suite",
+    "prepare_suite",
+    "get_or_create_demos",
+    "load_demos",
+    "load_minari_dataset",
+    "expert_episode",
+    "get_learner",
+    "learner_names",
+    "make_config",
+    "evaluate",
+]
 
 if TYPE_CHECKING:  # the same names for type checkers and IDEs; never executed
     import gymnasium

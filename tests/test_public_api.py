@@ -10,7 +10,15 @@ import pytest
 
 import minibehavior_abil
 
-HEAVY = ("torch", "ray", "pandas", "matplotlib", "minari", "minibehavior_abil.runner", "minibehavior_abil.learners")
+HEAVY = (
+    "torch",
+    "ray",
+    "pandas",
+    "matplotlib",
+    "minari",
+    "minibehavior_abil.runner",
+    "minibehavior_abil.learners",
+)
 """What ``import minibehavior_abil`` must not load: the API's names load their modules on first use."""
 
 
@@ -23,6 +31,7 @@ def test_importing_the_package_loads_neither_torch_nor_the_runner() -> None:
 def test_every_public_name_resolves_and_is_listed_by_dir() -> None:
     names = minibehavior_abil.__all__
     assert len(names) == len(set(names))
+    assert set(names) == {"__version__", "make_env", *minibehavior_abil._API}
     for name in names:
         assert getattr(minibehavior_abil, name) is not None, name
         assert name in dir(minibehavior_abil)
@@ -35,7 +44,10 @@ def test_every_public_name_resolves_and_is_listed_by_dir() -> None:
 
 @pytest.mark.parametrize(
     ("task", "variant", "gym_id"),
-    [("installing_a_printer", "gen", "MiniBehavior/InstallingAPrinter-Gen-v0"), ("goto", "base", "AbilBabyAI/GoTo-v0")],
+    [
+        ("installing_a_printer", "gen", "MiniBehavior/InstallingAPrinter-Gen-v0"),
+        ("goto", "base", "AbilBabyAI/GoTo-v0"),
+    ],
 )
 def test_make_env_makes_the_registered_id_of_a_task_and_variant(task: str, variant: str, gym_id: str) -> None:
     env = minibehavior_abil.make_env(task, variant)

@@ -7,11 +7,11 @@ import math
 import pytest
 from synthetic_rows import make_row
 
-from minibehavior_abil.runner.suite import announce, estimated_seconds, leaderboard_csv
 from minibehavior_abil.reporting.rows import upsert_rows
 from minibehavior_abil.reporting.timing import job_seconds
 from minibehavior_abil.runner.options import RunOptions
 from minibehavior_abil.runner.plan import plan_jobs
+from minibehavior_abil.runner.suite import announce, estimated_seconds, leaderboard_csv
 
 
 def test_a_training_counts_once_and_each_of_its_evaluations_once() -> None:

@@ -9,8 +9,8 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from minibehavior_abil.cli.common import CACHE, RESULTS, check_writable, fail, parse_set_options, split_list
 from minibehavior_abil import prepare_suite, run_suite
+from minibehavior_abil.cli.common import CACHE, RESULTS, check_writable, fail, parse_set_options, split_list
 from minibehavior_abil.runner.suite import announce, leaderboard_csv
 
 if TYPE_CHECKING:
