@@ -18,6 +18,8 @@ from minibehavior_abil.reporting.rows import (
     VALUE_COLUMNS,
     LeaderboardError,
     ResultRow,
+    _csv_line,
+    format_csv,
     read_rows,
     upsert_rows,
 )
@@ -141,3 +143,30 @@ def test_malformed_csv_raises_leaderboard_error(tmp_path: Path, content: bytes |
         upsert_rows(path, [make_row(seed=9)])
     assert "broken.csv" in str(info.value)
     assert path.read_bytes() == content  # a failed upsert leaves the file alone
+
+
+# --- the committed leaderboards -----------------------------------------------------------------------------
+
+
+COMMITTED = sorted(
+    path
+    for path in (Path(__file__).resolve().parents[1] / "leaderboard").glob("*.csv")
+    if not path.stem.endswith(("-kb_perturbations", "-failures"))
+)
+
+
+@pytest.mark.parametrize("path", COMMITTED, ids=[path.name for path in COMMITTED])
+def test_a_committed_leaderboard_reads_back_to_its_own_bytes(path: Path, tmp_path: Path) -> None:
+    """Reading a committed CSV and writing its rows gives the file's bytes in the columns the file has (files
+    written before a column existed lack it), and an upsert of the same rows changes nothing further."""
+    rows = read_rows(path)
+    header = path.read_text(encoding="utf-8").splitlines()[0].split(",")
+    assert set(header) <= set(COLUMNS)
+    records = [row.to_record() for row in sorted(rows, key=lambda r: r.key)]
+    projected = [",".join(header)] + [_csv_line([record[name] for name in header]) for record in records]
+    assert "\n".join(projected) + "\n" == path.read_text(encoding="utf-8")
+    copy = tmp_path / path.name
+    upsert_rows(copy, rows)
+    first = copy.read_bytes()
+    upsert_rows(copy, read_rows(copy))
+    assert copy.read_bytes() == first == format_csv(rows).encode()

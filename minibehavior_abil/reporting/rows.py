@@ -17,7 +17,18 @@ import operator
 import os
 from collections.abc import Iterable, Mapping
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
+
+from pydantic import (
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    ValidationError,
+    ValidationInfo,
+    ValidatorFunctionWrapHandler,
+    WrapValidator,
+)
+from pydantic.dataclasses import dataclass as pydantic_dataclass
 
 from minibehavior_abil.files import atomic_write_bytes
 
@@ -32,7 +43,50 @@ class LeaderboardError(Exception):
     """A leaderboard file is missing, malformed or inconsistent; the message names the file and the problem."""
 
 
-@dataclasses.dataclass(frozen=True)
+def _integer(value: Any, info: ValidationInfo) -> int:
+    """An ``int`` column's value: ints and numpy integers, never ``bool`` or a float (``1.0`` is refused)."""
+    if isinstance(value, bool):
+        raise TypeError(f"{info.field_name} must be an int, got {value!r}")
+    try:
+        return operator.index(value)
+    except TypeError:
+        raise TypeError(f"{info.field_name} must be an int, got {value!r}") from None
+
+
+def _real(value: Any, info: ValidationInfo) -> float:
+    """A ``float`` column's value: any real number (numpy floats and ints included) but ``bool``."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{info.field_name} must be a float, got {value!r}")
+    return float(value)
+
+
+def _text(value: Any, info: ValidationInfo) -> str:
+    """A ``str`` column's value, as given (no conversion: ``3`` is a mistake, not ``"3"``)."""
+    if not isinstance(value, str):
+        raise TypeError(f"{info.field_name} must be a str, got {value!r}")
+    return value
+
+
+def _nan_passes(value: Any, handler: ValidatorFunctionWrapHandler) -> Any:
+    """NaN skips the field's bounds (it means "not applicable" or "unknown"); any other value is checked."""
+    if isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isnan(value):
+        return math.nan
+    return handler(value)
+
+
+AS_INT = BeforeValidator(_integer)
+AS_FLOAT = BeforeValidator(_real)
+AS_STR = BeforeValidator(_text)
+NAN_OK = WrapValidator(_nan_passes)
+"""On a float field, before its coercion: NaN is allowed besides the field's bounds."""
+# The coercion comes last in each Annotated (it runs first), so the bounds before it are pydantic's own checks.
+Int = Annotated[int, AS_INT]
+Text = Annotated[str, AS_STR]
+Key = Annotated[str, Field(min_length=1), AS_STR]
+"""A key column's text: never empty."""
+
+
+@pydantic_dataclass(frozen=True, config=ConfigDict(extra="forbid"))
 class ResultRow:
     """One evaluated run: a method trained once (seed) and evaluated on one (split, task, variant).
 
@@ -64,74 +118,59 @@ class ResultRow:
     and in rows written before these columns).
     Time and step values may be NaN when unknown.
 
-    Values are coerced on construction (numpy scalars become ``int``/``float``); a wrong type raises
-    ``TypeError`` and a value out of range raises ``ValueError``.
+    A pydantic dataclass: each field declares its type and bounds (``Field(ge=..., le=...)``; ``NAN_OK`` where
+    NaN means "not applicable" or "unknown"; key strings are never empty). Values are coerced on construction
+    (numpy scalars become ``int``/``float``); a wrong type raises ``TypeError`` naming the field, a value out of
+    bounds a ``ValueError`` (pydantic's ``ValidationError``) naming it and the bound.
     """
 
-    suite: str
-    suite_version: int
-    preset: str
-    split: str
-    task: str
-    task_version: int
-    train_variant: str
-    eval_variant: str
-    method: str
-    learner_config_hash: str
-    seed: int
-    demos: int
-    perturbation: str = dataclasses.field(default="none", kw_only=True)
-    severity: int = dataclasses.field(default=0, kw_only=True)
-    perturbation_seed: int = dataclasses.field(default=0, kw_only=True)
-    episodes: int
-    success_rate: float
-    goal_fraction: float
-    mean_steps: float
-    seconds_per_episode: float
-    train_seconds: float
-    grounding_accuracy: float
-    config_hash: str
-    code_hash: str
-    package_version: str
-    git_commit: str
-    date: str
-    kb_fit_explained: float = dataclasses.field(default=math.nan, kw_only=True)
-    kb_fit_mean_cost: float = dataclasses.field(default=math.nan, kw_only=True)
-    train_cpu_seconds: float = dataclasses.field(default=math.nan, kw_only=True)
-    eval_cpu_seconds: float = dataclasses.field(default=math.nan, kw_only=True)
-    paper_horizon_success: float = dataclasses.field(default=math.nan, kw_only=True)
-    abduction_starts: int = dataclasses.field(default=0, kw_only=True)
-    abduction_unexplained: int = dataclasses.field(default=0, kw_only=True)
-    cpu_model: str = dataclasses.field(default="", kw_only=True)
-    torch_version: str = dataclasses.field(default="", kw_only=True)
-    torch_threads: int = dataclasses.field(default=0, kw_only=True)
-
-    def __post_init__(self) -> None:
-        for field in dataclasses.fields(self):
-            object.__setattr__(self, field.name, _coerce(field.name, field.type, getattr(self, field.name)))
-        for name in KEY_COLUMNS:
-            if getattr(self, name) == "":
-                raise ValueError(f"{name} must not be empty")
-        _check_range("episodes", self.episodes, low=1)
-        _check_range("demos", self.demos, low=0)
-        for name in ("success_rate", "goal_fraction"):
-            _check_range(name, getattr(self, name), low=0.0, high=1.0)
-        _check_range("grounding_accuracy", self.grounding_accuracy, low=0.0, high=1.0, nan_ok=True)
-        _check_range("severity", self.severity, low=0)
-        _check_range("kb_fit_explained", self.kb_fit_explained, low=0.0, high=1.0, nan_ok=True)
-        _check_range("paper_horizon_success", self.paper_horizon_success, low=0.0, high=1.0, nan_ok=True)
-        _check_range("kb_fit_mean_cost", self.kb_fit_mean_cost, low=0.0, nan_ok=True)
-        _check_range("torch_threads", self.torch_threads, low=0)
-        _check_range("abduction_starts", self.abduction_starts, low=0)
-        _check_range("abduction_unexplained", self.abduction_unexplained, low=0)
-        for name in (
-            "mean_steps",
-            "seconds_per_episode",
-            "train_seconds",
-            "train_cpu_seconds",
-            "eval_cpu_seconds",
-        ):
-            _check_range(name, getattr(self, name), low=0.0, nan_ok=True)
+    suite: Key
+    suite_version: Int
+    preset: Key
+    split: Key
+    task: Key
+    task_version: Int
+    train_variant: Key
+    eval_variant: Key
+    method: Key
+    learner_config_hash: Key
+    seed: Int
+    demos: Annotated[int, Field(ge=0), AS_INT]
+    perturbation: Key = dataclasses.field(default="none", kw_only=True)
+    severity: Annotated[int, Field(ge=0), AS_INT] = dataclasses.field(default=0, kw_only=True)
+    perturbation_seed: Int = dataclasses.field(default=0, kw_only=True)
+    episodes: Annotated[int, Field(ge=1), AS_INT]
+    success_rate: Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False), AS_FLOAT]
+    goal_fraction: Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False), AS_FLOAT]
+    mean_steps: Annotated[float, Field(ge=0.0), NAN_OK, AS_FLOAT]
+    seconds_per_episode: Annotated[float, Field(ge=0.0), NAN_OK, AS_FLOAT]
+    train_seconds: Annotated[float, Field(ge=0.0), NAN_OK, AS_FLOAT]
+    grounding_accuracy: Annotated[float, Field(ge=0.0, le=1.0), NAN_OK, AS_FLOAT]
+    config_hash: Text
+    code_hash: Text
+    package_version: Text
+    git_commit: Text
+    date: Text
+    kb_fit_explained: Annotated[float, Field(ge=0.0, le=1.0), NAN_OK, AS_FLOAT] = dataclasses.field(
+        default=math.nan, kw_only=True
+    )
+    kb_fit_mean_cost: Annotated[float, Field(ge=0.0), NAN_OK, AS_FLOAT] = dataclasses.field(
+        default=math.nan, kw_only=True
+    )
+    train_cpu_seconds: Annotated[float, Field(ge=0.0), NAN_OK, AS_FLOAT] = dataclasses.field(
+        default=math.nan, kw_only=True
+    )
+    eval_cpu_seconds: Annotated[float, Field(ge=0.0), NAN_OK, AS_FLOAT] = dataclasses.field(
+        default=math.nan, kw_only=True
+    )
+    paper_horizon_success: Annotated[float, Field(ge=0.0, le=1.0), NAN_OK, AS_FLOAT] = dataclasses.field(
+        default=math.nan, kw_only=True
+    )
+    abduction_starts: Annotated[int, Field(ge=0), AS_INT] = dataclasses.field(default=0, kw_only=True)
+    abduction_unexplained: Annotated[int, Field(ge=0), AS_INT] = dataclasses.field(default=0, kw_only=True)
+    cpu_model: Text = dataclasses.field(default="", kw_only=True)
+    torch_version: Text = dataclasses.field(default="", kw_only=True)
+    torch_threads: Annotated[int, Field(ge=0), AS_INT] = dataclasses.field(default=0, kw_only=True)
 
     @property
     def key(self) -> tuple[Any, ...]:
@@ -144,24 +183,31 @@ class ResultRow:
 
     @classmethod
     def from_record(cls, record: Mapping[str, str]) -> ResultRow:
-        """Parse CSV cells (as written by :meth:`to_record`); raises ``ValueError`` naming the bad column."""
+        """Parse CSV cells (as written by :meth:`to_record`); raises ``ValueError`` naming the bad column and
+        what it expects, in one line."""
         values: dict[str, Any] = {}
-        for field in dataclasses.fields(cls):
-            if field.name not in record and field.name in OPTIONAL_COLUMNS:
+        for name in COLUMNS:
+            if name not in record and name in OPTIONAL_COLUMNS:
                 continue  # a CSV written before the column existed: its default
-            text = record[field.name]
-            if field.name in OPTIONAL_COLUMNS and field.name not in KEY_COLUMNS and not text.strip():
+            text = record[name]
+            if name in OPTIONAL_COLUMNS and name not in KEY_COLUMNS and not text.strip():
                 continue  # an empty value cell of a column added later: its default (a key is never empty)
+            kind = COLUMN_TYPES[name]
             try:
-                if field.type == "int":
-                    values[field.name] = int(text)
-                elif field.type == "float":
-                    values[field.name] = float(text) if text.strip() else math.nan
+                if kind is int:
+                    values[name] = int(text)
+                elif kind is float:
+                    values[name] = float(text) if text.strip() else math.nan
                 else:
-                    values[field.name] = text
+                    values[name] = text
             except ValueError:
-                raise ValueError(f"column {field.name}: {text!r} is not a valid {field.type}") from None
-        return cls(**values)
+                raise ValueError(f"column {name}: {text!r} is not a valid {kind.__name__}") from None
+        try:
+            return cls(**values)
+        except ValidationError as exc:
+            error = exc.errors()[0]
+            name = ".".join(map(str, error["loc"]))
+            raise ValueError(f"column {name}: {error['msg'].lower()}, got {record.get(name)!r}") from None
 
 
 COLUMNS: tuple[str, ...] = tuple(field.name for field in dataclasses.fields(ResultRow))
@@ -169,31 +215,10 @@ KEY_COLUMNS: tuple[str, ...] = COLUMNS[: COLUMNS.index("perturbation_seed") + 1]
 VALUE_COLUMNS: tuple[str, ...] = COLUMNS[len(KEY_COLUMNS) :]
 OPTIONAL_COLUMNS: frozenset[str] = frozenset(f.name for f in dataclasses.fields(ResultRow) if f.kw_only)
 """Columns added after the first leaderboards: a CSV without them reads with their defaults."""
-
-
-def _coerce(name: str, kind: Any, value: Any) -> Any:
-    if kind == "str":
-        if not isinstance(value, str):
-            raise TypeError(f"{name} must be a str, got {value!r}")
-        return value
-    if isinstance(value, bool):
-        raise TypeError(f"{name} must be a number, got {value!r}")
-    if kind == "int":
-        try:
-            return operator.index(value)
-        except TypeError:
-            raise TypeError(f"{name} must be an int, got {value!r}") from None
-    if not isinstance(value, numbers.Real):
-        raise TypeError(f"{name} must be a float, got {value!r}")
-    return float(value)
-
-
-def _check_range(name: str, value: float, low: float, high: float = math.inf, nan_ok: bool = False) -> None:
-    if isinstance(value, float) and math.isnan(value):
-        if not nan_ok:
-            raise ValueError(f"{name} must not be NaN")
-    elif not low <= value <= high:
-        raise ValueError(f"{name} = {value!r} is outside [{low}, {high}]")
+COLUMN_TYPES: dict[str, type] = {
+    name: info.annotation for name, info in ResultRow.__pydantic_fields__.items()
+}
+"""Each column's Python type (``int``, ``float`` or ``str``): how its CSV cells are parsed."""
 
 
 def _format_cell(value: Any) -> str:
