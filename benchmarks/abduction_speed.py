@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from minibehavior_abil.data.expert_episodes import expert_episode
+from minibehavior_abil import expert_episode, load_suite, load_task
 from minibehavior_abil.learners.abil.abduction import (
     AbductionError,
     abduce,
@@ -26,8 +26,6 @@ from minibehavior_abil.learners.abil.abduction import (
 from minibehavior_abil.learners.abil.fit import true_atoms
 from minibehavior_abil.learners.abil.symbolic import SymbolicModel, build_symbolic_model
 from minibehavior_abil.spec.knowledge.parse import load_knowledge
-from minibehavior_abil.spec.suite import load_suite
-from minibehavior_abil.spec.task import load_task
 
 Problem = dict
 BRUTE_FORCE = Path(__file__).resolve().parents[1] / "tests" / "brute_force.py"

@@ -23,15 +23,14 @@ import time
 
 import torch
 
-from minibehavior_abil.cli.common import parse_value
-from minibehavior_abil.evaluation import evaluate
-from minibehavior_abil.learners import UnknownLearnerError, get_learner
+from minibehavior_abil import evaluate, get_learner, load_suite, make_config
+from minibehavior_abil.learners import UnknownLearnerError
 from minibehavior_abil.learners.base import ContractError
-from minibehavior_abil.runner.configs import make_config
+from minibehavior_abil.runner.configs import parse_value
 from minibehavior_abil.runner.stages import resolve
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.seed_ranges import SeedOverlap, check_seed_ranges, seed_ranges
-from minibehavior_abil.spec.suite import Suite, load_suite
+from minibehavior_abil.spec.suite import Suite
 
 
 class ArgumentError(ValueError):

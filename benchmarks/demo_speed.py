@@ -13,8 +13,7 @@ from __future__ import annotations
 import argparse
 import time
 
-from minibehavior_abil.data.expert_episodes import expert_episode
-from minibehavior_abil.spec.task import load_task, task_keys
+from minibehavior_abil import expert_episode, load_task, task_keys
 
 TARGET_SECONDS = 180.0
 PER_TASK = 1000

@@ -43,12 +43,7 @@ import pandas as pd
 import torch
 from throughput import throughput_rows
 
-from minibehavior_abil.data.expert_episodes import expert_episode
-from minibehavior_abil.evaluation import evaluate
-from minibehavior_abil.learners import get_learner
-from minibehavior_abil.runner.configs import make_config
-from minibehavior_abil.spec.suite import load_suite
-from minibehavior_abil.spec.task import load_task
+from minibehavior_abil import evaluate, expert_episode, get_learner, load_suite, load_task, make_config
 
 PAPER_SECONDS = {"bc": 1.5, "abil-dt": 3.0}
 """The paper's reported seconds per evaluation (BC fastest, ABIL-DT slowest)."""

@@ -25,8 +25,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from minibehavior_abil.runner.options import RunOptions
-from minibehavior_abil.runner.plan import plan_jobs
+from minibehavior_abil import RunOptions, plan_jobs
 from minibehavior_abil.runner.ray_cluster import ray_session
 from minibehavior_abil.runner.ray_executor import NODE_FAILURE_RETRIES, remote_job, store_artefacts
 from minibehavior_abil.runner.ray_local_cluster import local_cluster

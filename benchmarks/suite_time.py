@@ -21,10 +21,7 @@ from collections import defaultdict
 
 import pandas as pd
 
-from minibehavior_abil.data.expert_episodes import expert_episode
-from minibehavior_abil.runner.options import RunOptions
-from minibehavior_abil.runner.plan import plan_jobs
-from minibehavior_abil.spec.task import load_task
+from minibehavior_abil import RunOptions, expert_episode, load_task, plan_jobs
 
 
 def demo_seconds(pairs: set[tuple[str, str]], probe: int = 10) -> dict[tuple[str, str], float]:

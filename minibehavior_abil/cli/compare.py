@@ -42,7 +42,7 @@ def compare_command(
         png = comparing.figure(comparison) if figure is not None else None
     except LeaderboardError as exc:
         fail(str(exc))
-    if png is not None:
+    if png is not None and figure is not None:
         atomic_write_bytes(figure, png)
         typer.echo(f"wrote {figure}", err=True)
     if out is None:

@@ -347,7 +347,7 @@ def _print_summary(title: str, summary: Any, policy: Any) -> None:
     table = Table(title=title)
     for column in ("episodes", "success", "goal fraction", "mean steps", "s / episode", "grounding acc."):
         table.add_column(column, justify="right")
-    by_predicate = getattr(policy, "pop_grounding_by_predicate", dict)()
+    by_predicate: dict[str, float] = getattr(policy, "pop_grounding_by_predicate", dict)()
     grounding = pop_grounding_accuracy(policy)
     table.add_row(
         str(summary.episodes),

@@ -95,7 +95,7 @@ def _suite_specs(suite: str) -> list:
                 f"{len(scan.broken)} task file(s) not loaded; `abil-bench validate` lists every problem",
                 err=True,
             )
-        return scan.specs
+        return list(scan.specs)
     tasks = loaded.environment.task_module()
     return [tasks.load_task(key, variant) for key in loaded.tasks for variant in tasks.variant_names(key)]
 

@@ -15,6 +15,7 @@ import math
 import numbers
 import operator
 import os
+import typing
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Annotated, Any
@@ -78,7 +79,7 @@ AS_INT = BeforeValidator(_integer)
 AS_FLOAT = BeforeValidator(_real)
 AS_STR = BeforeValidator(_text)
 NAN_OK = WrapValidator(_nan_passes)
-"""On a float field, before its coercion: NaN is allowed besides the field's bounds."""
+"""On a float field, listed before its coercion (so it sees a float): NaN is allowed besides the bounds."""
 # The coercion comes last in each Annotated (it runs first), so the bounds before it are pydantic's own checks.
 Int = Annotated[int, AS_INT]
 Text = Annotated[str, AS_STR]
@@ -215,9 +216,7 @@ KEY_COLUMNS: tuple[str, ...] = COLUMNS[: COLUMNS.index("perturbation_seed") + 1]
 VALUE_COLUMNS: tuple[str, ...] = COLUMNS[len(KEY_COLUMNS) :]
 OPTIONAL_COLUMNS: frozenset[str] = frozenset(f.name for f in dataclasses.fields(ResultRow) if f.kw_only)
 """Columns added after the first leaderboards: a CSV without them reads with their defaults."""
-COLUMN_TYPES: dict[str, type] = {
-    name: info.annotation for name, info in ResultRow.__pydantic_fields__.items()
-}
+COLUMN_TYPES: dict[str, type] = typing.get_type_hints(ResultRow)
 """Each column's Python type (``int``, ``float`` or ``str``): how its CSV cells are parsed."""
 
 
