@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from pathlib import Path
 
 import gymnasium as gym
 import pytest
@@ -54,6 +55,10 @@ def test_make_env_makes_the_registered_id_of_a_task_and_variant(task: str, varia
     assert env.spec is not None and env.spec.id == gym_id
     assert isinstance(env.unwrapped, type(gym.make(gym_id).unwrapped))
     env.close()
+
+
+def test_the_package_is_marked_typed() -> None:
+    assert (Path(minibehavior_abil.__file__).parent / "py.typed").is_file()  # PEP 561: the wheel ships it
 
 
 def test_make_env_names_the_valid_variants_or_the_unknown_task() -> None:
