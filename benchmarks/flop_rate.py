@@ -27,14 +27,23 @@ import torch
 from throughput import busiest_operator, oracle_paths, perception_data
 from torch.utils.flop_counter import FlopCounterMode, sdpa_backward_flop_count, sdpa_flop_count
 
-from minibehavior_abil.learners.abil.config import AbilBCConfig, AbilConfig, AbilDTConfig
+from minibehavior_abil.learners.abil.agent import AbilBCConfig, AbilConfig, AbilDTConfig
 from minibehavior_abil.learners.abil.operators import HEADS
-from minibehavior_abil.learners.abil.perception import atom_targets, fit_perception
-from minibehavior_abil.learners.abil.perception_build import PerceptionVocabulary, make_perception
+from minibehavior_abil.learners.abil.perception import (
+    PerceptionVocabulary,
+    atom_targets,
+    fit_perception,
+    make_perception,
+)
 from minibehavior_abil.learners.base import LearnerConfig
 from minibehavior_abil.learners.bc import BCConfig, BCNet, train_bc, transition_set, transitions
-from minibehavior_abil.learners.dt import DecisionTransformer, DTConfig, train_dt
-from minibehavior_abil.learners.dt_data import build_windows, featurized_windows
+from minibehavior_abil.learners.dt import (
+    DecisionTransformer,
+    DTConfig,
+    build_windows,
+    featurized_windows,
+    train_dt,
+)
 from minibehavior_abil.learners.fitting import TrainingCurve
 
 MATMUL_SIZE = 1024

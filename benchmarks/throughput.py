@@ -22,12 +22,15 @@ import torch
 import torch.nn.functional as F
 from torch import Tensor, nn
 
-from minibehavior_abil.learners.abil.config import AbilBCConfig
-from minibehavior_abil.learners.abil.operators import HEADS
-from minibehavior_abil.learners.abil.perception import atom_targets, fit_perception, perception_loss
-from minibehavior_abil.learners.abil.perception_build import make_perception
-from minibehavior_abil.learners.abil.predict import stack_states
-from minibehavior_abil.learners.abil.segments import segments
+from minibehavior_abil.learners.abil.agent import AbilBCConfig
+from minibehavior_abil.learners.abil.operators import HEADS, segments
+from minibehavior_abil.learners.abil.perception import (
+    atom_targets,
+    fit_perception,
+    make_perception,
+    perception_loss,
+    stack_states,
+)
 from minibehavior_abil.learners.abil.symbolic import SymbolicModel, build_symbolic_model
 from minibehavior_abil.learners.abil.training import abduction_rounds
 from minibehavior_abil.learners.bc import BCConfig, BCNet, train_bc, transition_set, transitions

@@ -8,9 +8,9 @@ import numpy as np
 import torch
 
 from minibehavior_abil.data.expert_episodes import expert_episode
-from minibehavior_abil.learners.abil.config import AbilBCConfig
+from minibehavior_abil.learners.abil.agent import AbilBCConfig
 from minibehavior_abil.learners.abil.fit import true_atoms
-from minibehavior_abil.learners.abil.predict import predict_featurized
+from minibehavior_abil.learners.abil.perception import predict_featurized
 from minibehavior_abil.learners.abil.symbolic import SymbolicModel, build_symbolic_model
 from minibehavior_abil.learners.abil.training import AbductionResult, Demonstrations, abduction_rounds
 from minibehavior_abil.learners.fitting import holdout_split

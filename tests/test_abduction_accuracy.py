@@ -10,7 +10,7 @@ import torch
 from expert_demos import TASK, demos
 
 from minibehavior_abil.data.episode import str_to_fact
-from minibehavior_abil.learners.abil.config import AbilOracleConfig
+from minibehavior_abil.learners.abil.agent import AbilOracleConfig
 from minibehavior_abil.learners.abil.diagnostics import abduction_accuracy, true_path
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
 from minibehavior_abil.learners.abil.training import abduction_rounds

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from expert_demos import demos
 
-from minibehavior_abil.learners.abil.config import AbilConfig
+from minibehavior_abil.learners.abil.agent import AbilConfig
 from minibehavior_abil.learners.abil.diagnostics import abduction_accuracy, true_path
 from minibehavior_abil.learners.abil.fit import abduction_cost, true_atoms
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model

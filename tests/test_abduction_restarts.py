@@ -14,7 +14,7 @@ import torch
 from expert_demos import demos
 
 from minibehavior_abil.learners.abil import training
-from minibehavior_abil.learners.abil.config import AbilBCConfig, AbilOracleConfig
+from minibehavior_abil.learners.abil.agent import AbilBCConfig, AbilOracleConfig
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
 from minibehavior_abil.learners.fitting import TrainingCurve
 from minibehavior_abil.spec.knowledge.parse import load_knowledge

@@ -21,9 +21,12 @@ from minibehavior_abil.learners.abil.agent import AbilBCConfig
 from minibehavior_abil.learners.abil.choice import INTERACTIONS, front_mask
 from minibehavior_abil.learners.abil.facing import facing_rows, step_facing_cost
 from minibehavior_abil.learners.abil.fit import knowledge_fit
-from minibehavior_abil.learners.abil.pairs import shared_factors
-from minibehavior_abil.learners.abil.perception_build import PerceptionVocabulary, make_perception
-from minibehavior_abil.learners.abil.predict import predict_atoms
+from minibehavior_abil.learners.abil.perception import (
+    PerceptionVocabulary,
+    make_perception,
+    predict_atoms,
+    shared_factors,
+)
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
 from minibehavior_abil.learners.abil.training import abduce_episode
 from minibehavior_abil.spec import task as minibehavior_tasks

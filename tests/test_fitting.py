@@ -170,7 +170,7 @@ def test_bc_holds_out_demonstrations_and_stores_its_curve(tmp_path) -> None:
 
 
 def test_training_flushes_denormals_and_restores_the_setting() -> None:
-    from minibehavior_abil.learners.optim import flush_denormals
+    from minibehavior_abil.learners.fitting import flush_denormals
 
     tiny = torch.tensor([1e-40], dtype=torch.float32)  # a denormal float32
     assert float(tiny * 1.0) != 0.0

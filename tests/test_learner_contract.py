@@ -7,7 +7,7 @@ import dataclasses
 import pytest
 
 from minibehavior_abil.learners import LEARNERS, get_learner
-from minibehavior_abil.learners.abil.config import AbilConfig, AbilDTConfig
+from minibehavior_abil.learners.abil.agent import AbilConfig, AbilDTConfig
 from minibehavior_abil.learners.base import ContractError, Learner, check_learner, check_policy
 from minibehavior_abil.runner.configs import make_config
 

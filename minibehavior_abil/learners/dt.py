@@ -3,7 +3,9 @@
 Each timestep contributes three tokens, (return-to-go, state, action), each plus a timestep embedding; a causal
 GPT over the 3K tokens of a K-step context predicts a_t from the hidden state of the s_t token. States are
 encoded by the shared :class:`~.modules.ObjectSetEncoder`; the blocks are :class:`~.modules.TransformerBlock`
-(causal). Training data is in :mod:`.dt_data`, inference (rolling contexts) in :mod:`.dt_policy`. The token layout follows kzl's
+(causal). Reads top to bottom: :class:`DTConfig`, the network, the training data (K-step windows,
+:func:`build_windows`), :func:`train_dt`, inference (:class:`DTContext`, a rolling context per episode, episodes
+batched in lockstep), the :class:`DTLearner` entry point and checkpoints. The token layout follows kzl's
 ``models/decision_transformer.py``; attention, MLP and Block follow nanoGPT's ``model.py``
 (https://github.com/karpathy/nanoGPT/blob/master/model.py). Windows shorter than K are padded on the
 *right*, so a causal mask alone keeps padding out of every real token's view and no attention mask is needed.
@@ -13,22 +15,23 @@ ABIL-DT reuses :class:`DecisionTransformer` as a per-operator head (``num_roles`
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+import numpy as np
 import torch
 import torch.nn.functional as F
 from torch import Tensor, nn
 
-from .base import EpisodeLike, LearnerConfig, ProgressFn
-from .checkpoints import load_checkpoint, load_model, save_model
-from .dt_data import DTWindows, build_windows, featurized_windows
-from .dt_policy import DTContext
-from .fitting import TrainingCurve, fit_epochs, holdout_split
-from .modules import (
+from minibehavior_abil.learners.base import EpisodeLike, LearnerConfig, ProgressFn
+from minibehavior_abil.learners.checkpoints import load_checkpoint, load_model, save_model
+from minibehavior_abil.learners.features import index_obs, obs_to_tensors
+from minibehavior_abil.learners.fitting import TrainingCurve, fit_epochs, holdout_split
+from minibehavior_abil.learners.modules import (
     NUM_ACTIONS,
     ObjectSetEncoder,
     TransformerBlock,
+    combine_masks,
     init_parameters,
     mask_logits,
     resolve_device,
@@ -131,6 +134,100 @@ class DecisionTransformer(nn.Module):
         return mask_logits(self.action_head(x[:, :, 1]), action_mask)  # (B, K, A) from the state tokens
 
 
+@dataclass(frozen=True)
+class DTWindows:
+    """Training windows: a flat state table and (W, K) indices into it; padding sits at the right end."""
+
+    obs: dict[str, Tensor]
+    """Observation tensors of every state of every episode, (M, ...)."""
+    state_index: Tensor
+    """long (W, K): row of ``obs`` per window step (0 on padding)."""
+    actions: Tensor
+    """long (W, K) demonstrated actions (0 on padding)."""
+    rtg: Tensor
+    """float (W, K) return-to-go: the episode's remaining (success) return from that step."""
+    timesteps: Tensor
+    """long (W, K) step number within the episode."""
+    mask: Tensor
+    """bool (W, K): True on real steps."""
+    start: Tensor
+    """long (W,): the step within its episode at which each window starts."""
+
+    def __len__(self) -> int:
+        return len(self.state_index)
+
+    def batch(self, index: Tensor) -> tuple[dict[str, Tensor], Tensor, Tensor, Tensor, Tensor]:
+        """``(obs (B, L, ...), rtg, actions, timesteps, mask)`` for windows ``index`` (B,), cut to the L <= K
+        steps of the longest window among them.
+
+        Why the cut: padding sits at the right end and the transformer is causal, so steps after every window's
+        last real one change no real step's output; ABIL's operator segments are often shorter than K, and
+        their batches would otherwise be mostly padding.
+        """
+        index = index.to(self.mask.device)
+        mask = self.mask[index]
+        length = max(1, int(mask.sum(1).max())) if len(index) else self.mask.shape[1]
+        cut = slice(0, length)
+        pick = (self.rtg[index, cut], self.actions[index, cut], self.timesteps[index, cut], mask[:, cut])
+        return (index_obs(self.obs, self.state_index[index, cut]), *pick)
+
+    def every(self, stride: int) -> DTWindows:
+        """The windows starting at steps 0, ``stride``, 2 ``stride``, ... of each episode (with ``stride`` = K:
+        about one window per state, none overlapping; every episode keeps its first window, however short).
+
+        Why per episode: every ``stride``-th window of the whole table would drop whole episodes shorter than
+        ``stride`` (one window each); ABIL's operator segments are mostly shorter than K, so the held-out loss
+        that early-stops an operator head would be measured on one or two segments.
+        """
+        keep = torch.nonzero(self.start % stride == 0).squeeze(1)
+        names = ("state_index", "actions", "rtg", "timesteps", "mask", "start")
+        return replace(self, **{name: getattr(self, name)[keep] for name in names})
+
+
+def build_windows(
+    episodes: Sequence[EpisodeLike], context: int, device: torch.device | str | None = None
+) -> DTWindows:
+    """Cut every episode into K-step windows starting at each step 0 .. max(0, T - K).
+
+    Each episode provides ``observations`` (T or T + 1 rows; the final observation is dropped), ``actions``
+    (T,) and ``rewards`` (T,); an optional ``timesteps`` attribute (T,) overrides ``arange(T)`` (ABIL
+    segments that start mid-episode). RTG at step t is ``rewards[t:].sum()``. Windows of episodes shorter
+    than K are right-padded with ``mask`` False.
+    """
+    obs, index, actions, rtg, steps, mask, starts = [], [], [], [], [], [], []
+    offset, ramp = 0, np.arange(context)
+    for ep in episodes:
+        t = len(ep.actions)
+        if t == 0:
+            continue
+        obs.append({key: np.asarray(v)[:t] for key, v in ep.observations.items()})
+        ep_rtg = np.cumsum(np.asarray(ep.rewards, dtype=np.float32)[::-1])[::-1]
+        ep_steps = np.asarray(ep.timesteps) if hasattr(ep, "timesteps") else np.arange(t)
+        pos = np.arange(max(1, t - context + 1))[:, None] + ramp  # (W_ep, K) step within the episode
+        real = pos < t
+        pos = np.where(real, pos, 0)
+        index.append(np.where(real, offset + pos, 0))
+        actions.append(np.where(real, np.asarray(ep.actions, dtype=np.int64)[pos], 0))
+        rtg.append(np.where(real, ep_rtg[pos], 0.0).astype(np.float32))
+        steps.append(np.where(real, ep_steps[pos], 0).astype(np.int64))
+        mask.append(real)
+        starts.append(pos[:, 0])
+        offset += t
+    if not obs:
+        raise ValueError("no non-empty episodes to build windows from")
+
+    def cat(parts: list[np.ndarray]) -> Tensor:
+        return torch.from_numpy(np.concatenate(parts)).to(device)
+
+    tables = (cat(index), cat(actions), cat(rtg), cat(steps), cat(mask))
+    return DTWindows(obs_to_tensors(obs, device), *tables, start=cat(starts))
+
+
+def featurized_windows(windows: DTWindows, encoder: torch.nn.Module) -> DTWindows:
+    """``windows`` with its state table replaced by ``encoder.featurize`` of it (computed once for training)."""
+    return replace(windows, obs=encoder.featurize(windows.obs))
+
+
 def train_dt(
     model: DecisionTransformer,
     train: DTWindows,
@@ -208,3 +305,102 @@ def save_dt(path: str | Path, model: DecisionTransformer, meta: Mapping[str, obj
 def load_dt(path: str | Path, device: str = "cpu") -> DecisionTransformer:
     """Rebuild the :class:`DecisionTransformer` saved by :func:`save_dt`."""
     return load_model(path, DecisionTransformer, DTConfig, device)
+
+
+class DTContext:
+    """Greedy inference for one episode with a rolling K-step context (a :class:`~.base.Policy`).
+
+    The return-to-go stays at ``target_return``: rewards are 0 until the episode succeeds and ends.
+
+    Args:
+        model: a trained :class:`DecisionTransformer`.
+        target_return: the RTG to condition on (default ``model.config.target_return``).
+        action_mask: optional bool (A,) subset always applied (ABIL operator heads).
+        curves: the training curves (``diagnostics["curves"]``).
+    """
+
+    def __init__(
+        self,
+        model: nn.Module,
+        target_return: float | None = None,
+        action_mask: Tensor | None = None,
+        curves: Sequence[dict] | None = None,
+    ) -> None:
+        self.model, self.action_mask = model.eval(), action_mask
+        self.device = next(model.parameters()).device
+        self.target_return = model.config.target_return if target_return is None else target_return
+        self.diagnostics: dict[str, object] = {"curves": list(curves)} if curves else {}
+        self.reset()
+
+    def reset(self, task: object | None = None) -> None:
+        """Start a new episode: clear the context and the step counter."""
+        self.reset_many(task, 1)
+
+    def reset_many(self, task: object | None, count: int) -> None:
+        """Start ``count`` episodes evaluated in lockstep (one context each)."""
+        self._slots = [DTState() for _ in range(count)]
+
+    @property
+    def _states(self) -> list[Tensor]:
+        return self._slots[0].states
+
+    @property
+    def _t(self) -> int:
+        return self._slots[0].t
+
+    def act(
+        self, obs: dict, info: dict | None = None, legal_action_mask: Tensor | np.ndarray | None = None
+    ) -> int:
+        """Append ``obs`` to the context and return the arg-max action (within the masks)."""
+        return self.step([self._slots[0]], [obs], [legal_action_mask])[0]
+
+    def act_many(
+        self, slots: Sequence[int], observations: Sequence[dict], infos: Sequence[dict] | None = None
+    ) -> list[int]:
+        """One step of several episodes (their contexts ``slots``), batched."""
+        return self.step([self._slots[i] for i in slots], observations)
+
+    @torch.no_grad()
+    def step(
+        self,
+        contexts: Sequence[DTState],
+        observations: Sequence[dict],
+        legal: Sequence[Tensor | np.ndarray | None] | None = None,
+    ) -> list[int]:
+        """Append each observation to its context and return the arg-max actions; contexts of equal length
+        share one forward pass."""
+        if not observations:
+            return []
+        k = self.model.config.context
+        encoded = self.model.state_emb(obs_to_tensors(list(observations), self.device))  # (B, C), once each
+        for i, ctx in enumerate(contexts):
+            ctx.states = [*ctx.states, encoded[i : i + 1]][-k:]
+        legal = legal or [None] * len(contexts)
+        actions: list[int] = [0] * len(contexts)
+        for length in sorted({len(ctx.states) for ctx in contexts}):
+            group = [i for i, ctx in enumerate(contexts) if len(ctx.states) == length]
+            logits = self._logits([contexts[i] for i in group], length)  # (G, A)
+            for row, i in zip(logits, group, strict=True):
+                mask = combine_masks(self.action_mask, legal[i], device=self.device)
+                actions[i] = int((row if mask is None else row.masked_fill(~mask, float("-inf"))).argmax())
+        for ctx, action in zip(contexts, actions, strict=True):
+            ctx.actions = [*ctx.actions, action][-k:]
+            ctx.t += 1
+        return actions
+
+    def _logits(self, contexts: Sequence[DTState], length: int) -> Tensor:
+        past = [ctx.actions[-(length - 1) :] if length > 1 else [] for ctx in contexts]
+        actions = torch.tensor([[*p, 0] for p in past], device=self.device)  # (G, L); last is a placeholder
+        steps = torch.stack([torch.arange(c.t - length + 1, c.t + 1, device=self.device) for c in contexts])
+        rtg = torch.full(actions.shape, self.target_return, device=self.device)
+        states = torch.stack([torch.cat(c.states) for c in contexts])  # (G, L, C)
+        return self.model.forward_embedded(states, rtg, actions, steps)[:, -1]
+
+
+@dataclass
+class DTState:
+    """The rolling context of one episode: encoded states (each (1, C)), past actions, step counter."""
+
+    states: list[Tensor] = field(default_factory=list)
+    actions: list[int] = field(default_factory=list)
+    t: int = 0

@@ -11,29 +11,120 @@ or removed: a model trained with one package grounds three. Relations to the age
 are read from the row, whose geometry is relative to the agent. Inputs are categories, geometry and state
 bits only: no object names or ids. f is trained without symbol labels on abduced targets
 (:mod:`.abduction`), through :func:`fit_perception` (epochs with early stopping on held-out demonstrations).
+
+The module reads top to bottom: the pair head's explicit inputs (:func:`pair_features`, :func:`same_category`,
+:func:`shared_factors`: BabyAI's colour), :class:`PerceptionConfig` and :class:`PerceptionNet`, the loss and
+abduced targets, :func:`fit_perception`, building the network from the knowledge base's vocabulary
+(:class:`PerceptionVocabulary`, :func:`make_perception`), and its outputs on stacked states without gradients
+(:func:`predict_atoms`).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
+import numpy as np
 import torch
 import torch.nn.functional as F
 from torch import Tensor, nn
 
-from ..base import LearnerConfig, ProgressFn
-from ..features import (
+from minibehavior_abil.learners.abil.symbolic import PREDICATES, SymbolicModel
+from minibehavior_abil.learners.base import LearnerConfig, ProgressFn
+from minibehavior_abil.learners.features import (
     AGENT_FEATURES,
+    CARRIED,
     CAT,
+    HEIGHT,
+    LEVEL,
     ROW_GEOMETRY_FEATURES,
+    WIDTH,
+    X,
+    Y,
     featurize,
     index_obs,
     is_featurized,
+    obs_to_tensors,
 )
-from ..fitting import TrainingCurve, fit_epochs
-from ..modules import init_parameters, mlp
-from .pairs import PAIR_FEATURES, pair_features, same_category, shared_factors
+from minibehavior_abil.learners.fitting import TrainingCurve, fit_epochs
+from minibehavior_abil.learners.modules import init_parameters, mlp
+from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
+
+PAIR_FEATURES = 10
+"""Explicit geometry per (arg0, arg1) pair, see :func:`pair_features`."""
+
+
+def pair_features(
+    objects: Tensor, mask: Tensor, arg0: Tensor, arg1: Tensor, coord_scale: float = 8.0
+) -> Tensor:
+    """Geometry of row pairs: float (B, A, PAIR_FEATURES) for rows ``arg0``, ``arg1`` (A,) of ``objects``.
+
+    Columns: dx, dy between top-left cells; x and y gaps between the footprints (<= 0 means they overlap on
+    that axis, 1 means they touch); overlap (share a cell); edge-adjacent; level difference; both rows placed
+    (neither carried nor unobservable); arg0 carried; arg1 carried. Geometry is zero unless both are placed.
+    """
+    a, b = objects[:, arg0], objects[:, arg1]  # (B, A, F)
+    m_a, m_b = mask[:, arg0].bool(), mask[:, arg1].bool()
+
+    def extent(o: Tensor) -> tuple[Tensor, Tensor, Tensor, Tensor]:
+        return (
+            o[..., X],
+            o[..., Y],
+            o[..., X] + o[..., WIDTH].clamp(min=1) - 1,
+            o[..., Y] + o[..., HEIGHT].clamp(min=1) - 1,
+        )
+
+    ax0, ay0, ax1, ay1 = extent(a)
+    bx0, by0, bx1, by1 = extent(b)
+    gap_x = torch.maximum(bx0 - ax1, ax0 - bx1)
+    gap_y = torch.maximum(by0 - ay1, ay0 - by1)
+    overlap = (gap_x <= 0) & (gap_y <= 0)
+    adjacent = ((gap_x == 1) & (gap_y <= 0)) | ((gap_y == 1) & (gap_x <= 0))
+    placed = (a[..., CARRIED] == 0) & (b[..., CARRIED] == 0) & m_a & m_b
+    geometry = torch.stack([bx0 - ax0, by0 - ay0, gap_x, gap_y], -1).float() / coord_scale
+    flags = torch.stack([overlap, adjacent], -1).float()
+    level = (a[..., LEVEL] - b[..., LEVEL]).float()[..., None] / 2.0
+    geometry = torch.cat([geometry, flags, level], -1) * placed[..., None]
+    carried = torch.stack([placed, a[..., CARRIED] > 0, b[..., CARRIED] > 0], -1).float()
+    return torch.cat([geometry, carried], -1)
+
+
+def same_category(objects: Tensor, mask: Tensor, arg0: Tensor, arg1: Tensor) -> Tensor:
+    """float (B, A, 1): whether rows ``arg0`` and ``arg1`` (A,) have the same category (0 unless both are real).
+
+    >>> objects = torch.tensor([[[3], [3], [5]]])
+    >>> same_category(objects, torch.ones(1, 3), torch.tensor([0, 0]), torch.tensor([1, 2])).flatten().tolist()
+    [1.0, 0.0]
+    """
+    real = mask[:, arg0].bool() & mask[:, arg1].bool()
+    return ((objects[:, arg0, CAT] == objects[:, arg1, CAT]) & real).float()[..., None]
+
+
+def shared_factors(objects: Tensor, mask: Tensor, arg0: Tensor, arg1: Tensor, table: Tensor) -> Tensor:
+    """float (B, A, F): per category factor, whether rows ``arg0`` and ``arg1`` (A,) share a nonzero value.
+
+    ``table`` (F, C) long gives each factor's value per category index (0: none; indices >= C have none), so
+    two categories with no value never share it; 0 unless both rows are real.
+
+    >>> colour = torch.tensor([[0, 1, 1, 2, 0]])  # categories 1 and 2 share colour 1, 3 has colour 2, 4 none
+    >>> objects = torch.tensor([[[1], [2], [3], [4], [4]]])
+    >>> shared_factors(objects, torch.ones(1, 5), torch.tensor([0, 0, 3]), torch.tensor([1, 2, 4]), colour)
+    tensor([[[1.],
+             [0.],
+             [0.]]])
+    """
+    real = mask[:, arg0].bool() & mask[:, arg1].bool()
+    size = table.shape[1]
+
+    def values(rows: Tensor) -> Tensor:  # (B, A, F)
+        category = objects[:, rows, CAT].long()
+        inside = category < size
+        return torch.where(inside[..., None], table.T[category.clamp(max=size - 1)], 0)
+
+    v0, v1 = values(arg0), values(arg1)
+    return ((v0 == v1) & (v0 > 0) & real[..., None]).float()
 
 
 @dataclass(frozen=True)
@@ -287,3 +378,94 @@ def fit_perception(
         return perception_loss(model, batch[0], atoms, batch[1], batch[2], cfg.loss)
 
     return fit_epochs(net, train, heldout, loss_fn, cfg, stage, progress, seed=seed, span=span)
+
+
+@dataclass(frozen=True)
+class PerceptionVocabulary:
+    """What a perception net's heads are sized by; the knowledge base's domain decides it
+    (:meth:`of`), the default is Mini-BEHAVIOR's."""
+
+    arity: tuple[int, ...] | None = None
+    """Arity (0, 1 or 2) of every predicate, by predicate index (``None``: Mini-BEHAVIOR's predicates)."""
+    same_category: bool = False
+    """Whether the pair head reads a same-category column (BabyAI's description rows)."""
+    static: tuple[int, ...] = ()
+    """Indices of the predicates fixed for a whole episode (read from categories only)."""
+    category_factors: tuple[tuple[int, ...], ...] = ()
+    """Per factor shared across categories (BabyAI: colour, kind), its value per category index."""
+
+    @classmethod
+    def of(cls, model: SymbolicModel) -> PerceptionVocabulary:
+        """The vocabulary of ``model``'s domain."""
+        static = tuple(i for i, p in enumerate(model.predicates) if p in model.static_predicates)
+        factors = tuple(tuple(int(v) for v in f) for f in model.category_factors)
+        return cls(tuple(model.predicate_arity), bool(model.same_category), static, factors)
+
+    def to_meta(self) -> dict[str, Any]:
+        """JSON-like checkpoint metadata (the keys checkpoints have always used)."""
+        return {
+            "predicate_arity": list(self.arity) if self.arity else None,
+            "same_category": self.same_category,
+            "static_indices": list(self.static),
+            "category_factors": [list(f) for f in self.category_factors],
+        }
+
+    @classmethod
+    def from_meta(cls, meta: Mapping[str, Any]) -> PerceptionVocabulary:
+        """The vocabulary :meth:`to_meta` wrote (missing keys: the defaults, as older checkpoints have)."""
+        arity = meta.get("predicate_arity")
+        return cls(
+            tuple(arity) if arity else None,
+            bool(meta.get("same_category", False)),
+            tuple(meta.get("static_indices") or ()),
+            tuple(tuple(f) for f in meta.get("category_factors") or ()),
+        )
+
+
+def make_perception(
+    config, device: torch.device | str, vocabulary: PerceptionVocabulary = PerceptionVocabulary()
+) -> PerceptionNet:
+    """A perception net sized by the ABIL config (its budget: ``perception_max_epochs`` per round) and the
+    ``vocabulary`` (one head column per predicate, the pair head's category columns, the static predicates)."""
+    shared = {f.name: getattr(config, f.name) for f in dataclasses.fields(LearnerConfig)}
+    cfg = PerceptionConfig(**{**shared, "max_epochs": config.perception_max_epochs, "device": str(device)})
+    v = vocabulary
+    arity = [PREDICATE_ARITY[p] for p in PREDICATES] if v.arity is None else list(v.arity)
+    net = PerceptionNet(
+        cfg, arity, same_category=v.same_category, static=v.static, category_factors=v.category_factors
+    )
+    return net.to(device)
+
+
+def stack_states(episodes: Sequence) -> dict[str, np.ndarray]:
+    """Every state of every episode (T + 1 rows each), concatenated."""
+    keys = episodes[0].observations.keys()
+    return {k: np.concatenate([np.asarray(ep.observations[k]) for ep in episodes]) for k in keys}
+
+
+@torch.no_grad()
+def predict_atoms(
+    net: PerceptionNet, obs: dict[str, np.ndarray], atom_index: np.ndarray, device
+) -> np.ndarray:
+    """f's probabilities (M, A) for M stacked states, in chunks."""
+    atoms = torch.as_tensor(atom_index, device=device)
+    n = len(obs["objects"])
+    out = []
+    for start in range(0, n, 512):
+        chunk = {k: v[start : start + 512] for k, v in obs.items()}
+        out.append(net(obs_to_tensors(chunk, device), atoms).cpu().numpy())
+    return np.concatenate(out) if out else np.zeros((0, len(atom_index)))
+
+
+@torch.no_grad()
+def predict_featurized(
+    net: PerceptionNet, features: dict[str, torch.Tensor], atoms: torch.Tensor
+) -> np.ndarray:
+    """f's probabilities (M, A) for states already featurized by ``net.featurize`` (training)."""
+    net.eval()
+    n = len(features["mask"])
+    out = [
+        net(index_obs(features, torch.arange(i, min(n, i + 2048))), atoms).cpu().numpy()
+        for i in range(0, n, 2048)
+    ]
+    return np.concatenate(out) if out else np.zeros((0, len(atoms)))

@@ -7,7 +7,7 @@
    Repeat ``rounds`` times; a start whose held-out loss stays high goes on while it improves. A start that
    still fails (a high loss, or an operator the demonstrations carry out left unexplained) is replaced by
    fresh starts, the best kept (``AbilConfig.restarts``).
-3. Cut every demonstration at the abduced edge firings (:mod:`.segments`): the steps up to a firing belong to
+3. Cut every demonstration at the abduced edge firings (:func:`.operators.segments`): the steps up to a firing belong to
    that edge's operator, with its argument objects marked in a ``roles`` observation; train one policy per
    operator.
 The oracle variant abduces with the true atoms in place of f (an upper bound of the symbolic route).
@@ -29,10 +29,16 @@ from minibehavior_abil.learners.abil.coverage import (
     unexplained_operators,
 )
 from minibehavior_abil.learners.abil.fit import abduce_demonstration, true_atoms
-from minibehavior_abil.learners.abil.perception import AtomTargets, PerceptionNet, fit_perception
-from minibehavior_abil.learners.abil.perception_build import PerceptionVocabulary, make_perception
-from minibehavior_abil.learners.abil.predict import predict_featurized, stack_states
-from minibehavior_abil.learners.abil.segments import Segment, segments
+from minibehavior_abil.learners.abil.operators import Segment, segments
+from minibehavior_abil.learners.abil.perception import (
+    AtomTargets,
+    PerceptionNet,
+    PerceptionVocabulary,
+    fit_perception,
+    make_perception,
+    predict_featurized,
+    stack_states,
+)
 from minibehavior_abil.learners.abil.symbolic import SymbolicModel
 from minibehavior_abil.learners.base import ProgressFn
 from minibehavior_abil.learners.features import obs_to_tensors
