@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import dataclasses
+import typing
 
 import pytest
 
 from minibehavior_abil.learners import LEARNERS, get_learner
-from minibehavior_abil.learners.abil.agent import AbilConfig, AbilDTConfig
+from minibehavior_abil.learners.abil.agent import AbilConfig, AbilDTConfig, Head
+from minibehavior_abil.learners.abil.operators import HEADS
 from minibehavior_abil.learners.base import ContractError, Learner, check_learner, check_policy
 from minibehavior_abil.runner.configs import make_config
 
@@ -88,7 +90,8 @@ def test_policies_need_reset_act_and_both_lockstep_members() -> None:
 
 def test_the_abil_head_is_validated_when_the_config_is_built() -> None:
     assert AbilDTConfig().head == "dt" and AbilConfig().head == "bc"
-    with pytest.raises(ValueError, match="head must be one of bc, dt, got 'gpt'"):
+    assert set(typing.get_args(Head)) == set(HEADS)
+    with pytest.raises(ValueError, match=r"head\n  Input should be 'bc' or 'dt'"):
         AbilConfig(head="gpt")
     with pytest.raises(ValueError, match=r"AbilConfig.head='transformer': Input should be 'bc' or 'dt'"):
         make_config(AbilConfig, {"head": "transformer"}, 0)  # --set abil-bc.head=transformer

@@ -16,6 +16,18 @@ from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
+from pydantic.dataclasses import dataclass as pydantic_dataclass
+
+from minibehavior_abil.learners.settings import (
+    STRICT,
+    Categories,
+    Count,
+    Depth,
+    Device,
+    LearningRate,
+    NonNegative,
+    Share,
+)
 
 
 @dataclass(frozen=True)
@@ -197,7 +209,7 @@ def pop_grounding_accuracy(policy: Policy) -> float:
     return float(pop()) if pop is not None else float("nan")
 
 
-@dataclass(frozen=True)
+@pydantic_dataclass(frozen=True, config=STRICT)
 class LearnerConfig:
     """Fields every built-in learner's hyperparameters share: widths, optimiser, the epoch budget, seed, device.
 
@@ -206,40 +218,40 @@ class LearnerConfig:
     weights are kept, and training stops after ``patience`` epochs without improvement or at ``max_epochs``.
     """
 
-    d_model: int = 64
+    d_model: Count = 64
     """Width of the encoders and heads."""
-    n_head: int = 2
+    n_head: Count = 2
     """Attention heads; must divide ``d_model``."""
-    num_categories: int = 128
+    num_categories: Categories = 128
     """Size of the category embedding table; must exceed every catalog category index."""
-    lr: float = 2e-3
+    lr: LearningRate = 2e-3
     """AdamW learning rate (suited to ``batch_size`` on CPU)."""
-    weight_decay: float = 5e-4
+    weight_decay: NonNegative = 5e-4
     """AdamW weight decay on weight matrices."""
-    batch_size: int = 256
+    batch_size: Count = 256
     """Samples per minibatch (each epoch visits every training sample once, in a seeded random order)."""
-    max_epochs: int = 100
+    max_epochs: Count = 100
     """Upper bound on epochs over the training demonstrations."""
-    min_epoch_steps: int = 40
+    min_epoch_steps: Count = 40
     """An epoch is at least this many minibatches (reshuffled passes over the samples until reached), so that a
     small training set (a rare operator, 50 demonstrations) gets enough updates between two held-out checks; a
     set of more than ``min_epoch_steps * batch_size`` samples is visited exactly once per epoch."""
-    max_epoch_steps: int | None = None
+    max_epoch_steps: Count | None = None
     """If set, an epoch is at most this many minibatches (a fresh random subset of the samples each epoch), so
     that on a large training set the held-out loss is checked, and the patience counted, at least this often
     instead of once per full pass; ``max_epochs`` then bounds the number of such checks. None: full passes."""
-    patience: int = 6
+    patience: Count = 6
     """Stop after this many epochs without a significant new best held-out loss (see ``min_improvement``)."""
-    min_improvement: float = 0.01
+    min_improvement: Share = 0.01
     """A new best held-out loss resets the patience only if it improves on the last such loss by this share of
     it: a loss creeping from 1e-4 to 0.9e-4 is converged (the best weights are still the ones kept)."""
-    converged_loss: float = 1e-3
+    converged_loss: NonNegative = 1e-3
     """Stop as soon as the held-out loss (mean nats per sample) is at most this. A wrong arg-max costs at least
     ln 2, so then at most one held-out sample in 690 can be wrong and more epochs cannot improve held-out
     accuracy; a one-action operator head stops after its first epoch instead of ``patience`` more."""
-    holdout: float = 0.1
+    holdout: Share = 0.1
     """Share of the demonstration episodes held out for early stopping (at least one when there are two)."""
-    seed: int = 0
+    seed: Depth = 0
     """Seeds the weight initialisation, the held-out split, minibatch order and dropout."""
-    device: str = "auto"
+    device: Device = "auto"
     """``auto`` (CUDA if available, else CPU), ``cpu`` or ``cuda[:i]``."""

@@ -15,7 +15,10 @@ from pathlib import Path
 import numpy as np
 import torch
 import torch.nn.functional as F
+from pydantic.dataclasses import dataclass as pydantic_dataclass
 from torch import Tensor, nn
+
+from minibehavior_abil.learners.settings import STRICT, Depth
 
 from .base import EpisodeLike, LearnerConfig, ProgressFn
 from .checkpoints import load_checkpoint, load_model, save_model
@@ -32,12 +35,12 @@ from .modules import (
 )
 
 
-@dataclass(frozen=True)
+@pydantic_dataclass(frozen=True, config=STRICT)
 class BCConfig(LearnerConfig):
     """Hyperparameters of behaviour cloning (YAML keys match the field names; the shared ones are
     :class:`~.base.LearnerConfig`'s)."""
 
-    layers: int = 0
+    layers: Depth = 0
     """Set-attention blocks in the encoder (0: rows are pooled without interacting). 0 by default: BC trains
     2-2.6x faster and was no less successful on validation seeds (``benchmarks/config_ablation.py``,
     benchmarks/README.md)."""

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 import torch
 import torch.nn.functional as F
+from pydantic.dataclasses import dataclass as pydantic_dataclass
 from torch import Tensor, nn
 
 from minibehavior_abil.learners.base import EpisodeLike, LearnerConfig, ProgressFn
@@ -36,30 +37,31 @@ from minibehavior_abil.learners.modules import (
     mask_logits,
     resolve_device,
 )
+from minibehavior_abil.learners.settings import STRICT, Count, Depth, LearningRate, NonNegative, Share
 
 
-@dataclass(frozen=True)
+@pydantic_dataclass(frozen=True, config=STRICT)
 class DTConfig(LearnerConfig):
     """Hyperparameters of the Decision Transformer (the shared ones are :class:`~.base.LearnerConfig`'s)."""
 
-    n_layer: int = 2
+    n_layer: Depth = 2
     """Transformer blocks."""
-    context: int = 10
+    context: Count = 10
     """K, timesteps per context window (3K tokens)."""
-    dropout: float = 0.1
+    dropout: Share = 0.1
     """Dropout on embeddings, attention and MLP outputs."""
-    max_timestep: int = 256
+    max_timestep: Count = 256
     """Size of the timestep embedding table; later timesteps share the last entry."""
-    encoder_layers: int = 0
+    encoder_layers: Depth = 0
     """Set-attention blocks in the state encoder (0: rows pooled without interacting; as for BC, faster at the
     same validation success, ``benchmarks/config_ablation.py``)."""
     target_return: float = 1.0
     """Return-to-go given at inference (1.0 = ask for success)."""
-    lr: float = 1e-3
+    lr: LearningRate = 1e-3
     """AdamW learning rate."""
-    weight_decay: float = 1e-4
+    weight_decay: NonNegative = 1e-4
     """AdamW weight decay on weight matrices."""
-    batch_size: int = 64
+    batch_size: Count = 64
     """Context windows per minibatch."""
 
 

@@ -19,9 +19,9 @@ if TYPE_CHECKING:
 def make_config(config_cls: type, overrides: dict[str, Any], seed: int) -> Any:
     """The learner's dataclass config with overrides applied, every value checked (type and range).
 
-    Unknown fields, values of the wrong type or out of range (:mod:`minibehavior_abil.learners.settings`) and
-    a ``seed`` override (the learner seed also picks the demonstrations, so it comes from ``seed``) raise
-    ``ValueError``.
+    Unknown fields, values of the wrong type or out of the range the field declares
+    (:func:`minibehavior_abil.learners.settings.validated_config`), a negative ``seed`` and a ``seed``
+    override (the learner seed also picks the demonstrations, so it comes from ``seed``) raise ``ValueError``.
     """
     from minibehavior_abil.learners.settings import validated_config
 
@@ -29,6 +29,8 @@ def make_config(config_cls: type, overrides: dict[str, Any], seed: int) -> Any:
         raise ValueError("seed is the learner seed (abil-bench run --seeds, train --seed), not a --set field")
     values = dict(overrides)
     if "seed" in {f.name for f in dataclasses.fields(config_cls)}:
+        if seed < 0:  # a learner seed, whatever bounds the config declares (a plug-in's may declare none)
+            raise ValueError(f"{config_cls.__name__}.seed={seed!r}: a learner seed is at least 0")
         values["seed"] = seed
     return validated_config(config_cls, values)
 

@@ -24,11 +24,12 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import torch
 import torch.nn.functional as F
+from pydantic.dataclasses import dataclass as pydantic_dataclass
 from torch import Tensor, nn
 
 from minibehavior_abil.learners.abil.symbolic import PREDICATES, SymbolicModel
@@ -50,6 +51,7 @@ from minibehavior_abil.learners.features import (
 )
 from minibehavior_abil.learners.fitting import TrainingCurve, fit_epochs
 from minibehavior_abil.learners.modules import init_parameters, mlp
+from minibehavior_abil.learners.settings import STRICT
 from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
 
 PAIR_FEATURES = 10
@@ -127,12 +129,12 @@ def shared_factors(objects: Tensor, mask: Tensor, arg0: Tensor, arg1: Tensor, ta
     return ((v0 == v1) & (v0 > 0) & real[..., None]).float()
 
 
-@dataclass(frozen=True)
+@pydantic_dataclass(frozen=True, config=STRICT)
 class PerceptionConfig(LearnerConfig):
     """Hyperparameters of the perception network and of one fitting phase (one abduction round); the shared
     ones (widths, optimiser, the epoch budget) are :class:`~minibehavior_abil.learners.base.LearnerConfig`'s."""
 
-    loss: str = "bce"
+    loss: Literal["bce", "mse"] = "bce"
     """``bce`` (binary cross-entropy) or ``mse`` (squared error, the abduction objective itself)."""
 
 
