@@ -41,9 +41,9 @@ class BCConfig(LearnerConfig):
     :class:`~.base.LearnerConfig`'s)."""
 
     layers: Depth = 0
-    """Set-attention blocks in the encoder (0: rows are pooled without interacting). 0 by default: BC trains
-    2-2.6x faster and was no less successful on validation seeds (``benchmarks/config_ablation.py``,
-    benchmarks/README.md)."""
+    """Set-attention blocks in the encoder (0: rows are pooled without interacting). 0 by default: a block
+    made training slower without making BC more successful on validation seeds (the runs are in
+    benchmarks/README.md, "Learner configs")."""
 
 
 class BCNet(nn.Module):

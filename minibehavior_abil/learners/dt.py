@@ -53,8 +53,8 @@ class DTConfig(LearnerConfig):
     max_timestep: Count = 256
     """Size of the timestep embedding table; later timesteps share the last entry."""
     encoder_layers: Depth = 0
-    """Set-attention blocks in the state encoder (0: rows pooled without interacting; as for BC, faster at the
-    same validation success, ``benchmarks/config_ablation.py``)."""
+    """Set-attention blocks in the state encoder (0: rows pooled without interacting). 0 by default, as for BC:
+    a block made training slower without more validation success (benchmarks/README.md, "Learner configs")."""
     target_return: float = 1.0
     """Return-to-go given at inference (1.0 = ask for success)."""
     lr: LearningRate = 1e-3

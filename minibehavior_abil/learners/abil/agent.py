@@ -74,7 +74,7 @@ class AbilConfig(LearnerConfig):
     restart_loss: NonNegative = 0.05
     """Held-out perception loss (mean binary cross-entropy on the abduced labels of the held-out training
     demonstrations) above which a start counts as failed. Why 0.05: it lies in the gap between the losses of
-    converged fits and of failed groundings, which are several times apart on every task of both suites."""
+    converged fits and of failed groundings, which are several times apart."""
     facing_weight: NonNegative = 1.0
     """Abduction evidence: cost of an edge firing while the agent does not face the operator's object."""
     firing_bonus: NonNegative = 0.9
@@ -84,14 +84,15 @@ class AbilConfig(LearnerConfig):
     forward_filter: bool = True
     """Whether the run-time state filter never moves back past an observed effect (only descendants of its
     current best state stay possible). Off, a perception that later doubts an effect it saw can send the agent
-    back to redo it. On by default: where it changed success it raised it, and elsewhere it changed nothing."""
+    back to redo it. On by default, so that perception's late doubt cannot undo progress the agent saw."""
     perception_max_epochs: Count = 100
     """Epoch bound of each perception fit (one per round; early stopping on the held-out demonstrations
     usually ends it sooner). 100, the heads' ``max_epochs``: a tighter bound cut fits that were still
     improving."""
     layers: Depth = 0
     """Set-attention blocks in the operator heads' encoders (0: rows pooled without interacting, the argument
-    rows read out directly; faster at the same validation success, ``benchmarks/config_ablation.py``)."""
+    rows read out directly). 0 by default: a block made training slower without more validation success, and
+    a head reading only its argument rows does not depend on how many other objects there are."""
     context: Count = 10
     """DT head: timesteps per context window."""
     kb_perturbation: str = ""

@@ -9,9 +9,9 @@ the next abductions agree. The held-out loss cannot see it (the labels are self-
 no policy for that operator. A start that leaves an evidenced operator unexplained therefore counts as failed
 (:func:`.training.abduction_rounds`).
 
-The same can happen to one *binding* of an operator that fires for others: preparing_salad and
-cleaning_up_the_kitchen_only (100 demonstrations, seed 0) abduced ``open`` of the cabinet and never of the
-refrigerator, so every episode stalled opening a refrigerator perception believed closed. Where an edge's only
+The same can happen to one *binding* of an operator that fires for others: abduction may explain ``open`` of
+a cabinet and never of a refrigerator, and every episode then stalls opening a refrigerator perception believes
+closed (the runs are in benchmarks/README.md, "Why the ABIL defaults are what they are"). Where an edge's only
 argument is the object it faces (``open``, ``pick``, ``toggle_on``), the faced object names the binding the
 demonstration carries out, so :func:`evidenced_bindings` checks those too.
 """
