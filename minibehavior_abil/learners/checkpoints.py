@@ -11,19 +11,22 @@ import io
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import torch
 from torch import nn
 
 from .modules import resolve_device
 
+ModelT = TypeVar("ModelT", bound=nn.Module)
+
 
 @dataclass(frozen=True)
 class Checkpoint:
     """A loaded checkpoint: weights, the config as a plain dict (rebuild with ``Config(**config)``), metadata."""
 
-    state_dict: dict[str, torch.Tensor]
+    state_dict: dict[str, Any]
+    """The weights: tensors by name, or (ABIL) one such dict per network."""
     config: dict[str, Any]
     meta: dict[str, Any]
 
@@ -41,7 +44,8 @@ def save_checkpoint(
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    config_dict = dataclasses.asdict(config) if dataclasses.is_dataclass(config) else dict(config)
+    is_instance = dataclasses.is_dataclass(config) and not isinstance(config, type)
+    config_dict = dataclasses.asdict(config) if is_instance else dict(config)
     payload = {
         "format": 1,
         "state_dict": {k: v.detach().cpu() if torch.is_tensor(v) else v for k, v in state_dict.items()},
@@ -69,9 +73,7 @@ def save_model(path: str | Path, model: nn.Module, meta: Mapping[str, Any] | Non
     save_checkpoint(path, model.state_dict(), model.config, {**info, **(meta or {})})
 
 
-def load_model(
-    path: str | Path, model_cls: type[nn.Module], config_cls: type, device: str = "cpu"
-) -> nn.Module:
+def load_model(path: str | Path, model_cls: type[ModelT], config_cls: type, device: str = "cpu") -> ModelT:
     """Rebuild (in eval mode, on ``device``) a network saved by :func:`save_model`."""
     ckpt = load_checkpoint(path)
     if ckpt.meta.get("class") != model_cls.__name__:

@@ -225,7 +225,7 @@ def build_windows(
     return DTWindows(obs_to_tensors(obs, device), *tables, start=cat(starts))
 
 
-def featurized_windows(windows: DTWindows, encoder: torch.nn.Module) -> DTWindows:
+def featurized_windows(windows: DTWindows, encoder: ObjectSetEncoder) -> DTWindows:
     """``windows`` with its state table replaced by ``encoder.featurize`` of it (computed once for training)."""
     return replace(windows, obs=encoder.featurize(windows.obs))
 
@@ -323,7 +323,7 @@ class DTContext:
 
     def __init__(
         self,
-        model: nn.Module,
+        model: DecisionTransformer,
         target_return: float | None = None,
         action_mask: Tensor | None = None,
         curves: Sequence[dict] | None = None,

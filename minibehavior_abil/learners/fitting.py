@@ -19,7 +19,7 @@ import math
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import asdict, dataclass, field
-from typing import Any, Protocol, TypeVar
+from typing import Any, Generic, Protocol, TypeVar
 
 import numpy as np
 import torch
@@ -42,7 +42,8 @@ class Samples(Protocol):
         ...
 
 
-LossFn = Callable[[nn.Module, Any], Tensor]
+ModelT = TypeVar("ModelT", bound=nn.Module)
+LossFn = Callable[[ModelT, Any], Tensor]
 """``loss_fn(model, batch)``: the mean loss of a minibatch (a scalar tensor)."""
 
 
@@ -101,7 +102,7 @@ def epoch_order(n: int, gen: torch.Generator, subset: int | None, at_least: int)
 
 
 @torch.no_grad()
-def mean_loss(model: nn.Module, samples: Samples, loss_fn: LossFn) -> float:
+def mean_loss(model: ModelT, samples: Samples, loss_fn: LossFn[ModelT]) -> float:
     """The loss over every sample of ``samples`` (chunks weighted by size), in eval mode."""
     was_training = model.training
     model.eval()
@@ -125,10 +126,10 @@ class _Run:
 
 
 def fit_epochs(
-    model: nn.Module,
+    model: ModelT,
     train: Samples,
     heldout: Samples | None,
-    loss_fn: LossFn,
+    loss_fn: LossFn[ModelT],
     config: LearnerConfig,
     stage: str,
     progress: ProgressFn | None = None,
@@ -163,13 +164,13 @@ def fit_epochs(
 
 
 @dataclass(frozen=True)
-class _Fit:
+class _Fit(Generic[ModelT]):
     """The inputs of one :func:`fit_epochs` call that every epoch reads (see its arguments)."""
 
-    model: nn.Module
+    model: ModelT
     train: Samples
     heldout: Samples | None
-    loss_fn: LossFn
+    loss_fn: LossFn[ModelT]
     config: LearnerConfig
     progress: ProgressFn | None
     span: tuple[float, float]
@@ -202,8 +203,8 @@ def _epoch(fit: _Fit, run: _Run, optimizer: torch.optim.Optimizer, gen: torch.Ge
     order = epoch_order(len(fit.train), gen, _epoch_subset(fit), at_least)
     train_loss = _one_epoch(model, fit.train, order, fit.loss_fn, optimizer, config.batch_size, report, run)
     # Without held-out samples the training loss picks the epoch.
-    has_heldout = fit.heldout is not None and len(fit.heldout) > 0
-    score = mean_loss(model, fit.heldout, fit.loss_fn) if has_heldout else train_loss
+    heldout = fit.heldout
+    score = mean_loss(model, heldout, fit.loss_fn) if heldout is not None and len(heldout) > 0 else train_loss
     return _record_epoch(model, run, train_loss, score, config.min_improvement)
 
 
@@ -228,10 +229,10 @@ def _report_end(progress: ProgressFn, curve: TrainingCurve, max_epochs: int, fra
 
 
 def _one_epoch(
-    model: nn.Module,
+    model: ModelT,
     train: Samples,
     order: Tensor,
-    loss_fn: LossFn,
+    loss_fn: LossFn[ModelT],
     optimizer: torch.optim.Optimizer,
     batch_size: int,
     report: Callable[[int, float], None],

@@ -172,14 +172,20 @@ class AbilPolicy:
         if task is not None and (self.model is None or self._task != (task.key, task.variant)):
             self.model = build_symbolic_model(knowledge_for(task.key, self.config.kb_perturbation), task)
             self._task = (task.key, task.variant)
+        self._episodes = [
+            EpisodeMemory(
+                StateFilter(self._grounded(), self.config.facing_weight, self.config.forward_filter)
+            )
+            for _ in range(count)
+        ]
+
+    def _grounded(self) -> SymbolicModel:
+        """The knowledge base grounded on the current task variant (by ``reset``)."""
         if self.model is None:
             raise ValueError(
                 "AbilPolicy.reset(task) needs the episode's TaskSpec the first time (to ground the KB)"
             )
-        self._episodes = [
-            EpisodeMemory(StateFilter(self.model, self.config.facing_weight, self.config.forward_filter))
-            for _ in range(count)
-        ]
+        return self.model
 
     def act(self, obs: dict, info: dict | None = None) -> int:
         """One primitive action."""
@@ -189,21 +195,22 @@ class AbilPolicy:
         self, slots: Sequence[int], observations: Sequence[dict], infos: Sequence[dict | None]
     ) -> list[int]:
         """One primitive action for each of the episodes ``slots``."""
+        model = self._grounded()
         episodes = [self._episodes[i] for i in slots]
         infos = list(infos) if infos is not None else [None] * len(slots)
         states, probs = self._states(episodes, observations, infos)
         for episode, state, p, obs in zip(episodes, states, probs, observations, strict=True):
-            lost = episode.edge >= 0 and not observable(obs, self.model.edge_args[episode.edge])
+            lost = episode.edge >= 0 and not observable(obs, model.edge_args[episode.edge])
             if state != episode.state or episode.edge < 0 or lost:
                 episode.state, episode.tried, episode.heads = state, {}, {}
-                episode.edge = choose_edge(self.model, state, obs, self.model.believed(state, p > 0.5))
+                episode.edge = choose_edge(model, state, obs, model.believed(state, p > 0.5))
         actions = [0] * len(episodes)  # an episode with no edge left (accepting, or stuck) turns left
         groups: dict[str, list[int]] = {}
         for i, episode in enumerate(episodes):
             if episode.edge >= 0:
-                groups.setdefault(self.model.edge_operator[episode.edge], []).append(i)
+                groups.setdefault(model.edge_operator[episode.edge], []).append(i)
         for operator, members in groups.items():
-            views = [with_roles(observations[i], self.model.edge_args[episodes[i].edge]) for i in members]
+            views = [with_roles(observations[i], model.edge_args[episodes[i].edge]) for i in members]
             keys = [_key(observations[i]) for i in members]
             legal = [
                 self._untried(episodes[i], operator, key, observations[i])
@@ -230,7 +237,7 @@ class AbilPolicy:
         knowledge base has no state for (say, a plate picked up by mistake) maps to the nearest state, as it
         would for a perfect perception.
         """
-        model = self.model
+        model = self._grounded()
         if self.config.oracle and all(info is not None and "facts" in info for info in infos):
             probs = np.array([model.atom_truth(info["facts"]) for info in infos], dtype=np.float64)
         else:
@@ -249,19 +256,21 @@ class AbilPolicy:
         """The legal-action mask (None: all) in this observation: the loop breaker's, without interactions
         before the target is in front where the model says they act in front only (:mod:`.choice`)."""
         tried = episode.tried.setdefault(key, set())
-        in_front = target_in_front(self.model, episode.edge, obs)
+        model = self._grounded()
+        in_front = target_in_front(model, episode.edge, obs)
         allowed = self.operators.masks.get(operator)
         mask = loop_breaker_mask(allowed, tried, in_front)
         if mask is None:  # nothing tried, or everything: start over rather than stall
             tried.clear()
-        return front_mask(self.model, episode.edge, allowed, mask, in_front)
+        return front_mask(model, episode.edge, allowed, mask, in_front)
 
     def _score(self, probs: np.ndarray, facts) -> None:
-        truth = self.model.atom_truth(facts)
+        model = self._grounded()
+        truth = model.atom_truth(facts)
         right = (probs > 0.5) == truth
         self._correct += int(right.sum())
         self._total += truth.size
-        for atom, ok in zip(self.model.atoms, right, strict=True):
+        for atom, ok in zip(model.atoms, right, strict=True):
             counts = self._by_predicate.setdefault(atom[0], [0, 0])
             counts[0] += int(ok)
             counts[1] += 1

@@ -180,7 +180,7 @@ def _count_firings(
         edge = int(fired[t])
         if edge < 0 or ref == -1:
             continue  # only one of the two paths fires here: a miss
-        if model.edge_operator[edge] == _reference_operator(labels, model, t, ref):
+        if model.edge_operator[edge] == _reference_operator(labels, model, int(t), ref):
             tally.op_hits += 1
             tally.bind_hits += ref >= 0 and tuple(model.edge_args[edge]) == tuple(model.edge_args[ref])
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Generic, TypeVar
 
 import numpy as np
 import torch
@@ -111,15 +111,18 @@ def _train_dt_head(
     return train_dt(net, build_windows(parts, context, device), held, mask, progress, stage, span)
 
 
-@dataclass(frozen=True)
-class OperatorHead:
-    """How one kind of operator head is built, trained and run."""
+NetT = TypeVar("NetT", bound=torch.nn.Module)
 
-    build: Callable[[Any], torch.nn.Module]
+
+@dataclass(frozen=True)
+class OperatorHead(Generic[NetT]):
+    """How one kind of operator head (its network a ``NetT``) is built, trained and run."""
+
+    build: Callable[[Any], NetT]
     """``build(abil_config)``: a fresh network reading ``NUM_ROLES`` role flags."""
     train: Callable[..., TrainingCurve]
     """``train(net, segments, heldout_segments, action_mask, progress, stage, span)``."""
-    runner: Callable[[torch.nn.Module, torch.Tensor], Any]
+    runner: Callable[[NetT, torch.Tensor], Any]
     """``runner(net, action_mask)``: the greedy policy of a trained network."""
     new_state: Callable[[], Any]
     """Fresh per-episode state (a DT context; nothing for BC)."""
@@ -127,15 +130,15 @@ class OperatorHead:
     """``act(runner, states, observations, legal)``: one batched step for several episodes."""
 
 
-HEADS: dict[str, OperatorHead] = {
-    "bc": OperatorHead(
+HEADS: dict[str, OperatorHead[Any]] = {
+    "bc": OperatorHead[BCNet](
         build=lambda c: BCNet(BCConfig(**_shared(c), layers=c.layers), num_roles=NUM_ROLES),
         train=_train_bc_head,
         runner=lambda net, mask: BCPolicy(net, mask),
         new_state=lambda: None,
         act=lambda runner, states, obs, legal: runner.act_many(range(len(obs)), obs, None, legal),
     ),
-    "dt": OperatorHead(
+    "dt": OperatorHead[DecisionTransformer](
         build=lambda c: DecisionTransformer(
             DTConfig(**_shared(c), context=c.context, encoder_layers=c.layers), num_roles=NUM_ROLES
         ),

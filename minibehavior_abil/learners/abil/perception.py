@@ -164,6 +164,11 @@ class PerceptionNet(nn.Module):
             split trains ``fits`` on a held key, which always fits) is learned as "any key fits any door".
     """
 
+    arity: Tensor
+    local_index: Tensor
+    static: Tensor
+    factor_table: Tensor
+
     def __init__(
         self,
         config: PerceptionConfig,
@@ -376,7 +381,7 @@ def fit_perception(
     atoms = atoms.to(next(net.parameters()).device)
     net.check_atoms(atoms.long(), train.features["objects"].shape[1])
 
-    def loss_fn(model: nn.Module, batch: tuple) -> Tensor:
+    def loss_fn(model: PerceptionNet, batch: tuple) -> Tensor:
         return perception_loss(model, batch[0], atoms, batch[1], batch[2], cfg.loss)
 
     return fit_epochs(net, train, heldout, loss_fn, cfg, stage, progress, seed=seed, span=span)

@@ -195,6 +195,7 @@ def abduction_start(
         probs, paths, held_paths = _abduce_round(net, train, held, atoms, model, config)
         if config.oracle:
             break  # the oracle acts on the true atoms: perception is never used, so it is not trained
+        assert probs is not None  # f's probabilities exist whenever it is not the oracle
         targets = train.targets(paths, model)
         history.append(float(((probs > 0.5) == (targets.targets.cpu().numpy() > 0.5)).mean()))
         held_targets = held.targets(held_paths, model) if held.episodes else None
