@@ -266,49 +266,6 @@ def train_dt(
     )
 
 
-class DTLearner:
-    """The ``dt`` learner: :meth:`fit` trains a :class:`DecisionTransformer` on K-step windows."""
-
-    name = "dt"
-
-    config_cls = DTConfig
-
-    def fit(
-        self,
-        episodes: Sequence[EpisodeLike],
-        config: DTConfig,
-        progress: ProgressFn | None = None,
-        task: object | None = None,
-    ) -> DTContext:
-        """Train on ``episodes`` (a held-out slice of them picks the epoch); return the rolling-context policy."""
-        device = resolve_device(config.device)
-        train_episodes, heldout_episodes = holdout_split(episodes, config.holdout, config.seed)
-        windows = build_windows(train_episodes, config.context, device)
-        heldout = build_windows(heldout_episodes, config.context, device) if heldout_episodes else None
-        num_roles = windows.obs["roles"].shape[-1] if "roles" in windows.obs else 0
-        model = DecisionTransformer(config, num_roles=num_roles).to(device)
-        curve = train_dt(model, windows, heldout, progress=progress)
-        return DTContext(model, curves=[curve.to_dict()])
-
-    def save(self, policy: DTContext, path: str | Path, meta: Mapping[str, object] | None = None) -> None:
-        """Write the policy's transformer, config and training curves atomically."""
-        save_dt(path, policy.model, {**(meta or {}), "curves": policy.diagnostics.get("curves", [])})
-
-    def load(self, path: str | Path, device: str = "cpu") -> DTContext:
-        """The policy saved by :meth:`save`."""
-        return DTContext(load_dt(path, device), curves=load_checkpoint(path).meta.get("curves", []))
-
-
-def save_dt(path: str | Path, model: DecisionTransformer, meta: Mapping[str, object] | None = None) -> None:
-    """Write ``model`` (weights, config, action/role counts and ``meta``) atomically to ``path``."""
-    save_model(path, model, meta)
-
-
-def load_dt(path: str | Path, device: str = "cpu") -> DecisionTransformer:
-    """Rebuild the :class:`DecisionTransformer` saved by :func:`save_dt`."""
-    return load_model(path, DecisionTransformer, DTConfig, device)
-
-
 class DTContext:
     """Greedy inference for one episode with a rolling K-step context (a :class:`~.base.Policy`).
 
@@ -406,3 +363,46 @@ class DTState:
     states: list[Tensor] = field(default_factory=list)
     actions: list[int] = field(default_factory=list)
     t: int = 0
+
+
+class DTLearner:
+    """The ``dt`` learner: :meth:`fit` trains a :class:`DecisionTransformer` on K-step windows."""
+
+    name = "dt"
+
+    config_cls = DTConfig
+
+    def fit(
+        self,
+        episodes: Sequence[EpisodeLike],
+        config: DTConfig,
+        progress: ProgressFn | None = None,
+        task: object | None = None,
+    ) -> DTContext:
+        """Train on ``episodes`` (a held-out slice of them picks the epoch); return the rolling-context policy."""
+        device = resolve_device(config.device)
+        train_episodes, heldout_episodes = holdout_split(episodes, config.holdout, config.seed)
+        windows = build_windows(train_episodes, config.context, device)
+        heldout = build_windows(heldout_episodes, config.context, device) if heldout_episodes else None
+        num_roles = windows.obs["roles"].shape[-1] if "roles" in windows.obs else 0
+        model = DecisionTransformer(config, num_roles=num_roles).to(device)
+        curve = train_dt(model, windows, heldout, progress=progress)
+        return DTContext(model, curves=[curve.to_dict()])
+
+    def save(self, policy: DTContext, path: str | Path, meta: Mapping[str, object] | None = None) -> None:
+        """Write the policy's transformer, config and training curves atomically."""
+        save_dt(path, policy.model, {**(meta or {}), "curves": policy.diagnostics.get("curves", [])})
+
+    def load(self, path: str | Path, device: str = "cpu") -> DTContext:
+        """The policy saved by :meth:`save`."""
+        return DTContext(load_dt(path, device), curves=load_checkpoint(path).meta.get("curves", []))
+
+
+def save_dt(path: str | Path, model: DecisionTransformer, meta: Mapping[str, object] | None = None) -> None:
+    """Write ``model`` (weights, config, action/role counts and ``meta``) atomically to ``path``."""
+    save_model(path, model, meta)
+
+
+def load_dt(path: str | Path, device: str = "cpu") -> DecisionTransformer:
+    """Rebuild the :class:`DecisionTransformer` saved by :func:`save_dt`."""
+    return load_model(path, DecisionTransformer, DTConfig, device)

@@ -8,7 +8,8 @@ are kept, training stops after ``patience`` epochs without improvement, once the
 are restored. :func:`holdout_split` picks the held-out episodes among the *training demonstrations* (their
 seeds are demonstration seeds, which the suite keeps apart from every evaluation seed), so nothing is ever
 tuned on an evaluation episode. The per-epoch losses are returned as a :class:`TrainingCurve`, stored with the
-checkpoint.
+checkpoint. The optimiser (:func:`make_optimizer`, AdamW) and the numerics of the loop (:func:`flush_denormals`)
+close the module.
 """
 
 from __future__ import annotations
