@@ -90,7 +90,7 @@ def abduce_demonstration(
     of every edge fired on a step that evidences it (a completing action while the agent faces the operator's
     object): without it staying is free, so f's uninformative outputs of the first round pick the path with
     the fewest firings, and the next rounds learn those labels (thawing_frozen_food: 3 of 13 firings abduced).
-    The fits report costs without it (zero means explained). Raises :class:`.AbductionError` if no path.
+    The fits report costs without it (zero means explained). Raises :class:`.abduction.AbductionError` if no path.
     """
     actions = np.asarray(episode.actions)
     cost = cost_from_probabilities(probs, model.truth, np.ones_like(model.truth))

@@ -3,7 +3,7 @@
 An atom is an index triple ``(predicate, arg0 row, arg1 row)`` with -1 for unused arguments, so one network
 serves any number of objects. Perception is *argument-local* (design D8'): an atom's probability is a function
 of its argument rows only, never of the other objects. Each row is embedded on its own (category embedding
-plus an MLP of its agent-relative geometry and state bits, :func:`~minibehavior_abil.learners.modules.row_features`);
+plus an MLP of its agent-relative geometry and state bits, :func:`~minibehavior_abil.learners.features.row_features`);
 predicates of arity 0 (``handsfree``) read the agent token, arity 1 the argument's row embedding, arity 2 both
 rows plus explicit pair geometry (offsets, footprint gaps, overlap, adjacency, level difference). There is no
 attention across rows and no pooled context, so an object's atoms do not change when other objects are added

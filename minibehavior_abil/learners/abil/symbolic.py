@@ -1,10 +1,10 @@
-"""The symbolic side of ABIL: a task's grounded FSM as arrays, and an online state filter.
+"""The symbolic side of ABIL: a task's grounded FSM as arrays.
 
 :class:`SymbolicModel` turns the knowledge base grounded on one task variant into what the learner needs:
 the atoms perception predicts (as ``(predicate, row, row)`` index triples), each FSM state's truth assignment,
 the edges with the primitive actions that can make them fire, and each operator's allowed actions. The
-:class:`StateFilter` tracks the most likely FSM state online from perception's probabilities and the actions
-taken, with the same costs and transitions as abduction (a forward Viterbi pass).
+run-time :class:`~.state_filter.StateFilter` tracks the most likely FSM state on it online, from perception's
+probabilities and the actions taken, with the same costs and transitions as abduction (a forward Viterbi pass).
 """
 
 from __future__ import annotations
