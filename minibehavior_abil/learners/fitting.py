@@ -8,24 +8,25 @@ are kept, training stops after ``patience`` epochs without improvement, once the
 are restored. :func:`holdout_split` picks the held-out episodes among the *training demonstrations* (their
 seeds are demonstration seeds, which the suite keeps apart from every evaluation seed), so nothing is ever
 tuned on an evaluation episode. The per-epoch losses are returned as a :class:`TrainingCurve`, stored with the
-checkpoint.
+checkpoint. The optimiser (:func:`make_optimizer`, AdamW) and the numerics of the loop (:func:`flush_denormals`)
+close the module.
 """
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import asdict, dataclass, field
-from typing import Any, Protocol, TypeVar
+from typing import Any, Generic, Protocol, TypeVar
 
 import numpy as np
 import torch
 from torch import Tensor, nn
 
-from .base import LearnerConfig, ProgressFn, TrainingProgress
-from .optim import flush_denormals, make_optimizer
+from minibehavior_abil.learners.base import LearnerConfig, ProgressFn, TrainingProgress
 
 EpisodeT = TypeVar("EpisodeT")
 EVAL_CHUNK = 2048
@@ -42,7 +43,8 @@ class Samples(Protocol):
         ...
 
 
-LossFn = Callable[[nn.Module, Any], Tensor]
+ModelT = TypeVar("ModelT", bound=nn.Module)
+LossFn = Callable[[ModelT, Any], Tensor]
 """``loss_fn(model, batch)``: the mean loss of a minibatch (a scalar tensor)."""
 
 
@@ -101,7 +103,7 @@ def epoch_order(n: int, gen: torch.Generator, subset: int | None, at_least: int)
 
 
 @torch.no_grad()
-def mean_loss(model: nn.Module, samples: Samples, loss_fn: LossFn) -> float:
+def mean_loss(model: ModelT, samples: Samples, loss_fn: LossFn[ModelT]) -> float:
     """The loss over every sample of ``samples`` (chunks weighted by size), in eval mode."""
     was_training = model.training
     model.eval()
@@ -125,10 +127,10 @@ class _Run:
 
 
 def fit_epochs(
-    model: nn.Module,
+    model: ModelT,
     train: Samples,
     heldout: Samples | None,
-    loss_fn: LossFn,
+    loss_fn: LossFn[ModelT],
     config: LearnerConfig,
     stage: str,
     progress: ProgressFn | None = None,
@@ -163,13 +165,13 @@ def fit_epochs(
 
 
 @dataclass(frozen=True)
-class _Fit:
+class _Fit(Generic[ModelT]):
     """The inputs of one :func:`fit_epochs` call that every epoch reads (see its arguments)."""
 
-    model: nn.Module
+    model: ModelT
     train: Samples
     heldout: Samples | None
-    loss_fn: LossFn
+    loss_fn: LossFn[ModelT]
     config: LearnerConfig
     progress: ProgressFn | None
     span: tuple[float, float]
@@ -202,8 +204,8 @@ def _epoch(fit: _Fit, run: _Run, optimizer: torch.optim.Optimizer, gen: torch.Ge
     order = epoch_order(len(fit.train), gen, _epoch_subset(fit), at_least)
     train_loss = _one_epoch(model, fit.train, order, fit.loss_fn, optimizer, config.batch_size, report, run)
     # Without held-out samples the training loss picks the epoch.
-    has_heldout = fit.heldout is not None and len(fit.heldout) > 0
-    score = mean_loss(model, fit.heldout, fit.loss_fn) if has_heldout else train_loss
+    heldout = fit.heldout
+    score = mean_loss(model, heldout, fit.loss_fn) if heldout is not None and len(heldout) > 0 else train_loss
     return _record_epoch(model, run, train_loss, score, config.min_improvement)
 
 
@@ -228,10 +230,10 @@ def _report_end(progress: ProgressFn, curve: TrainingCurve, max_epochs: int, fra
 
 
 def _one_epoch(
-    model: nn.Module,
+    model: ModelT,
     train: Samples,
     order: Tensor,
-    loss_fn: LossFn,
+    loss_fn: LossFn[ModelT],
     optimizer: torch.optim.Optimizer,
     batch_size: int,
     report: Callable[[int, float], None],
@@ -290,3 +292,31 @@ def _reporter(
         progress(TrainingProgress(stage, epoch, max_epochs, fraction, loss, heldout))
 
     return report
+
+
+def make_optimizer(model: nn.Module, lr: float, weight_decay: float) -> torch.optim.Optimizer:
+    """AdamW with weight decay on Linear weights only (minGPT's rule), multi-tensor (``foreach``) updates."""
+    decay: list[nn.Parameter] = []
+    no_decay: list[nn.Parameter] = []
+    for module in model.modules():
+        for name, param in module.named_parameters(recurse=False):
+            if param.requires_grad:
+                (decay if isinstance(module, nn.Linear) and name == "weight" else no_decay).append(param)
+    groups = [{"params": decay, "weight_decay": weight_decay}, {"params": no_decay, "weight_decay": 0.0}]
+    return torch.optim.AdamW(groups, lr=lr, foreach=True)
+
+
+@contextlib.contextmanager
+def flush_denormals() -> Iterator[None]:
+    """Flush denormal floats to zero while training, then restore the setting.
+
+    Why: once an easy head's loss is near zero (a one-action operator), its gradients and Adam moments become
+    denormal, and CPU matrix products on denormals run 10-100x slower (measured: an operator head at 130 ms per
+    step instead of 10). Flushing changes no result that matters (values below 1e-38).
+    """
+    was = torch.set_flush_denormal(True)  # returns whether the CPU supports it
+    try:
+        yield
+    finally:
+        if was:
+            torch.set_flush_denormal(False)

@@ -4,6 +4,8 @@ At run time: f -> state filter (current FSM state) -> the edge the expert would 
 edge whose objects are observable and whose precondition holds, its arguments the nearest; :mod:`.choice`) ->
 that operator's policy (BC or DT head, restricted to the operator's actions, conditioned on its argument
 objects, with a loop breaker that never forces an interaction away from the target) -> primitive action.
+
+The learners' hyperparameters (:class:`AbilConfig` and one subclass per learner row) come first.
 """
 
 from __future__ import annotations
@@ -13,10 +15,11 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import torch
+from pydantic.dataclasses import dataclass as pydantic_dataclass
 
 from minibehavior_abil.learners.abil.choice import (
     choose_edge,
@@ -25,17 +28,97 @@ from minibehavior_abil.learners.abil.choice import (
     observable,
     target_in_front,
 )
-from minibehavior_abil.learners.abil.config import AbilBCConfig, AbilConfig, AbilDTConfig, AbilOracleConfig
-from minibehavior_abil.learners.abil.operators import OperatorPolicies, train_operator_policies
-from minibehavior_abil.learners.abil.perception_build import PerceptionVocabulary, make_perception
-from minibehavior_abil.learners.abil.predict import predict_atoms
-from minibehavior_abil.learners.abil.segments import NUM_ROLES, with_roles
+from minibehavior_abil.learners.abil.operators import (
+    OperatorPolicies,
+    train_operator_policies,
+    with_roles,
+)
+from minibehavior_abil.learners.abil.perception import PerceptionVocabulary, make_perception, predict_atoms
 from minibehavior_abil.learners.abil.state_filter import StateFilter
 from minibehavior_abil.learners.abil.symbolic import SymbolicModel, build_symbolic_model
 from minibehavior_abil.learners.abil.training import abduce_and_segment
-from minibehavior_abil.learners.base import ProgressFn
+from minibehavior_abil.learners.base import LearnerConfig, ProgressFn
 from minibehavior_abil.learners.checkpoints import load_checkpoint, save_checkpoint
 from minibehavior_abil.learners.modules import resolve_device
+from minibehavior_abil.learners.settings import STRICT, Count, Depth, LearningRate, NonNegative
+
+Head = Literal["bc", "dt"]
+
+
+@pydantic_dataclass(frozen=True, config=STRICT)
+class AbilConfig(LearnerConfig):
+    """Hyperparameters of ABIL (perception, abduction rounds, operator policies); the shared ones (widths,
+    optimiser, the epoch budget of every operator head) are :class:`~minibehavior_abil.learners.base.LearnerConfig`'s.
+
+    The runs behind the defaults are in benchmarks/README.md, "Why the ABIL defaults are what they are".
+    """
+
+    head: Head = "bc"
+    """Operator policy head: ``bc`` or ``dt`` (see ``operators.HEADS``)."""
+    oracle: bool = False
+    """Use the true atoms instead of perception (the ``abil-oracle`` diagnostic row)."""
+    rounds: Count = 3
+    """Abduction rounds (abduce, then refit perception) per start."""
+    max_rounds: Count = 10
+    """Rounds a start may have in all: past ``rounds`` it goes on while its held-out loss is above
+    ``restart_loss`` and still falls by a tenth or more per round. Why: a grounding that converges slowly is
+    then given the rounds it needs instead of being judged failed at ``rounds``; 10 bounds what a loss that
+    creeps down can cost."""
+    restarts: Depth = 3
+    """Fresh perception starts tried after the first while the kept start failed: its last held-out loss is
+    above ``restart_loss``, or its abduction leaves an operator the demonstrations carry out unexplained
+    (:mod:`.coverage`). The start explaining the most operators, then with the lowest loss, is kept. Why:
+    abduction from an untrained f can settle on labels that no f fits, or on self-consistent labels that skip
+    an optional edge, and a fresh start (other initial weights) usually does not; a start that converges ends
+    the search, so the restarts cost nothing on the usual fit, and 3 make a failure in every start rare."""
+    restart_loss: NonNegative = 0.05
+    """Held-out perception loss (mean binary cross-entropy on the abduced labels of the held-out training
+    demonstrations) above which a start counts as failed. Why 0.05: it lies in the gap between the losses of
+    converged fits and of failed groundings, which are several times apart."""
+    facing_weight: NonNegative = 1.0
+    """Abduction evidence: cost of an edge firing while the agent does not face the operator's object."""
+    firing_bonus: NonNegative = 0.9
+    """Abduction evidence: cost taken off an edge firing on a step that evidences it (its operator's completing
+    action while the agent faces its object). Without it staying is free and an uninformed f abduces the path
+    with the fewest firings; below 1 (one atom wrong for one step), so the true atoms' path stays the best."""
+    forward_filter: bool = True
+    """Whether the run-time state filter never moves back past an observed effect (only descendants of its
+    current best state stay possible). Off, a perception that later doubts an effect it saw can send the agent
+    back to redo it. On by default, so that perception's late doubt cannot undo progress the agent saw."""
+    perception_max_epochs: Count = 100
+    """Epoch bound of each perception fit (one per round; early stopping on the held-out demonstrations
+    usually ends it sooner). 100, the heads' ``max_epochs``: a tighter bound cut fits that were still
+    improving."""
+    layers: Depth = 0
+    """Set-attention blocks in the operator heads' encoders (0: rows pooled without interacting, the argument
+    rows read out directly). 0 by default: a block made training slower without more validation success, and
+    a head reading only its argument rows does not depend on how many other objects there are."""
+    context: Count = 10
+    """DT head: timesteps per context window."""
+    kb_perturbation: str = ""
+    """Abduce and act with the task's KB perturbed by ``KIND:SEVERITY:SEED`` (``knowledge/_perturbations.yaml``;
+    empty: the KB as written). The demonstrations still come from the expert with the correct KB."""
+
+
+@pydantic_dataclass(frozen=True, config=STRICT)
+class AbilBCConfig(AbilConfig):
+    """ABIL with behaviour-cloning operator heads (``abil-bc``)."""
+
+
+@pydantic_dataclass(frozen=True, config=STRICT)
+class AbilDTConfig(AbilConfig):
+    """ABIL with Decision-Transformer operator heads (``abil-dt``)."""
+
+    head: Head = "dt"
+    lr: LearningRate = 1e-3
+    batch_size: Count = 64
+
+
+@pydantic_dataclass(frozen=True, config=STRICT)
+class AbilOracleConfig(AbilConfig):
+    """ABIL with the true atoms in place of perception (diagnostic upper bound)."""
+
+    oracle: bool = True
 
 
 @dataclass
@@ -89,14 +172,20 @@ class AbilPolicy:
         if task is not None and (self.model is None or self._task != (task.key, task.variant)):
             self.model = build_symbolic_model(knowledge_for(task.key, self.config.kb_perturbation), task)
             self._task = (task.key, task.variant)
+        self._episodes = [
+            EpisodeMemory(
+                StateFilter(self._grounded(), self.config.facing_weight, self.config.forward_filter)
+            )
+            for _ in range(count)
+        ]
+
+    def _grounded(self) -> SymbolicModel:
+        """The knowledge base grounded on the current task variant (by ``reset``)."""
         if self.model is None:
             raise ValueError(
                 "AbilPolicy.reset(task) needs the episode's TaskSpec the first time (to ground the KB)"
             )
-        self._episodes = [
-            EpisodeMemory(StateFilter(self.model, self.config.facing_weight, self.config.forward_filter))
-            for _ in range(count)
-        ]
+        return self.model
 
     def act(self, obs: dict, info: dict | None = None) -> int:
         """One primitive action."""
@@ -106,21 +195,22 @@ class AbilPolicy:
         self, slots: Sequence[int], observations: Sequence[dict], infos: Sequence[dict | None]
     ) -> list[int]:
         """One primitive action for each of the episodes ``slots``."""
+        model = self._grounded()
         episodes = [self._episodes[i] for i in slots]
         infos = list(infos) if infos is not None else [None] * len(slots)
         states, probs = self._states(episodes, observations, infos)
         for episode, state, p, obs in zip(episodes, states, probs, observations, strict=True):
-            lost = episode.edge >= 0 and not observable(obs, self.model.edge_args[episode.edge])
+            lost = episode.edge >= 0 and not observable(obs, model.edge_args[episode.edge])
             if state != episode.state or episode.edge < 0 or lost:
                 episode.state, episode.tried, episode.heads = state, {}, {}
-                episode.edge = choose_edge(self.model, state, obs, self.model.believed(state, p > 0.5))
+                episode.edge = choose_edge(model, state, obs, model.believed(state, p > 0.5))
         actions = [0] * len(episodes)  # an episode with no edge left (accepting, or stuck) turns left
         groups: dict[str, list[int]] = {}
         for i, episode in enumerate(episodes):
             if episode.edge >= 0:
-                groups.setdefault(self.model.edge_operator[episode.edge], []).append(i)
+                groups.setdefault(model.edge_operator[episode.edge], []).append(i)
         for operator, members in groups.items():
-            views = [with_roles(observations[i], self.model.edge_args[episodes[i].edge]) for i in members]
+            views = [with_roles(observations[i], model.edge_args[episodes[i].edge]) for i in members]
             keys = [_key(observations[i]) for i in members]
             legal = [
                 self._untried(episodes[i], operator, key, observations[i])
@@ -147,7 +237,7 @@ class AbilPolicy:
         knowledge base has no state for (say, a plate picked up by mistake) maps to the nearest state, as it
         would for a perfect perception.
         """
-        model = self.model
+        model = self._grounded()
         if self.config.oracle and all(info is not None and "facts" in info for info in infos):
             probs = np.array([model.atom_truth(info["facts"]) for info in infos], dtype=np.float64)
         else:
@@ -166,19 +256,21 @@ class AbilPolicy:
         """The legal-action mask (None: all) in this observation: the loop breaker's, without interactions
         before the target is in front where the model says they act in front only (:mod:`.choice`)."""
         tried = episode.tried.setdefault(key, set())
-        in_front = target_in_front(self.model, episode.edge, obs)
+        model = self._grounded()
+        in_front = target_in_front(model, episode.edge, obs)
         allowed = self.operators.masks.get(operator)
         mask = loop_breaker_mask(allowed, tried, in_front)
         if mask is None:  # nothing tried, or everything: start over rather than stall
             tried.clear()
-        return front_mask(self.model, episode.edge, allowed, mask, in_front)
+        return front_mask(model, episode.edge, allowed, mask, in_front)
 
     def _score(self, probs: np.ndarray, facts) -> None:
-        truth = self.model.atom_truth(facts)
+        model = self._grounded()
+        truth = model.atom_truth(facts)
         right = (probs > 0.5) == truth
         self._correct += int(right.sum())
         self._total += truth.size
-        for atom, ok in zip(self.model.atoms, right, strict=True):
+        for atom, ok in zip(model.atoms, right, strict=True):
             counts = self._by_predicate.setdefault(atom[0], [0, 0])
             counts[0] += int(ok)
             counts[1] += 1
@@ -285,16 +377,3 @@ class AbilOracleLearner(_AbilLearner):
 
     name = "abil-oracle"
     config_cls = AbilOracleConfig
-
-
-__all__ = [
-    "NUM_ROLES",
-    "AbilBCConfig",
-    "AbilBCLearner",
-    "AbilConfig",
-    "AbilDTConfig",
-    "AbilDTLearner",
-    "AbilOracleConfig",
-    "AbilOracleLearner",
-    "AbilPolicy",
-]
