@@ -25,7 +25,7 @@ from minibehavior_abil.learners.abil.abduction import (
 )
 from minibehavior_abil.learners.abil.fit import true_atoms
 from minibehavior_abil.learners.abil.symbolic import SymbolicModel, build_symbolic_model
-from minibehavior_abil.spec.knowledge.parse import load_knowledge
+from minibehavior_abil.spec.knowledge.kb import load_knowledge
 from minibehavior_abil.spec.suite import load_suite
 from minibehavior_abil.spec.task import load_task
 

@@ -33,7 +33,7 @@ from minibehavior_abil.learners.abil.training import abduction_rounds
 from minibehavior_abil.learners.bc import BCConfig, BCNet, train_bc, transition_set, transitions
 from minibehavior_abil.learners.features import index_obs, obs_to_tensors
 from minibehavior_abil.learners.modules import ObjectSetEncoder, mlp
-from minibehavior_abil.spec.knowledge.parse import load_knowledge
+from minibehavior_abil.spec.knowledge.kb import load_knowledge
 
 REFERENCE_BATCH = 64
 REFERENCE_LAYERS = 1

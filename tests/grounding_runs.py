@@ -14,7 +14,7 @@ from minibehavior_abil.learners.abil.predict import predict_featurized
 from minibehavior_abil.learners.abil.symbolic import SymbolicModel, build_symbolic_model
 from minibehavior_abil.learners.abil.training import AbductionResult, Demonstrations, abduction_rounds
 from minibehavior_abil.learners.fitting import holdout_split
-from minibehavior_abil.spec.knowledge.parse import load_knowledge
+from minibehavior_abil.spec.knowledge.kb import load_knowledge
 from minibehavior_abil.spec.suite import load_suite
 from minibehavior_abil.spec.task import load_task
 

@@ -15,7 +15,7 @@ from minibehavior_abil.learners.abil.diagnostics import abduction_accuracy, true
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
 from minibehavior_abil.learners.abil.training import abduction_rounds
 from minibehavior_abil.spec.fsm.machine import follow, load_fsm
-from minibehavior_abil.spec.knowledge.parse import load_knowledge
+from minibehavior_abil.spec.knowledge.kb import load_knowledge
 from minibehavior_abil.spec.task import load_task
 
 pytestmark = pytest.mark.usefixtures("one_torch_thread")

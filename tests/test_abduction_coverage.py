@@ -22,7 +22,7 @@ from minibehavior_abil.learners.abil.fit import true_atoms
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
 from minibehavior_abil.learners.abil.training import abduce_episode
 from minibehavior_abil.spec.babyai import all_babyai_specs
-from minibehavior_abil.spec.knowledge.parse import load_knowledge
+from minibehavior_abil.spec.knowledge.kb import load_knowledge
 from minibehavior_abil.spec.task import TaskSpec, load_task
 
 DEMOS = 3

@@ -16,7 +16,7 @@ from minibehavior_abil.learners.abil.diagnostics import abduction_accuracy, true
 from minibehavior_abil.learners.abil.fit import abduction_cost, true_atoms
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
 from minibehavior_abil.learners.abil.training import abduce_episode
-from minibehavior_abil.spec.knowledge.parse import load_knowledge
+from minibehavior_abil.spec.knowledge.kb import load_knowledge
 from minibehavior_abil.spec.task import load_task
 
 TASK = "thawing_frozen_food"

@@ -17,7 +17,7 @@ from minibehavior_abil.learners.abil import training
 from minibehavior_abil.learners.abil.config import AbilBCConfig, AbilOracleConfig
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
 from minibehavior_abil.learners.fitting import TrainingCurve
-from minibehavior_abil.spec.knowledge.parse import load_knowledge
+from minibehavior_abil.spec.knowledge.kb import load_knowledge
 from minibehavior_abil.spec.task import load_task
 
 TASK = "installing_a_printer"

@@ -26,7 +26,7 @@ from minibehavior_abil.learners.abil.choice import (
 )
 from minibehavior_abil.learners.abil.state_filter import StateFilter, descendants
 from minibehavior_abil.learners.abil.symbolic import NUM_ACTIONS, SymbolicModel, build_symbolic_model
-from minibehavior_abil.spec.knowledge.parse import load_knowledge
+from minibehavior_abil.spec.knowledge.kb import load_knowledge
 
 TASK = "collect_misplaced_items"
 ITEMS = ("necklace_0", "notebook_0", "sock_0", "sock_1")  # every misplaced item but the shoe

@@ -16,7 +16,7 @@ from minibehavior_abil.env.household import HouseholdEnv
 from minibehavior_abil.learners.abil.perception import PerceptionConfig, PerceptionNet
 from minibehavior_abil.learners.abil.symbolic import PREDICATES, build_symbolic_model
 from minibehavior_abil.learners.features import obs_to_tensors
-from minibehavior_abil.spec.knowledge.parse import load_knowledge
+from minibehavior_abil.spec.knowledge.kb import load_knowledge
 from minibehavior_abil.spec.task import TaskSpec
 from minibehavior_abil.spec.vocabulary import PREDICATE_ARITY
 

@@ -29,7 +29,7 @@ from minibehavior_abil.learners.abil.training import abduce_episode
 from minibehavior_abil.spec import task as minibehavior_tasks
 from minibehavior_abil.spec.babyai import all_babyai_specs, load_babyai_task
 from minibehavior_abil.spec.babyai_categories import CATEGORY_INDEX, colour_factor, kind_factor
-from minibehavior_abil.spec.knowledge.parse import load_knowledge
+from minibehavior_abil.spec.knowledge.kb import load_knowledge
 
 SPECS = all_babyai_specs()
 

@@ -13,7 +13,7 @@ from minibehavior_abil.resources import knowledge_dir, knowledge_file
 from minibehavior_abil.spec.babyai import all_babyai_specs, task_keys
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.fsm.machine import check_knowledge_file, follow, load_fsm
-from minibehavior_abil.spec.knowledge.parse import KnowledgeBase, load_knowledge
+from minibehavior_abil.spec.knowledge.kb import KnowledgeBase, load_knowledge
 
 SPECS = all_babyai_specs()
 SEEDS = range(40)

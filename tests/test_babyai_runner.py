@@ -23,7 +23,7 @@ from minibehavior_abil.runner.plan import plan_jobs
 from minibehavior_abil.runner.stages import run_job
 from minibehavior_abil.spec.babyai import BabyTaskSpec
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.knowledge.parse import load_knowledge
+from minibehavior_abil.spec.knowledge.kb import load_knowledge
 from minibehavior_abil.spec.perturb.apply import grounded_signature, knowledge_for
 from minibehavior_abil.spec.perturb.kinds import load_kinds
 from minibehavior_abil.spec.suite import load_suite, parse_suite_file

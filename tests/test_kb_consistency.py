@@ -19,7 +19,7 @@ from minibehavior_abil.experts.expert import Decision, KnowledgeExpert
 from minibehavior_abil.learners.abil.abduction import abduce, edge_allowed_from_actions
 from minibehavior_abil.spec.fsm.machine import follow, load_fsm
 from minibehavior_abil.spec.fsm.model import GroundEdge, GroundFsm
-from minibehavior_abil.spec.knowledge.parse import load_knowledge
+from minibehavior_abil.spec.knowledge.kb import load_knowledge
 from minibehavior_abil.spec.task import TaskSpec, load_task
 
 SEEDS = range(10)

@@ -12,7 +12,7 @@ from minibehavior_abil.spec.checks import validate_paths
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.fsm.machine import check_knowledge_file
 from minibehavior_abil.spec.knowledge.domain import load_domain, parse_domain_file
-from minibehavior_abil.spec.knowledge.parse import (
+from minibehavior_abil.spec.knowledge.kb import (
     KnowledgeBase,
     knowledge_files,
     load_knowledge,

@@ -21,7 +21,7 @@ from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
 from minibehavior_abil.resources import knowledge_dir
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.fsm.machine import check_knowledge_file, follow, ground_fsm, load_fsm
-from minibehavior_abil.spec.knowledge.parse import load_knowledge
+from minibehavior_abil.spec.knowledge.kb import load_knowledge
 from minibehavior_abil.spec.perturb.apply import knowledge_for
 from minibehavior_abil.spec.perturb.operations import OPERATIONS
 from minibehavior_abil.spec.task import TaskSpec, load_task

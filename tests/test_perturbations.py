@@ -10,8 +10,8 @@ import pytest
 
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.knowledge.model import KnowledgeBase
-from minibehavior_abil.spec.knowledge.parse import load_knowledge
+from minibehavior_abil.spec.knowledge.kb import KnowledgeBase
+from minibehavior_abil.spec.knowledge.kb import load_knowledge
 from minibehavior_abil.spec.perturb.apply import (
     PerturbationError,
     grounded_signature,

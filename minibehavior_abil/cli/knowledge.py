@@ -19,7 +19,7 @@ def _kb_for(task: str, perturb: str | None, severity: int, seed: int):
     """The checked KB and lines describing it; exits 2 on bad input or an impossible perturbation."""
     from minibehavior_abil.resources import knowledge_file
     from minibehavior_abil.spec.errors import SpecError
-    from minibehavior_abil.spec.knowledge.parse import load_knowledge
+    from minibehavior_abil.spec.knowledge.kb import load_knowledge
     from minibehavior_abil.spec.perturb.apply import PerturbationError, perturb_knowledge
     from minibehavior_abil.spec.perturb.kinds import Perturbation, load_kinds
 

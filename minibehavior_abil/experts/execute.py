@@ -17,7 +17,7 @@ import numpy as np
 from minibehavior_abil.env import actions, dynamics, predicates
 from minibehavior_abil.env.actions import Action, drop_in_levels, drop_levels
 from minibehavior_abil.env.world import DIR_TO_VEC, Obj, World
-from minibehavior_abil.spec.knowledge.parse import Edge
+from minibehavior_abil.spec.knowledge.kb import Edge
 
 Fact = tuple[str, ...]
 Target = tuple[tuple[int, int], int]

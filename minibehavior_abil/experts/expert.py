@@ -41,7 +41,7 @@ from minibehavior_abil.experts.navigation import Navigator, pose_after
 from minibehavior_abil.spec.fsm.machine import ground_fsm, load_fsm
 from minibehavior_abil.spec.fsm.model import GroundFsm
 from minibehavior_abil.spec.gym_ids import BASE
-from minibehavior_abil.spec.knowledge.parse import KnowledgeBase, load_knowledge
+from minibehavior_abil.spec.knowledge.kb import KnowledgeBase, load_knowledge
 from minibehavior_abil.spec.task import TaskSpec, load_task, variant_names
 
 Fact = tuple[str, ...]

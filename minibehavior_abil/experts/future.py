@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections import deque
 
 from minibehavior_abil.spec.fsm.model import GroundFsm
-from minibehavior_abil.spec.knowledge.parse import KnowledgeBase
+from minibehavior_abil.spec.knowledge.kb import KnowledgeBase
 
 FACE = "face"
 

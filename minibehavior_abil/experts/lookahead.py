@@ -18,7 +18,7 @@ from minibehavior_abil.experts.future import needed_objects
 from minibehavior_abil.experts.navigation import Navigator
 from minibehavior_abil.spec.catalog import load_catalog
 from minibehavior_abil.spec.fsm.model import GroundFsm
-from minibehavior_abil.spec.knowledge.parse import KnowledgeBase
+from minibehavior_abil.spec.knowledge.kb import KnowledgeBase
 from minibehavior_abil.spec.task import TaskSpec
 
 UNREACHABLE = 10_000

@@ -7,7 +7,7 @@ compares them. The learners never read these labels; only the diagnostics and th
 
 The expert's own path is the truth, so comparing it with itself scores 1:
 
->>> from minibehavior_abil.spec.knowledge.parse import load_knowledge
+>>> from minibehavior_abil.spec.knowledge.kb import load_knowledge
 >>> from minibehavior_abil.spec.task import load_task
 >>> from minibehavior_abil.data.expert_episodes import expert_episode
 >>> from minibehavior_abil.learners.abil.symbolic import build_symbolic_model

@@ -15,7 +15,7 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
 from minibehavior_abil.spec import logic
-from minibehavior_abil.spec.knowledge.parse import Edge, KnowledgeBase
+from minibehavior_abil.spec.knowledge.kb import Edge, KnowledgeBase
 from minibehavior_abil.spec.knowledge.syntax import is_wildcard
 from minibehavior_abil.spec.task import TaskSpec
 

@@ -35,7 +35,7 @@ from minibehavior_abil.spec.fsm.initial import InitialStateError
 from minibehavior_abil.spec.fsm.model import Fact, GroundEdge, GroundFsm
 from minibehavior_abil.spec.gym_ids import BASE
 from minibehavior_abil.spec.knowledge.domain import Domain
-from minibehavior_abil.spec.knowledge.parse import KnowledgeBase, load_knowledge, parse_knowledge_file
+from minibehavior_abil.spec.knowledge.kb import KnowledgeBase, load_knowledge, parse_knowledge_file
 from minibehavior_abil.spec.task import TaskSpec
 
 

@@ -15,7 +15,7 @@ from types import MappingProxyType
 from typing import Any
 
 from minibehavior_abil.spec import logic
-from minibehavior_abil.spec.knowledge.model import KnowledgeBase
+from minibehavior_abil.spec.knowledge.kb import KnowledgeBase
 from minibehavior_abil.spec.knowledge.syntax import Param
 
 Site = tuple
