@@ -34,7 +34,7 @@ from minibehavior_abil.spec.perturb.kinds import Kind, Perturbation, load_kinds
 from minibehavior_abil.spec.perturb.operations import OPERATIONS, Context
 from minibehavior_abil.spec.yamlio import load_yaml
 
-__all__ = ["PerturbationError", "Perturbation", "PerturbedKnowledge", "knowledge_for", "perturb_knowledge"]
+__all__ = ["PerturbationError", "PerturbedKnowledge", "knowledge_for", "perturb_knowledge"]
 
 
 class PerturbationError(ValueError):
