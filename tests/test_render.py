@@ -11,11 +11,20 @@ import numpy as np
 import pytest
 from conftest import carry, face, make_world, place
 
-from minibehavior_abil.env import tiles
-from minibehavior_abil.env.drawing import SHAPES
-from minibehavior_abil.env.glyphs import assign_glyphs, glyph_of
-from minibehavior_abil.env.legend import PAD, legend_entries, legend_icon, legend_strip, with_legend
-from minibehavior_abil.env.render import SLOTS, render_frame, view_cells
+from minibehavior_abil.env import render
+from minibehavior_abil.env.render import (
+    PAD,
+    SHAPES,
+    SLOTS,
+    assign_glyphs,
+    glyph_of,
+    legend_entries,
+    legend_icon,
+    legend_strip,
+    render_frame,
+    view_cells,
+    with_legend,
+)
 from minibehavior_abil.spec.catalog import load_catalog
 from minibehavior_abil.spec.errors import SpecError
 
@@ -131,7 +140,7 @@ def test_warm_frame_is_fast():
     env.render()
     best = min(_timed(env.render) for _ in range(5))
     assert best < 0.010, f"warm 16x16 frame took {best * 1000:.1f} ms"
-    assert tiles.tile.cache_info().hits > 0
+    assert render.tile.cache_info().hits > 0
 
 
 def _timed(fn) -> float:
@@ -219,7 +228,7 @@ def test_legend_names_every_category_of_the_task():
 
 
 # Frames of three tasks (seed 0, 16 px cells) as rendered on c064c03, when the colours were a Python table in
-# env/drawing.py; moving them to the catalog's colors: table changed no pixel. (A change to the sampler or the
+# env/render.py; moving them to the catalog's colors: table changed no pixel. (A change to the sampler or the
 # renderer's marks changes these on purpose: recompute them then.)
 FRAME_DIGESTS = {
     "sorting_books": "92d4f7e844c8d346182989bae09f4034b18787507c3c769a66912b3c846d4fff",
@@ -251,7 +260,7 @@ def test_a_new_colour_is_one_line_of_the_catalog(data_copy):
     glyph = assign_glyphs((changed,), catalog.colors)[changed.name]
     assert glyph.rgb == (97, 64, 81)
     key = (glyph.rgb, glyph.shape, glyph.outlined, ())  # what render.item_key gives an item of it
-    cell = tiles.tile(("floor", None, (None, key, None), None, False), 48)
+    cell = render.tile(("floor", None, (None, key, None), None, False), 48)
     x, y = (int(v * 48) for v in SLOTS[1])
     assert tuple(int(c) for c in cell[y, x]) == (97, 64, 81)
     unknown = text.replace("    color: tan\n", "    color: mauve\n", 1)

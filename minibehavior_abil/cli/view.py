@@ -169,8 +169,7 @@ def _random_actions(env: Any, seed: int, count: int) -> list[int]:
 
 def _drawer(env: Any, tile_size: int, highlight: bool, legend: bool) -> Callable[[], Any]:
     """A function drawing the environment's current frame (with the legend strip when asked)."""
-    from minibehavior_abil.env.legend import with_legend
-    from minibehavior_abil.env.render import render_frame
+    from minibehavior_abil.env.render import render_frame, with_legend
 
     def draw() -> Any:
         frame = render_frame(env.world, tile_size, highlight)
