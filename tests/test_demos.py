@@ -25,6 +25,7 @@ from minibehavior_abil.data.demos import (
     load_demos,
     load_episode_actions,
     minari_root,
+    read_privileged,
     verify_demos,
     write_demos,
 )
@@ -35,7 +36,6 @@ from minibehavior_abil.data.episode import (
     stack_episodes,
     str_to_fact,
 )
-from minibehavior_abil.data.privileged import read_privileged
 from minibehavior_abil.data.rollout import record_episode
 from minibehavior_abil.spec.suite import load_suite, suite_names
 
@@ -214,7 +214,7 @@ def test_corrupt_cache_is_regenerated(tmp_path, damage):
 
 def test_interrupted_write_leaves_no_dataset(tmp_path):
     gid, task, variant = CASES[0]
-    import minibehavior_abil.data.storage as storage
+    import minibehavior_abil.data.demos as storage
 
     def crash(*args, **kwargs):
         raise KeyboardInterrupt

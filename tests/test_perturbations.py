@@ -10,8 +10,7 @@ import pytest
 
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.knowledge.kb import KnowledgeBase
-from minibehavior_abil.spec.knowledge.kb import load_knowledge
+from minibehavior_abil.spec.knowledge.kb import KnowledgeBase, load_knowledge
 from minibehavior_abil.spec.perturb.apply import (
     PerturbationError,
     grounded_signature,
