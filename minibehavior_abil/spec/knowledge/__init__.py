@@ -1,1 +1,1 @@
-"""Knowledge bases: the shared domain, per-task FSM files, their syntax, terms and parsed model."""
+"""Knowledge bases: the shared domain, per-task FSM files, their syntax, the parsed knowledge base."""
