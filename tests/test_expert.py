@@ -18,9 +18,8 @@ from minibehavior_abil.env.actions import apply
 from minibehavior_abil.env.household import HouseholdEnv
 from minibehavior_abil.env.world import DIR_TO_VEC, World
 from minibehavior_abil.evaluation import evaluate
-from minibehavior_abil.experts.expert import KnowledgeExpert
+from minibehavior_abil.experts.expert import ExpertLearner, ExpertPolicy, KnowledgeExpert
 from minibehavior_abil.experts.navigation import Navigator
-from minibehavior_abil.experts.policy import ExpertLearner, ExpertPolicy
 from minibehavior_abil.experts.report import expert_lengths, markdown
 from minibehavior_abil.spec.task import TaskSpec, load_task
 

@@ -13,9 +13,7 @@ import pytest
 from minibehavior_abil.data.expert_episodes import expert_episode
 from minibehavior_abil.env.household import HouseholdEnv
 from minibehavior_abil.evaluation import evaluate
-from minibehavior_abil.experts.careful import LayoutExperts, solves
-from minibehavior_abil.experts.expert import ExpertError, KnowledgeExpert
-from minibehavior_abil.experts.policy import ExpertPolicy
+from minibehavior_abil.experts.expert import ExpertError, ExpertPolicy, KnowledgeExpert, LayoutExperts, solves
 from minibehavior_abil.spec.task import load_task
 
 GREEDY_DEAD_ENDS = [("thawing_frozen_food", "base", seed) for seed in (1000172, 1000825, 1000000071)]

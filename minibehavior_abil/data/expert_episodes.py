@@ -24,7 +24,7 @@ def expert_episode(spec: TaskSpec, seed: int) -> Episode:
     """Reset ``spec``'s environment with ``seed`` and record the expert until the goal holds.
 
     The greedy expert first; on a layout where it reaches a dead end, the careful expert
-    (:mod:`minibehavior_abil.experts.careful`), so what the greedy expert solves is recorded as it always was.
+    (:mod:`minibehavior_abil.experts.expert`), so what the greedy expert solves is recorded as it always was.
 
     Raises:
         ExpertError: neither expert reached the goal within the task's ``max_steps`` (never expected: the

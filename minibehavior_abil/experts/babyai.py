@@ -14,7 +14,7 @@ from typing import Any
 from minigrid.utils.baby_ai_bot import BabyAIBot
 
 from minibehavior_abil.env.babyai.env import FROM_MINIGRID, BabyAIEnv
-from minibehavior_abil.experts.policy import ExpertConfig, ExpertLearner
+from minibehavior_abil.experts.expert import ExpertConfig, ExpertLearner
 
 
 class BotExpert:

@@ -23,7 +23,7 @@ LEARNERS: dict[str, str] = {
     "abil-bc": "minibehavior_abil.learners.abil.agent:AbilBCLearner",
     "abil-dt": "minibehavior_abil.learners.abil.agent:AbilDTLearner",
     "abil-oracle": "minibehavior_abil.learners.abil.agent:AbilOracleLearner",
-    "expert": "minibehavior_abil.experts.policy:ExpertLearner",
+    "expert": "minibehavior_abil.experts.expert:ExpertLearner",
     "bot": "minibehavior_abil.experts.babyai:BotLearner",
 }
 ENTRY_POINT_GROUP = "minibehavior_abil.learners"

@@ -28,8 +28,7 @@ from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.fsm.machine import ground_fsm
 from minibehavior_abil.spec.gym_ids import BASE
 from minibehavior_abil.spec.knowledge.domain import Domain
-from minibehavior_abil.spec.knowledge.kb import KnowledgeBase
-from minibehavior_abil.spec.knowledge.kb import load_knowledge, parse_knowledge_file
+from minibehavior_abil.spec.knowledge.kb import KnowledgeBase, load_knowledge, parse_knowledge_file
 from minibehavior_abil.spec.perturb.kinds import Kind, Perturbation, load_kinds
 from minibehavior_abil.spec.perturb.operations import OPERATIONS, Context
 from minibehavior_abil.spec.yamlio import load_yaml
