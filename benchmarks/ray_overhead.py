@@ -25,10 +25,9 @@ import tempfile
 import time
 from pathlib import Path
 
+from minibehavior_abil.runner.cluster import NODE_FAILURE_RETRIES, ray_session, remote_job, store_artefacts
 from minibehavior_abil.runner.options import RunOptions
 from minibehavior_abil.runner.plan import plan_jobs
-from minibehavior_abil.runner.ray_cluster import ray_session
-from minibehavior_abil.runner.ray_executor import NODE_FAILURE_RETRIES, remote_job, store_artefacts
 from minibehavior_abil.runner.ray_local_cluster import local_cluster
 from minibehavior_abil.runner.stages import run_job
 

@@ -93,7 +93,7 @@ def test_validate_checks_the_extra_folders_by_default(extra, monkeypatch):
 
 def test_ray_nodes_get_the_extra_folders_with_the_shipped_package(extra, monkeypatch):
     """The package shipped to Ray nodes carries the extra folders, and the nodes' environment names them."""
-    from minibehavior_abil.runner.ray_cluster import runtime_env, shipped_package
+    from minibehavior_abil.runner.cluster import runtime_env, shipped_package
 
     monkeypatch.setenv("ABIL_BENCH_EXTRA", str(extra))
     code = "from minibehavior_abil.resources import task_file; print(task_file('" + NEW + "'))"

@@ -6,7 +6,7 @@ import signal
 import subprocess
 import sys
 
-from minibehavior_abil.runner.ray_cluster import interruptible_children
+from minibehavior_abil.runner.cluster import interruptible_children
 
 PROBE = [sys.executable, "-c", "import signal; print(signal.getsignal(signal.SIGINT) is signal.SIG_IGN)"]
 

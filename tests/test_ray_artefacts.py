@@ -6,15 +6,15 @@ from __future__ import annotations
 import pytest
 
 from minibehavior_abil.runner.cache import verified_file
-from minibehavior_abil.runner.jobs import checkpoint_path, result_path
-from minibehavior_abil.runner.options import RunOptions
-from minibehavior_abil.runner.plan import plan_jobs
-from minibehavior_abil.runner.ray_executor import (
+from minibehavior_abil.runner.cluster import (
     collect_artefacts,
     driver_inputs,
     remote_job,
     store_artefacts,
 )
+from minibehavior_abil.runner.jobs import checkpoint_path, result_path
+from minibehavior_abil.runner.options import RunOptions
+from minibehavior_abil.runner.plan import plan_jobs
 from minibehavior_abil.runner.stages import run_job
 
 
@@ -103,7 +103,7 @@ def test_a_fresh_node_returns_checkpoint_digest_and_results_but_no_demonstration
 def test_store_writes_sidecars_last_and_stays_inside_the_cache(tmp_path, monkeypatch):
     order = []
     monkeypatch.setattr(
-        "minibehavior_abil.runner.ray_executor.atomic_write_bytes", lambda path, data: order.append(path.name)
+        "minibehavior_abil.runner.cluster.atomic_write_bytes", lambda path, data: order.append(path.name)
     )
     store_artefacts(
         tmp_path, {"checkpoints/a.pt.sha256.json": b"{}", "checkpoints/a.pt": b"x", "results/r.json": b"{}"}

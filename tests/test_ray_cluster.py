@@ -28,10 +28,9 @@ from typer.testing import CliRunner
 from minibehavior_abil import cli
 from minibehavior_abil.reporting.rows import read_rows
 from minibehavior_abil.runner.cache import verified_file
+from minibehavior_abil.runner.cluster import ray_session, run_on_ray
 from minibehavior_abil.runner.options import RunOptions
 from minibehavior_abil.runner.plan import plan_jobs
-from minibehavior_abil.runner.ray_cluster import ray_session
-from minibehavior_abil.runner.ray_executor import run_on_ray
 from minibehavior_abil.runner.ray_local_cluster import local_cluster
 
 ray = pytest.importorskip("ray")

@@ -1,4 +1,4 @@
-"""A Ray node that cannot run a job is named before the run and gets no jobs (``runner/ray_probe.py``).
+"""A Ray node that cannot run a job is named before the run and gets no jobs (``runner/cluster.py``).
 
 The cluster (``ray.cluster_utils.Cluster`` on this machine) has a head with no CPU, so every job runs on a
 worker, and a worker whose Python cannot import gymnasium: it starts with a ``PYTHONPATH`` holding a
@@ -19,19 +19,19 @@ from typer.testing import CliRunner
 
 from minibehavior_abil import cli
 from minibehavior_abil.reporting.rows import read_rows
-from minibehavior_abil.runner.failures import failures_path
-from minibehavior_abil.runner.ray_cluster import ClusterError
-from minibehavior_abil.runner.ray_local_cluster import local_cluster
-from minibehavior_abil.runner.ray_probe import (
+from minibehavior_abil.runner.cluster import (
     CODE,
     JOB_MODULES,
     PROBE_SECONDS,
+    ClusterError,
     NodeCheck,
     check_nodes,
     environment_probe,
     method_modules,
     problems,
 )
+from minibehavior_abil.runner.failures import failures_path
+from minibehavior_abil.runner.ray_local_cluster import local_cluster
 
 ray = pytest.importorskip("ray")
 

@@ -152,7 +152,7 @@ def _run_planned(options: RunOptions, planned: list[Job], verbose: bool = False)
     with the file holding its traceback, or the traceback itself when ``verbose``)."""
     csv_path = leaderboard_csv(options)
     announce(options, planned)
-    from minibehavior_abil.runner.ray_cluster import ClusterError
+    from minibehavior_abil.runner.cluster import ClusterError
 
     try:
         rows, failures = run_suite(options, planned)
@@ -258,7 +258,7 @@ def _check_executor(executor: str, ray_address: str | None) -> None:
         return
     if importlib.util.find_spec("ray") is None:
         fail("--executor ray needs the optional extra: pip install 'minibehavior-abil[ray]'")
-    from minibehavior_abil.runner.ray_cluster import ClusterError, check_address
+    from minibehavior_abil.runner.cluster import ClusterError, check_address
 
     try:  # before planning: an unreachable cluster is one line, not a progress bar
         check_address(ray_address)

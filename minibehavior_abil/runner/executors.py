@@ -155,7 +155,7 @@ def _run_pool(run: _Run, jobs: list[Job], rows: Rows, progress: RunProgress) -> 
 
 
 def _run_ray(run: _Run) -> Rows:
-    from minibehavior_abil.runner.ray_executor import run_on_ray
+    from minibehavior_abil.runner.cluster import run_on_ray
 
     rows: Rows = []
     with RunProgress(run.console, f"{run.title} on ray", len(run.jobs)) as progress:
@@ -224,7 +224,7 @@ def execute(
         console: where the progress bars go (default: stderr).
         title: the label of the overall progress bar.
         ray_address: the Ray cluster to join (``None``: ``RAY_ADDRESS``, else a local instance); see
-            :mod:`minibehavior_abil.runner.ray_cluster`, whose ``ClusterError`` says when it cannot be used.
+            :mod:`minibehavior_abil.runner.cluster`, whose ``ClusterError`` says when it cannot be used.
         work: what each job runs (default :func:`~minibehavior_abil.runner.stages.run_job`); another function
             runs on the local executor only.
     """

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from minibehavior_abil.runner.ray_cluster import interruptible_children
+from minibehavior_abil.runner.cluster import interruptible_children
 
 CLIENT_SERVER_START_SECONDS = 120.0
 """How long the head's Ray Client server may take to listen (a Python process started on a busy machine)."""
@@ -78,7 +78,7 @@ class LocalCluster:
         self.nodes.clear()
 
     def busy_nodes(self) -> list[str]:
-        """The live nodes holding a job's scratch cache right now (see ``ray_executor.remote_job``)."""
+        """The live nodes holding a job's scratch cache right now (see ``cluster.remote_job``)."""
         return [name for name in self.nodes if any(self.node_dirs[name].glob("abil-job-*"))]
 
     def node_id(self, name: str) -> str:
