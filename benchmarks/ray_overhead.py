@@ -1,8 +1,8 @@
 """What ``--executor ray`` adds to each job, measured on a local two-node cluster in this run.
 
-The cluster (``minibehavior_abil.runner.ray_local_cluster``) has a head with no CPUs (it only coordinates, like the
-driver's machine of a real cluster) and one worker node with one CPU, each a separate set of processes with
-its own temporary directory. Measured:
+The cluster (``tests/ray_local_cluster.py``, test scaffolding the package does not ship) has a head with no
+CPUs (it only coordinates, like the driver's machine of a real cluster) and one worker node with one CPU,
+each a separate set of processes with its own temporary directory. Measured:
 
 * joining the cluster and shipping the package (once per run);
 * a cold worker (process start, runtime_env unpacking, importing torch and the package: once per worker);
@@ -19,6 +19,7 @@ The JSON feeds ``benchmarks/suite_time.py --ray-overhead``.
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import statistics
 import tempfile
@@ -28,8 +29,21 @@ from pathlib import Path
 from minibehavior_abil.runner.cluster import NODE_FAILURE_RETRIES, ray_session, remote_job, store_artefacts
 from minibehavior_abil.runner.options import RunOptions
 from minibehavior_abil.runner.plan import plan_jobs
-from minibehavior_abil.runner.ray_local_cluster import local_cluster
 from minibehavior_abil.runner.stages import run_job
+
+
+def _load_local_cluster():
+    """``local_cluster`` of ``tests/ray_local_cluster.py``, loaded from its file (it is not in the package)."""
+    path = Path(__file__).resolve().parent.parent / "tests" / "ray_local_cluster.py"
+    spec = importlib.util.spec_from_file_location("ray_local_cluster", path)
+    if spec is None or spec.loader is None:
+        raise FileNotFoundError(path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.local_cluster
+
+
+local_cluster = _load_local_cluster()
 
 
 def probe_jobs(seeds: int, steps: int) -> list:

@@ -22,6 +22,7 @@ import tomllib
 from pathlib import Path
 
 import pytest
+from ray_local_cluster import local_cluster
 from signals import default_sigint
 from typer.testing import CliRunner
 
@@ -31,7 +32,6 @@ from minibehavior_abil.runner.cache import verified_file
 from minibehavior_abil.runner.cluster import ray_session, run_on_ray
 from minibehavior_abil.runner.options import RunOptions
 from minibehavior_abil.runner.plan import plan_jobs
-from minibehavior_abil.runner.ray_local_cluster import local_cluster
 
 ray = pytest.importorskip("ray")
 

@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from ray_local_cluster import local_cluster
 from typer.testing import CliRunner
 
 from minibehavior_abil import cli
@@ -31,7 +32,6 @@ from minibehavior_abil.runner.cluster import (
     problems,
 )
 from minibehavior_abil.runner.failures import failures_path
-from minibehavior_abil.runner.ray_local_cluster import local_cluster
 
 ray = pytest.importorskip("ray")
 
