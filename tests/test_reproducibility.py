@@ -12,7 +12,7 @@ from synthetic_rows import make_row
 
 from minibehavior_abil.reporting.cells import SPREAD_MARK, SPREAD_STD
 from minibehavior_abil.reporting.rows import COLUMNS, ResultRow, format_csv, read_rows, upsert_rows
-from minibehavior_abil.runner import machine
+from minibehavior_abil.runner import provenance
 
 TIMING_COLUMNS = frozenset(
     {"seconds_per_episode", "train_seconds", "train_cpu_seconds", "eval_cpu_seconds", "date"}
@@ -40,7 +40,7 @@ def test_the_same_job_on_two_fresh_caches_gives_identical_rows(tmp_path):
     assert len(first) == 2  # basic and gen
     assert [_result_columns(row) for row in first] == [_result_columns(row) for row in second]
     for row in first:  # where it was computed: a benchmark worker runs one torch thread
-        assert row.cpu_model == machine.cpu_model() != ""
+        assert row.cpu_model == provenance.cpu_model() != ""
         assert (row.torch_version, row.torch_threads) == (torch.__version__, 1)
         assert 0 < row.train_cpu_seconds < 10 * row.train_seconds and row.eval_cpu_seconds > 0  # process time
 
@@ -51,11 +51,11 @@ def test_the_cpu_model_is_the_first_model_name_of_cpuinfo(tmp_path, monkeypatch)
         "processor\t: 0\nvendor_id\t: GenuineIntel\nmodel name\t: Intel(R) Xeon(R)  CPU @ 2.20GHz\n\n"
         "processor\t: 1\nmodel name\t: Other\n"
     )
-    monkeypatch.setattr(machine, "CPUINFO", cpuinfo)
-    assert machine.cpu_model() == "Intel(R) Xeon(R) CPU @ 2.20GHz"
-    monkeypatch.setattr(machine, "CPUINFO", tmp_path / "missing")
-    monkeypatch.setattr(machine.platform, "processor", lambda: "arm")
-    assert machine.cpu_model() == "arm"
+    monkeypatch.setattr(provenance, "CPUINFO", cpuinfo)
+    assert provenance.cpu_model() == "Intel(R) Xeon(R) CPU @ 2.20GHz"
+    monkeypatch.setattr(provenance, "CPUINFO", tmp_path / "missing")
+    monkeypatch.setattr(provenance.platform, "processor", lambda: "arm")
+    assert provenance.cpu_model() == "arm"
 
 
 def test_rows_without_the_machine_columns_still_read(tmp_path):

@@ -19,7 +19,7 @@ from minibehavior_abil.runner.cache import config_hash, read_record, seal_file, 
 from minibehavior_abil.runner.configs import make_config
 from minibehavior_abil.runner.jobs import EvalTarget, Job, checkpoint_path, result_path, running_marker
 from minibehavior_abil.runner.keys import code_hash, demos_source
-from minibehavior_abil.runner.machine import machine_columns
+from minibehavior_abil.runner.provenance import machine_columns
 
 SUCCESS_STEPS = "success_steps"
 """The evaluation record's per-episode step to success (``None``: never), kept out of the row: the row holds
@@ -119,7 +119,7 @@ class Trained:
     """CPU seconds of the worker process during ``fit`` (NaN for checkpoints cached before it was recorded)."""
     diagnostics: dict[str, Any]
     machine: dict[str, Any]
-    """Where it was trained (:func:`~minibehavior_abil.runner.machine.machine_columns`)."""
+    """Where it was trained (:func:`~minibehavior_abil.runner.provenance.machine_columns`)."""
 
 
 def _trained_policy(job: Job, cache: Path, report: Report) -> Trained:
