@@ -21,9 +21,8 @@ from pathlib import Path
 from typing import Any
 
 from minibehavior_abil.reporting.cells import cells, num, signed, table
-from minibehavior_abil.reporting.configs import presets_title
 from minibehavior_abil.reporting.rows import LeaderboardError, read_rows
-from minibehavior_abil.reporting.suite_rows import load_suite_rows, ordered_methods
+from minibehavior_abil.reporting.suite_rows import load_suite_rows, ordered_methods, presets_title
 
 CELL_COLUMNS: tuple[str, ...] = (
     "split",
@@ -133,7 +132,7 @@ class Comparison:
     suite: str
     notes: tuple[str, str]
     presets: tuple[str, str]
-    """``", preset `paper`"`` per file (:func:`~minibehavior_abil.reporting.configs.presets_title`)."""
+    """``", preset `paper`"`` per file (:func:`~minibehavior_abil.reporting.suite_rows.presets_title`)."""
     columns: tuple[str, ...]
     """The cell columns compared (:data:`CELL_COLUMNS` minus the ignored ones); keys end with the method."""
     common: tuple[CellDiff, ...]
