@@ -64,9 +64,10 @@ from importlib.metadata import entry_points
 from pathlib import Path
 from typing import Any
 
+from minibehavior_abil.files import atomic_write_bytes
 from minibehavior_abil.learners import ENTRY_POINT_GROUP, LEARNERS
 from minibehavior_abil.resources import ENV_VAR, EXTRA_VAR, data_root, extra_roots
-from minibehavior_abil.runner.cache import atomic_write_bytes, read_record, verified_file
+from minibehavior_abil.runner.cache import read_record, verified_file
 from minibehavior_abil.runner.jobs import Job, checkpoint_path, result_path
 from minibehavior_abil.runner.stages import run_job
 
