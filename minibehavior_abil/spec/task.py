@@ -116,7 +116,7 @@ def check_formula(
     category_args: bool = False,
 ) -> None:
     """Quantified categories exist, predicates and arities are known, every argument names an object, and
-    every placement is possible for the categories it names (``spec.relations``).
+    every placement is possible for the categories it names (:func:`relation_problem`).
 
     ``category_args``: the second argument may be a category (init placements: any free instance of it).
     """
