@@ -146,7 +146,11 @@ def _tokenize(text: str) -> list[str]:
     return text.replace("(", " ( ").replace(")", " ) ").split()
 
 
-def _read(tokens: list[str], pos: int) -> tuple[object, int]:
+Tree = str | list["Tree"]
+"""A parsed s-expression before it is checked: a symbol or a parenthesised list of trees."""
+
+
+def _read(tokens: list[str], pos: int) -> tuple[Tree, int]:
     if pos >= len(tokens):
         raise LogicError("unexpected end of formula: a '(' is not closed")
     token = tokens[pos]
@@ -154,7 +158,7 @@ def _read(tokens: list[str], pos: int) -> tuple[object, int]:
         raise LogicError(f"unexpected ')' at token {pos + 1}")
     if token != "(":
         return token, pos + 1
-    items: list[object] = []
+    items: list[Tree] = []
     pos += 1
     while pos < len(tokens) and tokens[pos] != ")":
         item, pos = _read(tokens, pos)
@@ -164,25 +168,27 @@ def _read(tokens: list[str], pos: int) -> tuple[object, int]:
     return items, pos + 1
 
 
-def _quantifier(head: str, items: list[object]) -> Expr:
-    if len(items) != 3 or not isinstance(items[1], list):
+def _quantifier(head: str, items: list[Tree]) -> Expr:
+    decl = items[1] if len(items) == 3 else None
+    if not isinstance(decl, list):
         raise LogicError(f"({head} (?var - category ...) body) expects a variable list and one body")
-    decl = items[1]
-    if len(decl) < 3 or decl[1] != "-" or not all(isinstance(t, str) for t in decl):
+    names = [t for t in decl if isinstance(t, str)]
+    if len(names) < 3 or len(names) != len(decl) or names[1] != "-":
         raise LogicError(f"{head}: variable declaration must look like (?x - category), got {decl}")
-    var, types = decl[0], tuple(decl[2:])
-    if not isinstance(var, str) or not var.startswith("?"):
+    var, types = names[0], tuple(names[2:])
+    if not var.startswith("?"):
         raise LogicError(f"{head}: variable names start with '?', got {var!r}")
     body = _build(items[2])
     return Exists(var, types, body) if head == "exists" else Forall(var, types, body)
 
 
-def _counting(items: list[object]) -> Expr:
-    if len(items) != 4 or not isinstance(items[1], list) or len(items[1]) != 1:
+def _counting(items: list[Tree]) -> Expr:
+    counted = items[1] if len(items) == 4 else None
+    if not isinstance(counted, list) or len(counted) != 1:
         raise LogicError(
             "(forn (n) (?var - category ...) body) expects a count, a variable list and one body"
         )
-    count = items[1][0]
+    count = counted[0]
     if not isinstance(count, str) or not count.isdigit():
         raise LogicError(f"forn: the count must be a non-negative integer, got {count!r}")
     inner = _quantifier("forall", ["forall", items[2], items[3]])
@@ -190,7 +196,7 @@ def _counting(items: list[object]) -> Expr:
     return ForN(int(count), inner.var, inner.types, inner.body)
 
 
-def _build(tree: object) -> Expr:
+def _build(tree: Tree) -> Expr:
     if isinstance(tree, str):
         raise LogicError(f"expected a parenthesised formula, got the bare symbol {tree!r}")
     if not tree:
@@ -214,12 +220,14 @@ def _build(tree: object) -> Expr:
     if head == "forn":
         return _counting(tree)
     if head == "exactly":
-        if not rest or not isinstance(rest[0], list) or len(rest[0]) != 1 or not str(rest[0][0]).isdigit():
+        counted = rest[0] if rest else None
+        if not isinstance(counted, list) or len(counted) != 1 or not str(counted[0]).isdigit():
             raise LogicError("(exactly (n) formula ...) expects a count and formulas")
-        return Exactly(int(rest[0][0]), tuple(_build(item) for item in rest[1:]))
-    if not all(isinstance(arg, str) for arg in rest):
+        return Exactly(int(str(counted[0])), tuple(_build(item) for item in rest[1:]))
+    args = [arg for arg in rest if isinstance(arg, str)]
+    if len(args) != len(rest):
         raise LogicError(f"arguments of predicate {head!r} must be names or ?variables")
-    return Atom(head, tuple(rest))  # type: ignore[arg-type]
+    return Atom(head, tuple(args))
 
 
 def parse(text: str) -> Expr:
