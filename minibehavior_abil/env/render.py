@@ -44,7 +44,7 @@ import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from minigrid.utils.rendering import (
@@ -59,6 +59,9 @@ from minigrid.utils.rendering import (
 
 from minibehavior_abil.env.world import DIR_TO_VEC, Obj, World
 from minibehavior_abil.spec.catalog import ObjectCategory, load_catalog
+
+if TYPE_CHECKING:
+    import pygame
 
 __all__ = ["HumanWindow", "SLOTS", "furniture_key", "item_key", "render_frame", "view_cells"]
 
@@ -187,7 +190,8 @@ def assign_glyphs(categories: tuple[ObjectCategory, ...], colors: Mapping[str, R
         rank = taken.get(group, 0)
         taken[group] = rank + 1
         shape = SHAPES[rank % len(SHAPES)]
-        out[category.name] = Glyph(category.color, tuple(colors[category.color]), shape, rank >= len(SHAPES))
+        r, g, b = colors[category.color]
+        out[category.name] = Glyph(category.color, (r, g, b), shape, rank >= len(SHAPES))
     return out
 
 
@@ -321,6 +325,7 @@ def _draw_base(img: np.ndarray, base: Any, gridlines: bool) -> None:
         paint(img, GRID, ("rect", 0, 1, 0, 0.031))
     if base != "floor":  # ("door", wall_runs_vertically)
         vertical = base[1]
+        jambs: tuple[Spec, Spec]
         if vertical:
             jambs = (("rect", 0, 1, 0, 0.12), ("rect", 0, 1, 0.88, 1))
         else:
@@ -377,7 +382,8 @@ def item_key(obj: Obj) -> ItemKey:
 
 def furniture_key(obj: Obj, x: int, y: int) -> FurnitureKey:
     """Colour, glyph, style (hollow, seam, legs, pillow, burners), cell offset in the footprint, footprint, states."""
-    cat, closed = obj.category, not obj.states.get("open", True)
+    assert obj.pos is not None, f"{obj.name} is furniture, never carried"
+    (left, top), cat, closed = obj.pos, obj.category, not obj.states.get("open", True)
     style = (
         bool(cat.contain_levels) and not closed,
         closed,
@@ -391,8 +397,8 @@ def furniture_key(obj: Obj, x: int, y: int) -> FurnitureKey:
         glyph.shape,
         glyph.outlined,
         style,
-        x - obj.pos[0],
-        y - obj.pos[1],
+        x - left,
+        y - top,
         *cat.footprint,
         _marks(obj),
     )
@@ -437,13 +443,25 @@ def render_frame(world: World, tile_size: int = 32, highlight_view: bool = False
     return frame
 
 
+def _wrap(font: pygame.font.Font, text: str, width: int) -> list[str]:
+    """``text`` cut into lines no wider than ``width`` pixels in ``font``."""
+    lines, line = [], ""
+    for word in text.split():
+        trial = f"{line} {word}".strip()
+        if line and font.size(trial)[0] > width:
+            lines.append(line)
+            trial = word
+        line = trial
+    return [*lines, line] if line else lines
+
+
 class HumanWindow:
     """A pygame window showing frames with a caption underneath (like minigrid's ``human`` render mode)."""
 
     def __init__(self, title: str = "minibehavior-abil") -> None:
         self.title = title
-        self._screen = None
-        self._font = None
+        self._screen: pygame.Surface | None = None
+        self._font: pygame.font.Font | None = None
 
     def show(self, frame: np.ndarray, caption: str = "") -> None:
         """Display ``frame`` (H, W, 3 uint8) with up to three lines of ``caption`` below it."""
@@ -452,29 +470,20 @@ class HumanWindow:
 
         height, width = frame.shape[:2]
         bar = 66
-        if self._screen is None or self._screen.get_size() != (width, height + bar):
+        screen, font = self._screen, self._font
+        if screen is None or font is None or screen.get_size() != (width, height + bar):
             pygame.display.init()
             pygame.font.init()
-            self._screen = pygame.display.set_mode((width, height + bar))
+            screen = self._screen = pygame.display.set_mode((width, height + bar))
             pygame.display.set_caption(self.title)
-            self._font = pygame.font.Font(None, 20)
-        self._screen.fill((255, 255, 255))
+            font = self._font = pygame.font.Font(None, 20)
+        screen.fill((255, 255, 255))
         surface = pygame.surfarray.make_surface(np.ascontiguousarray(frame.transpose(1, 0, 2)))
-        self._screen.blit(surface, (0, 0))
-        for i, line in enumerate(self._wrap(caption, width - 12)[:3]):
-            self._screen.blit(self._font.render(line, True, (0, 0, 0)), (6, height + 4 + 20 * i))
+        screen.blit(surface, (0, 0))
+        for i, line in enumerate(_wrap(font, caption, width - 12)[:3]):
+            screen.blit(font.render(line, True, (0, 0, 0)), (6, height + 4 + 20 * i))
         pygame.event.pump()
         pygame.display.flip()
-
-    def _wrap(self, text: str, width: int) -> list[str]:
-        lines, line = [], ""
-        for word in text.split():
-            trial = f"{line} {word}".strip()
-            if line and self._font.size(trial)[0] > width:
-                lines.append(line)
-                trial = word
-            line = trial
-        return [*lines, line] if line else lines
 
     def wait_key(self) -> str:
         """Block until a key is pressed; return its pygame name (``"left"``, ``"0"``, ``"escape"``...).

@@ -60,6 +60,7 @@ import traceback
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
+from functools import partial
 from importlib.metadata import entry_points
 from pathlib import Path
 from typing import Any
@@ -194,13 +195,13 @@ def runtime_env(stage: Path) -> dict[str, Any]:
 def _init(address: str | None, cpus: int, env: dict[str, Any]) -> None:
     import ray
 
-    quiet = {"log_to_driver": False, "logging_level": logging.WARNING, "runtime_env": env}
+    init = partial(ray.init, log_to_driver=False, logging_level=logging.WARNING, runtime_env=env)
     try:
         if address is None:  # "local": a new instance even when this machine runs a cluster
             with interruptible_children():
-                ray.init(address="local", num_cpus=cpus, include_dashboard=False, **quiet)
+                init(address="local", num_cpus=cpus, include_dashboard=False)
         else:
-            ray.init(address=address, **quiet)
+            init(address=address)
     except (ConnectionError, ValueError, RuntimeError) as exc:
         first_line = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         where = f"the Ray cluster at {address!r}" if address else "a local Ray instance"
@@ -524,7 +525,8 @@ def run_on_ray(
     with ray_session(address, concurrency) as task_options:
         task = None  # made for the first job the cluster runs: a rerun served by the cache checks no node
         methods = sorted({job.method for job in jobs})
-        queued, running = deque(jobs), {}
+        queued = deque(jobs)
+        running: dict[Any, Job] = {}  # a Ray object ref -> its job
         try:
             while queued or running:
                 while queued and len(running) < concurrency:

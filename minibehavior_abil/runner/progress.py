@@ -17,6 +17,7 @@ from rich.progress import (
     BarColumn,
     MofNCompleteColumn,
     Progress,
+    TaskID,
     TextColumn,
     TimeElapsedColumn,
     TimeRemainingColumn,
@@ -64,7 +65,7 @@ class RunProgress:
         self.period, self.clock = period, clock
         self.done = 0
         self.started = self.last_line = clock()
-        self._bars: dict[str, int] = {}
+        self._bars: dict[str, TaskID] = {}
         self._live = None if self.plain else _live_bars(console)
         self._overall = None if self._live is None else self._live.add_task(title, total=total)
 

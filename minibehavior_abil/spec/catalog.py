@@ -154,15 +154,16 @@ def parse_catalog(path: str | Path, text: str | None = None) -> Catalog:
     owner: dict[int, str] = {}
     next_free = max(entry.id for entry in model.categories.values()) + 1
     for name, entry in model.categories.items():
-        where = {"key": f"categories.{name}", "line": lines.line(("categories", name))}
+        key, where = f"categories.{name}", lines.line(("categories", name))
         if not name.isidentifier() or name != name.lower():
-            raise SpecError(path, "category names are lower_snake_case", **where)
+            raise SpecError(path, "category names are lower_snake_case", key=key, line=where)
         if entry.id in owner:
             raise SpecError(
                 path,
                 f"id {entry.id} is already the id of {owner[entry.id]!r}; ids are unique and "
                 f"append-only (next free id: {next_free})",
-                **where,
+                key=key,
+                line=where,
             )
         owner[entry.id] = name
         if entry.color not in model.colors:  # a new colour is data: one line in the colors: table
@@ -170,11 +171,11 @@ def parse_catalog(path: str | Path, text: str | None = None) -> Catalog:
                 f"unknown colour {entry.color!r}: name one of the file's colors: table, "
                 f"or add it there as {entry.color}: [r, g, b]"
             )
-            line = lines.line(("categories", name, "color")) or where["line"]
-            raise SpecError(path, message, key=f"{where['key']}.color", line=line, choices=model.colors)
+            line = lines.line(("categories", name, "color")) or where
+            raise SpecError(path, message, key=f"{key}.color", line=line, choices=model.colors)
         fields = entry.model_dump(exclude={"id"})
         categories[name] = ObjectCategory(name=name, index=entry.id, **fields)
-    colors = MappingProxyType({name: tuple(rgb) for name, rgb in model.colors.items()})
+    colors = MappingProxyType(dict(model.colors))  # pydantic gives each RGB as a tuple
     return Catalog(str(path), categories, colors)
 
 

@@ -263,7 +263,7 @@ def check_init_atom(expr: logic.Expr, file: str, key: str, line: int | None) -> 
             check_init_atom(item, file, key, line)
         return
     negated = isinstance(expr, logic.Not)
-    inner = expr.item if negated else expr
+    inner = expr.item if isinstance(expr, logic.Not) else expr
     if not isinstance(inner, logic.Atom):
         form = logic.to_text(expr)
         raise SpecError(file, f"{INIT_FORMS}; {form!r} is not one", key=key, line=line)
@@ -426,6 +426,7 @@ def _init_atoms(
     lines: LineMap,
 ) -> list[logic.Expr]:
     """The variant's init entries (``init`` replaces the base list, ``init_add`` extends it), checked."""
+    texts: list[tuple[str, tuple[str | int, ...]]]
     if over.init is None:
         texts = [(t, ("init", i)) for i, t in enumerate(model.init)]
     else:
