@@ -228,7 +228,9 @@ def _create_minari(
     """
     gym_id = meta.get("gym_id") or load_task(episodes[0].task, episodes[0].variant).gym_id
     env = gym.make(gym_id)
-    keys = set(env.observation_space.spaces)
+    space = env.observation_space
+    assert isinstance(space, gym.spaces.Dict), f"{gym_id} observes a {type(space).__name__}, not a Dict"
+    keys = set(space.spaces)
     for i, ep in enumerate(episodes):
         if set(ep.observations) != keys:
             raise ValueError(
@@ -489,7 +491,8 @@ def get_or_create_demos(
         namespace: the id's namespace (:func:`dataset_namespace` of the task's gymnasium id).
     """
     did = dataset_id(task, variant, n, seed, version, namespace)
-    request = {"task": task, "variant": variant, "episode_seeds": demo_seeds(seed, n), "version": version}
+    seeds = demo_seeds(seed, n)
+    request: dict[str, Any] = {"task": task, "variant": variant, "episode_seeds": seeds, "version": version}
     if source is not None:
         request["source"] = source
     cached = _reusable(did, root, request, regenerable=generate is not None)
@@ -498,7 +501,7 @@ def get_or_create_demos(
     if generate is None:
         where = root if root is not None else default_root()
         raise FileNotFoundError(f"no dataset {did} under {where} and no generator given")
-    episodes = _generated(generate, task, variant, request["episode_seeds"], progress)
+    episodes = _generated(generate, task, variant, seeds, progress)
     with suppress(CorruptDatasetError):
         if _cached(did, root, request) is not None:  # another process published it meanwhile
             return episodes

@@ -269,7 +269,8 @@ class StepModel:
         if state in self._accepting:
             return 0
         for group in self.edge_groups(state):
-            cells, unseen = set(), False
+            cells: set[int] = set()
+            unseen = False
             for e in group:
                 ground = self.fsm.edges[e]
                 edge, binding = self._edges[ground.lifted], dict(ground.binding)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -98,7 +99,7 @@ def fit_correlation(rows: pd.DataFrame) -> list[list[str]]:
     return out
 
 
-def impossible_perturbations(log_path: Path | None) -> list[dict[str, str]]:
+def impossible_perturbations(log_path: os.PathLike[str] | None) -> list[dict[str, str]]:
     """The records of ``kb_perturbations.csv`` whose status is ``impossible`` (none if there is no file)."""
     if log_path is None or not Path(log_path).is_file():
         return []
@@ -107,7 +108,10 @@ def impossible_perturbations(log_path: Path | None) -> list[dict[str, str]]:
 
 
 def section(
-    frame: pd.DataFrame, methods: list[str], log_path: Path | None = None, figure_name: str = FIGURE
+    frame: pd.DataFrame,
+    methods: list[str],
+    log_path: os.PathLike[str] | None = None,
+    figure_name: str = FIGURE,
 ) -> list[str]:
     """The markdown parts of the section (empty when the leaderboard has no ``kb_robustness`` rows)."""
     rows = split_rows(frame)
@@ -131,7 +135,7 @@ def section(
         table(["method", "runs", "mean fit", "mean loss", "r(fit, loss)"], fit_correlation(rows)),
     ]
     impossible = impossible_perturbations(log_path)
-    if impossible:
+    if impossible and log_path is not None:
         listed = [[r["task"], r["perturbation"], r["reason"][:160]] for r in impossible]
         parts += [
             f"Perturbations with no valid draw ({len(impossible)}, from `{Path(log_path).name}`):",

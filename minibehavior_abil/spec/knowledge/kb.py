@@ -337,9 +337,9 @@ def _check_guard_and_effects(
             raise ctx.fail((*where, "if"), problem[0], problem[1])
     for field, atoms in (("add", add), ("del", delete)):
         for atom in atoms:
-            problem = _effect_problem(atom, variables, ctx.tracked, field == "del")
-            if problem:
-                raise ctx.fail((*where, field), problem)
+            effect_problem = _effect_problem(atom, variables, ctx.tracked, field == "del")
+            if effect_problem:
+                raise ctx.fail((*where, field), effect_problem)
 
 
 def _effect_problem(atom: logic.Atom, variables: set[str], tracked: set[str], wildcards: bool) -> str | None:
