@@ -123,7 +123,8 @@ def _top_level(path: Path) -> dict[str, Any]:
 
 def _variants(data: dict[str, Any]) -> list[str]:
     """``base`` and the declared variants, in file order (a ``base`` entry is implied, not repeated)."""
-    variants = data.get("variants") if isinstance(data.get("variants"), dict) else {}
+    declared = data.get("variants")
+    variants = declared if isinstance(declared, dict) else {}
     return [BASE, *(str(v) for v in variants if str(v) != BASE)]
 
 

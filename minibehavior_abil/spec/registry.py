@@ -65,6 +65,6 @@ def scan_tasks() -> TaskScan:
         except SpecError as error:
             broken.append(BrokenTask(path.stem, path, error, declared_ids(path)))
         except Exception as exc:  # a loader bug on odd data must not take the package down either
-            error = SpecError(path, f"unexpected {type(exc).__name__} while loading: {exc}")
-            broken.append(BrokenTask(path.stem, path, error, declared_ids(path)))
+            unexpected = SpecError(path, f"unexpected {type(exc).__name__} while loading: {exc}")
+            broken.append(BrokenTask(path.stem, path, unexpected, declared_ids(path)))
     return TaskScan(tuple(specs), tuple(broken))

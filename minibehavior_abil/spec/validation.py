@@ -8,12 +8,14 @@ resembles, instead of as two unrelated problems.
 from __future__ import annotations
 
 import difflib
+from collections.abc import Sequence
 from pathlib import Path
 from types import UnionType
 from typing import Any, TypeVar, Union, get_args, get_origin
 
 from pydantic import BaseModel, ValidationError
 from pydantic.fields import FieldInfo
+from pydantic_core import ErrorDetails
 
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.yamlio import LineMap, dotted
@@ -32,7 +34,7 @@ def validate_model(model: type[ModelT], data: Any, file: str | Path, lines: Line
         raise spec_error(model, exc.errors(), file, lines) from None
 
 
-def _loc(error: dict[str, Any]) -> Loc:
+def _loc(error: ErrorDetails) -> Loc:
     return tuple(part for part in error["loc"] if not str(part).startswith("function-"))
 
 
@@ -46,7 +48,7 @@ def resembling(name: str, known: list[str] | None) -> str | None:
     return matches[0] if matches else None
 
 
-def _misspelling(errors: list[dict[str, Any]], missing: Loc) -> Loc | None:
+def _misspelling(errors: Sequence[ErrorDetails], missing: Loc) -> Loc | None:
     """An unknown key beside the ``missing`` one that resembles it."""
     for error in errors:
         loc = _loc(error)
@@ -57,7 +59,7 @@ def _misspelling(errors: list[dict[str, Any]], missing: Loc) -> Loc | None:
 
 
 def spec_error(
-    model: type[BaseModel], errors: list[dict[str, Any]], file: str | Path, lines: LineMap
+    model: type[BaseModel], errors: Sequence[ErrorDetails], file: str | Path, lines: LineMap
 ) -> SpecError:
     """The :class:`SpecError` reporting the first of pydantic's ``errors`` for ``model``."""
     error = errors[0]

@@ -57,7 +57,7 @@ class _Init:
             return [()]
         relation, target = self.placement[name]
         targets = [target] if target in self.category else self.by_category.get(target, [])
-        out = []
+        out: list[Chain] = []
         for t in targets:
             below = [()] if self.furniture(t) else self._chains(t, depth + 1)
             out.extend(((relation, t), *rest) for rest in below)
@@ -110,8 +110,8 @@ def _spatial(fact: Fact, chains: dict[str, Chain], init: _Init) -> bool | None:
             if _holder(ca) != b or ca == (("under", b),):
                 return False
             if ca == (("inside", b),):  # inside at the top level is also on top (a box, a sink)
-                piece = init.catalog[init.category[b]]
-                return None if piece.top_level in piece.contain_levels else False
+                box = init.catalog[init.category[b]]
+                return None if box.top_level in box.contain_levels else False
             return True if all(rel == "ontop" for rel, _ in ca) else None
         if b in (t for _, t in ca):
             return True

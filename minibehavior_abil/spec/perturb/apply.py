@@ -149,7 +149,9 @@ def perturb_knowledge(key: str, perturbation: Perturbation) -> PerturbedKnowledg
     path = knowledge_file(key)  # knowledge/<key>.yaml, or the one of its suite's folder (knowledge/babyai/)
     kb = load_knowledge(key)
     data, _ = load_yaml(path)
-    rng, applied, rejected, seen = _rng(perturbation), [], [], [grounded_signature(kb)]
+    rng, seen = _rng(perturbation), [grounded_signature(kb)]
+    applied: list[str] = []
+    rejected: list[tuple[str, str]] = []
     for _ in range(perturbation.severity):
         try:
             kb, new_data, description, refused = _one_operation(

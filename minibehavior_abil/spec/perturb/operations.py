@@ -127,7 +127,7 @@ def _conditions(kb: KnowledgeBase, which: str) -> list[tuple[str, str | int, log
 
 def _drop_atom_sites(ctx: Context, params: Mapping[str, Any]) -> list[Site]:
     which = OPERATIONS["drop_condition_atom"].param(params, "conditions")
-    out = []
+    out: list[Site] = []
     for where, name, expr in _conditions(ctx.kb, which):
         out.extend((where, name, k) for k in range(sum(1 for _ in logic.iter_atoms(expr))))
     return out
@@ -136,14 +136,16 @@ def _drop_atom_sites(ctx: Context, params: Mapping[str, Any]) -> list[Site]:
 def _drop_atom(data: dict, site: Site, kb: KnowledgeBase) -> tuple[dict, str]:
     where, name, k = site
     out = copy.deepcopy(data)
+    after: logic.Expr | None
     if where == "node":
         before = dict(kb.nodes)[name]
         after = without_atom(before, k) or logic.And(())  # nothing left: the node's condition is "true"
         out["nodes"][name] = logic.to_text(after)
         place = f"node {name}"
     else:
-        before = kb.edges[name].guard
-        after = without_atom(before, k)
+        guard = kb.edges[name].guard
+        assert guard is not None, f"edge {name} has no guard, so no site in it"
+        before, after = guard, without_atom(guard, k)
         if after is None:
             out["edges"][name].pop("if", None)
         else:
@@ -238,7 +240,7 @@ def _swap_edges(data: dict, site: Site, kb: KnowledgeBase) -> tuple[dict, str]:
 
 # -------------------------------------------------------------------------------------- retype_argument
 def _retype_sites(ctx: Context, params: Mapping[str, Any]) -> list[Site]:
-    out = []
+    out: list[Site] = []
     for edge in ctx.kb.edges:
         for position, (_, cats) in enumerate(edge.args):
             kinds = {ctx.categories.get(c) for c in cats}
