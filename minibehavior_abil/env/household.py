@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
 import numpy as np
@@ -16,6 +16,9 @@ from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import MAX_CATEGORY_ID, load_catalog
 from minibehavior_abil.spec.gym_ids import BASE
 from minibehavior_abil.spec.task import TaskSpec, load_task
+
+if TYPE_CHECKING:
+    from minibehavior_abil.env.render import HumanWindow
 
 
 class HouseholdEnv(gym.Env):
@@ -67,7 +70,7 @@ class HouseholdEnv(gym.Env):
         self.action_space = spaces.Discrete(len(actions.Action))
         self.world: World | None = None
         self.step_count = 0
-        self._window = None
+        self._window: HumanWindow | None = None
 
     # ------------------------------------------------------------------------------------------ gym API
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
@@ -88,7 +91,7 @@ class HouseholdEnv(gym.Env):
             raise RuntimeError("call reset() before step()")
         if not self.action_space.contains(action):
             raise ValueError(
-                f"invalid action {action!r}: expected an integer in 0..{self.action_space.n - 1}"
+                f"invalid action {action!r}: expected an integer in 0..{len(actions.Action) - 1}"
             )
         done = actions.apply(self.world, int(action), self.np_random)
         dynamics.update(self.world, self._dynamics)
@@ -101,9 +104,11 @@ class HouseholdEnv(gym.Env):
         return observe(self.world), 1.0 if terminated else 0.0, terminated, truncated, info
 
     def _holds(self, fact: tuple[str, ...]) -> bool:
+        assert self.world is not None, "call reset() first"
         return predicates.holds(self.world, fact)
 
     def _info(self, action_done: bool) -> dict[str, Any]:
+        assert self.world is not None, "call reset() first"
         holds = self._holds
         parts = self._goal_parts
         satisfied = sum(1 for part in parts if part(holds))

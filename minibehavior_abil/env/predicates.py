@@ -151,8 +151,9 @@ def all_facts(world: World, static: frozenset[Fact] | None = None) -> frozenset[
     else:
         facts.update((("inhand", carrying.name), ("inreach", carrying.name)))
     front = world.front_pos()
-    if world.in_bounds(*front) and world.furn[front[0]][front[1]] is not None:
-        facts.add(("inreach", world.furn[front[0]][front[1]].name))
+    faced = world.furn[front[0]][front[1]] if world.in_bounds(*front) else None
+    if faced is not None:
+        facts.add(("inreach", faced.name))
     for obj in world.objects:
         for state, value in obj.states.items():
             if value:
@@ -165,6 +166,7 @@ def all_facts(world: World, static: frozenset[Fact] | None = None) -> frozenset[
 def _placed_item_facts(world: World, obj: Obj, front: tuple[int, int], facts: set[Fact]) -> None:
     """Add the relations of an item lying in the grid: to its cell's furniture and items, and its neighbours."""
     furn, items = world.furn, world.items
+    assert obj.pos is not None, f"{obj.name} is carried, not placed"
     x, y = obj.pos
     name, level, cell = obj.name, obj.level, items[x][y]
     piece = furn[x][y]

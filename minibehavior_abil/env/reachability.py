@@ -6,7 +6,7 @@ The sampler keeps only layouts that pass :func:`solvable`.
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Collection
+from collections.abc import Collection, Sequence
 from dataclasses import dataclass
 
 from minibehavior_abil.env.predicates import holds
@@ -85,7 +85,7 @@ def _laid(world: World, atom: tuple[str, ...]) -> bool:
 
 
 def _ring_faceable_from_outside(
-    world: World, cells: list[tuple[int, int]], reach: set[tuple[int, int]]
+    world: World, cells: Sequence[tuple[int, int]], reach: set[tuple[int, int]]
 ) -> list[tuple[int, int]]:
     """Empty floor cells edge-adjacent to ``cells`` that a reachable cell off that ring faces."""
     own = set(cells)

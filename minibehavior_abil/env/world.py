@@ -133,8 +133,9 @@ class World:
         for level in range(NUM_LEVELS):
             if piece is not None and level == bottom:
                 yield piece
-            if cell[level] is not None:
-                yield cell[level]
+            item = cell[level]
+            if item is not None:
+                yield item
 
     # ------------------------------------------------------------------------------------------ mutation
     def put_furniture(self, obj: Obj, x: int, y: int) -> None:

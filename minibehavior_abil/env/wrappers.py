@@ -29,6 +29,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from minibehavior_abil.env.household import HouseholdEnv
 from minibehavior_abil.env.render import render_frame
 from minibehavior_abil.env.world import DIR_TO_VEC, NUM_LEVELS, Obj, World
 from minibehavior_abil.spec.catalog import MAX_CATEGORY_ID
@@ -147,7 +148,7 @@ class GridImageObservation(gym.ObservationWrapper):
         if view not in ("full", "egocentric"):
             raise ValueError(f"view must be 'full' or 'egocentric', got {view!r}")
         self.view = view
-        base: Any = env.unwrapped
+        base = _household(env)
         if view == "full":
             self.observation_space = grid_space(base.task.width, base.task.height, MAX_CATEGORY_ID, True)
         else:
@@ -155,7 +156,7 @@ class GridImageObservation(gym.ObservationWrapper):
 
     def observation(self, observation: Any) -> np.ndarray:
         """The encoding of the current state (the wrapped observation is ignored)."""
-        world = self.env.unwrapped.world
+        world = _world(self.env)
         if self.view == "full":
             return encode_grid(world, mark_agent=True)
         return egocentric_view(encode_grid(world, mark_agent=False), world)
@@ -174,10 +175,26 @@ class RGBObservation(gym.ObservationWrapper):
         super().__init__(env)
         self.tile_size = tile_size
         self.highlight_view = highlight_view
-        task = env.unwrapped.task
+        task = _household(env).task
         shape = (task.height * tile_size, task.width * tile_size, 3)
         self.observation_space = spaces.Box(0, 255, shape=shape, dtype=np.uint8)
 
     def observation(self, observation: Any) -> np.ndarray:
         """The frame of the current state."""
-        return render_frame(self.env.unwrapped.world, self.tile_size, self.highlight_view)
+        return render_frame(_world(self.env), self.tile_size, self.highlight_view)
+
+
+def _household(env: gym.Env) -> HouseholdEnv:
+    """The :class:`HouseholdEnv` under ``env``'s wrappers: these wrappers read its task and world."""
+    base = env.unwrapped
+    if not isinstance(base, HouseholdEnv):
+        raise TypeError(f"these wrappers wrap a HouseholdEnv, not a {type(base).__name__}")
+    return base
+
+
+def _world(env: gym.Env) -> World:
+    """The current world of the :class:`HouseholdEnv` under ``env`` (after ``reset``)."""
+    world = _household(env).world
+    if world is None:
+        raise RuntimeError("call reset() before reading an observation")
+    return world
