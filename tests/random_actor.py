@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import gymnasium as gym
 import numpy as np
 
-from minibehavior_abil.data.rollout import Actor
 
-
-def random_actor(seed: int, num_actions: int = 15) -> Actor:
+def random_actor(seed: int, num_actions: int = 15) -> Callable[[gym.Env], int]:
     """An actor choosing uniformly random actions from its own generator (``record_episode``'s ``actor``)."""
     rng = np.random.default_rng(seed)
 

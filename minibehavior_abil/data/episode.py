@@ -54,7 +54,7 @@ def _plain(value: Any) -> Any:
     return value
 
 
-def normalize_labels(values: Sequence[Any]) -> np.ndarray | list:
+def normalize_labels(values: Sequence[Any] | np.ndarray) -> np.ndarray | list:
     """One label per state -> a bool / int64 / float64 array when every value is such a scalar, else a list."""
     if isinstance(values, np.ndarray):
         return values
@@ -212,7 +212,8 @@ def _pad_stack(arrays: Sequence[np.ndarray], fill: float = 0) -> np.ndarray:
     shape = tuple(max(a.shape[d] for a in arrays) for d in range(arrays[0].ndim))
     out = np.full((len(arrays), *shape), fill, dtype=arrays[0].dtype)
     for i, a in enumerate(arrays):
-        out[(i, *(slice(0, n) for n in a.shape))] = a
+        corner: tuple[int | slice, ...] = (i, *(slice(0, n) for n in a.shape))
+        out[corner] = a
     return out
 
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 from minibehavior_abil.data.episode import Episode
 from minibehavior_abil.data.rollout import record_episode
 from minibehavior_abil.env.household import HouseholdEnv
+from minibehavior_abil.env.world import World
 from minibehavior_abil.experts.expert import ExpertError, KnowledgeExpert
 from minibehavior_abil.spec.task import TaskSpec
 
@@ -41,10 +42,7 @@ def _recorded(spec: TaskSpec, seed: int, careful: bool) -> Episode:
     expert = KnowledgeExpert.for_spec(spec, careful=careful)
     expert.reset()
     episode = record_episode(
-        env,
-        lambda e: expert.act(e.unwrapped.world),
-        seed,
-        label_fn=lambda e: expert.labels(e.unwrapped.world),
+        env, lambda e: expert.act(_world(e)), seed, label_fn=lambda e: expert.labels(_world(e))
     )
     if not episode.success:
         raise ExpertError(
@@ -52,3 +50,9 @@ def _recorded(spec: TaskSpec, seed: int, careful: bool) -> Episode:
             f"reach the goal within {spec.max_steps} steps"
         )
     return episode
+
+
+def _world(env: HouseholdEnv) -> World:
+    """The world of ``env`` while an episode is recorded (after its ``reset``)."""
+    assert env.world is not None, "record_episode resets the env before it asks the actor"
+    return env.world

@@ -17,24 +17,40 @@ operator, arguments, ...); it is called once after ``reset`` and once after ever
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from typing import Any
+from typing import Any, Protocol, TypeVar, runtime_checkable
 
 import gymnasium as gym
 import numpy as np
 
 from minibehavior_abil.data.episode import Episode, facts_to_strs, labels_from_steps
 
-Actor = Callable[[gym.Env], int]
-LabelFn = Callable[[gym.Env], Mapping[str, Any]]
+EnvT = TypeVar("EnvT", bound=gym.Env)
+"""The environment an actor and a label function are handed (a ``HouseholdEnv``, a ``BabyAIEnv``, wrapped)."""
+
+
+class _Task(Protocol):
+    key: str
+    variant: str
+
+
+@runtime_checkable
+class _HasTask(Protocol):
+    """An environment that says which task and variant it runs (``HouseholdEnv``, ``BabyAIEnv``)."""
+
+    task: _Task
 
 
 def _task_of(env: gym.Env) -> tuple[str, str]:
-    """``(task key, variant)`` of a ``HouseholdEnv``, possibly wrapped."""
-    spec = env.unwrapped.task
-    return spec.key, spec.variant
+    """``(task key, variant)`` of the environment under ``env``'s wrappers."""
+    base = env.unwrapped
+    if not isinstance(base, _HasTask):
+        raise TypeError(f"{type(base).__name__} has no task: record_episode needs a suite's environment")
+    return base.task.key, base.task.variant
 
 
-def _state_labels(env: gym.Env, info: Mapping[str, Any], label_fn: LabelFn | None) -> dict[str, Any]:
+def _state_labels(
+    env: EnvT, info: Mapping[str, Any], label_fn: Callable[[EnvT], Mapping[str, Any]] | None
+) -> dict[str, Any]:
     labels: dict[str, Any] = {"facts": facts_to_strs(info["facts"])}
     if label_fn is not None:
         extra = dict(label_fn(env))
@@ -44,7 +60,12 @@ def _state_labels(env: gym.Env, info: Mapping[str, Any], label_fn: LabelFn | Non
     return labels
 
 
-def record_episode(env: gym.Env, actor: Actor, seed: int, label_fn: LabelFn | None = None) -> Episode:
+def record_episode(
+    env: EnvT,
+    actor: Callable[[EnvT], int],
+    seed: int,
+    label_fn: Callable[[EnvT], Mapping[str, Any]] | None = None,
+) -> Episode:
     """Reset ``env`` with ``seed`` and step it with ``actor`` until it terminates or truncates.
 
     Args:
