@@ -86,6 +86,7 @@ def measure(spec: TaskSpec, seeds: Iterable[int], cap_factor: int = CAP_FACTOR) 
         steps, done = 0, False
         try:
             while not done:
+                assert env.world is not None  # reset made it
                 _, _, terminated, truncated, info = env.step(expert.act(env.world, info["facts"]))
                 steps += 1
                 done = terminated or truncated

@@ -58,6 +58,7 @@ def expert_lengths(spec: TaskSpec, seeds: Iterable[int]) -> LengthRow:
         expert.reset()
         steps, done = 0, False
         while not done:
+            assert env.world is not None  # reset made it
             _, _, terminated, truncated, info = env.step(expert.act(env.world, info["facts"]))
             steps += 1
             done = terminated or truncated

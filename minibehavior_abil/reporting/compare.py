@@ -252,7 +252,7 @@ def _macro(common: Sequence[CellDiff]) -> list[list[str]]:
     return rows
 
 
-def _shown(comparison: Comparison) -> tuple[list[int], list[str]]:
+def _shown(comparison: Comparison) -> tuple[list[int], str]:
     """The positions of the cell columns whose value differs between cells, and a line naming the others."""
     keys = [d.key for d in comparison.common] + list(comparison.only_a) + list(comparison.only_b)
     shown, same = [], []

@@ -34,6 +34,7 @@ def success_by_task(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]
     The paper's values are drawn as diamonds on the bars of the same method.
     """
     import numpy as np
+    from matplotlib.artist import Artist
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
@@ -49,7 +50,7 @@ def success_by_task(frame: pd.DataFrame, paper: pd.DataFrame, methods: list[str]
     axes[0].set_yticks(np.arange(len(tasks)), [task.replace("_", " ") for task in tasks])
     axes[0].invert_yaxis()
     # Handles are built by hand: a method without bars would otherwise get a default colour in the legend.
-    handles = [Patch(color=f"C{index}", label=method) for index, method in enumerate(methods)]
+    handles: list[Artist] = [Patch(color=f"C{index}", label=method) for index, method in enumerate(methods)]
     handles.append(
         Line2D([], [], marker="D", linestyle="none", color="white", markeredgecolor="black", label="paper")
     )
