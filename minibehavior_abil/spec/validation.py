@@ -8,14 +8,13 @@ resembles, instead of as two unrelated problems.
 from __future__ import annotations
 
 import difflib
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from types import UnionType
 from typing import Any, TypeVar, Union, get_args, get_origin
 
 from pydantic import BaseModel, ValidationError
 from pydantic.fields import FieldInfo
-from pydantic_core import ErrorDetails
 
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.yamlio import LineMap, dotted
@@ -34,7 +33,7 @@ def validate_model(model: type[ModelT], data: Any, file: str | Path, lines: Line
         raise spec_error(model, exc.errors(), file, lines) from None
 
 
-def _loc(error: ErrorDetails) -> Loc:
+def _loc(error: Mapping[str, Any]) -> Loc:
     return tuple(part for part in error["loc"] if not str(part).startswith("function-"))
 
 
@@ -48,7 +47,7 @@ def resembling(name: str, known: list[str] | None) -> str | None:
     return matches[0] if matches else None
 
 
-def _misspelling(errors: Sequence[ErrorDetails], missing: Loc) -> Loc | None:
+def _misspelling(errors: Sequence[Mapping[str, Any]], missing: Loc) -> Loc | None:
     """An unknown key beside the ``missing`` one that resembles it."""
     for error in errors:
         loc = _loc(error)
@@ -59,7 +58,7 @@ def _misspelling(errors: Sequence[ErrorDetails], missing: Loc) -> Loc | None:
 
 
 def spec_error(
-    model: type[BaseModel], errors: Sequence[ErrorDetails], file: str | Path, lines: LineMap
+    model: type[BaseModel], errors: Sequence[Mapping[str, Any]], file: str | Path, lines: LineMap
 ) -> SpecError:
     """The :class:`SpecError` reporting the first of pydantic's ``errors`` for ``model``."""
     error = errors[0]
