@@ -12,7 +12,7 @@ import pytest
 from cli_invoke import invoke
 
 import minibehavior_abil
-from minibehavior_abil.experts.horizon import measure, rule_horizon
+from minibehavior_abil.experts.report import measure, rule_horizon
 from minibehavior_abil.spec.task import all_specs, load_task
 
 CHEAP = "installing_a_printer"

@@ -1,7 +1,7 @@
 """``abil-bench horizon TASK``: the expert's episode lengths on a task and the horizon the project's rule gives.
 
 A task author sets ``max_steps`` by this rule (1.1 x the expert's worst case, rounded up to ten:
-:mod:`minibehavior_abil.experts.horizon`) without writing Python.
+:mod:`minibehavior_abil.experts.report`) without writing Python.
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ def horizon_command(
 
     Examples: `abil-bench horizon installing_a_printer --seeds 20`, `abil-bench horizon making_tea --variant gen`.
     """
-    from minibehavior_abil.experts.horizon import ROUND_TO, measure
+    from minibehavior_abil.experts.report import ROUND_TO, measure
     from minibehavior_abil.spec.task import load_task, variant_names
 
     if seeds < 1 or start < 0:
