@@ -28,7 +28,7 @@ _API: dict[str, str] = {
     "run_suite": "minibehavior_abil.runner.suite",
     "prepare_suite": "minibehavior_abil.runner.suite",
     "get_or_create_demos": "minibehavior_abil.data.demos",
-    "load_demos": "minibehavior_abil.data.reading",
+    "load_demos": "minibehavior_abil.data.demos",
     "load_minari_dataset": "minibehavior_abil.data.demos",
     "expert_episode": "minibehavior_abil.data.expert_episodes",
     "get_learner": "minibehavior_abil.learners",
@@ -62,9 +62,8 @@ __all__ = [
 if TYPE_CHECKING:  # the same names for type checkers and IDEs; never executed
     import gymnasium
 
-    from minibehavior_abil.data.demos import get_or_create_demos, load_minari_dataset
+    from minibehavior_abil.data.demos import get_or_create_demos, load_demos, load_minari_dataset
     from minibehavior_abil.data.expert_episodes import expert_episode
-    from minibehavior_abil.data.reading import load_demos
     from minibehavior_abil.env.household import HouseholdEnv
     from minibehavior_abil.evaluation import evaluate
     from minibehavior_abil.learners import get_learner, learner_names

@@ -8,6 +8,7 @@ resembles, instead of as two unrelated problems.
 from __future__ import annotations
 
 import difflib
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from types import UnionType
 from typing import Any, TypeVar, Union, get_args, get_origin
@@ -32,7 +33,7 @@ def validate_model(model: type[ModelT], data: Any, file: str | Path, lines: Line
         raise spec_error(model, exc.errors(), file, lines) from None
 
 
-def _loc(error: dict[str, Any]) -> Loc:
+def _loc(error: Mapping[str, Any]) -> Loc:
     return tuple(part for part in error["loc"] if not str(part).startswith("function-"))
 
 
@@ -46,7 +47,7 @@ def resembling(name: str, known: list[str] | None) -> str | None:
     return matches[0] if matches else None
 
 
-def _misspelling(errors: list[dict[str, Any]], missing: Loc) -> Loc | None:
+def _misspelling(errors: Sequence[Mapping[str, Any]], missing: Loc) -> Loc | None:
     """An unknown key beside the ``missing`` one that resembles it."""
     for error in errors:
         loc = _loc(error)
@@ -57,7 +58,7 @@ def _misspelling(errors: list[dict[str, Any]], missing: Loc) -> Loc | None:
 
 
 def spec_error(
-    model: type[BaseModel], errors: list[dict[str, Any]], file: str | Path, lines: LineMap
+    model: type[BaseModel], errors: Sequence[Mapping[str, Any]], file: str | Path, lines: LineMap
 ) -> SpecError:
     """The :class:`SpecError` reporting the first of pydantic's ``errors`` for ``model``."""
     error = errors[0]

@@ -28,13 +28,12 @@ from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.fsm.machine import ground_fsm
 from minibehavior_abil.spec.gym_ids import BASE
 from minibehavior_abil.spec.knowledge.domain import Domain
-from minibehavior_abil.spec.knowledge.model import KnowledgeBase
-from minibehavior_abil.spec.knowledge.parse import load_knowledge, parse_knowledge_file
+from minibehavior_abil.spec.knowledge.kb import KnowledgeBase, load_knowledge, parse_knowledge_file
 from minibehavior_abil.spec.perturb.kinds import Kind, Perturbation, load_kinds
 from minibehavior_abil.spec.perturb.operations import OPERATIONS, Context
 from minibehavior_abil.spec.yamlio import load_yaml
 
-__all__ = ["PerturbationError", "Perturbation", "PerturbedKnowledge", "knowledge_for", "perturb_knowledge"]
+__all__ = ["PerturbationError", "PerturbedKnowledge", "knowledge_for", "perturb_knowledge"]
 
 
 class PerturbationError(ValueError):
@@ -150,7 +149,9 @@ def perturb_knowledge(key: str, perturbation: Perturbation) -> PerturbedKnowledg
     path = knowledge_file(key)  # knowledge/<key>.yaml, or the one of its suite's folder (knowledge/babyai/)
     kb = load_knowledge(key)
     data, _ = load_yaml(path)
-    rng, applied, rejected, seen = _rng(perturbation), [], [], [grounded_signature(kb)]
+    rng, seen = _rng(perturbation), [grounded_signature(kb)]
+    applied: list[str] = []
+    rejected: list[tuple[str, str]] = []
     for _ in range(perturbation.severity):
         try:
             kb, new_data, description, refused = _one_operation(
