@@ -13,7 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import MISSING, dataclass, fields, is_dataclass
 from pathlib import Path
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, Protocol, TypeGuard, runtime_checkable
 
 import numpy as np
 from pydantic.dataclasses import dataclass as pydantic_dataclass
@@ -188,7 +188,7 @@ def check_policy(policy: Any, label: str) -> Policy:
     return policy
 
 
-def runs_in_lockstep(policy: Policy) -> bool:
+def runs_in_lockstep(policy: Policy) -> TypeGuard[BatchPolicy]:
     """True if the evaluation may run the policy's episodes together (lockstep members, no ``bind``)."""
     return isinstance(policy, BatchPolicy) and not hasattr(policy, "bind")
 
