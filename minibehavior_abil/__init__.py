@@ -13,7 +13,7 @@ __version__ = "0.1.0"
 def _register() -> None:
     # Registration reads only the ids each task file declares (no validation, no pydantic), because every
     # process that imports the package pays it; it is idempotent, so importing twice is harmless.
-    from minibehavior_abil.env.babyai.registration import register_babyai_envs
+    from minibehavior_abil.babyai.registration import register_babyai_envs
     from minibehavior_abil.env.registration import register_envs
 
     register_envs()

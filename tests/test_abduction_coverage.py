@@ -11,7 +11,8 @@ import pytest
 from expert_demos import demos
 from grounding_runs import ground
 
-from minibehavior_abil.data.babyai_episodes import babyai_expert_episode
+from minibehavior_abil.babyai.expert import babyai_expert_episode
+from minibehavior_abil.babyai.task import all_babyai_specs
 from minibehavior_abil.learners.abil.coverage import (
     binding_label,
     evidenced_bindings,
@@ -21,7 +22,6 @@ from minibehavior_abil.learners.abil.coverage import (
 from minibehavior_abil.learners.abil.fit import true_atoms
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
 from minibehavior_abil.learners.abil.training import abduce_episode
-from minibehavior_abil.spec.babyai import all_babyai_specs
 from minibehavior_abil.spec.knowledge.parse import load_knowledge
 from minibehavior_abil.spec.task import TaskSpec, load_task
 

@@ -15,8 +15,10 @@ import numpy as np
 import pytest
 import torch
 
-from minibehavior_abil.data.babyai_episodes import babyai_expert_episode
-from minibehavior_abil.env.babyai.env import BabyAIEnv
+from minibehavior_abil.babyai.env import BabyAIEnv
+from minibehavior_abil.babyai.expert import babyai_expert_episode
+from minibehavior_abil.babyai.task import all_babyai_specs, load_babyai_task
+from minibehavior_abil.babyai.vocabulary import CATEGORY_INDEX, colour_factor, kind_factor
 from minibehavior_abil.learners.abil.agent import AbilBCConfig
 from minibehavior_abil.learners.abil.choice import INTERACTIONS, front_mask
 from minibehavior_abil.learners.abil.facing import facing_rows, step_facing_cost
@@ -27,8 +29,6 @@ from minibehavior_abil.learners.abil.predict import predict_atoms
 from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
 from minibehavior_abil.learners.abil.training import abduce_episode
 from minibehavior_abil.spec import task as minibehavior_tasks
-from minibehavior_abil.spec.babyai import all_babyai_specs, load_babyai_task
-from minibehavior_abil.spec.babyai_categories import CATEGORY_INDEX, colour_factor, kind_factor
 from minibehavior_abil.spec.knowledge.parse import load_knowledge
 
 SPECS = all_babyai_specs()

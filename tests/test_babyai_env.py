@@ -11,11 +11,11 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import minibehavior_abil  # noqa: F401  (registers every id)
-from minibehavior_abil.env.babyai import adapter
-from minibehavior_abil.env.babyai.env import DROP, FORWARD, LEFT, PICKUP, TOGGLE, BabyAIEnv
-from minibehavior_abil.env.babyai.registration import register_babyai_envs
+from minibehavior_abil.babyai import adapter
+from minibehavior_abil.babyai.env import DROP, FORWARD, LEFT, PICKUP, TOGGLE, BabyAIEnv
+from minibehavior_abil.babyai.registration import register_babyai_envs
+from minibehavior_abil.babyai.task import BabyTaskSpec, all_babyai_specs, load_babyai_task
 from minibehavior_abil.env.world import DIR_TO_VEC
-from minibehavior_abil.spec.babyai import BabyTaskSpec, all_babyai_specs, load_babyai_task
 from minibehavior_abil.spec.errors import SpecError
 
 SPECS = all_babyai_specs()

@@ -6,10 +6,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from minibehavior_abil.data.babyai_episodes import babyai_expert_episode
+from minibehavior_abil.babyai.env import FROM_MINIGRID
+from minibehavior_abil.babyai.expert import babyai_expert_episode
+from minibehavior_abil.babyai.task import BabyTaskSpec, all_babyai_specs, load_babyai_task
 from minibehavior_abil.data.demos import dataset_namespace, get_or_create_demos, load_demos
-from minibehavior_abil.env.babyai.env import FROM_MINIGRID
-from minibehavior_abil.spec.babyai import BabyTaskSpec, all_babyai_specs, load_babyai_task
 
 SPECS = all_babyai_specs()
 IDS = [s.gym_id for s in SPECS]

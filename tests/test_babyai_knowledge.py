@@ -7,10 +7,10 @@ from pathlib import Path
 
 import pytest
 
-from minibehavior_abil.data.babyai_episodes import babyai_expert_episode
+from minibehavior_abil.babyai.expert import babyai_expert_episode
+from minibehavior_abil.babyai.task import all_babyai_specs, task_keys
 from minibehavior_abil.data.episode import str_to_fact
 from minibehavior_abil.resources import knowledge_dir, knowledge_file
-from minibehavior_abil.spec.babyai import all_babyai_specs, task_keys
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.fsm.machine import check_knowledge_file, follow, load_fsm
 from minibehavior_abil.spec.knowledge.parse import KnowledgeBase, load_knowledge
@@ -47,7 +47,7 @@ def test_bot_demonstrations_follow_the_knowledge_base_edge_for_edge(level_spec) 
 @pytest.mark.parametrize("level_spec", SPECS, ids=lambda s: s.gym_id)
 def test_static_atoms_carry_the_prior_and_the_row_slots_match_the_observation(level_spec) -> None:
     spec = level_spec
-    from minibehavior_abil.env.babyai.env import BabyAIEnv
+    from minibehavior_abil.babyai.env import BabyAIEnv
 
     fsm = load_fsm(spec.key, spec.variant)
     assert (fsm.state_prior >= 0).all() and len(fsm.state_prior) == len(fsm.states)

@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 import yaml
 
+from minibehavior_abil.babyai.task import BabyTaskSpec
 from minibehavior_abil.files import sha256_file
 from minibehavior_abil.reporting.paper import load_paper_results
 from minibehavior_abil.reporting.rows import ResultRow
@@ -21,7 +22,6 @@ from minibehavior_abil.runner.options import RunOptions
 from minibehavior_abil.runner.perturbations import applicable
 from minibehavior_abil.runner.plan import plan_jobs
 from minibehavior_abil.runner.stages import run_job
-from minibehavior_abil.spec.babyai import BabyTaskSpec
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.knowledge.parse import load_knowledge
 from minibehavior_abil.spec.perturb.apply import grounded_signature, knowledge_for

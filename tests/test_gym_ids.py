@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from minibehavior_abil.spec import babyai
+from minibehavior_abil.babyai import task as babyai
 from minibehavior_abil.spec.gym_ids import (
     babyai_task_files,
     declared_babyai_ids,
@@ -53,7 +53,7 @@ def test_an_unreadable_file_declares_its_base_id(tmp_path: Path) -> None:
 def test_package_import_registers_without_loading_specs() -> None:
     code = (
         "import sys, gymnasium as gym, minibehavior_abil\n"
-        "heavy = ('pydantic', 'minibehavior_abil.spec.task', 'minibehavior_abil.spec.babyai',"
+        "heavy = ('pydantic', 'minibehavior_abil.spec.task', 'minibehavior_abil.babyai.task',"
         " 'minibehavior_abil.spec.catalog', 'minibehavior_abil.env.household')\n"
         "print(*[m for m in heavy if m in sys.modules])\n"
         "print(sum(i.split('/')[0] in ('MiniBehavior', 'AbilBabyAI') for i in gym.registry))\n"

@@ -8,7 +8,7 @@
 #              prior cost of each true atom, so that an atom no evidence decides is taken to be false.
 description: >-
   Go to, pick up, open (with a key), drop and put-next-to in the single-room BabyAI levels of the ABIL paper.
-symbols: minibehavior_abil.spec.babyai_symbols:babyai_symbols
+symbols: minibehavior_abil.babyai.symbols:babyai_symbols
 predicates:
   handsfree: []
   inhand: [object]

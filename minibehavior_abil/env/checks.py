@@ -11,8 +11,9 @@ from pathlib import Path
 
 import numpy as np
 
+from minibehavior_abil.babyai import task as babyai
 from minibehavior_abil.env.sampler import SamplingError, plan_init, sample_world
-from minibehavior_abil.spec import babyai, checks
+from minibehavior_abil.spec import checks
 from minibehavior_abil.spec.catalog import Catalog
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.task import parse_task_file
@@ -40,7 +41,7 @@ def check_sampling(path: Path, catalog: Catalog) -> list[SpecError]:
 
 def check_babyai_layouts(path: Path) -> list[SpecError]:
     """Parse a BabyAI task file, then lay out every variant with seeds 0..2 on minigrid's level."""
-    from minibehavior_abil.env.babyai.env import BabyAIEnv
+    from minibehavior_abil.babyai.env import BabyAIEnv
 
     errors = []
     for spec in babyai.parse_task_file(path):

@@ -24,7 +24,7 @@ LEARNERS: dict[str, str] = {
     "abil-dt": "minibehavior_abil.learners.abil.agent:AbilDTLearner",
     "abil-oracle": "minibehavior_abil.learners.abil.agent:AbilOracleLearner",
     "expert": "minibehavior_abil.experts.policy:ExpertLearner",
-    "bot": "minibehavior_abil.experts.babyai:BotLearner",
+    "bot": "minibehavior_abil.babyai.expert:BotLearner",
 }
 ENTRY_POINT_GROUP = "minibehavior_abil.learners"
 SUITE_ONLY: dict[str, tuple[str, ...]] = {"bot": ("babyai",)}

@@ -13,6 +13,7 @@ import os
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
+from minibehavior_abil.babyai import task as babyai
 from minibehavior_abil.resources import (
     knowledge_dir,
     knowledge_dirs,
@@ -21,7 +22,6 @@ from minibehavior_abil.resources import (
     task_file,
     tasks_dir,
 )
-from minibehavior_abil.spec import babyai
 from minibehavior_abil.spec.catalog import Catalog, load_catalog, parse_catalog
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.fsm.machine import check_knowledge_file

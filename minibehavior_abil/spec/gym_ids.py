@@ -6,7 +6,7 @@ full validation runs when an environment is made; a broken file is therefore sti
 it declares, and ``gymnasium.make`` of one of them raises that file's :class:`SpecError` (D2').
 
 The id formats are defined here once; :class:`~minibehavior_abil.spec.task.TaskSpec` and
-:class:`~minibehavior_abil.spec.babyai.BabyTaskSpec` build their ``gym_id`` with them.
+:class:`~minibehavior_abil.babyai.task.BabyTaskSpec` build their ``gym_id`` with them.
 """
 
 from __future__ import annotations

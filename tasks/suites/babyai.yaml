@@ -8,10 +8,10 @@ description: >-
   open-with-key-held halves (tasks/babyai/pickup_open.yaml), evaluate on each and on Basic Unlock.
   Differences from the paper: docs/babyai.md.
 environment:
-  tasks: minibehavior_abil.spec.babyai
-  builder: minibehavior_abil.env.babyai.env:BabyAIEnv
-  expert: minibehavior_abil.data.babyai_episodes:babyai_expert_episode
-  adapter: minibehavior_abil.env.babyai.adapter
+  tasks: minibehavior_abil.babyai.task
+  builder: minibehavior_abil.babyai.env:BabyAIEnv
+  expert: minibehavior_abil.babyai.expert:babyai_expert_episode
+  adapter: minibehavior_abil.babyai.adapter
 tasks: [gotosingle, goto, pickup, open, put, unlock, pickup_open]
 splits:
   basic:

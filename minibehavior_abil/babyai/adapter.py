@@ -2,7 +2,7 @@
 
 The learners read the Mini-BEHAVIOR observation format (architecture.md section 3.2): ``objects`` rows of 15
 int columns, ``mask``, ``agent``, ``carrying``, ``surroundings``, ``doors``. This module fills it from a
-:class:`~minibehavior_abil.env.babyai.level.DataLevel`, so no learner has per-suite code:
+:class:`~minibehavior_abil.babyai.level.DataLevel`, so no learner has per-suite code:
 
 * one row per world object (interior objects, keys, doors; walls are not objects, ``surroundings`` shows them),
   then the **mission** as token rows (the paper feeds its goal predicates' names as tokens): one row per
@@ -10,7 +10,7 @@ int columns, ``mask``, ``agent``, ``carrying``, ``surroundings``, ``doors``. Thi
   ``any_key``; put describes the kind to move and the kind to reach), then the verb (``word_pickup``); token
   rows are at position -1 (not in the grid). The knowledge bases name the description rows ``m0``, ``m1``;
 * ``category`` indexes :data:`CATEGORIES` (1-based; 0 stays free, "some other object" for ABIL's focus;
-  defined in :mod:`~minibehavior_abil.spec.babyai_categories` with each category's colour): one category per
+  defined in :mod:`~minibehavior_abil.babyai.vocabulary` with each category's colour): one category per
   (colour, kind) pair, as the paper embeds the (type, colour) encoding, then the words, then the kind-only
   descriptions;
 * the 8 state columns keep their Mini-BEHAVIOR positions; BabyAI uses two of them: ``open`` (a door is open)
@@ -24,12 +24,11 @@ import numpy as np
 from gymnasium import spaces
 from minigrid.core.world_object import WorldObj
 
-from minibehavior_abil.env.babyai.level import DataLevel
+from minibehavior_abil.babyai.level import DataLevel
+from minibehavior_abil.babyai.task import BabyTaskSpec
+from minibehavior_abil.babyai.vocabulary import CATEGORIES, CATEGORY_INDEX, num_descriptions
 from minibehavior_abil.env.observations import row_observation_space
 from minibehavior_abil.env.world import DIR_TO_VEC
-from minibehavior_abil.spec.babyai import BabyTaskSpec
-from minibehavior_abil.spec.babyai_categories import CATEGORIES, CATEGORY_INDEX
-from minibehavior_abil.spec.babyai_slots import num_descriptions
 
 OBJECT_FEATURES = (
     "category",
@@ -156,7 +155,7 @@ def observe(spec: BabyTaskSpec, level: DataLevel) -> dict[str, np.ndarray]:
 
 def row_names(level: DataLevel) -> list[str]:
     """Stable names of the world-object rows (``o0``, ``o1``, ...), used in the privileged facts; the
-    description rows are ``m0``, ``m1`` (``spec.babyai_slots``)."""
+    description rows are ``m0``, ``m1`` (:mod:`~minibehavior_abil.babyai.vocabulary`)."""
     return [f"o{i}" for i in range(len(level.things))]
 
 

@@ -4,7 +4,8 @@ A file describes one level of the ABIL paper's BabyAI suite: the room, the inter
 drawn with or without replacement), the doors on the outer wall (locked or not, with their keys), the agent's
 start, what it carries at the start, and the mission (a verb and a description of its object). Variants replace
 top-level layout keys (``gen`` has 8 objects instead of 4, ...). The environment that interprets a spec is
-:class:`minibehavior_abil.env.babyai.env.BabyAIEnv`; nothing here imports gymnasium.
+:class:`minibehavior_abil.babyai.env.BabyAIEnv`; nothing here imports gymnasium. The file schema (pydantic
+models, strict: unknown keys refused) comes first, then the resolved spec and the loader.
 """
 
 from __future__ import annotations
@@ -12,31 +13,19 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
+from typing import Literal
 
-from minibehavior_abil.spec import babyai_slots, logic
-from minibehavior_abil.spec.babyai_schema import (
-    COLORS,
-    DEFAULTS,
-    KINDS,
-    VERBS,
-    Agent,
-    Doors,
-    LayoutModel,
-    Mission,
-    ObjectGroup,
-    Pairs,
-    TaskModel,
-    VariantModel,
-)
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from minibehavior_abil.babyai import vocabulary
+from minibehavior_abil.babyai.vocabulary import COLORS
+from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.gym_ids import BASE, babyai_dir, babyai_gym_id, babyai_task_files
 from minibehavior_abil.spec.validation import validate_model
 from minibehavior_abil.spec.yamlio import load_yaml
 
 __all__ = [
-    "COLORS",
-    "KINDS",
-    "VERBS",
     "BabyTaskSpec",
     "all_babyai_specs",
     "load_babyai_task",
@@ -45,6 +34,119 @@ __all__ = [
     "task_keys",
     "variant_names",
 ]
+
+
+Kind = Literal["key", "ball", "box", "any"]
+Color = Literal["red", "green", "blue", "purple", "yellow", "grey", "any"]
+
+
+class StrictModel(BaseModel):
+    """Frozen, unknown keys refused."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class ObjectGroup(StrictModel):
+    """``count`` interior objects of ``kind`` (``any``: uniform over key, ball, box) and ``color``."""
+
+    kind: Kind = "any"
+    color: Color = "any"
+    count: int = Field(default=1, ge=1, le=12)
+
+
+class Doors(StrictModel):
+    """``count`` doors on random outer-wall cells (never corners), colours drawn with replacement."""
+
+    count: int = Field(default=0, ge=0, le=12)
+    locked: bool = False
+
+
+class Pairs(StrictModel):
+    """``count`` locked doors on the wall, each with a key of its colour; colours drawn without replacement.
+
+    ``keys``: ``inside`` puts every key on a free interior cell; ``held_goal`` gives the agent the goal door's
+    key at the start and places no other key (the paper's ``gen_open``).
+    """
+
+    count: int = Field(ge=1, le=6)
+    keys: Literal["inside", "held_goal"] = "inside"
+
+
+class Agent(StrictModel):
+    """The start: a fixed cell and direction, or ``random: true`` (any free interior cell and direction)."""
+
+    random: bool = False
+    pos: tuple[int, int] = (3, 3)
+    dir: int = Field(default=0, ge=0, le=3)
+
+
+class Mission(StrictModel):
+    """What the instruction asks.
+
+    ``goto`` / ``pickup``: an interior object drawn uniformly among those placed, described by ``describe``
+    (``[kind]`` or ``[kind, color]``); ``open``: a door drawn among the doors (or the goal pair), described by
+    its colour; ``put``: move an object of kind ``move`` next to one of kind ``fixed`` (type only, as in the
+    paper: any such pair counts, either may be moved).
+    """
+
+    verb: Literal["goto", "pickup", "open", "put"]
+    describe: tuple[Literal["kind", "color"], ...] = ("kind", "color")
+    move: Literal["key", "ball", "box"] | None = None
+    fixed: Literal["key", "ball", "box"] | None = None
+
+    @model_validator(mode="after")
+    def _put_names_both(self) -> Mission:
+        if (self.verb == "put") != (self.move is not None and self.fixed is not None):
+            raise ValueError("'move' and 'fixed' are required for verb put and only allowed there")
+        return self
+
+
+class LayoutModel(StrictModel):
+    """The layout keys; a variant replaces any of them (``None``: inherit from the file, then the defaults)."""
+
+    room_size: int | None = Field(default=None, ge=5, le=12)
+    max_steps: int | None = Field(default=None, ge=1)
+    objects: tuple[ObjectGroup, ...] | None = None
+    distinct_kinds: bool | None = None
+    doors: Doors | None = None
+    pairs: Pairs | None = None
+    agent: Agent | None = None
+    exclude: tuple[tuple[int, int], ...] | None = None
+    not_adjacent: bool | None = None
+    mixture: tuple[str, ...] | None = None
+
+
+class VariantModel(LayoutModel):
+    """A variant: layout overrides, its own description and optionally its own mission."""
+
+    description: str = ""
+    mission: Mission | None = None
+
+
+class TaskModel(LayoutModel):
+    """A whole task file."""
+
+    key: str
+    version: int = Field(ge=0)
+    name: str
+    description: str
+    paper_task: str
+    changes: str = ""
+    mission: Mission
+    variants: dict[str, VariantModel] = Field(default_factory=dict)
+
+
+DEFAULTS = LayoutModel(
+    mixture=(),
+    room_size=7,
+    max_steps=30,
+    objects=(),
+    distinct_kinds=False,
+    doors=Doors(),
+    agent=Agent(),
+    exclude=(),
+    not_adjacent=False,
+)
 
 
 @dataclass(frozen=True)
@@ -106,21 +208,21 @@ class BabyTaskSpec:
         return f"{', '.join(parts)}; {start}; {self.mission.verb}"
 
     def instances(self) -> list[tuple[str, str]]:
-        """Row slots ``(name, category)`` in observation-row order, for knowledge bases (``babyai_slots``)."""
-        return babyai_slots.instances(self)
+        """Row slots ``(name, category)`` in observation-row order, for knowledge bases (:mod:`~minibehavior_abil.babyai.vocabulary`)."""
+        return vocabulary.instances(self)
 
     def objects_by_category(self) -> dict[str, list[str]]:
         """Slot category -> slot names."""
-        return babyai_slots.objects_by_category(self)
+        return vocabulary.objects_by_category(self)
 
     def grounded_goal(self) -> logic.Expr:
         """The mission's success over the slots."""
-        return babyai_slots.grounded_goal(self)
+        return vocabulary.grounded_goal(self)
 
     @property
     def goal_text(self) -> str:
         """:meth:`grounded_goal` as text."""
-        return babyai_slots.goal_text(self)
+        return vocabulary.goal_text(self)
 
     @property
     def num_objects(self) -> int:

@@ -1,8 +1,8 @@
 """``BabyAIEnv``: the ABIL paper's BabyAI levels on minigrid's BabyAI machinery, in the suite's env contract.
 
 One generic environment configured by a :class:`BabyTaskSpec` (``tasks/babyai/<key>.yaml``); the level itself
-is :class:`~minibehavior_abil.env.babyai.level.DataLevel` (a ``RoomGridLevel``) and the observation comes from
-the suite's adapter (:mod:`minibehavior_abil.env.babyai.adapter`). What differs from stock minigrid, and from
+is :class:`~minibehavior_abil.babyai.level.DataLevel` (a ``RoomGridLevel``) and the observation comes from
+the suite's adapter (:mod:`minibehavior_abil.babyai.adapter`). What differs from stock minigrid, and from
 the paper's patched copy, is listed in ``docs/babyai.md``; in short:
 
 * **Actions** are the suite's shared primitive indices (architecture.md section 1), so every learner's action
@@ -24,9 +24,9 @@ from typing import Any
 import gymnasium as gym
 from gymnasium import spaces
 
-from minibehavior_abil.env.babyai import adapter
-from minibehavior_abil.env.babyai.level import DataLevel
-from minibehavior_abil.spec.babyai import BabyTaskSpec, load_babyai_task
+from minibehavior_abil.babyai import adapter
+from minibehavior_abil.babyai.level import DataLevel
+from minibehavior_abil.babyai.task import BabyTaskSpec, load_babyai_task
 from minibehavior_abil.spec.gym_ids import BASE
 
 NUM_ACTIONS = 15

@@ -12,7 +12,7 @@ from __future__ import annotations
 from minibehavior_abil.env.registration import register_declared
 from minibehavior_abil.spec.gym_ids import babyai_task_files, declared_babyai_ids
 
-ENTRY_POINT = "minibehavior_abil.env.babyai.env:BabyAIEnv"
+ENTRY_POINT = "minibehavior_abil.babyai.env:BabyAIEnv"
 
 
 def register_babyai_envs() -> list[str]:

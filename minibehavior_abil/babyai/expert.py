@@ -1,8 +1,13 @@
-"""The BabyAI suite's expert: minigrid's ``BabyAIBot`` planning on the level, in the shared action indices.
+"""The BabyAI suite's expert: minigrid's ``BabyAIBot`` planning on the level, in the shared action indices, and
+its recorded demonstrations.
 
 The bot is a subgoal-stack planner (go next to, pick up, open, drop); with the whole 7x7 room in view its
 paths are short (3 to 13 steps on these levels, ``docs/babyai.md``). It is privileged: it reads the level, not
-the observation. Its recorded episodes are :func:`minibehavior_abil.data.babyai_episodes.babyai_expert_episode`.
+the observation. :func:`babyai_expert_episode` records one run of it as a demonstration episode (every state's
+privileged label is the bot's current subgoal): the BabyAI domain's ``generate`` function of
+:func:`minibehavior_abil.data.demos.get_or_create_demos`, as
+:func:`minibehavior_abil.data.expert_episodes.expert_episode` is Mini-BEHAVIOR's. ``python -m
+minibehavior_abil.babyai.expert`` prints the bot's episode lengths.
 """
 
 from __future__ import annotations
@@ -13,7 +18,11 @@ from typing import Any
 
 from minigrid.utils.baby_ai_bot import BabyAIBot
 
-from minibehavior_abil.env.babyai.env import FROM_MINIGRID, BabyAIEnv
+from minibehavior_abil.babyai.env import FROM_MINIGRID, BabyAIEnv
+from minibehavior_abil.babyai.task import BabyTaskSpec, all_babyai_specs
+from minibehavior_abil.data.episode import Episode
+from minibehavior_abil.data.rollout import record_episode
+from minibehavior_abil.experts.expert import ExpertError
 from minibehavior_abil.experts.policy import ExpertConfig, ExpertLearner
 
 
@@ -76,3 +85,37 @@ class BotLearner(ExpertLearner):
     def load(self, path: str | Path) -> BotPolicy:
         """A fresh :class:`BotPolicy` (the file only marks that the row was run)."""
         return BotPolicy()
+
+
+def babyai_expert_episode(spec: BabyTaskSpec, seed: int) -> Episode:
+    """Reset ``spec``'s environment with ``seed`` and record the bot until the mission succeeds.
+
+    Raises:
+        ExpertError: the bot did not succeed within the task's ``max_steps`` (the tests check 200 seeds of
+            every task and variant).
+    """
+    env = BabyAIEnv(spec)
+    expert = BotExpert()
+    episode = record_episode(env, expert.act, seed, label_fn=expert.labels)
+    if not episode.success:
+        raise ExpertError(
+            f"{spec.key}/{spec.variant} seed {seed}: the bot did not succeed within {spec.max_steps} steps"
+        )
+    return episode
+
+
+def bot_length_table(seeds: int = 200) -> str:
+    """Markdown table of the bot's episode lengths on ``seeds`` seeds of every (task, variant)."""
+    import numpy as np
+
+    lines = ["| gym id | solved | mean steps | max steps |", "|:--|--:|--:|--:|"]
+    for spec in all_babyai_specs():
+        lengths = [len(babyai_expert_episode(spec, seed)) for seed in range(seeds)]
+        lines.append(
+            f"| `{spec.gym_id}` | {len(lengths)}/{seeds} | {np.mean(lengths):.2f} | {max(lengths)} |"
+        )
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    print(bot_length_table())

@@ -17,8 +17,9 @@ from minigrid.envs.babyai.core.roomgrid_level import RoomGridLevel
 from minigrid.envs.babyai.core.verifier import GoToInstr, ObjDesc, OpenInstr, PickupInstr, PutNextInstr
 from minigrid.minigrid_env import MiniGridEnv
 
+from minibehavior_abil.babyai.task import BabyTaskSpec
+from minibehavior_abil.babyai.vocabulary import COLORS, KINDS
 from minibehavior_abil.env.world import DIR_TO_VEC
-from minibehavior_abil.spec.babyai import COLORS, KINDS, BabyTaskSpec
 
 OBJECT_CLASSES = {"key": Key, "ball": Ball, "box": Box}
 MAX_LAYOUT_TRIES = 1000
