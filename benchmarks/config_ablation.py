@@ -24,11 +24,11 @@ import time
 import torch
 
 from minibehavior_abil.cli.common import parse_value
+from minibehavior_abil.domains import suite_domain
 from minibehavior_abil.evaluation import evaluate
 from minibehavior_abil.learners import UnknownLearnerError, get_learner
 from minibehavior_abil.learners.base import ContractError
 from minibehavior_abil.runner.configs import make_config
-from minibehavior_abil.runner.stages import resolve
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.seed_ranges import SeedOverlap, check_seed_ranges, seed_ranges
 from minibehavior_abil.spec.suite import Suite, load_suite
@@ -62,10 +62,10 @@ def success(policy, suite, key: str, variant: str, seeds: range) -> float:
     """Success rate of ``policy`` on the suite's ``(key, variant)`` over ``seeds``, in the suite's env; NaN
     (printed as ``nan``) when the task has no such variant (BabyAI's gotosingle has no Gen)."""
     try:
-        spec = suite.environment.task_module().load_task(key, variant)
+        spec = suite_domain(suite).tasks.load_task(key, variant)
     except SpecError:
         return math.nan
-    return evaluate(policy, spec, variant, seeds, make_env=resolve(suite.environment.builder)).success_rate
+    return evaluate(policy, spec, variant, seeds, make_env=suite_domain(suite).make_env).success_rate
 
 
 def checked_arguments(args: argparse.Namespace) -> Suite:
@@ -74,7 +74,7 @@ def checked_arguments(args: argparse.Namespace) -> Suite:
     try:
         suite = load_suite(args.suite)
         for key in args.tasks:
-            suite.environment.task_module().load_task(key, args.train_variant)
+            suite_domain(suite).tasks.load_task(key, args.train_variant)
         learners = [get_learner(method) for method in args.methods]
     except (SpecError, UnknownLearnerError, ContractError) as exc:
         raise ArgumentError(str(exc)) from None
@@ -119,7 +119,7 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(1)
     suite = checked_arguments(args)
-    expert_episode = resolve(suite.environment.expert)
+    expert_episode = suite_domain(suite).expert_episode
     validation = suite.demo_seeds(args.validation_seed, args.episodes)
     print(
         f"{'task':34s} {'method':8s} {'config':28s} {'train s':>8s} {'ratio':>6s} "
@@ -127,7 +127,7 @@ def main() -> None:
         flush=True,
     )
     for key in args.tasks:
-        spec = suite.environment.task_module().load_task(key, args.train_variant)
+        spec = suite_domain(suite).tasks.load_task(key, args.train_variant)
         episodes = [expert_episode(spec, seed) for seed in suite.demo_seeds(args.seed, args.demos)]
         for method in args.methods:
             learner, first = get_learner(method), None

@@ -13,7 +13,7 @@ from gymnasium.utils.env_checker import check_env
 import minibehavior_abil  # noqa: F401  (registers every id)
 from minibehavior_abil.babyai import adapter
 from minibehavior_abil.babyai.env import DROP, FORWARD, LEFT, PICKUP, TOGGLE, BabyAIEnv
-from minibehavior_abil.babyai.registration import register_babyai_envs
+from minibehavior_abil.babyai.registration import register_babyai
 from minibehavior_abil.babyai.task import BabyTaskSpec, all_babyai_specs, load_babyai_task
 from minibehavior_abil.env.world import DIR_TO_VEC
 from minibehavior_abil.spec.errors import SpecError
@@ -23,7 +23,7 @@ IDS = [s.gym_id for s in SPECS]
 
 
 def test_registry_has_every_task_and_variant() -> None:
-    ids = register_babyai_envs()
+    ids = register_babyai()
     assert ids == IDS and len(ids) == 15
     assert {"AbilBabyAI/GoTo-Gen-v0", "AbilBabyAI/Unlock-v0", "AbilBabyAI/Put-Gen-v0"} <= set(ids)
     assert all(i in gym.registry for i in ids)

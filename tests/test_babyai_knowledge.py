@@ -100,9 +100,8 @@ def test_a_babyai_domain_must_declare_its_vocabulary(tmp_path: Path) -> None:
     (tmp_path / "_domain.yaml").write_text(text)
     with pytest.raises(SpecError, match="missing predicate"):
         check_knowledge_file(tmp_path / "_domain.yaml")
-    bad = (
-        (KB_DIR / "_domain.yaml").read_text().replace("babyai_symbols:babyai_symbols", "babyai_symbols:nope")
-    )
+    bad = (KB_DIR / "_domain.yaml").read_text().replace("domain: babyai", "domain: babyia")
     (tmp_path / "_domain.yaml").write_text(bad)
-    with pytest.raises(SpecError, match="cannot import"):
+    with pytest.raises(SpecError, match="unknown domain 'babyia'") as err:
         check_knowledge_file(tmp_path / "_domain.yaml")
+    assert err.value.key == "domain" and "babyai" in err.value.choices and "\n" not in str(err.value)

@@ -13,7 +13,11 @@ from pathlib import Path
 import pytest
 import yaml
 
+from minibehavior_abil.babyai.env import BabyAIEnv
+from minibehavior_abil.babyai.expert import babyai_expert_episode
 from minibehavior_abil.babyai.task import BabyTaskSpec
+from minibehavior_abil.domains import suite_domain
+from minibehavior_abil.env.household import HouseholdEnv
 from minibehavior_abil.files import sha256_file
 from minibehavior_abil.reporting.paper import load_paper_results
 from minibehavior_abil.reporting.rows import ResultRow
@@ -32,8 +36,8 @@ SUITE = load_suite("babyai")
 
 
 def test_suite_names_its_environment_and_splits() -> None:
-    env = SUITE.environment
-    assert env.builder.endswith(":BabyAIEnv") and env.expert.endswith(":babyai_expert_episode")
+    domain = suite_domain(SUITE)
+    assert domain.make_env is BabyAIEnv and domain.expert_episode is babyai_expert_episode
     assert [t.task for t in SUITE.splits["basic"]] == [
         "gotosingle",
         "goto",
@@ -48,7 +52,7 @@ def test_suite_names_its_environment_and_splits() -> None:
         "base",
         ("pickup", "open", "unlock"),
     )
-    assert load_suite("minibehavior").environment.builder.endswith(":HouseholdEnv")
+    assert suite_domain(load_suite("minibehavior")).make_env is HouseholdEnv
 
 
 def test_plan_jobs_of_the_smoke_preset() -> None:
@@ -56,7 +60,7 @@ def test_plan_jobs_of_the_smoke_preset() -> None:
     assert {(j.task, j.method) for j in jobs} == {
         (t, m) for t in ("goto", "pickup_open") for m in ("bc", "bot")
     }
-    assert all(j.environment == SUITE.environment for j in jobs)
+    assert all(j.domain == SUITE.domain == "babyai" for j in jobs)
     assert all(isinstance(j.spec(j.train_variant), BabyTaskSpec) for j in jobs)
 
 

@@ -28,7 +28,7 @@ from minibehavior_abil.runner.keys import demos_source
 from minibehavior_abil.runner.options import RunOptions
 from minibehavior_abil.runner.plan import plan_jobs
 for job in plan_jobs(RunOptions(preset="smoke", methods=("bc", "dt", "abil-bc", "expert"))):
-    print(job.method, job.task, job.train_variant, demos_source(job.task, job.environment), job.train_key(),
+    print(job.method, job.task, job.train_variant, demos_source(job.task, job.domain), job.train_key(),
           *(job.eval_key(t) for t in job.targets))
 """
 

@@ -37,6 +37,7 @@ from minibehavior_abil.data.episode import (
 )
 from minibehavior_abil.data.privileged import read_privileged
 from minibehavior_abil.data.rollout import record_episode
+from minibehavior_abil.domains import suite_domain
 from minibehavior_abil.spec.suite import load_suite, suite_names
 
 # (gym id, task key, variant key)
@@ -298,10 +299,10 @@ def test_each_suite_environment_has_its_own_dataset_namespace() -> None:
     namespaces: dict[str, set[str]] = {}
     for name in suite_names():
         suite = load_suite(name)
-        module = suite.environment.task_module()
+        module = suite_domain(suite).tasks
         found = {dataset_namespace(module.load_task(key, "base").gym_id) for key in suite.tasks}
-        namespaces.setdefault(suite.environment.tasks, set()).update(found)
+        namespaces.setdefault(suite.domain, set()).update(found)
     assert all(len(found) == 1 for found in namespaces.values()), namespaces
     flat = [next(iter(found)) for found in namespaces.values()]
     assert len(set(flat)) == len(flat), namespaces
-    assert namespaces["minibehavior_abil.spec.task"] == {"minibehavior"}  # the ids the README shows
+    assert namespaces["minibehavior"] == {"minibehavior"}  # the ids the README shows

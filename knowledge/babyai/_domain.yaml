@@ -1,14 +1,15 @@
 # The BabyAI suite's knowledge domain: predicate signatures and operator schemas over row slots.
 # Format and semantics: docs/knowledge.md; the BabyAI symbols (slots, goals, initial states): docs/babyai.md.
 #
-# symbols      the suite's vocabulary, slot categories, task specs and initial states
-#              (minibehavior_abil/spec/babyai_slots.py). Slots: o0, o1, ... are the world-object rows (category
+# domain       the registered domain (minibehavior_abil/domains.py) whose symbols this domain is checked against:
+#              its vocabulary, slot categories, task specs and initial states
+#              (minibehavior_abil/babyai/vocabulary.py). Slots: o0, o1, ... are the world-object rows (category
 #              thing, key, ball, box, door, or any in a mixture), m0 (m1) the mission's description rows (mission).
 # static       predicates fixed for a whole episode (what the mission describes), free at reset: abduction's
 #              prior cost of each true atom, so that an atom no evidence decides is taken to be false.
 description: >-
   Go to, pick up, open (with a key), drop and put-next-to in the single-room BabyAI levels of the ABIL paper.
-symbols: minibehavior_abil.babyai.symbols:babyai_symbols
+domain: babyai
 predicates:
   handsfree: []
   inhand: [object]

@@ -1,7 +1,9 @@
 """The BabyAI suite's knowledge symbols (``symbols:`` of ``knowledge/babyai/_domain.yaml``).
 
 The vocabulary, slot categories, goals and initial states are in :mod:`minibehavior_abil.babyai.vocabulary`;
-the task specs are :mod:`minibehavior_abil.babyai.task`'s. See docs/babyai.md.
+the task specs are :mod:`minibehavior_abil.babyai.task`'s. See docs/babyai.md. The package's import registers
+:func:`babyai_symbols` as the ``babyai`` domain's (:mod:`minibehavior_abil.babyai.registration`), so this module
+imports the task specs only when the factory runs.
 """
 
 from __future__ import annotations
@@ -9,12 +11,13 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from minibehavior_abil.babyai import task, vocabulary
-from minibehavior_abil.spec.fsm.initial import InitialStateError
+from minibehavior_abil.babyai import vocabulary
 from minibehavior_abil.spec.knowledge.symbols import Symbols
 
 
 def _initial_states(spec: Any, atoms: Sequence[tuple[str, ...]]) -> list[frozenset[tuple[str, ...]]]:
+    from minibehavior_abil.spec.fsm.initial import InitialStateError
+
     try:
         return vocabulary.initial_states(spec, atoms)
     except ValueError as exc:
@@ -23,6 +26,8 @@ def _initial_states(spec: Any, atoms: Sequence[tuple[str, ...]]) -> list[frozens
 
 def babyai_symbols(catalog: Any = None) -> Symbols:
     """The BabyAI suite's :class:`Symbols` (``catalog`` is unused: BabyAI has no object catalog)."""
+    from minibehavior_abil.babyai import task
+
     types = vocabulary.CATEGORY_TYPES
     return Symbols(
         name="babyai",

@@ -48,7 +48,7 @@ def _kb_for(task: str, perturb: str | None, severity: int, seed: int):
 def _task_of_suite(suite: str, task: str, variant: str | None) -> tuple[Any, Callable[[Any, int], Any]]:
     """The task variant's spec and the suite's expert (``expert(spec, seed) -> Episode``); exits 2 on an
     unknown suite, task or variant, naming the valid choices."""
-    from minibehavior_abil.runner.stages import resolve
+    from minibehavior_abil.domains import suite_domain
     from minibehavior_abil.spec.errors import SpecError
     from minibehavior_abil.spec.gym_ids import BASE
     from minibehavior_abil.spec.suite import load_suite
@@ -57,7 +57,8 @@ def _task_of_suite(suite: str, task: str, variant: str | None) -> tuple[Any, Cal
         loaded = load_suite(suite)
     except SpecError as exc:
         fail(exc.format())
-    tasks = loaded.environment.task_module()
+    domain = suite_domain(loaded)
+    tasks = domain.tasks
     if suite == "minibehavior":
         key, variant = resolve_task(task, variant)  # gym names and ids too, and every task file
     elif task not in loaded.tasks:
@@ -68,7 +69,7 @@ def _task_of_suite(suite: str, task: str, variant: str | None) -> tuple[Any, Cal
             fail(
                 f"unknown variant {variant!r} of {key} (valid choices: {', '.join(tasks.variant_names(key))})"
             )
-    return tasks.load_task(key, variant), resolve(loaded.environment.expert)
+    return tasks.load_task(key, variant), domain.expert_episode
 
 
 def _operator_lines(episodes: list, model: Any) -> list[str]:

@@ -75,10 +75,11 @@ def _print_table(suite: str, specs: list) -> None:
 
 def _suite_specs(suite: str) -> list:
     """The specs to list: every Mini-BEHAVIOR task file (broken ones named on stderr), or the suite's tasks."""
+    from minibehavior_abil.domains import suite_domain
     from minibehavior_abil.spec.errors import SpecError
+    from minibehavior_abil.spec.knowledge.symbols import DEFAULT_DOMAIN
     from minibehavior_abil.spec.registry import scan_tasks
     from minibehavior_abil.spec.suite import load_suite
-    from minibehavior_abil.spec.suite_model import Environment
 
     try:
         loaded = load_suite(suite)
@@ -86,7 +87,7 @@ def _suite_specs(suite: str) -> list:
         if suite != "minibehavior":  # the default listing survives a broken task file (it names it below)
             fail(str(error))
         loaded = None
-    if loaded is None or loaded.environment.tasks == Environment().tasks:  # every task file of the module
+    if loaded is None or loaded.domain == DEFAULT_DOMAIN:  # every task file of the domain
         scan = scan_tasks()
         for broken in scan.broken:
             typer.echo(f"broken task file: {broken.error.format()}", err=True)
@@ -96,7 +97,7 @@ def _suite_specs(suite: str) -> list:
                 err=True,
             )
         return scan.specs
-    tasks = loaded.environment.task_module()
+    tasks = suite_domain(loaded).tasks
     return [tasks.load_task(key, variant) for key in loaded.tasks for variant in tasks.variant_names(key)]
 
 
@@ -123,7 +124,7 @@ def validate_command(
 
     Examples: `abil-bench validate`, `abil-bench validate tasks/making_tea.yaml`, `abil-bench validate knowledge/`.
     """
-    from minibehavior_abil.env.checks import validate_paths
+    from minibehavior_abil.domains import validate_paths
     from minibehavior_abil.spec.checks import default_paths, expand_paths
 
     files = expand_paths(paths) if paths else default_paths()

@@ -40,11 +40,11 @@ from minari.data_collector import EpisodeBuffer
 from minari.dataset.minari_dataset import parse_dataset_id
 from minari.namespace import NAMESPACE_METADATA_FILENAME, create_namespace
 
-from minibehavior_abil import __version__
 from minibehavior_abil.data.digest import describe_files
 from minibehavior_abil.data.episode import Episode
 from minibehavior_abil.data.privileged import write_privileged
 from minibehavior_abil.spec.task import load_task
+from minibehavior_abil.version import __version__
 
 MANIFEST = "manifest.json"
 PRIVILEGED = "privileged.jsonl.gz"

@@ -6,12 +6,11 @@ The file dispatch and parsing live in :mod:`minibehavior_abil.spec.checks`; only
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 import numpy as np
 
-from minibehavior_abil.babyai import task as babyai
 from minibehavior_abil.env.sampler import SamplingError, plan_init, sample_world
 from minibehavior_abil.spec import checks
 from minibehavior_abil.spec.catalog import Catalog
@@ -39,27 +38,14 @@ def check_sampling(path: Path, catalog: Catalog) -> list[SpecError]:
     return errors
 
 
-def check_babyai_layouts(path: Path) -> list[SpecError]:
-    """Parse a BabyAI task file, then lay out every variant with seeds 0..2 on minigrid's level."""
-    from minibehavior_abil.babyai.env import BabyAIEnv
-
-    errors = []
-    for spec in babyai.parse_task_file(path):
-        try:
-            env = BabyAIEnv(spec)
-            for seed in SAMPLE_SEEDS:
-                env.reset(seed=seed)
-        except Exception as exc:  # an engine failure on valid-looking data is still a problem of this file
-            errors.append(
-                SpecError(path, f"cannot build variant {spec.variant!r}: {type(exc).__name__}: {exc}")
-            )
-    return errors
-
-
 def validate_paths(
-    paths: Iterable[str | Path], note: checks.Note | None = None, warn: checks.Note | None = None
+    paths: Iterable[str | Path],
+    note: checks.Note | None = None,
+    warn: checks.Note | None = None,
+    domain_checks: Mapping[str, checks.DomainTaskCheck] | None = None,
 ) -> list[SpecError]:
-    """Validate files and folders like :func:`minibehavior_abil.spec.checks.validate_paths`, sampling tasks."""
+    """Validate files and folders like :func:`minibehavior_abil.spec.checks.validate_paths`, sampling tasks
+    (``domain_checks``: the other domains' task-file checks, :func:`minibehavior_abil.domains.validate_paths`)."""
     return checks.validate_paths(
-        paths, task_check=check_sampling, note=note, babyai_check=check_babyai_layouts, warn=warn
+        paths, task_check=check_sampling, note=note, domain_checks=domain_checks, warn=warn
     )

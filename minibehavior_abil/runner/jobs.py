@@ -11,9 +11,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from minibehavior_abil.domains import get_domain
 from minibehavior_abil.runner.cache import config_hash, read_record, sealed_metadata
 from minibehavior_abil.runner.keys import demos_code, evaluation_code, job_inputs, learner_code
-from minibehavior_abil.spec.suite_model import Environment
+from minibehavior_abil.spec.knowledge.symbols import DEFAULT_DOMAIN
 
 
 @dataclass(frozen=True)
@@ -45,16 +46,17 @@ class Job:
     """The learner's effective config as canonical JSON, seed and device left out (see :func:`learner_config`)."""
     git_commit: str = "unknown"
     date: str = field(default="", compare=False)
-    environment: Environment = Environment()
-    """The suite's task module, env builder and expert (Mini-BEHAVIOR's by default)."""
+    domain: str = DEFAULT_DOMAIN
+    """The suite's domain (:mod:`minibehavior_abil.domains`: its task module, env builder and expert;
+    Mini-BEHAVIOR's by default), by key, so a job stays plain data that pickles to any worker."""
     perturbation: str = ""
     """``KIND:SEVERITY:SEED``: the learner abduces and acts with the task's KB perturbed so (the demonstrations
     still come from the expert with the correct KB); empty: the KB as written. Set only for methods whose config
     has a ``kb_perturbation`` field."""
 
     def spec(self, variant: str) -> Any:
-        """The resolved task spec of ``variant`` from the suite's task module."""
-        return self.environment.task_module().load_task(self.task, variant)
+        """The resolved task spec of ``variant`` from the domain's task module."""
+        return get_domain(self.domain).tasks.load_task(self.task, variant)
 
     @property
     def label(self) -> str:
@@ -105,7 +107,7 @@ class Job:
 
     def inputs(self) -> dict[str, Any]:
         """The data files the job reads (:func:`job_inputs`), plus the perturbation kinds file if it has one."""
-        inputs = job_inputs(self.task, self.environment.tasks)
+        inputs = job_inputs(self.task, self.domain)
         if not self.perturbation:
             return inputs
         from minibehavior_abil.files import sha256_file
@@ -118,9 +120,9 @@ class Job:
         """Digests of the code the job's result depends on: its demonstrations' (simulator, task machinery,
         expert, storage), its method's and the evaluation's (:mod:`minibehavior_abil.runner.keys`)."""
         return {
-            "demonstrations": demos_code(self.task, self.environment),
+            "demonstrations": demos_code(self.task, self.domain),
             "method": learner_code(self.method),
-            "evaluation": evaluation_code(self.environment),
+            "evaluation": evaluation_code(self.domain),
         }
 
     def train_key(self) -> str:

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
-import importlib
 import inspect
 import json
 import sys
@@ -21,9 +20,10 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
+from minibehavior_abil.domains import get_domain
 from minibehavior_abil.resources import knowledge_dir, knowledge_file, task_file
 from minibehavior_abil.runner.sources import PACKAGE, code_digest, imported_modules, package_graph
-from minibehavior_abil.spec.suite_model import Environment
+from minibehavior_abil.spec.knowledge.symbols import DEFAULT_DOMAIN
 from minibehavior_abil.spec.task import load_task
 from minibehavior_abil.spec.yamlio import load_yaml
 
@@ -34,26 +34,22 @@ def learner_config(config: Any) -> str:
     return json.dumps(values, sort_keys=True, default=str)
 
 
-MINIBEHAVIOR = Environment()
-"""Mini-BEHAVIOR's environment wiring (frozen): the default of every function here."""
-MINIBEHAVIOR_TASKS = MINIBEHAVIOR.tasks
-
-
 @lru_cache(maxsize=256)
-def job_inputs(task: str, tasks_module: str = MINIBEHAVIOR_TASKS) -> dict[str, Any]:
+def job_inputs(task: str, domain: str = DEFAULT_DOMAIN) -> dict[str, Any]:
     """The data a job of ``task`` reads: its task file, its knowledge base (and the shared domain), and the
     catalog entries of the categories its variants use; nothing of any other task.
 
     Adding a task or a category changes no other task's inputs (category ids are append-only). A task of
-    another suite's task module (``tasks_module``, e.g. BabyAI's, which has no catalog) reads its task file,
-    ``tasks_module.task_path(task)``, and its knowledge base and domain (``knowledge/<suite>/``), if any.
+    another domain (``domain``, e.g. BabyAI's, which has no catalog) reads its task file,
+    ``tasks.task_path(task)`` of the domain's task module, and its knowledge base and domain
+    (``knowledge/<suite>/``), if any.
     """
     from minibehavior_abil.files import sha256_file
 
-    files = _knowledge_files(task, tasks_module)
+    files = _knowledge_files(task, domain)
     digests = {name: sha256_file(path) if path.is_file() else "" for name, path in files.items()}
-    if tasks_module != MINIBEHAVIOR_TASKS:
-        return {"task": sha256_file(importlib.import_module(tasks_module).task_path(task)), **digests}
+    if domain != DEFAULT_DOMAIN:
+        return {"task": sha256_file(get_domain(domain).tasks.task_path(task)), **digests}
     from minibehavior_abil.spec.catalog import load_catalog
     from minibehavior_abil.spec.task import variant_names
 
@@ -63,14 +59,12 @@ def job_inputs(task: str, tasks_module: str = MINIBEHAVIOR_TASKS) -> dict[str, A
     return {**digests, "catalog": {c: dataclasses.asdict(catalog[c]) for c in categories}}
 
 
-def _knowledge_files(task: str, tasks_module: str) -> dict[str, Path]:
+def _knowledge_files(task: str, domain: str) -> dict[str, Path]:
     """A task's knowledge base and the domain beside it: ``knowledge/<task>.yaml`` and the shared domain for
-    Mini-BEHAVIOR, ``knowledge/<suite>/`` for a suite with its own task module."""
+    Mini-BEHAVIOR, ``knowledge/<suite>/`` for another domain."""
     kb = knowledge_file(task)
-    domain = (
-        kb.parent if tasks_module != MINIBEHAVIOR_TASKS else knowledge_dir()
-    )  # Mini-BEHAVIOR's: the root's
-    return {"knowledge": kb, "domain": domain / "_domain.yaml"}
+    folder = kb.parent if domain != DEFAULT_DOMAIN else knowledge_dir()  # Mini-BEHAVIOR's: the root's
+    return {"knowledge": kb, "domain": folder / "_domain.yaml"}
 
 
 @lru_cache(maxsize=1)
@@ -94,42 +88,30 @@ EVALUATION = "minibehavior_abil.evaluation"
 """The rollout loop and its metrics."""
 
 
-def _module(import_path: str) -> str:
-    """The module of an import path ``package.module:attr`` (or of a bare module path)."""
-    return import_path.partition(":")[0]
-
-
-def _symbols_module(task: str, environment: Environment) -> str:
-    """The module of the symbols factory that the task's knowledge domain names (a string edge: resolved at
-    run time by :func:`~minibehavior_abil.spec.knowledge.symbols.load_symbols`, so named here as a root)."""
-    from minibehavior_abil.spec.knowledge.symbols import MINIBEHAVIOR_SYMBOLS
-
-    path = _knowledge_files(task, environment.tasks)["domain"]
+def _symbols_module(task: str, domain: str) -> str:
+    """The module of the symbols factory of the domain the task's knowledge domain file names (``domain:``; a
+    key resolved at run time through the symbols registry, so named here as a root)."""
+    path = _knowledge_files(task, domain)["domain"]
     data = load_yaml(path)[0] if path.is_file() else None
-    symbols = data.get("symbols", MINIBEHAVIOR_SYMBOLS) if isinstance(data, dict) else MINIBEHAVIOR_SYMBOLS
-    return _module(str(symbols))
+    key = data.get("domain", DEFAULT_DOMAIN) if isinstance(data, dict) else DEFAULT_DOMAIN
+    return get_domain(str(key)).code_roots()["symbols"]
 
 
 @lru_cache(maxsize=64)
-def demos_code(task: str, environment: Environment = MINIBEHAVIOR) -> str:
-    """Digest of the code that makes and stores a task's demonstrations: the suite's task module, simulator,
+def demos_code(task: str, domain: str = DEFAULT_DOMAIN) -> str:
+    """Digest of the code that makes and stores a task's demonstrations: the domain's task module, simulator,
     expert and observation adapter, the knowledge domain's symbols, the dataset storage, and all they import."""
-    roots = [
-        environment.tasks,
-        _module(environment.builder),
-        _module(environment.expert),
-        environment.adapter,
-        _symbols_module(task, environment),
-        DEMONSTRATION_STORAGE,
-    ]
-    return code_digest(roots)
+    roots = get_domain(domain).code_roots()
+    modules = [roots["tasks"], roots["builder"], roots["expert"], roots["adapter"]]
+    return code_digest([*modules, _symbols_module(task, domain), DEMONSTRATION_STORAGE])
 
 
 @lru_cache(maxsize=64)
-def evaluation_code(environment: Environment = MINIBEHAVIOR) -> str:
+def evaluation_code(domain: str = DEFAULT_DOMAIN) -> str:
     """Digest of the code that evaluates a trained policy: the rollout loop, the simulator it builds and the
     task module it loads variants with (the policy's own code is in its training key)."""
-    return code_digest([EVALUATION, _module(environment.builder), environment.adapter, environment.tasks])
+    roots = get_domain(domain).code_roots()
+    return code_digest([EVALUATION, roots["builder"], roots["adapter"], roots["tasks"]])
 
 
 @lru_cache(maxsize=64)
@@ -171,7 +153,7 @@ def factory_code(factory: Any) -> str:
     return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()[:16]
 
 
-def demos_source(task: str, environment: Environment = MINIBEHAVIOR) -> str:
+def demos_source(task: str, domain: str = DEFAULT_DOMAIN) -> str:
     """What a task's demonstrations are made from: their code (:func:`demos_code`) and the task's input files
     (:func:`job_inputs`).
 
@@ -179,6 +161,6 @@ def demos_source(task: str, environment: Environment = MINIBEHAVIOR) -> str:
     simulator at the same task version) are regenerated instead of silently reused; a change elsewhere (a
     learner, reporting) keeps them.
     """
-    code = demos_code(task, environment)
-    payload = json.dumps({"code": code, "inputs": job_inputs(task, environment.tasks)}, sort_keys=True)
+    code = demos_code(task, domain)
+    payload = json.dumps({"code": code, "inputs": job_inputs(task, domain)}, sort_keys=True)
     return hashlib.sha256(payload.encode()).hexdigest()[:16]

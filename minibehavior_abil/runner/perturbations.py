@@ -143,13 +143,14 @@ def applicability_table(
 
 
 def main(argv: list[str] | None = None) -> None:
-    """Print the applicability of every kind on every task of a suite's task module (severities 1 and 2,
+    """Print the applicability of every kind on every task of a suite's domain (severities 1 and 2,
     seeds 0..2): ``python -m minibehavior_abil.runner.perturbations [SUITE]`` (default ``minibehavior``)."""
+    from minibehavior_abil.domains import suite_domain
     from minibehavior_abil.spec.perturb.kinds import load_kinds
     from minibehavior_abil.spec.suite import load_suite
 
     args = sys.argv[1:] if argv is None else argv
-    tasks = load_suite(args[0] if args else "minibehavior").environment.task_module().task_keys()
+    tasks = suite_domain(load_suite(args[0] if args else "minibehavior")).tasks.task_keys()
     print(applicability_table(tasks, sorted(load_kinds().kinds), (1, 2), 3))
 
 

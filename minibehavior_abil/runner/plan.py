@@ -97,7 +97,7 @@ def _job(
         overrides=tuple(sorted(overrides.items())),
         learner_config=checked_learner_config(method, overrides),  # the perturbation is a column of its own
         perturbation=perturbation,
-        environment=suite.environment,
+        domain=suite.domain,
         **stamp,
     )
 

@@ -7,19 +7,19 @@ where it stopped and a repeated run recomputes nothing.
 from __future__ import annotations
 
 import dataclasses
-import importlib
 import math
 import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from minibehavior_abil import __version__
+from minibehavior_abil.domains import get_domain
 from minibehavior_abil.runner.cache import config_hash, read_record, seal_file, sealed_metadata, write_record
 from minibehavior_abil.runner.configs import make_config
 from minibehavior_abil.runner.jobs import EvalTarget, Job, checkpoint_path, result_path, running_marker
 from minibehavior_abil.runner.keys import code_hash, demos_source
 from minibehavior_abil.runner.machine import machine_columns
+from minibehavior_abil.version import __version__
 
 SUCCESS_STEPS = "success_steps"
 """The evaluation record's per-episode step to success (``None``: never), kept out of the row: the row holds
@@ -27,12 +27,6 @@ only what :func:`paper_horizon_success` makes of it."""
 
 Report = Callable[[str, float], None]
 """``report(stage, fraction)``: progress of the running job (stage text, 0..1)."""
-
-
-def resolve(path: str) -> Any:
-    """The object an import path ``package.module:name`` names."""
-    module, _, name = path.partition(":")
-    return getattr(importlib.import_module(module), name)
 
 
 def _dataset(job: Job) -> tuple[Any, dict[str, Any]]:
@@ -56,7 +50,7 @@ def _demonstrations(job: Job, cache: Path, report: Report) -> list:
     from minibehavior_abil.data.demos import get_or_create_demos
 
     spec, identity = _dataset(job)
-    expert_episode = resolve(job.environment.expert)
+    expert_episode = get_domain(job.domain).expert_episode
     made = [0]
 
     def generate(seed: int):
@@ -69,7 +63,7 @@ def _demonstrations(job: Job, cache: Path, report: Report) -> list:
         root=cache / "datasets",
         generate=generate,
         metadata={"gym_id": spec.gym_id},
-        source=demos_source(job.task, job.environment),
+        source=demos_source(job.task, job.domain),
     )
 
 
@@ -179,7 +173,7 @@ def _evaluate(job: Job, target: EvalTarget, policy: Any, cache: Path, report: Re
         target.variant,
         seeds,
         progress=lambda done: report(f"eval {target.variant}", done / job.eval_episodes),
-        make_env=resolve(job.environment.builder),
+        make_env=get_domain(job.domain).make_env,
     )
     record = {
         "git_commit": job.git_commit,

@@ -1,19 +1,20 @@
 """Validate data files (catalog, tasks, suites, knowledge bases) and report every problem as a :class:`SpecError`.
 
 Used by ``abil-bench validate``. Dispatch by file: ``tasks/_objects.yaml`` is the catalog, ``tasks/suites/*.yaml``
-suites, ``knowledge/_perturbations.yaml`` the perturbation kinds, ``knowledge/*.yaml`` knowledge bases, any
-other YAML a task file. A task file is handed to a
-``task_check``: here it is only parsed; :mod:`minibehavior_abil.env.checks` passes one that also samples layouts
-with the engine (the spec layer does not know the engine).
+suites, ``tasks/<domain>/*.yaml`` another domain's task files (BabyAI's ``tasks/babyai/``),
+``knowledge/_perturbations.yaml`` the perturbation kinds, ``knowledge/*.yaml`` knowledge bases, any other YAML a
+Mini-BEHAVIOR task file. A task file is handed to a ``task_check``: here it is only parsed;
+:mod:`minibehavior_abil.env.checks` passes one that also samples layouts with the engine (the spec layer does
+not know the engine). Another domain's task file is handed to that domain's check, which the caller passes
+(``domain_checks``, from :mod:`minibehavior_abil.domains`: the spec layer knows no other domain).
 """
 
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 
-from minibehavior_abil.babyai import task as babyai
 from minibehavior_abil.resources import (
     knowledge_dir,
     knowledge_dirs,
@@ -25,9 +26,10 @@ from minibehavior_abil.resources import (
 from minibehavior_abil.spec.catalog import Catalog, load_catalog, parse_catalog
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.fsm.machine import check_knowledge_file
+from minibehavior_abil.spec.knowledge.symbols import DEFAULT_DOMAIN
 from minibehavior_abil.spec.perturb.kinds import KINDS_FILE, parse_kinds_file
 from minibehavior_abil.spec.suite import parse_suite_file
-from minibehavior_abil.spec.suite_model import Environment, Suite
+from minibehavior_abil.spec.suite_model import Suite
 from minibehavior_abil.spec.task import parse_task_file
 from minibehavior_abil.spec.yamlio import load_yaml
 
@@ -35,8 +37,8 @@ from minibehavior_abil.spec.yamlio import load_yaml
 TaskCheck = Callable[[Path, Catalog], list[SpecError]]
 #: Receives informational lines (e.g. which files a broken dependency held back).
 Note = Callable[[str], None]
-#: Checks one BabyAI task file; returns its problems.
-BabyAICheck = Callable[[Path], list[SpecError]]
+#: Checks one task file of another domain (``tasks/<domain>/``); returns its problems.
+DomainTaskCheck = Callable[[Path], list[SpecError]]
 
 
 def default_paths() -> list[Path]:
@@ -84,7 +86,8 @@ def expand_paths(paths: Iterable[str | Path]) -> list[Path]:
 def kind_of(path: Path) -> str:
     """The file's kind from its name and folder.
 
-    One of ``"catalog"``, ``"perturbations"``, ``"suite"``, ``"babyai_task"``, ``"knowledge"`` or ``"task"``.
+    One of ``"catalog"``, ``"perturbations"``, ``"suite"``, ``"domain_task"`` (a file of ``tasks/<domain>/``),
+    ``"knowledge"`` or ``"task"``.
     """
     if path.name == "_objects.yaml":
         return "catalog"
@@ -92,8 +95,8 @@ def kind_of(path: Path) -> str:
         return "perturbations"
     if path.parent.name == "suites":
         return "suite"
-    if path.parent.name == "babyai" and path.parent.parent.name == "tasks":
-        return "babyai_task"
+    if path.parent.parent.name == "tasks":
+        return "domain_task"
     if "knowledge" in (path.parent.name, path.parent.parent.name):  # knowledge/ or knowledge/<suite>/
         return "knowledge"
     return "task"
@@ -114,9 +117,12 @@ def parse_task(path: Path, catalog: Catalog) -> list[SpecError]:
 
 
 def check_file(
-    path: str | Path, task_check: TaskCheck = parse_task, babyai_check: BabyAICheck | None = None
+    path: str | Path,
+    task_check: TaskCheck = parse_task,
+    domain_checks: Mapping[str, DomainTaskCheck] | None = None,
 ) -> list[SpecError]:
-    """Validate one file; problems are returned, never raised."""
+    """Validate one file; problems are returned, never raised. ``domain_checks``: domain key (the folder of
+    ``tasks/<domain>/``) -> the check of that domain's task files."""
     path = Path(path)
     if not path.is_file():
         return [SpecError(path, "no such file" if not path.exists() else "not a file")]
@@ -125,8 +131,12 @@ def check_file(
         kind = kind_of(path)
         if kind == "task":
             return task_check(path, _catalog_for(path))
-        if kind == "babyai_task":
-            return (babyai_check or parse_babyai_task)(path)
+        if kind == "domain_task":
+            checks = domain_checks or {}
+            if path.parent.name not in checks:
+                message = f"a task file of unknown domain {path.parent.name!r} (its folder)"
+                return [SpecError(path, message, choices=sorted(checks))]
+            return checks[path.parent.name](path)
         if kind == "suite":
             return check_suite(path)
         parsers[kind](path)
@@ -139,12 +149,6 @@ def check_file(
     return []
 
 
-def parse_babyai_task(path: Path) -> list[SpecError]:
-    """Parse a BabyAI task file and every variant of it (raises :class:`SpecError` on the first problem)."""
-    babyai.parse_task_file(path)
-    return []
-
-
 def needs_knowledge(suite: Suite) -> bool:
     """Whether every task the suite lists needs a knowledge base.
 
@@ -152,7 +156,7 @@ def needs_knowledge(suite: Suite) -> bool:
     knowledge base, so a task without one cannot be run at all; another suite's tasks (BabyAI's, made by
     minigrid's bot) are checked by its own task module.
     """
-    return suite.environment.tasks == Environment().tasks
+    return suite.domain == DEFAULT_DOMAIN
 
 
 def _no_knowledge(path: Path, suite: Suite, index: int, kb_path: Path) -> SpecError:
@@ -247,7 +251,7 @@ def validate_paths(
     paths: Iterable[str | Path],
     task_check: TaskCheck = parse_task,
     note: Note | None = None,
-    babyai_check: BabyAICheck | None = None,
+    domain_checks: Mapping[str, DomainTaskCheck] | None = None,
     warn: Note | None = None,
 ) -> list[SpecError]:
     """Validate files and folders (folders: every YAML below them); all problems, in file order.
@@ -259,7 +263,8 @@ def validate_paths(
     Args:
         paths: files or directories.
         task_check: what to do with a task file (default: parse it).
-        babyai_check: what to do with a BabyAI task file (default: parse it).
+        domain_checks: domain key -> what to do with a task file of ``tasks/<domain>/`` (a file of a
+            domain not given is an error naming the given ones).
         note: receives one line per broken file that held others back.
         warn: receives one line per problem that is not an error (a task no suite needs a knowledge base of,
             without one).
@@ -272,7 +277,7 @@ def validate_paths(
         files.setdefault(_identity_path(path), path)
     for path in files.values():
         twice = defined_twice(path)
-        problems = [twice] if twice is not None else check_file(path, task_check, babyai_check)
+        problems = [twice] if twice is not None else check_file(path, task_check, domain_checks)
         if not problems and kind_of(path) == "task":
             problems, warnings = knowledge_problems(path)
             for line in warnings if warn is not None else ():

@@ -2,8 +2,9 @@
 
 The vocabulary is ``spec/vocabulary.py``'s, the categories the object catalog's, the task specs
 ``tasks/*.yaml`` and the initial states :func:`minibehavior_abil.spec.fsm.initial.initial_states`. It lives
-beside the suites' other factories (``spec/babyai_symbols.py``), not in ``spec/knowledge``, which the FSM
-grounding builds on.
+beside the task specs it serves, not in ``spec/knowledge``, which the FSM grounding builds on. The package
+``__init__`` registers it as the ``minibehavior`` domain's (:func:`~minibehavior_abil.spec.knowledge.symbols.register_symbols`),
+so this module imports its sources only when the factory runs: importing the package loads no task spec.
 """
 
 from __future__ import annotations
@@ -11,15 +12,15 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from minibehavior_abil.spec.catalog import load_catalog
-from minibehavior_abil.spec.fsm.initial import initial_states
 from minibehavior_abil.spec.knowledge.symbols import Symbols
-from minibehavior_abil.spec.task import load_task, task_keys, variant_names
-from minibehavior_abil.spec.vocabulary import ABILITIES, PREDICATE_ARITY
 
 
 def minibehavior_symbols(catalog: Any = None) -> Symbols:
     """Mini-BEHAVIOR's :class:`Symbols` (``catalog``: the object catalog, by default the shipped one)."""
+    from minibehavior_abil.spec.catalog import load_catalog
+    from minibehavior_abil.spec.fsm.initial import initial_states
+    from minibehavior_abil.spec.task import load_task, task_keys, variant_names
+    from minibehavior_abil.spec.vocabulary import ABILITIES, PREDICATE_ARITY
 
     def current() -> Any:  # the catalog is read when a knowledge base needs it, not when the domain loads
         return catalog or load_catalog()

@@ -1,7 +1,8 @@
 """Suites (``tasks/suites/<name>.yaml``): tasks, splits, methods, seeds and presets as data.
 
 This module reads and checks a suite file against :mod:`minibehavior_abil.spec.suite_schema` and every
-cross-reference (tasks and variants of the suite's task module, presets, seed ranges), and builds the
+cross-reference (its domain among the registered ones, the tasks and variants of that domain, presets, seed
+ranges), and builds the
 :class:`~minibehavior_abil.spec.suite_model.Suite` of :mod:`minibehavior_abil.spec.suite_model`.
 """
 
@@ -13,9 +14,10 @@ from typing import Any
 
 from minibehavior_abil.resources import tasks_dir
 from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.knowledge.symbols import domain_keys, load_symbols
 from minibehavior_abil.spec.seed_ranges import SeedOverlap, check_seed_ranges, seed_ranges
 from minibehavior_abil.spec.split_plan import split_plan
-from minibehavior_abil.spec.suite_model import Environment, Preset, SplitTask, Suite
+from minibehavior_abil.spec.suite_model import Preset, SplitTask, Suite
 from minibehavior_abil.spec.suite_schema import PresetModel, SplitModel, SuiteModel
 from minibehavior_abil.spec.validation import validate_model
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
@@ -26,8 +28,7 @@ def parse_suite_file(path: str | Path, text: str | None = None) -> Suite:
     file = str(path)
     data, lines = load_yaml(path, text)
     model = validate_model(SuiteModel, data, file, lines)
-    environment = Environment(**model.environment.model_dump())
-    registry = _task_module(environment, file, lines)
+    registry = _task_index(model.domain, file, lines)
     _check_suite_tasks(model, registry, file, lines)
     splits = {
         name: _split_tasks(name, split, model.tasks, file, lines, registry)
@@ -57,7 +58,7 @@ def parse_suite_file(path: str | Path, text: str | None = None) -> Suite:
         presets=presets,
         protocol=model.protocol,
         split_rules=rules,
-        environment=environment,
+        domain=model.domain,
         plans=plans,
     )
     _check_seed_ranges(suite, model, file, lines)
@@ -76,21 +77,23 @@ def _check_protocol(model: SuiteModel, presets: dict[str, Preset], file: str, li
         )
 
 
-def _task_module(environment: Environment, file: str, lines: LineMap) -> Any:
-    """The suite's task module (``environment.tasks``); one that does not import is a :class:`SpecError`."""
+def _task_index(domain: str, file: str, lines: LineMap) -> Any:
+    """The task keys and variants of the suite's registered ``domain`` (its symbols); an unknown key is a
+    :class:`SpecError` naming the registered ones."""
     try:
-        return environment.task_module()
-    except ImportError:
+        return load_symbols(domain)
+    except KeyError:
         raise SpecError(
             file,
-            f"no task module {environment.tasks!r}",
-            key="environment.tasks",
-            line=lines.line(("environment", "tasks")),
+            f"unknown domain {domain!r}",
+            key="domain",
+            line=lines.line(("domain",)),
+            choices=domain_keys(),
         ) from None
 
 
 def _check_suite_tasks(model: SuiteModel, registry: Any, file: str, lines: LineMap) -> None:
-    """Every task the suite lists is one its task module knows."""
+    """Every task the suite lists is one its domain knows."""
     for index, task in enumerate(model.tasks):
         if task not in registry.task_keys():
             raise SpecError(

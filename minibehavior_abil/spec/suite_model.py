@@ -1,37 +1,20 @@
-"""A parsed suite: its splits, presets, seed scheme and environment, as frozen dataclasses.
+"""A parsed suite: its domain, splits, presets and seed scheme, as frozen dataclasses.
 
-A split is a named selection over the registry: for each task, the variant to train on and the variants to
+A suite names its domain by key (``domain: babyai``; Mini-BEHAVIOR's by default): the code that interprets its
+tasks (task module, env builder, expert, observation adapter) is that domain's entry in
+:mod:`minibehavior_abil.domains`, never an import path in the file. A split is a named selection over the registry: for each task, the variant to train on and the variants to
 evaluate on. A preset fixes the budget (demonstrations, evaluation episodes, seeds, learner overrides).
 :func:`minibehavior_abil.spec.suite.load_suite` builds a :class:`Suite` from its file.
 """
 
 from __future__ import annotations
 
-import importlib
 from dataclasses import dataclass, field
 from typing import Any
 
 from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.spec.knowledge.symbols import DEFAULT_DOMAIN, load_symbols
 from minibehavior_abil.spec.split_plan import SplitPlan
-
-
-@dataclass(frozen=True)
-class Environment:
-    """A suite's environment plumbing, as import paths (resolved by the runner, never by the spec layer).
-
-    ``tasks``: the spec module of its task files (``task_keys()``, ``variant_names(key)``,
-    ``load_task(key, variant)``); ``builder``: the gymnasium env class (``builder(spec)``); ``expert``:
-    ``expert(spec, seed) -> Episode``; ``adapter``: the module that writes the learners' object rows.
-    """
-
-    tasks: str = "minibehavior_abil.spec.task"
-    builder: str = "minibehavior_abil.env.household:HouseholdEnv"
-    expert: str = "minibehavior_abil.data.expert_episodes:expert_episode"
-    adapter: str = "minibehavior_abil.env.observations"
-
-    def task_module(self) -> Any:
-        """The spec module that loads this suite's task files (spec layer: safe to import here)."""
-        return importlib.import_module(self.tasks)
 
 
 @dataclass(frozen=True)
@@ -84,8 +67,8 @@ class Suite:
     """The preset whose rows are ``<suite>.csv`` (the published protocol); others write ``<suite>-<preset>.csv``."""
     split_rules: dict[str, tuple[str | None, tuple[str, ...] | None]] = field(default_factory=dict)
     """Split -> (train variant, eval variants) when the split gives them for every task alike (else None)."""
-    environment: Environment = Environment()
-    """The suite's task module, env builder, expert and adapter (Mini-BEHAVIOR's by default)."""
+    domain: str = DEFAULT_DOMAIN
+    """The registered domain of the suite's tasks (:mod:`minibehavior_abil.domains`; Mini-BEHAVIOR's by default)."""
     plans: dict[str, SplitPlan] = field(default_factory=dict)
     """Split -> how it is run (its methods, perturbations, on request)."""
 
@@ -111,7 +94,7 @@ class Suite:
         train, evals = self.split_rules.get(split, (None, None))
         if own is not None or train is None or not evals:
             return own
-        known = self.environment.task_module().variant_names(task)
+        known = load_symbols(self.domain).variant_names(task)
         if train not in known or any(v not in known for v in evals):
             return None
         return SplitTask(split, task, train, evals)

@@ -10,6 +10,7 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from minibehavior_abil.spec.knowledge.symbols import DEFAULT_DOMAIN
 from minibehavior_abil.spec.split_plan import PerturbationsModel
 
 
@@ -54,26 +55,13 @@ class PresetModel(BaseModel):
     minutes: float | None = Field(default=None, gt=0)
 
 
-class EnvironmentModel(BaseModel):
-    """What a suite brings (design D12): where its tasks live and which code interprets them."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-    tasks: str = Field(default="minibehavior_abil.spec.task", pattern=r"^[\w.]+$")
-    builder: str = Field(default="minibehavior_abil.env.household:HouseholdEnv", pattern=r"^[\w.]+:\w+$")
-    expert: str = Field(
-        default="minibehavior_abil.data.expert_episodes:expert_episode", pattern=r"^[\w.]+:\w+$"
-    )
-    adapter: str = Field(default="minibehavior_abil.env.observations", pattern=r"^[\w.]+$")
-
-
 class SuiteModel(BaseModel):
     """A whole suite file."""
 
     model_config = ConfigDict(extra="forbid")
 
     suite: str
-    environment: EnvironmentModel = Field(default_factory=EnvironmentModel)
+    domain: str = DEFAULT_DOMAIN
     version: int = Field(ge=0)
     description: str = ""
     tasks: list[str] = Field(min_length=1)

@@ -7,11 +7,7 @@ description: >-
   Open 4 -> 8 doors, Unlock 2 -> 3 door/key pairs, Put + a key); compositional: train on the pickup and
   open-with-key-held halves (tasks/babyai/pickup_open.yaml), evaluate on each and on Basic Unlock.
   Differences from the paper: docs/babyai.md.
-environment:
-  tasks: minibehavior_abil.babyai.task
-  builder: minibehavior_abil.babyai.env:BabyAIEnv
-  expert: minibehavior_abil.babyai.expert:babyai_expert_episode
-  adapter: minibehavior_abil.babyai.adapter
+domain: babyai  # the code that interprets these tasks: minibehavior_abil/domains.py (docs/architecture.md)
 tasks: [gotosingle, goto, pickup, open, put, unlock, pickup_open]
 splits:
   basic:

@@ -27,7 +27,7 @@ from minibehavior_abil.spec.knowledge.operators import (
     domain_error,
     type_accepts,
 )
-from minibehavior_abil.spec.knowledge.symbols import MINIBEHAVIOR_SYMBOLS, Symbols, load_symbols
+from minibehavior_abil.spec.knowledge.symbols import DEFAULT_DOMAIN, Symbols, domain_keys, load_symbols
 from minibehavior_abil.spec.validation import validate_model
 from minibehavior_abil.spec.yamlio import LineMap, load_yaml
 
@@ -49,7 +49,7 @@ class _DomainModel(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     description: str = ""
-    symbols: str = MINIBEHAVIOR_SYMBOLS
+    domain: str = DEFAULT_DOMAIN
     predicates: dict[str, list[str]]
     static: dict[str, float] = Field(default_factory=dict)
     operators: dict[str, OperatorModel] = Field(min_length=1)
@@ -104,9 +104,11 @@ def parse_domain_file(path: str | Path, text: str | None = None, catalog: Any = 
     data, lines = load_yaml(path, text)
     model = validate_model(_DomainModel, data, path, lines)
     try:
-        symbols = load_symbols(model.symbols, catalog)
-    except ValueError as exc:
-        raise domain_error(path, lines, ("symbols",), str(exc)) from None
+        symbols = load_symbols(model.domain, catalog)
+    except KeyError:
+        raise domain_error(
+            path, lines, ("domain",), f"unknown domain {model.domain!r}", domain_keys()
+        ) from None
     signatures = _check_predicates(model, symbols, path, lines)
     operators = {
         name: build_operator(name, op, signatures, symbols.arg_types, path, lines)

@@ -1,22 +1,29 @@
 """What a knowledge domain is grounded against: a suite's predicate vocabulary, categories and task specs.
 
-A knowledge domain (``_domain.yaml``) names, under ``symbols:``, the import path of a factory returning
-:class:`Symbols`; without it the domain is Mini-BEHAVIOR's (:mod:`minibehavior_abil.spec.minibehavior_symbols`:
-the engine's vocabulary, the object catalog, ``tasks/*.yaml``). Another suite (BabyAI:
-``knowledge/babyai/_domain.yaml``) names its own, so its knowledge bases are checked against its vocabulary,
-its row slots and its initial states, with no suite-specific code in the loader or the grounding.
+A knowledge domain (``_domain.yaml``) names, under ``domain:``, the registered domain whose factory returns
+its :class:`Symbols`; without it the domain is Mini-BEHAVIOR's (:mod:`minibehavior_abil.spec.minibehavior_symbols`:
+the engine's vocabulary, the object catalog, ``tasks/*.yaml``). Another domain (BabyAI:
+``knowledge/babyai/_domain.yaml`` says ``domain: babyai``) has its own, so its knowledge bases are checked
+against its vocabulary, its row slots and its initial states, with no domain-specific code in the loader or
+the grounding. The same symbols are a suite's task index (its ``domain:``): the task keys and variants the suite
+loader checks a suite file against.
+
+Each domain registers its factory with :func:`register_symbols` when the package is imported (the package
+``__init__``; BabyAI's in :mod:`minibehavior_abil.babyai.registration`), as gymnasium ids are registered: the
+knowledge loader and the suite loader, in this layer, find a domain by its key and import none of the
+domain's code. The runner's wiring of the same domains (env builder, expert, adapter) is
+:mod:`minibehavior_abil.domains`.
 """
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 Fact = tuple[str, ...]
-MINIBEHAVIOR_SYMBOLS = "minibehavior_abil.spec.minibehavior_symbols:minibehavior_symbols"
-"""The factory a domain without ``symbols:`` uses."""
+DEFAULT_DOMAIN = "minibehavior"
+"""The domain of a knowledge domain file or a suite file without ``domain:``."""
 
 
 @dataclass(frozen=True)
@@ -58,18 +65,29 @@ class Symbols:
     lets an operator that faces its target (or a cell beside it) interact only while it does."""
 
 
-def load_symbols(path: str, catalog: Any = None) -> Symbols:
-    """The :class:`Symbols` of the factory at ``module:function`` (called with ``catalog``).
+SymbolsFactory = Callable[[Any], Symbols]
+"""``factory(catalog) -> Symbols`` (``catalog``: Mini-BEHAVIOR's object catalog, or ``None`` for the shipped one)."""
+
+_FACTORIES: dict[str, SymbolsFactory] = {}
+
+
+def register_symbols(domain: str, factory: SymbolsFactory) -> None:
+    """Register the symbols factory of ``domain`` (idempotent: a second registration replaces the first)."""
+    _FACTORIES[domain] = factory
+
+
+def domain_keys() -> tuple[str, ...]:
+    """The registered domains, in registration order."""
+    return tuple(_FACTORIES)
+
+
+def load_symbols(domain: str, catalog: Any = None) -> Symbols:
+    """The :class:`Symbols` of the registered ``domain`` (its factory called with ``catalog``).
 
     Raises:
-        ValueError: the path does not name a factory returning :class:`Symbols`.
+        KeyError: ``domain`` is not registered (:func:`domain_keys` are the valid ones).
     """
-    module_name, _, attr = path.partition(":")
-    try:
-        factory = getattr(importlib.import_module(module_name), attr)
-    except (ImportError, AttributeError, ValueError) as exc:
-        raise ValueError(f"cannot import {path!r}: {exc}") from None
-    symbols = factory(catalog)
-    if not isinstance(symbols, Symbols):
-        raise ValueError(f"{path!r} returned {type(symbols).__name__}, not Symbols")
-    return symbols
+    factory = _FACTORIES.get(domain)
+    if factory is None:
+        raise KeyError(domain)
+    return factory(catalog)
