@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 from gymnasium import spaces
-from minigrid.core.world_object import WorldObj
+from minigrid.core.world_object import Door, WorldObj
 
 from minibehavior_abil.babyai.level import DataLevel
 from minibehavior_abil.babyai.task import BabyTaskSpec
@@ -57,8 +57,10 @@ def descriptions(level: DataLevel) -> tuple[tuple[str, str | None], ...]:
     put: the kind to move, then the kind to reach."""
     mission = level.layout.mission
     if mission.verb == "put":
+        assert mission.move is not None and mission.fixed is not None  # the schema requires both for put
         return ((mission.move, None), (mission.fixed, None))
     target = level.target
+    assert target is not None  # every mission but put is drawn for one object
     return ((target.type, target.color if "color" in mission.describe else None),)
 
 
@@ -90,6 +92,13 @@ def observation_space(spec: BabyTaskSpec) -> spaces.Dict:
     return row_observation_space(low, high, size, size)
 
 
+def cell_of(obj: WorldObj) -> tuple[int, int]:
+    """The cell of a placed object (minigrid's ``cur_pos``, ``None`` only before the object is placed)."""
+    if obj.cur_pos is None:
+        raise ValueError(f"the {obj.color} {obj.type} is not placed")
+    return int(obj.cur_pos[0]), int(obj.cur_pos[1])
+
+
 def _thing_row(obj: WorldObj, carried: bool) -> list[int]:
     row = [0] * NUM_FEATURES
     row[0] = CATEGORY_INDEX[f"{obj.color}_{obj.type}"]
@@ -98,8 +107,8 @@ def _thing_row(obj: WorldObj, carried: bool) -> list[int]:
         row[1] = row[2] = row[3] = -1
         row[6] = 1
     else:
-        row[1], row[2] = int(obj.cur_pos[0]), int(obj.cur_pos[1])
-    if obj.type == "door":
+        row[1], row[2] = cell_of(obj)
+    if isinstance(obj, Door):
         row[LOCKED], row[OPEN] = int(obj.is_locked), int(obj.is_open)
     return row
 
@@ -169,7 +178,7 @@ def _mission_facts(
         row = f"m{j}"
         if obj.type == kind and color in (None, obj.color):
             out.add(("matches", name, row))
-            if obj is not level.carrying and tuple(int(v) for v in obj.cur_pos) == front:
+            if obj is not level.carrying and cell_of(obj) == front:
                 out.add(("reached", name, row))
         if kind == "door" and obj.type == "key" and obj.color == color:
             out.add(("fits", name, row))
@@ -179,7 +188,8 @@ def _mission_facts(
 def facts(spec: BabyTaskSpec, level: DataLevel) -> frozenset[tuple[str, ...]]:
     """The privileged true atoms: kind, colour, mission match, holding, facing, open, locked, next-to."""
     names = row_names(level)
-    front = tuple(int(v) for v in level.front_pos)
+    front_x, front_y = level.front_pos
+    front = (int(front_x), int(front_y))
     out: set[tuple[str, ...]] = set()
     if level.carrying is None:
         out.add(("handsfree",))
@@ -190,11 +200,11 @@ def facts(spec: BabyTaskSpec, level: DataLevel) -> frozenset[tuple[str, ...]]:
         if obj is level.carrying:
             out.add(("inhand", name))
             continue
-        pos = (int(obj.cur_pos[0]), int(obj.cur_pos[1]))
+        pos = cell_of(obj)
         placed.append((name, pos))
         if pos == front:
             out.add(("facing", name))
-        if obj.type == "door":
+        if isinstance(obj, Door):
             out |= {("open", name)} if obj.is_open else set()
             out |= {("locked", name)} if obj.is_locked else set()
     for a, pa in placed:

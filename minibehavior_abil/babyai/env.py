@@ -24,6 +24,7 @@ from typing import Any
 
 import gymnasium as gym
 from gymnasium import spaces
+from minigrid.core.world_object import Door
 
 from minibehavior_abil.babyai import adapter
 from minibehavior_abil.babyai.level import DataLevel
@@ -100,7 +101,7 @@ class BabyAIEnv(gym.Env):
 
     def _snapshot(self) -> tuple:
         level = self.level
-        doors = tuple((o.is_open, o.is_locked) for o in level.things if o.type == "door")
+        doors = tuple((o.is_open, o.is_locked) for o in level.things if isinstance(o, Door))
         places = tuple(None if o.cur_pos is None else tuple(o.cur_pos) for o in level.things)
         return tuple(level.agent_pos), level.agent_dir, id(level.carrying), doors, places
 

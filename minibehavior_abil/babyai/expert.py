@@ -12,10 +12,12 @@ minibehavior_abil.babyai.expert`` prints the bot's episode lengths.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import json
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+import gymnasium as gym
 from minigrid.utils.baby_ai_bot import BabyAIBot
 
 from minibehavior_abil.babyai.env import FROM_MINIGRID, BabyAIEnv
@@ -23,7 +25,15 @@ from minibehavior_abil.babyai.task import BabyTaskSpec, all_babyai_specs
 from minibehavior_abil.data.episode import Episode
 from minibehavior_abil.data.rollout import record_episode
 from minibehavior_abil.experts.expert import ExpertError
-from minibehavior_abil.experts.policy import ExpertConfig, ExpertLearner
+from minibehavior_abil.experts.policy import ExpertConfig
+
+
+def babyai_env(env: gym.Env) -> BabyAIEnv:
+    """The :class:`BabyAIEnv` under ``env``'s wrappers (the bot plans on its level)."""
+    unwrapped = env.unwrapped
+    if not isinstance(unwrapped, BabyAIEnv):
+        raise TypeError(f"the bot drives a BabyAIEnv, not {type(unwrapped).__name__}")
+    return unwrapped
 
 
 class BotExpert:
@@ -33,18 +43,18 @@ class BotExpert:
         self.bot: BabyAIBot | None = None
         self.last: int | None = None
 
-    def _bot(self, env: BabyAIEnv) -> BabyAIBot:
+    def _bot(self, env: gym.Env) -> BabyAIBot:
         if self.bot is None:
-            self.bot = BabyAIBot(env.unwrapped.level)
+            self.bot = BabyAIBot(babyai_env(env).level)
         return self.bot
 
-    def act(self, env: BabyAIEnv) -> int:
+    def act(self, env: gym.Env) -> int:
         """The bot's next action as a shared primitive index (its ``done`` becomes the no-op ``open``)."""
         native = self._bot(env).replan(self.last)
         self.last = int(native)
         return FROM_MINIGRID.get(int(native), 4)
 
-    def labels(self, env: BabyAIEnv) -> dict[str, str]:
+    def labels(self, env: gym.Env) -> dict[str, str]:
         """Privileged label of the current state: the bot's current subgoal (``done`` once its stack is empty)."""
         stack = self._bot(env).stack
         return {"subgoal": type(stack[-1]).__name__ if stack else "done"}
@@ -58,9 +68,9 @@ class BotPolicy:
         self._expert = BotExpert()
         self.diagnostics: dict[str, Any] = {}
 
-    def bind(self, env: BabyAIEnv) -> None:
+    def bind(self, env: gym.Env) -> None:
         """Attach the environment whose level the bot plans on (called by the evaluation)."""
-        self._env = env.unwrapped
+        self._env = babyai_env(env)
 
     def reset(self, task: Any = None) -> None:
         """Start an episode: a fresh bot, created at the first action (after the env's reset)."""
@@ -73,14 +83,26 @@ class BotPolicy:
         return self._expert.act(self._env)
 
 
-class BotLearner(ExpertLearner):
+class BotLearner:
     """The ``bot`` learner: ``fit`` returns a :class:`BotPolicy` without reading any demonstration."""
 
     name = "bot"
+    config_cls = ExpertConfig
+    needs_demos = False
 
-    def fit(self, episodes: Sequence[Any], config: ExpertConfig, progress: Any = None, task: Any = None):
+    def fit(
+        self, episodes: Sequence[Any], config: ExpertConfig, progress: Any = None, task: Any = None
+    ) -> BotPolicy:
         """No training."""
         return BotPolicy()
+
+    def save(self, policy: BotPolicy, path: str | Path, meta: Mapping[str, Any] | None = None) -> None:
+        """Write a small JSON marker file (there are no weights), as the ``expert`` learner does."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(
+            json.dumps({"learner": self.name, "meta": dict(meta or {})}, sort_keys=True, default=str)
+        )
 
     def load(self, path: str | Path) -> BotPolicy:
         """A fresh :class:`BotPolicy` (the file only marks that the row was run)."""

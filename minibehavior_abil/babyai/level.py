@@ -39,7 +39,7 @@ class DataLevel(RoomGridLevel):
     """
 
     def __init__(self, spec: BabyTaskSpec, render_mode: str | None = None) -> None:
-        self.spec = spec
+        self.task_spec = spec
         self.layout = spec  # the spec laying out the current episode (one of a mixture's parts)
         self.things: list[WorldObj] = []
         self.target: WorldObj | None = None
@@ -54,15 +54,15 @@ class DataLevel(RoomGridLevel):
 
     def _gen_grid(self, width: int, height: int) -> None:
         for _ in range(MAX_LAYOUT_TRIES):
-            parts = self.spec.parts
-            self.layout = parts[self._rand_int(0, len(parts))] if parts else self.spec
+            parts = self.task_spec.parts
+            self.layout = parts[self._rand_int(0, len(parts))] if parts else self.task_spec
             super(RoomGridLevel, self)._gen_grid(width, height)  # RoomGrid: walls, agent at the centre
             self._held = None
             if self._populate():
                 break
         else:
             raise LayoutError(
-                f"{self.spec.key}/{self.spec.variant}: no valid layout in {MAX_LAYOUT_TRIES} draws"
+                f"{self.task_spec.key}/{self.task_spec.variant}: no valid layout in {MAX_LAYOUT_TRIES} draws"
             )
         self.surface = self.instrs.surface(self)
         self.mission = self.surface
@@ -93,7 +93,9 @@ class DataLevel(RoomGridLevel):
         self.instrs, self.target = self._mission(objects, pair_doors, doors)
         if spec.not_adjacent and self.move_next_to_fixed():
             return False
-        return self.target is None or self.target.type == "door" or self._reachable(self.target.cur_pos)
+        if self.target is None or self.target.type == "door":
+            return True
+        return self.target.cur_pos is not None and self._reachable(self.target.cur_pos)
 
     def _color(self) -> str:
         return COLORS[self._rand_int(0, len(COLORS))]
@@ -103,13 +105,14 @@ class DataLevel(RoomGridLevel):
         if agent.random:
             MiniGridEnv.place_agent(self, top=(1, 1), size=(self.width - 2, self.height - 2), rand_dir=True)
         else:
-            self.agent_pos, self.agent_dir = tuple(agent.pos), agent.dir
+            self.agent_pos, self.agent_dir = (agent.pos[0], agent.pos[1]), agent.dir
 
     def _draw_objects(self) -> Iterator[WorldObj]:
         spec = self.layout
         pool = list(KINDS)
         for group in spec.objects:
             for _ in range(group.count):
+                kind: str
                 if group.kind != "any":
                     kind = group.kind
                 elif spec.distinct_kinds:
@@ -125,9 +128,11 @@ class DataLevel(RoomGridLevel):
         Keeping the cells in front of the doors free keeps every door reachable: in stock minigrid keys block
         movement, so a key there would make its door impossible to face (the paper's keys can be walked over).
         """
-        excluded = {tuple(cell) for cell in self.layout.exclude}
+        excluded = {(cell[0], cell[1]) for cell in self.layout.exclude}
         excluded |= {
-            self._inside_of(tuple(o.cur_pos)) for o in self.grid.grid if o is not None and o.type == "door"
+            self._inside_of(o.cur_pos)
+            for o in self.grid.grid
+            if o is not None and o.type == "door" and o.cur_pos is not None
         }
 
         def reject(env: RoomGridLevel, pos: tuple[int, int]) -> bool:
@@ -148,7 +153,8 @@ class DataLevel(RoomGridLevel):
             side, offset = self._rand_int(0, 4), self._rand_int(1, self.room_size - 1)
             last = self.room_size - 1
             x, y = [(last, offset), (offset, last), (0, offset), (offset, 0)][side]
-            if self.grid.get(x, y) is not None and self.grid.get(x, y).type == "wall":
+            cell = self.grid.get(x, y)
+            if cell is not None and cell.type == "wall":
                 self.put_obj(door, x, y)
                 return door
 
@@ -165,20 +171,24 @@ class DataLevel(RoomGridLevel):
 
     def _pair_keys(self, colors: list[str]) -> list[WorldObj]:
         """One key per pair colour placed inside, or (``held_goal``) only the goal's key, in the agent's hand."""
-        if not colors:
+        pairs = self.layout.pairs
+        if not colors or pairs is None:
             return []
-        if self.layout.pairs.keys == "held_goal":
+        if pairs.keys == "held_goal":
             key = Key(colors[self._goal_pair])
             key.cur_pos = (-1, -1)
             self._held = key
             return [key]
         return [self._place_inside(Key(c)) for c in colors]
 
-    def _mission(self, objects: list[WorldObj], pair_doors: list[Door], doors: list[Door]):
+    def _mission(
+        self, objects: list[WorldObj], pair_doors: list[Door], doors: list[Door]
+    ) -> tuple[GoToInstr | PickupInstr | OpenInstr | PutNextInstr, WorldObj | None]:
         mission = self.layout.mission
         if mission.verb == "put":
             instr = PutNextInstr(ObjDesc(mission.move), ObjDesc(mission.fixed))
             return instr, None
+        target: WorldObj
         if mission.verb == "open":
             target = pair_doors[self._goal_pair] if pair_doors else doors[self._rand_int(0, len(doors))]
         else:
@@ -190,8 +200,11 @@ class DataLevel(RoomGridLevel):
     def move_next_to_fixed(self) -> bool:
         """Whether an object of the mission's ``move`` kind is 4-adjacent to one of its ``fixed`` kind."""
         mission = self.layout.mission
-        moving = [o.cur_pos for o in self.things if o.type == mission.move and o is not self.carrying]
-        fixed = [o.cur_pos for o in self.things if o.type == mission.fixed and o is not self.carrying]
+        placed = [
+            (o.type, o.cur_pos) for o in self.things if o is not self.carrying and o.cur_pos is not None
+        ]
+        moving = [pos for kind, pos in placed if kind == mission.move]
+        fixed = [pos for kind, pos in placed if kind == mission.fixed]
         return any(abs(a[0] - b[0]) + abs(a[1] - b[1]) == 1 for a in moving for b in fixed)
 
     def _reachable(self, goal: tuple[int, int]) -> bool:

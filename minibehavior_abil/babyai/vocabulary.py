@@ -193,7 +193,8 @@ def _plain_initial(spec: Any, atoms: Sequence[Fact]) -> list[frozenset[Fact]]:
     rows = {f"o{i}" for i in range(len(_plain_slots(spec)))} | {
         f"m{j}" for j in range(num_descriptions(spec))
     }
-    fixed, free = set(), {}
+    fixed: set[Fact] = set()
+    free: dict[Fact, list[Fact]] = {}
     for fact in atoms:
         if any(arg not in rows for arg in fact[1:]):
             continue  # a padding row of a mixture's smaller part: never in any fact
