@@ -24,8 +24,8 @@ import gymnasium as gym
 
 from minibehavior_abil.babyai import adapter as babyai_adapter
 from minibehavior_abil.babyai import task as babyai_task
+from minibehavior_abil.babyai.checks import check_task_file as check_babyai_task_file
 from minibehavior_abil.babyai.env import BabyAIEnv
-from minibehavior_abil.babyai.env import check_task_file as check_babyai_task_file
 from minibehavior_abil.babyai.expert import babyai_expert_episode
 from minibehavior_abil.babyai.symbols import babyai_symbols
 from minibehavior_abil.data.episode import Episode

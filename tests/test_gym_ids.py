@@ -10,12 +10,8 @@ from pathlib import Path
 import pytest
 
 from minibehavior_abil.babyai import task as babyai
-from minibehavior_abil.spec.gym_ids import (
-    babyai_task_files,
-    declared_babyai_ids,
-    declared_ids,
-    task_files,
-)
+from minibehavior_abil.babyai.ids import babyai_task_files, declared_babyai_ids
+from minibehavior_abil.spec.gym_ids import declared_ids, task_files
 from minibehavior_abil.spec.task import load_task, parse_task_file, variant_names
 
 TASK_FILES = task_files()

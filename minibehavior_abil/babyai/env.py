@@ -19,7 +19,6 @@ the paper's patched copy, is listed in ``docs/babyai.md``; in short:
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -28,9 +27,7 @@ from minigrid.core.world_object import Door
 
 from minibehavior_abil.babyai import adapter
 from minibehavior_abil.babyai.level import DataLevel
-from minibehavior_abil.babyai.task import BabyTaskSpec, load_babyai_task, parse_task_file
-from minibehavior_abil.env.checks import SAMPLE_SEEDS
-from minibehavior_abil.spec.errors import SpecError
+from minibehavior_abil.babyai.task import BabyTaskSpec, load_babyai_task
 from minibehavior_abil.spec.gym_ids import BASE
 
 NUM_ACTIONS = 15
@@ -128,20 +125,3 @@ class BabyAIEnv(gym.Env):
     def close(self) -> None:
         """Close minigrid's window, if any."""
         self.level.close()
-
-
-def check_task_file(path: Path) -> list[SpecError]:
-    """``abil-bench validate`` of a BabyAI task file: parse it, then lay out every variant with the seeds
-    Mini-BEHAVIOR's layouts are sampled with (:data:`~minibehavior_abil.env.checks.SAMPLE_SEEDS`) on
-    minigrid's level."""
-    errors = []
-    for spec in parse_task_file(path):
-        try:
-            env = BabyAIEnv(spec)
-            for seed in SAMPLE_SEEDS:
-                env.reset(seed=seed)
-        except Exception as exc:  # an engine failure on valid-looking data is still a problem of this file
-            errors.append(
-                SpecError(path, f"cannot build variant {spec.variant!r}: {type(exc).__name__}: {exc}")
-            )
-    return errors

@@ -3,7 +3,7 @@ Mini-BEHAVIOR ids (namespace ``AbilBabyAI``), and its knowledge symbols with the
 (:func:`~minibehavior_abil.spec.knowledge.symbols.register_symbols`, domain ``babyai``).
 
 Registration reads only the ids each file declares
-(:func:`~minibehavior_abil.spec.gym_ids.declared_babyai_ids`), so it is cheap and never raises: a broken task
+(:func:`~minibehavior_abil.babyai.ids.declared_babyai_ids`), so it is cheap and never raises: a broken task
 file is registered under the ids it declares (``gymnasium.make`` of one raises the file's
 :class:`~minibehavior_abil.spec.errors.SpecError`, as for Mini-BEHAVIOR), and ``abil-bench validate`` reports
 it; a file without a ``name`` declares no id and is not registered.
@@ -11,9 +11,9 @@ it; a file without a ``name`` declares no id and is not registered.
 
 from __future__ import annotations
 
+from minibehavior_abil.babyai.ids import babyai_task_files, declared_babyai_ids
 from minibehavior_abil.babyai.symbols import babyai_symbols
 from minibehavior_abil.env.registration import register_declared
-from minibehavior_abil.spec.gym_ids import babyai_task_files, declared_babyai_ids
 from minibehavior_abil.spec.knowledge.symbols import register_symbols
 
 DOMAIN = "babyai"

@@ -18,10 +18,11 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from minibehavior_abil.babyai import vocabulary
+from minibehavior_abil.babyai.ids import babyai_dir, babyai_gym_id, babyai_task_files
 from minibehavior_abil.babyai.vocabulary import COLORS
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.errors import SpecError
-from minibehavior_abil.spec.gym_ids import BASE, babyai_dir, babyai_gym_id, babyai_task_files
+from minibehavior_abil.spec.gym_ids import BASE
 from minibehavior_abil.spec.validation import validate_model
 from minibehavior_abil.spec.yamlio import load_yaml
 

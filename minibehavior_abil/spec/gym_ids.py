@@ -1,12 +1,13 @@
-"""The task files of both suites and the gymnasium ids they declare, read without validating them.
+"""The task files and the gymnasium ids they declare, read without validating them.
 
 Importing the package registers these ids (design D2), so this module parses no spec, reads no catalog and
 imports no pydantic: an id needs only a file's name and its ``version``, ``name`` and ``variants`` keys. The
 full validation runs when an environment is made; a broken file is therefore still registered under the ids
 it declares, and ``gymnasium.make`` of one of them raises that file's :class:`SpecError` (D2').
 
-The id formats are defined here once; :class:`~minibehavior_abil.spec.task.TaskSpec` and
-:class:`~minibehavior_abil.babyai.task.BabyTaskSpec` build their ``gym_id`` with them.
+Mini-BEHAVIOR's id format is defined here once (:class:`~minibehavior_abil.spec.task.TaskSpec` builds its
+``gym_id`` with it); another domain defines its own beside its code (BabyAI's: :mod:`minibehavior_abil.babyai.ids`)
+with :func:`task_files_in` and :func:`declared_fields`.
 """
 
 from __future__ import annotations
@@ -16,14 +17,11 @@ from typing import Any
 
 import yaml
 
-from minibehavior_abil.resources import task_dirs, tasks_dir
+from minibehavior_abil.resources import task_dirs
 from minibehavior_abil.spec.yamlio import FAST_LOADER
 
 BASE = "base"
 """The implied variant of every task: the file's top level without overrides."""
-
-BABYAI_NAMESPACE = "AbilBabyAI"
-"""The gymnasium namespace of the BabyAI suite (Mini-BEHAVIOR's is ``MiniBehavior``)."""
 
 DeclaredIds = tuple[tuple[str, str], ...]
 """``(gym id, variant)`` pairs, base first, then the variants in file order."""
@@ -44,24 +42,14 @@ def gym_id(key: str, variant: str = BASE, version: int = 0, name: str | None = N
     return f"MiniBehavior/{name or camel_name(key)}{suffix}-v{version}"
 
 
-def babyai_gym_id(name: str, variant: str = BASE, version: int = 0) -> str:
-    """A BabyAI id: ``AbilBabyAI/<Name>[-<Variant>]-v<version>`` (the variant capitalised, not camel-cased).
-
-    >>> babyai_gym_id("GoTo", "gen")
-    'AbilBabyAI/GoTo-Gen-v0'
-    """
-    suffix = "" if variant == BASE else "-" + variant.capitalize()
-    return f"{BABYAI_NAMESPACE}/{name}{suffix}-v{version}"
-
-
-def _yaml_files(folder: Path) -> list[Path]:
+def task_files_in(folder: Path) -> list[Path]:
     """The YAML files of ``folder``, sorted; names starting with ``_`` are shared vocabulary, not tasks."""
     return sorted(p for p in folder.glob("*.yaml") if not p.name.startswith("_"))
 
 
 def _every_task_file() -> list[Path]:
     """Every Mini-BEHAVIOR task file of every data root (``resources.data_roots``), in search order."""
-    return [path for folder in task_dirs() for path in _yaml_files(folder)]
+    return [path for folder in task_dirs() for path in task_files_in(folder)]
 
 
 def task_files() -> list[Path]:
@@ -82,16 +70,6 @@ def shadowed_task_files() -> list[tuple[Path, Path]]:
             out.append((chosen[path.stem], path))
         chosen.setdefault(path.stem, path)
     return out
-
-
-def babyai_dir() -> Path:
-    """``<root>/tasks/babyai``."""
-    return tasks_dir() / "babyai"
-
-
-def babyai_task_files() -> list[Path]:
-    """Every BabyAI task file (``tasks/babyai/*.yaml``)."""
-    return _yaml_files(babyai_dir())
 
 
 def _lax_int(value: Any) -> int | None:
@@ -123,8 +101,17 @@ def _top_level(path: Path) -> dict[str, Any]:
 
 def _variants(data: dict[str, Any]) -> list[str]:
     """``base`` and the declared variants, in file order (a ``base`` entry is implied, not repeated)."""
-    variants = data.get("variants") if isinstance(data.get("variants"), dict) else {}
+    raw = data.get("variants")
+    variants: dict[Any, Any] = raw if isinstance(raw, dict) else {}
     return [BASE, *(str(v) for v in variants if str(v) != BASE)]
+
+
+def declared_fields(path: Path) -> tuple[str | None, int, list[str]]:
+    """What of a task file's ``name``, ``version`` and ``variants`` parses (never raises): the name (``None``
+    when absent or not a string), the version (0 when it does not parse) and the variants, ``base`` first."""
+    data = _top_level(path)
+    name = data.get("name") if isinstance(data.get("name"), str) else None
+    return name, _lax_int(data.get("version")) or 0, _variants(data)
 
 
 def declared_ids(path: Path) -> DeclaredIds:
@@ -133,17 +120,5 @@ def declared_ids(path: Path) -> DeclaredIds:
     Whatever parses of ``version``, ``name`` and ``variants`` is taken, anything else falls back to the
     defaults, so at least the base id derived from the file name is always returned.
     """
-    data = _top_level(path)
-    version = _lax_int(data.get("version"))
-    name = data.get("name") if isinstance(data.get("name"), str) else None
-    return tuple((gym_id(path.stem, v, version or 0, name), v) for v in _variants(data))
-
-
-def declared_babyai_ids(path: Path) -> DeclaredIds:
-    """The ids a BabyAI task file declares; none when it gives no ``name`` (the id has no default name)."""
-    data = _top_level(path)
-    name = data.get("name")
-    if not isinstance(name, str):
-        return ()
-    version = _lax_int(data.get("version"))
-    return tuple((babyai_gym_id(name, v, version or 0), v) for v in _variants(data))
+    name, version, variants = declared_fields(path)
+    return tuple((gym_id(path.stem, v, version, name), v) for v in variants)

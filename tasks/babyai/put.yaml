@@ -7,7 +7,7 @@ description: >-
   any ball and any box are 4-adjacent, whichever was moved (the paper's check).
 changes: >-
   minigrid's PutNextInstr only accepts the named object dropped next to the other; the suite checks the paper's
-  symmetric condition instead (env/babyai/env.py). Keys block movement (stock minigrid).
+  symmetric condition instead (minibehavior_abil/babyai/env.py). Keys block movement (stock minigrid).
 objects:
   - {kind: ball}
   - {kind: box}
