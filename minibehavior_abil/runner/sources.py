@@ -7,9 +7,9 @@ every package on the way (Python executes those too). The closure is read from t
 never by importing them, so computing a key imports nothing heavy and an edit to ``reporting/`` or ``cli/``,
 which no job's code imports, changes no key.
 
-Edges that exist only as strings resolved at run time (a suite's ``environment`` import paths, a knowledge
-domain's ``symbols`` factory, the learner registry) are not followed here; the key functions name those
-modules as roots (:mod:`minibehavior_abil.runner.keys`).
+Edges chosen at run time (a suite's ``domain:`` key and a knowledge domain's, resolved through
+:mod:`minibehavior_abil.domains` and the symbols registry; the learner registry's strings) are not followed
+here; the key functions name those modules as roots (:mod:`minibehavior_abil.runner.keys`).
 """
 
 from __future__ import annotations
