@@ -126,7 +126,11 @@ def check_file(
     path = Path(path)
     if not path.is_file():
         return [SpecError(path, "no such file" if not path.exists() else "not a file")]
-    parsers = {"catalog": parse_catalog, "knowledge": check_knowledge_file, "perturbations": parse_kinds_file}
+    parsers: dict[str, Callable[[Path], object]] = {
+        "catalog": parse_catalog,
+        "knowledge": check_knowledge_file,
+        "perturbations": parse_kinds_file,
+    }
     try:
         kind = kind_of(path)
         if kind == "task":
@@ -280,8 +284,9 @@ def validate_paths(
         problems = [twice] if twice is not None else check_file(path, task_check, domain_checks)
         if not problems and kind_of(path) == "task":
             problems, warnings = knowledge_problems(path)
-            for line in warnings if warn is not None else ():
-                warn(line)
+            if warn is not None:
+                for line in warnings:
+                    warn(line)
         for error in problems:
             known = seen.get(_identity(error))
             if known is not None:
