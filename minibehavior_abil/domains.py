@@ -22,6 +22,7 @@ from typing import Any
 
 import gymnasium as gym
 
+import minibehavior_abil.babyai
 from minibehavior_abil.babyai import adapter as babyai_adapter
 from minibehavior_abil.babyai import task as babyai_task
 from minibehavior_abil.babyai.checks import check_task_file as check_babyai_task_file
@@ -51,7 +52,8 @@ class Domain:
     recorded demonstration; ``adapter``: the module that writes the learners' observation rows;
     ``symbols(catalog)``: the :class:`~minibehavior_abil.spec.knowledge.symbols.Symbols` of its knowledge
     domain; ``check_task_file(path)``: ``abil-bench validate`` of a file of ``tasks/<key>/`` (``None``: its
-    task files are Mini-BEHAVIOR's ``tasks/*.yaml``, checked by :mod:`minibehavior_abil.env.checks`).
+    task files are Mini-BEHAVIOR's ``tasks/*.yaml``, checked by :mod:`minibehavior_abil.env.checks`);
+    ``package``: the package that holds all of the domain's code (``None``: the generic layers, Mini-BEHAVIOR's).
     """
 
     key: str
@@ -61,6 +63,7 @@ class Domain:
     adapter: ModuleType
     symbols: Callable[[Any], Symbols]
     check_task_file: DomainTaskCheck | None = None
+    package: ModuleType | None = None
 
     def code_roots(self) -> dict[str, str]:
         """The module of each part (the roots of the cache keys' import closures, ``runner/keys.py``)."""
@@ -91,6 +94,7 @@ DOMAINS: Mapping[str, Domain] = MappingProxyType(
             adapter=babyai_adapter,
             symbols=babyai_symbols,
             check_task_file=check_babyai_task_file,
+            package=minibehavior_abil.babyai,
         ),
     }
 )

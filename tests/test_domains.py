@@ -69,3 +69,36 @@ def test_no_yaml_file_names_a_python_import_path() -> None:
     files = [*tasks_dir().rglob("*.yaml"), *knowledge_dir().rglob("*.yaml")]
     named = [f"{p}: {m.group(0)}" for p in files for m in pattern.finditer(p.read_text(encoding="utf-8"))]
     assert files and named == []
+
+
+def test_an_edit_to_a_domain_package_changes_only_that_domains_keys(tmp_path: Path, monkeypatch) -> None:
+    """The package ``__init__`` reaches BabyAI's package to register it, so every import closure holds it; the
+    keys leave it out of the code of the domains and learners none of whose roots is in it."""
+    import dataclasses
+
+    from minibehavior_abil.runner import keys
+
+    graph = keys.package_graph()
+    edited = tmp_path / "task.py"
+    edited.write_bytes(graph.files["minibehavior_abil.babyai.task"].read_bytes() + b"\n# an edit\n")
+    files = {**graph.files, "minibehavior_abil.babyai.task": edited}
+
+    def digests() -> tuple[str, ...]:
+        for cached in (keys.demos_code, keys.evaluation_code, keys.learner_code):
+            cached.cache_clear()
+        return (
+            keys.demos_code("installing_a_printer"),
+            keys.evaluation_code(),
+            keys.learner_code("bc"),
+            keys.demos_code("goto", "babyai"),
+            keys.evaluation_code("babyai"),
+            keys.learner_code("bot"),
+        )
+
+    before = digests()
+    monkeypatch.setattr(keys, "package_graph", lambda: dataclasses.replace(graph, files=files))
+    after = digests()
+    monkeypatch.undo()
+    digests()  # the caches hold the package's own digests again
+    assert before[:3] == after[:3]  # Mini-BEHAVIOR's demonstrations, evaluation and BC: unchanged
+    assert all(b != a for b, a in zip(before[3:], after[3:], strict=True))  # BabyAI's and the bot's: changed

@@ -20,9 +20,9 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from minibehavior_abil.domains import get_domain
+from minibehavior_abil.domains import DOMAINS, get_domain
 from minibehavior_abil.resources import knowledge_dir, knowledge_file, task_file
-from minibehavior_abil.runner.sources import PACKAGE, code_digest, imported_modules, package_graph
+from minibehavior_abil.runner.sources import PACKAGE, imported_modules, package_graph
 from minibehavior_abil.spec.knowledge.symbols import DEFAULT_DOMAIN
 from minibehavior_abil.spec.task import load_task
 from minibehavior_abil.spec.yamlio import load_yaml
@@ -86,6 +86,26 @@ DEMONSTRATION_STORAGE = "minibehavior_abil.data.demos"
 """How demonstrations are written and read back (the Minari layout): part of what a dataset is."""
 EVALUATION = "minibehavior_abil.evaluation"
 """The rollout loop and its metrics."""
+
+
+def _inside(module: str, package: str) -> bool:
+    return module == package or module.startswith(package + ".")
+
+
+def code_digest(roots: list[str]) -> str:
+    """The digest of the code that running ``roots`` executes (:func:`~minibehavior_abil.runner.sources.code_digest`),
+    without the packages of the domains none of the roots is in.
+
+    A domain's package (``minibehavior_abil.babyai``) is imported by no generic layer (an import-linter
+    contract); the package ``__init__`` reaches it only to register its gym ids and symbols, which runs none of
+    its code for another domain's task. So an edit to BabyAI changes no key of a Mini-BEHAVIOR job (nor of a
+    learner), while every key of a BabyAI job, whose roots are in the package, covers it.
+    """
+    graph = package_graph()
+    used = graph.closure(roots)
+    packages = [d.package.__name__ for d in DOMAINS.values() if d.package is not None]
+    foreign = [p for p in packages if not any(_inside(root, p) for root in roots)]
+    return graph.digest(m for m in used if not any(_inside(m, p) for p in foreign))
 
 
 def _symbols_module(task: str, domain: str) -> str:
