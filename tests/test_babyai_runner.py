@@ -1,6 +1,7 @@
 """``abil-bench run --suite babyai``: the suite's environment plumbing reaches every stage of a job.
 
-Jobs of the BabyAI suite carry its task module, env builder and expert (from ``tasks/suites/babyai.yaml``);
+Jobs of the BabyAI suite carry its domain key (``domain: babyai`` in ``tasks/suites/babyai.yaml``), whose task
+module, env builder and expert ``minibehavior_abil/domains.py`` names;
 one job trains BC on BabyAIBot demonstrations (stored as a Minari dataset) and evaluates on its targets. A
 split with knowledge perturbations plans, keys and runs perturbed BabyAI jobs (their KBs are
 ``knowledge/babyai/``'s, perturbed against the BabyAI task files).

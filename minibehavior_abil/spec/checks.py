@@ -158,7 +158,7 @@ def needs_knowledge(suite: Suite) -> bool:
 
     A Mini-BEHAVIOR suite's demonstrations come from the knowledge-driven expert, which follows the task's
     knowledge base, so a task without one cannot be run at all; another suite's tasks (BabyAI's, made by
-    minigrid's bot) are checked by its own task module.
+    minigrid's bot) are checked by its domain's own task-file check.
     """
     return suite.domain == DEFAULT_DOMAIN
 
@@ -182,7 +182,7 @@ def check_suite(path: Path) -> list[SpecError]:
     """
     suite = parse_suite_file(path)
     if not needs_knowledge(suite):
-        return []  # another suite's tasks (BabyAI): its task module checked them; it has no knowledge bases yet
+        return []  # another domain's tasks (BabyAI): its own check validates them; none needs a knowledge base
     _, lines = load_yaml(path)
     errors = []
     for index, task in enumerate(suite.tasks):
