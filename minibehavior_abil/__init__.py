@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 from minibehavior_abil._version import __version__
 
 _API: dict[str, str] = {
+    "make_env": "minibehavior_abil.domains",
     "load_task": "minibehavior_abil.spec.task",
     "task_keys": "minibehavior_abil.spec.task",
     "load_suite": "minibehavior_abil.spec.suite",
@@ -60,10 +61,9 @@ __all__ = [
 ]
 
 if TYPE_CHECKING:  # the same names for type checkers and IDEs; never executed
-    import gymnasium
-
     from minibehavior_abil.data.demos import get_or_create_demos, load_demos, load_minari_dataset
     from minibehavior_abil.data.expert_episodes import expert_episode
+    from minibehavior_abil.domains import make_env
     from minibehavior_abil.env.household import HouseholdEnv
     from minibehavior_abil.evaluation import evaluate
     from minibehavior_abil.learners import get_learner, learner_names
@@ -89,38 +89,18 @@ def __dir__() -> list[str]:
     return sorted({*globals(), *__all__})
 
 
-def make_env(task: str, variant: str = "base", **kwargs: Any) -> gymnasium.Env:
-    """``gymnasium.make`` of the registered environment of ``task`` (a task key of any suite, e.g.
-    ``installing_a_printer`` or BabyAI's ``goto``) and ``variant`` (``base``, ``gen``, ``n3``, ...).
-
-    ``kwargs`` go to ``gymnasium.make`` (``render_mode="rgb_array"``, ``max_episode_steps``, ...).
-
-    Raises:
-        ValueError: no registered environment has this task and variant (the message lists the task's variants,
-            or says the task is unknown).
-    """
-    import gymnasium
-
-    namespaces = ("MiniBehavior", "AbilBabyAI")
-    ours = [spec for spec in gymnasium.registry.values() if spec.namespace in namespaces]
-    of_task = [spec for spec in ours if spec.kwargs.get("task") == task]
-    for spec in of_task:
-        if spec.kwargs.get("variant") == variant:
-            return gymnasium.make(spec.id, **kwargs)
-    if of_task:
-        variants = ", ".join(dict.fromkeys(str(spec.kwargs.get("variant")) for spec in of_task))
-        raise ValueError(f"task {task!r} has no variant {variant!r} (valid choices: {variants})")
-    raise ValueError(f"unknown task {task!r} (see `abil-bench list`)")
-
-
 def _register() -> None:
     # Registration reads only the ids each task file declares (no validation, no pydantic), because every
     # process that imports the package pays it; it is idempotent, so importing twice is harmless.
-    from minibehavior_abil.env.babyai.registration import register_babyai_envs
+    # Each domain's knowledge symbols are registered by key for the knowledge and suite loaders.
+    from minibehavior_abil.babyai.registration import register_babyai
     from minibehavior_abil.env.registration import register_envs
+    from minibehavior_abil.spec.knowledge.symbols import DEFAULT_DOMAIN, register_symbols
+    from minibehavior_abil.spec.minibehavior_symbols import minibehavior_symbols
 
     register_envs()
-    register_babyai_envs()
+    register_symbols(DEFAULT_DOMAIN, minibehavior_symbols)
+    register_babyai()
 
 
 _register()

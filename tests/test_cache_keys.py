@@ -28,7 +28,7 @@ from minibehavior_abil.runner.keys import demos_source
 from minibehavior_abil.runner.options import RunOptions
 from minibehavior_abil.runner.plan import plan_jobs
 for job in plan_jobs(RunOptions(preset="smoke", methods=("bc", "dt", "abil-bc", "expert"))):
-    print(job.method, job.task, job.train_variant, demos_source(job.task, job.environment), job.train_key(),
+    print(job.method, job.task, job.train_variant, demos_source(job.task, job.domain), job.train_key(),
           *(job.eval_key(t) for t in job.targets))
 """
 
@@ -238,3 +238,26 @@ def test_scan_tree_reads_a_copy_without_importing_it(tmp_path):
     graph = scan_tree(tmp_path, "pkgx")
     assert graph.closure(["pkgx.b"]) == {"pkgx", "pkgx.a", "pkgx.b"}
     assert graph.digest(["pkgx.a", "pkgx.b"]) == graph.digest(["pkgx.b", "pkgx.a"])
+
+
+def test_a_new_public_api_name_changes_no_key(package_copy, unedited):
+    """The package ``__init__`` is in every closure, but its API lists (``__all__``, ``_API``, the
+    ``TYPE_CHECKING`` imports) are not code a job runs: naming one more public function re-runs nothing, while
+    an edit to what the ``__init__`` executes (its registration) changes every key."""
+    path = package_copy / PACKAGE / "__init__.py"
+    text = path.read_text(encoding="utf-8")
+    listed = (
+        text.replace("__all__ = [\n", '__all__ = [\n    "one_more_name",\n', 1)
+        .replace("_API: dict[str, str] = {\n", '_API: dict[str, str] = {\n    "one_more_name": "x.y",\n', 1)
+        .replace("if TYPE_CHECKING:", "if TYPE_CHECKING:\n    import os", 1)
+    )
+    assert listed.count("one_more_name") == 2 and "import os" in listed
+    try:
+        path.write_text(listed, encoding="utf-8")
+        assert job_keys(package_copy) == unedited
+        path.write_text(text.replace("def _register() -> None:\n", "def _register() -> None:\n    pass\n", 1))
+        after = job_keys(package_copy)
+    finally:
+        path.write_text(text, encoding="utf-8")
+    for old, new in zip(unedited, after, strict=True):
+        assert old["source"] != new["source"] and old["train"] != new["train"], old["job"]

@@ -7,9 +7,9 @@ which never run), transitively, and the ``__init__`` of every package on the way
 never by importing them, so computing a key imports nothing heavy and an edit to ``reporting/`` or ``cli/``,
 which no job's code imports, changes no key.
 
-Edges that exist only as strings resolved at run time (a suite's ``environment`` import paths, a knowledge
-domain's ``symbols`` factory, the learner registry) are not followed here; the key functions name those
-modules as roots (:mod:`minibehavior_abil.runner.keys`).
+Edges chosen at run time (a suite's ``domain:`` key and a knowledge domain's, resolved through
+:mod:`minibehavior_abil.domains` and the symbols registry; the learner registry's strings) are not followed
+here; the key functions name those modules as roots (:mod:`minibehavior_abil.runner.keys`).
 """
 
 from __future__ import annotations
@@ -56,8 +56,33 @@ class SourceGraph:
         """A short hash of the named modules' names and bytes (order does not matter)."""
         hasher = hashlib.sha256()
         for name in sorted(set(modules)):
-            hasher.update(name.encode() + b"\0" + self.files[name].read_bytes() + b"\0")
+            source = api_free_source(self.files[name]) if name == PACKAGE else self.files[name].read_bytes()
+            hasher.update(name.encode() + b"\0" + source + b"\0")
         return hasher.hexdigest()[:16]
+
+
+API_TABLES = frozenset({"__all__", "_API"})
+"""Module-level names of the package ``__init__`` that only list the public API (``__all__`` and the lazy
+``_API`` table): adding a public name changes what users can import, not what any job computes."""
+
+
+def api_free_source(path: Path) -> bytes:
+    """The code of the package ``__init__`` (``path``) that a key covers: every statement but the public-API
+    lists (its ``if TYPE_CHECKING:`` block and the assignments to :data:`API_TABLES`), unparsed. The
+    ``__init__`` is in every closure (Python runs it first), so hashing its bytes would re-run every job when a
+    public name is added; what it executes (the domains' registration) still counts."""
+    tree = ast.parse(path.read_bytes())
+    tree.body = [node for node in tree.body if not _declares_api(node)]
+    return ast.unparse(tree).encode()
+
+
+def _declares_api(node: ast.stmt) -> bool:
+    if isinstance(node, ast.If) and _is_type_checking(node.test) and not node.orelse:
+        return True
+    if isinstance(node, ast.Assign | ast.AnnAssign):
+        targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+        return all(isinstance(target, ast.Name) and target.id in API_TABLES for target in targets)
+    return False
 
 
 def _parents(name: str) -> list[str]:

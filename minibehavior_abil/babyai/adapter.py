@@ -2,7 +2,7 @@
 
 The learners read the Mini-BEHAVIOR observation format (architecture.md section 3.2): ``objects`` rows of 15
 int columns, ``mask``, ``agent``, ``carrying``, ``surroundings``, ``doors``. This module fills it from a
-:class:`~minibehavior_abil.env.babyai.level.DataLevel`, so no learner has per-suite code:
+:class:`~minibehavior_abil.babyai.level.DataLevel`, so no learner has per-suite code:
 
 * one row per world object (interior objects, keys, doors; walls are not objects, ``surroundings`` shows them),
   then the **mission** as token rows (the paper feeds its goal predicates' names as tokens): one row per
@@ -10,7 +10,7 @@ int columns, ``mask``, ``agent``, ``carrying``, ``surroundings``, ``doors``. Thi
   ``any_key``; put describes the kind to move and the kind to reach), then the verb (``word_pickup``); token
   rows are at position -1 (not in the grid). The knowledge bases name the description rows ``m0``, ``m1``;
 * ``category`` indexes :data:`CATEGORIES` (1-based; 0 stays free, "some other object" for ABIL's focus;
-  defined in :mod:`~minibehavior_abil.spec.babyai_categories` with each category's colour): one category per
+  defined in :mod:`~minibehavior_abil.babyai.vocabulary` with each category's colour): one category per
   (colour, kind) pair, as the paper embeds the (type, colour) encoding, then the words, then the kind-only
   descriptions;
 * the 8 state columns keep their Mini-BEHAVIOR positions; BabyAI uses two of them: ``open`` (a door is open)
@@ -22,14 +22,13 @@ from __future__ import annotations
 
 import numpy as np
 from gymnasium import spaces
-from minigrid.core.world_object import WorldObj
+from minigrid.core.world_object import Door, WorldObj
 
-from minibehavior_abil.env.babyai.level import DataLevel
+from minibehavior_abil.babyai.level import DataLevel
+from minibehavior_abil.babyai.task import BabyTaskSpec
+from minibehavior_abil.babyai.vocabulary import CATEGORIES, CATEGORY_INDEX, num_descriptions
 from minibehavior_abil.env.observations import row_observation_space
 from minibehavior_abil.env.world import DIR_TO_VEC
-from minibehavior_abil.spec.babyai import BabyTaskSpec
-from minibehavior_abil.spec.babyai_categories import CATEGORIES, CATEGORY_INDEX
-from minibehavior_abil.spec.babyai_slots import num_descriptions
 
 OBJECT_FEATURES = (
     "category",
@@ -58,8 +57,10 @@ def descriptions(level: DataLevel) -> tuple[tuple[str, str | None], ...]:
     put: the kind to move, then the kind to reach."""
     mission = level.layout.mission
     if mission.verb == "put":
+        assert mission.move is not None and mission.fixed is not None  # the schema requires both for put
         return ((mission.move, None), (mission.fixed, None))
     target = level.target
+    assert target is not None  # every mission but put is drawn for one object
     return ((target.type, target.color if "color" in mission.describe else None),)
 
 
@@ -91,6 +92,13 @@ def observation_space(spec: BabyTaskSpec) -> spaces.Dict:
     return row_observation_space(low, high, size, size)
 
 
+def cell_of(obj: WorldObj) -> tuple[int, int]:
+    """The cell of a placed object (minigrid's ``cur_pos``, ``None`` only before the object is placed)."""
+    if obj.cur_pos is None:
+        raise ValueError(f"the {obj.color} {obj.type} is not placed")
+    return int(obj.cur_pos[0]), int(obj.cur_pos[1])
+
+
 def _thing_row(obj: WorldObj, carried: bool) -> list[int]:
     row = [0] * NUM_FEATURES
     row[0] = CATEGORY_INDEX[f"{obj.color}_{obj.type}"]
@@ -99,8 +107,8 @@ def _thing_row(obj: WorldObj, carried: bool) -> list[int]:
         row[1] = row[2] = row[3] = -1
         row[6] = 1
     else:
-        row[1], row[2] = int(obj.cur_pos[0]), int(obj.cur_pos[1])
-    if obj.type == "door":
+        row[1], row[2] = cell_of(obj)
+    if isinstance(obj, Door):
         row[LOCKED], row[OPEN] = int(obj.is_locked), int(obj.is_open)
     return row
 
@@ -156,7 +164,7 @@ def observe(spec: BabyTaskSpec, level: DataLevel) -> dict[str, np.ndarray]:
 
 def row_names(level: DataLevel) -> list[str]:
     """Stable names of the world-object rows (``o0``, ``o1``, ...), used in the privileged facts; the
-    description rows are ``m0``, ``m1`` (``spec.babyai_slots``)."""
+    description rows are ``m0``, ``m1`` (:mod:`~minibehavior_abil.babyai.vocabulary`)."""
     return [f"o{i}" for i in range(len(level.things))]
 
 
@@ -170,7 +178,7 @@ def _mission_facts(
         row = f"m{j}"
         if obj.type == kind and color in (None, obj.color):
             out.add(("matches", name, row))
-            if obj is not level.carrying and tuple(int(v) for v in obj.cur_pos) == front:
+            if obj is not level.carrying and cell_of(obj) == front:
                 out.add(("reached", name, row))
         if kind == "door" and obj.type == "key" and obj.color == color:
             out.add(("fits", name, row))
@@ -180,7 +188,8 @@ def _mission_facts(
 def facts(spec: BabyTaskSpec, level: DataLevel) -> frozenset[tuple[str, ...]]:
     """The privileged true atoms: kind, colour, mission match, holding, facing, open, locked, next-to."""
     names = row_names(level)
-    front = tuple(int(v) for v in level.front_pos)
+    front_x, front_y = level.front_pos
+    front = (int(front_x), int(front_y))
     out: set[tuple[str, ...]] = set()
     if level.carrying is None:
         out.add(("handsfree",))
@@ -191,11 +200,11 @@ def facts(spec: BabyTaskSpec, level: DataLevel) -> frozenset[tuple[str, ...]]:
         if obj is level.carrying:
             out.add(("inhand", name))
             continue
-        pos = (int(obj.cur_pos[0]), int(obj.cur_pos[1]))
+        pos = cell_of(obj)
         placed.append((name, pos))
         if pos == front:
             out.add(("facing", name))
-        if obj.type == "door":
+        if isinstance(obj, Door):
             out |= {("open", name)} if obj.is_open else set()
             out |= {("locked", name)} if obj.is_locked else set()
     for a, pa in placed:
