@@ -245,9 +245,10 @@ def _cached_results(job: Job, cache: Path) -> tuple[Trained, list[dict[str, Any]
     if meta is None:
         return None
     records = [read_record(result_path(job, target, cache)) for target in job.targets]
-    if any(record is None for record in records):
+    present = [record for record in records if record is not None]
+    if len(present) < len(records):
         return None
-    return _sealed_training(meta, policy=None), records
+    return _sealed_training(meta, policy=None), present
 
 
 def _sealed_training(meta: dict[str, Any], policy: Any) -> Trained:
