@@ -105,3 +105,21 @@ def test_one_tasks_expert_lengths_are_rebuilt_alone_to_the_full_page(tmp_path) -
     copy.write_text(page.read_text(encoding="utf-8"), encoding="utf-8")
     report.main(["--seeds", "200", "--out", str(copy), "--tasks", "installing_a_printer"])
     assert copy.read_text(encoding="utf-8") == page.read_text(encoding="utf-8")
+
+
+def test_module_index_is_generated_from_the_package() -> None:
+    page = DOCS / "modules.md"
+    if not page.is_file():
+        pytest.skip("docs/ is not part of this checkout")
+    from minibehavior_abil.reporting import modules_doc
+
+    assert page.read_text(encoding="utf-8") == modules_doc.render(), (
+        "docs/modules.md is stale: python -m minibehavior_abil.reporting.modules_doc > docs/modules.md"
+    )
+
+
+def test_every_module_says_what_it_is() -> None:
+    """The module index reads each module's docstring; a module without one would be a blank line in it."""
+    from minibehavior_abil.reporting.modules_doc import module_summaries
+
+    assert [name for _, name, summary, _ in module_summaries() if not summary] == []

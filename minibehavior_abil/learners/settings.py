@@ -14,11 +14,11 @@ from __future__ import annotations
 import dataclasses
 import re
 import typing
+from collections.abc import Mapping
 from typing import Annotated, Any
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, create_model
 from pydantic.dataclasses import is_pydantic_dataclass
-from pydantic_core import ErrorDetails
 
 from minibehavior_abil.spec.catalog import MAX_CATEGORY_ID
 
@@ -82,7 +82,7 @@ def _plain_model(config_cls: type, names: typing.Iterable[str]) -> type[BaseMode
     return create_model(f"{config_cls.__name__}Check", __config__=ConfigDict(extra="forbid"), **fields)
 
 
-def _describe(config_cls: type, error: ErrorDetails) -> str:
+def _describe(config_cls: type, error: Mapping[str, Any]) -> str:
     field = ".".join(str(part) for part in error["loc"]) or "config"
     message = error["msg"].removeprefix("Value error, ")
     return f"{config_cls.__name__}.{field}={error.get('input')!r}: {message}"
