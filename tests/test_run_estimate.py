@@ -30,6 +30,21 @@ def test_a_training_counts_once_and_each_of_its_evaluations_once() -> None:
     assert job_seconds(rows) == {("bc", 100): (100 + 5 + 10 + 300) / 2, ("dt", 1000): 50.0}
 
 
+def test_a_row_with_cpu_seconds_is_priced_by_them_not_by_its_wall_time() -> None:
+    """Wall seconds on a loaded machine overstate a job; its worker's CPU seconds are what it costs alone."""
+    rows = [
+        make_row(
+            train_seconds=300.0,
+            train_cpu_seconds=120.0,
+            seconds_per_episode=1.0,
+            episodes=10,
+            eval_cpu_seconds=4.0,
+        ),
+        make_row(seed=1, train_seconds=80.0, seconds_per_episode=0.5, episodes=10),  # older row: wall time
+    ]
+    assert job_seconds(rows) == {("bc", 100): (120 + 4 + 80 + 5) / 2}
+
+
 def options(tmp_path) -> RunOptions:
     return RunOptions(preset="smoke", methods=("bc",), jobs=2, out=tmp_path / "lb", cache=tmp_path / "cache")
 
@@ -42,7 +57,7 @@ def test_the_estimate_uses_the_measured_jobs_of_the_csv(tmp_path, capsys) -> Non
     announce(run, planned)
     minutes = len(planned) * 600 / 2 / 60
     assert (
-        f"roughly {minutes:.0f} min on 2 worker(s) (from the finished jobs' measured times)"
+        f"roughly {minutes:.0f} min on 2 worker(s) (from the finished jobs' measured CPU times, for a quiet machine)"
         in capsys.readouterr().err
     )
 

@@ -30,9 +30,11 @@ TRAINING_COLUMNS = (
 
 
 def job_seconds(rows: Iterable[ResultRow]) -> dict[tuple[str, int], float]:
-    """Mean wall seconds of one job per ``(method, demos)``: its training plus each of its evaluations.
+    """Mean seconds of one job per ``(method, demos)``: its training plus each of its evaluations.
 
-    Rows without a measured training time (NaN) are left out.
+    A row that recorded CPU time (``train_cpu_seconds``, ``eval_cpu_seconds``: the worker's process time) counts
+    its CPU seconds, what the job costs on a quiet core whatever else the machine ran then; an older row, its
+    wall seconds. Rows without a measured training time (NaN) are left out.
     """
     trained: dict[tuple, float] = {}
     evaluated: defaultdict[tuple, float] = defaultdict(float)
@@ -41,10 +43,11 @@ def job_seconds(rows: Iterable[ResultRow]) -> dict[tuple[str, int], float]:
         if math.isnan(row.train_seconds):
             continue
         key = tuple(getattr(row, column) for column in TRAINING_COLUMNS)
-        trained[key] = row.train_seconds
+        trained[key] = row.train_seconds if math.isnan(row.train_cpu_seconds) else row.train_cpu_seconds
         if (key, row.eval_variant) not in seen:
             seen.add((key, row.eval_variant))
-            evaluated[key] += row.seconds_per_episode * row.episodes
+            wall = row.seconds_per_episode * row.episodes
+            evaluated[key] += wall if math.isnan(row.eval_cpu_seconds) else row.eval_cpu_seconds
     per_size: defaultdict[tuple[str, int], list[float]] = defaultdict(list)
     method, demos = TRAINING_COLUMNS.index("method"), TRAINING_COLUMNS.index("demos")
     for key, seconds in trained.items():

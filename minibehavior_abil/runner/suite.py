@@ -69,7 +69,7 @@ def _estimate(options: RunOptions, remaining: list[Job]) -> str:
     if seconds is None:
         return "no time estimate for this preset"
     workers = max(1, min(options.jobs, len(remaining)))
-    basis = " (from the finished jobs' measured times)" if from_rows else ""
+    basis = " (from the finished jobs' measured CPU times, for a quiet machine)" if from_rows else ""
     if seconds < 60:
         return f"under a minute on {workers} worker(s){basis}"
     return f"roughly {seconds / 60:.0f} min on {workers} worker(s){basis}"
