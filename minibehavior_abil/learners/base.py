@@ -28,6 +28,7 @@ from minibehavior_abil.learners.settings import (
     NonNegative,
     Share,
 )
+from minibehavior_abil.learners.switches import Inputs, Recipe
 
 
 @dataclass(frozen=True)
@@ -255,3 +256,16 @@ class LearnerConfig:
     """Seeds the weight initialisation, the held-out split, minibatch order and dropout."""
     device: Device = "auto"
     """``auto`` (CUDA if available, else CPU), ``cpu`` or ``cuda[:i]``."""
+    inputs: Inputs = "engineered"
+    """What the networks read (a switch to the paper's, :mod:`.switches`): ``engineered``, per row its offsets
+    to the agent (also in the agent's frame), faces-it and stands-on-it flags, and for the agent its walkable
+    neighbours and nearest doorway; or ``raw``, what the paper's networks read (per row category, state bits,
+    absolute position, level and footprint; the agent's position, direction and whether it holds something),
+    nothing derived from the agent's position. ``engineered`` by default: the derived geometry is what lets a
+    small network trained on 1,000 demonstrations navigate (``raw`` is there to measure by how much)."""
+    recipe: Recipe = "converged"
+    """How the networks are trained (a switch to the paper's, :mod:`.switches`): ``converged``, the epoch
+    budget above (early stopping on held-out demonstrations, shuffled minibatches, the best epoch kept); or
+    ``paper``, the paper's (:data:`.switches.PAPER_RECIPE`: 50 epochs over every demonstration in order, AdamW
+    lr 5e-4, weight decay 5e-4, batch 32, the final weights kept; the fields above are then ignored).
+    ``converged`` by default: a budget that follows the data, so no learner is judged under- or over-trained."""

@@ -23,7 +23,7 @@ from minibehavior_abil.learners.settings import STRICT, Depth
 from .base import EpisodeLike, LearnerConfig, ProgressFn
 from .checkpoints import load_checkpoint, load_model, save_model
 from .features import index_obs, obs_to_tensors
-from .fitting import TrainingCurve, fit_epochs, holdout_split
+from .fitting import TrainingCurve, fit_epochs, holdout_split, training_config
 from .modules import (
     NUM_ACTIONS,
     ObjectSetEncoder,
@@ -64,6 +64,7 @@ class BCNet(nn.Module):
             num_roles=num_roles,
             layers=config.layers,
             n_head=config.n_head,
+            inputs=config.inputs,
         )
         self.head = mlp([config.d_model, config.d_model, num_actions])
         init_parameters(self, config.seed)
@@ -204,7 +205,7 @@ class BCLearner:
     ) -> BCPolicy:
         """Train on ``episodes`` (a held-out slice of them picks the epoch) and return the greedy policy."""
         device = resolve_device(config.device)
-        train_episodes, heldout_episodes = holdout_split(episodes, config.holdout, config.seed)
+        train_episodes, heldout_episodes = holdout_split(episodes, training_config(config).holdout, config.seed)
         obs, actions = transitions(train_episodes, device)
         net = BCNet(config, num_roles=obs["roles"].shape[-1] if "roles" in obs else 0).to(device)
         heldout = transition_set(net, *transitions(heldout_episodes, device)) if heldout_episodes else None

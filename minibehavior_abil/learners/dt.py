@@ -27,7 +27,7 @@ from torch import Tensor, nn
 from minibehavior_abil.learners.base import EpisodeLike, LearnerConfig, ProgressFn
 from minibehavior_abil.learners.checkpoints import load_checkpoint, load_model, save_model
 from minibehavior_abil.learners.features import index_obs, obs_to_tensors
-from minibehavior_abil.learners.fitting import TrainingCurve, fit_epochs, holdout_split
+from minibehavior_abil.learners.fitting import TrainingCurve, fit_epochs, holdout_split, training_config
 from minibehavior_abil.learners.modules import (
     NUM_ACTIONS,
     ObjectSetEncoder,
@@ -79,7 +79,12 @@ class DecisionTransformer(nn.Module):
         self.config, self.num_actions, self.num_roles = config, num_actions, num_roles
         d = config.d_model
         self.state_emb = ObjectSetEncoder(
-            config.num_categories, d, num_roles=num_roles, layers=config.encoder_layers, n_head=config.n_head
+            config.num_categories,
+            d,
+            num_roles=num_roles,
+            layers=config.encoder_layers,
+            n_head=config.n_head,
+            inputs=config.inputs,
         )
         self.return_emb = nn.Linear(1, d)
         self.action_emb = nn.Embedding(num_actions, d)
@@ -381,7 +386,7 @@ class DTLearner:
     ) -> DTContext:
         """Train on ``episodes`` (a held-out slice of them picks the epoch); return the rolling-context policy."""
         device = resolve_device(config.device)
-        train_episodes, heldout_episodes = holdout_split(episodes, config.holdout, config.seed)
+        train_episodes, heldout_episodes = holdout_split(episodes, training_config(config).holdout, config.seed)
         windows = build_windows(train_episodes, config.context, device)
         heldout = build_windows(heldout_episodes, config.context, device) if heldout_episodes else None
         num_roles = windows.obs["roles"].shape[-1] if "roles" in windows.obs else 0

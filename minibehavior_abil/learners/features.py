@@ -5,7 +5,9 @@
 :func:`agent_features`, direction, mask, roles). Training computes the features of a whole dataset once
 (:func:`featurize`), so a minibatch is only an index into precomputed tensors; acting featurizes on the fly.
 Rows are described by their category and by geometry relative to the agent, never by object names or row ids,
-so a model trained with one package can be run with three.
+so a model trained with one package can be run with three. With ``inputs="raw"`` (the paper's inputs, a switch
+of :mod:`.switches`) :func:`raw_row_features` and :func:`raw_agent_features` take their place, with the same
+widths (so the networks are the same): absolute positions, nothing derived from where the agent is.
 """
 
 from __future__ import annotations
@@ -164,30 +166,64 @@ def row_features(obs: Mapping[str, Tensor], coord_scale: float = 8.0) -> Tensor:
     return torch.cat([geometry, level, size, bits, obs["mask"][..., None].float()], -1)
 
 
+def raw_row_features(obs: Mapping[str, Tensor], coord_scale: float = 8.0) -> Tensor:
+    """The paper's per-item inputs, float (B, N, ROW_GEOMETRY_FEATURES): nothing relative to the agent.
+
+    Columns: absolute x, y (divided by ``coord_scale``); level one-hot over -1 (furniture), 0, 1, 2; width,
+    height; carried; 8 state bits; observed (the ``mask``); zeros up to the width of :func:`row_features`.
+    Carried and unobservable rows have zero position and level (the paper lists a carried item at (-1, -1)).
+    """
+    o = obs["objects"]
+    placed = (o[..., CARRIED] == 0) & (o[..., X] >= 0) & obs["mask"].bool()
+    position = torch.stack([o[..., X], o[..., Y]], -1).float() / coord_scale * placed[..., None]
+    level = F.one_hot((o[..., LEVEL] + 1).clamp(0, 3), 4).float() * placed[..., None]
+    size = torch.stack([o[..., WIDTH].clamp(min=1), o[..., HEIGHT].clamp(min=1)], -1).float() / 4.0
+    bits = torch.cat([o[..., CARRIED : CARRIED + 1], o[..., STATES]], -1).float()
+    parts = [position, level, size, bits, obs["mask"][..., None].float()]
+    used = sum(p.shape[-1] for p in parts)
+    return torch.cat([*parts, position.new_zeros(*position.shape[:-1], ROW_GEOMETRY_FEATURES - used)], -1)
+
+
+def raw_agent_features(obs: Mapping[str, Tensor], coord_scale: float = 8.0) -> Tensor:
+    """The paper's robot inputs besides its direction, float (B, AGENT_FEATURES): hands free, absolute x, y,
+    zeros up to the width of :func:`agent_features` (no walkable neighbours, no doorway)."""
+    handsfree = (obs["carrying"][:, :1] < 0).float()
+    position = obs["agent"][:, :2].float() / coord_scale
+    return torch.cat([handsfree, position, position.new_zeros(len(position), AGENT_FEATURES - 3)], -1)
+
+
 FEATURE_KEYS = ("category", "row_features", "agent_features", "direction", "mask", "roles")
 """What :func:`featurize` returns (``roles`` only when the batch has roles): all an encoder reads."""
 
 
 def featurize(
-    obs: Mapping[str, Tensor], coord_scale: float = 8.0, keep_raw: bool = False
+    obs: Mapping[str, Tensor], coord_scale: float = 8.0, keep_raw: bool = False, inputs: str = "engineered"
 ) -> dict[str, Tensor]:
     """The encoder's inputs for a batch from :func:`obs_to_tensors`, computed once.
 
     Returns ``category`` long (B, N), ``row_features`` float (B, N, ROW_GEOMETRY_FEATURES), ``agent_features``
     float (B, AGENT_FEATURES), ``direction`` long (B,), ``mask`` bool (B, N) and, when present, ``roles`` float
     (B, N, R). With ``keep_raw`` the raw observation tensors are kept beside them (perception reads ``objects``
-    for its pair geometry).
+    for its pair geometry). ``inputs`` ``raw`` gives the paper's inputs (:func:`raw_row_features`,
+    :func:`raw_agent_features`) instead of the engineered ones.
     """
+    if inputs not in INPUTS:
+        raise ValueError(f"inputs={inputs!r}: expected one of {', '.join(INPUTS)}")
+    rows, agent = INPUTS[inputs]
     features = {
         "category": obs["objects"][..., CAT],
-        "row_features": row_features(obs, coord_scale),
-        "agent_features": agent_features(obs, coord_scale),
+        "row_features": rows(obs, coord_scale),
+        "agent_features": agent(obs, coord_scale),
         "direction": obs["agent"][:, 2] % 4,
         "mask": obs["mask"].bool(),
     }
     if "roles" in obs:
         features["roles"] = obs["roles"].float()
     return {**obs, **features} if keep_raw else features
+
+
+INPUTS = {"engineered": (row_features, agent_features), "raw": (raw_row_features, raw_agent_features)}
+"""``inputs`` value -> (row features, agent features)."""
 
 
 def is_featurized(obs: Mapping[str, Tensor]) -> bool:

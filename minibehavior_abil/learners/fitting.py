@@ -8,14 +8,17 @@ are kept, training stops after ``patience`` epochs without improvement, once the
 are restored. :func:`holdout_split` picks the held-out episodes among the *training demonstrations* (their
 seeds are demonstration seeds, which the suite keeps apart from every evaluation seed), so nothing is ever
 tuned on an evaluation episode. The per-epoch losses are returned as a :class:`TrainingCurve`, stored with the
-checkpoint. The optimiser (:func:`make_optimizer`, AdamW) and the numerics of the loop (:func:`flush_denormals`)
-close the module.
+checkpoint. Under ``recipe="paper"`` (:func:`training_config`) the loop is the paper's instead: a fixed number
+of epochs over every sample in order, its optimiser settings, no early stopping, the final weights kept.
+The optimiser (:func:`make_optimizer`, AdamW) and the numerics of the loop (:func:`flush_denormals`) close the
+module.
 """
 
 from __future__ import annotations
 
 import contextlib
 import copy
+import dataclasses
 import math
 import time
 from collections.abc import Callable, Iterator, Sequence
@@ -27,6 +30,7 @@ import torch
 from torch import Tensor, nn
 
 from minibehavior_abil.learners.base import LearnerConfig, ProgressFn, TrainingProgress
+from minibehavior_abil.learners.switches import PAPER_RECIPE
 
 EpisodeT = TypeVar("EpisodeT")
 EVAL_CHUNK = 2048
@@ -72,6 +76,35 @@ class TrainingCurve:
     def to_dict(self) -> dict[str, Any]:
         """A JSON-like dict (for checkpoint metadata)."""
         return asdict(self)
+
+
+ConfigT = TypeVar("ConfigT", bound=LearnerConfig)
+
+
+def training_config(config: ConfigT) -> ConfigT:
+    """The config the training loop runs with: ``config`` itself, or under ``recipe="paper"`` with the paper's
+    optimiser, batch size, epochs and held-out share (:data:`~.switches.PAPER_RECIPE`; ABIL's perception fits
+    too, ``perception_max_epochs`` where the config has it)."""
+    if not is_paper_recipe(config):
+        return config
+    recipe = PAPER_RECIPE
+    changes: dict[str, Any] = {
+        "lr": recipe.lr,
+        "weight_decay": recipe.weight_decay,
+        "batch_size": recipe.batch_size,
+        "max_epochs": recipe.epochs,
+        "holdout": recipe.holdout,
+        "min_epoch_steps": 1,
+        "max_epoch_steps": None,
+    }
+    if "perception_max_epochs" in {f.name for f in dataclasses.fields(config)}:
+        changes["perception_max_epochs"] = recipe.epochs
+    return dataclasses.replace(config, **changes)
+
+
+def is_paper_recipe(config: object) -> bool:
+    """Whether ``config`` asks for the paper's training recipe (``recipe="paper"``)."""
+    return getattr(config, "recipe", "converged") == "paper"
 
 
 def holdout_split(
@@ -156,6 +189,7 @@ def fit_epochs(
     """
     if len(train) == 0:
         raise ValueError(f"{stage}: no training samples")
+    config = training_config(config)
     fit = _Fit(model, train, heldout, loss_fn, config, progress, span, samples_per_epoch)
     run = _Run(TrainingCurve(stage, heldout_samples=len(heldout) if heldout is not None else 0))
     _train_epochs(fit, run, config.seed if seed is None else seed)
@@ -180,7 +214,8 @@ class _Fit(Generic[ModelT]):
 
 def _train_epochs(fit: _Fit, run: _Run, seed: int) -> None:
     """Epochs until the patience runs out, the held-out loss reaches ``converged_loss`` or ``max_epochs``; then
-    the best epoch's weights are restored."""
+    the best epoch's weights are restored. Under the paper's recipe every one of ``max_epochs`` runs and the
+    final weights stay."""
     optimizer = make_optimizer(fit.model, fit.config.lr, fit.config.weight_decay)
     gen = torch.Generator().manual_seed(seed)
     device = next(fit.model.parameters()).device
@@ -190,8 +225,12 @@ def _train_epochs(fit: _Fit, run: _Run, seed: int) -> None:
         torch.manual_seed(seed)
         for epoch in range(1, fit.config.max_epochs + 1):
             stale = _epoch(fit, run, optimizer, gen, epoch)
+            if is_paper_recipe(fit.config):
+                continue
             if stale >= fit.config.patience or run.curve.heldout_loss[-1] <= fit.config.converged_loss:
                 break
+    if is_paper_recipe(fit.config):  # the final weights are the ones kept
+        run.best_state, run.curve.best_epoch = None, len(run.curve.heldout_loss)
     _finish(fit.model, run, time.perf_counter() - start)
 
 
@@ -201,7 +240,10 @@ def _epoch(fit: _Fit, run: _Run, optimizer: torch.optim.Optimizer, gen: torch.Ge
     model.train()
     report = _reporter(fit.progress, run.curve.stage, epoch, config.max_epochs, fit.span, run.curve)
     at_least = config.min_epoch_steps * config.batch_size
-    order = epoch_order(len(fit.train), gen, _epoch_subset(fit), at_least)
+    if is_paper_recipe(config):  # every sample once, in order (the paper does not shuffle)
+        order = torch.arange(len(fit.train))
+    else:
+        order = epoch_order(len(fit.train), gen, _epoch_subset(fit), at_least)
     train_loss = _one_epoch(model, fit.train, order, fit.loss_fn, optimizer, config.batch_size, report, run)
     # Without held-out samples the training loss picks the epoch.
     heldout = fit.heldout

@@ -144,6 +144,7 @@ class ObjectSetEncoder(nn.Module):
         n_head: attention heads (divides ``d_model``).
         dropout: dropout in the attention blocks.
         coord_scale: divisor of grid distances.
+        inputs: ``engineered`` or ``raw`` features (:func:`~.features.featurize`; same widths).
     """
 
     def __init__(
@@ -155,9 +156,11 @@ class ObjectSetEncoder(nn.Module):
         n_head: int = 2,
         dropout: float = 0.0,
         coord_scale: float = 8.0,
+        inputs: str = "engineered",
     ) -> None:
         super().__init__()
         self.num_categories, self.num_roles, self.coord_scale = num_categories, num_roles, coord_scale
+        self.inputs = inputs
         self.n_head = n_head
         self.category_emb = nn.Embedding(num_categories, d_model)
         self.direction_emb = nn.Embedding(4, d_model)
@@ -177,7 +180,7 @@ class ObjectSetEncoder(nn.Module):
         category = obs["objects"][..., 0]
         if category.numel() and int(category.max()) >= self.num_categories:
             raise ValueError(f"category index {int(category.max())} >= num_categories={self.num_categories}")
-        return featurize(obs, self.coord_scale, keep_raw)
+        return featurize(obs, self.coord_scale, keep_raw, self.inputs)
 
     def encode(self, obs: Mapping[str, Tensor]) -> EncodedSet:
         """Encode a batch from :func:`~.features.obs_to_tensors` or its :meth:`featurize`d form."""

@@ -29,9 +29,13 @@ from minibehavior_abil.spec.yamlio import load_yaml
 
 
 def learner_config(config: Any) -> str:
-    """Canonical JSON of a learner config dataclass, without ``seed`` (a row column) and ``device``."""
+    """Canonical JSON of a learner config dataclass, without ``seed`` (a row column) and ``device``, and
+    without the paper switches left at their default (:func:`~minibehavior_abil.learners.switches.hashed_values`:
+    a switch added later changes no key of a default config)."""
+    from minibehavior_abil.learners.switches import hashed_values
+
     values = {k: v for k, v in dataclasses.asdict(config).items() if k not in ("seed", "device")}
-    return json.dumps(values, sort_keys=True, default=str)
+    return json.dumps(hashed_values(values), sort_keys=True, default=str)
 
 
 @lru_cache(maxsize=256)

@@ -233,7 +233,7 @@ class PerceptionNet(nn.Module):
             raise ValueError(
                 f"category index {int(category.max())} >= num_categories={self.config.num_categories}"
             )
-        return featurize(obs, self.coord_scale, keep_raw=True)
+        return featurize(obs, self.coord_scale, keep_raw=True, inputs=self.config.inputs)
 
     def _features(self, obs: Mapping[str, Tensor]) -> Mapping[str, Tensor]:
         return obs if is_featurized(obs) else self.featurize(obs)

@@ -42,7 +42,7 @@ from minibehavior_abil.learners.abil.perception import (
 from minibehavior_abil.learners.abil.symbolic import SymbolicModel
 from minibehavior_abil.learners.base import ProgressFn
 from minibehavior_abil.learners.features import obs_to_tensors
-from minibehavior_abil.learners.fitting import TrainingCurve, holdout_split
+from minibehavior_abil.learners.fitting import TrainingCurve, holdout_split, training_config
 
 
 def abduce_episode(
@@ -268,7 +268,7 @@ def abduce_and_segment(
     """
     if not episodes:
         return Abduced(make_perception(config, device, PerceptionVocabulary.of(model)), [], [], [], [])
-    train, heldout = holdout_split(episodes, config.holdout, config.seed)
+    train, heldout = holdout_split(episodes, training_config(config).holdout, config.seed)
     result = abduction_rounds(train, heldout, model, config, device, progress, span)
     parts = segments(train, result.paths, model)
     held_parts = segments(heldout, result.heldout_paths, model)
