@@ -18,7 +18,9 @@ import torch.nn.functional as F
 from pydantic.dataclasses import dataclass as pydantic_dataclass
 from torch import Tensor, nn
 
+from minibehavior_abil.learners.action_set import allowed_actions, mask_from_meta, mask_meta
 from minibehavior_abil.learners.settings import STRICT, Depth
+from minibehavior_abil.learners.switches import ActionSet
 
 from .base import EpisodeLike, LearnerConfig, ProgressFn
 from .checkpoints import load_checkpoint, load_model, save_model
@@ -44,6 +46,10 @@ class BCConfig(LearnerConfig):
     """Set-attention blocks in the encoder (0: rows are pooled without interacting). 0 by default: a block
     made training slower without making BC more successful on validation seeds (the runs are in
     benchmarks/README.md, "Learner configs")."""
+    action_set: ActionSet = "all"
+    """The actions BC chooses among (a switch to the paper's, :mod:`.switches`): ``all`` 15 primitives, or
+    ``paper``, the task's subset that the paper's BC script allowed (:mod:`.action_set`). ``all`` by default:
+    a subset is knowledge of the task that the other learners are not given."""
 
 
 class BCNet(nn.Module):
@@ -108,6 +114,14 @@ class Transitions:
         """Features and actions of samples ``index``."""
         index = index.to(self.actions.device)
         return index_obs(self.features, index), self.actions[index]
+
+
+def within(samples: Transitions, mask: Tensor | None) -> Transitions:
+    """``samples`` without the steps whose demonstrated action lies outside ``mask`` (None: all kept)."""
+    if mask is None:
+        return samples
+    keep = torch.nonzero(mask[samples.actions]).squeeze(1)
+    return Transitions(index_obs(samples.features, keep), samples.actions[keep])
 
 
 def transition_set(net: BCNet, obs: Mapping[str, Tensor], actions: Tensor) -> Transitions:
@@ -205,20 +219,33 @@ class BCLearner:
     ) -> BCPolicy:
         """Train on ``episodes`` (a held-out slice of them picks the epoch) and return the greedy policy."""
         device = resolve_device(config.device)
+        allowed = allowed_actions(config, task)
+        mask = None if allowed is None else torch.from_numpy(allowed).to(device)
         train_episodes, heldout_episodes = holdout_split(episodes, training_config(config).holdout, config.seed)
         obs, actions = transitions(train_episodes, device)
         net = BCNet(config, num_roles=obs["roles"].shape[-1] if "roles" in obs else 0).to(device)
-        heldout = transition_set(net, *transitions(heldout_episodes, device)) if heldout_episodes else None
-        curve = train_bc(net, transition_set(net, obs, actions), heldout, progress=progress)
-        return BCPolicy(net, curves=[curve.to_dict()])
+        train = within(transition_set(net, obs, actions), mask)
+        heldout = (
+            within(transition_set(net, *transitions(heldout_episodes, device)), mask) if heldout_episodes else None
+        )
+        curve = train_bc(net, train, heldout, action_mask=mask, progress=progress)
+        policy = BCPolicy(net, action_mask=mask, curves=[curve.to_dict()])
+        if mask is not None:
+            policy.diagnostics["outside_action_set"] = int((~mask[actions]).sum())
+        return policy
 
     def save(self, policy: BCPolicy, path: str | Path, meta: Mapping[str, object] | None = None) -> None:
         """Write the policy's network, config and training curves atomically."""
-        save_bc(path, policy.net, {**(meta or {}), "curves": policy.diagnostics.get("curves", [])})
+        allowed = None if policy.action_mask is None else policy.action_mask.cpu().numpy()
+        extra = {"curves": policy.diagnostics.get("curves", []), **mask_meta(allowed)}
+        save_bc(path, policy.net, {**(meta or {}), **extra})
 
     def load(self, path: str | Path, device: str = "cpu") -> BCPolicy:
         """The policy saved by :meth:`save`."""
-        return BCPolicy(load_bc(path, device), curves=load_checkpoint(path).meta.get("curves", []))
+        meta = load_checkpoint(path).meta
+        allowed = mask_from_meta(meta)
+        mask = None if allowed is None else torch.from_numpy(allowed).to(device)
+        return BCPolicy(load_bc(path, device), action_mask=mask, curves=meta.get("curves", []))
 
 
 def save_bc(path: str | Path, net: BCNet, meta: Mapping[str, object] | None = None) -> None:

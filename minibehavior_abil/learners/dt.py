@@ -37,7 +37,9 @@ from minibehavior_abil.learners.modules import (
     mask_logits,
     resolve_device,
 )
+from minibehavior_abil.learners.action_set import allowed_actions, mask_from_meta, mask_meta
 from minibehavior_abil.learners.settings import STRICT, Count, Depth, LearningRate, NonNegative, Share
+from minibehavior_abil.learners.switches import ActionSet
 
 
 @pydantic_dataclass(frozen=True, config=STRICT)
@@ -63,6 +65,10 @@ class DTConfig(LearnerConfig):
     """AdamW weight decay on weight matrices."""
     batch_size: Count = 64
     """Context windows per minibatch."""
+    action_set: ActionSet = "all"
+    """The actions the DT chooses among (a switch to the paper's, :mod:`.switches`): ``all`` 15 primitives, or
+    ``paper``, the task's subset that the paper's DT script allowed (:mod:`.action_set`). ``all`` by default:
+    a subset is knowledge of the task that the other learners are not given."""
 
 
 class DecisionTransformer(nn.Module):
@@ -173,7 +179,9 @@ class DTWindows:
         """
         index = index.to(self.mask.device)
         mask = self.mask[index]
-        length = max(1, int(mask.sum(1).max())) if len(index) else self.mask.shape[1]
+        # one past the last real step (steps left out of the loss, outside an action set, may precede it)
+        last = (mask * torch.arange(1, mask.shape[1] + 1, device=mask.device)).amax(1) if len(index) else None
+        length = max(1, int(last.max())) if last is not None else self.mask.shape[1]
         cut = slice(0, length)
         pick = (self.rtg[index, cut], self.actions[index, cut], self.timesteps[index, cut], mask[:, cut])
         return (index_obs(self.obs, self.state_index[index, cut]), *pick)
@@ -228,6 +236,15 @@ def build_windows(
 
     tables = (cat(index), cat(actions), cat(rtg), cat(steps), cat(mask))
     return DTWindows(obs_to_tensors(obs, device), *tables, start=cat(starts))
+
+
+def within(windows: DTWindows, allowed: Tensor) -> DTWindows:
+    """``windows`` with the steps whose demonstrated action lies outside ``allowed`` left out of the loss (their
+    action still conditions the later steps); a window left with no step in the loss is dropped."""
+    mask = windows.mask & allowed[windows.actions]
+    keep = torch.nonzero(mask.any(1)).squeeze(1)
+    names = ("state_index", "actions", "rtg", "timesteps", "start")
+    return replace(windows, mask=mask[keep], **{name: getattr(windows, name)[keep] for name in names})
 
 
 def featurized_windows(windows: DTWindows, encoder: ObjectSetEncoder) -> DTWindows:
@@ -387,20 +404,35 @@ class DTLearner:
         """Train on ``episodes`` (a held-out slice of them picks the epoch); return the rolling-context policy."""
         device = resolve_device(config.device)
         train_episodes, heldout_episodes = holdout_split(episodes, training_config(config).holdout, config.seed)
+        allowed = allowed_actions(config, task)
+        mask = None if allowed is None else torch.from_numpy(allowed).to(device)
         windows = build_windows(train_episodes, config.context, device)
         heldout = build_windows(heldout_episodes, config.context, device) if heldout_episodes else None
         num_roles = windows.obs["roles"].shape[-1] if "roles" in windows.obs else 0
         model = DecisionTransformer(config, num_roles=num_roles).to(device)
-        curve = train_dt(model, windows, heldout, progress=progress)
-        return DTContext(model, curves=[curve.to_dict()])
+        outside = 0
+        if mask is not None:
+            outside = int((windows.mask & ~mask[windows.actions]).sum())
+            windows = within(windows, mask)
+            heldout = within(heldout, mask) if heldout is not None else None
+        curve = train_dt(model, windows, heldout, action_mask=mask, progress=progress)
+        policy = DTContext(model, action_mask=mask, curves=[curve.to_dict()])
+        if mask is not None:
+            policy.diagnostics["outside_action_set"] = outside
+        return policy
 
     def save(self, policy: DTContext, path: str | Path, meta: Mapping[str, object] | None = None) -> None:
         """Write the policy's transformer, config and training curves atomically."""
-        save_dt(path, policy.model, {**(meta or {}), "curves": policy.diagnostics.get("curves", [])})
+        allowed = None if policy.action_mask is None else policy.action_mask.cpu().numpy()
+        extra = {"curves": policy.diagnostics.get("curves", []), **mask_meta(allowed)}
+        save_dt(path, policy.model, {**(meta or {}), **extra})
 
     def load(self, path: str | Path, device: str = "cpu") -> DTContext:
         """The policy saved by :meth:`save`."""
-        return DTContext(load_dt(path, device), curves=load_checkpoint(path).meta.get("curves", []))
+        meta = load_checkpoint(path).meta
+        allowed = mask_from_meta(meta)
+        mask = None if allowed is None else torch.from_numpy(allowed).to(device)
+        return DTContext(load_dt(path, device), action_mask=mask, curves=meta.get("curves", []))
 
 
 def save_dt(path: str | Path, model: DecisionTransformer, meta: Mapping[str, object] | None = None) -> None:
