@@ -41,6 +41,7 @@ from minibehavior_abil.learners.base import LearnerConfig, ProgressFn
 from minibehavior_abil.learners.checkpoints import load_checkpoint, save_checkpoint
 from minibehavior_abil.learners.modules import resolve_device
 from minibehavior_abil.learners.settings import STRICT, Count, Depth, LearningRate, NonNegative
+from minibehavior_abil.learners.switches import Grounding
 
 Head = Literal["bc", "dt"]
 
@@ -98,6 +99,12 @@ class AbilConfig(LearnerConfig):
     kb_perturbation: str = ""
     """Abduce and act with the task's KB perturbed by ``KIND:SEVERITY:SEED`` (``knowledge/_perturbations.yaml``;
     empty: the KB as written). The demonstrations still come from the expert with the correct KB."""
+    grounding: Grounding = "spec"
+    """What the knowledge base is grounded on (a switch to the paper's, :mod:`..switches`): ``spec``, the
+    task variant's declared instances; or ``observed``, the instances and categories the first observation
+    shows (:mod:`.observed`: an item hidden in a closed container is unknown to ABIL). ``spec`` by default:
+    the instance list is what the knowledge base quantifies over, and every row of an observation is one of
+    them (``observed`` is there to measure what knowing them is worth)."""
 
 
 @pydantic_dataclass(frozen=True, config=STRICT)
@@ -146,6 +153,8 @@ class AbilPolicy:
         self.device = resolve_device(config.device)
         self.model: SymbolicModel | None = None
         self._task: tuple[str, str] | None = None
+        self._spec: Any = None  # observed grounding: the episodes' TaskSpec, until the first observation
+        self._count = 0
         self._correct = self._total = 0
         self._by_predicate: dict[str, list[int]] = {}  # predicate -> [correct, total]
         self._episodes: list[EpisodeMemory] = []
@@ -169,15 +178,29 @@ class AbilPolicy:
         """Start ``count`` episodes of ``task`` (one task variant) evaluated in lockstep."""
         from minibehavior_abil.spec.perturb.apply import knowledge_for
 
+        if self.config.grounding == "observed":  # grounded on the first observation (act_many)
+            if task is None and self._spec is None:
+                raise ValueError("AbilPolicy.reset(task) needs the episode's TaskSpec the first time")
+            self._spec, self.model, self._count = task or self._spec, None, count
+            self._episodes = []
+            return
         if task is not None and (self.model is None or self._task != (task.key, task.variant)):
             self.model = build_symbolic_model(knowledge_for(task.key, self.config.kb_perturbation), task)
             self._task = (task.key, task.variant)
-        self._episodes = [
-            EpisodeMemory(
-                StateFilter(self._grounded(), self.config.facing_weight, self.config.forward_filter)
-            )
-            for _ in range(count)
-        ]
+        self._episodes = [self._memory() for _ in range(count)]
+
+    def _memory(self) -> EpisodeMemory:
+        return EpisodeMemory(StateFilter(self._grounded(), self.config.facing_weight, self.config.forward_filter))
+
+    def _ground_observed(self, observations: Sequence[dict]) -> None:
+        """Observed grounding: the knowledge base grounded on what the episodes' first observation shows."""
+        from minibehavior_abil.learners.abil.observed import observed_task
+
+        seen = [observed_task(self._spec, obs) for obs in observations]
+        if any(s.key != seen[0].key for s in seen):
+            raise ValueError("grounding='observed': the lockstep episodes' first observations show other rows")
+        self.model = ground_observed(self._spec, self.config, seen[0])
+        self._episodes = [self._memory() for _ in range(self._count)]
 
     def _grounded(self) -> SymbolicModel:
         """The knowledge base grounded on the current task variant (by ``reset``)."""
@@ -195,6 +218,8 @@ class AbilPolicy:
         self, slots: Sequence[int], observations: Sequence[dict], infos: Sequence[dict | None]
     ) -> list[int]:
         """One primitive action for each of the episodes ``slots``."""
+        if self.config.grounding == "observed" and self.model is None:
+            self._ground_observed(observations)
         model = self._grounded()
         episodes = [self._episodes[i] for i in slots]
         infos = list(infos) if infos is not None else [None] * len(slots)
@@ -292,6 +317,45 @@ def _key(obs: dict) -> bytes:
     return b"".join(np.ascontiguousarray(obs[k]).tobytes() for k in ("objects", "agent", "carrying"))
 
 
+def ground_observed(spec: Any, config: AbilConfig, seen: Any) -> SymbolicModel:
+    """The knowledge base grounded on the instances of ``seen`` (an :class:`.observed.ObservedTask`).
+
+    Raises:
+        ValueError: one line, when the knowledge base cannot be grounded on what was observed (e.g. every goal
+            object starts hidden in a closed container).
+    """
+    from minibehavior_abil.spec.errors import SpecError
+    from minibehavior_abil.spec.perturb.apply import knowledge_for
+
+    try:
+        return build_symbolic_model(
+            knowledge_for(spec.key, config.kb_perturbation), seen.spec, seen.rows, seen.labels
+        )
+    except SpecError as exc:
+        shown = ", ".join(seen.rows) or "nothing"
+        raise ValueError(
+            f"grounding='observed': the knowledge base of {spec.key} cannot be grounded on what the first "
+            f"observation shows ({shown}): {exc}"
+        ) from None
+
+
+def observed_model(task: Any, config: AbilConfig, episodes: Sequence) -> tuple[SymbolicModel, list, int]:
+    """Observed grounding for a fit: the model of what most demonstrations' first observation shows, the
+    demonstrations that show it, and how many showed other rows (none on the suite's tasks: what is hidden at
+    reset is the task's init)."""
+    from collections import Counter
+
+    from minibehavior_abil.learners.abil.observed import first_observation, observed_task
+
+    seen = [observed_task(task, first_observation(ep)) for ep in episodes]
+    if not seen:
+        raise ValueError("no demonstrations to ground the knowledge base on")
+    common = Counter(s.key for s in seen).most_common(1)[0][0]
+    chosen = next(s for s in seen if s.key == common)
+    kept = [ep for ep, s in zip(episodes, seen, strict=True) if s.key == common]
+    return ground_observed(task, config, chosen), kept, len(episodes) - len(kept)
+
+
 class _AbilLearner:
     name = "abil"
     config_cls: type = AbilConfig
@@ -312,7 +376,11 @@ class _AbilLearner:
         if task is None:
             raise ValueError("ABIL needs the task spec to ground its knowledge base")
         device = resolve_device(config.device)
-        model = build_symbolic_model(knowledge_for(task.key, config.kb_perturbation), task)
+        unseen = 0
+        if config.grounding == "observed":
+            model, episodes, unseen = observed_model(task, config, episodes)
+        else:
+            model = build_symbolic_model(knowledge_for(task.key, config.kb_perturbation), task)
         fit = fit_diagnostics(episodes, model, config.facing_weight)  # privileged: reported, never trained on
         episodes = usable_demonstrations(episodes, model)
         split = 0.0 if config.oracle else 0.4
@@ -330,6 +398,7 @@ class _AbilLearner:
             "curves": [c.to_dict() for c in [*abduced.curves, *curves]],
             "demos_used": len(episodes),
             **fit,
+            **({"demos_showing_other_rows": unseen} if config.grounding == "observed" else {}),
         }
         return policy
 

@@ -9,7 +9,7 @@ probabilities and the actions taken, with the same costs and transitions as abdu
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -59,6 +59,7 @@ class SymbolicModel:
     category_factors: tuple[tuple[int, ...], ...] = ()  # ... and "same factor value" per table (colour)
     front_interactions: bool = False  # interactions act on the front cell only (the domain's symbols say)
     edge_reach: np.ndarray | None = None  # (E,) int: row the agent faces *after* the edge fires (-1: none)
+    labels: Mapping[str, str] | None = None  # observed grounding: instance -> the env's name (for the facts)
 
     def prior(self) -> np.ndarray:
         """(S,) the prior cost of every state (zeros unless the domain declares static predicates)."""
@@ -76,6 +77,9 @@ class SymbolicModel:
 
     def atom_truth(self, facts) -> np.ndarray:
         """bool (A,): which of the model's atoms are in ``facts`` (privileged: oracle and diagnostics only)."""
+        if self.labels is not None:
+            named = self.labels
+            return np.array([tuple(named.get(a, a) for a in atom) in facts for atom in self.atoms], dtype=bool)
         return np.array([atom in facts for atom in self.atoms], dtype=bool)
 
     def believed(self, state: int, perceived: np.ndarray) -> np.ndarray:
@@ -95,15 +99,24 @@ class SymbolicModel:
 
     def state_from_facts(self, facts) -> int | None:
         """The FSM state whose truth matches the true atoms (oracle use), if any."""
-        return self.state_of.get(frozenset(atom for atom in self.atoms if atom in facts))
+        truth = self.atom_truth(facts)
+        return self.state_of.get(frozenset(atom for atom, true in zip(self.atoms, truth, strict=True) if true))
 
 
-def build_symbolic_model(kb, spec) -> SymbolicModel:
-    """Ground ``kb`` on ``spec`` (one task variant) and pack it into arrays."""
+def build_symbolic_model(
+    kb, spec, rows: Mapping[str, int] | None = None, labels: Mapping[str, str] | None = None
+) -> SymbolicModel:
+    """Ground ``kb`` on ``spec`` (one task variant) and pack it into arrays.
+
+    ``rows`` maps each instance to its observation row (default: ``spec.instances()`` order, the declared
+    instances; observed grounding passes the rows the observation shows, :mod:`.observed`, and ``labels``,
+    the environment's name of each, with which :meth:`SymbolicModel.atom_truth` reads the true facts).
+    """
     from minibehavior_abil.spec.fsm.machine import ground_fsm
 
     ground = ground_fsm(kb, spec)
-    rows = {name: i for i, (name, _) in enumerate(spec.instances())}
+    if rows is None:
+        rows = {name: i for i, (name, _) in enumerate(spec.instances())}
     atoms = tuple(tuple(a) for a in ground.atoms)
     predicates = tuple(kb.domain.predicates)
     return SymbolicModel(
@@ -123,11 +136,12 @@ def build_symbolic_model(kb, spec) -> SymbolicModel:
         same_category=bool(getattr(kb.domain.symbols, "same_category_pairs", False)),
         category_factors=tuple(getattr(kb.domain.symbols, "category_factors", ())),
         front_interactions=bool(getattr(kb.domain.symbols, "interactions_act_in_front", False)),
+        labels=labels,
     )
 
 
 def _atom_index(
-    atoms: tuple[tuple[str, ...], ...], predicates: tuple[str, ...], rows: dict[str, int]
+    atoms: tuple[tuple[str, ...], ...], predicates: tuple[str, ...], rows: Mapping[str, int]
 ) -> np.ndarray:
     """(A, 3) int64: each atom's predicate index and the rows of its arguments (-1 where it has fewer)."""
     return np.array(
@@ -139,7 +153,7 @@ def _atom_index(
     ).reshape(-1, 3)
 
 
-def _edge_fields(kb, ground, spec, rows: dict[str, int]) -> dict[str, Any]:
+def _edge_fields(kb, ground, spec, rows: Mapping[str, int]) -> dict[str, Any]:
     """The ``edge_*`` fields of :class:`SymbolicModel`, one entry per grounded edge."""
     edge_actions = np.zeros((len(ground.edges), NUM_ACTIONS), dtype=bool)
     for i, edge in enumerate(ground.edges):
@@ -189,7 +203,7 @@ def _edge_check(lifted, edge, spec) -> Check:
     return lambda holds: all(part(holds) for part in parts)
 
 
-def _faced_row(lifted, edge, rows: dict[str, int]) -> int:
+def _faced_row(lifted, edge, rows: Mapping[str, int]) -> int:
     """Row of the object the agent faces when this grounded edge fires (``face`` operators only)."""
     if lifted.execute.mode != "face":
         return -1
@@ -197,7 +211,7 @@ def _faced_row(lifted, edge, rows: dict[str, int]) -> int:
     return rows.get(name, -1) if name is not None else -1
 
 
-def _reached_row(lifted, edge, rows: dict[str, int]) -> int:
+def _reached_row(lifted, edge, rows: Mapping[str, int]) -> int:
     """Row of the object the agent faces right after this grounded edge fires (``reach`` operators only).
 
     A ``reach`` operator's effect appears with the move that makes the agent face its object, so the evidence
