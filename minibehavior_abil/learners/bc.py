@@ -221,12 +221,16 @@ class BCLearner:
         device = resolve_device(config.device)
         allowed = allowed_actions(config, task)
         mask = None if allowed is None else torch.from_numpy(allowed).to(device)
-        train_episodes, heldout_episodes = holdout_split(episodes, training_config(config).holdout, config.seed)
+        train_episodes, heldout_episodes = holdout_split(
+            episodes, training_config(config).holdout, config.seed
+        )
         obs, actions = transitions(train_episodes, device)
         net = BCNet(config, num_roles=obs["roles"].shape[-1] if "roles" in obs else 0).to(device)
         train = within(transition_set(net, obs, actions), mask)
         heldout = (
-            within(transition_set(net, *transitions(heldout_episodes, device)), mask) if heldout_episodes else None
+            within(transition_set(net, *transitions(heldout_episodes, device)), mask)
+            if heldout_episodes
+            else None
         )
         curve = train_bc(net, train, heldout, action_mask=mask, progress=progress)
         policy = BCPolicy(net, action_mask=mask, curves=[curve.to_dict()])

@@ -24,6 +24,7 @@ import torch.nn.functional as F
 from pydantic.dataclasses import dataclass as pydantic_dataclass
 from torch import Tensor, nn
 
+from minibehavior_abil.learners.action_set import allowed_actions, mask_from_meta, mask_meta
 from minibehavior_abil.learners.base import EpisodeLike, LearnerConfig, ProgressFn
 from minibehavior_abil.learners.checkpoints import load_checkpoint, load_model, save_model
 from minibehavior_abil.learners.features import index_obs, obs_to_tensors
@@ -37,7 +38,6 @@ from minibehavior_abil.learners.modules import (
     mask_logits,
     resolve_device,
 )
-from minibehavior_abil.learners.action_set import allowed_actions, mask_from_meta, mask_meta
 from minibehavior_abil.learners.settings import STRICT, Count, Depth, LearningRate, NonNegative, Share
 from minibehavior_abil.learners.switches import ActionSet
 
@@ -403,7 +403,9 @@ class DTLearner:
     ) -> DTContext:
         """Train on ``episodes`` (a held-out slice of them picks the epoch); return the rolling-context policy."""
         device = resolve_device(config.device)
-        train_episodes, heldout_episodes = holdout_split(episodes, training_config(config).holdout, config.seed)
+        train_episodes, heldout_episodes = holdout_split(
+            episodes, training_config(config).holdout, config.seed
+        )
         allowed = allowed_actions(config, task)
         mask = None if allowed is None else torch.from_numpy(allowed).to(device)
         windows = build_windows(train_episodes, config.context, device)

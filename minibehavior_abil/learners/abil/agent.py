@@ -190,7 +190,9 @@ class AbilPolicy:
         self._episodes = [self._memory() for _ in range(count)]
 
     def _memory(self) -> EpisodeMemory:
-        return EpisodeMemory(StateFilter(self._grounded(), self.config.facing_weight, self.config.forward_filter))
+        return EpisodeMemory(
+            StateFilter(self._grounded(), self.config.facing_weight, self.config.forward_filter)
+        )
 
     def _ground_observed(self, observations: Sequence[dict]) -> None:
         """Observed grounding: the knowledge base grounded on what the episodes' first observation shows."""
@@ -198,7 +200,9 @@ class AbilPolicy:
 
         seen = [observed_task(self._spec, obs) for obs in observations]
         if any(s.key != seen[0].key for s in seen):
-            raise ValueError("grounding='observed': the lockstep episodes' first observations show other rows")
+            raise ValueError(
+                "grounding='observed': the lockstep episodes' first observations show other rows"
+            )
         self.model = ground_observed(self._spec, self.config, seen[0])
         self._episodes = [self._memory() for _ in range(self._count)]
 

@@ -79,7 +79,9 @@ class SymbolicModel:
         """bool (A,): which of the model's atoms are in ``facts`` (privileged: oracle and diagnostics only)."""
         if self.labels is not None:
             named = self.labels
-            return np.array([tuple(named.get(a, a) for a in atom) in facts for atom in self.atoms], dtype=bool)
+            return np.array(
+                [tuple(named.get(a, a) for a in atom) in facts for atom in self.atoms], dtype=bool
+            )
         return np.array([atom in facts for atom in self.atoms], dtype=bool)
 
     def believed(self, state: int, perceived: np.ndarray) -> np.ndarray:
@@ -100,7 +102,9 @@ class SymbolicModel:
     def state_from_facts(self, facts) -> int | None:
         """The FSM state whose truth matches the true atoms (oracle use), if any."""
         truth = self.atom_truth(facts)
-        return self.state_of.get(frozenset(atom for atom, true in zip(self.atoms, truth, strict=True) if true))
+        return self.state_of.get(
+            frozenset(atom for atom, true in zip(self.atoms, truth, strict=True) if true)
+        )
 
 
 def build_symbolic_model(
