@@ -116,7 +116,9 @@ class ResultRow:
     for the task, where ours is shorter than the paper's, and in rows written before the column); ``abduction_starts`` and ``abduction_unexplained`` (ABIL:
     perception starts tried, one unless the first failed, and the evidenced operators or bindings the kept start's abduction still leaves unexplained:
     above 0, a training that is going to fail says so from its training data alone; 0 and 0 without abduction,
-    and in rows written before these columns).
+    and in rows written before these columns); ``config_label`` (the split's named learner-config variant the
+    row was trained with, e.g. the ``paper_ledger`` split's ``inputs``; empty for the learners' own configs and
+    in rows written before the column; the variant's config is also in ``learner_config_hash``).
     Time and step values may be NaN when unknown.
 
     A pydantic dataclass: each field declares its type and bounds (``Field(ge=..., le=...)``; ``NAN_OK`` where
@@ -172,6 +174,7 @@ class ResultRow:
     cpu_model: Text = dataclasses.field(default="", kw_only=True)
     torch_version: Text = dataclasses.field(default="", kw_only=True)
     torch_threads: Annotated[int, Field(ge=0), AS_INT] = dataclasses.field(default=0, kw_only=True)
+    config_label: Text = dataclasses.field(default="", kw_only=True)
 
     @property
     def key(self) -> tuple[Any, ...]:

@@ -23,6 +23,8 @@ class EvalTarget:
 
     split: str
     variant: str
+    config: str = ""
+    """The split's named config variant this evaluation files its row under (``configs``; empty: none)."""
 
 
 @dataclass(frozen=True)

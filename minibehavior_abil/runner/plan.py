@@ -52,6 +52,7 @@ def plan_jobs(options: RunOptions, suite: Suite | None = None) -> list[Job]:
     seeds = tuple(options.seeds or preset.seeds)
     restricted = options.methods or preset.methods
     stamp = {"git_commit": git_commit(), "date": run_date()}
+    _check_configs(suite, splits, methods)
     trainings = _targets_by_training(
         suite, splits, tasks, methods, restricted, seeds, preset.demos, options.tasks or ()
     )
@@ -75,10 +76,12 @@ def _check_seeds(
 def _job(
     suite: Suite, preset: Any, options: RunOptions, training: tuple, targets: list[EvalTarget], stamp: dict
 ) -> Job:
-    """The job of one training ``(task, train_variant, demos, method, seed, perturbation)`` and its targets."""
-    task, train_variant, demos, method, seed, perturbation = training
+    """The job of one training ``(task, train_variant, demos, method, seed, perturbation, config variant)`` and
+    its targets."""
+    task, train_variant, demos, method, seed, perturbation, variant = training
     overrides = {
         **preset.learners.get(method, {}),
+        **dict(variant),  # the split's named config variant (``configs``), if any
         **{f: v for m, f, v in options.overrides if m == method},
     }
     return Job(
@@ -140,8 +143,9 @@ def _targets_by_training(
     demos: int,
     asked: Sequence[str] = (),
 ) -> dict[tuple, list[EvalTarget]]:
-    """``(task, train_variant, demos, method, seed, perturbation) -> evaluation targets``: one job per distinct
-    training, which serves every split that shares it.
+    """``(task, train_variant, demos, method, seed, perturbation, config variant) -> evaluation targets``: one
+    job per distinct training, which serves every split that shares it (a split's config variant that changes
+    nothing for a method is the same training as the other splits').
 
     ``demos`` is the preset's count; a split with its own counts (the data-efficiency split) trains once per
     count, and its run at the preset's count is the same training as the other splits'. A split with its own
@@ -161,9 +165,9 @@ def _targets_by_training(
             )
         for entry in entries:
             for count in entry.demos or (demos,):
-                for key in _trainings(suite, entry, count, methods, restricted, seeds):
+                for key, label in _trainings(suite, entry, count, methods, restricted, seeds):
                     grouped.setdefault(key, []).extend(
-                        EvalTarget(entry.split, v) for v in entry.eval_variants
+                        EvalTarget(entry.split, v, label) for v in entry.eval_variants
                     )
     return grouped
 
@@ -176,8 +180,8 @@ def _trainings(
     restricted: Sequence[str] | None,
     seeds: Sequence[int],
 ) -> list[tuple]:
-    """The trainings one split entry needs at ``demos`` demonstrations: per method and seed, unperturbed and
-    each applicable perturbation."""
+    """The trainings one split entry needs at ``demos`` demonstrations, each with its config variant's label:
+    per method, config variant and seed, unperturbed and each applicable perturbation."""
     from minibehavior_abil.runner.perturbations import applicable, planned_labels, reads_knowledge
 
     plan = suite.plan(entry.split)
@@ -186,11 +190,54 @@ def _trainings(
     )
     out = []
     for method in chosen:
-        for seed in seeds:
-            labels = planned_labels(entry.task, plan, seed) if plan.kinds and reads_knowledge(method) else []
-            for label in ["", *(x for x in labels if applicable(entry.task, x))]:
-                out.append((entry.task, entry.train_variant, demos, method, seed, label))
+        for label, variant in config_variants(plan.configs, method):
+            for seed in seeds:
+                kinds = planned_labels(entry.task, plan, seed) if plan.kinds and reads_knowledge(method) else []
+                for kind in ["", *(x for x in kinds if applicable(entry.task, x))]:
+                    out.append(((entry.task, entry.train_variant, demos, method, seed, kind, variant), label))
     return out
+
+
+def _check_configs(suite: Suite, splits: Sequence[str], methods: Sequence[str]) -> None:
+    """Every field a split's config variant sets belongs to the config of one of the methods it trains (else a
+    typo would train nothing differently); one line naming the split, variant, field and the valid fields."""
+    for split in splits:
+        plan = suite.plan(split)
+        trained = plan.methods or methods
+        fields = set().union(*(_config_fields(m) for m in trained)) if plan.configs else set()
+        for label, values in plan.configs:
+            unknown = sorted(f for f, _ in values if f not in fields)
+            if unknown:
+                raise SpecError(
+                    suite.path,
+                    f"config variant {label!r} sets {unknown[0]!r}, a field of none of {', '.join(trained)}",
+                    key=f"splits.{split}.configs.{label}",
+                    choices=sorted(fields),
+                )
+
+
+def config_variants(configs: Sequence[tuple[str, tuple]], method: str) -> list[tuple[str, tuple]]:
+    """``(label, overrides)`` of every config variant that trains ``method`` differently: each variant's fields
+    that the method's config has (a variant with none of them is skipped, it would repeat the plain training);
+    ``[("", ())]`` for a split without variants."""
+    if not configs:
+        return [("", ())]
+    fields = _config_fields(method)
+    out = []
+    for label, values in configs:
+        own = tuple((f, v) for f, v in values if f in fields)
+        if own or not values:
+            out.append((label, own))
+    return out
+
+
+def _config_fields(method: str) -> set[str]:
+    """The field names of ``method``'s learner config."""
+    import dataclasses
+
+    from minibehavior_abil.learners import get_learner
+
+    return {f.name for f in dataclasses.fields(get_learner(method).config_cls)}
 
 
 def planned_perturbations(options: RunOptions, suite: Suite | None = None) -> list[tuple[str, str]]:

@@ -298,6 +298,7 @@ def _run_job(job: Job, cache: Path, report: Report) -> list[dict[str, Any]]:
                 "code_hash": code_hash(),
                 "package_version": __version__,
                 **job.perturbation_columns(),
+                "config_label": target.config,
                 **_fit_columns(trained.diagnostics),
                 **trained.machine,
             }

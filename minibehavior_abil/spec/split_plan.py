@@ -1,5 +1,6 @@
-"""How a suite's split is run, beyond its tasks and variants: its own methods, knowledge perturbations, and
-whether it runs only when named (the ``kb_robustness`` split; docs/knowledge_robustness.md)."""
+"""How a suite's split is run, beyond its tasks and variants: its own methods, knowledge perturbations, named
+learner-config variants, and whether it runs only when named (the ``kb_robustness`` split;
+docs/knowledge_robustness.md; the ``paper_ledger`` split's ``configs``, docs/paper_switches.md)."""
 
 from __future__ import annotations
 
@@ -25,12 +26,17 @@ class PerturbationsModel(BaseModel):
 class SplitPlan:
     """How a split is run: its ``methods`` (``None``: the run's), the knowledge perturbations
     (``kinds`` x ``severities``; each learner seed is also the perturbation seed) and whether it runs only
-    when named (``on_request``: ``--splits`` or the preset's ``splits``)."""
+    when named (``on_request``: ``--splits`` or the preset's ``splits``), and its named config variants."""
 
     methods: tuple[str, ...] | None = None
     kinds: tuple[str, ...] = ()
     severities: tuple[int, ...] = ()
     on_request: bool = False
+    configs: tuple[tuple[str, tuple[tuple[str, Any], ...]], ...] = ()
+    """Named learner-config variants, ``(label, ((field, value), ...))`` in file order: every method of the split
+    is trained once per variant, with the variant's fields that its config has (a variant none of whose
+    fields the method has is the same training as the empty one, so it is not run again for that method).
+    Empty: the learners' configs as they are."""
 
 
 def split_plan(name: str, model: Any, methods: list[str], file: str, lines: LineMap) -> SplitPlan:
@@ -70,4 +76,7 @@ def split_plan(name: str, model: Any, methods: list[str], file: str, lines: Line
                 line=lines.line(("splits", name, "perturbations")),
             )
     methods_of = tuple(model.methods) if model.methods else None
-    return SplitPlan(methods_of, kinds, severities, model.on_request)
+    configs = tuple(
+        (label, tuple(sorted(values.items()))) for label, values in (getattr(model, "configs", None) or {}).items()
+    )
+    return SplitPlan(methods_of, kinds, severities, model.on_request, configs)

@@ -27,6 +27,7 @@ class SplitModel(BaseModel):
     perturbations: PerturbationsModel | None = None
     on_request: bool = False
     demos: list[int] | None = Field(default=None, min_length=1)
+    configs: dict[str, dict[str, Any]] | None = Field(default=None, min_length=1)
 
 
 class SeedsModel(BaseModel):

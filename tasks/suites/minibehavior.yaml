@@ -48,6 +48,25 @@ splits:
     methods: [abil-bc, abil-dt, abil-oracle, bc]
     perturbations: {severities: [1, 2]}
     on_request: true
+  paper_ledger:
+    description: >-
+      each difference from the paper, measured (issue 31; docs/paper_switches.md): every method trained once
+      per config variant, each switch moved from ours to the paper's one at a time and all together, evaluated
+      on Basic and Gen. A variant is trained only for the methods whose config has its switch (grounding: the
+      ABIL methods; action_set: BC and DT). The horizon needs no variant: every row's paper_horizon_success is
+      its success at the paper's MAX_STEPS from the same episodes. Runs only when asked:
+      `abil-bench run --preset ledger`.
+    train: base
+    eval: [base, gen]
+    methods: [bc, dt, abil-bc, abil-dt]
+    configs:
+      ours: {}
+      inputs: {inputs: raw}
+      recipe: {recipe: paper}
+      action_set: {action_set: paper}
+      grounding: {grounding: observed}
+      paper: {inputs: raw, recipe: paper, action_set: paper, grounding: observed}
+    on_request: true
 methods: [bc, dt, abil-bc, abil-dt]
 # The preset whose rows are leaderboard/minibehavior.csv (the paper's protocol); every other preset writes its own
 # leaderboard/minibehavior-<preset>.csv, so a smoke or default run never changes a protocol number.
@@ -103,6 +122,18 @@ presets:
     eval_episodes: 100
     seeds: [0, 1, 2]
     minutes: 405  # measured at 2f89efe: 48,541 s of job time for its 312 jobs / 2 workers (suite_time.md); target 120
+  ledger:
+    description: >-
+      the paper_ledger split at the paper protocol's budget (1,000 demonstrations, 100 evaluation episodes) with
+      one learner seed (add seeds with --seeds 0,1,2 where an effect is under 0.1): 300 jobs, 20 per task
+    demos: 1000
+    eval_episodes: 100
+    seeds: [0]
+    splits: [paper_ledger]
+    # extrapolated, not measured: the paper preset's mean job time (155 s at 2f89efe) for the 180 jobs of the
+    # converged variants, about four times that for the 120 jobs of the paper recipe (50 fixed epochs at batch
+    # 32; a smoke-sized ratio in docs/paper_switches.md), over 2 workers
+    minutes: 1080
   smoke:
     description: a seconds-long end-to-end check (CI)
     demos: 4
