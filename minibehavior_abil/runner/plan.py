@@ -192,7 +192,9 @@ def _trainings(
     for method in chosen:
         for label, variant in config_variants(plan.configs, method):
             for seed in seeds:
-                kinds = planned_labels(entry.task, plan, seed) if plan.kinds and reads_knowledge(method) else []
+                kinds = (
+                    planned_labels(entry.task, plan, seed) if plan.kinds and reads_knowledge(method) else []
+                )
                 for kind in ["", *(x for x in kinds if applicable(entry.task, x))]:
                     out.append(((entry.task, entry.train_variant, demos, method, seed, kind, variant), label))
     return out

@@ -77,6 +77,7 @@ def split_plan(name: str, model: Any, methods: list[str], file: str, lines: Line
             )
     methods_of = tuple(model.methods) if model.methods else None
     configs = tuple(
-        (label, tuple(sorted(values.items()))) for label, values in (getattr(model, "configs", None) or {}).items()
+        (label, tuple(sorted(values.items())))
+        for label, values in (getattr(model, "configs", None) or {}).items()
     )
     return SplitPlan(methods_of, kinds, severities, model.on_request, configs)
