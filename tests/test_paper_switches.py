@@ -146,7 +146,7 @@ def test_the_paper_action_set_without_a_subset_is_one_clear_line():
     assert "\n" not in str(info.value)
 
 
-def test_observed_grounding_never_knows_an_item_hidden_in_a_closed_container():
+def test_observed_grounding_never_knows_an_item_hidden_in_a_closed_container(tmp_path):
     spec = load_task("collect_misplaced_items", "base")
     ep = demos("collect_misplaced_items", "base", 1)[0]
     first = first_observation(ep)
@@ -155,10 +155,13 @@ def test_observed_grounding_never_knows_an_item_hidden_in_a_closed_container():
     seen = observed_task(spec, first)
     assert "gym_shoe_0" not in seen.rows and "gym_shoe" not in dict(seen.spec.objects)
     assert all(bool(first["mask"][row]) for row in seen.rows.values())
-    policy = get_learner("abil-bc").fit([ep], _config("abil-bc", grounding="observed"), task=spec)
-    policy.reset(spec)
-    policy.act(first)
-    assert not any("gym_shoe" in arg for atom in policy.model.atoms for arg in atom)
+    learner = get_learner("abil-bc")
+    trained = learner.fit([ep], _config("abil-bc", grounding="observed"), task=spec)
+    learner.save(trained, tmp_path / "abil.pt")
+    for policy in (trained, learner.load(tmp_path / "abil.pt")):
+        policy.reset(spec)
+        policy.act(first)
+        assert not any("gym_shoe" in arg for atom in policy.model.atoms for arg in atom)
     spec_grounded = get_learner("abil-bc").fit([ep], _config("abil-bc"), task=spec)
     spec_grounded.reset(spec)
     assert any("gym_shoe_0" in atom for atom in spec_grounded.model.atoms)
