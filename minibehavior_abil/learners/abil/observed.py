@@ -20,6 +20,7 @@ import numpy as np
 
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.catalog import load_catalog
+from minibehavior_abil.spec.task import TaskSpec
 
 CATEGORY = 0
 """The category column of an observation's ``objects``."""
@@ -46,6 +47,11 @@ class ObservedTask:
 
 def observed_task(spec: Any, obs: Mapping[str, Any]) -> ObservedTask:
     """The instances ``obs`` (one unbatched observation dict) shows, as an :class:`ObservedTask` of ``spec``."""
+    if not isinstance(spec, TaskSpec):
+        raise ValueError(
+            f"grounding='observed' reads Mini-BEHAVIOR's category ids and task init; {spec.key!r} is a "
+            f"{type(spec).__name__} (use grounding='spec')"
+        )
     catalog = load_catalog()
     objects, shown = np.asarray(obs["objects"]), np.asarray(obs["mask"]).astype(bool)
     counts: dict[str, int] = {}
@@ -57,6 +63,13 @@ def observed_task(spec: Any, obs: Mapping[str, Any]) -> ObservedTask:
     # The environment's label of each shown row (privileged, like the facts): it translates the init atoms,
     # which name instances by label, and the facts the diagnostics score perception against.
     labels = {name: spec.instances()[row][0] for name, row in rows.items()}
+    wrong = [
+        (name, label) for name, label in labels.items() if name.rsplit("_", 1)[0] != label.rsplit("_", 1)[0]
+    ]
+    if wrong:
+        raise ValueError(
+            f"grounding='observed': row {rows[wrong[0][0]]} shows a {wrong[0][0]!r}, not {wrong[0][1]!r}"
+        )
     renamed = {label: name for name, label in labels.items()}
     known = set(renamed) | set(counts)
     init = tuple(logic.substitute(expr, renamed) for expr in spec.init if _names_only(expr, known))
