@@ -80,6 +80,15 @@ def test_without_atom_removes_one_occurrence_and_empties_to_none() -> None:
     assert without_atom(logic.parse("(not (handsfree))"), 0) is None
 
 
+def test_without_atom_walks_into_counting_quantifiers() -> None:
+    """Regression: ``forn`` (a ``ForN`` node) raised TypeError (setting_up_candles, drop_condition_atom:2:0)."""
+    expr = logic.parse("(and (handsfree) (forn (2) (?c - candle) (ontop ?c ?t)))")
+    assert logic.to_text(without_atom(expr, 0)) == "(forn (2) (?c - candle) (ontop ?c ?t))"
+    assert logic.to_text(without_atom(expr, 1)) == "(handsfree)"
+    result = try_perturbation("setting_up_candles", "drop_condition_atom:2:0")
+    assert not isinstance(result, PerturbationError) and len(result.applied) == 2
+
+
 @pytest.mark.parametrize(
     ("text", "message"),
     [

@@ -110,6 +110,12 @@ def without_atom(expr: logic.Expr, index: int) -> logic.Expr | None:
             case logic.Exists(var, types, body) | logic.Forall(var, types, body):
                 inner = walk(body)
                 return None if inner is None else type(node)(var, types, inner)
+            case logic.ForN(count, var, types, body):
+                inner = walk(body)
+                return None if inner is None else logic.ForN(count, var, types, inner)
+            case logic.Exactly(count, items):
+                kept = [x for x in (walk(i) for i in items) if x is not None]
+                return logic.Exactly(count, tuple(kept)) if kept else None
         raise TypeError(f"not a formula: {node!r}")
 
     return walk(expr)
