@@ -1,21 +1,28 @@
-"""``abil-bench check-knowledge``: how well a knowledge base (optionally perturbed) explains expert demonstrations.
+"""``abil-bench check-knowledge`` and ``repair-knowledge``: how well a knowledge base explains demonstrations, and
+the single edits that would make it explain them better.
 
-The demonstrations always come from the expert with the task's correct knowledge base; the checked KB is the one
-ABIL would abduce with. The fit is computed on the demonstrations' true atoms (their privileged labels), so it
-measures the knowledge alone, before any perception is trained or any evaluation runs.
+The demonstrations come from the task's *reference* knowledge (the expert with the shipped knowledge base) or
+from a dataset the user names (``--dataset``); the checked knowledge base (``--kb FILE``, or the shipped one,
+perturbed with ``--perturb``) is only ever the one ABIL would abduce with. Every dataset pins the digest of the
+knowledge base that made it (``spec.knowledge.reference``), and the check says when the file under test is that
+very knowledge base (then its errors cannot show). The fit and the diagnostics
+(``learners.abil.kb_diagnostics``) are computed on the demonstrations' true atoms (their privileged labels), so
+they measure the knowledge alone, before any perception is trained or any evaluation runs.
 """
 
 from __future__ import annotations
 
+import json
 from collections.abc import Callable
+from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 
-from minibehavior_abil.cli.common import TaskName, fail, resolve_task
+from minibehavior_abil.cli.common import CACHE, TaskName, fail, resolve_task
 
 
-def _kb_for(task: str, perturb: str | None, severity: int, seed: int):
+def _kb_for(task: str, perturb: str | None, severity: int, seed: int, kb_file: Path | None = None):
     """The checked KB and lines describing it; exits 2 on bad input or an impossible perturbation."""
     from minibehavior_abil.resources import knowledge_file
     from minibehavior_abil.spec.errors import SpecError
@@ -24,6 +31,10 @@ def _kb_for(task: str, perturb: str | None, severity: int, seed: int):
     from minibehavior_abil.spec.perturb.kinds import Perturbation, load_kinds
 
     path = knowledge_file(task)
+    if kb_file is not None:
+        if perturb is not None:
+            fail("--kb and --perturb exclude each other: perturb the shipped knowledge base, or check a file")
+        return _kb_from_file(task, kb_file), [f"knowledge base: {kb_file} (the learner's, checked)"]
     try:
         if perturb is None:
             return load_knowledge(task), [f"knowledge base: {path} (as written)"]
@@ -43,6 +54,59 @@ def _kb_for(task: str, perturb: str | None, severity: int, seed: int):
     lines += [f"  applied: {text}" for text in result.applied]
     lines += [f"  rejected draw: {what}: {why}" for what, why in result.rejected]
     return result.kb, lines
+
+
+def _kb_from_file(task: str, kb_file: Path):
+    """A user's knowledge file for ``task``, validated like a shipped one (grounded on every variant) against
+    the domain of the task's shipped knowledge base; exits 2 naming the file and key on any problem."""
+    from minibehavior_abil.spec.errors import SpecError
+    from minibehavior_abil.spec.fsm.machine import ground_fsm
+    from minibehavior_abil.spec.knowledge.kb import KnowledgeBase, load_knowledge, parse_knowledge_file
+
+    if not kb_file.is_file():
+        fail(f"--kb: no such file {kb_file}")
+    try:
+        reference = load_knowledge(task)
+        text = kb_file.read_text(encoding="utf-8")
+        kb = parse_knowledge_file(kb_file, text, domain=reference.domain)
+        if not isinstance(kb, KnowledgeBase):
+            fail(f"--kb: {kb_file} is a domain file, not a task's knowledge base")
+        if kb.task != task:
+            fail(f"--kb: {kb_file} is the knowledge base of task {kb.task!r}, not of {task!r} (key `task`)")
+        symbols = kb.domain.symbols
+        for variant in symbols.variant_names(task):
+            ground_fsm(kb, symbols.load_task(task, variant))
+    except SpecError as exc:
+        fail(exc.format())
+    except (OSError, UnicodeDecodeError) as exc:
+        fail(f"--kb: cannot read {kb_file}: {exc}")
+    return kb
+
+
+def _dataset_episodes(task: str, dataset: str, cache: Path) -> tuple[list, dict]:
+    """The episodes and manifest of a dataset named by its directory or its id (under ``cache/datasets``);
+    exits 2 on a missing, corrupt or other task's dataset."""
+    from minibehavior_abil.data.demos import CorruptDatasetError, load_demos, verify_demos
+
+    folder = Path(dataset)
+    if folder.is_dir() and (folder / "manifest.json").is_file():
+        try:
+            did = str(json.loads((folder / "manifest.json").read_text())["dataset_id"])
+        except (OSError, ValueError, KeyError, TypeError) as exc:
+            fail(f"--dataset: unreadable manifest in {folder}: {exc}")
+        root = folder
+        for _ in did.split("/"):
+            root = root.parent
+    else:
+        did, root = dataset, cache / "datasets"
+    try:
+        manifest = verify_demos(did, root)
+        episodes = load_demos(did, root)
+    except (FileNotFoundError, CorruptDatasetError, ValueError) as exc:
+        fail(f"--dataset: {exc} (give a dataset directory, or an id under {cache / 'datasets'})")
+    if manifest.get("task") != task:
+        fail(f"--dataset: {did} holds demonstrations of {manifest.get('task')!r}, not of {task!r}")
+    return episodes, manifest
 
 
 def _task_of_suite(suite: str, task: str, variant: str | None) -> tuple[Any, Callable[[Any, int], Any]]:
@@ -100,6 +164,54 @@ PerturbKind = Annotated[
 Severity = Annotated[int, typer.Option(help="With --perturb: how many operations are applied.")]
 PerturbSeed = Annotated[int, typer.Option(help="With --perturb: the seed the operations are drawn from.")]
 SuiteName = Annotated[str, typer.Option(help="The task's suite (tasks/suites/<name>.yaml), e.g. babyai.")]
+KbFile = Annotated[
+    Path | None,
+    typer.Option(
+        "--kb",
+        help="A knowledge file to check, e.g. an edited copy of knowledge/<task>.yaml (the learner's "
+        "knowledge; the demonstrations still come from the reference).",
+    ),
+]
+DatasetOption = Annotated[
+    str | None,
+    typer.Option(
+        help="Explain the demonstrations of this dataset (its directory, or its id under --cache/datasets) "
+        "instead of fresh runs of the reference expert."
+    ),
+]
+CacheRoot = Annotated[Path, typer.Option(help="Cache root whose datasets/ holds --dataset ids.")]
+
+
+def _demonstrations(suite: str, task: str, variant: str | None, demos: int, dataset: str | None, cache: Path):
+    """(spec, episodes, lines, pinned digest record or None): demonstrations of the reference expert, or of the
+    named dataset (whose variant wins)."""
+    from minibehavior_abil.spec.knowledge.reference import METADATA_KEY, reference_record
+
+    spec, expert = _task_of_suite(suite, task, variant)
+    if dataset is None:
+        episodes = [expert(spec, s) for s in range(demos)]
+        pinned = reference_record(spec.key)
+        where = (
+            f"{demos} demonstrations of the reference expert on {spec.key}/{spec.variant} (env seeds "
+            f"0..{demos - 1}; reference knowledge: {pinned['file']}, sha256 {pinned['sha256'][:12]})"
+        )
+        return spec, episodes, [where], pinned
+    episodes, manifest = _dataset_episodes(spec.key, dataset, cache)
+    if manifest.get("variant") != spec.variant:
+        spec, _ = _task_of_suite(suite, spec.key, str(manifest.get("variant")))
+    recorded = manifest.get("metadata", {}).get(METADATA_KEY)
+    lines = [
+        f"{len(episodes)} demonstrations of dataset {manifest['dataset_id']} ({spec.key}/{spec.variant})"
+    ]
+    if not isinstance(recorded, dict):
+        lines.append(
+            "  the dataset does not record the knowledge base that made it (written before it was pinned)"
+        )
+        return spec, episodes, lines, None
+    lines.append(f"  made with knowledge {recorded.get('file')}, sha256 {str(recorded.get('sha256'))[:12]}")
+    if recorded.get("sha256") != reference_record(spec.key)["sha256"]:
+        lines.append("  note: that is not the shipped knowledge base as it is now")
+    return spec, episodes, lines, recorded
 
 
 def check_knowledge(
@@ -110,35 +222,52 @@ def check_knowledge(
     severity: Severity = 1,
     seed: PerturbSeed = 0,
     suite: SuiteName = "minibehavior",
+    kb: KbFile = None,
+    dataset: DatasetOption = None,
+    cache: CacheRoot = CACHE,
 ) -> None:
-    """Print the abduction's fit of a task's knowledge base on N expert demonstrations.
+    """Check a knowledge base against reference demonstrations: the abduction's fit and one diagnostic per kind
+    of error.
 
-    The share explained at zero cost is 1.0 for a correct knowledge base; a perturbation that removes what the
-    expert does lowers it. Also printed: the operators the demonstrations carry out. Examples:
+    The demonstrations come from the reference expert (the shipped knowledge base) or from --dataset; the checked
+    knowledge base is --kb FILE, the shipped one perturbed by --perturb, or the shipped one. The share explained
+    at zero cost is 1.0 for a correct knowledge base, and no diagnostic flags it. Examples:
+    `abil-bench check-knowledge installing_a_printer --kb my_printer.yaml`,
     `abil-bench check-knowledge making_tea --demos 20 --perturb drop_edge`,
     `abil-bench check-knowledge pickup_open --suite babyai`.
     """
-    from minibehavior_abil.learners.abil.fit import knowledge_fit
+    from minibehavior_abil.files import sha256_file
+    from minibehavior_abil.learners.abil.kb_diagnostics import diagnose
     from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
     from minibehavior_abil.spec.errors import SpecError
 
-    spec, expert = _task_of_suite(suite, task, variant)
-    kb, lines = _kb_for(spec.key, perturb, severity, seed)
+    spec, episodes, source_lines, pinned = _demonstrations(suite, task, variant, demos, dataset, cache)
+    checked, lines = _kb_for(spec.key, perturb, severity, seed, kb)
     try:
-        model = build_symbolic_model(kb, spec)
+        model = build_symbolic_model(checked, spec)
+        diagnosis = diagnose(episodes, checked, spec)
     except SpecError as exc:
         fail(exc.format())
-    episodes = [expert(spec, s) for s in range(demos)]
-    fit = knowledge_fit(episodes, model)
     for line in lines:
         typer.echo(line)
-    typer.echo(
-        f"fit on {demos} expert demonstrations of {spec.key}/{spec.variant} (env seeds 0..{demos - 1}; the "
-        f"expert follows the correct knowledge base):"
-    )
-    typer.echo(f"  {fit.summary()}")
+    for line in source_lines:
+        typer.echo(line)
+    if kb is not None and pinned is not None and sha256_file(kb) == pinned.get("sha256"):
+        typer.echo(
+            "  warning: these demonstrations were made with this very knowledge base (same sha256): they follow "
+            "it, so an error in it cannot show. Edit a copy and check the copy, or name a dataset made before "
+            "the edit (--dataset)."
+        )
+    typer.echo(f"fit: {diagnosis.fit.summary()}")
+    typer.echo("diagnostics (one per kind of error; 0 for a correct knowledge base):")
+    for line in diagnosis.lines():
+        typer.echo(line)
     for line in _operator_lines(episodes, model):
         typer.echo(line)
+    flags = diagnosis.flags
+    typer.echo(
+        f"verdict: {'flagged by ' + ', '.join(flags) if flags else 'no diagnostic flags this knowledge base'}"
+    )
 
 
 def register(app: typer.Typer) -> None:

@@ -38,6 +38,7 @@ def _demos(spec, n: int, seed: int, cache: Path):
     from minibehavior_abil.data.demos import dataset_namespace, get_or_create_demos
     from minibehavior_abil.data.expert_episodes import expert_episode
     from minibehavior_abil.runner.keys import demos_source
+    from minibehavior_abil.spec.knowledge.reference import METADATA_KEY, reference_record
 
     with _progress() as bars:
         bar = bars.add_task(f"expert demonstrations {spec.key}/{spec.variant}", total=n)
@@ -54,6 +55,7 @@ def _demos(spec, n: int, seed: int, cache: Path):
             spec.version,
             root=cache / "datasets",
             generate=generate,
+            metadata={METADATA_KEY: reference_record(spec.key)},
             source=demos_source(spec.key),
             namespace=dataset_namespace(spec.gym_id),
         )

@@ -20,6 +20,7 @@ from minibehavior_abil.runner.configs import make_config
 from minibehavior_abil.runner.jobs import EvalTarget, Job, checkpoint_path, result_path, running_marker
 from minibehavior_abil.runner.keys import code_hash, demos_source
 from minibehavior_abil.runner.provenance import machine_columns
+from minibehavior_abil.spec.knowledge.reference import METADATA_KEY, reference_record
 
 SUCCESS_STEPS = "success_steps"
 """The evaluation record's per-episode step to success (``None``: never), kept out of the row: the row holds
@@ -62,7 +63,7 @@ def _demonstrations(job: Job, cache: Path, report: Report) -> list:
         **identity,
         root=cache / "datasets",
         generate=generate,
-        metadata={"gym_id": spec.gym_id},
+        metadata={"gym_id": spec.gym_id, METADATA_KEY: reference_record(job.task)},
         source=demos_source(job.task, job.domain),
     )
 
