@@ -217,36 +217,10 @@ def _priority(paths: Sequence[_Path], model: SymbolicModel, kb: Any) -> Finding:
 
 
 def _literals(kb: Any, lifted: int) -> list[logic.Expr]:
-    """Every literal of a tracked template over the edge's variables (both signs), not already a conjunct.
+    """The literals a guard of edge ``lifted`` could gain (:func:`~minibehavior_abil.spec.perturb.operations.edge_literals`)."""
+    from minibehavior_abil.spec.perturb.operations import edge_literals
 
-    Each template position takes an edge variable whose categories it admits, or a fresh existentially
-    quantified variable of the template's categories: ``(exists (?r - plywood) (nextto ?q ?r))`` as well as
-    ``(nextto ?p ?q)``.
-    """
-    import itertools
-
-    edge = kb.edges[lifted]
-    existing = set() if edge.guard is None else {logic.to_text(c) for c in logic.conjuncts(edge.guard)}
-    seen, out = set(existing), []
-    for template in kb.predicates:
-        choices = [
-            [v for v, c in edge.args if set(c) <= set(cats)] + [f"?q{position}"]
-            for position, (_, cats) in enumerate(template.params)
-        ]
-        for args in itertools.product(*choices):
-            bound = [a for a in args if not a.startswith("?q")]
-            if len(set(bound)) < len(bound):
-                continue
-            expr: logic.Expr = logic.Atom(template.pred, tuple(args))
-            for position in reversed(range(len(args))):
-                if args[position].startswith("?q"):
-                    expr = logic.Exists(args[position], tuple(template.params[position][1]), expr)
-            for literal in (expr, logic.Not(expr)):
-                text = logic.to_text(literal)
-                if text not in seen:
-                    seen.add(text)
-                    out.append(literal)
-    return out
+    return edge_literals(kb, lifted)
 
 
 def _literal_check(literal: logic.Expr, binding: dict[str, str], spec: Any) -> Callable[..., bool]:

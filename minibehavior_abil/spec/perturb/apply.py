@@ -33,7 +33,15 @@ from minibehavior_abil.spec.perturb.kinds import Kind, Perturbation, load_kinds
 from minibehavior_abil.spec.perturb.operations import OPERATIONS, Context
 from minibehavior_abil.spec.yamlio import load_yaml
 
-__all__ = ["PerturbationError", "PerturbedKnowledge", "knowledge_for", "perturb_knowledge"]
+__all__ = [
+    "PerturbationError",
+    "PerturbedKnowledge",
+    "context_of",
+    "grounded_signature",
+    "knowledge_for",
+    "perturb_knowledge",
+    "validated",
+]
 
 
 class PerturbationError(ValueError):
@@ -59,7 +67,7 @@ def _rng(perturbation: Perturbation) -> np.random.Generator:
     return np.random.default_rng([perturbation.seed, zlib.crc32(perturbation.kind.encode())])
 
 
-def _context(kb: KnowledgeBase) -> Context:
+def context_of(kb: KnowledgeBase) -> Context:
     # The task and its categories' types come from the KB's own domain (its suite's symbols), so a BabyAI KB
     # is perturbed against the BabyAI task file and slot categories, not Mini-BEHAVIOR's catalog.
     symbols = kb.domain.symbols
@@ -67,7 +75,7 @@ def _context(kb: KnowledgeBase) -> Context:
     return Context(kb, {cat: symbols.category_type(cat) for cat in base.objects_by_category()})
 
 
-def _validated(path: Path, data: dict, label: str, domain: Domain) -> tuple[KnowledgeBase, tuple]:
+def validated(path: Path, data: dict, label: str, domain: Domain) -> tuple[KnowledgeBase, tuple]:
     """Parse and validate KB data like a knowledge file of ``domain`` (grounding every variant); also its
     signature."""
     text = yaml.safe_dump(data, sort_keys=False, width=120)
@@ -118,12 +126,12 @@ def _one_operation(
     perturbation and is rejected.
     """
     operation = OPERATIONS[kind.operation]
-    sites = operation.sites(_context(kb), kind.params)
+    sites = operation.sites(context_of(kb), kind.params)
     rejected: list[tuple[str, str]] = []
     for position in rng.permutation(len(sites))[:max_draws]:
         new_data, description = operation.apply(data, sites[int(position)], kb)
         try:
-            new_kb, signature = _validated(path, new_data, label, kb.domain)
+            new_kb, signature = validated(path, new_data, label, kb.domain)
         except SpecError as exc:
             rejected.append((description, exc.message if exc.key is None else f"{exc.key}: {exc.message}"))
             continue

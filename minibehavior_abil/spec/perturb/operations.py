@@ -9,6 +9,7 @@ validates every result. Sites are read from the parsed :class:`KnowledgeBase` of
 from __future__ import annotations
 
 import copy
+import itertools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
@@ -207,6 +208,38 @@ def _add_precondition(data: dict, site: Site, kb: KnowledgeBase) -> tuple[dict, 
     out = copy.deepcopy(data)
     out["edges"][index]["if"] = logic.to_text(guard)
     return out, f"{_edge_text(kb, index)}: added precondition {logic.to_text(atom)}"
+
+
+def edge_literals(kb: KnowledgeBase, lifted: int) -> list[logic.Expr]:
+    """Every literal of a tracked template over edge ``lifted``'s variables (both signs), not already a conjunct
+    of its guard: what a guard could gain (the diagnostics' ``slack_guard``, the repair's added conditions).
+
+    Each template position takes an edge variable whose categories it admits, or a fresh existentially
+    quantified variable of the template's categories: ``(exists (?r - plywood) (nextto ?q ?r))`` as well as
+    ``(nextto ?p ?q)``.
+    """
+    edge = kb.edges[lifted]
+    existing = set() if edge.guard is None else {logic.to_text(c) for c in logic.conjuncts(edge.guard)}
+    seen, out = set(existing), []
+    for template in kb.predicates:
+        choices = [
+            [v for v, c in edge.args if set(c) <= set(cats)] + [f"?q{position}"]
+            for position, (_, cats) in enumerate(template.params)
+        ]
+        for args in itertools.product(*choices):
+            bound = [a for a in args if not a.startswith("?q")]
+            if len(set(bound)) < len(bound):
+                continue
+            expr: logic.Expr = logic.Atom(template.pred, tuple(args))
+            for position in reversed(range(len(args))):
+                if args[position].startswith("?q"):
+                    expr = logic.Exists(args[position], tuple(template.params[position][1]), expr)
+            for literal in (expr, logic.Not(expr)):
+                text = logic.to_text(literal)
+                if text not in seen:
+                    seen.add(text)
+                    out.append(literal)
+    return out
 
 
 # ------------------------------------------------------------------------------------------- swap_edges
