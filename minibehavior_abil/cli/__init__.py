@@ -2,7 +2,7 @@
 
 Each group of commands lives in its own module (``cli.tasks``: list, validate; ``cli.view``: render, play;
 ``cli.learn``: demos, train, eval; ``cli.run``: run, leaderboard; ``cli.publish``: publish; ``cli.knowledge``:
-check-knowledge; ``cli.horizon``: horizon; ``cli.compare``: compare). Heavy imports stay inside the commands.
+check-knowledge, repair-knowledge; ``cli.horizon``: horizon; ``cli.compare``: compare). Heavy imports stay inside the commands.
 """
 
 from __future__ import annotations

@@ -18,26 +18,29 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
+import yaml
 
 from minibehavior_abil.cli.common import CACHE, TaskName, fail, resolve_task
 
 
 def _kb_for(task: str, perturb: str | None, severity: int, seed: int, kb_file: Path | None = None):
-    """The checked KB and lines describing it; exits 2 on bad input or an impossible perturbation."""
+    """The checked KB, lines describing it and its file data; exits 2 on bad input or an impossible perturbation."""
     from minibehavior_abil.resources import knowledge_file
     from minibehavior_abil.spec.errors import SpecError
     from minibehavior_abil.spec.knowledge.kb import load_knowledge
     from minibehavior_abil.spec.perturb.apply import PerturbationError, perturb_knowledge
     from minibehavior_abil.spec.perturb.kinds import Perturbation, load_kinds
+    from minibehavior_abil.spec.yamlio import load_yaml
 
     path = knowledge_file(task)
     if kb_file is not None:
         if perturb is not None:
             fail("--kb and --perturb exclude each other: perturb the shipped knowledge base, or check a file")
-        return _kb_from_file(task, kb_file), [f"knowledge base: {kb_file} (the learner's, checked)"]
+        kb, data = _kb_from_file(task, kb_file)
+        return kb, [f"knowledge base: {kb_file} (the learner's, checked)"], data
     try:
         if perturb is None:
-            return load_knowledge(task), [f"knowledge base: {path} (as written)"]
+            return load_knowledge(task), [f"knowledge base: {path} (as written)"], load_yaml(path)[0]
         kinds = load_kinds()
         kinds.get(perturb)
         if severity < 1 or seed < 0:
@@ -53,12 +56,13 @@ def _kb_for(task: str, perturb: str | None, severity: int, seed: int, kb_file: P
     ]
     lines += [f"  applied: {text}" for text in result.applied]
     lines += [f"  rejected draw: {what}: {why}" for what, why in result.rejected]
-    return result.kb, lines
+    return result.kb, lines, yaml.safe_load(result.text)
 
 
 def _kb_from_file(task: str, kb_file: Path):
-    """A user's knowledge file for ``task``, validated like a shipped one (grounded on every variant) against
-    the domain of the task's shipped knowledge base; exits 2 naming the file and key on any problem."""
+    """A user's knowledge file for ``task`` and its data, validated like a shipped one (grounded on every
+    variant) against the domain of the task's shipped knowledge base; exits 2 naming the file and key on any
+    problem."""
     from minibehavior_abil.spec.errors import SpecError
     from minibehavior_abil.spec.fsm.machine import ground_fsm
     from minibehavior_abil.spec.knowledge.kb import KnowledgeBase, load_knowledge, parse_knowledge_file
@@ -80,7 +84,7 @@ def _kb_from_file(task: str, kb_file: Path):
         fail(exc.format())
     except (OSError, UnicodeDecodeError) as exc:
         fail(f"--kb: cannot read {kb_file}: {exc}")
-    return kb
+    return kb, yaml.safe_load(text)
 
 
 def _dataset_episodes(task: str, dataset: str, cache: Path) -> tuple[list, dict]:
@@ -242,7 +246,7 @@ def check_knowledge(
     from minibehavior_abil.spec.errors import SpecError
 
     spec, episodes, source_lines, pinned = _demonstrations(suite, task, variant, demos, dataset, cache)
-    checked, lines = _kb_for(spec.key, perturb, severity, seed, kb)
+    checked, lines, _ = _kb_for(spec.key, perturb, severity, seed, kb)
     try:
         model = build_symbolic_model(checked, spec)
         diagnosis = diagnose(episodes, checked, spec)
@@ -270,6 +274,74 @@ def check_knowledge(
     )
 
 
+WriteOut = Annotated[
+    Path | None, typer.Option(help="Write the repaired knowledge base to this file (default: print only).")
+]
+MaxEdits = Annotated[int, typer.Option(help="At most this many edits, applied one after another.", min=1)]
+
+
+def repair_knowledge(
+    task: TaskName,
+    kb: KbFile = None,
+    write: WriteOut = None,
+    variant: DemoVariant = None,
+    demos: DemoCount = 20,
+    max_edits: MaxEdits = 2,
+    perturb: PerturbKind = None,
+    severity: Severity = 1,
+    seed: PerturbSeed = 0,
+    suite: SuiteName = "minibehavior",
+    dataset: DatasetOption = None,
+    cache: CacheRoot = CACHE,
+) -> None:
+    """Propose the edits that make a knowledge base explain the reference demonstrations best.
+
+    Searches single edits (the inverses of the perturbation kinds: removing or adding a guard atom, swapping two
+    edges, retyping an argument, adding or dropping an edge), scores each by the diagnostics of
+    `check-knowledge`, applies the best while it helps (at most --max-edits), and prints the change as a unified
+    diff of the YAML data (both sides written by one YAML dumper, so comments are not kept). --write OUT writes
+    the repaired file. Examples: `abil-bench repair-knowledge installing_a_printer --kb my_printer.yaml`,
+    `abil-bench repair-knowledge laying_wood_floors --perturb drop_condition_atom --write fixed.yaml`.
+    """
+    from minibehavior_abil.learners.abil.repair import repair_knowledge as search
+    from minibehavior_abil.spec.errors import SpecError
+
+    spec, episodes, source_lines, _ = _demonstrations(suite, task, variant, demos, dataset, cache)
+    checked, lines, data = _kb_for(spec.key, perturb, severity, seed, kb)
+    if write is not None and write.exists() and write.is_dir():
+        fail(f"--write: {write} is a directory; name a file")
+    try:
+        repair = search(checked, data, episodes, spec, max_edits=max_edits, path=kb)
+    except SpecError as exc:
+        fail(exc.format())
+    for line in [*lines, *source_lines]:
+        typer.echo(line)
+    before = repair.before.flags
+    typer.echo(f"before: {'flagged by ' + ', '.join(before) if before else 'no diagnostic flags it'}")
+    for line in repair.before.lines():
+        typer.echo(line)
+    if not repair.changed:
+        why = "nothing to repair" if not before else "no single edit lowers the diagnostics"
+        typer.echo(f"no change proposed ({why}; {repair.tried} valid edits tried)")
+        return
+    for i, step in enumerate(repair.steps, 1):
+        flags = step.diagnosis.flags
+        typer.echo(f"edit {i} ({step.edit}): {step.description}")
+        typer.echo(f"  after it: {'flagged by ' + ', '.join(flags) if flags else 'no diagnostic flags it'}")
+    typer.echo(f"({repair.tried} valid edits tried)")
+    name = kb.name if kb is not None else f"{spec.key}.yaml"
+    typer.echo(repair.diff(name), nl=False)
+    if write is not None:
+        from minibehavior_abil.files import atomic_write_bytes
+
+        try:
+            atomic_write_bytes(write, repair.text.encode("utf-8"))
+        except OSError as exc:
+            fail(f"--write: cannot write {write}: {exc.strerror or exc}")
+        typer.echo(f"wrote {write}")
+
+
 def register(app: typer.Typer) -> None:
-    """Add ``check-knowledge`` to the ``abil-bench`` app."""
+    """Add ``check-knowledge`` and ``repair-knowledge`` to the ``abil-bench`` app."""
     app.command("check-knowledge")(check_knowledge)
+    app.command("repair-knowledge")(repair_knowledge)
