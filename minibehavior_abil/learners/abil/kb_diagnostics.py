@@ -62,6 +62,7 @@ class Finding:
     name: str
     count: int
     examples: tuple[str, ...] = ()
+    edges: tuple[int, ...] = ()  # the knowledge-base edges it points at (none: not one edge's fault)
 
     @property
     def flagged(self) -> bool:
@@ -163,11 +164,14 @@ def _edge_label(kb: Any, lifted: int) -> str:
     return f"edge {lifted} ({edge.source} -> {'|'.join(edge.targets)}: {edge.operator} {args})"
 
 
-def diagnose(episodes: Sequence[Any], kb: Any, spec: Any, facing_weight: float = 1.0) -> Diagnosis:
+def diagnose(
+    episodes: Sequence[Any], kb: Any, spec: Any, facing_weight: float = 1.0, ground: Any = None
+) -> Diagnosis:
     """Every diagnostic of ``kb`` grounded on ``spec`` (one task variant) on ``episodes`` (see the module
     docstring).
 
-    ``episodes`` must carry their true atoms (``privileged["facts"]``): expert demonstrations do.
+    ``episodes`` must carry their true atoms (``privileged["facts"]``): expert demonstrations do. ``ground``:
+    ``kb``'s grounded FSM on ``spec``, if the caller has it.
 
     Raises:
         SpecError: ``kb`` does not ground on ``spec``.
@@ -175,7 +179,7 @@ def diagnose(episodes: Sequence[Any], kb: Any, spec: Any, facing_weight: float =
     from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
     from minibehavior_abil.spec.fsm.machine import ground_fsm
 
-    ground = ground_fsm(kb, spec)
+    ground = ground if ground is not None else ground_fsm(kb, spec)
     model = build_symbolic_model(kb, spec)
     paths = _paths(episodes, model, facing_weight)
     costs = [p.cost for p in paths if p is not None]
@@ -213,7 +217,8 @@ def _priority(paths: Sequence[_Path], model: SymbolicModel, kb: Any) -> Finding:
         f"{n}x the knowledge ranks {_edge_label(kb, a)} first, the demonstration takes {_edge_label(kb, b)}"
         for (a, b), n in wrong.most_common(3)
     )
-    return Finding("priority", sum(wrong.values()), examples)
+    edges = tuple(sorted({e for pair in wrong for e in pair}))
+    return Finding("priority", sum(wrong.values()), examples, edges)
 
 
 def _literals(kb: Any, lifted: int) -> list[logic.Expr]:
@@ -230,7 +235,7 @@ def _literal_check(literal: logic.Expr, binding: dict[str, str], spec: Any) -> C
 
 def _slack_guards(paths: Sequence[_Path], model: SymbolicModel, kb: Any, spec: Any, ground: Any) -> Finding:
     bindings = [dict(e.binding) for e in ground.edges]
-    taken: dict[int, list[tuple[int, int]]] = {}  # lifted -> (path index, t, grounded edge) of firings
+    taken: dict[int, list[tuple[int, int, int]]] = {}  # lifted -> (path index, t, grounded edge) of firings
     avoided: dict[int, list[tuple[int, int, int]]] = {}
     for p, path in enumerate(paths):
         for t, edge in _decisions(path):
@@ -262,7 +267,7 @@ def _slack_guards(paths: Sequence[_Path], model: SymbolicModel, kb: Any, spec: A
             compiled[key] = _literal_check(literal, bindings[edge], spec)
         return bool(compiled[key](state_facts(p, t).__contains__))
 
-    count, examples = 0, []
+    count, examples, slack = 0, [], []
     for lifted, firings in sorted(taken.items()):
         options = avoided.get(lifted, [])
         if not options:
@@ -276,11 +281,12 @@ def _slack_guards(paths: Sequence[_Path], model: SymbolicModel, kb: Any, spec: A
                 best = (excluded, logic.to_text(literal))
         if best is not None:
             count += best[0]
+            slack.append(lifted)
             examples.append(
                 f"{_edge_label(kb, lifted)}: {best[1]} holds at all {len(firings)} firings and excludes "
                 f"{best[0]} of {len(options)} admitted bindings the demonstrations avoid"
             )
-    return Finding("slack_guard", count, tuple(examples[:3]))
+    return Finding("slack_guard", count, tuple(examples[:3]), tuple(slack))
 
 
 def _dead_edges(paths: Sequence[_Path], model: SymbolicModel, kb: Any, ground: Any) -> Finding:
@@ -295,4 +301,5 @@ def _dead_edges(paths: Sequence[_Path], model: SymbolicModel, kb: Any, ground: A
             if variant != ground.variant:
                 live |= {e.lifted for e in ground_fsm(kb, symbols.load_task(kb.task, variant)).edges}
     dead = [e.index for e in kb.edges if e.source in visited_nodes and e.index not in live]
-    return Finding("dead_edge", len(dead), tuple(f"{_edge_label(kb, i)} never applies" for i in dead[:3]))
+    examples = tuple(f"{_edge_label(kb, i)} never applies" for i in dead[:3])
+    return Finding("dead_edge", len(dead), examples, tuple(dead))

@@ -15,13 +15,14 @@ edit                       inverse of
 ``drop_edge``              an edge too many
 ========================  ==================================================================================
 
-Every candidate is validated like a knowledge file (parsed and grounded on every variant); a candidate that
-grounds to the FSM of the current knowledge base, or of one already tried, is skipped. The valid ones are
+While a demonstration is unexplained every edit is a candidate; otherwise only the edits of the edges the
+diagnostics point at (the two edges of a priority disagreement, a slack guard's edge, a dead edge). Every
+candidate is parsed and grounded on the demonstrations' variant; one that grounds to the FSM of the current
+knowledge base, or of one already tried, is skipped; the chosen one is validated on every variant. The valid ones are
 scored on the demonstrations by :func:`~.kb_diagnostics.diagnosis_score` (unexplained demonstrations first, then
 priority disagreements, slack guards, dead edges, the fit's mean cost); ties go to the edit listed first above,
 then to the first site. :func:`repair_knowledge` applies the best edit while it lowers the score, up to
-``max_edits`` times. Adding edges is tried only while some demonstration is unexplained (an edge the
-demonstrations do not need cannot lower any other diagnostic).
+``max_edits`` times.
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ from minibehavior_abil.learners.abil.kb_diagnostics import Diagnosis, diagnose, 
 from minibehavior_abil.spec import logic
 from minibehavior_abil.spec.errors import SpecError
 from minibehavior_abil.spec.knowledge.kb import KnowledgeBase
-from minibehavior_abil.spec.perturb.apply import context_of, grounded_signature, validated
+from minibehavior_abil.spec.perturb.apply import context_of, validated
 from minibehavior_abil.spec.perturb.operations import OPERATIONS, edge_literals
 
 EDITS = ("drop_guard_atom", "add_guard_literal", "swap_edges", "retype_argument", "add_edge", "drop_edge")
@@ -88,19 +89,30 @@ def dump(data: dict) -> str:
     return yaml.safe_dump(data, sort_keys=False, width=120, allow_unicode=True)
 
 
-def _candidates(kb: KnowledgeBase, data: dict, with_new_edges: bool) -> Iterator[tuple[str, dict, str]]:
-    """``(edit, data, description)`` for every single edit of ``kb`` (its file data ``data``)."""
+def _candidates(kb: KnowledgeBase, data: dict, diagnosis: Diagnosis) -> Iterator[tuple[str, dict, str]]:
+    """``(edit, data, description)`` for the single edits of ``kb`` (its file data ``data``) that could lower
+    what ``diagnosis`` flags: any edit while a demonstration is unexplained (edges added too), else the edits
+    of the edges the findings point at."""
     ctx = context_of(kb)
-    for edit, operation, params in (
-        ("drop_guard_atom", "drop_condition_atom", {"conditions": "any"}),
-        ("swap_edges", "swap_edges", {"among": "any"}),
-        ("retype_argument", "retype_argument", {}),
+    unexplained = diagnosis.finding("unexplained").flagged
+    targets = {e for f in diagnosis.findings for e in f.edges}
+
+    def touches(edges: Sequence[Any]) -> bool:
+        return unexplained or any(e in targets for e in edges)
+
+    for edit, operation, params, edges_of in (
+        ("drop_guard_atom", "drop_condition_atom", {"conditions": "any"}, _atom_site_edges),
+        ("swap_edges", "swap_edges", {"among": "any"}, lambda site: site[1:]),
+        ("retype_argument", "retype_argument", {}, lambda site: site[:1]),
     ):
         op = OPERATIONS[operation]
         for site in op.sites(ctx, params):
-            new, description = op.apply(data, site, kb)
-            yield edit, new, description
+            if touches(edges_of(site)):
+                new, description = op.apply(data, site, kb)
+                yield edit, new, description
     for edge in kb.edges:
+        if not touches([edge.index]):
+            continue
         for literal in edge_literals(kb, edge.index):
             new = copy.deepcopy(data)
             guard = literal if edge.guard is None else logic.And((edge.guard, literal))
@@ -110,12 +122,18 @@ def _candidates(kb: KnowledgeBase, data: dict, with_new_edges: bool) -> Iterator
                 new,
                 f"{_edge_text(kb, edge.index)}: added condition {logic.to_text(literal)}",
             )
-    if with_new_edges:
+    if unexplained:
         yield from _new_edges(kb, data)
     op = OPERATIONS["drop_edge"]
     for site in op.sites(ctx, {"select": "any"}):
-        new, description = op.apply(data, site, kb)
-        yield "drop_edge", new, description
+        if touches(site):
+            new, description = op.apply(data, site, kb)
+            yield "drop_edge", new, description
+
+
+def _atom_site_edges(site: tuple) -> tuple:
+    """The edge a ``drop_condition_atom`` site is in (none for a node condition)."""
+    return (site[1],) if site[0] == "edge" else ()
 
 
 def _edge_text(kb: KnowledgeBase, index: int) -> str:
@@ -150,6 +168,21 @@ def _new_edges(kb: KnowledgeBase, data: dict) -> Iterator[tuple[str, dict, str]]
                 )
 
 
+def _signature(ground: Any) -> tuple:
+    """The grounded FSM on the demonstrations' variant (atoms, states, edges in priority order, ...)."""
+    edges = tuple(
+        (ground.states[e.src], ground.states[e.dst], e.operator, e.args, e.effect_actions)
+        for e in ground.edges
+    )
+    return (
+        ground.atoms,
+        frozenset(ground.states),
+        edges,
+        frozenset(ground.states[s] for s in ground.initial_states),
+        frozenset(ground.states[s] for s in ground.accepting_states),
+    )
+
+
 def repair_knowledge(
     kb: KnowledgeBase,
     data: dict,
@@ -159,35 +192,65 @@ def repair_knowledge(
     path: Path | None = None,
 ) -> Repair:
     """Search edits of ``kb`` (whose file data is ``data``) that lower :func:`~.kb_diagnostics.diagnosis_score`
-    on ``episodes`` (demonstrations of ``spec``, with their true atoms); see the module docstring."""
+    on ``episodes`` (demonstrations of ``spec``, with their true atoms); see the module docstring.
+
+    Candidates are parsed and grounded on ``spec``'s variant and scored there; the best is then validated on
+    every variant of the task (the next best is taken if it fails), so a repaired knowledge base is a valid
+    knowledge file.
+    """
+    from minibehavior_abil.learners.abil.fit import knowledge_fit
+    from minibehavior_abil.learners.abil.symbolic import build_symbolic_model
+    from minibehavior_abil.spec.fsm.machine import ground_fsm
+    from minibehavior_abil.spec.knowledge.kb import parse_knowledge_file
+
     where = path or Path(f"knowledge/{kb.task}.yaml")
     before = diagnose(episodes, kb, spec)
-    current, current_data, score = kb, data, diagnosis_score(before)
-    seen = {grounded_signature(kb)}
+    current, current_data, diagnosis, score = kb, data, before, diagnosis_score(before)
+    seen = {_signature(ground_fsm(kb, spec))}
     steps: list[Step] = []
     tried = 0
     for _ in range(max_edits):
-        if not any(score[:-1]):
+        if not diagnosis.flags:
             break  # nothing flagged: nothing to repair
-        best: tuple[tuple, int, KnowledgeBase, dict, str, str, Diagnosis] | None = None
-        for edit, new_data, description in _candidates(current, current_data, with_new_edges=score[0] > 0):
+        ranked = []
+        for order, (edit, new_data, description) in enumerate(_candidates(current, current_data, diagnosis)):
+            label = Path(f"{where} [repair]")
             try:
-                new_kb, signature = validated(where, new_data, "repair", current.domain)
-            except SpecError:
+                new_kb = parse_knowledge_file(label, dump(new_data), domain=current.domain)
+                assert isinstance(new_kb, KnowledgeBase)
+                ground = ground_fsm(new_kb, spec)
+            except (SpecError, ValueError):
                 continue
+            signature = _signature(ground)
             if signature in seen:
                 continue
             seen.add(signature)
             tried += 1
-            try:
-                diagnosis = diagnose(episodes, new_kb, spec)
+            # unexplained demonstrations come first in the score: count them (one abduction per demonstration)
+            # before the other diagnostics, which only the candidates that explain the most need
+            missed = len(episodes) - knowledge_fit(episodes, build_symbolic_model(new_kb, spec)).explained
+            if missed > score[0]:
+                continue
+            ranked.append((missed, EDITS.index(edit), order, new_kb, ground, new_data, edit, description))
+        fewest = min((item[0] for item in ranked), default=None)
+        scored = []
+        for missed, rank, order, new_kb, ground, new_data, edit, description in ranked:
+            if missed == fewest:
+                found = diagnose(episodes, new_kb, spec, ground=ground)
+                scored.append(((diagnosis_score(found), rank, order), new_data, edit, description, found))
+        scored.sort(key=lambda item: item[0])
+        chosen = None
+        for key, new_data, edit, description, found in scored:
+            if key[0] >= score:
+                break
+            try:  # every variant, like a knowledge file
+                new_kb, _ = validated(where, new_data, "repair", current.domain)
             except SpecError:
                 continue
-            key = (diagnosis_score(diagnosis), EDITS.index(edit))
-            if best is None or key < (best[0], best[1]):
-                best = (key[0], key[1], new_kb, new_data, edit, description, diagnosis)
-        if best is None or best[0] >= score:
+            chosen = (key[0], new_kb, new_data, edit, description, found)
             break
-        score, _, current, current_data, edit, description, diagnosis = best
+        if chosen is None:
+            break
+        score, current, current_data, edit, description, diagnosis = chosen
         steps.append(Step(edit, description, diagnosis))
     return Repair(before, tuple(steps), current, current_data, dump(data), dump(current_data), tried)
