@@ -24,6 +24,9 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+COSTLY = ("unexplained", "priority", "slack_guard")
+"""The diagnostics that see a change in what the agent would do; ``dead_edge`` sees an edge that never applies,
+which changes nothing unless the demonstrations need it (and then ``unexplained`` sees it)."""
 COLUMNS = (
     "task",
     "perturbation",
@@ -150,6 +153,7 @@ def correlation(rows: Sequence[dict[str, str]], robustness: Path) -> str:
     """Markdown: per method, Pearson r between "flagged" (0/1) and the success lost, over the perturbed runs
     of a robustness leaderboard whose perturbations are in ``rows``; and r for the fit beside it."""
     flagged = {(r["task"], r["perturbation"]): bool(r["flags"]) for r in rows}
+    costly = {(r["task"], r["perturbation"]): bool(set(r["flags"].split()) & set(COSTLY)) for r in rows}
     with robustness.open(newline="", encoding="utf-8") as handle:
         runs = list(csv.DictReader(handle))
     base = {
@@ -157,7 +161,7 @@ def correlation(rows: Sequence[dict[str, str]], robustness: Path) -> str:
         for r in runs
         if r["perturbation"] == "none"
     }
-    pairs: dict[str, list[tuple[float, float, float]]] = defaultdict(list)
+    pairs: dict[str, list[tuple[float, float, float, float]]] = defaultdict(list)
     for r in runs:
         if r["perturbation"] == "none":
             continue
@@ -167,10 +171,12 @@ def correlation(rows: Sequence[dict[str, str]], robustness: Path) -> str:
             continue
         loss = base[key] - float(r["success_rate"])
         fit = float(r.get("kb_fit_explained") or "nan")
-        pairs[r["method"]].append((float(flagged[(r["task"], label)]), 1.0 - fit, loss))
+        key2 = (r["task"], label)
+        pairs[r["method"]].append((float(flagged[key2]), 1.0 - fit, loss, float(costly[key2])))
     lines = [
-        "| method | perturbed runs | flagged | mean loss flagged / not | r(flagged, loss) | r(1 - fit, loss) |",
-        "|---|---|---|---|---|---|",
+        "| method | perturbed runs | flagged (by unexplained, priority or slack_guard) | mean loss flagged / "
+        "not | r(flagged, loss) | r(flagged by those three, loss) | r(1 - fit, loss) |",
+        "|---|---|---|---|---|---|---|",
     ]
     for method, values in sorted(pairs.items()):
         flags = [v[0] for v in values]
@@ -178,8 +184,9 @@ def correlation(rows: Sequence[dict[str, str]], robustness: Path) -> str:
         yes = [v[2] for v in values if v[0]]
         no = [v[2] for v in values if not v[0]]
         lines.append(
-            f"| {method} | {len(values)} | {int(sum(flags))} | {_mean(yes):.2f} / {_mean(no):.2f} | "
-            f"{_pearson(flags, losses):.2f} | {_pearson([v[1] for v in values], losses):.2f} |"
+            f"| {method} | {len(values)} | {int(sum(flags))} ({int(sum(v[3] for v in values))}) | "
+            f"{_mean(yes):.2f} / {_mean(no):.2f} | {_pearson(flags, losses):.2f} | "
+            f"{_pearson([v[3] for v in values], losses):.2f} | {_pearson([v[1] for v in values], losses):.2f} |"
         )
     return "\n".join(lines)
 
