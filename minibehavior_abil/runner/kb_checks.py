@@ -9,7 +9,8 @@ reference knowledge base of every task is diagnosed too (it must not be flagged)
 
     python -m minibehavior_abil.runner.kb_checks [SUITE] [--demos N] [--tasks a,b] [--out FILE.csv]
 
-prints the per-kind summary (markdown) and writes one row per draw to ``--out``. With ``--robustness CSV``
+prints the per-kind summary (markdown: draws, tasks flagged, flagged draws whose repair no diagnostic flags any
+more, draws recovered) and writes one row per draw to ``--out``. With ``--robustness CSV``
 (a committed robustness leaderboard) it also prints the correlation, over perturbed runs, between a run's
 perturbation being flagged and the success it lost (unperturbed minus perturbed, paired by task and seed).
 """
@@ -40,6 +41,7 @@ COLUMNS = (
     "slack_guard",
     "dead_edge",
     "repair",
+    "flags_after_repair",
     "recovered",
 )
 
@@ -93,9 +95,15 @@ def _row(task, label, kind, severity, seed, applied, diagnosis, repair, recovere
         "flags": " ".join(diagnosis.flags),
         **{f.name: str(f.count) for f in diagnosis.findings},
         "repair": "" if repair is None else " + ".join(s.description for s in repair.steps),
+        "flags_after_repair": "" if repair is None else " ".join(_after(repair)),
         "recovered": "" if recovered is None else str(int(recovered)),
     }
     return row
+
+
+def _after(repair: Any) -> tuple[str, ...]:
+    """The diagnostics that still flag the repaired knowledge base."""
+    return repair.steps[-1].diagnosis.flags if repair.steps else repair.before.flags
 
 
 def summary(rows: Sequence[dict[str, str]]) -> str:
@@ -122,9 +130,11 @@ def summary(rows: Sequence[dict[str, str]]) -> str:
             cell["flagged"] += 1
             cell["flagged_tasks"].add(r["task"])
         cell["rec"] += r["recovered"] == "1"
+        cell["cleared"] += bool(r["flags"]) and not r["flags_after_repair"]
     lines = [
-        "| kind | severity | draws (distinct) | tasks | tasks flagged | draws flagged | draws recovered |",
-        "|---|---|---|---|---|---|---|",
+        "| kind | severity | draws (distinct) | tasks | tasks flagged | draws flagged | flagged draws the repair "
+        "clears | draws recovered |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     total, recovered = 0, 0
     for (kind, severity), cell in sorted(cells.items()):
@@ -132,7 +142,7 @@ def summary(rows: Sequence[dict[str, str]]) -> str:
         recovered += cell["rec"]
         lines.append(
             f"| {kind} | {severity} | {cell['draws']} ({len(cell['distinct'])}) | {len(cell['tasks'])} | "
-            f"{len(cell['flagged_tasks'])} | {cell['flagged']} | {cell['rec']} |"
+            f"{len(cell['flagged_tasks'])} | {cell['flagged']} | {cell['cleared']} | {cell['rec']} |"
         )
     flagged_refs = [r["task"] for r in reference if r["flags"]]
     lines.append("")
