@@ -116,6 +116,7 @@ def summary(rows: Sequence[dict[str, str]]) -> str:
             "flagged_tasks": set(),
             "flagged": 0,
             "rec": 0,
+            "cleared": 0,
         }
     )
     reference = [r for r in rows if r["perturbation"] == "none"]
@@ -152,6 +153,15 @@ def summary(rows: Sequence[dict[str, str]]) -> str:
     )
     if total:
         lines.append(f"Recovered by repair: {recovered} of {total} draws ({recovered / total:.2f})")
+    for severity in sorted({r["severity"] for r in rows if r["perturbation"] != "none"}):
+        some = [r for r in rows if r["perturbation"] != "none" and r["severity"] == severity]
+        hit = [r for r in some if r["flags"]]
+        won = sum(r["recovered"] == "1" for r in some)
+        lines.append(
+            f"Severity {severity}: recovered {won} of {len(some)} draws ({won / len(some):.2f}); of the "
+            f"{len(hit)} flagged, {sum(r['recovered'] == '1' for r in hit)} recovered and "
+            f"{sum(not r['flags_after_repair'] for r in hit)} no longer flagged after repair"
+        )
     return "\n".join(lines)
 
 
@@ -226,7 +236,18 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--severities", default="1,2")
     parser.add_argument("--out", type=Path, default=None, help="CSV of one row per draw")
     parser.add_argument("--robustness", type=Path, default=None, help="a robustness leaderboard CSV")
+    parser.add_argument(
+        "--from-csv", type=Path, default=None, help="summarise rows written by --out; no checks"
+    )
     args = parser.parse_args(argv)
+    if args.from_csv is not None:
+        with args.from_csv.open(newline="", encoding="utf-8") as handle:
+            read = list(csv.DictReader(handle))
+        print(summary(read))
+        if args.robustness is not None:
+            print()
+            print(correlation(read, args.robustness))
+        return
     all_tasks = list(suite_domain(load_suite(args.suite)).tasks.task_keys())
     tasks = args.tasks.split(",") if args.tasks else all_tasks
     unknown = [t for t in tasks if t not in all_tasks]
