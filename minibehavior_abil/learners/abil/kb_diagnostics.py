@@ -40,7 +40,7 @@ from __future__ import annotations
 import math
 from collections import Counter
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -76,8 +76,6 @@ class Diagnosis:
 
     fit: KnowledgeFit
     findings: tuple[Finding, ...]
-    mean_cost: float = math.nan
-    extra: dict[str, Any] = field(default_factory=dict)
 
     def finding(self, name: str) -> Finding:
         """The finding called ``name`` (one of :data:`DIAGNOSTICS`)."""
