@@ -258,9 +258,9 @@ def check_knowledge(
         typer.echo(line)
     if kb is not None and pinned is not None and sha256_file(kb) == pinned.get("sha256"):
         typer.echo(
-            "  warning: these demonstrations were made with this very knowledge base (same sha256): they follow "
-            "it, so an error in it cannot show. Edit a copy and check the copy, or name a dataset made before "
-            "the edit (--dataset)."
+            "  warning: these demonstrations were made with this very knowledge base (same sha256): where the "
+            "expert follows it (Mini-BEHAVIOR's does), an error in it cannot show. Edit a copy and check the "
+            "copy, or name a dataset made before the edit (--dataset)."
         )
     typer.echo(f"fit: {diagnosis.fit.summary()}")
     typer.echo("diagnostics (one per kind of error; 0 for a correct knowledge base):")
