@@ -2,7 +2,7 @@
 
 Each group of commands lives in its own module (``cli.tasks``: list, validate; ``cli.view``: render, play;
 ``cli.learn``: demos, train, eval; ``cli.run``: run, leaderboard; ``cli.publish``: publish; ``cli.knowledge``:
-check-knowledge; ``cli.horizon``: horizon; ``cli.compare``: compare). Heavy imports stay inside the commands.
+check-knowledge; ``cli.horizon``: horizon; ``cli.compare``: compare; ``cli.docs``: docs build). Heavy imports stay inside the commands.
 """
 
 from __future__ import annotations
@@ -21,9 +21,9 @@ app = typer.Typer(
 
 
 def _register_commands() -> None:
-    from minibehavior_abil.cli import compare, horizon, knowledge, learn, publish, run, tasks, view
+    from minibehavior_abil.cli import compare, docs, horizon, knowledge, learn, publish, run, tasks, view
 
-    for group in (tasks, horizon, view, knowledge, learn, run, publish, compare):
+    for group in (tasks, horizon, view, knowledge, learn, run, publish, compare, docs):
         group.register(app)
 
 
