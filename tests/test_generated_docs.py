@@ -56,23 +56,28 @@ def test_learners_page_is_generated_from_the_leaderboard_it_names(monkeypatch) -
 
 
 def test_readme_results_tables_are_copies_of_the_committed_leaderboards() -> None:
-    """Every table row of the README's Results is a row of a generated leaderboard page (none typed by hand)."""
-    readme, board = ROOT / "README.md", ROOT / "leaderboard"
-    if not readme.is_file() or not board.is_dir():
-        pytest.skip("README.md or leaderboard/ is not part of this checkout")
+    """Every table row of the README's "Results at a glance" and of docs/results.md's Mini-BEHAVIOR part (moved
+    there from the README) is a row of a generated leaderboard page (none typed by hand)."""
+    readme, results, board = ROOT / "README.md", DOCS / "results.md", ROOT / "leaderboard"
+    if not readme.is_file() or not results.is_file() or not board.is_dir():
+        pytest.skip("README.md, docs/results.md or leaderboard/ is not part of this checkout")
     text = readme.read_text(encoding="utf-8")
-    results = text[text.index("## Results") : text.index("**Wrong knowledge.**")]
-    rows = [line for line in results.splitlines() if line.startswith("|")]
+    glance = text[text.index("## Results at a glance") :]
+    glance = glance[: glance.index("\n## ")]
+    moved = results.read_text(encoding="utf-8")
+    moved = moved[: moved.index("**Wrong knowledge.**")]
     page_lines = {
         line
         for name in ("minibehavior.md", "minibehavior-default.md")
         for line in (board / name).read_text(encoding="utf-8").splitlines()
     }
-    assert rows, "README.md has no Results tables"
-    stale = [row for row in rows if row not in page_lines]
-    assert not stale, (
-        f"README Results rows not in leaderboard/minibehavior*.md (rerun abil-bench leaderboard?): {stale}"
-    )
+    for where, part in (("README.md", glance), ("docs/results.md", moved)):
+        rows = [line for line in part.splitlines() if line.startswith("|")]
+        assert rows, f"{where} has no Results tables"
+        stale = [row for row in rows if row not in page_lines]
+        assert not stale, (
+            f"{where} Results rows not in leaderboard/minibehavior*.md (rerun abil-bench leaderboard?): {stale}"
+        )
 
 
 def test_one_tasks_section_is_rebuilt_alone_to_the_full_page(tmp_path) -> None:

@@ -134,13 +134,12 @@ def test_the_nodes_must_import_the_methods_from_outside_the_package():
 
 
 def test_the_readme_cluster_section_matches_the_code():
-    """The README's "Running on a cluster" shows the probe's line as the code writes it, and its timeout."""
-    readme = Path(__file__).resolve().parents[1] / "README.md"
-    if not readme.exists():
-        pytest.skip("README.md is not part of this checkout")
-    text = readme.read_text(encoding="utf-8")
-    section = text[text.index("## Running on a cluster") :]
-    section = section[: section.index("\n## ")]
+    """docs/cluster.md (the README's "Running on a cluster", moved) shows the probe's line as the code writes it,
+    and its timeout."""
+    page = Path(__file__).resolve().parents[1] / "docs" / "cluster.md"
+    if not page.exists():
+        pytest.skip("docs/cluster.md is not part of this checkout")
+    section = page.read_text(encoding="utf-8")
     for needed in (
         "--executor ray",
         "--ray-address",

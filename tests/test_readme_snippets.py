@@ -1,4 +1,5 @@
-"""The README's python examples run as pasted, each as one block, in a fresh directory.
+"""The python examples of the README and of docs/usage.md (moved there from the README) run as pasted, each as
+one block, in a fresh directory.
 
 A block is run after the ``abil-bench`` commands of the shell block just before it in the same section (the
 Minari example reads the dataset that ``abil-bench demos`` writes there). Nothing outside the temporary
@@ -16,14 +17,15 @@ from cli_invoke import invoke
 
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
+PAGES = (README, ROOT / "docs" / "usage.md")
 FENCE = re.compile(r"^```(\w*)\n(.*?)^```", re.S | re.M)
 
 
-def python_blocks() -> list[tuple[str, list[str]]]:
-    """Each python block of the README with the ``abil-bench`` command lines that set it up."""
-    if not README.is_file():
+def python_blocks(page: Path = README) -> list[tuple[str, list[str]]]:
+    """Each python block of ``page`` with the ``abil-bench`` command lines that set it up."""
+    if not page.is_file():
         return []
-    text = README.read_text(encoding="utf-8")
+    text = page.read_text(encoding="utf-8")
     blocks, previous_shell, previous_end = [], None, 0
     for match in FENCE.finditer(text):
         language, body = match.group(1), match.group(2)
@@ -37,12 +39,12 @@ def python_blocks() -> list[tuple[str, list[str]]]:
     return blocks
 
 
-BLOCKS = python_blocks()
+BLOCKS = [block for page in PAGES for block in python_blocks(page)]
 
 
 def test_the_readme_has_the_minari_example_with_its_setup() -> None:
-    if not README.is_file():
-        pytest.skip("README.md is not part of this checkout")
+    if not all(page.is_file() for page in PAGES):
+        pytest.skip("README.md or docs/usage.md is not part of this checkout")
     minari = [setup for body, setup in BLOCKS if "minari" in body]
     assert minari and any(line.startswith("abil-bench demos ") for line in minari[0])
 

@@ -115,7 +115,9 @@ def test_every_page_opens_clean_in_chromium(browser, server: str, site: Path) ->
 
 
 @pytest.mark.parametrize("key", [ref.key for ref in all_tasks()])
-def test_every_task_has_its_page_with_frame_legend_gif_and_rows(browser, server: str, site: Path, key) -> None:
+def test_every_task_has_its_page_with_frame_legend_gif_and_rows(
+    browser, server: str, site: Path, key
+) -> None:
     page = browser.new_page()
     page.goto(urljoin(server, f"tasks/{key}.html"), wait_until="load")
     page.evaluate("Promise.all([...document.images].map(i => i.decode().catch(() => null)))")
@@ -126,7 +128,9 @@ def test_every_task_has_its_page_with_frame_legend_gif_and_rows(browser, server:
     assert any(src.endswith(f"{key}/expert.gif") for src in sources), images
     assert any(src.endswith(f"{key}/base.png") for src in sources), images
     assert any(src.endswith(f"{key}/knowledge.svg") for src in sources), images
-    assert {"Variants", "Objects", "Goal", "Knowledge base", "Leaderboard"} <= {h.rstrip("¶") for h in headings}
+    assert {"Variants", "Objects", "Goal", "Knowledge base", "Leaderboard"} <= {
+        h.rstrip("¶") for h in headings
+    }
 
 
 def test_leaderboard_page_numbers_equal_its_csv(browser, server: str) -> None:
@@ -149,11 +153,15 @@ def test_leaderboard_page_numbers_equal_its_csv(browser, server: str) -> None:
         for column, cell in zip(main["head"][1:], row[1:], strict=True):
             method, setting = column.rsplit(" ", 1)
             split = setting.lower()
-            runs = frame[(frame.task == task) & (frame.method == method) & (frame.split == split)]["success_rate"]
+            runs = frame[(frame.task == task) & (frame.method == method) & (frame.split == split)][
+                "success_rate"
+            ]
             if runs.empty:
                 assert cell.startswith("—"), (task, column, cell)
                 continue
-            expected = f"{runs.mean():.3f} ± {runs.std(ddof=1):.3f}" if len(runs) > 1 else f"{runs.mean():.3f}"
+            expected = (
+                f"{runs.mean():.3f} ± {runs.std(ddof=1):.3f}" if len(runs) > 1 else f"{runs.mean():.3f}"
+            )
             assert cell.startswith(expected), (task, column, cell, expected)
             checked += 1
     assert checked >= 100, checked

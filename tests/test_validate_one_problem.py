@@ -1,4 +1,4 @@
-"""``abil-bench validate`` reports one problem per file per pass, and says so in its help and in the README."""
+"""``abil-bench validate`` reports one problem per file per pass, and says so in its help and in docs/add_a_task.md."""
 
 from __future__ import annotations
 
@@ -39,7 +39,7 @@ def test_a_file_with_two_problems_reports_the_first_and_the_help_says_so(tmp_pat
 
 
 def test_the_readme_does_not_promise_every_problem_of_a_file_in_one_pass() -> None:
-    readme = ROOT / "README.md"
+    readme = ROOT / "docs" / "add_a_task.md"  # the README's "Add a task", moved
     if readme.is_file():
         text = " ".join(readme.read_text(encoding="utf-8").split())
         assert "reports every problem in one pass" not in text

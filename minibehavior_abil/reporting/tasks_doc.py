@@ -11,8 +11,8 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from types import ModuleType
 
-from minibehavior_abil.spec.gym_ids import BASE
 from minibehavior_abil.spec import task as minibehavior_tasks
+from minibehavior_abil.spec.gym_ids import BASE
 from minibehavior_abil.spec.task import task_keys
 
 HEAD = (

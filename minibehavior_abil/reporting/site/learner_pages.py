@@ -123,8 +123,16 @@ def index_page(names: list[str]) -> str:
     """The list of learners, each with the first line of its docstring."""
     from minibehavior_abil.learners import get_learner
 
-    lines = [MARKER, "# Learners", "", "Every registered learner (`abil-bench run --methods NAME`); per-task results",
-             "are on [docs/learners.md](../docs/learners.md).", "", "| learner | what |", "| --- | --- |"]
+    lines = [
+        MARKER,
+        "# Learners",
+        "",
+        "Every registered learner (`abil-bench run --methods NAME`); per-task results",
+        "are on [docs/learners.md](../docs/learners.md).",
+        "",
+        "| learner | what |",
+        "| --- | --- |",
+    ]
     for name in names:
         first = (_doc(type(get_learner(name))).split("\n\n")[0]).replace("\n", " ")
         lines.append(f"| [`{name}`]({name}.md) | {first} |")

@@ -160,7 +160,7 @@ def leaderboard_rows(key: str, board: Path) -> list[str]:
     """
     out: list[str] = []
     for page in sorted(board.glob("*.md")):
-        section, header, found = "", [], []
+        section, header, found = "", list[str](), list[str]()
         blocks: list[tuple[str, list[str], list[str]]] = []
         for line in [*page.read_text(encoding="utf-8").splitlines(), ""]:
             if line.startswith("## "):
@@ -178,7 +178,13 @@ def leaderboard_rows(key: str, board: Path) -> list[str]:
             header, found = [], []
         for section, header, found in blocks:
             anchor = re.sub(r"[-\s]+", "-", re.sub(r"[^\w\s-]", "", section).strip().lower())  # toc's slug
-            out += [f"**[`{page.stem}`](../leaderboard/{page.name}#{anchor}): {section}**", "", *header, *found, ""]
+            out += [
+                f"**[`{page.stem}`](../leaderboard/{page.name}#{anchor}): {section}**",
+                "",
+                *header,
+                *found,
+                "",
+            ]
     return out
 
 
@@ -204,7 +210,11 @@ def task_page(ref: TaskRef, folder: Path, board: Path) -> str:
         section.split("\n| variant |")[0].rstrip(),
         "",
         f"Suite: {ref.suite_label}. Files: [task](../files/tasks/{ref.key}.yaml)"
-        + (f", [knowledge](../files/knowledge/{ref.key}.yaml)" if (folder / "knowledge.svg").is_file() else ""),
+        + (
+            f", [knowledge](../files/knowledge/{ref.key}.yaml)"
+            if (folder / "knowledge.svg").is_file()
+            else ""
+        ),
         "",
         f"![{ref.key}: the expert's episode]({rel}/expert.gif)",
         "",
@@ -216,12 +226,20 @@ def task_page(ref: TaskRef, folder: Path, board: Path) -> str:
         "| variant" + section.split("\n| variant", 1)[1],
     ]
     for variant in tasks.variant_names(ref.key):
-        lines += [f"### `{variant}`", "", f"![{ref.key} {variant}: reset frame of seed 0]({rel}/{variant}.png)", ""]
+        lines += [
+            f"### `{variant}`",
+            "",
+            f"![{ref.key} {variant}: reset frame of seed 0]({rel}/{variant}.png)",
+            "",
+        ]
     if ref.domain.key != DEFAULT_DOMAIN:
-        lines += ["(BabyAI frames are minigrid's own drawing; its objects are named in the variants table.)", ""]
+        lines += [
+            "(BabyAI frames are minigrid's own drawing; its objects are named in the variants table.)",
+            "",
+        ]
     lines += ["## Objects", "", "| object | count |", "| --- | --- |"]
     for entry in base.objects:
-        name, count = (entry if isinstance(entry, tuple) else (f"{entry.color} {entry.kind}", entry.count))
+        name, count = entry if isinstance(entry, tuple) else (f"{entry.color} {entry.kind}", entry.count)
         lines.append(f"| {name} | {count} |")
     lines += ["", "## Goal", "", f"`{base.goal_text}`", ""]
     if (folder / "knowledge.svg").is_file():
@@ -254,8 +272,14 @@ def task_page(ref: TaskRef, folder: Path, board: Path) -> str:
 
 def index_page(refs: list[TaskRef]) -> str:
     """The gallery: every task's reset frame with a link to its page."""
-    lines = [MARKER, "# Tasks", "", "Every registered task, with a frame, the expert's episode, its knowledge base",
-             "and its leaderboard rows. The list of ids is [docs/tasks.md](../docs/tasks.md).", ""]
+    lines = [
+        MARKER,
+        "# Tasks",
+        "",
+        "Every registered task, with a frame, the expert's episode, its knowledge base",
+        "and its leaderboard rows. The list of ids is [docs/tasks.md](../docs/tasks.md).",
+        "",
+    ]
     for label in dict.fromkeys(ref.suite_label for ref in refs):
         lines += [f"## {label}", "", "| task | | max_steps |", "| --- | --- | --- |"]
         for ref in (r for r in refs if r.suite_label == label):
