@@ -145,6 +145,7 @@ def public_api(init: Path = task_pages.PACKAGE / "__init__.py") -> list[tuple[st
     ``__init__.py`` without importing it (importing would reach the runner, a layer above reporting)."""
     values: dict[str, Any] = {}
     for node in ast.parse(init.read_text(encoding="utf-8")).body:
+        target: ast.expr
         if isinstance(node, ast.AnnAssign) and node.value is not None:
             target, value = node.target, node.value
         elif isinstance(node, ast.Assign):
