@@ -4,7 +4,7 @@ Importing the package registers every (task, variant) found in ``tasks/`` with g
 ``MiniBehavior`` namespace, e.g. ``gymnasium.make("MiniBehavior/InstallingAPrinter-v0")``, and every BabyAI
 level of ``tasks/babyai/`` under ``AbilBabyAI``, e.g. ``gymnasium.make("AbilBabyAI/GoTo-Gen-v0")``.
 
-The public API is :data:`__all__` (README, "Python API"): making an environment (:func:`make_env`), loading a
+The public API is :data:`__all__` (docs/usage.md, "Python API"): making an environment (:func:`make_env`), loading a
 task or a suite, running a suite, demonstrations, the learner registry and the evaluation. Its names are
 loaded on first use (PEP 562 ``__getattr__``), so ``import minibehavior_abil`` stays cheap: it imports neither
 torch nor the runner (``benchmarks/import_time.py``). ``from minibehavior_abil import run_suite`` works as

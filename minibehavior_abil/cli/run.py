@@ -44,7 +44,7 @@ ExecutorOption = Annotated[
     typer.Option(
         help="local (process pool) or ray (optional extra). With ray, every node is checked before the first "
         "job: a node that cannot import what a job needs (or has other versions than this machine) is named in "
-        "one line and gets no jobs; if no node passes, the run stops (exit 2). README: Running on a cluster."
+        "one line and gets no jobs; if no node passes, the run stops (exit 2). docs/cluster.md."
     ),
 ]
 RayAddressOption = Annotated[

@@ -125,7 +125,7 @@ def _header(frame: pd.DataFrame, suite: str, source: str, notes: list[str]) -> l
         f"Generated from `{source}`. " + " ".join(notes),
         "Success rate over evaluated episodes: mean ± sample std (n − 1) over seeds; one seed shows the mean alone;"
         f" {DASH} means no run; {SPREAD_MARK} marks a cell whose std over seeds is at least {SPREAD_STD}: one"
-        " seed more or less, or another CPU, can move its mean by as much (README, Reproducibility); the"
+        " seed more or less, or another CPU, can move its mean by as much (docs/results.md, Reproducibility); the"
         " intervals are 95% bootstrap intervals (per cell over seeds and episodes, per macro average over"
         " seeds; sections Summary and Per-task 95% intervals say how they are drawn)."
         " *(paper x)* is the ABIL paper's number (KDD 2025), *n/a* where its slides are"

@@ -14,12 +14,14 @@ from collections import deque
 from typing import Any
 
 #: Colours of the drawing (the site's palette: light boxes, dark text).
+WRAP = 4
 NODE_FILL, NODE_EDGE, ACCEPT_FILL, ARROW, LABEL = "#e8eef7", "#3b5b8c", "#dff3e4", "#555555", "#222222"
 
 
 def layers(kb: Any) -> dict[str, tuple[int, int]]:
     """Node name -> ``(column, row)``: the column is the BFS distance from ``kb.initial`` (unreachable nodes in
-    the last column), the row the node's rank among its column in declaration order."""
+    the last column), the row the node's rank among its column in declaration order; past :data:`WRAP` columns
+    the chain goes on in a band below (so a long plan stays readable at page width)."""
     names = [name for name, _ in kb.nodes]
     succ: dict[str, list[str]] = {name: [] for name in names}
     for edge in kb.edges:
@@ -36,7 +38,12 @@ def layers(kb: Any) -> dict[str, tuple[int, int]]:
     columns: dict[int, list[str]] = {}
     for name in names:
         columns.setdefault(depth.get(name, last), []).append(name)
-    return {name: (col, row) for col, members in columns.items() for row, name in enumerate(members)}
+    height = max(len(members) for members in columns.values()) + 1  # a band's rows, and a gap
+    return {
+        name: (col % WRAP, (col // WRAP) * height + row)
+        for col, members in columns.items()
+        for row, name in enumerate(members)
+    }
 
 
 def _label(edge: Any) -> str:
