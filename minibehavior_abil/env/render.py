@@ -547,6 +547,12 @@ def legend_strip(world: World, width: int, icon_size: int = 24) -> np.ndarray:
     return _lay_out(pieces, width, icon_size)
 
 
+def labelled_strip(icons: Sequence[tuple[str, np.ndarray]], width: int, icon_size: int = 24) -> np.ndarray:
+    """A legend strip like :func:`legend_strip` from ``(label, icon)`` pairs drawn elsewhere (another domain's
+    tiles, e.g. minigrid's for BabyAI), each icon ``icon_size`` x ``icon_size``."""
+    return _lay_out([(icon, _text(label, icon_size)) for label, icon in icons], width, icon_size)
+
+
 def _lay_out(pieces: Sequence[tuple[np.ndarray, np.ndarray]], width: int, icon_size: int) -> np.ndarray:
     rows: list[list[tuple[int, np.ndarray, np.ndarray]]] = [[]]
     x = PAD

@@ -84,12 +84,30 @@ def _env(ref: TaskRef, variant: str) -> tuple[Any, Any]:
     return spec, gym.make(spec.gym_id, render_mode="rgb_array").unwrapped
 
 
+def _minigrid_legend(env: Any, frame: Any, icon_size: int) -> Any:
+    """``frame`` with a legend strip of a minigrid level's agent and every (colour, kind) of object in it."""
+    import numpy as np
+    from minigrid.core.grid import Grid
+
+    from minibehavior_abil.env.render import labelled_strip
+
+    grid = env.level.grid
+    kinds: dict[str, Any] = {}
+    for obj in grid.grid:
+        if obj is not None and obj.type != "wall":
+            kinds.setdefault(f"{obj.color} {obj.type}", obj)
+    icons = [("agent", Grid.render_tile(None, agent_dir=0, tile_size=icon_size))]
+    icons += [(label, Grid.render_tile(obj, tile_size=icon_size)) for label, obj in sorted(kinds.items())]
+    return np.concatenate([frame, labelled_strip(icons, frame.shape[1], icon_size)], axis=0)
+
+
 def _draw(env: Any, tile: int, legend: bool) -> Any:
     """The current frame: Mini-BEHAVIOR's renderer (with its legend strip) where the env has a world, else the
-    env's own ``render()`` (minigrid's, for BabyAI)."""
+    env's own ``render()`` (minigrid's, for BabyAI, with a legend of minigrid's tiles)."""
     world = getattr(env, "world", None)
     if world is None:
-        return env.render()
+        frame = env.render()
+        return _minigrid_legend(env, frame, 24) if legend and hasattr(env, "level") else frame
     from minibehavior_abil.env.render import render_frame, with_legend
 
     frame = render_frame(world, tile)
@@ -233,10 +251,7 @@ def task_page(ref: TaskRef, folder: Path, board: Path) -> str:
             "",
         ]
     if ref.domain.key != DEFAULT_DOMAIN:
-        lines += [
-            "(BabyAI frames are minigrid's own drawing; its objects are named in the variants table.)",
-            "",
-        ]
+        lines += ["(These frames are minigrid's own drawing, with a legend of its tiles.)", ""]
     lines += ["## Objects", "", "| object | count |", "| --- | --- |"]
     for entry in base.objects:
         name, count = entry if isinstance(entry, tuple) else (f"{entry.color} {entry.kind}", entry.count)
