@@ -88,3 +88,15 @@ def test_the_api_page_covers_the_public_api() -> None:
     names = [name for name, _ in build.public_api()]
     assert names == [name for name in minibehavior_abil.__all__ if name != "__version__"]
     assert all(f"::: {module}.{name}" in build.api_page() for name, module in build.public_api())
+
+
+def test_a_build_outside_a_checkout_is_one_clear_error(tmp_path) -> None:
+    with pytest.raises(build.SiteError, match="README.md is missing: the site is built from a checkout"):
+        build.assemble(tmp_path / "src", checkout=tmp_path)
+
+
+def test_a_raw_image_naming_no_file_stops_the_build(tmp_path) -> None:
+    """mkdocs checks markdown images only; an ``<img src>`` of the README that names no file is the builder's."""
+    sources = build.Sources(tmp_path)
+    with pytest.raises(build.SiteError, match='index.md: <img src="docs/images/gone.png"> names no file'):
+        build._copy_linked(sources, "index.md", '<img src="docs/images/gone.png">', ROOT)

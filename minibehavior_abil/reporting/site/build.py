@@ -217,27 +217,55 @@ def assemble(out: Path, checkout: Path = CHECKOUT) -> tuple[Sources, list[Any]]:
         for rel in (p.relative_to(out).as_posix() for p in sources.written if p.suffix == ".md")
         if rel not in pages and rel.split("/")[0] not in ("tasks", "learners", "reference", "leaderboard")
     )
-    return sources, navigation(pages, refs, names)
+    return sources, navigation(out, pages, refs, names)
 
 
-GUIDES = ("docs/add_a_task.md", "docs/custom_method.md", "docs/add_a_suite.md")
+#: The menu's hand-written sections, in order; every other page goes under Reference.
+SECTIONS = {
+    "Getting started": ("docs/install.md", "docs/running.md", "docs/usage.md", "docs/cluster.md"),
+    "Results": (
+        "docs/results.md",
+        "docs/learners.md",
+        "docs/learners_unseen.md",
+        "docs/knowledge_robustness.md",
+    ),
+    "Guides": ("docs/add_a_task.md", "docs/custom_method.md", "docs/add_a_suite.md"),
+}
 
 
-def navigation(pages: list[str], refs: list[task_pages.TaskRef], learners: list[str]) -> list[Any]:
-    """The site's menu: home, tasks by suite, leaderboards, learners, guides, reference (every other page)."""
+def title(root: Path, rel: str) -> str:
+    """A page's menu title: its first ``# `` heading without markup (mkdocs takes a title from the heading only
+    when nothing comes before it, and the generated pages start with their marker comment)."""
+    for line in (root / rel).read_text(encoding="utf-8").splitlines():
+        if line.startswith("# "):
+            return line[2:].replace("`", "").strip()
+    return Path(rel).stem.replace("_", " ")
+
+
+def navigation(
+    root: Path, pages: list[str], refs: list[task_pages.TaskRef], learners: list[str]
+) -> list[Any]:
+    """The site's menu: home, getting started, tasks by suite, results and leaderboards, learners, guides, and
+    reference (the API and every other page)."""
+
+    def entry(rel: str) -> dict[str, str]:
+        return {title(root, rel): rel}
+
     suites: dict[str, list[Any]] = {}
     for ref in refs:
         suites.setdefault(ref.suite_label, []).append({ref.key: f"tasks/{ref.key}.md"})
     boards = sorted(p for p in pages if p.startswith("leaderboard/"))
-    guides = [p for p in GUIDES if p in pages]
-    other = [p for p in pages if p not in guides and p != "index.md" and not p.startswith("leaderboard/")]
+    placed = {p for section in SECTIONS.values() for p in section}
+    other = [p for p in pages if p not in placed and p != "index.md" and not p.startswith("leaderboard/")]
+    section = {name: [entry(p) for p in members if p in pages] for name, members in SECTIONS.items()}
     return [
         {"Home": "index.md"},
+        {"Getting started": section["Getting started"]},
         {"Tasks": ["tasks/index.md", *[{label: items} for label, items in suites.items()]]},
-        {"Leaderboards": ["leaderboard/index.md", *boards]},
+        {"Results": [*section["Results"], entry("leaderboard/index.md"), *[entry(p) for p in boards]]},
         {"Learners": ["learners/index.md", *[{name: f"learners/{name}.md"} for name in learners]]},
-        {"Guides": guides},
-        {"Reference": ["reference/api.md", *other]},
+        {"Guides": section["Guides"]},
+        {"Reference": [entry("reference/api.md"), *[entry(p) for p in other]]},
     ]
 
 
