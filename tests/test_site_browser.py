@@ -29,7 +29,9 @@ CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
 #: Collected in the page: every image's state, every link and every resource URL the page names.
 PROBE = """() => ({
-  images: [...document.images].map(i => ({src: i.currentSrc || i.src, ok: i.complete && i.naturalWidth > 0})),
+  images: [...document.images].map(i => ({src: i.currentSrc || i.src, attr: i.getAttribute('src'),
+                                          ok: i.complete && i.naturalWidth > 0})),
+  headings: [...document.querySelectorAll('h2')].map(h => h.textContent.trim()),
   links: [...document.querySelectorAll('a[href]')].map(a => a.href),
   resources: [...document.querySelectorAll('script[src], link[href], img[src], iframe[src], source[src]')]
     .map(e => e.src || e.href),
@@ -80,8 +82,15 @@ def browser(server: str) -> Iterator[object]:
         chromium.close()
 
 
-def problems_of(browser, base: str, site: Path, path: str) -> list[str]:
-    """Everything wrong with one page of the site: console errors, broken images, links, foreign hosts."""
+@pytest.fixture(scope="session")
+def visits() -> dict[str, dict]:
+    """What each page opened so far showed (:data:`PROBE`), so a later test need not open it again."""
+    return {}
+
+
+def visit(browser, base: str, path: str, found: list[str] | None = None) -> dict:
+    """Open one page, wait for its images, and return what :data:`PROBE` sees; errors go to ``found``."""
+    found = [] if found is None else found
     page = browser.new_page()
     found: list[str] = []
     page.on("console", lambda m: found.append(f"console {m.type}: {m.text}") if m.type == "error" else None)
@@ -93,6 +102,13 @@ def problems_of(browser, base: str, site: Path, path: str) -> list[str]:
     page.evaluate("Promise.all([...document.images].map(i => i.decode().catch(() => null)))")
     seen = page.evaluate(PROBE)
     page.close()
+    return seen
+
+
+def problems_of(browser, base: str, site: Path, path: str, visits: dict[str, dict]) -> list[str]:
+    """Everything wrong with one page of the site: console errors, broken images, links, foreign hosts."""
+    found: list[str] = []
+    seen = visits[path] = visit(browser, base, path, found)
     host = urlsplit(base).netloc
     found += [f"image did not load: {img['src']}" for img in seen["images"] if not img["ok"]]
     found += [f"loads from another host: {url}" for url in seen["resources"] if urlsplit(url).netloc != host]
@@ -107,30 +123,26 @@ def problems_of(browser, base: str, site: Path, path: str) -> list[str]:
     return [f"{path}: {problem}" for problem in found]
 
 
-def test_every_page_opens_clean_in_chromium(browser, server: str, site: Path) -> None:
+def test_every_page_opens_clean_in_chromium(browser, server: str, site: Path, visits) -> None:
     pages = sorted(p.relative_to(site).as_posix() for p in site.rglob("*.html"))
     assert "index.html" in pages and len(pages) > 40, pages
-    problems = [problem for path in pages for problem in problems_of(browser, server, site, path)]
+    problems = [problem for path in pages for problem in problems_of(browser, server, site, path, visits)]
     assert not problems, "\n".join(problems)
 
 
 @pytest.mark.parametrize("key", [ref.key for ref in all_tasks()])
-def test_every_task_has_its_page_with_frame_legend_gif_and_rows(
-    browser, server: str, site: Path, key
-) -> None:
-    page = browser.new_page()
-    page.goto(urljoin(server, f"tasks/{key}.html"), wait_until="load")
-    page.evaluate("Promise.all([...document.images].map(i => i.decode().catch(() => null)))")
-    images = page.evaluate("() => [...document.images].map(i => [i.getAttribute('src'), i.naturalWidth])")
-    headings = page.evaluate("() => [...document.querySelectorAll('h2')].map(h => h.textContent.trim())")
-    page.close()
-    sources = [src for src, width in images if width > 0]
-    assert any(src.endswith(f"{key}/expert.gif") for src in sources), images
-    assert any(src.endswith(f"{key}/base.png") for src in sources), images
-    assert any(src.endswith(f"{key}/knowledge.svg") for src in sources), images
-    assert {"Variants", "Objects", "Goal", "Knowledge base", "Leaderboard"} <= {
-        h.rstrip("¶") for h in headings
-    }
+def test_every_task_has_its_page_with_frame_legend_gif_and_rows(browser, server: str, visits, key) -> None:
+    path = f"tasks/{key}.html"
+    seen = visits.get(path) or visit(browser, server, path)
+    loaded = [img["attr"] for img in seen["images"] if img["ok"]]
+    for picture in (
+        "base.png",
+        "expert.gif",
+        "knowledge.svg",
+    ):  # the frame with its legend, the episode, the KB
+        assert f"{key}/{picture}" in loaded, (picture, seen["images"])
+    headings = {h.rstrip("¶") for h in seen["headings"]}
+    assert {"Variants", "Objects", "Goal", "Knowledge base", "Leaderboard"} <= headings, headings
 
 
 def test_leaderboard_page_numbers_equal_its_csv(browser, server: str) -> None:
