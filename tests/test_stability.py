@@ -163,8 +163,10 @@ def test_every_imported_package_is_declared(project):
     extras = {
         name: {_distribution(r) for r in reqs} for name, reqs in project["optional-dependencies"].items()
     }
-    assert _imported_distributions(PACKAGE) - runtime - extras["ray"] == set()
-    assert _imported_distributions(REPO / "tests") - runtime - extras["dev"] == set()
+    # ray and the docs extra (mkdocs: abil-bench docs build) are imported only where they are used, and a missing
+    # one is a one-line error; the browser test skips without the docs extra
+    assert _imported_distributions(PACKAGE) - runtime - extras["ray"] - extras["docs"] == set()
+    assert _imported_distributions(REPO / "tests") - runtime - extras["dev"] - extras["docs"] == set()
 
 
 def test_every_runtime_dependency_is_imported(project):
