@@ -39,8 +39,11 @@ plugins:
           options:
             docstring_style: google
             show_source: false
+            show_root_heading: true
+            show_root_full_path: false
+            separate_signature: true
             show_signature_annotations: true
-            heading_level: 3
+            heading_level: 2
             docstring_options:
               warn_unknown_params: false
               warn_missing_types: false

@@ -169,14 +169,7 @@ def api_page() -> str:
         "",
     ]
     for name, module in public_api():
-        lines += [
-            f"## `{name}`",
-            "",
-            f"::: {module}.{name}",
-            "    options:",
-            "      show_root_heading: false",
-            "",
-        ]
+        lines += [f"::: {module}.{name}", ""]
     return "\n".join(lines)
 
 
