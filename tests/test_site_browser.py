@@ -5,13 +5,15 @@ Every page must load without a console error or a page error, every image on it 
 another host, and the leaderboard page's numbers must equal its CSV. Marked ``browser`` (deselected by default):
 ``.ci/run`` builds the site (``abil-bench docs build``) and runs ``pytest -m browser tests/test_site_browser.py``
 with ``ABIL_SITE_DIR`` pointing at it; without that variable the test builds the site itself into a temporary
-folder. Skipped, with the reason, where chromium or the docs extra is missing.
+folder. Skipped, with the reason, where chromium or the docs extra is missing (failed instead when
+``ABIL_SITE_DIR`` names a site to check, so CI cannot pass without looking).
 """
 
 from __future__ import annotations
 
 import functools
 import http.server
+import importlib.util
 import os
 import shutil
 import threading
@@ -41,11 +43,14 @@ PROBE = """() => ({
 @pytest.fixture(scope="session")
 def site(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The built site: ``$ABIL_SITE_DIR`` if set (CI builds it first), else built here."""
-    if CHROMIUM is None:
-        pytest.skip("no chromium on PATH (apt-get install chromium; .ci/run installs it)")
-    pytest.importorskip("playwright", reason='the docs extra is not installed: pip install -e ".[docs]"')
-    pytest.importorskip("mkdocs", reason='the docs extra is not installed: pip install -e ".[docs]"')
     given = os.environ.get("ABIL_SITE_DIR")
+    # asked to check a built site (as .ci/run does), a missing browser fails instead of skipping silently
+    missing = pytest.fail if given else pytest.skip
+    if CHROMIUM is None:
+        missing("no chromium on PATH (apt-get install chromium; .ci/run installs it)")
+    for module in ("playwright", "mkdocs"):
+        if importlib.util.find_spec(module) is None:
+            missing(f'{module} is not installed (the docs extra): pip install -e ".[docs]"')
     if given:
         assert (Path(given) / "index.html").is_file(), f"ABIL_SITE_DIR={given} holds no built site"
         return Path(given)
