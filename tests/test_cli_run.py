@@ -64,7 +64,7 @@ BAD_RUNS = {
     ),
     "unknown preset": (
         ["--preset", "nosuch"],
-        ["unknown preset 'nosuch'", "default, paper, robustness, robustness_check, smoke"],
+        ["unknown preset 'nosuch'", "default, ledger, paper, robustness, robustness_check, smoke"],
     ),
     "unknown split": (
         [*SMOKE, "--splits", "nosuch"],
@@ -95,7 +95,7 @@ BAD_RUNS = {
     ),
     "--set unknown field": (
         [*SMOKE, "--set", "bc.nosuch=5"],
-        ["--set", "bc", "nosuch", "valid: batch_size", "max_epochs"],
+        ["--set", "bc", "nosuch", "valid: action_set, batch_size", "max_epochs"],
     ),
     "--set wrong type": (
         [*SMOKE, "--set", "bc.max_epochs=abc"],

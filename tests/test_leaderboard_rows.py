@@ -151,7 +151,7 @@ def test_malformed_csv_raises_leaderboard_error(tmp_path: Path, content: bytes |
 COMMITTED = sorted(
     path
     for path in (Path(__file__).resolve().parents[1] / "leaderboard").glob("*.csv")
-    if not path.stem.endswith(("-kb_perturbations", "-failures", "-kb_checks"))
+    if not path.stem.endswith(("-kb_perturbations", "-failures"))
 )
 
 
