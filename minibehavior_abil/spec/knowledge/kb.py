@@ -375,20 +375,26 @@ def _templates(model: KnowledgeModel, ctx: ParseContext) -> tuple[Template, ...]
     return tuple(out)
 
 
+def _closed_condition(text: str, where: tuple[str | int, ...], ctx: ParseContext, missing: str) -> logic.Expr:
+    """A formula with no free variables over tracked atoms (a node's condition, an ``init`` formula), or the
+    file's error at ``where`` (``missing`` when the text is empty)."""
+    try:
+        expr = parse_formula(text)
+    except SyntaxProblem as exc:
+        raise ctx.fail(where, str(exc)) from None
+    if expr is None:
+        raise ctx.fail(where, missing)
+    problem = check_condition(expr, set(), ctx.tracked, ctx.symbols, ctx.task_categories)
+    if problem:
+        raise ctx.fail(where, problem[0], problem[1])
+    return expr
+
+
 def _nodes(model: KnowledgeModel, ctx: ParseContext) -> tuple[tuple[str, logic.Expr], ...]:
-    out = []
-    for name, text in model.nodes.items():
-        where = ("nodes", name)
-        try:
-            expr = parse_formula(text)
-        except SyntaxProblem as exc:
-            raise ctx.fail(where, str(exc)) from None
-        if expr is None:
-            raise ctx.fail(where, "a node needs a condition")
-        problem = check_condition(expr, set(), ctx.tracked, ctx.symbols, ctx.task_categories)
-        if problem:
-            raise ctx.fail(where, problem[0], problem[1])
-        out.append((name, expr))
+    out = [
+        (name, _closed_condition(text, ("nodes", name), ctx, "a node needs a condition"))
+        for name, text in model.nodes.items()
+    ]
     names = [n for n, _ in out]
     if model.initial not in names:
         raise ctx.fail(("initial",), f"unknown node {model.initial!r}", names)
@@ -451,20 +457,10 @@ def _specs_for(task: str, domain: Domain, path: Path, lines: LineMap) -> list:
 
 def _init_conditions(model: KnowledgeModel, ctx: ParseContext) -> tuple[logic.Expr, ...]:
     """The ``init`` formulas: conditions every initial state satisfies, over tracked atoms."""
-    out = []
-    for i, text in enumerate(model.init):
-        where = ("init", i)
-        try:
-            expr = parse_formula(text)
-        except SyntaxProblem as exc:
-            raise ctx.fail(where, str(exc)) from None
-        if expr is None:
-            raise ctx.fail(where, "an init condition needs a formula")
-        problem = check_condition(expr, set(), ctx.tracked, ctx.symbols, ctx.task_categories)
-        if problem:
-            raise ctx.fail(where, problem[0], problem[1])
-        out.append(expr)
-    return tuple(out)
+    return tuple(
+        _closed_condition(text, ("init", i), ctx, "an init condition needs a formula")
+        for i, text in enumerate(model.init)
+    )
 
 
 def _domain_for(path: Path, text: str | None, catalog: Catalog | None) -> Domain:
